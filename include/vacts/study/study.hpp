@@ -1,0 +1,97 @@
+#pragma once
+// Study files (model.md section 8): load, resolve against defaults, validate, and compile the sweep
+// axes into setters so that expanding a row is a few stores into a System copy (no string look-ups).
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vacts/model/system.hpp"
+
+namespace vacts::study {
+
+/// Where something is in a study file; line and column are 1-based, 0 when unknown.
+struct Location {
+  std::string file;
+  int line = 0;
+  int column = 0;
+};
+
+/// A bad study: what() is one line "FILE:LINE:COLUMN: PATH: MESSAGE" (the CLI exits with status 2).
+class Error : public std::runtime_error {
+ public:
+  Error(Location where, std::string path, std::string message);
+  [[nodiscard]] const Location& where() const { return where_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] const std::string& message() const { return message_; }
+
+ private:
+  Location where_;
+  std::string path_;
+  std::string message_;
+};
+
+/// Sets one numeric leaf of a System from a value in study-file units (angles in degrees).
+/// `value` points to `width` numbers (width 3 for a whole vector such as winch.mount.offset).
+using Setter = std::function<void(model::System&, const double* value)>;
+/// Reads the same leaf back, in study-file units, into `width` numbers.
+using Getter = std::function<void(const model::System&, double* value)>;
+
+/// A compiled path into the System (model.md section 8: a.b.c, list[k].field, list[*].field,
+/// vector[k]). A path into a base section (quadrotor.*, winch.*) also reaches every quadrotor or
+/// cable that did not override that field.
+struct PathRef {
+  std::string path;      ///< as written, without the leading "system."
+  int width = 1;         ///< 1 for a scalar, 3 for a whole vector
+  bool angle = false;    ///< degrees in files, radians in the System
+  Setter set;
+  Getter get;
+};
+
+/// One sweep axis: its path, its values (count x width, file units) and CSV column names.
+struct Axis {
+  PathRef target;
+  std::vector<double> values;        ///< row-major, count() rows of target.width numbers
+  std::vector<std::string> columns;  ///< "path" or "path[0]", "path[1]", ...
+  Location where;                    ///< of the axis in the file
+  [[nodiscard]] std::size_t count() const {
+    return target.width > 0 ? values.size() / static_cast<std::size_t>(target.width) : 0;
+  }
+};
+
+struct Study {
+  std::string file;          ///< as given on the command line
+  std::string name;          ///< names the output folder
+  std::string sha256;        ///< of the file's bytes, hex: traces a table to its input
+  model::System system;      ///< the base configuration, resolved and validated
+  std::vector<Axis> axes;    ///< Cartesian product, first axis slowest
+  nlohmann::json resolved;   ///< the whole study with defaults filled in (results.json)
+  YAML::Node optimize;       ///< raw `optimize:` section (Null if absent), parsed by the optimize area
+  YAML::Node simulate;       ///< raw `simulate:` section (Null if absent), parsed by the sim area
+
+  /// Number of rows: the product of the axis counts (1 without a sweep), saturating at UINT64_MAX.
+  [[nodiscard]] std::uint64_t row_count() const;
+  /// Writes the axis values of row `index` into `sys`, a copy of `system` (or of a previous row).
+  void apply_row(std::uint64_t index, model::System& sys) const;
+  /// The axis values of row `index` in CSV column order (file units), appended to `out` after clear.
+  void row_values(std::uint64_t index, std::vector<double>& out) const;
+  /// All CSV column names of the axes, in order.
+  [[nodiscard]] std::vector<std::string> axis_columns() const;
+};
+
+/// Loads, resolves and validates a study file (YAML; JSON is accepted). Throws Error.
+Study load(const std::string& path);
+/// The same from text; `file` names it in messages.
+Study load_text(std::string_view text, const std::string& file);
+
+/// Compiles a numeric path of `study.system` (for sweeps and design variables). Throws Error at
+/// `where` with the path when it names nothing numeric.
+PathRef compile_path(const Study& study, const std::string& path, const Location& where);
+
+}  // namespace vacts::study

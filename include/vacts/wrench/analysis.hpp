@@ -1,0 +1,114 @@
+#pragma once
+// The four-space wrench analysis of one configuration: P -> H -> T -> W_a -> capacity margin
+// (the paper's section "Wrench Analysis"; model.md sections 4-5).
+//
+// Hot path: `analyze` runs millions of times in a sweep. It allocates nothing once the Workspace is
+// sized from the System's shape (n, m, s_j, payload type), throws nothing and prints nothing: every
+// failure is a Status in the Analysis.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "vacts/model/system.hpp"
+
+namespace vacts::wrench {
+
+using model::Mat3;
+using model::Vec2;
+using model::Vec3;
+using model::Vec6;
+
+enum class Status : std::uint8_t {
+  ok,          ///< analysis complete; capacity_margin finite (may be negative)
+  infeasible,  ///< empty tension space or flat W_a: capacity_margin = -inf
+  error,       ///< the configuration cannot be analysed (see Analysis::error)
+};
+
+/// What bounds a cable's upper tension t_max.
+enum class Limit : std::uint8_t { none, propeller, winch_torque, cap };
+
+/// Why an analysis ended with Status::error (no strings on the hot path; see message()).
+enum class ErrorCode : std::uint8_t {
+  none,
+  bad_shape,            ///< the System does not match the Workspace it was sized for
+  invalid_parameter,    ///< a parameter is non-finite or out of range (defence in depth)
+  hull_failed,          ///< the convex hull backend threw
+};
+
+const char* to_string(Status s);
+const char* to_string(Limit l);
+const char* message(ErrorCode e);
+
+struct CableResult {
+  double tension_min = 0.0;  ///< lower end of the tension interval (N)
+  double tension_max = 0.0;  ///< upper end t_max (N)
+  Limit limit = Limit::none; ///< what bounds t_max
+  int pieces = 0;            ///< number of disjoint feasible pieces found (s_j = 1); 0 = empty
+};
+
+struct QuadrotorResult {
+  int cables = 0;                                ///< s_j
+  double thrust_max = 0.0;                       ///< fz_hi(m_b) at the tension upper bound(s) (N)
+  std::array<double, 4> propeller_forces_at_tension_max{};  ///< f_p (N) at t_max (s_j = 1) or at the
+                                                            ///< polygon vertex maximising t_a + t_b
+  Mat3 attitude = Mat3::Identity();              ///< R_j at the tension upper bound(s)
+  std::vector<Vec2> polygon;                     ///< s_j = 2: (t_a, t_b) vertices, counter-clockwise (N)
+};
+
+/// A facet n . w <= offset of W_a, |n| = 1, in the (scaled) wrench space of `dimension` 3 or 6.
+struct Facet {
+  Vec6 normal = Vec6::Zero();  ///< only the first `dimension` components are used
+  double offset = 0.0;
+};
+
+struct WrenchSet {
+  int dimension = 3;                 ///< 3 (point mass) or 6 (rigid payload, moments / L)
+  std::vector<Facet> facets;
+  std::vector<Vec6> vertices;        ///< filled only when Options::want_vertices
+  std::uint64_t candidate_count = 0; ///< generator subsets examined (HSM) or hull points (CGAL)
+};
+
+struct Analysis {
+  Status status = Status::error;
+  ErrorCode error = ErrorCode::none;
+  double capacity_margin = -model::kInf;  ///< gamma (N, or N and N m/L mixed in 6-D); -inf if infeasible
+  std::vector<CableResult> cables;
+  std::vector<QuadrotorResult> quadrotors;
+  WrenchSet wrench_set;
+  Vec6 required_center = Vec6::Zero();     ///< w_r (first `dimension` components)
+  std::vector<Vec6> required_vertices;     ///< the 2^d disturbance-box vertices (duplicates removed)
+  int limiting_facet = -1;                 ///< index of the facet that sets gamma
+  int limiting_vertex = -1;                ///< index into required_vertices that sets gamma
+};
+
+struct Options {
+  bool want_vertices = false;    ///< compute W_a's vertices (analyze --json); off in sweeps
+  double tension_tolerance = 1e-9;  ///< absolute tolerance of tension-interval ends (N)
+  int scan_points = 48;          ///< bracketing grid of each tension interval (s_j = 1)
+  int polygon_rays = 64;         ///< boundary rays of each s_j = 2 tension polygon
+};
+
+/// Scratch memory for `analyze`, sized once from a System's shape and reused for every row.
+class Workspace {
+ public:
+  explicit Workspace(const model::System& shape, const Options& options = {});
+  ~Workspace();
+  Workspace(Workspace&&) noexcept;
+  Workspace& operator=(Workspace&&) noexcept;
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
+
+  [[nodiscard]] const Options& options() const;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  Impl* impl_;
+};
+
+/// Runs the four-space analysis of `sys` (which must have the shape the Workspace was made for) and
+/// returns a reference to the result stored in the Workspace, valid until the next call.
+const Analysis& analyze(const model::System& sys, Workspace& ws);
+
+}  // namespace vacts::wrench

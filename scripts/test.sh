@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds into build/, runs every test.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
+bash scripts/setup.sh
+bash scripts/build.sh
+start=$(date +%s)
+ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 600
+echo "test: release suite took $(( $(date +%s) - start )) s"
