@@ -1,11 +1,65 @@
-// PLACEHOLDER: replaced by the area that implements `vacts check`.
+// `vacts check STUDY [--json]`: loads and validates a study file, prints a summary (or, with
+// --json, the resolved study with every default filled in). Exit 0 when the study is valid,
+// 2 (one line on stderr: FILE:LINE:COLUMN: PATH: MESSAGE) when it is not.
+#include <iostream>
+#include <memory>
+#include <string>
+
 #include "commands.hpp"
+#include "vacts/study/study.hpp"
 
 namespace vacts::cli {
 
+namespace {
+
+struct CheckArgs {
+  std::string study;
+  bool json = false;
+};
+
+int run_check(const CheckArgs& args) {
+  const study::Study st = study::load(args.study);
+  if (args.json) {
+    nlohmann::json out = st.resolved;
+    out["sha256"] = st.sha256;
+    out["rows"] = st.row_count();
+    std::cout << out.dump(2) << '\n';
+    return 0;
+  }
+  const model::System& sys = st.system;
+  std::cout << "study:    " << st.name << " (" << st.file << ")\n"
+            << "system:   " << (sys.has_winch ? "VACTS (winches)" : "ACTS (fixed cables)") << ", "
+            << "n = " << sys.n() << " quadrotors, m = " << sys.m() << " cables, payload "
+            << (sys.payload.type == model::PayloadType::point ? "point mass" : "rigid body") << " "
+            << sys.payload.mass << " kg\n";
+  if (st.axes.empty()) {
+    std::cout << "sweep:    none (one configuration)\n";
+  } else {
+    std::cout << "sweep:    " << st.axes.size() << " axes, first slowest\n";
+    for (const study::Axis& a : st.axes)
+      std::cout << "  " << a.target.path << (a.target.width == 3 ? " (3-vector)" : "")
+                << (a.target.angle ? " (deg)" : "") << ": " << a.count() << " values\n";
+  }
+  const std::uint64_t rows = st.row_count();
+  std::cout << "rows:     "
+            << (rows == UINT64_MAX ? std::string(">= 18446744073709551615") : std::to_string(rows))
+            << '\n';
+  if (!st.optimize.IsNull()) std::cout << "optimize: section present\n";
+  if (!st.simulate.IsNull()) std::cout << "simulate: section present\n";
+  std::cout << "sha256:   " << st.sha256 << '\n';
+  return 0;
+}
+
+}  // namespace
+
 void add_check(CLI::App& app, Run& run) {
-  auto* cmd = app.add_subcommand("check", "(not built yet)");
-  cmd->callback([&run] { run = [] { return 1; }; });
+  auto args = std::make_shared<CheckArgs>();
+  auto* cmd = app.add_subcommand(
+      "check", "Validate a study file and print a summary (or the resolved study with --json)");
+  cmd->add_option("study", args->study, "Study file (YAML or JSON)")->required();
+  cmd->add_flag("--json", args->json,
+                "Print the resolved study (every default filled in, angles in degrees) as JSON");
+  cmd->callback([&run, args] { run = [args] { return run_check(*args); }; });
 }
 
 }  // namespace vacts::cli

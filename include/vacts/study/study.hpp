@@ -1,12 +1,15 @@
 #pragma once
 // Study files (model.md section 8): load, resolve against defaults, validate, and compile the sweep
-// axes into setters so that expanding a row is a few stores into a System copy (no string look-ups).
+// axes into setters so that expanding a row is a few stores into a System copy (no string
+// look-ups).
 
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -47,11 +50,14 @@ using Getter = std::function<void(const model::System&, double* value)>;
 /// vector[k]). A path into a base section (quadrotor.*, winch.*) also reaches every quadrotor or
 /// cable that did not override that field.
 struct PathRef {
-  std::string path;      ///< as written, without the leading "system."
-  int width = 1;         ///< 1 for a scalar, 3 for a whole vector
-  bool angle = false;    ///< degrees in files, radians in the System
+  std::string path;    ///< as written, without the leading "system."
+  int width = 1;       ///< 1 for a scalar, 3 for a whole vector
+  bool angle = false;  ///< degrees in files, radians in the System
   Setter set;
   Getter get;
+  /// Checks one component in file units against the leaf's own range: "" when acceptable, else
+  /// "expected ..., found ..." (cross-field rules are validate_system's business).
+  std::function<std::string(double)> check;
 };
 
 /// One sweep axis: its path, its values (count x width, file units) and CSV column names.
@@ -65,21 +71,33 @@ struct Axis {
   }
 };
 
+/// Which fields each quadrotor and each cable set itself in the file, so that a path into a base
+/// section (quadrotor.*, winch.*, attach) leaves them alone. Keys are dotted field names relative
+/// to the element: "quadrotor.mass", "winch.drum_radius", "winch.mount.rot_z", "attach"
+/// (quadrotors); "mount.offset", "mount.rot_z" (cables).
+struct Overrides {
+  std::vector<std::set<std::string, std::less<>>> quadrotor;  ///< one set per quadrotor
+  std::vector<std::set<std::string, std::less<>>> cable;      ///< one set per cable
+};
+
 struct Study {
-  std::string file;          ///< as given on the command line
-  std::string name;          ///< names the output folder
-  std::string sha256;        ///< of the file's bytes, hex: traces a table to its input
-  model::System system;      ///< the base configuration, resolved and validated
-  std::vector<Axis> axes;    ///< Cartesian product, first axis slowest
-  nlohmann::json resolved;   ///< the whole study with defaults filled in (results.json)
-  YAML::Node optimize;       ///< raw `optimize:` section (Null if absent), parsed by the optimize area
-  YAML::Node simulate;       ///< raw `simulate:` section (Null if absent), parsed by the sim area
+  std::string file;         ///< as given on the command line
+  std::string name;         ///< names the output folder
+  std::string sha256;       ///< of the file's bytes, hex: traces a table to its input
+  model::System system;     ///< the base configuration, resolved and validated
+  std::vector<Axis> axes;   ///< Cartesian product, first axis slowest
+  nlohmann::json resolved;  ///< the whole study with defaults filled in (results.json)
+  YAML::Node optimize;   ///< raw `optimize:` section (Null if absent), parsed by the optimize area
+  YAML::Node simulate;   ///< raw `simulate:` section (Null if absent), parsed by the sim area
+  Overrides overrides;   ///< fields set per quadrotor / per cable (reach of base paths)
+  Location sweep_where;  ///< of the `sweep:` section (of the file when there is none)
 
   /// Number of rows: the product of the axis counts (1 without a sweep), saturating at UINT64_MAX.
   [[nodiscard]] std::uint64_t row_count() const;
   /// Writes the axis values of row `index` into `sys`, a copy of `system` (or of a previous row).
   void apply_row(std::uint64_t index, model::System& sys) const;
-  /// The axis values of row `index` in CSV column order (file units), appended to `out` after clear.
+  /// The axis values of row `index` in CSV column order (file units), appended to `out` after
+  /// clear.
   void row_values(std::uint64_t index, std::vector<double>& out) const;
   /// All CSV column names of the axes, in order.
   [[nodiscard]] std::vector<std::string> axis_columns() const;
@@ -89,6 +107,32 @@ struct Study {
 Study load(const std::string& path);
 /// The same from text; `file` names it in messages.
 Study load_text(std::string_view text, const std::string& file);
+
+/// Limits on hostile or mistaken input (documented in docs/study-format.md).
+inline constexpr std::size_t kMaxFileBytes = 16u << 20;  ///< 16 MiB
+inline constexpr int kMaxNesting = 64;                   ///< nested lists/maps (pre-scanned)
+inline constexpr int kMaxCables = 24;
+inline constexpr std::size_t kMaxAxisValues = 10'000'000;  ///< values of one sweep axis
+
+/// Throws Error at the sweep's location when the row count exceeds `limit` and `force` is false
+/// (the sweep engine calls it before starting; `--force` lifts the limit).
+void check_row_limit(const Study& study, bool force, std::uint64_t limit = 1'000'000'000);
+
+/// A rule a System breaks: the resolved path (e.g. "quadrotors[1].winch.drum_radius") and what was
+/// expected and found.
+struct Violation {
+  std::string path;
+  std::string message;
+};
+
+/// Checks every range and cross-field rule of a resolved System (SI units inside, messages in
+/// file units: degrees). The loader runs it on the base system and on every swept value; other
+/// areas may run it on a System they modified (e.g. the optimiser's design variables).
+std::optional<Violation> validate_system(const model::System& sys);
+
+/// The System as the `system:` section of a study with every default filled in (file units:
+/// degrees). Loading it back as a study gives the same System.
+nlohmann::json system_json(const model::System& sys);
 
 /// Compiles a numeric path of `study.system` (for sweeps and design variables). Throws Error at
 /// `where` with the path when it names nothing numeric.

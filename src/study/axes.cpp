@@ -1,0 +1,223 @@
+// Sweep axes (model.md section 8): values as a list, {from, to, count} or {from, to, step}; the
+// Cartesian product with the first axis slowest; row expansion into a System.
+#include <algorithm>
+#include <cmath>
+
+#include "vacts/study/detail.hpp"
+#include "vacts/study/reader.hpp"
+#include "vacts/study/study.hpp"
+
+namespace vacts::study {
+
+namespace {
+
+// Both ends included. The last value is `to` itself when (to - from)/step is within 1e-9 of an
+// integer: 0.1 steps from 0 to 1 then give 11 values ending exactly at 1, not 10 values or
+// 0.9999999999999999.
+std::vector<double> step_values(const Reader& vals, double from, double to, double step) {
+  if (!(step != 0.0)) vals.fail("step", "expected a non-zero step, found 0");
+  const double span = to - from;
+  if (span == 0.0) return {from};
+  if ((span > 0.0) != (step > 0.0))
+    vals.fail("step", "step " + detail::format_number(step) + " moves away from 'to' (from " +
+                          detail::format_number(from) + " to " + detail::format_number(to) +
+                          "); expected a step of the sign of to - from");
+  const double q = span / step;
+  if (!(q < static_cast<double>(kMaxAxisValues)))
+    vals.fail("step", "expected at most " + std::to_string(kMaxAxisValues) +
+                          " values on one axis, found about " +
+                          detail::format_number(std::floor(q) + 1));
+  const double nearest = std::round(q);
+  const bool exact = std::abs(q - nearest) <= 1e-9;
+  const auto last = static_cast<std::size_t>(exact ? nearest : std::floor(q));
+  std::vector<double> out(last + 1);
+  for (std::size_t i = 0; i <= last; ++i)
+    out[i] = from + static_cast<double>(i) * step;
+  if (exact) out[last] = to;
+  return out;
+}
+
+std::vector<double> count_values(const Reader& vals, double from, double to) {
+  const auto count =
+      static_cast<std::size_t>(vals.integer("count", 1, static_cast<std::int64_t>(kMaxAxisValues)));
+  if (count == 1) {
+    if (from != to)
+      vals.fail("count", "count 1 gives one value, but from (" + detail::format_number(from) +
+                             ") and to (" + detail::format_number(to) +
+                             ") differ; expected from == to, or a count >= 2");
+    return {from};
+  }
+  std::vector<double> out(count);
+  const double d = (to - from) / static_cast<double>(count - 1);
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = from + static_cast<double>(i) * d;
+  out[count - 1] = to;
+  return out;
+}
+
+}  // namespace
+
+void read_sweep(const Reader& sweep, Study& st);
+
+void read_sweep(const Reader& sweep, Study& st) {
+  if (sweep.is_null()) return;
+  if (!sweep.is_list())
+    sweep.fail("expected a list of axes {path, values}, found " + describe_node(sweep.node()));
+  const std::vector<Reader> items = sweep.as_list();
+  if (items.empty()) sweep.fail("expected at least one axis {path, values}, found an empty list");
+  for (std::size_t a = 0; a < items.size(); ++a) {
+    const Reader& item = items[a];
+    item.expect_map();
+    const std::string path = item.string("path");
+    Axis axis;
+    axis.where = item.where();
+    axis.target = compile_path(st, path, item.where("path"));
+    const auto w = static_cast<std::size_t>(axis.target.width);
+    const Reader vals = item.required("values");
+    // Where each value came from, for messages (a list element, or the values map).
+    std::vector<Reader> value_nodes;
+    if (vals.is_list()) {
+      value_nodes = vals.as_list();
+      if (value_nodes.empty()) vals.fail("expected at least one value, found an empty list");
+      if (value_nodes.size() > kMaxAxisValues)
+        vals.fail("expected at most " + std::to_string(kMaxAxisValues) + " values");
+      for (const Reader& v : value_nodes) {
+        if (w == 1) {
+          axis.values.push_back(v.as_number());
+        } else {
+          const model::Vec3 x = v.as_vec3();
+          axis.values.insert(axis.values.end(), {x[0], x[1], x[2]});
+        }
+      }
+    } else if (vals.is_map()) {
+      if (w != 1)
+        vals.fail("'" + axis.target.path +
+                  "' is a 3-vector: expected a list of [x, y, z] values (ranges need a scalar path "
+                  "such as '" +
+                  axis.target.path + "[0]')");
+      const double from = vals.number("from");
+      const double to = vals.number("to");
+      const bool has_count = vals.has("count");
+      const bool has_step = vals.has("step");
+      if (has_count == has_step)
+        vals.fail("expected exactly one of 'count' and 'step' with from and to");
+      axis.values = has_count ? count_values(vals, from, to)
+                              : step_values(vals, from, to, vals.number("step"));
+      vals.finish();
+    } else {
+      vals.fail("expected a list of values, {from, to, count} or {from, to, step}; found " +
+                describe_node(vals.node()));
+    }
+    item.finish();
+
+    // Every value against the leaf's own range, then the system rules (e.g. thrust_min <=
+    // thrust_max) with the base values of everything else. For a scalar axis those rules are
+    // monotone comparisons, so its smallest and largest values stand for all of them.
+    const std::size_t count = axis.values.size() / w;
+    const auto value_where = [&](std::size_t k) {
+      return value_nodes.empty() ? vals.where() : value_nodes[k].where();
+    };
+    const std::string vpath = "sweep[" + std::to_string(a) + "].values[";
+    const auto value_text = [&](std::size_t k) {
+      if (w == 1) return detail::format_number(axis.values[k]);
+      return "[" + detail::format_number(axis.values[k * 3]) + ", " +
+             detail::format_number(axis.values[k * 3 + 1]) + ", " +
+             detail::format_number(axis.values[k * 3 + 2]) + "]";
+    };
+    for (std::size_t k = 0; k < count; ++k)
+      for (std::size_t c = 0; c < w; ++c) {
+        const std::string why = axis.target.check(axis.values[k * w + c]);
+        if (!why.empty())
+          throw Error(value_where(k), vpath + std::to_string(k) + "]",
+                      axis.target.path + " = " + value_text(k) + ": " + why);
+      }
+    std::vector<std::size_t> probe;
+    if (w == 1 && count > 2) {
+      const auto [lo, hi] = std::minmax_element(axis.values.begin(), axis.values.end());
+      probe = {static_cast<std::size_t>(lo - axis.values.begin()),
+               static_cast<std::size_t>(hi - axis.values.begin())};
+    } else {
+      for (std::size_t k = 0; k < count; ++k)
+        probe.push_back(k);
+    }
+    for (std::size_t k : probe) {
+      model::System copy = st.system;
+      axis.target.set(copy, &axis.values[k * w]);
+      if (const auto v = validate_system(copy))
+        throw Error(
+            value_where(k), vpath + std::to_string(k) + "]",
+            axis.target.path + " = " + value_text(k) + " breaks " + v->path + ": " + v->message);
+    }
+    for (const Axis& other : st.axes)
+      if (other.target.path == axis.target.path)
+        item.fail("path", "the path '" + axis.target.path + "' is already swept by another axis");
+    if (w == 1) {
+      axis.columns = {axis.target.path};
+    } else {
+      for (std::size_t c = 0; c < w; ++c)
+        axis.columns.push_back(axis.target.path + "[" + std::to_string(c) + "]");
+    }
+    st.axes.push_back(std::move(axis));
+  }
+}
+
+std::uint64_t Study::row_count() const {
+  std::uint64_t rows = 1;
+  for (const Axis& a : axes) {
+    const std::uint64_t c = a.count();
+    if (c == 0) return 0;
+    if (rows > UINT64_MAX / c) return UINT64_MAX;
+    rows *= c;
+  }
+  return rows;
+}
+
+void Study::apply_row(std::uint64_t index, model::System& sys) const {
+  // Mixed radix with the last axis fastest.
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    const Axis& ax = axes[a];
+    const std::uint64_t c = ax.count();
+    const std::uint64_t k = index % c;
+    index /= c;
+    ax.target.set(
+        sys, &ax.values[static_cast<std::size_t>(k) * static_cast<std::size_t>(ax.target.width)]);
+  }
+}
+
+void Study::row_values(std::uint64_t index, std::vector<double>& out) const {
+  out.clear();
+  std::size_t width = 0;
+  for (const Axis& a : axes)
+    width += static_cast<std::size_t>(a.target.width);
+  out.resize(width);
+  std::size_t end = width;
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    const Axis& ax = axes[a];
+    const std::uint64_t c = ax.count();
+    const auto k = static_cast<std::size_t>(index % c);
+    index /= c;
+    const auto w = static_cast<std::size_t>(ax.target.width);
+    end -= w;
+    for (std::size_t i = 0; i < w; ++i)
+      out[end + i] = ax.values[k * w + i];
+  }
+}
+
+std::vector<std::string> Study::axis_columns() const {
+  std::vector<std::string> cols;
+  for (const Axis& a : axes)
+    cols.insert(cols.end(), a.columns.begin(), a.columns.end());
+  return cols;
+}
+
+void check_row_limit(const Study& study, bool force, std::uint64_t limit) {
+  const std::uint64_t rows = study.row_count();
+  if (force || rows <= limit) return;
+  throw Error(
+      study.sweep_where, "sweep",
+      (rows == UINT64_MAX ? std::string("more than 18446744073709551614") : std::to_string(rows)) +
+          " rows exceed the limit of " + std::to_string(limit) +
+          "; expected fewer rows, or --force to run them anyway");
+}
+
+}  // namespace vacts::study

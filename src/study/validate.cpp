@@ -1,0 +1,264 @@
+// Range and cross-field rules of a resolved System, and its JSON form (study.hpp).
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+
+#include "vacts/model/frames.hpp"
+#include "vacts/study/detail.hpp"
+#include "vacts/study/reader.hpp"
+#include "vacts/study/study.hpp"
+
+namespace vacts::study {
+
+namespace {
+
+using detail::to_degrees;
+std::string fmt(double x) {
+  return detail::format_number(x);
+}
+
+// Collects the first violation; every check is NaN-safe because Range::contains rejects NaN.
+struct Checker {
+  std::optional<Violation> v;
+  void num(const std::string& path, double x, const Range& r) {
+    if (!v && !r.contains(x)) v = Violation{path, "expected " + r.describe() + ", found " + fmt(x)};
+  }
+  void vec(const std::string& path, const model::Vec3& x, const Range& r) {
+    for (int c = 0; c < 3; ++c)
+      num(path + "[" + std::to_string(c) + "]", x[c], r);
+  }
+  void rule(bool ok, const std::string& path, const std::string& message) {
+    if (!v && !ok) v = Violation{path, message};
+  }
+};
+
+nlohmann::json vec_json(const model::Vec3& x) {
+  return nlohmann::json::array({x[0], x[1], x[2]});
+}
+nlohmann::json deg_json(const model::Vec3& x) {
+  return nlohmann::json::array({to_degrees(x[0]), to_degrees(x[1]), to_degrees(x[2])});
+}
+
+nlohmann::json quadrotor_json(const model::QuadrotorParams& q) {
+  return {{"mass", q.mass},
+          {"com", vec_json(q.com)},
+          {"arm_length", q.arm_length},
+          {"k_f", q.k_f},
+          {"k_m", q.k_m},
+          {"thrust_min", q.thrust_min},
+          {"thrust_max", q.thrust_max},
+          {"inertia", vec_json(q.inertia)}};
+}
+
+nlohmann::json mount_json(const model::WinchMount& m) {
+  return {{"offset", vec_json(m.offset)},
+          {"rot_z", to_degrees(m.rot_z)},
+          {"rot_y", to_degrees(m.rot_y)},
+          {"rot_x", to_degrees(m.rot_x)}};
+}
+
+nlohmann::json winch_json(const model::WinchParams& w) {
+  return {{"mass", w.mass},
+          {"drum_radius", w.drum_radius},
+          {"com", vec_json(w.com)},
+          {"torque_max", w.torque_max},
+          {"axial_offset", w.axial_offset},
+          {"exit", w.exit == model::ExitModel::tangent ? "tangent" : "fixed"},
+          {"side", w.side},
+          {"point", vec_json(w.point)},
+          {"drum_inertia", w.drum_inertia},
+          {"speed_max", w.speed_max}};
+}
+
+}  // namespace
+
+namespace detail {
+
+double to_degrees(double rad) {
+  const double d = rad * (180.0 / std::numbers::pi);
+  const double r = std::round(d * 1e9) / 1e9;
+  return std::abs(d - r) <= 1e-12 * std::max(1.0, std::abs(d)) ? r : d;
+}
+
+double to_radians(double deg) {
+  return deg * (std::numbers::pi / 180.0);
+}
+
+model::Vec3 attitude_angles(const model::Mat3& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  if (std::abs(R(2, 0)) > 1.0 - 1e-12) {
+    // Gimbal lock: only yaw - roll (or yaw + roll) is defined; put it all in yaw.
+    return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};
+  }
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+model::Mat3 attitude_matrix(const model::Vec3& rpy) {
+  return model::rot_z(rpy[2]) * model::rot_y(rpy[1]) * model::rot_x(rpy[0]);
+}
+
+std::string format_number(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace detail
+
+std::optional<Violation> validate_system(const model::System& sys) {
+  Checker c;
+  c.num("gravity", sys.gravity, Range::positive());
+  const int n = sys.n();
+  const int m = sys.m();
+  c.rule(m >= 1 && m <= kMaxCables, "cables",
+         "expected 1 to " + std::to_string(kMaxCables) + " cables, found " + std::to_string(m));
+  c.rule(n >= 1, "quadrotors", "expected at least one quadrotor");
+  for (int j = 0; j < n && !c.v; ++j) {
+    const model::QuadrotorSlot& s = sys.quadrotors[static_cast<std::size_t>(j)];
+    const std::string p = "quadrotors[" + std::to_string(j) + "].";
+    c.num(p + "yaw", to_degrees(s.yaw), Range::finite());
+    c.num(p + "quadrotor.mass", s.body.mass, Range::positive());
+    c.vec(p + "quadrotor.com", s.body.com, Range::finite());
+    c.num(p + "quadrotor.arm_length", s.body.arm_length, Range::positive());
+    c.num(p + "quadrotor.k_f", s.body.k_f, Range::positive());
+    c.num(p + "quadrotor.k_m", s.body.k_m, Range::non_negative());
+    c.num(p + "quadrotor.thrust_min", s.body.thrust_min, Range::non_negative());
+    c.num(p + "quadrotor.thrust_max", s.body.thrust_max, Range::positive());
+    c.rule(!(s.body.thrust_min > s.body.thrust_max), p + "quadrotor.thrust_min",
+           "expected thrust_min <= thrust_max, found " + fmt(s.body.thrust_min) + " > " +
+               fmt(s.body.thrust_max));
+    c.vec(p + "quadrotor.inertia", s.body.inertia, Range::non_negative());
+    c.vec(p + "attach", s.attach, Range::finite());
+    const int sj = model::cables_on(sys, j);
+    c.rule(sj == 1 || sj == 2, p.substr(0, p.size() - 1),
+           "expected 1 or 2 cables on each quadrotor, found " + std::to_string(sj));
+    if (sys.has_winch) {
+      const model::WinchParams& w = s.winch;
+      c.num(p + "winch.mass", w.mass, Range::non_negative());
+      c.num(p + "winch.drum_radius", w.drum_radius, Range::positive());
+      c.vec(p + "winch.com", w.com, Range::finite());
+      c.num(p + "winch.torque_max", w.torque_max, Range::positive());
+      c.num(p + "winch.axial_offset", w.axial_offset, Range::finite());
+      c.rule(w.side == 1 || w.side == -1, p + "winch.side",
+             "expected -1 or 1, found " + std::to_string(w.side));
+      c.vec(p + "winch.point", w.point, Range::finite());
+      c.num(p + "winch.drum_inertia", w.drum_inertia, Range::non_negative());
+      c.num(p + "winch.speed_max", w.speed_max, Range::non_negative());
+    }
+  }
+  const model::PayloadParams& pl = sys.payload;
+  c.num("payload.mass", pl.mass, Range::positive());
+  c.vec("payload.com", pl.com, Range::finite());
+  c.vec("payload.inertia", pl.inertia, Range::non_negative());
+  c.vec("payload.position", pl.position, Range::finite());
+  c.rule(pl.orientation.allFinite() &&
+             (pl.orientation.transpose() * pl.orientation - model::Mat3::Identity()).norm() < 1e-9,
+         "payload.attitude", "expected a rotation matrix");
+  const std::size_t na = pl.attachments.size();
+  c.rule(
+      na >= 1 && na <= static_cast<std::size_t>(kMaxCables), "payload.attachments",
+      "expected 1 to " + std::to_string(kMaxCables) + " attachments, found " + std::to_string(na));
+  if (pl.type == model::PayloadType::point)
+    c.rule(na == 1 && pl.attachments[0].isZero(0.0), "payload.attachments",
+           "a point payload has one attachment, at its origin");
+  for (std::size_t k = 0; k < na; ++k)
+    c.vec("payload.attachments[" + std::to_string(k) + "]", pl.attachments[k], Range::finite());
+  for (int i = 0; i < m && !c.v; ++i) {
+    const model::Cable& cb = sys.cables[static_cast<std::size_t>(i)];
+    const std::string p = "cables[" + std::to_string(i) + "].";
+    c.rule(cb.quadrotor >= 0 && cb.quadrotor < n, p + "quadrotor",
+           "expected an index in [0, " + std::to_string(n - 1) + "], found " +
+               std::to_string(cb.quadrotor));
+    c.rule(cb.attachment >= 0 && static_cast<std::size_t>(cb.attachment) < na, p + "attachment",
+           "expected an index in [0, " + std::to_string(static_cast<long>(na) - 1) + "], found " +
+               std::to_string(cb.attachment));
+    c.num(p + "azimuth", to_degrees(cb.azimuth), Range::finite());
+    c.num(p + "inclination", to_degrees(cb.inclination), Range::closed(0.0, 180.0));
+    c.num(p + "length", cb.length, Range::positive());
+    c.num(p + "tension_min", cb.tension_min, Range::non_negative());
+    // tension_max: +inf means "no cap"; any finite cap must be positive and >= tension_min.
+    c.rule(cb.tension_max == model::kInf || Range::positive().contains(cb.tension_max),
+           p + "tension_max", "expected a finite number > 0, found " + fmt(cb.tension_max));
+    c.rule(!(cb.tension_min > cb.tension_max), p + "tension_min",
+           "expected tension_min <= tension_max, found " + fmt(cb.tension_min) + " > " +
+               fmt(cb.tension_max));
+    if (sys.has_winch) {
+      c.vec(p + "mount.offset", cb.mount.offset, Range::finite());
+      c.num(p + "mount.rot_z", to_degrees(cb.mount.rot_z), Range::finite());
+      c.num(p + "mount.rot_y", to_degrees(cb.mount.rot_y), Range::finite());
+      c.num(p + "mount.rot_x", to_degrees(cb.mount.rot_x), Range::finite());
+    }
+  }
+  const model::Required& rq = sys.required;
+  c.vec("required.force", rq.external_force, Range::finite());
+  c.vec("required.moment", rq.external_moment, Range::finite());
+  c.vec("required.disturbance.force", rq.disturbance_force, Range::non_negative());
+  c.vec("required.disturbance.moment", rq.disturbance_moment, Range::non_negative());
+  c.num("required.moment_scale", rq.moment_scale, Range::positive());
+  return c.v;
+}
+
+nlohmann::json system_json(const model::System& sys) {
+  nlohmann::json out;
+  out["gravity"] = sys.gravity;
+  // The base sections are those of quadrotor 0; every quadrotor then lists its complete values,
+  // so the JSON is a loadable study that resolves to the same System.
+  if (!sys.quadrotors.empty()) {
+    out["quadrotor"] = quadrotor_json(sys.quadrotors[0].body);
+    if (sys.has_winch) {
+      out["winch"] = winch_json(sys.quadrotors[0].winch);
+      out["winch"]["mount"] = mount_json(model::WinchMount{});
+    } else {
+      out["winch"] = nullptr;
+      out["attach"] = vec_json(sys.quadrotors[0].attach);
+    }
+  }
+  nlohmann::json quads = nlohmann::json::array();
+  for (const model::QuadrotorSlot& s : sys.quadrotors) {
+    nlohmann::json q = {{"yaw", to_degrees(s.yaw)}, {"quadrotor", quadrotor_json(s.body)}};
+    if (sys.has_winch)
+      q["winch"] = winch_json(s.winch);
+    else
+      q["attach"] = vec_json(s.attach);
+    quads.push_back(std::move(q));
+  }
+  out["quadrotors"] = std::move(quads);
+  const model::PayloadParams& pl = sys.payload;
+  nlohmann::json payload = {{"type", pl.type == model::PayloadType::point ? "point" : "rigid"},
+                            {"mass", pl.mass},
+                            {"position", vec_json(pl.position)}};
+  if (pl.type == model::PayloadType::rigid) {
+    payload["com"] = vec_json(pl.com);
+    payload["inertia"] = vec_json(pl.inertia);
+    nlohmann::json att = nlohmann::json::array();
+    for (const model::Vec3& a : pl.attachments)
+      att.push_back(vec_json(a));
+    payload["attachments"] = std::move(att);
+    payload["attitude"] = deg_json(detail::attitude_angles(pl.orientation));
+  }
+  out["payload"] = std::move(payload);
+  nlohmann::json cables = nlohmann::json::array();
+  for (const model::Cable& cb : sys.cables) {
+    nlohmann::json c = {{"quadrotor", cb.quadrotor},
+                        {"attachment", cb.attachment},
+                        {"azimuth", to_degrees(cb.azimuth)},
+                        {"inclination", to_degrees(cb.inclination)},
+                        {"length", cb.length},
+                        {"tension_min", cb.tension_min}};
+    if (std::isfinite(cb.tension_max)) c["tension_max"] = cb.tension_max;
+    if (sys.has_winch) c["mount"] = mount_json(cb.mount);
+    cables.push_back(std::move(c));
+  }
+  out["cables"] = std::move(cables);
+  const model::Required& rq = sys.required;
+  out["required"] = {
+      {"force", vec_json(rq.external_force)},
+      {"moment", vec_json(rq.external_moment)},
+      {"disturbance",
+       {{"force", vec_json(rq.disturbance_force)}, {"moment", vec_json(rq.disturbance_moment)}}},
+      {"moment_scale", rq.moment_scale}};
+  return out;
+}
+
+}  // namespace vacts::study
