@@ -412,7 +412,8 @@ Resolved read_system(const Reader& s) {
 
   // Quadrotors: n from the override list, else from the cables.
   const Reader quads_r = s.field("quadrotors");
-  const std::vector<Reader> quads = quads_r.as_list(1, kMaxCables);
+  const std::vector<Reader> quads =
+      quads_r.is_null() ? std::vector<Reader>{} : quads_r.as_list(1, kMaxCables);
   int n = 0;
   if (!quads_r.is_null()) {
     n = static_cast<int>(quads.size());
@@ -446,8 +447,8 @@ Resolved read_system(const Reader& s) {
       set.insert("attach");
     }
     q.finish();
-    if (sys.has_winch && slot.winch.exit == model::ExitModel::fixed && !set.count("winch.point") &&
-        !s.map("winch").has("point"))
+    if (sys.has_winch && set.count("winch.exit") && slot.winch.exit == model::ExitModel::fixed &&
+        !set.count("winch.point") && !s.map("winch").has("point"))
       q.fail("winch", "exit: fixed needs winch.point (the guide hole x_I in F_j, m)");
   }
   if (sys.has_winch && base_w.exit == model::ExitModel::fixed && !s.map("winch").has("point")) {
@@ -465,13 +466,13 @@ Resolved read_system(const Reader& s) {
   for (std::size_t i = 0; i < sys.cables.size(); ++i) {
     const int j = sys.cables[i].quadrotor;
     if (j >= n)
-      throw Error(cable_q_where[i], "cables[" + std::to_string(i) + "].quadrotor",
+      throw Error(cable_q_where[i], "system.cables[" + std::to_string(i) + "].quadrotor",
                   "expected a quadrotor index in [0, " + std::to_string(n - 1) + "] (" +
                       std::to_string(n) + " quadrotors in system.quadrotors), found " +
                       std::to_string(j));
     auto& list = on[static_cast<std::size_t>(j)];
     if (list.size() == 2)
-      throw Error(cable_q_where[i], "cables[" + std::to_string(i) + "].quadrotor",
+      throw Error(cable_q_where[i], "system.cables[" + std::to_string(i) + "].quadrotor",
                   "quadrotor " + std::to_string(j) + " already carries cables " +
                       std::to_string(list[0]) + " and " + std::to_string(list[1]) +
                       "; expected at most 2 cables per quadrotor");

@@ -1,0 +1,9 @@
+vacts: 1
+name: bad
+system:
+  quadrotor: {mass: 1.05, arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8, thrust_max: 4.5}
+  payload: {mass: 1.0}
+  cables:
+    - {quadrotor: 0, azimuth: 0, inclination: 50, mount: {rot_z: 90}}
+    - {quadrotor: 1, azimuth: 120, inclination: 50}
+    - {quadrotor: 2, azimuth: -120, inclination: 50}

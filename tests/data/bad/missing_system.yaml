@@ -1,0 +1,2 @@
+vacts: 1
+name: bad
