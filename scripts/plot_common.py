@@ -38,6 +38,20 @@ def fail(message):
     sys.exit(2)
 
 
+def num(x):
+    """A number of the program's JSON: finite doubles, the strings "inf"/"-inf", null for NaN."""
+    if x is None:
+        return float("nan")
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def nums(xs):
+    return np.array([num(x) for x in xs], dtype=float)
+
+
 def _number(text):
     """CSV cells: the program writes numbers that read back to the same double; inf/nan allowed."""
     try:
@@ -155,7 +169,7 @@ def shade_negative(ax, label="capacity margin < 0: required wrench outside W_a")
     """Hatches the half plane y < 0 of a capacity-margin axis, and draws y = 0."""
     lo, hi = ax.get_ylim()
     if lo < 0:
-        ax.axhspan(lo, 0, zorder=0, label=label, facecolor="#f2dede", edgecolor="#c9a0a0",
+        ax.axhspan(lo, 0, zorder=0, label=label, facecolor="#f7e8e8", edgecolor="#dcb8b8",
                    hatch="\\\\", linewidth=0.0)
         ax.set_ylim(lo, hi)
     ax.axhline(0, color="0.3", lw=0.8)

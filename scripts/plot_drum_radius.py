@@ -58,7 +58,7 @@ def main():
     at = min(thetas, key=lambda t: abs(t - at))
     radii = pc.unique(radius)
 
-    fig, (ax, bx) = pc.plt.subplots(1, 2, figsize=(12.5, 5.2), sharey=True)
+    fig, (ax, bx) = pc.plt.subplots(1, 2, figsize=(12.5, 5.2))
     offsets = []
     for key in keys:
         if key[0] not in offsets:
@@ -93,8 +93,8 @@ def main():
             bad = ~np.isfinite(g)
             if bad.any():
                 axis.plot(rcm[bad], np.zeros(bad.sum()), "x", color=color, ms=6)
-    for axis in (ax, bx):
-        pc.finite_limits(axis, allg)
+    pc.finite_limits(ax, [g for g in allg[:1] + [s[5] for s in summary]])
+    pc.finite_limits(bx, [0.0] + [s[6] for s in summary])
     for axis in (ax, bx):
         pc.shade_negative(axis)
         axis.axvline(2.0, color="0.4", ls=":", lw=1)
@@ -104,7 +104,9 @@ def main():
     ax.set_ylabel("capacity margin gamma (N)")
     ax.set_title(f"at inclination {at:g} deg", fontsize=10)
     bx.set_title("best over inclinations " + f"{min(thetas):g}..{max(thetas):g} deg", fontsize=10)
-    ax.legend(loc="lower left", fontsize=7)
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=7.5,
+               bbox_to_anchor=(0.5, -0.02 - 0.035 * (len(labels) // 4)))
     fig.suptitle("Capacity margin against drum radius for several winch mounts "
                  "(coincident point 2 cm along the drum axis; x = status != ok)", fontsize=11)
     fig.text(0.01, 0.005, pc.provenance(table), fontsize=7, color="0.4")

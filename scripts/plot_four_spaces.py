@@ -118,6 +118,7 @@ def draw_wrench(ax, normals, offsets, verts, req, gamma, limiting):
     ax.set_xlabel("w_x (N)")
     ax.set_ylabel("w_y (N)")
     ax.set_zlabel("w_z (N)")
+    ax.set_box_aspect((1, 1, 1), zoom=0.85)  # room for the z label
     ax.legend(loc="upper left", fontsize=7)
 
 
@@ -148,27 +149,28 @@ def main():
     fmax = 4.5 if fmax is None else fmax
 
     status = need(doc, "status", path)
-    gamma = float(need(doc, "capacity_margin", path))
+    gamma = pc.num(need(doc, "capacity_margin", path))
     cables = need(doc, "cables", path)
     quads = need(doc, "quadrotors", path)
     ws = need(doc, "wrench_set", path)
-    req = np.array(need(need(doc, "required", path), "vertices", path), dtype=float)
+    req = np.array([pc.nums(v) for v in need(need(doc, "required", path), "vertices", path)])
     dim = int(ws.get("dimension", 3))
     if dim != 3:
         pc.fail(f"{path}: wrench_set.dimension {dim}; this figure draws the 3-D (point-mass) case")
     req = req[:, :3]
-    normals = np.array([f["normal"][:3] for f in ws.get("facets", [])], dtype=float)
-    offsets = np.array([f["offset"] for f in ws.get("facets", [])], dtype=float)
-    verts = np.array([v[:3] for v in ws.get("vertices", [])], dtype=float)
+    normals = np.array([pc.nums(f["normal"][:3]) for f in ws.get("facets", [])]).reshape(-1, 3)
+    offsets = pc.nums([f["offset"] for f in ws.get("facets", [])])
+    verts = np.array([pc.nums(v[:3]) for v in ws.get("vertices", [])]).reshape(-1, 3)
     if verts.size == 0 and len(offsets):
         verts = polytope_vertices(normals, offsets)
 
-    fig = pc.plt.figure(figsize=(16, 4.6))
+    fig = pc.plt.figure(figsize=(11, 9.5))
+    fig.subplots_adjust(wspace=0.25, hspace=0.25)
     # P: propeller forces at t_max, per quadrotor.
-    ax = fig.add_subplot(1, 4, 1)
+    ax = fig.add_subplot(2, 2, 1)
     width = 0.2
     for j, q in enumerate(quads):
-        fp = np.array(q.get("propeller_forces_at_tension_max", [np.nan] * 4), dtype=float)
+        fp = pc.nums(q.get("propeller_forces_at_tension_max", [None] * 4))
         xs = j + (np.arange(4) - 1.5) * width
         ax.bar(xs, fp, width * 0.9, color=[pc.COLORS[k] for k in range(4)],
                label=None if j else None)
@@ -187,9 +189,9 @@ def main():
     ax.legend(fontsize=6.5, loc="lower right")
 
     # H: the upper thrust for the moment demand, against the ACTS's 4 f_max.
-    bx = fig.add_subplot(1, 4, 2)
-    fz_hi = np.array([q.get("thrust_max", np.nan) for q in quads], dtype=float)
-    fz_used = np.array([np.nansum(q.get("propeller_forces_at_tension_max", [np.nan] * 4))
+    bx = fig.add_subplot(2, 2, 2)
+    fz_hi = pc.nums([q.get("thrust_max") for q in quads])
+    fz_used = np.array([np.nansum(pc.nums(q.get("propeller_forces_at_tension_max", [None] * 4)))
                         for q in quads], dtype=float)
     xs = np.arange(len(quads))
     bx.bar(xs - 0.2, fz_hi, 0.38, color=pc.COLORS[0], label="fz_hi(m_b): H upper bound")
@@ -203,9 +205,9 @@ def main():
     bx.legend(fontsize=6.5, loc="lower right")
 
     # T: tension box.
-    cx = fig.add_subplot(1, 4, 3, projection="3d")
-    lo = np.array([c["tension_min"] for c in cables[:3]], dtype=float)
-    hi = np.array([c["tension_max"] for c in cables[:3]], dtype=float)
+    cx = fig.add_subplot(2, 2, 3, projection="3d")
+    lo = pc.nums([c.get("tension_min") for c in cables[:3]])
+    hi = pc.nums([c.get("tension_max") for c in cables[:3]])
     if len(cables) >= 3 and np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)):
         cx.add_collection3d(Poly3DCollection(box_faces(lo, hi), alpha=0.25,
                                              facecolor=pc.COLORS[2], edgecolor="0.25"))
@@ -216,11 +218,12 @@ def main():
     cx.set_xlabel("t_0 (N)")
     cx.set_ylabel("t_1 (N)")
     cx.set_zlabel("t_2 (N)")
+    cx.set_box_aspect((1, 1, 1), zoom=0.85)
     limits = ", ".join(f"{c.get('limit', '?')}" for c in cables)
     cx.set_title(f"T: tension box (limits: {limits})", fontsize=9)
 
     # W_a.
-    dx = fig.add_subplot(1, 4, 4, projection="3d")
+    dx = fig.add_subplot(2, 2, 4, projection="3d")
     limiting = None
     if len(offsets) and req.size:
         best = None
