@@ -136,8 +136,8 @@ struct Compiler {
 
   [[noreturn]] void no_targets() const {
     fail(
-        "every element that this base value would reach sets the field itself; sweep the "
-        "per-element path (e.g. quadrotors[*]...) instead");
+        "every quadrotor or cable this path would reach sets the field itself, so it would "
+        "change nothing; use the path of the element that sets it (e.g. cables[k].mount...)");
   }
 
   // The last segment of a scalar leaf: no index, nothing after it.
