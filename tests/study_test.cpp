@@ -469,6 +469,18 @@ TEST(StudySweep, FirstAxisIsSlowest) {
       }
 }
 
+TEST(StudySweep, OverlappingAxesLaterAxisWins) {
+  std::string text = kMinimal;
+  text +=
+      "sweep:\n  - {path: \"cables[*].length\", values: [2, 3]}\n"
+      "  - {path: \"cables[0].length\", values: [5]}\n";
+  const study::Study st = study::load_text(text, "overlap.yaml");
+  model::System s = st.system;
+  st.apply_row(1, s);
+  EXPECT_EQ(s.cables[0].length, 5.0);
+  EXPECT_EQ(s.cables[1].length, 3.0);
+}
+
 TEST(StudySweep, RandomRowsMatchMixedRadixDigits) {
   const unsigned seed = vacts::testing::test_seed(20261214u);
   std::cout << "seed " << seed << " (set VACTS_SEED to replay)\n";

@@ -1,6 +1,7 @@
 // Sweep axes (model.md section 8): values as a list, {from, to, count} or {from, to, step}; the
 // Cartesian product with the first axis slowest; row expansion into a System.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "vacts/study/detail.hpp"
@@ -173,14 +174,26 @@ std::uint64_t Study::row_count() const {
 }
 
 void Study::apply_row(std::uint64_t index, model::System& sys) const {
-  // Mixed radix with the last axis fastest.
+  // Mixed radix with the last axis fastest. The digits are found last to first, then the values
+  // are written first to last, so that where two axes overlap (cables[*].length, then
+  // cables[0].length) the later axis wins.
+  std::array<std::uint64_t, 64> small{};
+  std::vector<std::uint64_t> large;
+  std::uint64_t* digit = small.data();
+  if (axes.size() > small.size()) {
+    large.resize(axes.size());
+    digit = large.data();
+  }
   for (std::size_t a = axes.size(); a-- > 0;) {
-    const Axis& ax = axes[a];
-    const std::uint64_t c = ax.count();
-    const std::uint64_t k = index % c;
+    const std::uint64_t c = axes[a].count();
+    digit[a] = index % c;
     index /= c;
+  }
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const Axis& ax = axes[a];
     ax.target.set(
-        sys, &ax.values[static_cast<std::size_t>(k) * static_cast<std::size_t>(ax.target.width)]);
+        sys,
+        &ax.values[static_cast<std::size_t>(digit[a]) * static_cast<std::size_t>(ax.target.width)]);
   }
 }
 
