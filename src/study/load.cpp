@@ -192,7 +192,13 @@ std::string sha256_hex(std::string_view bytes) {
 // The raw optimize/simulate sections are kept for their areas; results.json shows them as JSON.
 // A budget bounds the work (aliases can make a small file describe a huge tree).
 nlohmann::json yaml_to_json(const YAML::Node& n, std::size_t& budget, const std::string& file,
-                            const std::string& path) {
+                            const std::string& path, int depth = 0) {
+  // An alias may point into its own anchor (`&a [*a]`): the tree is then cyclic, so depth is
+  // bounded as well as size.
+  if (depth > kMaxNesting)
+    throw Error(location_of(n, file), path.size() > 60 ? path.substr(0, 60) + "..." : path,
+                "nesting deeper than " + std::to_string(kMaxNesting) +
+                    " levels (a YAML alias inside its own anchor?)");
   if (budget == 0)
     throw Error(location_of(n, file), path, "section too large (more than 100000 nodes)");
   --budget;
@@ -201,14 +207,14 @@ nlohmann::json yaml_to_json(const YAML::Node& n, std::size_t& budget, const std:
     nlohmann::json a = nlohmann::json::array();
     std::size_t k = 0;
     for (const auto& e : n)
-      a.push_back(yaml_to_json(e, budget, file, path + "[" + std::to_string(k++) + "]"));
+      a.push_back(yaml_to_json(e, budget, file, path + "[" + std::to_string(k++) + "]", depth + 1));
     return a;
   }
   if (n.IsMap()) {
     nlohmann::json o = nlohmann::json::object();
     for (const auto& kv : n) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
-      o[key] = yaml_to_json(kv.second, budget, file, path + "." + key);
+      o[key] = yaml_to_json(kv.second, budget, file, path + "." + key, depth + 1);
     }
     return o;
   }
