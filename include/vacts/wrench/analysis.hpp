@@ -31,9 +31,9 @@ enum class Limit : std::uint8_t { none, propeller, winch_torque, cap };
 /// Why an analysis ended with Status::error (no strings on the hot path; see message()).
 enum class ErrorCode : std::uint8_t {
   none,
-  bad_shape,            ///< the System does not match the Workspace it was sized for
-  invalid_parameter,    ///< a parameter is non-finite or out of range (defence in depth)
-  hull_failed,          ///< the convex hull backend threw
+  bad_shape,          ///< the System does not match the Workspace it was sized for
+  invalid_parameter,  ///< a parameter is non-finite or out of range (defence in depth)
+  hull_failed,        ///< the convex hull backend threw
 };
 
 const char* to_string(Status s);
@@ -41,19 +41,20 @@ const char* to_string(Limit l);
 const char* message(ErrorCode e);
 
 struct CableResult {
-  double tension_min = 0.0;  ///< lower end of the tension interval (N)
-  double tension_max = 0.0;  ///< upper end t_max (N)
-  Limit limit = Limit::none; ///< what bounds t_max
-  int pieces = 0;            ///< number of disjoint feasible pieces found (s_j = 1); 0 = empty
+  double tension_min = 0.0;   ///< lower end of the tension interval (N)
+  double tension_max = 0.0;   ///< upper end t_max (N)
+  Limit limit = Limit::none;  ///< what bounds t_max
+  int pieces = 0;             ///< number of disjoint feasible pieces found (s_j = 1); 0 = empty
 };
 
 struct QuadrotorResult {
-  int cables = 0;                                ///< s_j
-  double thrust_max = 0.0;                       ///< fz_hi(m_b) at the tension upper bound(s) (N)
-  std::array<double, 4> propeller_forces_at_tension_max{};  ///< f_p (N) at t_max (s_j = 1) or at the
-                                                            ///< polygon vertex maximising t_a + t_b
-  Mat3 attitude = Mat3::Identity();              ///< R_j at the tension upper bound(s)
-  std::vector<Vec2> polygon;                     ///< s_j = 2: (t_a, t_b) vertices, counter-clockwise (N)
+  int cables = 0;           ///< s_j
+  double thrust_max = 0.0;  ///< fz_hi(m_b) at the tension upper bound(s) (N)
+  std::array<double, 4>
+      propeller_forces_at_tension_max{};  ///< f_p (N) at t_max (s_j = 1) or at the
+                                          ///< polygon vertex maximising t_a + t_b
+  Mat3 attitude = Mat3::Identity();       ///< R_j at the tension upper bound(s)
+  std::vector<Vec2> polygon;              ///< s_j = 2: (t_a, t_b) vertices, counter-clockwise (N)
 };
 
 /// A facet n . w <= offset of W_a, |n| = 1, in the (scaled) wrench space of `dimension` 3 or 6.
@@ -63,30 +64,31 @@ struct Facet {
 };
 
 struct WrenchSet {
-  int dimension = 3;                 ///< 3 (point mass) or 6 (rigid payload, moments / L)
+  int dimension = 3;  ///< 3 (point mass) or 6 (rigid payload, moments / L)
   std::vector<Facet> facets;
-  std::vector<Vec6> vertices;        ///< filled only when Options::want_vertices
-  std::uint64_t candidate_count = 0; ///< generator subsets examined (HSM) or hull points (CGAL)
+  std::vector<Vec6> vertices;         ///< filled only when Options::want_vertices
+  std::uint64_t candidate_count = 0;  ///< generator subsets examined (HSM) or hull points (CGAL)
 };
 
 struct Analysis {
   Status status = Status::error;
   ErrorCode error = ErrorCode::none;
-  double capacity_margin = -model::kInf;  ///< gamma (N, or N and N m/L mixed in 6-D); -inf if infeasible
+  double capacity_margin =
+      -model::kInf;  ///< gamma (N, or N and N m/L mixed in 6-D); -inf if infeasible
   std::vector<CableResult> cables;
   std::vector<QuadrotorResult> quadrotors;
   WrenchSet wrench_set;
-  Vec6 required_center = Vec6::Zero();     ///< w_r (first `dimension` components)
-  std::vector<Vec6> required_vertices;     ///< the 2^d disturbance-box vertices (duplicates removed)
-  int limiting_facet = -1;                 ///< index of the facet that sets gamma
-  int limiting_vertex = -1;                ///< index into required_vertices that sets gamma
+  Vec6 required_center = Vec6::Zero();  ///< w_r (first `dimension` components)
+  std::vector<Vec6> required_vertices;  ///< the 2^d disturbance-box vertices (duplicates removed)
+  int limiting_facet = -1;              ///< index of the facet that sets gamma
+  int limiting_vertex = -1;             ///< index into required_vertices that sets gamma
 };
 
 struct Options {
-  bool want_vertices = false;    ///< compute W_a's vertices (analyze --json); off in sweeps
+  bool want_vertices = false;       ///< compute W_a's vertices (analyze --json); off in sweeps
   double tension_tolerance = 1e-9;  ///< absolute tolerance of tension-interval ends (N)
-  int scan_points = 48;          ///< bracketing grid of each tension interval (s_j = 1)
-  int polygon_rays = 64;         ///< boundary rays of each s_j = 2 tension polygon
+  int scan_points = 48;             ///< bracketing grid of each tension interval (s_j = 1)
+  int polygon_rays = 64;            ///< boundary rays of each s_j = 2 tension polygon
 };
 
 /// Scratch memory for `analyze`, sized once from a System's shape and reused for every row.

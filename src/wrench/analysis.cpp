@@ -1,0 +1,377 @@
+// The four-space analysis P -> H -> T -> W_a -> gamma (model.md sections 4-5): composition.
+#include "vacts/wrench/analysis.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "vacts/wrench/capacity_margin.hpp"
+#include "vacts/wrench/hull.hpp"
+#include "vacts/wrench/statics.hpp"
+#include "vacts/wrench/tension_space.hpp"
+#include "vacts/wrench/thrust_space.hpp"
+#include "vacts/wrench/zonotope.hpp"
+
+namespace vacts::wrench {
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok:
+      return "ok";
+    case Status::infeasible:
+      return "infeasible";
+    case Status::error:
+      return "error";
+  }
+  return "error";
+}
+
+const char* to_string(Limit l) {
+  switch (l) {
+    case Limit::none:
+      return "none";
+    case Limit::propeller:
+      return "propeller";
+    case Limit::winch_torque:
+      return "winch_torque";
+    case Limit::cap:
+      return "cap";
+  }
+  return "none";
+}
+
+const char* message(ErrorCode e) {
+  switch (e) {
+    case ErrorCode::none:
+      return "no error";
+    case ErrorCode::bad_shape:
+      return "the system does not have the shape the workspace was sized for";
+    case ErrorCode::invalid_parameter:
+      return "a parameter is non-finite or out of range";
+    case ErrorCode::hull_failed:
+      return "the convex hull of the available wrench set failed";
+  }
+  return "unknown error";
+}
+
+struct Workspace::Impl {
+  Options options;
+  bool shape_ok = true;
+  int n = 0, m = 0, d = 3;
+  model::PayloadType payload = model::PayloadType::point;
+  bool all_single = true;
+  std::vector<int> cable_quad;              // quadrotor of each cable
+  std::vector<std::array<int, 2>> on_quad;  // cables of each quadrotor
+  std::vector<int> s;                       // s_j
+  std::vector<QuadStaticsModel> models;
+  Analysis result;
+  std::vector<Vec6> gens;
+  std::vector<double> half;
+  std::vector<double> tmin, tmax;
+  ZonotopeScratch zs;
+  PolygonScratch ps;
+  std::vector<std::vector<Vec6>> sets;
+  std::vector<Vec6> vertex_scratch;
+};
+
+Workspace::Workspace(const model::System& shape, const Options& options) : impl_(new Impl) {
+  Impl& w = *impl_;
+  w.options = options;
+  w.n = shape.n();
+  w.m = shape.m();
+  w.payload = shape.payload.type;
+  w.d = shape.payload.type == model::PayloadType::rigid ? 6 : 3;
+  w.cable_quad.resize(static_cast<size_t>(w.m));
+  w.on_quad.assign(static_cast<size_t>(w.n), {-1, -1});
+  w.s.assign(static_cast<size_t>(w.n), 0);
+  for (int i = 0; i < w.m; ++i) {
+    const int j = shape.cables[static_cast<size_t>(i)].quadrotor;
+    w.cable_quad[static_cast<size_t>(i)] = j;
+    if (j < 0 || j >= w.n) {
+      w.shape_ok = false;
+      continue;
+    }
+    int& sj = w.s[static_cast<size_t>(j)];
+    if (sj < 2) w.on_quad[static_cast<size_t>(j)][static_cast<size_t>(sj)] = i;
+    ++sj;
+  }
+  for (int j = 0; j < w.n; ++j) {
+    const int sj = w.s[static_cast<size_t>(j)];
+    if (sj < 1 || sj > 2) w.shape_ok = false;
+    if (sj != 1) w.all_single = false;
+  }
+  if (w.m < 1) w.shape_ok = false;
+  w.models.resize(static_cast<size_t>(w.n));
+  Analysis& a = w.result;
+  a.cables.resize(static_cast<size_t>(w.m));
+  a.quadrotors.resize(static_cast<size_t>(w.n));
+  for (int j = 0; j < w.n; ++j) {
+    a.quadrotors[static_cast<size_t>(j)].cables = w.s[static_cast<size_t>(j)];
+    if (w.s[static_cast<size_t>(j)] == 2)
+      a.quadrotors[static_cast<size_t>(j)].polygon.reserve(
+          static_cast<size_t>(options.polygon_rays) + 8);
+  }
+  a.wrench_set.dimension = w.d;
+  if (w.all_single && w.shape_ok) a.wrench_set.facets.reserve(2 * binomial(w.m, w.d - 1));
+  a.required_vertices.reserve(64);
+  w.gens.resize(static_cast<size_t>(w.m));
+  w.half.resize(static_cast<size_t>(w.m));
+  w.tmin.resize(static_cast<size_t>(w.m));
+  w.tmax.resize(static_cast<size_t>(w.m));
+  w.zs.reserve(w.m);
+  w.sets.resize(static_cast<size_t>(w.n));
+}
+
+Workspace::~Workspace() {
+  delete impl_;
+}
+Workspace::Workspace(Workspace&& o) noexcept : impl_(o.impl_) {
+  o.impl_ = nullptr;
+}
+Workspace& Workspace::operator=(Workspace&& o) noexcept {
+  if (this != &o) {
+    delete impl_;
+    impl_ = o.impl_;
+    o.impl_ = nullptr;
+  }
+  return *this;
+}
+const Options& Workspace::options() const {
+  return impl_->options;
+}
+
+namespace {
+
+bool finite3(const Vec3& v) {
+  return v.allFinite();
+}
+
+bool payload_valid(const model::System& sys, int d) {
+  const model::PayloadParams& p = sys.payload;
+  if (!(std::isfinite(p.mass) && p.mass >= 0)) return false;
+  if (!p.orientation.allFinite() || !finite3(p.position)) return false;
+  const model::Required& r = sys.required;
+  if (!finite3(r.external_force) || !finite3(r.external_moment)) return false;
+  if (!(r.disturbance_force.allFinite() && (r.disturbance_force.array() >= 0).all())) return false;
+  if (!(r.disturbance_moment.allFinite() && (r.disturbance_moment.array() >= 0).all()))
+    return false;
+  if (d == 6) {
+    if (!(std::isfinite(r.moment_scale) && r.moment_scale > 0)) return false;
+    if (!finite3(p.com)) return false;
+    for (const Vec3& b : p.attachments)
+      if (!finite3(b)) return false;
+  }
+  return true;
+}
+
+/// Fills the quadrotor report at tensions t (N) of its cables.
+void report_quadrotor(const QuadStaticsModel& q, const double* t, QuadrotorResult& out) {
+  QuadStaticsState st;
+  quad_statics(q, t, st);
+  const ThrustRange<double> H = thrust_range(st.mb, q.r, q.kappa, q.f_min, q.f_max);
+  out.thrust_max = st.attitude_ok ? H.hi : 0.0;
+  for (int k = 0; k < 4; ++k)
+    out.propeller_forces_at_tension_max[static_cast<size_t>(k)] = st.fp[k];
+  out.attitude = st.R;
+}
+
+}  // namespace
+
+const Analysis& analyze(const model::System& sys, Workspace& ws) {
+  Workspace::Impl& w = ws.impl();
+  Analysis& a = w.result;
+  a.status = Status::error;
+  a.error = ErrorCode::none;
+  a.capacity_margin = -model::kInf;
+  a.wrench_set.facets.clear();
+  a.wrench_set.vertices.clear();
+  a.wrench_set.candidate_count = 0;
+  a.required_vertices.clear();
+  a.required_center.setZero();
+  a.limiting_facet = -1;
+  a.limiting_vertex = -1;
+  for (CableResult& c : a.cables)
+    c = CableResult{};
+  for (QuadrotorResult& q : a.quadrotors) {
+    q.thrust_max = 0.0;
+    q.propeller_forces_at_tension_max.fill(0.0);
+    q.attitude.setIdentity();
+    q.polygon.clear();
+  }
+
+  // Shape: the Workspace was sized for this (n, m, cable -> quadrotor map, payload type).
+  bool shape = w.shape_ok && sys.n() == w.n && sys.m() == w.m && sys.payload.type == w.payload;
+  for (int i = 0; shape && i < w.m; ++i)
+    shape = sys.cables[static_cast<size_t>(i)].quadrotor == w.cable_quad[static_cast<size_t>(i)];
+  if (shape && w.d == 6) {
+    for (int i = 0; shape && i < w.m; ++i) {
+      const int b = sys.cables[static_cast<size_t>(i)].attachment;
+      shape = b >= 0 && b < static_cast<int>(sys.payload.attachments.size());
+    }
+  }
+  if (!shape) {
+    a.error = ErrorCode::bad_shape;
+    return a;
+  }
+  if (!payload_valid(sys, w.d) || !(std::isfinite(sys.gravity) && sys.gravity > 0)) {
+    a.error = ErrorCode::invalid_parameter;
+    return a;
+  }
+  const int d = w.d;
+  Vec6 center, half;
+  required_wrench(sys, d, center, half);
+  a.required_center = center;
+  required_box_vertices(d, center, half, a.required_vertices);
+
+  // P -> H -> T, quadrotor by quadrotor.
+  bool empty = false;
+  for (int j = 0; j < w.n; ++j) {
+    const auto ju = static_cast<size_t>(j);
+    const int sj = w.s[ju];
+    QuadStaticsModel& q = w.models[ju];
+    if (!build_statics_model(sys, j, w.on_quad[ju].data(), sj, q)) {
+      a.error = ErrorCode::invalid_parameter;
+      return a;
+    }
+    QuadrotorResult& qr = a.quadrotors[ju];
+    if (sj == 1) {
+      const int i = w.on_quad[ju][0];
+      const TensionInterval T = tension_interval(q, w.options);
+      CableResult& cr = a.cables[static_cast<size_t>(i)];
+      cr.pieces = T.pieces;
+      if (T.pieces == 0) {
+        empty = true;
+        continue;
+      }
+      cr.tension_min = T.lo;
+      cr.tension_max = T.hi;
+      cr.limit = T.limit;
+      w.tmin[static_cast<size_t>(i)] = T.lo;
+      w.tmax[static_cast<size_t>(i)] = T.hi;
+      report_quadrotor(q, &T.hi, qr);
+    } else {
+      const TensionPolygon P = tension_polygon(q, w.options, qr.polygon, w.ps);
+      if (P.empty) {
+        empty = true;
+        continue;
+      }
+      // Per cable: the extremes of the polygon along its axis; the report at the vertex that
+      // maximises t_a + t_b.
+      size_t best = 0;
+      for (size_t v = 1; v < qr.polygon.size(); ++v)
+        if (qr.polygon[v].sum() > qr.polygon[best].sum()) best = v;
+      for (int k = 0; k < 2; ++k) {
+        const int i = w.on_quad[ju][static_cast<size_t>(k)];
+        CableResult& cr = a.cables[static_cast<size_t>(i)];
+        size_t vmax = 0;
+        double lo = model::kInf;
+        for (size_t v = 0; v < qr.polygon.size(); ++v) {
+          lo = std::min(lo, qr.polygon[v][k]);
+          if (qr.polygon[v][k] > qr.polygon[vmax][k]) vmax = v;
+        }
+        cr.tension_min = lo;
+        cr.tension_max = qr.polygon[vmax][k];
+        cr.pieces = 1;
+        const double cap = q.cable[static_cast<size_t>(k)].tension_cap;
+        if (cr.tension_max >= cap - 10 * w.options.tension_tolerance) {
+          cr.limit = Limit::cap;
+        } else {
+          Vec2 out = qr.polygon[vmax];
+          out[k] += std::max(1e-6, 10 * w.options.tension_tolerance);
+          cr.limit = limit_beyond(q, out.data());
+        }
+      }
+      report_quadrotor(q, qr.polygon[best].data(), qr);
+    }
+  }
+  if (empty) {
+    a.status = Status::infeasible;
+    return a;
+  }
+
+  // T -> W_a.
+  const model::Mat3& Rp = sys.payload.orientation;
+  const double L = sys.required.moment_scale;
+  for (int i = 0; i < w.m; ++i) {
+    const auto iu = static_cast<size_t>(i);
+    const model::Cable& c = sys.cables[iu];
+    const Vec3 v = w.models[static_cast<size_t>(c.quadrotor)]
+                       .cable[w.on_quad[static_cast<size_t>(c.quadrotor)][0] == i ? 0 : 1]
+                       .v;
+    Vec6 g = Vec6::Zero();
+    g.head<3>() = v;
+    if (d == 6) {
+      const Vec3 xb = Rp * sys.payload.attachments[static_cast<size_t>(c.attachment)];
+      g.tail<3>() = xb.cross(v) / L;
+    }
+    w.gens[iu] = g;
+  }
+  WrenchSet& ws_out = a.wrench_set;
+  if (w.all_single) {
+    Vec6 c = Vec6::Zero();
+    for (int i = 0; i < w.m; ++i) {
+      const auto iu = static_cast<size_t>(i);
+      c += 0.5 * (w.tmin[iu] + w.tmax[iu]) * w.gens[iu];
+      w.half[iu] = 0.5 * (w.tmax[iu] - w.tmin[iu]);
+    }
+    const ZonotopeStatus zs = hyperplane_shifting(d, w.gens.data(), w.half.data(), w.m, c,
+                                                  ws_out.facets, ws_out.candidate_count, w.zs);
+    if (zs == ZonotopeStatus::flat) {
+      a.status = Status::infeasible;
+      return a;
+    }
+    if (w.options.want_vertices) {
+      const int vs = zonotope_vertices(d, w.gens.data(), w.half.data(), w.m, c, ws_out.facets,
+                                       ws_out.vertices);
+      if (vs == 1) {
+        hull_vertices(d, ws_out.vertices, w.vertex_scratch);
+        ws_out.vertices.swap(w.vertex_scratch);
+      } else if (vs < 0) {
+        ws_out.vertices.clear();
+      }
+    }
+  } else {
+    for (int j = 0; j < w.n; ++j) {
+      const auto ju = static_cast<size_t>(j);
+      std::vector<Vec6>& set = w.sets[ju];
+      set.clear();
+      if (w.s[ju] == 1) {
+        const auto iu = static_cast<size_t>(w.on_quad[ju][0]);
+        set.push_back(w.tmin[iu] * w.gens[iu]);
+        set.push_back(w.tmax[iu] * w.gens[iu]);
+      } else {
+        const Vec6& ga = w.gens[static_cast<size_t>(w.on_quad[ju][0])];
+        const Vec6& gb = w.gens[static_cast<size_t>(w.on_quad[ju][1])];
+        for (const Vec2& t : a.quadrotors[ju].polygon)
+          set.push_back(t.x() * ga + t.y() * gb);
+      }
+    }
+    HullStatus hs = minkowski_sum_vertices(d, w.sets, w.vertex_scratch);
+    if (hs == HullStatus::ok)
+      hs = convex_hull(d, w.vertex_scratch, ws_out.facets,
+                       w.options.want_vertices ? &ws_out.vertices : nullptr);
+    ws_out.candidate_count = w.vertex_scratch.size();
+    if (hs == HullStatus::failed) {
+      a.error = ErrorCode::hull_failed;
+      return a;
+    }
+    if (hs == HullStatus::flat) {
+      a.status = Status::infeasible;
+      return a;
+    }
+  }
+
+  // W_a -> gamma.
+  const Margin mg = capacity_margin(d, ws_out.facets, center, half);
+  if (!std::isfinite(mg.gamma)) {
+    a.error = ErrorCode::invalid_parameter;
+    return a;
+  }
+  a.capacity_margin = mg.gamma;
+  a.limiting_facet = mg.facet;
+  a.limiting_vertex = mg.vertex;
+  a.status = Status::ok;
+  return a;
+}
+
+}  // namespace vacts::wrench

@@ -1,0 +1,64 @@
+// Required wrench set and capacity margin (model.md section 5).
+#include "vacts/wrench/capacity_margin.hpp"
+
+#include <cmath>
+
+namespace vacts::wrench {
+
+void required_wrench(const model::System& sys, int d, Vec6& center, Vec6& half) {
+  center.setZero();
+  half.setZero();
+  const Vec3 weight(0.0, 0.0, -sys.payload.mass * sys.gravity);  // m_p g
+  center.head<3>() = -(weight + sys.required.external_force);
+  half.head<3>() = sys.required.disturbance_force;
+  if (d == 6) {
+    const double L = sys.required.moment_scale;
+    const Vec3 xc = sys.payload.orientation * sys.payload.com;
+    center.tail<3>() = -(xc.cross(weight) + sys.required.external_moment) / L;
+    half.tail<3>() = sys.required.disturbance_moment / L;
+  }
+}
+
+void required_box_vertices(int d, const Vec6& center, const Vec6& half, std::vector<Vec6>& out) {
+  out.clear();
+  int dims[6];
+  int k = 0;
+  for (int c = 0; c < d; ++c)
+    if (half[c] > 0.0) dims[k++] = c;
+  for (unsigned mask = 0; mask < (1u << k); ++mask) {
+    Vec6 v = center;
+    for (int b = 0; b < k; ++b)
+      v[dims[b]] += ((mask >> b) & 1u) ? half[dims[b]] : -half[dims[b]];
+    out.push_back(v);
+  }
+}
+
+Margin capacity_margin(int d, const std::vector<Facet>& facets, const Vec6& center,
+                       const Vec6& half) {
+  Margin m;
+  for (size_t j = 0; j < facets.size(); ++j) {
+    const Facet& f = facets[j];
+    double g = f.offset;
+    for (int c = 0; c < d; ++c)
+      g -= f.normal[c] * center[c] + std::abs(f.normal[c]) * half[c];
+    if (g < m.gamma || m.facet < 0) {
+      m.gamma = g;
+      m.facet = static_cast<int>(j);
+    }
+  }
+  if (m.facet >= 0) {
+    // The worst box vertex moves along the facet normal: +half where n_c >= 0.
+    const Facet& f = facets[static_cast<size_t>(m.facet)];
+    unsigned mask = 0;
+    int b = 0;
+    for (int c = 0; c < d; ++c) {
+      if (!(half[c] > 0.0)) continue;
+      if (f.normal[c] >= 0.0) mask |= 1u << b;
+      ++b;
+    }
+    m.vertex = static_cast<int>(mask);
+  }
+  return m;
+}
+
+}  // namespace vacts::wrench

@@ -1,0 +1,211 @@
+// Hyperplane shifting for zonotope facets (Bouchard, Gosselin, Moore 2010), d = 3 and 6.
+#include "vacts/wrench/zonotope.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+
+namespace vacts::wrench {
+
+std::uint64_t binomial(int n, int k) {
+  if (k < 0 || k > n) return 0;
+  k = std::min(k, n - k);
+  // r * (n - k + i) is divisible by i at every step (it is i * C(n - k + i, i)).
+  std::uint64_t r = 1;
+  for (int i = 1; i <= k; ++i) {
+    const auto f = static_cast<std::uint64_t>(n - k + i);
+    if (r > UINT64_MAX / f) return UINT64_MAX;
+    r = r * f / static_cast<std::uint64_t>(i);
+  }
+  return r;
+}
+
+void ZonotopeScratch::reserve(int m) {
+  const auto n = static_cast<size_t>(std::max(m, 0));
+  unit.reserve(n);
+  weight.reserve(n);
+  index.reserve(n);
+  dots.reserve(n);
+  in_plane.reserve(n);
+}
+
+namespace {
+
+template <int D>
+using VecD = Eigen::Matrix<double, D, 1>;
+
+/// True when `subset` (sorted, d-1 entries) is the greedy basis of the sorted `plane` generators.
+template <int D>
+bool is_canonical(const std::vector<Vec6>& unit, const std::vector<int>& plane, const int* subset) {
+  VecD<D> basis[D];
+  int chosen = 0;
+  for (int i : plane) {
+    VecD<D> r = unit[static_cast<size_t>(i)].template head<D>();
+    for (int b = 0; b < chosen; ++b)
+      r -= basis[b].dot(r) * basis[b];
+    const double n = r.norm();
+    if (n > kRankTol) {
+      if (i != subset[chosen]) return false;
+      basis[chosen++] = r / n;
+      if (chosen == D - 1) return true;
+    }
+  }
+  return false;
+}
+
+template <int D>
+ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::vector<Facet>& facets,
+                   std::uint64_t& candidates, ZonotopeScratch& s) {
+  facets.clear();
+  candidates = 0;
+  s.unit.clear();
+  s.weight.clear();
+  s.index.clear();
+  double wmax = 0.0;
+  for (int i = 0; i < m; ++i)
+    wmax = std::max(wmax, std::abs(h[i]) * g[i].template head<D>().norm());
+  // Generators with a negligible extent (h_i = 0, or g_i = 0) do not change Z: drop them.
+  for (int i = 0; i < m; ++i) {
+    const double gn = g[i].template head<D>().norm();
+    const double w = std::abs(h[i]) * gn;
+    if (!(w > 1e-14 * wmax) || !(gn > 0)) continue;
+    Vec6 u = Vec6::Zero();
+    u.template head<D>() = g[i].template head<D>() / gn;
+    s.unit.push_back(u);
+    s.weight.push_back(w);
+    s.index.push_back(i);
+  }
+  const int n = static_cast<int>(s.unit.size());
+  if (n < D) return ZonotopeStatus::flat;
+  // Rank of the generator set: smallest singular value of the unit generators.
+  Eigen::Matrix<double, D, D> gram = Eigen::Matrix<double, D, D>::Zero();
+  for (int i = 0; i < n; ++i)
+    gram.noalias() += s.unit[i].template head<D>() * s.unit[i].template head<D>().transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig(gram, Eigen::EigenvaluesOnly);
+  if (!(eig.eigenvalues()[0] > kRankTol * kRankTol * eig.eigenvalues()[D - 1]))
+    return ZonotopeStatus::flat;
+
+  s.dots.resize(static_cast<size_t>(n));
+  constexpr int Q = D - 2;
+  int comb[D];  // comb[0..Q) the (d-2)-subset, comb[Q] the last generator
+  for (int i = 0; i < Q; ++i)
+    comb[i] = i;
+  const VecD<D> center = c.template head<D>();
+  while (true) {
+    // Orthogonal complement of span(comb[0..Q)).
+    Eigen::Matrix<double, D, Q> A;
+    for (int i = 0; i < Q; ++i)
+      A.col(i) = s.unit[static_cast<size_t>(comb[i])].template head<D>();
+    Eigen::HouseholderQR<Eigen::Matrix<double, D, Q>> qr(A);
+    bool full = true;
+    for (int i = 0; i < Q; ++i)
+      full = full && std::abs(qr.matrixQR()(i, i)) > kRankTol;
+    const int first_k = comb[Q - 1] + 1;
+    if (!full) {
+      candidates += static_cast<std::uint64_t>(n - first_k);
+    } else {
+      const Eigen::Matrix<double, D, D> Qm = qr.householderQ();
+      const VecD<D> e1 = Qm.col(D - 2), e2 = Qm.col(D - 1);
+      for (int k = first_k; k < n; ++k) {
+        ++candidates;
+        const VecD<D> gk = s.unit[static_cast<size_t>(k)].template head<D>();
+        const double p1 = gk.dot(e1), p2 = gk.dot(e2);
+        const double pn = std::hypot(p1, p2);
+        if (!(pn > kRankTol)) continue;
+        const VecD<D> nrm = (p2 * e1 - p1 * e2) / pn;
+        double support = 0.0;
+        int plane = 0;
+        for (int i = 0; i < n; ++i) {
+          const double di = nrm.dot(s.unit[static_cast<size_t>(i)].template head<D>());
+          s.dots[static_cast<size_t>(i)] = di;
+          if (std::abs(di) <= kRankTol) {
+            ++plane;
+          } else {
+            support += s.weight[static_cast<size_t>(i)] * std::abs(di);
+          }
+        }
+        if (plane > D - 1) {
+          // Degenerate: several subsets span this hyperplane; keep only the canonical one.
+          s.in_plane.clear();
+          for (int i = 0; i < n; ++i)
+            if (std::abs(s.dots[static_cast<size_t>(i)]) <= kRankTol) s.in_plane.push_back(i);
+          comb[Q] = k;
+          if (!is_canonical<D>(s.unit, s.in_plane, comb)) continue;
+        }
+        const double nc = nrm.dot(center);
+        Facet f;
+        f.normal.template head<D>() = nrm;
+        f.offset = nc + support;
+        facets.push_back(f);
+        f.normal.template head<D>() = -nrm;
+        f.offset = -nc + support;
+        facets.push_back(f);
+      }
+    }
+    // Next (d-2)-subset of 0..n-2 (the last generator index must stay below n).
+    int i = Q - 1;
+    while (i >= 0 && comb[i] == n - 1 - (Q - 1 - i) - 1)
+      --i;
+    if (i < 0) break;
+    ++comb[i];
+    for (int k = i + 1; k < Q; ++k)
+      comb[k] = comb[k - 1] + 1;
+  }
+  return facets.empty() ? ZonotopeStatus::flat : ZonotopeStatus::ok;
+}
+
+}  // namespace
+
+ZonotopeStatus hyperplane_shifting(int d, const Vec6* g, const double* h, int m, const Vec6& c,
+                                   std::vector<Facet>& facets, std::uint64_t& candidates,
+                                   ZonotopeScratch& scratch) {
+  if (d == 3) return hsm<3>(g, h, m, c, facets, candidates, scratch);
+  return hsm<6>(g, h, m, c, facets, candidates, scratch);
+}
+
+int zonotope_vertices(int d, const Vec6* g, const double* h, int m, const Vec6& c,
+                      const std::vector<Facet>& facets, std::vector<Vec6>& out) {
+  out.clear();
+  // A vertex is identified by its sign vector over the generators (bit i set: +h_i g_i).
+  std::vector<std::uint64_t> masks;
+  if (m > 64) return -1;
+  bool degenerate = false;
+  std::vector<int> plane;
+  for (const Facet& f : facets) {
+    std::uint64_t base = 0;
+    plane.clear();
+    for (int i = 0; i < m; ++i) {
+      const double gn = g[i].head(d).norm();
+      const double di = gn > 0 ? f.normal.head(d).dot(g[i].head(d)) / gn : 0.0;
+      if (!(std::abs(h[i]) * gn > 0)) continue;  // zero generator: sign irrelevant, keep bit 0
+      if (std::abs(di) <= kRankTol) {
+        plane.push_back(i);
+      } else if (di > 0) {
+        base |= std::uint64_t{1} << i;
+      }
+    }
+    if (plane.size() > 16) return -1;
+    if (static_cast<int>(plane.size()) > d - 1) degenerate = true;
+    const std::uint64_t combos = std::uint64_t{1} << plane.size();
+    for (std::uint64_t b = 0; b < combos; ++b) {
+      std::uint64_t mask = base;
+      for (size_t p = 0; p < plane.size(); ++p)
+        if (b >> p & 1u) mask |= std::uint64_t{1} << plane[p];
+      masks.push_back(mask);
+    }
+  }
+  std::sort(masks.begin(), masks.end());
+  masks.erase(std::unique(masks.begin(), masks.end()), masks.end());
+  out.reserve(masks.size());
+  for (std::uint64_t mask : masks) {
+    Vec6 v = Vec6::Zero();
+    v.head(d) = c.head(d);
+    for (int i = 0; i < m; ++i)
+      v.head(d) += ((mask >> i & 1u) ? h[i] : -h[i]) * g[i].head(d);
+    out.push_back(v);
+  }
+  return degenerate ? 1 : 0;
+}
+
+}  // namespace vacts::wrench

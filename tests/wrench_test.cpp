@@ -1,0 +1,1001 @@
+// Wrench area: propeller allocation, thrust space, statics, tension space, zonotope, capacity
+// margin and their composition (model.md sections 2-5). Every number is checked against something
+// independent: closed forms, GLPK linear programs, finite differences, brute-force scans, CGAL.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "support/finite_difference.hpp"
+#include "vacts/model/frames.hpp"
+#include "vacts/wrench/analysis.hpp"
+#include "vacts/wrench/capacity_margin.hpp"
+#include "vacts/wrench/hull.hpp"
+#include "vacts/wrench/propeller.hpp"
+#include "vacts/wrench/statics.hpp"
+#include "vacts/wrench/tension_space.hpp"
+#include "vacts/wrench/thrust_space.hpp"
+#include "vacts/wrench/zonotope.hpp"
+
+#ifdef VACTS_HAVE_GLPK
+#include <glpk.h>
+#endif
+
+using namespace vacts;
+using namespace vacts::wrench;
+using model::System;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// The paper's case study (model.md section 7): 3 quadrotors, point mass 1 kg, VACTS with tangent
+/// exit, drum radius 2 cm, axial offset 2 cm, winch at the centroid; inclination `incl_deg`.
+System case_study(bool winch = true, double incl_deg = 50.0) {
+  System s;
+  s.gravity = 9.81;
+  s.has_winch = winch;
+  model::QuadrotorSlot q;
+  q.body.mass = 1.05;
+  q.body.com = model::Vec3(0, 0, -0.02);
+  q.body.arm_length = 0.125;
+  q.body.k_f = 3.55e-6;
+  q.body.k_m = 5.4e-8;
+  q.body.thrust_min = 0.0;
+  q.body.thrust_max = 4.5;
+  q.winch.mass = 0.15;
+  q.winch.drum_radius = 0.02;
+  q.winch.torque_max = 0.5886;
+  q.winch.axial_offset = 0.02;
+  s.quadrotors.assign(3, q);
+  const double az[3] = {0.0, 120.0, -120.0};
+  for (int i = 0; i < 3; ++i) {
+    model::Cable c;
+    c.quadrotor = i;
+    c.azimuth = az[i] * kDeg;
+    c.inclination = incl_deg * kDeg;
+    s.cables.push_back(c);
+  }
+  s.payload.mass = 1.0;
+  s.payload.attachments = {model::Vec3::Zero()};
+  return s;
+}
+
+/// A rigid payload with one cable per quadrotor from attachments on a 0.3 m circle (6 cables).
+System rigid_six(double incl_deg = 40.0) {
+  System s = case_study(true, incl_deg);
+  s.payload.type = model::PayloadType::rigid;
+  s.payload.mass = 1.5;
+  s.payload.com = model::Vec3(0.01, -0.02, -0.05);
+  s.quadrotors.resize(6, s.quadrotors[0]);
+  s.cables.clear();
+  s.payload.attachments.clear();
+  for (int i = 0; i < 6; ++i) {
+    const double a = (60.0 * i + (i % 2 ? 25.0 : -25.0)) * kDeg;
+    s.payload.attachments.emplace_back(0.3 * std::cos(a), 0.3 * std::sin(a),
+                                       (i % 2) ? 0.05 : -0.05);
+    model::Cable c;
+    c.quadrotor = i;
+    c.attachment = i;
+    c.azimuth = (60.0 * i + (i % 2 ? -50.0 : 50.0)) * kDeg;
+    c.inclination = incl_deg * kDeg;
+    s.cables.push_back(c);
+  }
+  return s;
+}
+
+QuadStaticsModel model_of(const System& s, int j) {
+  const std::vector<int> idx = model::cable_indices_on(s, j);
+  QuadStaticsModel q;
+  EXPECT_TRUE(build_statics_model(s, j, idx.data(), static_cast<int>(idx.size()), q));
+  return q;
+}
+
+#ifdef VACTS_HAVE_GLPK
+/// A small LP wrapper: maximise c . x over lo <= x <= hi, A_eq x = b_eq, A_le x <= b_le.
+/// Solved by the simplex then re-solved in exact rational arithmetic (glp_exact), so its optimum
+/// is exact up to the double rounding of the data: a fair reference at 1e-9.
+struct Lp {
+  Eigen::VectorXd c, lo, hi;
+  Eigen::MatrixXd Aeq, Ale;
+  Eigen::VectorXd beq, ble;
+  bool feasible = false;
+  double value = 0.0;
+  Eigen::VectorXd x;
+  void solve() {
+    const int n = static_cast<int>(c.size());
+    glp_prob* p = glp_create_prob();
+    glp_set_obj_dir(p, GLP_MAX);
+    const int re = static_cast<int>(Aeq.rows()), rl = static_cast<int>(Ale.rows());
+    if (re + rl > 0) glp_add_rows(p, re + rl);
+    glp_add_cols(p, n);
+    for (int j = 0; j < n; ++j) {
+      const bool fl = std::isfinite(lo[j]), fh = std::isfinite(hi[j]);
+      glp_set_col_bnds(p, j + 1,
+                       fl && fh ? (lo[j] == hi[j] ? GLP_FX : GLP_DB)
+                       : fl     ? GLP_LO
+                       : fh     ? GLP_UP
+                                : GLP_FR,
+                       fl ? lo[j] : 0.0, fh ? hi[j] : 0.0);
+      glp_set_obj_coef(p, j + 1, c[j]);
+    }
+    std::vector<int> ia{0}, ja{0};
+    std::vector<double> ar{0.0};
+    for (int r = 0; r < re + rl; ++r) {
+      const bool eq = r < re;
+      const double b = eq ? beq[r] : ble[r - re];
+      glp_set_row_bnds(p, r + 1, eq ? GLP_FX : GLP_UP, b, b);
+      for (int j = 0; j < n; ++j) {
+        const double v = eq ? Aeq(r, j) : Ale(r - re, j);
+        if (v != 0.0) {
+          ia.push_back(r + 1);
+          ja.push_back(j + 1);
+          ar.push_back(v);
+        }
+      }
+    }
+    glp_load_matrix(p, static_cast<int>(ar.size()) - 1, ia.data(), ja.data(), ar.data());
+    glp_smcp parm;
+    glp_init_smcp(&parm);
+    parm.msg_lev = GLP_MSG_OFF;
+    glp_simplex(p, &parm);
+    glp_exact(p, &parm);
+    feasible = glp_get_status(p) == GLP_OPT;
+    value = glp_get_obj_val(p);
+    x.resize(n);
+    for (int j = 0; j < n; ++j)
+      x[j] = glp_get_col_prim(p, j + 1);
+    glp_delete_prob(p);
+  }
+};
+#endif
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// P and H.
+
+TEST(Propeller, ClosedFormInverseInvertsM) {
+  const unsigned seed = vacts::testing::test_seed(11);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  for (int k = 0; k < 50; ++k) {
+    const double r = 0.05 + std::abs(U(rng)) * 0.1, kappa = 0.005 + std::abs(U(rng)) * 0.01;
+    const Eigen::Vector4d w(10 + U(rng), U(rng), U(rng), 0.1 * U(rng));
+    const Eigen::Vector4d fp = propeller_forces(w[0], Eigen::Vector3d(w.tail<3>()), r, kappa);
+    // M f_p reproduces [f_z; m_b] to rounding (entries O(10), so 1e-12 absolute).
+    EXPECT_LT((allocation_matrix(r, kappa) * fp - w).cwiseAbs().maxCoeff(), 1e-12);
+    // ... and agrees with a numerical inverse of M.
+    const Eigen::Vector4d ref = allocation_matrix(r, kappa).inverse() * w;
+    EXPECT_LT((fp - ref).cwiseAbs().maxCoeff(), 1e-11);
+  }
+}
+
+TEST(ThrustSpace, ClosedFormMatchesLinearProgram) {
+#ifndef VACTS_HAVE_GLPK
+  GTEST_SKIP() << "GLPK not linked";
+#else
+  const unsigned seed = vacts::testing::test_seed(12);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int feasible = 0, infeasible = 0;
+  for (int k = 0; k < 200; ++k) {
+    const double r = 0.125, kappa = 5.4e-8 / 3.55e-6, fmin = 0.3 * std::abs(U(rng)), fmax = 4.5;
+    const Eigen::Vector3d mb(0.6 * U(rng), 0.6 * U(rng), 0.06 * U(rng));
+    const ThrustRange<double> H = thrust_range(mb, r, kappa, fmin, fmax);
+    const Eigen::Matrix4d M = allocation_matrix(r, kappa);
+    for (int dir : {+1, -1}) {
+      Lp lp;
+      lp.c = dir * Eigen::Vector4d::Ones();  // f_z = sum f_p
+      lp.lo = Eigen::Vector4d::Constant(fmin);
+      lp.hi = Eigen::Vector4d::Constant(fmax);
+      lp.Aeq = M.bottomRows<3>();
+      lp.beq = mb;
+      lp.solve();
+      EXPECT_EQ(lp.feasible, H.feasible()) << "mb " << mb.transpose();
+      if (!lp.feasible || !H.feasible()) continue;
+      // LP vs closed form. The closed form rounds at 1e-15 N; GLPK's reported optimum differs by
+      // up to ~1e-9 N (observed 1.03e-9 at f_z = 12.7 N: it is what glp_get_obj_val gives back
+      // after the exact phase), so 1e-8 N.
+      EXPECT_NEAR(dir * lp.value, dir > 0 ? H.hi : H.lo, 1e-8);
+    }
+    (H.feasible() ? feasible : infeasible)++;
+  }
+  // The sample exercises both outcomes.
+  EXPECT_GT(feasible, 20);
+  EXPECT_GT(infeasible, 5);
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+// Statics.
+
+TEST(Statics, EquilibriumHoldsInTheWorldFrame) {
+  // Check eq:quadforce / eq:quadmoment directly in F_0 with the propeller forces mapped back by M:
+  // f_z R e3 = f and R m_b + (R x_G) x m_j g - sum (R x_I) x t v = 0 (eq:quadmoment, zero rates).
+  for (const bool winch : {false, true}) {
+    System s = case_study(winch, 35.0);
+    s.quadrotors[1].yaw = 0.7;
+    s.cables[1].mount.rot_z = 0.9;
+    s.cables[1].mount.offset = model::Vec3(0.03, -0.01, -0.05);
+    s.quadrotors[1].attach = model::Vec3(0.01, 0.02, -0.03);
+    const QuadStaticsModel q = model_of(s, 1);
+    const double t = 7.3;
+    QuadStaticsState st;
+    quad_statics(q, &t, st);
+    ASSERT_TRUE(st.attitude_ok);
+    const Eigen::Vector4d w = allocation_matrix(q.r, q.kappa) * st.fp;
+    const model::Vec3 g(0, 0, -q.g0);
+    EXPECT_LT((w[0] * st.R.col(2) - st.f).norm(), 1e-12);
+    EXPECT_LT((st.f + q.mass * g - t * q.cable[0].v).norm(), 1e-12);  // eq:quadforce
+    const model::Vec3 moment = st.R * w.tail<3>() + (st.R * q.xG).cross(q.mass * g) -
+                               (st.R * st.xI[0]).cross(t * q.cable[0].v);
+    EXPECT_LT(moment.norm(), 1e-12);
+    EXPECT_NEAR(model::quadrotor_mass(s, 1), q.mass, 1e-15);
+    EXPECT_LT((model::quadrotor_com(s, 1) - q.xG).norm(), 1e-15);
+  }
+}
+
+TEST(Statics, TangentExitIsTangentToTheDrum) {
+  System s = case_study(true, 63.0);
+  s.cables[2].mount.rot_z = 0.4;
+  s.cables[2].mount.rot_y = 0.3;
+  s.cables[2].mount.offset = model::Vec3(0.02, 0.01, -0.04);
+  for (int side : {1, -1}) {
+    s.quadrotors[2].winch.side = side;
+    const QuadStaticsModel q = model_of(s, 2);
+    const double t = 5.0;
+    QuadStaticsState st;
+    quad_statics(q, &t, st);
+    ASSERT_TRUE(st.attitude_ok);
+    const model::Mat3 Rw = q.cable[0].Rw;
+    const model::Vec3 xIw = Rw.transpose() * (st.xI[0] - q.cable[0].xw);
+    const model::Vec3 d = -(Rw.transpose() * st.R.transpose() * q.cable[0].v);
+    const model::Vec3 radial = xIw - model::Vec3(q.axial_offset, 0, 0);
+    // On the drum circle (radius r_d, plane x_w = a), the cable line tangent to it there.
+    EXPECT_NEAR(radial.x(), 0.0, 1e-15);
+    EXPECT_NEAR(radial.norm(), q.drum_radius, 1e-15);
+    EXPECT_NEAR(radial.dot(d), 0.0, 1e-15);
+    // Winch torque of the paper, tau = k . (x_I^w x t u^w) with u^w = -d: its magnitude is
+    // t r_d |d_perp| (the moment of the tension about the drum axis).
+    const double tau_paper = std::abs(xIw.cross(t * (-d)).x());
+    EXPECT_NEAR(st.tau[0], tau_paper, 1e-14);
+    // side flips the sign of the paper's torque: the cable leaves the other side of the drum.
+    EXPECT_NEAR(xIw.cross(-d).x() * side, st.tau[0] / t, 1e-14);
+  }
+}
+
+TEST(Statics, CableAlongDrumAxisHasNoTorque) {
+  // Cable direction in F_w along x_w: |d_perp| = 0, so x_I^w = a x and tau = 0 (model.md 3).
+  // Vertical cable (inclination 0: v = e3, level attitude, so R^T v = e3) and the drum axis
+  // turned vertical: RotY(-90 deg) maps x_w to +z_j.
+  System s = case_study(true, 0.0);
+  s.cables[0].mount.rot_y = -M_PI / 2;
+  const QuadStaticsModel q = model_of(s, 0);
+  const double t = 4.0;
+  QuadStaticsState st;
+  quad_statics(q, &t, st);
+  ASSERT_TRUE(st.attitude_ok);
+  EXPECT_EQ(st.tau[0], 0.0);
+  EXPECT_LT((st.xI[0] - q.cable[0].Rw * model::Vec3(q.axial_offset, 0, 0)).norm(), 1e-15);
+  EXPECT_TRUE(std::isfinite(st.fp.sum()));
+}
+
+TEST(Statics, AutoDiffDerivativesMatchFiniteDifferences) {
+  using AD = Eigen::AutoDiffScalar<Eigen::Vector2d>;
+  System s = case_study(true, 50.0);
+  s.cables[0].mount.rot_z = 0.3;
+  s.cables[0].mount.offset = model::Vec3(0.02, 0.0, -0.03);
+  const QuadStaticsModel q = model_of(s, 0);
+  // Derivatives of the slacks with respect to (t, r_d).
+  auto slacks = [&](const Eigen::VectorXd& x) {
+    QuadStaticsModel qq = q;
+    qq.drum_radius = x[1];
+    QuadStaticsState st;
+    quad_statics(qq, &x[0], st);
+    double out[10];
+    const int n = constraint_slacks(qq, st, out);
+    return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(out, n));
+  };
+  Eigen::VectorXd x(2);
+  x << 6.0, 0.02;
+  QuadStaticsModelT<AD> qa = cast_model<AD>(q);
+  qa.drum_radius = AD(x[1], 2, 1);
+  const AD t(x[0], 2, 0);
+  QuadStaticsStateT<AD> st;
+  quad_statics(qa, &t, st);
+  AD out[10];
+  const int n = constraint_slacks(qa, st, out);
+  Eigen::MatrixXd J(n, 2);
+  for (int i = 0; i < n; ++i)
+    J.row(i) = out[i].derivatives().transpose();
+  EXPECT_TRUE(vacts::testing::jacobian_matches(slacks, x, J, 1e-6, 1e-8));
+  EXPECT_NEAR(out[0].value(), slacks(x)[0], 1e-15);
+}
+
+// ---------------------------------------------------------------------------------------------
+// T for one cable.
+
+TEST(TensionSpace, ClosedFormForCentredActs) {
+  // ACTS with x_I = x_G = 0: m_b = 0, every propeller carries f_z/4, and t_max solves
+  // |t v + m g0 e3| = 4 f_max: t_max = -m g0 cos(theta) + sqrt(f^2 - m^2 g0^2 sin^2(theta)).
+  for (double incl : {0.0, 10.0, 30.0, 50.0, 70.0, 89.0, 90.0}) {
+    System s = case_study(false, incl);
+    s.quadrotors[0].body.com.setZero();
+    const QuadStaticsModel q = model_of(s, 0);
+    const double th = incl * kDeg, W = 1.05 * 9.81, F = 4 * 4.5;
+    const double expected =
+        -W * std::cos(th) + std::sqrt(F * F - W * W * std::sin(th) * std::sin(th));
+    const TensionInterval T = tension_interval(q, Options{});
+    ASSERT_EQ(T.pieces, 1) << incl;
+    EXPECT_NEAR(T.hi, expected, 1e-9) << incl;  // the tension tolerance
+    EXPECT_EQ(T.lo, 0.0);
+    EXPECT_EQ(T.limit, Limit::propeller);
+    QuadStaticsState st;
+    quad_statics(q, &T.hi, st);
+    // All four at f_max (m_b = 0); d f_p / d t <= 1/4, so 1e-9 N of tension is < 1e-9 N of force.
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(st.fp[k], 4.5, 1e-9);
+  }
+}
+
+TEST(TensionSpace, IntervalMatchesDenseScanAndBoundsAreActive) {
+  // Case study and variations: the reported interval against a 20001-point scan of h(t) on
+  // [0, t_cap]; at t_max one constraint is active (to the tolerance) and all hold.
+  for (double incl : {0.0, 20.0, 50.0, 75.0}) {
+    for (double rd : {0.005, 0.02, 0.05}) {
+      System s = case_study(true, incl);
+      s.quadrotors[0].winch.drum_radius = rd;
+      s.cables[0].mount.offset = model::Vec3(0.03, 0.0, -0.05);
+      const QuadStaticsModel q = model_of(s, 0);
+      const TensionInterval T = tension_interval(q, Options{});
+      const double cap = thrust_tension_bound(q);
+      const int N = 20001;
+      double lo = NAN, hi = NAN;
+      for (int i = 0; i < N; ++i) {
+        const double t = cap * i / (N - 1);
+        if (feasibility(q, &t) >= 0) {
+          if (std::isnan(lo)) lo = t;
+          hi = t;
+        }
+      }
+      if (std::isnan(lo)) {
+        EXPECT_EQ(T.pieces, 0);
+        continue;
+      }
+      ASSERT_GE(T.pieces, 1);
+      const double res = cap / (N - 1);  // scan resolution
+      EXPECT_LE(std::abs(T.lo - lo), res) << incl << " " << rd;
+      EXPECT_LE(std::abs(T.hi - hi), res) << incl << " " << rd;
+      EXPECT_GE(feasibility(q, &T.hi), 0.0);
+      EXPECT_GE(feasibility(q, &T.lo), 0.0);
+      const double beyond = T.hi + 2e-9;
+      if (T.hi < cap - 1e-6) EXPECT_LT(feasibility(q, &beyond), 0.0);
+      QuadStaticsState st;
+      quad_statics(q, &T.hi, st);
+      const double fmax_seen = st.fp.maxCoeff();
+      if (T.limit == Limit::propeller) EXPECT_NEAR(fmax_seen, 4.5, 1e-8);
+      if (T.limit == Limit::winch_torque) EXPECT_NEAR(st.tau[0], 0.5886, 1e-9);
+      EXPECT_LE(fmax_seen, 4.5 + 1e-12);
+      EXPECT_GE(st.fp.minCoeff(), -1e-12);
+      EXPECT_LE(st.tau[0], 0.5886 + 1e-12);
+    }
+  }
+}
+
+TEST(TensionSpace, CableRatingCapsTheInterval) {
+  System s = case_study(true, 50.0);
+  s.cables[0].tension_max = 2.0;
+  const TensionInterval T = tension_interval(model_of(s, 0), Options{});
+  EXPECT_EQ(T.hi, 2.0);
+  EXPECT_EQ(T.limit, Limit::cap);
+  s.cables[0].tension_min = 3.0;  // above the cap: empty
+  EXPECT_EQ(tension_interval(model_of(s, 0), Options{}).pieces, 0);
+}
+
+TEST(TensionSpace, WinchTorqueLimits) {
+  System s = case_study(true, 50.0);
+  s.quadrotors[0].winch.torque_max = 0.05;  // 0.05 N m / 0.02 m = 2.5 N at most
+  const TensionInterval T = tension_interval(model_of(s, 0), Options{});
+  ASSERT_EQ(T.pieces, 1);
+  EXPECT_EQ(T.limit, Limit::winch_torque);
+  QuadStaticsState st;
+  quad_statics(model_of(s, 0), &T.hi, st);
+  EXPECT_NEAR(st.tau[0], 0.05, 1e-9 * 0.02 * 1.01);  // d tau / d t <= r_d
+}
+
+// ---------------------------------------------------------------------------------------------
+// Zonotope (hyperplane shifting) against CGAL hulls of its 2^m vertices.
+
+namespace {
+
+struct RandomZonotope {
+  int d = 3;
+  std::vector<Vec6> g;
+  std::vector<double> h;
+  Vec6 c = Vec6::Zero();
+};
+
+RandomZonotope random_zonotope(std::mt19937& rng, int d, int m) {
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::uniform_real_distribution<double> U(0.2, 3.0);
+  RandomZonotope z;
+  z.d = d;
+  for (int i = 0; i < m; ++i) {
+    Vec6 g = Vec6::Zero();
+    for (int a = 0; a < d; ++a)
+      g[a] = N(rng);
+    z.g.push_back(g);
+    z.h.push_back(U(rng));
+  }
+  for (int a = 0; a < d; ++a)
+    z.c[a] = N(rng);
+  return z;
+}
+
+std::vector<Vec6> all_vertices(const RandomZonotope& z) {
+  const int m = static_cast<int>(z.g.size());
+  std::vector<Vec6> pts;
+  for (unsigned mask = 0; mask < (1u << m); ++mask) {
+    Vec6 p = z.c;
+    for (int i = 0; i < m; ++i)
+      p += ((mask >> i) & 1u ? z.h[i] : -z.h[i]) * z.g[i];
+    pts.push_back(p);
+  }
+  return pts;
+}
+
+/// Every facet of `a` has a facet of `b` with the same normal and offset (to tol).
+::testing::AssertionResult same_facets(int d, const std::vector<Facet>& a,
+                                       const std::vector<Facet>& b, double tol) {
+  if (a.size() != b.size())
+    return ::testing::AssertionFailure() << a.size() << " vs " << b.size() << " facets";
+  for (const Facet& f : a) {
+    bool found = false;
+    for (const Facet& e : b) {
+      if ((f.normal.head(d) - e.normal.head(d)).cwiseAbs().maxCoeff() <= tol &&
+          std::abs(f.offset - e.offset) <= tol * (1 + std::abs(f.offset))) {
+        found = true;
+        break;
+      }
+    }
+    if (!found)
+      return ::testing::AssertionFailure() << "facet n = " << f.normal.head(d).transpose()
+                                           << ", d = " << f.offset << " has no match";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace
+
+TEST(Zonotope, HyperplaneShiftingMatchesCgalHull) {
+  const unsigned seed = vacts::testing::test_seed(13);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  for (int d : {3, 6}) {
+    for (int m = d; m <= (d == 3 ? 12 : 8); ++m) {
+      const RandomZonotope z = random_zonotope(rng, d, m);
+      std::vector<Facet> hsm, cg;
+      std::uint64_t cand = 0;
+      ZonotopeScratch scratch;
+      ASSERT_EQ(hyperplane_shifting(d, z.g.data(), z.h.data(), m, z.c, hsm, cand, scratch),
+                ZonotopeStatus::ok);
+      EXPECT_EQ(cand, binomial(m, d - 1));
+      // Generic generators: every (d-1)-subset gives two facets.
+      EXPECT_EQ(hsm.size(), 2 * binomial(m, d - 1));
+      std::vector<Vec6> verts;
+      ASSERT_EQ(convex_hull(d, all_vertices(z), cg, &verts), HullStatus::ok);
+      // Unit normals and offsets of O(10): double-precision hulls agree to ~1e-12; 1e-9 stated.
+      EXPECT_TRUE(same_facets(d, hsm, cg, 1e-9)) << "d " << d << " m " << m;
+      // Capacity margin of a random point, with and without a disturbance box.
+      Vec6 w = z.c, half = Vec6::Zero();
+      for (int a = 0; a < d; ++a)
+        w[a] += 0.5 * std::normal_distribution<double>(0, 1)(rng);
+      half.head(d).setConstant(0.1);
+      for (const Vec6& hw : {Vec6(Vec6::Zero()), half}) {
+        const Margin a = capacity_margin(d, hsm, w, hw), b = capacity_margin(d, cg, w, hw);
+        EXPECT_NEAR(a.gamma, b.gamma, 1e-9);
+      }
+      // Vertices from the facets = the hull's extreme points.
+      std::vector<Vec6> zv;
+      ASSERT_EQ(zonotope_vertices(d, z.g.data(), z.h.data(), m, z.c, hsm, zv), 0);
+      EXPECT_EQ(zv.size(), verts.size());
+    }
+  }
+}
+
+TEST(Zonotope, DegenerateGeneratorsAreDeduplicated) {
+  // Parallel and coplanar generators: several subsets span one hyperplane. Compare with CGAL.
+  const unsigned seed = vacts::testing::test_seed(14);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  for (int d : {3, 6}) {
+    RandomZonotope z = random_zonotope(rng, d, d + 2);
+    z.g.push_back(-2.0 * z.g[0]);  // parallel to g_0
+    z.h.push_back(0.7);
+    z.g.push_back(z.g[1] + 0.5 * z.g[2]);  // in span(g_1, g_2)
+    z.h.push_back(1.1);
+    z.g.push_back(Vec6::Zero());  // zero generator
+    z.h.push_back(1.0);
+    const int m = static_cast<int>(z.g.size());
+    std::vector<Facet> hsm, cg;
+    std::uint64_t cand = 0;
+    ZonotopeScratch scratch;
+    ASSERT_EQ(hyperplane_shifting(d, z.g.data(), z.h.data(), m, z.c, hsm, cand, scratch),
+              ZonotopeStatus::ok);
+    ASSERT_EQ(convex_hull(d, all_vertices(z), cg, nullptr), HullStatus::ok);
+    EXPECT_TRUE(same_facets(d, hsm, cg, 1e-9)) << "d " << d;
+  }
+}
+
+TEST(Zonotope, FlatGeneratorsAreReported) {
+  // Coplanar cables (all horizontal) in 3-D and fewer than 6 cables in 6-D: rank < d.
+  RandomZonotope z;
+  z.d = 3;
+  for (int i = 0; i < 5; ++i) {
+    Vec6 g = Vec6::Zero();
+    g[0] = std::cos(i);
+    g[1] = std::sin(i);
+    z.g.push_back(g);
+    z.h.push_back(1.0);
+  }
+  std::vector<Facet> f;
+  std::uint64_t cand = 0;
+  ZonotopeScratch scratch;
+  EXPECT_EQ(hyperplane_shifting(3, z.g.data(), z.h.data(), 5, z.c, f, cand, scratch),
+            ZonotopeStatus::flat);
+  EXPECT_TRUE(f.empty());
+  EXPECT_EQ(hyperplane_shifting(6, z.g.data(), z.h.data(), 5, z.c, f, cand, scratch),
+            ZonotopeStatus::flat);
+  std::vector<Facet> cg;
+  EXPECT_EQ(convex_hull(3, all_vertices(z), cg, nullptr), HullStatus::flat);
+}
+
+TEST(Zonotope, BinomialIs64Bit) {
+  EXPECT_EQ(binomial(24, 5), 42504u);
+  EXPECT_EQ(binomial(24, 2), 276u);
+  EXPECT_EQ(binomial(60, 30), 118264581564861424ull);
+  EXPECT_EQ(binomial(5, 7), 0u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Capacity margin against linear programs on whole analyses.
+
+namespace {
+
+#ifdef VACTS_HAVE_GLPK
+/// The tension set of an analysis as LP constraints on t (m entries): boxes for s_j = 1 and the
+/// polygon's edge half-planes for s_j = 2.
+void tension_constraints(const System& sys, const Analysis& a, Lp& lp) {
+  const int m = sys.m();
+  lp.lo.resize(m);
+  lp.hi.resize(m);
+  std::vector<Eigen::RowVectorXd> rows;
+  std::vector<double> rhs;
+  for (int i = 0; i < m; ++i) {
+    lp.lo[i] = a.cables[i].tension_min;
+    lp.hi[i] = a.cables[i].tension_max;
+  }
+  for (int j = 0; j < sys.n(); ++j) {
+    const auto& poly = a.quadrotors[j].polygon;
+    if (poly.size() < 3) continue;
+    const std::vector<int> idx = model::cable_indices_on(sys, j);
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const Vec2 p = poly[k], q = poly[(k + 1) % poly.size()];
+      // Counter-clockwise: inside is to the left, (q - p) x (t - p) >= 0.
+      Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(m);
+      r[idx[0]] = (q - p).y();
+      r[idx[1]] = -(q - p).x();
+      rows.push_back(r);
+      rhs.push_back((q - p).y() * p.x() - (q - p).x() * p.y());
+    }
+  }
+  lp.Ale.resize(static_cast<int>(rows.size()), m);
+  lp.ble.resize(static_cast<int>(rows.size()));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    lp.Ale.row(static_cast<int>(r)) = rows[r];
+    lp.ble[static_cast<int>(r)] = rhs[r];
+  }
+}
+
+Eigen::MatrixXd wrench_matrix(const System& sys, int d) {
+  Eigen::MatrixXd G(d, sys.m());
+  for (int i = 0; i < sys.m(); ++i) {
+    const model::Cable& c = sys.cables[i];
+    const model::Vec3 v = sys.payload.orientation * model::cable_unit(c.azimuth, c.inclination);
+    G.col(i).head<3>() = v;
+    if (d == 6) {
+      const model::Vec3 xb = sys.payload.orientation * sys.payload.attachments[c.attachment];
+      G.col(i).tail<3>() = xb.cross(v) / sys.required.moment_scale;
+    }
+  }
+  return G;
+}
+
+/// max s such that w + s u is in W_a (LP over t and s); NaN when w + s u is never in W_a.
+double ray_lp(const System& sys, const Analysis& a, const Eigen::VectorXd& w,
+              const Eigen::VectorXd& u) {
+  const int m = sys.m(), d = static_cast<int>(w.size());
+  Lp base;
+  tension_constraints(sys, a, base);
+  Lp lp;
+  lp.c = Eigen::VectorXd::Zero(m + 1);
+  lp.c[m] = 1.0;
+  lp.lo.resize(m + 1);
+  lp.hi.resize(m + 1);
+  lp.lo.head(m) = base.lo;
+  lp.hi.head(m) = base.hi;
+  lp.lo[m] = -1e6;
+  lp.hi[m] = 1e6;
+  lp.Aeq.resize(d, m + 1);
+  lp.Aeq.leftCols(m) = wrench_matrix(sys, d);
+  lp.Aeq.col(m) = -u;
+  lp.beq = w;
+  lp.Ale = Eigen::MatrixXd::Zero(base.Ale.rows(), m + 1);
+  lp.Ale.leftCols(m) = base.Ale;
+  lp.ble = base.ble;
+  lp.solve();
+  return lp.feasible ? lp.value : NAN;
+}
+
+/// Checks a finished analysis against LPs: facet offsets are support values of W_a, gamma equals
+/// the ray LP along the limiting normal (when feasible), every random ray reaches at least gamma,
+/// and membership of w_r agrees with the sign of gamma.
+void check_against_lp(const System& sys, const Analysis& a, std::mt19937& rng) {
+  ASSERT_EQ(a.status, Status::ok);
+  const int d = a.wrench_set.dimension, m = sys.m();
+  Lp base;
+  tension_constraints(sys, a, base);
+  const Eigen::MatrixXd G = wrench_matrix(sys, d);
+  // LP optimum vs closed-form / hull offsets: data O(10 N), exact LP; 1e-8 allows for the
+  // polygon's tolerance-sized vertices and the double arithmetic of the offsets.
+  for (const Facet& f : a.wrench_set.facets) {
+    Lp lp = base;
+    lp.c = G.transpose() * f.normal.head(d);
+    lp.solve();
+    ASSERT_TRUE(lp.feasible);
+    EXPECT_NEAR(lp.value, f.offset, 1e-8);
+  }
+  const Eigen::VectorXd w = a.required_center.head(d);
+  const Vec6 n = a.wrench_set.facets[a.limiting_facet].normal;
+  const double s_star = ray_lp(sys, a, w, n.head(d));
+  if (a.capacity_margin >= 0) {
+    EXPECT_NEAR(s_star, a.capacity_margin, 1e-8);
+    std::normal_distribution<double> N(0, 1);
+    for (int k = 0; k < 10; ++k) {
+      Eigen::VectorXd u(d);
+      for (int c = 0; c < d; ++c)
+        u[c] = N(rng);
+      u.normalize();
+      EXPECT_GE(ray_lp(sys, a, w, u), a.capacity_margin - 1e-8);
+    }
+  }
+  // Membership: w_r in W_a iff gamma >= 0 (away from the boundary, |gamma| > 1e-7).
+  Lp mem = base;
+  mem.c = Eigen::VectorXd::Zero(m);
+  mem.Aeq = G;
+  mem.beq = w;
+  mem.solve();
+  if (std::abs(a.capacity_margin) > 1e-7) EXPECT_EQ(mem.feasible, a.capacity_margin > 0);
+}
+#endif
+
+}  // namespace
+
+TEST(CapacityMargin, MatchesLinearProgramsOnRandomSystems) {
+#ifndef VACTS_HAVE_GLPK
+  GTEST_SKIP() << "GLPK not linked";
+#else
+  const unsigned seed = vacts::testing::test_seed(15);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int feasible = 0, infeasible = 0;
+  for (int k = 0; k < 30; ++k) {
+    System s = case_study(U(rng) < 0.5, 30.0);
+    s.payload.mass = 0.2 + 1.2 * U(rng);
+    for (auto& c : s.cables) {
+      c.azimuth += 0.5 * (U(rng) - 0.5);
+      c.inclination = (15 + 45 * U(rng)) * kDeg;
+      c.mount.rot_z = 2 * M_PI * U(rng);
+      c.mount.offset = model::Vec3(0.04 * (U(rng) - 0.5), 0.04 * (U(rng) - 0.5), -0.05 * U(rng));
+    }
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    if (a.status != Status::ok) continue;
+    (a.capacity_margin > 0 ? feasible : infeasible)++;
+    check_against_lp(s, a, rng);
+  }
+  EXPECT_GT(feasible, 3);
+  EXPECT_GT(infeasible, 3);
+#endif
+}
+
+TEST(CapacityMargin, RigidPayloadMatchesCgalAndLp) {
+  const unsigned seed = vacts::testing::test_seed(16);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  System s = rigid_six(40.0);
+  s.required.disturbance_force = model::Vec3(0.2, 0.1, 0.0);
+  s.required.disturbance_moment = model::Vec3(0.0, 0.05, 0.02);
+  Options o;
+  o.want_vertices = true;
+  Workspace ws(s, o);
+  const Analysis& a = analyze(s, ws);
+  ASSERT_EQ(a.status, Status::ok);
+  EXPECT_EQ(a.wrench_set.dimension, 6);
+  EXPECT_EQ(a.required_vertices.size(), 16u);  // 4 non-zero half-widths
+  // The W_a zonotope against the CGAL hull of its own vertices.
+  std::vector<Facet> cg;
+  ASSERT_EQ(convex_hull(6, a.wrench_set.vertices, cg, nullptr), HullStatus::ok);
+  EXPECT_TRUE(same_facets(6, a.wrench_set.facets, cg, 1e-9));
+  // gamma from the closed form = the minimum over the box vertices, directly.
+  double direct = model::kInf;
+  for (const Vec6& w : a.required_vertices)
+    for (const Facet& f : a.wrench_set.facets)
+      direct = std::min(direct, f.offset - f.normal.dot(w));
+  EXPECT_NEAR(a.capacity_margin, direct, 1e-12);
+  const Facet& lim = a.wrench_set.facets[a.limiting_facet];
+  EXPECT_NEAR(lim.offset - lim.normal.dot(a.required_vertices[a.limiting_vertex]),
+              a.capacity_margin, 1e-12);
+#ifdef VACTS_HAVE_GLPK
+  check_against_lp(s, a, rng);
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+// Two cables on one quadrotor: tension polygon and the CGAL Minkowski path.
+
+namespace {
+System shared_quadrotor() {
+  // Rigid payload, 4 quadrotors, 6 cables: quadrotors 0 and 1 carry two cables each.
+  System s = rigid_six(35.0);
+  s.quadrotors.resize(4);
+  s.cables[1].quadrotor = 0;
+  s.cables[3].quadrotor = 1;
+  s.cables[2].quadrotor = 2;
+  s.cables[4].quadrotor = 3;
+  s.cables[5].quadrotor = 1;
+  s.cables[0].quadrotor = 0;
+  // Two cables per quadrotor double the load: stronger propellers keep T non-empty.
+  for (auto& q : s.quadrotors)
+    q.body.thrust_max = 8.0;
+  s.payload.mass = 1.0;
+  return s;
+}
+}  // namespace
+
+TEST(TensionPolygon, MatchesBruteForceGrid) {
+  System s = shared_quadrotor();
+  const QuadStaticsModel q = model_of(s, 0);
+  ASSERT_EQ(q.s, 2);
+  std::vector<Vec2> poly;
+  PolygonScratch scratch;
+  Options o;
+  const TensionPolygon P = tension_polygon(q, o, poly, scratch);
+  ASSERT_FALSE(P.empty);
+  ASSERT_GE(poly.size(), 3u);
+  // Counter-clockwise.
+  double area = 0;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const Vec2 a = poly[k], b = poly[(k + 1) % poly.size()];
+    area += a.x() * b.y() - a.y() * b.x();
+  }
+  EXPECT_GT(area, 0);
+  // Vertices on the boundary: feasible, with an infeasible point within 1e-6 N outside.
+  Vec2 centroid = Vec2::Zero();
+  for (const Vec2& p : poly)
+    centroid += p / static_cast<double>(poly.size());
+  double max_edge = 0;
+  for (size_t k = 0; k < poly.size(); ++k)
+    max_edge = std::max(max_edge, (poly[(k + 1) % poly.size()] - poly[k]).norm());
+  // Brute force on a 201 x 201 grid of the polygon's bounding box, grown by 20 %.
+  Vec2 lo = poly[0], hi = poly[0];
+  for (const Vec2& p : poly) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec2 pad = 0.2 * (hi - lo);
+  lo = (lo - pad).cwiseMax(Vec2(q.cable[0].tension_min, q.cable[1].tension_min));
+  hi += pad;
+  auto signed_dist = [&](const Vec2& t) {  // > 0 inside
+    double dmin = model::kInf;
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const Vec2 a = poly[k], b = poly[(k + 1) % poly.size()];
+      const Vec2 e = (b - a).normalized();
+      dmin = std::min(dmin, e.x() * (t - a).y() - e.y() * (t - a).x());
+    }
+    return dmin;
+  };
+  const int G = 201;
+  double worst_outside = 0;
+  int inside_infeasible = 0, inside = 0;
+  for (int i = 0; i < G; ++i) {
+    for (int k = 0; k < G; ++k) {
+      const Vec2 t(lo.x() + (hi.x() - lo.x()) * i / (G - 1),
+                   lo.y() + (hi.y() - lo.y()) * k / (G - 1));
+      const bool feas = feasibility(q, t.data()) >= 0 && (t.array() >= 0).all();
+      const double sd = signed_dist(t);
+      if (sd > 1e-9) {
+        ++inside;
+        inside_infeasible += feas ? 0 : 1;
+      } else if (feas) {
+        worst_outside = std::max(worst_outside, -sd);
+      }
+    }
+  }
+  EXPECT_GT(inside, 100);
+  // The feasible set is convex here, so the inscribed polygon is inside it.
+  EXPECT_EQ(inside_infeasible, 0);
+  // Feasible points outside lie in the caps cut off by the chords: their depth is bounded by the
+  // sagitta of an edge, at most a quarter of the longest edge for a turn of <= 90 deg per edge.
+  std::printf("polygon: %zu vertices, longest edge %.4g N, deepest feasible point outside %.4g N\n",
+              poly.size(), max_edge, worst_outside);
+  EXPECT_LE(worst_outside, 0.25 * max_edge);
+}
+
+TEST(Analysis, SharedQuadrotorUsesTheHullPath) {
+  const unsigned seed = vacts::testing::test_seed(17);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  System s = shared_quadrotor();
+  Options o;
+  o.want_vertices = true;
+  o.polygon_rays = 24;  // keeps the 6-D hull small in a unit test
+  Workspace ws(s, o);
+  const Analysis& a = analyze(s, ws);
+  ASSERT_EQ(a.status, Status::ok) << message(a.error) << " pieces " << a.cables[0].pieces << " "
+                                  << a.cables[3].pieces << " " << a.cables[2].pieces << " "
+                                  << a.cables[4].pieces;
+  EXPECT_EQ(a.quadrotors[0].cables, 2);
+  EXPECT_GE(a.quadrotors[0].polygon.size(), 3u);
+  EXPECT_FALSE(a.wrench_set.facets.empty());
+  EXPECT_FALSE(a.wrench_set.vertices.empty());
+  for (const Facet& f : a.wrench_set.facets)
+    EXPECT_NEAR(f.normal.norm(), 1.0, 1e-12);
+#ifdef VACTS_HAVE_GLPK
+  check_against_lp(s, a, rng);
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+// Degenerate physics and bad input: clear statuses, finite numbers.
+
+namespace {
+void expect_no_nan(const Analysis& a) {
+  EXPECT_FALSE(std::isnan(a.capacity_margin));
+  for (const CableResult& c : a.cables) {
+    EXPECT_TRUE(std::isfinite(c.tension_min));
+    EXPECT_TRUE(std::isfinite(c.tension_max));
+  }
+  for (const QuadrotorResult& q : a.quadrotors) {
+    EXPECT_TRUE(std::isfinite(q.thrust_max));
+    EXPECT_TRUE(q.attitude.allFinite());
+    for (double f : q.propeller_forces_at_tension_max)
+      EXPECT_TRUE(std::isfinite(f));
+  }
+  for (const Facet& f : a.wrench_set.facets)
+    EXPECT_TRUE(f.normal.allFinite() && std::isfinite(f.offset));
+  if (a.status != Status::ok) EXPECT_EQ(a.capacity_margin, -model::kInf);
+}
+}  // namespace
+
+TEST(Analysis, CaseStudyIsFeasibleAndConsistent) {
+  const System s = case_study(true, 50.0);
+  Workspace ws(s);
+  const Analysis& a = analyze(s, ws);
+  ASSERT_EQ(a.status, Status::ok);
+  EXPECT_GT(a.capacity_margin, 0.0);
+  EXPECT_EQ(a.wrench_set.facets.size(), 6u);  // 3 generators in 3-D: a parallelepiped
+  EXPECT_EQ(a.required_vertices.size(), 1u);
+  EXPECT_NEAR(a.required_center[2], 9.81, 1e-15);
+  // Symmetric design: all three cables alike.
+  for (int i = 1; i < 3; ++i)
+    EXPECT_NEAR(a.cables[i].tension_max, a.cables[0].tension_max, 1e-8);
+  expect_no_nan(a);
+  // The ACTS twin has a larger thrust space, so a larger margin (the paper's comparison (i)).
+  const System acts = case_study(false, 50.0);
+  Workspace wa(acts);
+  EXPECT_GT(analyze(acts, wa).capacity_margin, a.capacity_margin);
+}
+
+TEST(Analysis, DegenerateConfigurationsGiveStatuses) {
+  {
+    System s = case_study(true, 90.0);  // coplanar horizontal cables: flat W_a
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    EXPECT_EQ(a.status, Status::infeasible);
+    expect_no_nan(a);
+  }
+  {
+    System s = case_study(true, 0.0);  // all cables vertical: rank 1
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    EXPECT_EQ(a.status, Status::infeasible);
+    expect_no_nan(a);
+  }
+  {
+    System s = case_study(true, 50.0);
+    s.payload.mass = 30.0;  // too heavy: W_a exists, gamma < 0
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    EXPECT_EQ(a.status, Status::ok);
+    EXPECT_LT(a.capacity_margin, 0.0);
+    expect_no_nan(a);
+  }
+  {
+    System s = case_study(true, 50.0);
+    for (auto& q : s.quadrotors)
+      q.body.mass = 2.0;  // cannot lift itself: empty T
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    EXPECT_EQ(a.status, Status::infeasible);
+    EXPECT_EQ(a.cables[0].pieces, 0);
+    expect_no_nan(a);
+  }
+  {
+    System s = case_study(true, 50.0);
+    for (auto& q : s.quadrotors)
+      q.body.thrust_min = q.body.thrust_max;  // P is a point
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    EXPECT_EQ(a.status, Status::infeasible);
+    expect_no_nan(a);
+  }
+  {
+    System s = case_study(true, 180.0);  // cables straight down: the thrust vanishes at t = m g0
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    EXPECT_NE(a.status, Status::error);
+    expect_no_nan(a);
+  }
+  {
+    System s = case_study(true, 50.0);
+    s.quadrotors[1].body.thrust_max = NAN;
+    Workspace ws(s);
+    const Analysis& a = analyze(s, ws);
+    EXPECT_EQ(a.status, Status::error);
+    EXPECT_EQ(a.error, ErrorCode::invalid_parameter);
+    expect_no_nan(a);
+  }
+  {
+    const System s = case_study(true, 50.0);
+    Workspace ws(s);
+    const System other = rigid_six();
+    EXPECT_EQ(analyze(other, ws).error, ErrorCode::bad_shape);
+  }
+}
+
+TEST(Analysis, RandomSystemsNeverProduceNaN) {
+  const unsigned seed = vacts::testing::test_seed(18);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  System s = case_study(true, 50.0);
+  Workspace ws(s);
+  for (int k = 0; k < 300; ++k) {
+    for (auto& q : s.quadrotors) {
+      q.winch.drum_radius = 0.1 * U(rng);
+      q.winch.axial_offset = 0.1 * (U(rng) - 0.5);
+      q.winch.torque_max = 0.01 + U(rng);
+      q.winch.exit = U(rng) < 0.2 ? model::ExitModel::fixed : model::ExitModel::tangent;
+      q.yaw = 6 * U(rng);
+    }
+    for (auto& c : s.cables) {
+      c.inclination = M_PI * U(rng);
+      c.azimuth = 6 * U(rng);
+      c.mount.rot_z = 6 * U(rng);
+      c.mount.rot_x = U(rng) < 0.3 ? 6 * U(rng) : 0.0;
+      c.mount.offset = model::Vec3(0.1 * (U(rng) - 0.5), 0.1 * (U(rng) - 0.5), -0.1 * U(rng));
+    }
+    s.payload.mass = 3 * U(rng);
+    const Analysis& a = analyze(s, ws);
+    ASSERT_NE(a.status, Status::error) << message(a.error);
+    expect_no_nan(a);
+  }
+}
