@@ -110,7 +110,7 @@ def rows_geometry(table, rotor):
 def main():
     args = sys.argv[1:]
     rotor = 0.0635
-    widths = (0.6, 3.0, 0.02)
+    widths = (0.6, 5.0, 0.02)
     if "--rotor-radius" in args:
         k = args.index("--rotor-radius")
         rotor = float(args[k + 1])
@@ -126,13 +126,20 @@ def main():
     ws = np.arange(widths[0], widths[1] + 0.5 * widths[2], widths[2])
 
     results = {}
-    for name, table in (("ACTS", acts), ("VACTS", vacts)):
+    series = [("VACTS", vacts, None)]
+    # Each cable length of the ACTS table is its own build: a fixed-length ACTS.
+    acts_len = acts.col(LENGTH) if acts.has(LENGTH) else None
+    for length in (pc.unique(acts_len) if acts_len is not None else [None]):
+        name = "ACTS" if length is None else f"ACTS l={length:g} m"
+        series.insert(len(series) - 1, (name, acts, length))
+    for name, table, only in series:
         width, sep, length, r_q, h_i = rows_geometry(table, rotor)
         gamma = table.margin()
         theta = table.col(THETA)
+        build = np.ones(table.n, bool) if only is None else pc.near(length, only)
         best = []
         for w in ws:
-            allowed = (width <= w + 1e-12) & sep & np.isfinite(gamma)
+            allowed = (width <= w + 1e-12) & sep & np.isfinite(gamma) & build
             if not allowed.any():
                 best.append((w, -np.inf, np.nan, np.nan, np.nan))
                 continue
@@ -142,32 +149,35 @@ def main():
             tied = np.nonzero(g >= top - 1e-9 * max(1.0, abs(top)))[0]
             k = int(tied[np.argmin(width[tied])])
             best.append((w, gamma[k], theta[k], length[k], width[k]))
-        unconstrained = int(np.argmax(gamma))
+        gb = np.where(build, gamma, -np.inf)
+        unconstrained = int(np.argmax(gb))
         results[name] = dict(best=np.array(best), r_q=r_q, h_i=h_i,
                              free=(gamma[unconstrained], theta[unconstrained], length[unconstrained],
                                    width[unconstrained]),
-                             lengths=pc.unique(length))
+                             lengths=pc.unique(length[build]))
 
     fig, (ax, bx) = pc.plt.subplots(2, 1, figsize=(7.2, 7.0), sharex=True,
                                     gridspec_kw={"height_ratios": [3, 2]})
-    for k, name in enumerate(("ACTS", "VACTS")):
+    names = [s[0] for s in series]
+    acts_names = names[:-1]
+    for name in names:
         r = results[name]
         b = r["best"]
-        color = pc.COLORS[k]
+        color = pc.COLORS[1] if name == "VACTS" else [pc.COLORS[0], pc.COLORS[2], pc.COLORS[3],
+                                                      pc.COLORS[4]][acts_names.index(name) % 4]
         lens = r["lengths"]
         desc = (f"fixed l = {lens[0]:g} m" if len(lens) == 1
                 else f"l in [{lens[0]:g}, {lens[-1]:g}] m")
         g = np.where(np.isfinite(b[:, 1]), b[:, 1], np.nan)
-        ax.plot(b[:, 0], g, "-", color=color, lw=1.8, label=f"{name} ({desc})")
+        ax.plot(b[:, 0], g, "-", color=color, lw=1.8,
+                label=f"{name} ({desc})" if name == "VACTS" else f"{name.split(' ')[0]} ({desc})")
         gf, tf, lf, wf = r["free"]
-        ax.axhline(gf, color=color, ls=":", lw=1.0,
-                   label=f"{name} unconstrained best: {gf:.2f} N at {tf:.0f} deg, "
-                         f"needs w >= {wf:.2f} m")
+        if name in (acts_names[0], "VACTS"):
+            ax.plot([b[0, 0], b[-1, 0]], [gf, gf], ":", color=color, lw=1.0,
+                    label=f"{name.split(' ')[0]} unconstrained best: {gf:.2f} N at {tf:.0f} deg")
         bx.plot(b[:, 0], b[:, 2], "-", color=color, lw=1.5, label=f"{name}: inclination")
-        none = ~np.isfinite(b[:, 1])
-        pc.shade_infeasible_x(ax, b[:, 0], none | ~(b[:, 1] >= 0),
-                              label=f"{name}: no allowed row with margin >= 0")
-        ax.patches[-1].set_edgecolor(color) if ax.patches else None
+    nobody = np.all([~(results[n]["best"][:, 1] >= 0) for n in names], axis=0)
+    pc.shade_infeasible_x(ax, ws, nobody, label="nothing fits with margin >= 0")
     cx = bx.twinx()
     bv = results["VACTS"]["best"]
     cx.plot(bv[:, 0], bv[:, 3], "--", color=pc.COLORS[1], lw=1.2, label="VACTS: cable length")
@@ -184,21 +194,27 @@ def main():
     h1, l1 = bx.get_legend_handles_labels()
     h2, l2 = cx.get_legend_handles_labels()
     bx.legend(h1 + h2, l1 + l2, loc="lower right", fontsize=7)
-    ra = results["ACTS"]
+    ra = results[acts_names[0]]
     fig.text(0.01, 0.005,
              f"footprint W = min strip width of discs R_q = {ra['r_q']:.3f} m at l sin(theta) + h_I "
-             f"(h_I: ACTS {results['ACTS']['h_i']:.3f} m, VACTS {results['VACTS']['h_i']:.3f} m); "
+             f"(h_I: ACTS {ra['h_i']:.3f} m, VACTS {results['VACTS']['h_i']:.3f} m); "
              f"{pc.provenance(vacts)}", fontsize=6.5, color="0.4")
     pc.save(fig, outdir, "corridor")
 
     rows = []
-    ba, bv = results["ACTS"]["best"], results["VACTS"]["best"]
+    bv = results["VACTS"]["best"]
     for k in range(len(ws)):
-        rows.append([float(ws[k]), float(ba[k, 1]), float(ba[k, 2]), float(bv[k, 1]),
-                     float(bv[k, 2]), float(bv[k, 3])])
+        row = [float(ws[k])]
+        for name in acts_names:
+            ba = results[name]["best"]
+            row += [float(ba[k, 1]), float(ba[k, 2])]
+        rows.append(row + [float(bv[k, 1]), float(bv[k, 2]), float(bv[k, 3])])
+    header = ["width_m"]
+    for name in acts_names:
+        tag = name.replace("ACTS", "acts").replace(" l=", "_l").replace(" m", "m")
+        header += [f"{tag}_capacity_margin_N", f"{tag}_inclination_deg"]
     pc.write_table(os.path.join(outdir, "corridor.csv"),
-                   ["width_m", "acts_capacity_margin_N", "acts_inclination_deg",
-                    "vacts_capacity_margin_N", "vacts_inclination_deg", "vacts_length_m"],
+                   header + ["vacts_capacity_margin_N", "vacts_inclination_deg", "vacts_length_m"],
                    rows[::5])
 
 

@@ -6,7 +6,7 @@ For every drum radius and inclination of the sweep, the smallest swept stall tor
 which no cable's upper tension is bounded by its winch (every limit_<i> != winch_torque): above it
 a stronger servo adds nothing. Left: that torque against the inclination, one line per drum
 radius, with the paper's 6 kg.cm servo. Right: the capacity margin against tau_max at one
-inclination (default 40 deg). Writes OUTDIR/servo.{png,svg} and OUTDIR/servo.csv."""
+inclination (default: where the 2 cm drum does best). Writes OUTDIR/servo.{png,svg} and OUTDIR/servo.csv."""
 
 import os
 import sys
@@ -23,7 +23,7 @@ PAPER_SERVO = 0.5886  # 6 kg.cm in N m
 
 def main():
     args = sys.argv[1:]
-    at = 40.0
+    at = None
     if "--inclination" in args:
         k = args.index("--inclination")
         at = float(args[k + 1])
@@ -38,6 +38,12 @@ def main():
     for i in range(m):
         winch_limited |= np.array([s == "winch_torque" for s in table.limits(i)])
     thetas, radii, torques = pc.unique(theta), pc.unique(radius), pc.unique(torque)
+    if at is None:
+        # Default: the inclination where the 2 cm drum (or the nearest) does best with the
+        # strongest swept servo, i.e. where the design would be used.
+        r0 = min(radii, key=lambda r: abs(r - 0.02))
+        sel = np.nonzero(pc.near(radius, r0) & pc.near(torque, torques[-1]))[0]
+        at = float(theta[sel[int(np.argmax(gamma[sel]))]]) if sel.size else thetas[0]
     at = min(thetas, key=lambda t: abs(t - at))
 
     fig, (ax, bx) = pc.plt.subplots(1, 2, figsize=(12.5, 5.0))
@@ -91,7 +97,10 @@ def main():
     ax.set_ylabel("smallest stall torque with no winch limit (N m)")
     ax.set_title("Servo the winch needs (v: below the smallest swept torque)", fontsize=10)
     ax.legend(loc="upper left", fontsize=7)
-    ax.set_ylim(0, max(torques[-1], PAPER_SERVO) * 1.08)
+    # Log scales: the need (of the order t_max r_d) sits far below the paper's servo.
+    ax.set_yscale("log")
+    ax.set_ylim(torques[0] * 0.7, max(torques[-1], PAPER_SERVO) * 1.5)
+    bx.set_xscale("log")
     gg = gamma[pc.near(theta, at)]
     pc.finite_limits(bx, np.concatenate([gg, [0.0]]))
     pc.shade_negative(bx)

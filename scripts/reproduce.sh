@@ -8,7 +8,7 @@
 # Full sweep tables go to build/paper-runs/<study>/ (some are several MB); results/paper/ keeps the
 # figures (PNG + SVG), the small summary tables the plot scripts write, each sweep's results.json
 # (the resolved study, conventions, version, counts, best row, wall time) and the CSV of the sweeps
-# that are small enough to keep in git (< 200 kB).
+# that are small enough to keep in git (< 100 kB).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
@@ -42,7 +42,7 @@ sweep() {  # sweep STUDY_NAME: runs studies/paper/NAME.yaml into $runs/NAME and 
   printf 'reproduce: sweep %-20s %6d rows %7d ms\n' "$name" \
     "$(($(wc -l <"$runs/$name/results.csv") - 1))" "$(($(date +%s%N) / 1000000 - t0))"
   cp "$runs/$name/results.json" "$out/data/$name.json"
-  if [ "$(stat -c %s "$runs/$name/results.csv")" -lt 200000 ]; then
+  if [ "$(stat -c %s "$runs/$name/results.csv")" -lt 100000 ]; then
     cp "$runs/$name/results.csv" "$out/data/$name.csv"
   else
     rm -f "$out/data/$name.csv"
@@ -65,16 +65,28 @@ $py plot_servo.py "../$runs/servo" "../$out"
 $py plot_four_spaces.py "../$out/data/four_spaces.json" "../$out"
 cd ..
 
-# The other engineers' paper studies, when they exist: the experiment (Fig. realtracking,
-# finalexp_l) and the optimal winch placement.
+# The other parts' paper studies, when they exist: the experiment (Figs. realtracking and
+# finalexp_l, simulated) and the optimal winch placement. Their big tables stay in $runs.
 if [ -f studies/paper/experiment.yaml ]; then
-  "$VACTS" simulate studies/paper/experiment.yaml --out "$out/experiment"
-  if ls "$out/experiment"/*.csv >/dev/null 2>&1; then
-    $py scripts/plot_experiment.py "$out/experiment" "$out"
-  fi
+  "$VACTS" simulate studies/paper/experiment.yaml --out "$runs/experiment" >"$runs/experiment.log"
+  tail -n 3 "$runs/experiment.log" | sed 's/^/reproduce: simulate: /'
+  mkdir -p "$out/experiment"
+  cp "$runs/experiment/summary.json" "$out/experiment/summary.json"
+  $py scripts/plot_experiment.py "$runs/experiment" "$out"
 fi
 if [ -f studies/paper/winch_placement.yaml ]; then
-  "$VACTS" optimize studies/paper/winch_placement.yaml --out "$out/winch_placement"
+  # Exit status 1 is "not converged" (the optimum is still written); anything else is a failure.
+  rc=0
+  "$VACTS" optimize studies/paper/winch_placement.yaml --out "$runs/winch_placement" \
+    >"$runs/winch_placement.log" 2>&1 || rc=$?
+  if [ "$rc" -gt 1 ]; then
+    cat "$runs/winch_placement.log" >&2
+    exit 1
+  fi
+  head -n 1 "$runs/winch_placement.log" | sed 's/^/reproduce: /'
+  mkdir -p "$out/winch_placement"
+  cp "$runs/winch_placement.log" "$out/winch_placement/report.txt"
+  cp "$runs/winch_placement/optimum.json" "$out/winch_placement/optimum.json"
 fi
 
 echo "reproduce: done in $(($(date +%s) - start)) s; figures:"

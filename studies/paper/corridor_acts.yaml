@@ -1,5 +1,6 @@
-# ACTS twin of corridor.yaml: no winches, so the cable length is fixed at build time (1.0 m, the
-# experiment's final length). Only the inclination can change in a corridor.
+# ACTS twin of corridor.yaml: no winches, so the cable length is fixed at build time. Three builds
+# (1, 2 and 4 m cables): plot_corridor.py draws each as its own fixed-length ACTS, which can only
+# change its inclination in a corridor.
 vacts: 1
 name: corridor_acts
 system:
@@ -13,4 +14,5 @@ system:
     - {quadrotor: 1, azimuth: 120,  inclination: 50, length: 1.0}
     - {quadrotor: 2, azimuth: -120, inclination: 50, length: 1.0}
 sweep:
+  - {path: "cables[*].length", values: [1.0, 2.0, 4.0]}
   - {path: "cables[*].inclination", values: {from: 0, to: 80, step: 1}}

@@ -25,4 +25,7 @@ system:
 sweep:
   - {path: winch.drum_radius, values: [0.01, 0.015, 0.02, 0.03]}
   - {path: "cables[*].inclination", values: {from: 0, to: 80, step: 5}}
-  - {path: winch.torque_max, values: {from: 0.02, to: 1.0, count: 50}}
+  # 5 mN m steps up to 0.2 N m (the quasi-static need is of the order t_max r_d), then coarser
+  # up to 1 N m, with the paper's 6 kg.cm = 0.5886 N m itself.
+  - path: winch.torque_max
+    values: [0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.035, 0.04, 0.045, 0.05, 0.055, 0.06, 0.065, 0.07, 0.075, 0.08, 0.085, 0.09, 0.095, 0.1, 0.105, 0.11, 0.115, 0.12, 0.125, 0.13, 0.135, 0.14, 0.145, 0.15, 0.155, 0.16, 0.165, 0.17, 0.175, 0.18, 0.185, 0.19, 0.195, 0.2, 0.25, 0.3, 0.4, 0.5, 0.5886, 0.7, 1]
