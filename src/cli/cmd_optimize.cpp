@@ -1,11 +1,59 @@
-// PLACEHOLDER: replaced by the area that implements `vacts optimize`.
+// `vacts optimize STUDY [--out DIR]`: optimal design (docs/optimize.md). Reads the study's
+// `optimize:` section, runs the global search and Ipopt, writes DIR/optimum.json and
+// DIR/history.csv atomically and prints a summary. Exit status: 0 optimal, 1 the solve did not
+// reach a feasible optimum (the best point found is still written), 2 bad input.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
 #include "commands.hpp"
+#include "vacts/optimize/study_section.hpp"
+#include "vacts/study/study.hpp"
+#include "vacts/table/files.hpp"
 
 namespace vacts::cli {
 
+namespace {
+
+struct OptimizeArgs {
+  std::string study;
+  std::string out;
+  bool quiet = false;
+};
+
+int run_optimize(const OptimizeArgs& args) {
+  const study::Study st = study::load(args.study);
+  optimize::DesignSpec spec = optimize::read_spec(st);
+  optimize::DesignModel model = optimize::make_model(st, std::move(spec));
+  const std::filesystem::path dir = args.out.empty() ? std::filesystem::path("results") / st.name
+                                                     : std::filesystem::path(args.out);
+  table::ensure_writable_directory(dir);  // fail before the solve, not after it
+  const optimize::OptimizeResult res = optimize::optimize(model);
+  const nlohmann::json j = optimize::result_json(st, model, res);
+  table::write_file_atomic(dir / "optimum.json", j.dump(2) + "\n");
+  table::write_file_atomic(dir / "history.csv", optimize::history_csv(model, res));
+  if (!args.quiet) {
+    std::cout << optimize::summary_text(model, res);
+    std::cout << "wrote " << (dir / "optimum.json").string() << " and "
+              << (dir / "history.csv").string() << '\n';
+  }
+  return res.status == "optimal" ? 0 : 1;
+}
+
+}  // namespace
+
 void add_optimize(CLI::App& app, Run& run) {
-  auto* cmd = app.add_subcommand("optimize", "(not built yet)");
-  cmd->callback([&run] { run = [] { return 1; }; });
+  auto args = std::make_shared<OptimizeArgs>();
+  auto* cmd = app.add_subcommand(
+      "optimize",
+      "Optimal design: maximise the worst capacity margin over the study's operating set "
+      "(NLopt global search, then Ipopt)");
+  cmd->add_option("study", args->study, "Study file (YAML or JSON) with an optimize: section")
+      ->required();
+  cmd->add_option("--out", args->out, "Output folder (default: results/<study name>)");
+  cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
+  cmd->callback([&run, args] { run = [args] { return run_optimize(*args); }; });
 }
 
 }  // namespace vacts::cli

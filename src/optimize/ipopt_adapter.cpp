@@ -7,6 +7,7 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 #include <exception>
+#include <vector>
 
 #include "vacts/optimize/solver.hpp"
 
@@ -70,14 +71,16 @@ double ipopt_bound(double b) {
 class Adapter final : public Ipopt::TNLP {
  public:
   Adapter(SmoothProblem& p, const Eigen::VectorXd& x0, IpoptResult& out)
-      : p_(p), x0_(x0), out_(out), n_(p.n()), m_(p.m()), x_(n_), g_(m_), grad_(n_), jac_(m_, n_) {}
+      : p_(p), x0_(x0), out_(out), n_(p.n()), m_(p.m()), x_(n_), g_(m_), grad_(n_), jac_(m_, n_) {
+    p_.jacobian_structure(jrow_, jcol_);
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = n_;
     m = m_;
-    nnz_jac_g = n_ * m_;  // dense Jacobian
-    nnz_h_lag = 0;        // limited-memory Hessian: no structure needed
+    nnz_jac_g = static_cast<Index>(jrow_.size());
+    nnz_h_lag = 0;  // limited-memory Hessian: no structure needed
     index_style = C_STYLE;
     return true;
   }
@@ -136,21 +139,21 @@ class Adapter final : public Ipopt::TNLP {
 
   bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* iRow, Index* jCol,
                   Number* values) override {
-    if (values == nullptr) {  // structure: dense, row-major
-      for (Index i = 0; i < m; ++i)
-        for (Index j = 0; j < n; ++j) {
-          iRow[i * n + j] = i;
-          jCol[i * n + j] = j;
-        }
+    (void)m;
+    if (values == nullptr) {  // the structure the problem declared
+      for (std::size_t k = 0; k < jrow_.size(); ++k) {
+        iRow[k] = jrow_[k];
+        jCol[k] = jcol_[k];
+      }
       return true;
     }
     load(n, x);
     if (!guarded([&] { return p_.eval_g(x_, g_, &jac_); })) return false;
-    for (Index i = 0; i < m; ++i)
-      for (Index j = 0; j < n; ++j) {
-        if (!std::isfinite(jac_(i, j))) return false;
-        values[i * n + j] = jac_(i, j);
-      }
+    for (std::size_t k = 0; k < jrow_.size(); ++k) {
+      const double v = jac_(jrow_[k], jcol_[k]);
+      if (!std::isfinite(v)) return false;
+      values[k] = v;
+    }
     return true;
   }
 
@@ -208,6 +211,7 @@ class Adapter final : public Ipopt::TNLP {
   int n_, m_;
   Eigen::VectorXd x_, g_, grad_;
   Eigen::MatrixXd jac_;
+  std::vector<int> jrow_, jcol_;
   bool seen_ = false;
   bool finalized_ = false;
 };

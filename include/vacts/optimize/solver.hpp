@@ -29,6 +29,17 @@ class SmoothProblem {
   virtual bool eval_f(const Eigen::VectorXd& x, double& f, Eigen::VectorXd* grad) = 0;
   /// Constraints g(x) (m) and, when `jac` is not null, the dense m x n Jacobian dg/dx.
   virtual bool eval_g(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd* jac) = 0;
+  /// The entries (row, column) of the Jacobian that may be nonzero, handed to Ipopt as its sparsity
+  /// structure (values are still read from the dense matrix). Default: every entry.
+  virtual void jacobian_structure(std::vector<int>& rows, std::vector<int>& cols) const {
+    rows.clear();
+    cols.clear();
+    for (int i = 0; i < m(); ++i)
+      for (int j = 0; j < n(); ++j) {
+        rows.push_back(i);
+        cols.push_back(j);
+      }
+  }
 };
 
 /// One Ipopt iteration as its intermediate callback reports it.

@@ -1,0 +1,76 @@
+// Speed of `vacts optimize` (docs/optimize.md): the 5-variable winch placement of
+// studies/paper/winch_placement.yaml at one operating point and over the 10-configuration
+// operating set of studies/paper/winch_placement_operating.yaml; Ipopt alone from the initial
+// point, and the whole pipeline (DIRECT-L then Ipopt from the best points); plus one evaluation of
+// the constraint rows with their exact Jacobian.
+#include <benchmark/benchmark.h>
+
+#include "vacts/optimize/design.hpp"
+#include "vacts/optimize/study_section.hpp"
+#include "vacts/study/study.hpp"
+
+namespace {
+
+vacts::optimize::DesignSpec load_spec(const char* file, bool global) {
+  const vacts::study::Study st =
+      vacts::study::load(std::string(VACTS_SOURCE_DIR) + "/studies/paper/" + file);
+  vacts::optimize::DesignSpec spec = vacts::optimize::read_spec(st);
+  if (!global) spec.global.algorithm = vacts::optimize::GlobalAlgorithm::none;
+  return spec;
+}
+
+void run(benchmark::State& state, const char* file, bool global) {
+  vacts::optimize::DesignModel model(load_spec(file, global));
+  int iterations = 0;
+  double margin = 0.0;
+  for (auto _ : state) {
+    const vacts::optimize::OptimizeResult r = vacts::optimize::optimize(model);
+    iterations = 0;
+    for (const auto& s : r.starts)
+      iterations += s.ipopt.iterations;
+    margin = r.margin;
+    benchmark::DoNotOptimize(r.margin);
+  }
+  state.counters["ipopt_iterations"] = iterations;
+  state.counters["gamma_N"] = margin;
+  state.counters["configs"] = model.config_count();
+}
+
+void BM_WinchPlacement_OnePoint_Ipopt(benchmark::State& s) {
+  run(s, "winch_placement.yaml", false);
+}
+void BM_WinchPlacement_OnePoint_Full(benchmark::State& s) {
+  run(s, "winch_placement.yaml", true);
+}
+void BM_WinchPlacement_Operating10_Ipopt(benchmark::State& s) {
+  run(s, "winch_placement_operating.yaml", false);
+}
+void BM_WinchPlacement_Operating10_Full(benchmark::State& s) {
+  run(s, "winch_placement_operating.yaml", true);
+}
+
+void BM_ConstraintJacobian(benchmark::State& state) {
+  vacts::optimize::DesignModel model(load_spec(
+      state.range(0) == 1 ? "winch_placement.yaml" : "winch_placement_operating.yaml", false));
+  Eigen::VectorXd x(model.variable_count());
+  for (int k = 0; k < x.size(); ++k)
+    x[k] = model.spec().variables[k].initial;
+  Eigen::VectorXd g;
+  Eigen::MatrixXd J;
+  for (auto _ : state) {
+    const bool ok = model.constraints(x, 0.0, g, &J);
+    benchmark::DoNotOptimize(ok);
+    benchmark::DoNotOptimize(J.data());
+  }
+  state.counters["rows"] = model.constraint_count();
+}
+
+BENCHMARK(BM_WinchPlacement_OnePoint_Ipopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WinchPlacement_OnePoint_Full)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WinchPlacement_Operating10_Ipopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WinchPlacement_Operating10_Full)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ConstraintJacobian)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
