@@ -27,6 +27,8 @@ def main():
         reader = csv.reader(fh)
         header = next(reader)
         data = np.array([[float(x) for x in row] for row in reader])
+    # At most ~1500 samples per line: the figure cannot show more, and the SVG stays small.
+    data = data[::max(1, len(data) // 1500)]
     col = {name: data[:, k] for k, name in enumerate(header)}
     for need in ("t", "x_p", "xd_p", "l_0", "ld_0"):
         if need not in col:

@@ -96,7 +96,7 @@ def main():
     ax.set_xlabel("common cable inclination theta (deg)")
     ax.set_ylabel("smallest stall torque with no winch limit (N m)")
     ax.set_title("Servo the winch needs (v: below the smallest swept torque)", fontsize=10)
-    ax.legend(loc="upper left", fontsize=7)
+    ax.legend(loc="lower left", fontsize=7)
     # Log scales: the need (of the order t_max r_d) sits far below the paper's servo.
     ax.set_yscale("log")
     ax.set_ylim(torques[0] * 0.7, max(torques[-1], PAPER_SERVO) * 1.5)
