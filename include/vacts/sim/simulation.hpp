@@ -1,0 +1,143 @@
+#pragma once
+// Closed-loop simulation of a VACTS (or ACTS) with a point-mass payload: the plant (quadrotor
+// rigid bodies with clipped propellers, winch drums with inertia and a speed-torque limited
+// motor, unilateral stiff spring-damper cables, the payload), a fixed-step integrator (classic
+// RK4, order 4, or semi-implicit Euler, order 1) and the paper's controller run at its own rates
+// (main loop: measurement, eq:vactscontrollaw1 and eq:vactscontrollaw2; attitude loop: Lee et al.).
+// The `simulate:` section of a study file is described in docs/simulation.md.
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vacts/control/control.hpp"
+#include "vacts/dynamics/dynamics.hpp"
+#include "vacts/kinematics/kinematics.hpp"
+#include "vacts/model/system.hpp"
+
+namespace vacts::study {
+struct Study;
+}
+
+namespace vacts::sim {
+
+using kinematics::Mat3;
+using kinematics::MatrixXd;
+using kinematics::Vec3;
+using kinematics::VectorXd;
+
+enum class Integrator { rk4, euler };
+
+/// The end of one reference segment: at `time` (s) the reference reaches these values, from the
+/// previous waypoint's, along a rest-to-rest quintic. Absent fields hold their previous value.
+struct Waypoint {
+  double time = 0.0;
+  std::optional<Vec3> payload;          ///< x_p (m, F_0)
+  std::optional<VectorXd> lengths;      ///< l (m), m values
+  std::optional<VectorXd> azimuth;      ///< phi (rad), m values
+  std::optional<VectorXd> inclination;  ///< theta (rad), m values
+};
+
+/// Everything `simulate:` sets (SI units; defaults are docs/simulation.md's).
+struct Options {
+  Integrator integrator = Integrator::rk4;
+  double step = 1e-3;               ///< integrator step h (s)
+  double main_rate = 50.0;          ///< main loop (Hz): measurement, thrust law, winch loop
+  double attitude_rate = 200.0;     ///< attitude loop (Hz)
+  double duration = 0.0;            ///< simulated time (s); 0: the last waypoint's time
+  double cutoff = 2.0;              ///< omega of the task error dynamics (rad/s): k_p = w^2
+  double damping = 1.0;             ///< zeta of the task error dynamics: k_d = 2 zeta w
+  double winch_gain = 2.0;          ///< k_c of eq:vactscontrollaw2 (1/s)
+  double speed_fraction = 0.7;      ///< safety fraction of the winch speed range
+  double attitude_cutoff = 25.0;    ///< omega_a of the attitude loop (rad/s)
+  double attitude_damping = 1.0;    ///< zeta_a of the attitude loop
+  bool moment_feedforward = false;  ///< add the expected cable and gravity moments (Lee et al.)
+  double cable_stiffness = 2.0e4;   ///< k (N/m) of the taut cable
+  double cable_damping = 20.0;      ///< c (N s/m) of the taut cable
+  double servo_gain = 0.5;          ///< winch servo speed-loop gain (N m s/rad)
+  double drum_inertia = 2.0e-5;     ///< used when the System's winch.drum_inertia is 0 (kg m^2)
+  double speed_max = 6.5;           ///< used when the System's winch.speed_max is 0 (rad/s)
+  double noise_position = 0.0;      ///< MoCap position noise, standard deviation (m)
+  double noise_velocity = 0.0;      ///< velocity estimate noise, standard deviation (m/s)
+  double latency = 0.0;             ///< measurement latency (s), a multiple of the step
+  unsigned seed = 1;                ///< noise seed
+  int output_every = 10;            ///< one trajectory row every k steps
+  Vec3 start = Vec3::Zero();        ///< initial payload position (m); hover equilibrium
+  std::vector<Waypoint> waypoints;  ///< increasing times
+};
+
+/// Reads and validates `study.simulate` (errors: study::Error with file, line, column, path).
+Options parse_options(const study::Study& study);
+
+/// Run summary (docs/simulation.md): tracking errors sampled at the main-loop rate as a MoCap
+/// would (actual - desired), per payload axis and per cable, in metres.
+struct Summary {
+  Vec3 payload_error_mean = Vec3::Zero(), payload_error_std = Vec3::Zero();
+  Vec3 payload_error_rms = Vec3::Zero(), payload_error_max = Vec3::Zero();
+  VectorXd length_error_mean, length_error_std, length_error_max;  ///< m values
+  VectorXd winch_saturation_time;          ///< time the speed limit was active, per winch (s)
+  double propeller_saturation_time = 0.0;  ///< time any propeller was clipped (s)
+  VectorXd tension_min, tension_max;       ///< over the run, per cable (N)
+  double simulated_time = 0.0;             ///< s
+  double wall_time = 0.0;                  ///< s
+  long steps = 0;
+  bool diverged = false;  ///< a non-finite state or a payload error above 10 m stopped the run
+};
+
+/// One output row (every output_every steps).
+struct Row {
+  double t = 0.0;
+  Vec3 x_p, v_p, x_p_desired;
+  std::vector<Vec3> x_q, v_q;
+  std::vector<Eigen::Vector4d> q_q;             ///< quaternions (w, x, y, z)
+  VectorXd l, l_desired, tension, winch_speed;  ///< l: geometric B-I distance (m); winch rad/s
+  VectorXd thrust;                              ///< f_z per quadrotor (N)
+};
+
+/// Plant and controller of one run.
+class Simulation {
+ public:
+  /// Checks that the system can be simulated (point mass, winch parameters) and places it in
+  /// hover equilibrium at options.start. Throws std::invalid_argument with a reason.
+  Simulation(const model::System& sys, Options options);
+
+  /// Runs to the end; `on_row` receives every output row (may be empty).
+  Summary run(const std::function<void(const Row&)>& on_row);
+
+  // ---- plant (public for tests) ---------------------------------------------------------------
+  /// State: [x_p, v_p, (x_j, v_j, q_j (w,x,y,z), omega_j (F_0)) per quadrotor,
+  /// (l_w, omega_r) per winch]: 6 + 13 n + 2 m. l_w is the unstretched cable length.
+  [[nodiscard]] const VectorXd& state() const { return x_; }
+  VectorXd& mutable_state() { return x_; }
+  /// Time derivative of the plant state with the held inputs (propeller forces, winch speed
+  /// commands); writes the cable tensions (N) into `tension` when non-null.
+  void derivative(const VectorXd& x, VectorXd& dx, VectorXd* tension = nullptr) const;
+  /// Total mechanical energy (J): kinetic (payload, quadrotor bodies about J, drums) plus
+  /// gravitational plus cable strain energy. Conserved by the free plant (no propellers, servo
+  /// gain 0, cable damping 0).
+  [[nodiscard]] double energy(const VectorXd& x) const;
+  /// Advances the plant alone by one step h with the held inputs; writes the tensions at the start
+  /// of the step (N) into `tension` when non-null.
+  void step_plant(VectorXd* tension = nullptr);
+  /// Held inputs.
+  std::vector<Eigen::Vector4d>& propellers() { return f_p_; }
+  VectorXd& winch_speed_command() { return omega_cmd_; }
+  [[nodiscard]] const dynamics::Model& model() const { return dyn_; }
+  [[nodiscard]] const Options& options() const { return opt_; }
+  /// Hover propeller forces per quadrotor at the initial equilibrium (N).
+  [[nodiscard]] const std::vector<Eigen::Vector4d>& hover_propellers() const { return hover_fp_; }
+
+ private:
+  model::System sys_;
+  Options opt_;
+  dynamics::Model dyn_;
+  int n_ = 0, m_ = 0;
+  VectorXd x_, k1_, k2_, k3_, k4_, tmp_;
+  std::vector<Eigen::Vector4d> f_p_, hover_fp_;
+  VectorXd omega_cmd_;
+  VectorXd l_start_;  // initial cable lengths (reference start)
+};
+
+}  // namespace vacts::sim

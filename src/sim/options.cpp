@@ -1,0 +1,107 @@
+// The `simulate:` section of a study file (docs/simulation.md), read with the validating reader.
+#include <cmath>
+#include <numbers>
+
+#include "vacts/sim/simulation.hpp"
+#include "vacts/study/reader.hpp"
+
+namespace vacts::sim {
+namespace {
+
+using study::Range;
+using study::Reader;
+
+// A loop rate must give a whole number of integrator steps per period.
+void check_rate(const Reader& r, std::string_view key, double rate, double step) {
+  const double k = 1.0 / (rate * step);
+  if (!(std::abs(k - std::round(k)) <= 1e-6 * k && std::round(k) >= 1.0))
+    r.fail(key, "expected a rate whose period is a whole number of steps (step " +
+                    std::to_string(step) + " s), found " + std::to_string(rate) + " Hz");
+}
+
+}  // namespace
+
+Options parse_options(const study::Study& st) {
+  Options o;
+  const Reader r(st.simulate, "simulate", st.file);
+  r.expect_map();
+  o.integrator = r.choice("integrator", {"rk4", "euler"}, "rk4") == "rk4" ? Integrator::rk4
+                                                                          : Integrator::euler;
+  o.step = r.number("step", o.step, Range::closed(1e-6, 0.1));
+  o.duration = r.number("duration", 0.0, Range::closed(0.0, 1e5));
+  {
+    const Reader rates = r.map("rates");
+    o.main_rate = rates.number("main", o.main_rate, Range::positive());
+    o.attitude_rate = rates.number("attitude", o.attitude_rate, Range::positive());
+    check_rate(rates, "main", o.main_rate, o.step);
+    check_rate(rates, "attitude", o.attitude_rate, o.step);
+    rates.finish();
+  }
+  {
+    const Reader c = r.map("control");
+    o.cutoff = c.number("cutoff", o.cutoff, Range::positive());
+    o.damping = c.number("damping", o.damping, Range::positive());
+    o.winch_gain = c.number("winch_gain", o.winch_gain, Range::non_negative());
+    o.speed_fraction = c.number("speed_fraction", o.speed_fraction, Range{0.0, 1.0, true, false});
+    o.attitude_cutoff = c.number("attitude_cutoff", o.attitude_cutoff, Range::positive());
+    o.attitude_damping = c.number("attitude_damping", o.attitude_damping, Range::positive());
+    o.moment_feedforward = c.boolean("moment_feedforward", o.moment_feedforward);
+    c.finish();
+  }
+  {
+    const Reader p = r.map("plant");
+    o.cable_stiffness = p.number("cable_stiffness", o.cable_stiffness, Range::positive());
+    o.cable_damping = p.number("cable_damping", o.cable_damping, Range::non_negative());
+    o.servo_gain = p.number("servo_gain", o.servo_gain, Range::non_negative());
+    o.drum_inertia = p.number("drum_inertia", o.drum_inertia, Range::positive());
+    o.speed_max = p.number("speed_max", o.speed_max, Range::positive());
+    p.finish();
+  }
+  {
+    const Reader m = r.map("measurement");
+    o.noise_position = m.number("noise_position", 0.0, Range::non_negative());
+    o.noise_velocity = m.number("noise_velocity", 0.0, Range::non_negative());
+    o.latency = m.number("latency", 0.0, Range::closed(0.0, 1.0));
+    const double k = o.latency / o.step;
+    if (!(std::abs(k - std::round(k)) <= 1e-6 * std::max(1.0, k)))
+      m.fail("latency", "expected a multiple of the step " + std::to_string(o.step) + " s, found " +
+                            std::to_string(o.latency));
+    o.seed = static_cast<unsigned>(m.integer("seed", 1, 0, 4294967295LL));
+    m.finish();
+  }
+  {
+    const Reader out = r.map("output");
+    o.output_every = static_cast<int>(out.integer("every", 10, 1, 1000000));
+    out.finish();
+  }
+  o.start = r.vec3("start", st.system.payload.position);
+  const int m = st.system.m();
+  const double deg = std::numbers::pi / 180.0;
+  double prev = 0.0;
+  for (const Reader& w : r.list("waypoints")) {
+    Waypoint wp;
+    wp.time = w.number("time", Range::above(prev));
+    prev = wp.time;
+    if (w.has("payload")) wp.payload = w.vec3("payload");
+    auto per_cable = [&](std::string_view key, const Range& range, double scale,
+                         std::optional<VectorXd>& out) {
+      if (!w.has(key)) return;
+      const std::vector<double> v =
+          w.numbers(key, range, static_cast<size_t>(m), static_cast<size_t>(m));
+      out = VectorXd(m);
+      for (int i = 0; i < m; ++i)
+        (*out)[i] = v[static_cast<size_t>(i)] * scale;
+    };
+    per_cable("lengths", Range::positive(), 1.0, wp.lengths);
+    per_cable("azimuth", Range::closed(-360.0, 360.0), deg, wp.azimuth);
+    per_cable("inclination", Range{0.0, 180.0, true, true}, deg, wp.inclination);
+    w.finish();
+    o.waypoints.push_back(wp);
+  }
+  r.finish();
+  if (!(o.duration > 0.0) && o.waypoints.empty())
+    r.fail("expected `duration` > 0 or at least one waypoint");
+  return o;
+}
+
+}  // namespace vacts::sim
