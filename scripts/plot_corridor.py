@@ -63,10 +63,12 @@ def geometry(table):
     arm = float(quad["arm_length"]) if quad else 0.0
     winch = system.get("winch")
     if isinstance(winch, dict) and winch:
-        mount = winch.get("mount") or {}
-        off = np.asarray(mount.get("offset", [0, 0, 0]), float)
-        h_i = math.hypot(off[0], off[1]) + float(winch.get("axial_offset", 0.0)) + float(
-            winch.get("drum_radius", 0.0))
+        # The resolved study holds each cable's own mount (cables[i].mount); fall back to the
+        # winch's. The largest horizontal offset over the cables bounds them all.
+        mounts = [c.get("mount") for c in system["cables"] if isinstance(c.get("mount"), dict)]
+        mounts = mounts or [winch.get("mount") or {}]
+        h_off = max(math.hypot(*np.asarray(mt.get("offset", [0, 0, 0]), float)[:2]) for mt in mounts)
+        h_i = h_off + float(winch.get("axial_offset", 0.0)) + float(winch.get("drum_radius", 0.0))
     else:
         att = np.asarray(system.get("attach", [0, 0, 0]) or [0, 0, 0], float)
         h_i = math.hypot(att[0], att[1])
