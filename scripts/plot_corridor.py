@@ -184,6 +184,8 @@ def main():
     bv = results["VACTS"]["best"]
     cx.plot(bv[:, 0], bv[:, 3], "--", color=pc.COLORS[1], lw=1.2, label="VACTS: cable length")
     cx.set_ylabel("VACTS cable length l (m)")
+    vl = results["VACTS"]["lengths"]
+    cx.set_ylim(vl[0] - 0.05 * (vl[-1] - vl[0] + 1), vl[-1] + 0.05 * (vl[-1] - vl[0] + 1))
     cx.grid(False)
     allg = np.concatenate([results[n]["best"][:, 1] for n in results] + [[0.0]])
     pc.finite_limits(ax, allg)
