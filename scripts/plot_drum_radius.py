@@ -109,7 +109,7 @@ def main():
                bbox_to_anchor=(0.5, -0.02 - 0.035 * (len(labels) // 4)))
     fig.suptitle("Capacity margin against drum radius for several winch mounts "
                  "(coincident point 2 cm along the drum axis; x = status != ok)", fontsize=11)
-    fig.text(0.01, 0.005, pc.provenance(table), fontsize=7, color="0.4")
+    fig.text(0.99, 0.995, pc.provenance(table), fontsize=7, color="0.4", ha="right", va="top")
     pc.save(fig, outdir, "drum_radius")
     pc.write_table(os.path.join(outdir, "drum_radius.csv"),
                    ["offset_x_m", "offset_y_m", "offset_z_m", "rot_z_deg", "drum_radius_m",
