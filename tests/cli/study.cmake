@@ -46,29 +46,40 @@ set(_study_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(_study_script ${CMAKE_CURRENT_LIST_FILE})
 
 # Every bad study of the table: status 2 and its one-line message.
-file(STRINGS ${_study_data}/bad/expected.tsv _study_rows)
+# Rows become a CMake list, where ';' separates and '[' ... ']' groups: mask them first.
+file(READ ${_study_data}/bad/expected.tsv _study_tsv)
+string(REPLACE ";" "<SEMI>" _study_tsv "${_study_tsv}")
+string(REPLACE "[" "<LB>" _study_tsv "${_study_tsv}")
+string(REPLACE "]" "<RB>" _study_tsv "${_study_tsv}")
+string(REPLACE "\n" ";" _study_rows "${_study_tsv}")
 foreach(_row IN LISTS _study_rows)
+  if(_row STREQUAL "")
+    continue()
+  endif()
   if(_row MATCHES "^#")
     continue()
   endif()
-  string(REPLACE "\t" ";" _cells "${_row}")
-  list(LENGTH _cells _n)
-  list(GET _cells 0 _file)
-  list(GET _cells 1 _line)
-  list(GET _cells 2 _col)
-  set(_path "")
-  set(_frag "")
-  if(_n GREATER 3)
-    list(GET _cells 3 _path)
+  # file, line, column, path, message fragment
+  if(NOT _row MATCHES "^([^\t]+)\t([0-9]+)\t([0-9]+)\t([^\t]*)\t?(.*)$")
+    message(FATAL_ERROR "tests/data/bad/expected.tsv: bad row [${_row}]")
   endif()
-  if(_n GREATER 4)
-    list(GET _cells 4 _frag)
+  set(_file "${CMAKE_MATCH_1}")
+  set(_line "${CMAKE_MATCH_2}")
+  set(_col "${CMAKE_MATCH_3}")
+  set(_path "${CMAKE_MATCH_4}")
+  set(_frag "${CMAKE_MATCH_5}")
+  # A ';' would split the test's command line: keep the part of the message before it.
+  string(FIND "${_frag}" "<SEMI>" _semi)
+  if(_semi GREATER -1)
+    string(SUBSTRING "${_frag}" 0 ${_semi} _frag)
   endif()
-  # A `;` in the message would split the CMake list: keep the part before it (still specific).
-  string(REGEX REPLACE "\\[|\\]" "" _frag_plain "${_frag}")
+  foreach(_v _path _frag)
+    string(REPLACE "<LB>" "[" ${_v} "${${_v}}")
+    string(REPLACE "<RB>" "]" ${_v} "${${_v}}")
+  endforeach()
   add_test(NAME cli.check.bad.${_file}
            COMMAND ${CMAKE_COMMAND} -DVACTS=$<TARGET_FILE:vacts> -DSTUDY=${_study_data}/bad/${_file}
-                   -DLINE=${_line} -DCOLUMN=${_col} -DPATH=${_path} -DFRAGMENT=${_frag_plain}
+                   "-DLINE=${_line}" "-DCOLUMN=${_col}" "-DPATH=${_path}" "-DFRAGMENT=${_frag}"
                    -P ${_study_script})
 endforeach()
 
