@@ -1,7 +1,7 @@
 # Winch placement over an operating set (docs/optimize.md): the paper's VACTS case study
 # (model.md section 7) with the five placement parameters of every winch free (mount offset x, y,
 # z in F_j, rotation about z_j, drum radius), and the design must serve 10 configurations:
-# payload 0.6..1.4 kg x cable inclination 40 or 55 deg. The objective is the worst capacity
+# payload 0.5..1.3 kg x cable inclination 40 or 50 deg. The objective is the worst capacity
 # margin over the 10; every quadrotor must stay within 0.85 m of the payload horizontally and
 # every cable must keep a tension_max of at least 4 N. Used by benchmarks/optimize_bench.cpp.
 vacts: 1
@@ -32,8 +32,8 @@ optimize:
     - {path: winch.mount.rot_z, lower: -90, upper: 90}              # deg
     - {path: winch.drum_radius, lower: 0.005, upper: 0.04}          # m
   operating:                      # Cartesian product, first axis slowest: 5 x 2 = 10
-    - {path: payload.mass, values: {from: 0.6, to: 1.4, count: 5}}
-    - {path: "cables[*].inclination", values: [40, 55]}
+    - {path: payload.mass, values: [0.5, 0.7, 0.9, 1.1, 1.3]}
+    - {path: "cables[*].inclination", values: [40, 50]}
   constraints:
     footprint_radius: 0.85          # m: every quadrotor within 0.85 m of the payload, horizontally
     bounds:

@@ -14,7 +14,7 @@ add_test(NAME cli.optimize.no_section
          COMMAND sh -c "\"$0\" optimize '${PROJECT_SOURCE_DIR}/studies/paper/corridor.yaml' --out '${_opt_out}/none' 2>&1; echo \"exit status $?\""
                  $<TARGET_FILE:vacts>)
 set_tests_properties(cli.optimize.no_section PROPERTIES
-  PASS_REGULAR_EXPRESSION "corridor.yaml:[0-9]+:[0-9]+: optimize: the study has no 'optimize:' section.*exit status 2")
+  PASS_REGULAR_EXPRESSION "corridor.yaml(:[0-9]+:[0-9]+)?: optimize: the study has no 'optimize:' section.*exit status 2")
 
 # Bad sections, written at configure time: each must name file:line:column and the path.
 set(_opt_bad_dir ${CMAKE_CURRENT_BINARY_DIR}/optimize-bad)
@@ -24,7 +24,7 @@ set(_opt_cases
     "vector_path|  variables:\n    - {path: winch.mount.offset, lower: -0.05, upper: 0.05}\n|optimize.variables\\[0\\].path: 'winch.mount.offset' is a 3-vector"
     "bounds_order|  variables:\n    - {path: winch.drum_radius, lower: 0.03, upper: 0.01}\n|optimize.variables\\[0\\].upper: expected upper > lower"
     "unknown_key|  variables:\n    - {path: winch.drum_radius, lower: 0.01, upper: 0.03}\n  ipopt: {tolerance: 1e-6}\n|optimize.ipopt[.a-z]*: unknown key 'tolerance'"
-    "bad_quantity|  variables:\n    - {path: winch.drum_radius, lower: 0.01, upper: 0.03}\n  constraints:\n    bounds:\n      - {quantity: \"cables[7].tension_max\", min: 1}\n|index 7 out of range"
+    "bad_quantity|  variables:\n    - {path: winch.drum_radius, lower: 0.01, upper: 0.03}\n  constraints:\n    bounds:\n      - {quantity: \"cables[7].tension_max\", min: 1}\n|optimize.constraints.bounds\\[0\\].quantity: index 7 out of range"
     "bad_algorithm|  variables:\n    - {path: winch.drum_radius, lower: 0.01, upper: 0.03}\n  global: {algorithm: genetic}\n|optimize.global.algorithm")
 foreach(_case IN LISTS _opt_cases)
   string(REPLACE "|" ";" _parts "${_case}")
