@@ -1,0 +1,124 @@
+#pragma once
+// The result table of a sweep (model.md section 9): CSV columns and rows, per-status counts, the
+// best row, the checkpoint of an unfinished table, and the results.json metadata.
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vacts/table/text.hpp"
+#include "vacts/wrench/analysis.hpp"
+
+namespace vacts::table {
+
+/// The shape of a table: axis column names (vector axes already split into path[k]) and the
+/// numbers of cables m and quadrotors n of the swept system (which the sweep never changes).
+struct Columns {
+  std::vector<std::string> axes;
+  int cables = 0;
+  int quadrotors = 0;
+};
+
+/// The header line (with its '\n'): index, axes..., status, capacity_margin, per cable i
+/// tension_min_i, tension_max_i, limit_i, per quadrotor j thrust_max_j, manipulability.
+std::string csv_header(const Columns& columns);
+
+/// Number of fields in a row.
+std::size_t field_count(const Columns& columns);
+
+enum class RowStatus : std::uint8_t { ok, infeasible, error };
+
+/// The CSV text of a row status (`error` rows add ": <message>").
+const char* to_string(RowStatus s);
+
+/// The CSV word of a tension limit: `propeller`, `winch_torque`, `cap`; empty for none.
+std::string_view limit_word(wrench::Limit l);
+
+/// Appends one row with its '\n'. `axis_values` holds columns.axes.size() numbers (file units).
+/// For RowStatus::error only index, axes and `error: <message>` are written (every result field
+/// empty); otherwise the numbers of `analysis` (NaN -> empty) and `manipulability`. Line breaks in
+/// `message` become spaces so that one row is always one line (merge and resume count lines).
+void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
+                const double* axis_values, RowStatus status, std::string_view message,
+                const wrench::Analysis* analysis, double manipulability);
+
+/// Rows per status.
+struct StatusCounts {
+  std::uint64_t ok = 0;
+  std::uint64_t infeasible = 0;
+  std::uint64_t error = 0;
+  void add(RowStatus s) {
+    if (s == RowStatus::ok)
+      ++ok;
+    else if (s == RowStatus::infeasible)
+      ++infeasible;
+    else
+      ++error;
+  }
+  void add(const StatusCounts& o) {
+    ok += o.ok;
+    infeasible += o.infeasible;
+    error += o.error;
+  }
+  [[nodiscard]] std::uint64_t total() const { return ok + infeasible + error; }
+  bool operator==(const StatusCounts&) const = default;
+};
+
+/// The row of largest capacity margin among `ok` rows; ties go to the lowest index, so merging
+/// partial results in any grouping gives the same row.
+struct BestRow {
+  bool found = false;
+  std::uint64_t index = 0;
+  double capacity_margin = -std::numeric_limits<double>::infinity();
+  void offer(std::uint64_t i, double margin) {
+    if (!found || margin > capacity_margin || (margin == capacity_margin && i < index)) {
+      found = true;
+      index = i;
+      capacity_margin = margin;
+    }
+  }
+  void offer(const BestRow& o) {
+    if (o.found) offer(o.index, o.capacity_margin);
+  }
+};
+
+/// Which contiguous block of the study's rows a table holds (global indices [row_begin, row_end)).
+struct ShardInfo {
+  std::uint64_t index = 0;
+  std::uint64_t count = 1;
+  std::uint64_t row_begin = 0;
+  std::uint64_t row_end = 0;
+};
+
+/// What a checkpoint records: enough to continue a killed sweep and to refuse one that does not
+/// match (model.md section 9; docs/sweep.md "Resume protocol").
+struct Checkpoint {
+  std::string study_sha256;
+  std::string version;        ///< VACTS_VERSION that wrote the rows
+  std::string header_sha256;  ///< of the CSV header line: same columns
+  ShardInfo shard;
+  std::uint64_t rows_done = 0;  ///< rows complete after row_begin, all in the first `bytes`
+  std::uint64_t bytes = 0;      ///< flushed size of the partial table
+  StatusCounts counts;
+  BestRow best;
+  double elapsed_s = 0.0;  ///< wall time spent so far (all runs)
+};
+
+nlohmann::json to_json(const Checkpoint& c);
+/// Throws std::runtime_error naming the missing or wrong field.
+Checkpoint checkpoint_from_json(const nlohmann::json& j);
+
+/// SHA-256 of bytes, lowercase hex.
+std::string sha256_hex(std::string_view bytes);
+
+/// A double in a JSON document: the shortest round-trip text for a finite number, the string
+/// "-inf"/"inf" for infinities, null for NaN (JSON has no infinities).
+nlohmann::json json_number(double v);
+/// Inverse of json_number; throws std::runtime_error for anything else.
+double from_json_number(const nlohmann::json& j);
+
+}  // namespace vacts::table

@@ -1,0 +1,70 @@
+#pragma once
+// Cheap CSV text: shortest round-trip numbers (std::to_chars), RFC 4180 fields, and a growable
+// byte buffer written through a raw cursor (model.md section 9: "numbers are written so that they
+// read back to the same double"). No iostreams and no per-field allocation: a sweep formats
+// millions of rows per second into per-chunk buffers.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+
+namespace vacts::table {
+
+/// Longest text `put_double` can produce ("-2.2250738585072014e-308" is 24 characters).
+inline constexpr std::size_t kMaxDoubleChars = 32;
+/// Longest text `put_uint` can produce (UINT64_MAX has 20 digits).
+inline constexpr std::size_t kMaxUintChars = 20;
+
+/// Writes `v` at `p` in the shortest form that reads back to the same double (std::to_chars),
+/// `-inf` / `inf` for infinities, and nothing for NaN (an empty CSV field). `p` must have
+/// kMaxDoubleChars bytes of room. Returns the end of what was written.
+char* put_double(char* p, double v);
+
+/// Writes the decimal digits of `v` at `p` (kMaxUintChars bytes of room); returns the end.
+char* put_uint(char* p, std::uint64_t v);
+
+/// Whether a CSV field must be quoted (RFC 4180: it holds a comma, a double quote, CR or LF).
+bool needs_quotes(std::string_view field);
+
+/// Upper bound on the bytes `put_field` writes for `field`.
+inline std::size_t field_bound(std::string_view field) {
+  return 2 * field.size() + 2;
+}
+
+/// Writes `field` at `p`, quoted with inner quotes doubled when `needs_quotes`; returns the end.
+char* put_field(char* p, std::string_view field);
+
+/// Parses a field written by put_double: empty -> NaN, `inf` / `-inf`, or a number read with
+/// std::from_chars. Returns false when the text is not a complete number.
+bool parse_double(std::string_view text, double& value);
+
+/// A growable byte buffer filled through a cursor: `room(n)` guarantees n writable bytes at the
+/// end and returns a pointer to them; `commit(end)` records what was written. Capacity is kept
+/// across `clear()`, so a reused buffer stops allocating after its first chunk.
+class TextBuffer {
+ public:
+  TextBuffer() = default;
+  TextBuffer(TextBuffer&&) noexcept = default;
+  TextBuffer& operator=(TextBuffer&&) noexcept = default;
+
+  char* room(std::size_t n) {
+    if (capacity_ - size_ < n) grow(n);
+    return data_.get() + size_;
+  }
+  void commit(const char* end) { size_ = static_cast<std::size_t>(end - data_.get()); }
+  void append(std::string_view s);
+  void clear() { size_ = 0; }
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] std::size_t capacity() const { return capacity_; }
+  [[nodiscard]] std::string_view view() const { return {data_.get(), size_}; }
+
+ private:
+  void grow(std::size_t n);
+  std::unique_ptr<char[]> data_;
+  std::size_t size_ = 0;
+  std::size_t capacity_ = 0;
+};
+
+}  // namespace vacts::table

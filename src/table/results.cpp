@@ -1,0 +1,244 @@
+#include "vacts/table/results.hpp"
+
+#include <openssl/evp.h>
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace vacts::table {
+
+std::string csv_header(const Columns& columns) {
+  std::string h = "index";
+  for (const std::string& a : columns.axes) {
+    h += ',';
+    if (needs_quotes(a)) {
+      std::string q(field_bound(a), '\0');
+      q.resize(static_cast<std::size_t>(put_field(q.data(), a) - q.data()));
+      h += q;
+    } else {
+      h += a;
+    }
+  }
+  h += ",status,capacity_margin";
+  for (int i = 0; i < columns.cables; ++i) {
+    const std::string s = std::to_string(i);
+    h += ",tension_min_" + s + ",tension_max_" + s + ",limit_" + s;
+  }
+  for (int j = 0; j < columns.quadrotors; ++j)
+    h += ",thrust_max_" + std::to_string(j);
+  h += ",manipulability\n";
+  return h;
+}
+
+std::size_t field_count(const Columns& columns) {
+  return 1 + columns.axes.size() + 2 + 3 * static_cast<std::size_t>(columns.cables) +
+         static_cast<std::size_t>(columns.quadrotors) + 1;
+}
+
+const char* to_string(RowStatus s) {
+  switch (s) {
+    case RowStatus::ok:
+      return "ok";
+    case RowStatus::infeasible:
+      return "infeasible";
+    case RowStatus::error:
+      return "error";
+  }
+  return "error";
+}
+
+std::string_view limit_word(wrench::Limit l) {
+  switch (l) {
+    case wrench::Limit::propeller:
+      return "propeller";
+    case wrench::Limit::winch_torque:
+      return "winch_torque";
+    case wrench::Limit::cap:
+      return "cap";
+    case wrench::Limit::none:
+      break;
+  }
+  return {};
+}
+
+namespace {
+
+char* put_error_status(char* p, std::string_view message) {
+  // "error: <message>" as one field; line breaks become spaces (one row = one line).
+  std::string_view prefix = "error: ";
+  bool quote = false;
+  for (char c : message)
+    if (c == ',' || c == '"' || c == '\r' || c == '\n') quote = true;
+  if (quote) *p++ = '"';
+  for (char c : prefix)
+    *p++ = c;
+  for (char c : message) {
+    if (c == '\r' || c == '\n') c = ' ';
+    if (c == '"') *p++ = '"';
+    *p++ = c;
+  }
+  if (quote) *p++ = '"';
+  return p;
+}
+
+}  // namespace
+
+void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
+                const double* axis_values, RowStatus status, std::string_view message,
+                const wrench::Analysis* analysis, double manipulability) {
+  const std::size_t nf = field_count(columns);
+  // Every field is at most kMaxDoubleChars (limit words are shorter), plus separators.
+  const std::size_t bound = nf * (kMaxDoubleChars + 1) + 2 * message.size() + 16;
+  char* p = out.room(bound);
+  p = put_uint(p, index);
+  for (std::size_t k = 0; k < columns.axes.size(); ++k) {
+    *p++ = ',';
+    p = put_double(p, axis_values[k]);
+  }
+  *p++ = ',';
+  const std::size_t rest = 1 + 3 * static_cast<std::size_t>(columns.cables) +
+                           static_cast<std::size_t>(columns.quadrotors) + 1;
+  if (status == RowStatus::error || analysis == nullptr) {
+    p = put_error_status(p, message);
+    for (std::size_t k = 0; k < rest; ++k)
+      *p++ = ',';
+    *p++ = '\n';
+    out.commit(p);
+    return;
+  }
+  const wrench::Analysis& a = *analysis;
+  if (status == RowStatus::ok) {
+    std::memcpy(p, "ok", 2);
+    p += 2;
+  } else {
+    std::memcpy(p, "infeasible", 10);
+    p += 10;
+  }
+  *p++ = ',';
+  p = put_double(p, a.capacity_margin);
+  for (int i = 0; i < columns.cables; ++i) {
+    *p++ = ',';
+    if (static_cast<std::size_t>(i) < a.cables.size()) {
+      const wrench::CableResult& c = a.cables[static_cast<std::size_t>(i)];
+      p = put_double(p, c.tension_min);
+      *p++ = ',';
+      p = put_double(p, c.tension_max);
+      *p++ = ',';
+      const std::string_view w = limit_word(c.limit);
+      std::memcpy(p, w.data(), w.size());
+      p += w.size();
+    } else {
+      *p++ = ',';
+      *p++ = ',';
+    }
+  }
+  for (int j = 0; j < columns.quadrotors; ++j) {
+    *p++ = ',';
+    if (static_cast<std::size_t>(j) < a.quadrotors.size())
+      p = put_double(p, a.quadrotors[static_cast<std::size_t>(j)].thrust_max);
+  }
+  *p++ = ',';
+  p = put_double(p, manipulability);
+  *p++ = '\n';
+  out.commit(p);
+}
+
+nlohmann::json json_number(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
+  return v;  // nlohmann::json prints doubles in shortest round-trip form
+}
+
+double from_json_number(const nlohmann::json& j) {
+  if (j.is_null()) return std::nan("");
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    if (s == "inf") return std::numeric_limits<double>::infinity();
+    if (s == "-inf") return -std::numeric_limits<double>::infinity();
+  }
+  throw std::runtime_error("expected a number, \"inf\", \"-inf\" or null, got " + j.dump());
+}
+
+nlohmann::json to_json(const Checkpoint& c) {
+  nlohmann::json best = nullptr;
+  if (c.best.found)
+    best = {{"index", c.best.index}, {"capacity_margin", json_number(c.best.capacity_margin)}};
+  return {{"vacts_checkpoint", 1},
+          {"study_sha256", c.study_sha256},
+          {"version", c.version},
+          {"header_sha256", c.header_sha256},
+          {"shard",
+           {{"index", c.shard.index},
+            {"count", c.shard.count},
+            {"row_begin", c.shard.row_begin},
+            {"row_end", c.shard.row_end}}},
+          {"rows_done", c.rows_done},
+          {"bytes", c.bytes},
+          {"counts",
+           {{"ok", c.counts.ok}, {"infeasible", c.counts.infeasible}, {"error", c.counts.error}}},
+          {"best", best},
+          {"elapsed_s", c.elapsed_s}};
+}
+
+namespace {
+const nlohmann::json& field(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key))
+    throw std::runtime_error(std::string("missing field '") + key + "'");
+  return j.at(key);
+}
+std::uint64_t get_u64(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = field(j, key);
+  if (!v.is_number_unsigned())
+    throw std::runtime_error(std::string("field '") + key + "' is not a non-negative integer");
+  return v.get<std::uint64_t>();
+}
+std::string get_str(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = field(j, key);
+  if (!v.is_string()) throw std::runtime_error(std::string("field '") + key + "' is not a string");
+  return v.get<std::string>();
+}
+}  // namespace
+
+Checkpoint checkpoint_from_json(const nlohmann::json& j) {
+  if (get_u64(j, "vacts_checkpoint") != 1)
+    throw std::runtime_error("unknown checkpoint version " + field(j, "vacts_checkpoint").dump());
+  Checkpoint c;
+  c.study_sha256 = get_str(j, "study_sha256");
+  c.version = get_str(j, "version");
+  c.header_sha256 = get_str(j, "header_sha256");
+  const nlohmann::json& s = field(j, "shard");
+  c.shard = {get_u64(s, "index"), get_u64(s, "count"), get_u64(s, "row_begin"),
+             get_u64(s, "row_end")};
+  c.rows_done = get_u64(j, "rows_done");
+  c.bytes = get_u64(j, "bytes");
+  const nlohmann::json& k = field(j, "counts");
+  c.counts = {get_u64(k, "ok"), get_u64(k, "infeasible"), get_u64(k, "error")};
+  const nlohmann::json& b = field(j, "best");
+  if (!b.is_null()) {
+    c.best.found = true;
+    c.best.index = get_u64(b, "index");
+    c.best.capacity_margin = from_json_number(field(b, "capacity_margin"));
+  }
+  const nlohmann::json& e = field(j, "elapsed_s");
+  if (!e.is_number()) throw std::runtime_error("field 'elapsed_s' is not a number");
+  c.elapsed_s = e.get<double>();
+  return c;
+}
+
+std::string sha256_hex(std::string_view bytes) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("SHA-256 failed");
+  static const char* hex = "0123456789abcdef";
+  std::string out(2 * len, '0');
+  for (unsigned int i = 0; i < len; ++i) {
+    out[2 * i] = hex[md[i] >> 4];
+    out[2 * i + 1] = hex[md[i] & 15];
+  }
+  return out;
+}
+
+}  // namespace vacts::table

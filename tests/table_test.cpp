@@ -1,0 +1,372 @@
+// Table area: CSV number formatting, RFC 4180 fields, row layout, checkpoints, durable files and
+// `merge` of shard tables (model.md section 9). Independent of the analysis: rows are built from
+// hand-made Analysis values.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include "support/finite_difference.hpp"
+#include "vacts/table/files.hpp"
+#include "vacts/table/merge.hpp"
+#include "vacts/table/results.hpp"
+#include "vacts/table/text.hpp"
+
+namespace fs = std::filesystem;
+using namespace vacts::table;
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[kMaxDoubleChars];
+  return std::string(buf, put_double(buf, v));
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("vacts_table_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write_text(const fs::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary);
+  f << s;
+}
+
+std::string slurp(const fs::path& p) {
+  return read_file(p);
+}
+
+}  // namespace
+
+TEST(Text, SpecialValues) {
+  EXPECT_EQ(fmt(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(fmt(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(fmt(std::nan("")), "");  // NaN is never written
+  EXPECT_EQ(fmt(0.0), "0");
+  EXPECT_EQ(fmt(-0.0), "-0");
+  EXPECT_EQ(fmt(0.1), "0.1");
+  EXPECT_EQ(fmt(1e-300), "1e-300");
+  EXPECT_EQ(fmt(2.5), "2.5");
+  char buf[kMaxUintChars];
+  EXPECT_EQ(std::string(buf, put_uint(buf, 18446744073709551615ull)), "18446744073709551615");
+  EXPECT_EQ(std::string(buf, put_uint(buf, 0)), "0");
+}
+
+TEST(Text, NumbersReadBackToTheSameDouble) {
+  // Random bit patterns cover every exponent and subnormals; the check is exact (==), because
+  // model.md section 9 asks for round-trip numbers, not approximations.
+  const unsigned seed = vacts::testing::test_seed(20261214u);
+  std::cout << "seed " << seed << '\n';
+  std::mt19937_64 rng(seed);
+  int checked = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (std::isnan(v)) continue;
+    const std::string s = fmt(v);
+    ASSERT_LE(s.size(), kMaxDoubleChars);
+    double back = 0;
+    ASSERT_TRUE(parse_double(s, back)) << s;
+    ASSERT_EQ(std::memcmp(&back, &v, sizeof v), 0) << s;
+    // Shortest: dropping the last significant digit must not round-trip in general, but the
+    // text must never be longer than the 17 significant digits of %.17g.
+    char g[64];
+    std::snprintf(g, sizeof g, "%.17g", v);
+    ASSERT_LE(s.size(), std::strlen(g) + 1) << s << " vs " << g;
+    ++checked;
+  }
+  EXPECT_GT(checked, 199000);
+  double v = 0;
+  EXPECT_TRUE(parse_double("", v) && std::isnan(v));
+  EXPECT_TRUE(parse_double("-inf", v) && v == -std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(parse_double("1.5x", v));
+  EXPECT_FALSE(parse_double("abc", v));
+}
+
+TEST(Text, Rfc4180Fields) {
+  char buf[128];
+  const auto field = [&](std::string_view s) { return std::string(buf, put_field(buf, s)); };
+  EXPECT_EQ(field("plain"), "plain");
+  EXPECT_EQ(field("a,b"), "\"a,b\"");
+  EXPECT_EQ(field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(field("two\nlines"), "\"two\nlines\"");
+  EXPECT_FALSE(needs_quotes("error: bad"));
+  EXPECT_TRUE(needs_quotes("x,y"));
+}
+
+TEST(Text, BufferGrowsAndKeepsContents) {
+  TextBuffer b;
+  std::string expect;
+  for (int k = 0; k < 10000; ++k) {
+    const std::string s = std::to_string(k) + ",";
+    b.append(s);
+    expect += s;
+  }
+  EXPECT_EQ(b.view(), expect);
+  const std::size_t cap = b.capacity();
+  b.clear();
+  EXPECT_EQ(b.size(), 0u);
+  EXPECT_EQ(b.capacity(), cap);  // reused without reallocating
+}
+
+TEST(Rows, HeaderColumnsInOrder) {
+  Columns c{{"winch.drum_radius", "winch.mount.offset[0]", "winch.mount.offset[1]",
+             "winch.mount.offset[2]"},
+            2,
+            1};
+  EXPECT_EQ(csv_header(c),
+            "index,winch.drum_radius,winch.mount.offset[0],winch.mount.offset[1],"
+            "winch.mount.offset[2],status,capacity_margin,tension_min_0,tension_max_0,limit_0,"
+            "tension_min_1,tension_max_1,limit_1,thrust_max_0,manipulability\n");
+  EXPECT_EQ(field_count(c), 15u);
+}
+
+TEST(Rows, OkInfeasibleAndErrorRows) {
+  Columns c{{"a", "b"}, 2, 2};
+  vacts::wrench::Analysis an;
+  an.status = vacts::wrench::Status::ok;
+  an.capacity_margin = 1.25;
+  an.cables.resize(2);
+  an.cables[0] = {0.0, 3.5, vacts::wrench::Limit::propeller, 1};
+  an.cables[1] = {0.5, 0.1, vacts::wrench::Limit::winch_torque, 1};
+  an.quadrotors.resize(2);
+  an.quadrotors[0].thrust_max = 17.0;
+  an.quadrotors[1].thrust_max = std::nan("");
+  const double axes[2] = {0.02, 50};
+  TextBuffer b;
+  append_row(b, c, 7, axes, RowStatus::ok, {}, &an, 0.5);
+  EXPECT_EQ(b.view(), "7,0.02,50,ok,1.25,0,3.5,propeller,0.5,0.1,winch_torque,17,,0.5\n");
+  b.clear();
+  an.capacity_margin = -std::numeric_limits<double>::infinity();
+  an.cables[1].limit = vacts::wrench::Limit::none;
+  append_row(b, c, 8, axes, RowStatus::infeasible, {}, &an, std::nan(""));
+  EXPECT_EQ(b.view(), "8,0.02,50,infeasible,-inf,0,3.5,propeller,0.5,0.1,,17,,\n");
+  b.clear();
+  append_row(b, c, 9, axes, RowStatus::error, "bad \"value\", really\nyes", nullptr, 0);
+  // One field, quoted, inner quotes doubled, the line break made a space; results empty.
+  EXPECT_EQ(b.view(), "9,0.02,50,\"error: bad \"\"value\"\", really yes\",,,,,,,,,,\n");
+  b.clear();
+  append_row(b, c, 10, axes, RowStatus::error, "plain", nullptr, 0);
+  EXPECT_EQ(b.view(), "10,0.02,50,error: plain,,,,,,,,,,\n");
+  // Every row has field_count fields (error rows too).
+  EXPECT_EQ(std::count(b.view().begin(), b.view().end(), ',') + 1,
+            static_cast<long>(field_count(c)));
+}
+
+TEST(Rows, BestRowTiesGoToLowestIndexWhateverTheGrouping) {
+  BestRow a, b, all;
+  const double m[6] = {1.0, 3.0, 2.0, 3.0, -1.0, 3.0};
+  for (int i = 0; i < 6; ++i) {
+    all.offer(static_cast<std::uint64_t>(i), m[i]);
+    (i < 3 ? b : a).offer(static_cast<std::uint64_t>(i), m[i]);  // two groups, merged backwards
+  }
+  a.offer(b);
+  EXPECT_TRUE(all.found && a.found);
+  EXPECT_EQ(all.index, 1u);
+  EXPECT_EQ(a.index, 1u);
+  EXPECT_EQ(a.capacity_margin, 3.0);
+}
+
+TEST(Checkpoint, JsonRoundTrip) {
+  Checkpoint c;
+  c.study_sha256 = "ab";
+  c.version = "0.1.0";
+  c.header_sha256 = "cd";
+  c.shard = {1, 3, 10, 20};
+  c.rows_done = 5;
+  c.bytes = 1234;
+  c.counts = {3, 1, 1};
+  c.best.offer(12, 0.1 + 0.2);  // not a short decimal: must survive exactly
+  c.elapsed_s = 1.5;
+  const Checkpoint d = checkpoint_from_json(nlohmann::json::parse(to_json(c).dump()));
+  EXPECT_EQ(d.study_sha256, "ab");
+  EXPECT_EQ(d.shard.row_end, 20u);
+  EXPECT_EQ(d.counts, c.counts);
+  EXPECT_TRUE(d.best.found);
+  EXPECT_EQ(d.best.index, 12u);
+  EXPECT_EQ(d.best.capacity_margin, 0.1 + 0.2);
+  EXPECT_EQ(d.bytes, 1234u);
+  nlohmann::json broken = to_json(c);
+  broken.erase("bytes");
+  EXPECT_THROW(checkpoint_from_json(broken), std::runtime_error);
+}
+
+TEST(Checkpoint, Sha256KnownVector) {
+  // FIPS 180-2 example "abc".
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+TEST(Files, ReopenCutsToTheCheckpointedSize) {
+  const fs::path d = fresh_dir("reopen");
+  const fs::path p = d / "t.csv";
+  {
+    AppendFile f = AppendFile::create(p);
+    f.write("header\nrow0\nrow1\nrow2 (half");
+    f.sync();
+    f.close();
+  }
+  {
+    AppendFile f = AppendFile::reopen_at(p, 17);  // "header\nrow0\nrow1\n"
+    EXPECT_EQ(f.size(), 17u);
+    f.write("row2\n");
+    f.close();
+  }
+  EXPECT_EQ(slurp(p), "header\nrow0\nrow1\nrow2\n");
+  EXPECT_THROW(AppendFile::reopen_at(p, 1000), IoError);  // shorter than its checkpoint
+  EXPECT_EQ(read_file(p, 6), "header");
+  fs::remove_all(d);
+}
+
+TEST(Files, FullDeviceIsAnErrorNamingTheReason) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  AppendFile f = AppendFile::create("/dev/full");
+  try {
+    f.write(std::string(100000, 'x'));
+    FAIL() << "writing to /dev/full succeeded";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.error_number(), ENOSPC);
+    EXPECT_EQ(std::string(e.what()), "/dev/full: cannot write: No space left on device");
+  }
+}
+
+TEST(Files, AtomicReplaceLeavesNoTemporary) {
+  const fs::path d = fresh_dir("atomic");
+  write_file_atomic(d / "a.json", "one");
+  write_file_atomic(d / "a.json", "two");
+  EXPECT_EQ(slurp(d / "a.json"), "two");
+  EXPECT_FALSE(fs::exists(d / "a.json.tmp"));
+  fs::remove_all(d);
+}
+
+TEST(Files, UnwritableFolderIsAClearError) {
+  if (::geteuid() == 0) {
+    // root writes anywhere: use a path below a regular file instead (ENOTDIR).
+    const fs::path d = fresh_dir("unwritable");
+    write_text(d / "file", "x");
+    try {
+      ensure_writable_directory(d / "file" / "sub");
+      FAIL() << "no error";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot create folder"), std::string::npos) << e.what();
+    }
+    fs::remove_all(d);
+    return;
+  }
+  const fs::path d = fresh_dir("unwritable");
+  fs::permissions(d, fs::perms::owner_read | fs::perms::owner_exec);
+  EXPECT_THROW(ensure_writable_directory(d), IoError);
+  fs::permissions(d, fs::perms::owner_all);
+  fs::remove_all(d);
+}
+
+// ---------------------------------------------------------------------------------------------
+// merge: shard folders written by hand in the format of `vacts sweep`.
+
+namespace {
+
+const char* kHeader = "index,x,status,capacity_margin,manipulability\n";
+
+nlohmann::json shard_meta(std::uint64_t i, std::uint64_t n, std::uint64_t b, std::uint64_t e,
+                          std::uint64_t rows, const std::string& sha, nlohmann::json best) {
+  return {{"vacts_results", 1},
+          {"program", {{"name", "vacts"}, {"version", "0.1.0"}}},
+          {"study", {{"file", "s.yaml"}, {"name", "s"}, {"sha256", sha}, {"rows", rows}}},
+          {"columns", {"index", "x", "status", "capacity_margin", "manipulability"}},
+          {"shard", {{"index", i}, {"count", n}, {"row_begin", b}, {"row_end", e}}},
+          {"rows", {{"total", e - b}, {"ok", e - b}, {"infeasible", 0}, {"error", 0}}},
+          {"best", best},
+          {"wall_time_s", 1.0},
+          {"threads", 2}};
+}
+
+// Writes a shard of the table whose row r is "r,r/2,ok,margin(r),".
+fs::path make_shard(const fs::path& root, std::uint64_t i, std::uint64_t n, std::uint64_t b,
+                    std::uint64_t e, std::uint64_t rows, const std::string& sha = "s1") {
+  const fs::path d = root / ("shard" + std::to_string(i));
+  fs::create_directories(d);
+  std::string csv = kHeader;
+  BestRow best;
+  for (std::uint64_t r = b; r < e; ++r) {
+    const double margin = std::sin(static_cast<double>(r));
+    csv += std::to_string(r) + "," + fmt(static_cast<double>(r) / 2) + ",ok," + fmt(margin) + ",\n";
+    best.offer(r, margin);
+  }
+  write_text(d / "results.csv", csv);
+  nlohmann::json bj = nullptr;
+  if (best.found)
+    bj = {{"index", best.index}, {"capacity_margin", best.capacity_margin}, {"axes", {{"x", 0}}}};
+  write_text(d / "results.json", shard_meta(i, n, b, e, rows, sha, bj).dump());
+  return d;
+}
+
+}  // namespace
+
+TEST(Merge, ThreeShardsGiveTheWholeTable) {
+  const fs::path root = fresh_dir("merge_ok");
+  const auto s0 = make_shard(root, 0, 3, 0, 3, 10);
+  const auto s1 = make_shard(root, 1, 3, 3, 6, 10);
+  const auto s2 = make_shard(root, 2, 3, 6, 10, 10);
+  const auto whole = make_shard(root, 9, 1, 0, 10, 10);            // what one process would write
+  const MergeReport r = merge_tables({s2, s0, s1}, root / "out");  // any order
+  EXPECT_EQ(r.rows, 10u);
+  EXPECT_EQ(r.counts.ok, 10u);
+  EXPECT_EQ(slurp(root / "out" / "results.csv"), slurp(whole / "results.csv"));
+  const auto meta = nlohmann::json::parse(slurp(root / "out" / "results.json"));
+  // max sin(r) over r = 0..9 is at r = 8 (sin 8 = 0.989).
+  EXPECT_EQ(meta["best"]["index"], 8);
+  EXPECT_EQ(meta["rows"]["total"], 10);
+  EXPECT_EQ(meta["shard"]["count"], 1);
+  EXPECT_EQ(meta["merged_from"].size(), 3u);
+  EXPECT_FALSE(fs::exists(root / "out" / "results.csv.partial"));
+  fs::remove_all(root);
+}
+
+TEST(Merge, RefusesGapsOverlapsAndOtherStudies) {
+  const fs::path root = fresh_dir("merge_bad");
+  const auto a = make_shard(root, 0, 3, 0, 3, 10);
+  const auto b = make_shard(root, 1, 3, 3, 6, 10);
+  const auto c = make_shard(root, 2, 3, 6, 10, 10);
+  const auto expect_refusal = [&](const std::vector<fs::path>& dirs, const std::string& words) {
+    try {
+      merge_tables(dirs, root / "out");
+      ADD_FAILURE() << "merge accepted " << words;
+    } catch (const MergeError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(root / "out" / "results.csv"));
+  };
+  expect_refusal({a, c}, "in no shard");    // rows 3..6 missing
+  expect_refusal({a, b}, "in no shard");    // rows 6..10 missing
+  expect_refusal({a, b, c, b}, "overlap");  // a shard twice
+  const fs::path other = root / "other";
+  fs::create_directories(other);
+  fs::copy(c / "results.csv", other / "results.csv");
+  auto meta = nlohmann::json::parse(slurp(c / "results.json"));
+  meta["study"]["sha256"] = "different";
+  write_text(other / "results.json", meta.dump());
+  expect_refusal({a, b, other}, "another study file");
+  // A table whose row count disagrees with its results.json.
+  const fs::path cut = root / "cut";
+  fs::create_directories(cut);
+  fs::copy(c / "results.json", cut / "results.json");
+  std::string csv = slurp(c / "results.csv");
+  csv.resize(csv.rfind('\n', csv.size() - 2) + 1);  // drop the last row
+  write_text(cut / "results.csv", csv);
+  expect_refusal({a, b, cut}, "holds 3 rows");
+  // An unfinished shard.
+  const fs::path unfinished = root / "unfinished";
+  fs::create_directories(unfinished);
+  write_text(unfinished / "results.csv.partial", kHeader);
+  expect_refusal({a, b, unfinished}, "unfinished");
+  fs::remove_all(root);
+}
