@@ -208,7 +208,10 @@ nlohmann::json system_json(const model::System& sys) {
     out["quadrotor"] = quadrotor_json(sys.quadrotors[0].body);
     if (sys.has_winch) {
       out["winch"] = winch_json(sys.quadrotors[0].winch);
-      out["winch"]["mount"] = mount_json(model::WinchMount{});
+      // The base mount shown is cable 0's (the common one when the study sets only winch.mount);
+      // every cable lists its own resolved mount below, so the JSON still resolves to this System.
+      out["winch"]["mount"] =
+          mount_json(sys.cables.empty() ? model::WinchMount{} : sys.cables[0].mount);
     } else {
       out["winch"] = nullptr;
       out["attach"] = vec_json(sys.quadrotors[0].attach);
