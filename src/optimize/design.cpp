@@ -232,6 +232,8 @@ struct DesignModel::Impl {
     std::array<double, kPayloadCount> qd{};
     std::array<AD, kPayloadCount> qa{};
     std::vector<Interval> iv;
+    Eigen::VectorXd iv_x;  // design at which `iv` was computed (empty: none)
+    bool iv_ok = false;
     std::vector<double> tmin_d, tmax_d;
     std::vector<AD> tmin_a, tmax_a;
     std::vector<AD> tlo_a, thi_a;  // lifted tension variables
@@ -260,8 +262,10 @@ struct DesignModel::Impl {
     }
   }
 
-  /// Tension intervals of configuration c at the loaded design; false if any is empty.
-  bool intervals(Config& K) {
+  /// Tension intervals of configuration c at the loaded design x; false if any is empty. Ipopt
+  /// asks for the rows and their Jacobian at the same x: the last result is reused.
+  bool intervals(Config& K, const Eigen::VectorXd& x) {
+    if (K.iv_x.size() == x.size() && K.iv_x == x) return K.iv_ok;
     bool ok = true;
     for (int i = 0; i < m; ++i) {
       const V3<double> v = cable_direction(K.pd[i], K.Rp);
@@ -274,6 +278,8 @@ struct DesignModel::Impl {
       K.tmin_d[i] = K.iv[i].lo;
       K.tmax_d[i] = K.iv[i].hi;
     }
+    K.iv_x = x;
+    K.iv_ok = ok;
     return ok;
   }
 
@@ -679,7 +685,7 @@ bool DesignModel::evaluate(const Eigen::VectorXd& x, std::vector<ConfigEvaluatio
   for (int c = 0; c < I.C; ++c) {
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     ConfigEvaluation& ev = out[static_cast<std::size_t>(c)];
-    const bool ok = I.intervals(K);
+    const bool ok = I.intervals(K, x);
     ev.limit.resize(static_cast<std::size_t>(I.m));
     ev.limit_min.resize(static_cast<std::size_t>(I.m));
     for (int i = 0; i < I.m; ++i) {
@@ -708,7 +714,7 @@ bool DesignModel::constraints(const Eigen::VectorXd& x, double s, Eigen::VectorX
   if (jac) jac->resize(I.C * R, I.nx + 1);
   for (int c = 0; c < I.C; ++c) {
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
-    if (!I.intervals(K)) return false;
+    if (!I.intervals(K, x)) return false;
     if (!jac) {
       if (!I.rows(K, K.pd, K.qd, K.tmin_d, K.tmax_d, s, K.rows_d.data(), nullptr)) return false;
       for (int r = 0; r < R; ++r)
@@ -749,10 +755,11 @@ bool DesignModel::lifted_constraints(const Eigen::VectorXd& x, double s, const E
   for (int c = 0; c < I.C; ++c) {
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     if (reduced) {
-      if (!I.intervals(K)) return false;
+      if (!I.intervals(K, x)) return false;
       if (!I.seed(K, c)) return false;
     } else {
       // Only the parameters' seeds are needed; the reduced tensions are unused placeholders.
+      K.iv_x.resize(0);  // the placeholders overwrite the cached intervals
       for (int i = 0; i < m; ++i) {
         K.tmin_d[i] = K.tmax_d[i] = 0.0;
         K.iv[i].lo_active = -1;
