@@ -24,7 +24,9 @@ using Mesh = CGAL::Surface_mesh<K3::Point_3>;
 using K6 = CGAL::Epick_d<CGAL::Dimension_tag<6>>;
 using T6 = CGAL::Triangulation<K6>;
 
-/// Does the point set span R^d? Smallest / largest singular value of the centred points > 1e-9.
+/// Does the point set span R^d? Smallest / largest singular value of the centred points > 1e-7
+/// (eigenvalue ratio 1e-14 of their scatter matrix): the eigen solver resolves eigenvalues only to
+/// ~1e-16 of the largest, so a smaller threshold would call rounding noise a dimension.
 bool spans(int d, const std::vector<Vec6>& pts, Vec6& centroid) {
   centroid.setZero();
   if (pts.size() < static_cast<size_t>(d + 1)) return false;
@@ -38,7 +40,7 @@ bool spans(int d, const std::vector<Vec6>& pts, Vec6& centroid) {
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C, Eigen::EigenvaluesOnly);
   const double lmax = eig.eigenvalues()[d - 1];
-  return lmax > 0 && eig.eigenvalues()[0] > 1e-18 * lmax;
+  return lmax > 0 && eig.eigenvalues()[0] > 1e-14 * lmax;
 }
 
 /// Collects the normal of one boundary simplex (null space of its edge vectors, oriented away from
@@ -191,6 +193,7 @@ HullStatus hull3(const std::vector<Vec6>& points, const Vec6& interior, std::vec
   merge_facets(3, facets);
   refit_facets(3, points, scale_of(3, points), facets);
   merge_facets(3, facets);
+  if (facets.size() < 4) return HullStatus::flat;  // only slivers: numerically flat
   if (vertices) {
     std::vector<Vec6> cand;
     for (Mesh::Vertex_index vi : mesh.vertices()) {
@@ -233,6 +236,7 @@ HullStatus hull6(const std::vector<Vec6>& points, const Vec6& interior, std::vec
   merge_facets(6, facets);
   refit_facets(6, points, scale_of(6, points), facets);
   merge_facets(6, facets);
+  if (facets.size() < 7) return HullStatus::flat;  // only slivers: numerically flat
   if (vertices) {
     std::sort(cand.begin(), cand.end(), [](const Vec6& a, const Vec6& b) {
       return std::lexicographical_compare(a.data(), a.data() + 6, b.data(), b.data() + 6);

@@ -78,13 +78,13 @@ ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::ve
   }
   const int n = static_cast<int>(s.unit.size());
   if (n < D) return ZonotopeStatus::flat;
-  // Rank of the generator set: smallest singular value of the unit generators.
+  // Rank of the generator set: smallest / largest singular value of the unit generators > 1e-7
+  // (eigenvalue ratio 1e-14 of their Gram matrix, above the eigen solver's ~1e-16 resolution).
   Eigen::Matrix<double, D, D> gram = Eigen::Matrix<double, D, D>::Zero();
   for (int i = 0; i < n; ++i)
     gram.noalias() += s.unit[i].template head<D>() * s.unit[i].template head<D>().transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig(gram, Eigen::EigenvaluesOnly);
-  if (!(eig.eigenvalues()[0] > kRankTol * kRankTol * eig.eigenvalues()[D - 1]))
-    return ZonotopeStatus::flat;
+  if (!(eig.eigenvalues()[0] > 1e-14 * eig.eigenvalues()[D - 1])) return ZonotopeStatus::flat;
 
   s.dots.resize(static_cast<size_t>(n));
   constexpr int Q = D - 2;

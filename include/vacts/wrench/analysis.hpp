@@ -87,8 +87,8 @@ struct Analysis {
 struct Options {
   bool want_vertices = false;       ///< compute W_a's vertices (analyze --json); off in sweeps
   double tension_tolerance = 1e-9;  ///< absolute tolerance of tension-interval ends (N)
-  int scan_points = 48;             ///< bracketing grid of each tension interval (s_j = 1)
-  int polygon_rays = 64;            ///< boundary rays of each s_j = 2 tension polygon
+  int scan_points = 16;   ///< bracketing grid of each tension interval (s_j = 1), docs/wrench.md
+  int polygon_rays = 64;  ///< boundary rays of each s_j = 2 tension polygon
 };
 
 /// Scratch memory for `analyze`, sized once from a System's shape and reused for every row.
