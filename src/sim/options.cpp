@@ -53,6 +53,7 @@ Options parse_options(const study::Study& st) {
     o.cable_stiffness = p.number("cable_stiffness", o.cable_stiffness, Range::positive());
     o.cable_damping = p.number("cable_damping", o.cable_damping, Range::non_negative());
     o.servo_gain = p.number("servo_gain", o.servo_gain, Range::non_negative());
+    o.servo_integral = p.number("servo_integral", o.servo_integral, Range::non_negative());
     o.drum_inertia = p.number("drum_inertia", o.drum_inertia, Range::positive());
     o.speed_max = p.number("speed_max", o.speed_max, Range::positive());
     p.finish();

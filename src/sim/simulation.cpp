@@ -15,7 +15,7 @@ namespace {
 
 constexpr int kPayload = 6;  // x_p, v_p
 constexpr int kQuad = 13;    // x, v, q, omega
-constexpr int kWinch = 2;    // l_w, omega_r
+constexpr int kWinch = 3;    // l_w, omega_r, integral of the servo's speed error
 
 int quad_offset(int j) {
   return kPayload + kQuad * j;
@@ -141,7 +141,13 @@ Simulation::Simulation(const model::System& sys, Options options)
     x_.segment<4>(o + 6) << qa.w(), qa.x(), qa.y(), qa.z();
   }
   for (int i = 0; i < m_; ++i)  // unstretched length: the spring carries exactly t0
+  {
     x_[quad_offset(n_) + kWinch * i] = cfg.l[i] - t0[i] / opt_.cable_stiffness;
+    // The servo's integral already holds the static tension (zero speed error at rest).
+    if (dyn_.has_winch && opt_.servo_integral > 0.0)
+      x_[quad_offset(n_) + kWinch * i + 2] =
+          -dyn_.winches[static_cast<size_t>(i)].lever * t0[i] / opt_.servo_integral;
+  }
   k1_ = k2_ = k3_ = k4_ = tmp_ = VectorXd::Zero(N);
 }
 
@@ -186,12 +192,17 @@ void Simulation::derivative(const VectorXd& x, VectorXd& dx, VectorXd* tension) 
     dx[wo + kWinch * i] = lwdot;
     if (dyn_.has_winch) {
       // Servo: proportional speed loop, torque limited by the linear speed-torque line.
-      double tau = opt_.servo_gain * (omega_cmd_[i] - omega_r);
-      const double lim = dynamics::available_torque(wm, omega_r, tau);
-      tau = std::clamp(tau, -lim, lim);
+      // Servo: PI speed loop; its torque is limited by the linear speed-torque line, and the
+      // integral stops while the torque is limited (anti-windup by conditional integration).
+      const double err = omega_cmd_[i] - omega_r;
+      const double raw = opt_.servo_gain * err + opt_.servo_integral * x[wo + kWinch * i + 2];
+      const double lim = dynamics::available_torque(wm, omega_r, raw);
+      const double tau = std::clamp(raw, -lim, lim);
       dx[wo + kWinch * i + 1] = dynamics::drum_acceleration(wm, tau, t);
+      dx[wo + kWinch * i + 2] = (tau == raw || raw * err < 0.0) ? err : 0.0;
     } else {
       dx[wo + kWinch * i + 1] = 0.0;
+      dx[wo + kWinch * i + 2] = 0.0;
     }
   }
   dx.segment<3>(3) = Fp / dyn_.m_p;
@@ -265,6 +276,7 @@ void Simulation::step_plant(VectorXd* tension) {
     const int wo = quad_offset(n_);
     for (int i = 0; i < m_; ++i) {
       x_[wo + kWinch * i + 1] += h * k1_[wo + kWinch * i + 1];
+      x_[wo + kWinch * i + 2] += h * k1_[wo + kWinch * i + 2];
       if (dyn_.has_winch)
         x_[wo + kWinch * i] +=
             h * dyn_.winches[static_cast<size_t>(i)].drum_radius * x_[wo + kWinch * i + 1];
@@ -291,7 +303,7 @@ Summary Simulation::run(const std::function<void(const Row&)>& on_row) {
   std::vector<control::Quintic> segs;
   {
     VectorXd p(nr);
-    p.head<3>() = x_.head<3>();
+    p.head<3>() = opt_.start;  // the reference starts at the equilibrium, not at a perturbed state
     for (int i = 0; i < m_; ++i) {
       p[3 + i] = sys_.cables[static_cast<size_t>(i)].azimuth;
       p[3 + m_ + i] = sys_.cables[static_cast<size_t>(i)].inclination;

@@ -56,7 +56,8 @@ struct Options {
   bool moment_feedforward = false;  ///< add the expected cable and gravity moments (Lee et al.)
   double cable_stiffness = 2.0e4;   ///< k (N/m) of the taut cable
   double cable_damping = 20.0;      ///< c (N s/m) of the taut cable
-  double servo_gain = 0.5;          ///< winch servo speed-loop gain (N m s/rad)
+  double servo_gain = 0.5;          ///< winch servo speed loop, proportional gain (N m s/rad)
+  double servo_integral = 5.0;      ///< winch servo speed loop, integral gain (N m/rad)
   double drum_inertia = 2.0e-5;     ///< used when the System's winch.drum_inertia is 0 (kg m^2)
   double speed_max = 6.5;           ///< used when the System's winch.speed_max is 0 (rad/s)
   double noise_position = 0.0;      ///< MoCap position noise, standard deviation (m)
@@ -108,7 +109,8 @@ class Simulation {
 
   // ---- plant (public for tests) ---------------------------------------------------------------
   /// State: [x_p, v_p, (x_j, v_j, q_j (w,x,y,z), omega_j (F_0)) per quadrotor,
-  /// (l_w, omega_r) per winch]: 6 + 13 n + 2 m. l_w is the unstretched cable length.
+  /// (l_w, omega_r, integral of the servo speed error) per winch]: 6 + 13 n + 3 m. l_w is the
+  /// unstretched cable length (m), omega_r the drum speed (rad/s; positive pays out).
   [[nodiscard]] const VectorXd& state() const { return x_; }
   VectorXd& mutable_state() { return x_; }
   /// Time derivative of the plant state with the held inputs (propeller forces, winch speed
