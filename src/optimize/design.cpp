@@ -904,9 +904,6 @@ OptimizeResult optimize(DesignModel& model) {
   OptimizeResult res;
   const DesignSpec& spec = model.spec();
   const int nx = model.variable_count();
-  const int R = model.constraint_count() / model.config_count();
-  const int epi = R - 0;  // rows below are classified by name
-  (void)epi;
   const std::vector<std::string>& names = model.constraint_names();
   auto is_margin_row = [&](int r) {
     return names[static_cast<std::size_t>(r)].find(" margin ") != std::string::npos;
