@@ -1,0 +1,623 @@
+// Sweep area: the batch engine behind `vacts sweep` and `vacts merge` (model.md sections 8-9,
+// docs/sweep.md). Checks the table schema, byte-identical output for any thread count, chunk
+// size, shard grouping (and MPI ranks when built with MPI), resume after SIGKILL and SIGINT, error
+// rows, refusals, and the CSV numbers against an independent evaluation of the same rows.
+#include "vacts/study/sweep.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "vacts/dynamics/manipulability.hpp"
+#include "vacts/study/study.hpp"
+#include "vacts/table/files.hpp"
+#include "vacts/table/merge.hpp"
+#include "vacts/table/text.hpp"
+#include "vacts/wrench/analysis.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using namespace vacts;
+
+namespace {
+
+// The case study of model.md section 7 (3 quadrotors, point mass, tangent exit) with `sweep`.
+std::string case_study(const std::string& name, const std::string& sweep) {
+  return "vacts: 1\nname: " + name + R"(
+system:
+  quadrotor: {mass: 1.05, com: [0, 0, -0.02], arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8,
+              thrust_min: 0.0, thrust_max: 4.5}
+  winch: {mass: 0.15, drum_radius: 0.02, torque_max: 0.5886, axial_offset: 0.02}
+  payload: {type: point, mass: 1.0}
+  cables:
+    - {quadrotor: 0, azimuth: 0,    inclination: 50}
+    - {quadrotor: 1, azimuth: 120,  inclination: 50}
+    - {quadrotor: 2, azimuth: -120, inclination: 50}
+sweep:
+)" + sweep;
+}
+
+const std::string kSmallSweep =
+    "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 7}}\n"
+    "  - {path: winch.mount.offset, values: [[0, 0, 0], [0.03, 0, -0.05]]}\n"
+    "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 5}}\n";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("vacts_sweep_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write_study(const fs::path& dir, const std::string& text) {
+  const fs::path p = dir / "study.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  return table::read_file(p);
+}
+
+std::vector<std::string> split(std::string_view line) {
+  // RFC 4180 fields on one line: a quoted field may hold commas and doubled quotes.
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char c = line[k];
+    if (quoted) {
+      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
+        f.back() += '"';
+        ++k;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        f.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      f.emplace_back();
+    } else {
+      f.back() += c;
+    }
+  }
+  return f;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    out.push_back(l);
+  return out;
+}
+
+study::SweepReport sweep(const study::Study& s, const fs::path& out, unsigned threads,
+                         std::uint64_t chunk = 0, study::Shard shard = {}) {
+  study::SweepOptions o;
+  o.out_dir = out;
+  o.threads = threads;
+  o.chunk_rows = chunk;
+  o.shard = shard;
+  return study::run_sweep(s, o);
+}
+
+// Runs the real `vacts` program; returns its pid (output to files in `dir`).
+pid_t spawn_vacts(const std::vector<std::string>& args, const fs::path& dir) {
+  std::vector<std::string> all = {VACTS_EXECUTABLE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (dir / "stdout.txt").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir / "stderr.txt").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(rc, 0) << "cannot start " << VACTS_EXECUTABLE;
+  return pid;
+}
+
+// Exact equality, NaN equal to NaN (an empty field reads back as NaN).
+bool same(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || a == b;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid) return -1;
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
+}
+
+int run_vacts(const std::vector<std::string>& args, const fs::path& dir) {
+  return wait_exit(spawn_vacts(args, dir));
+}
+
+// Waits until the sweep writing into `out` has checkpointed at least `rows` rows (or gives up
+// after 60 s); returns the rows recorded.
+std::uint64_t wait_for_checkpoint(const fs::path& out, std::uint64_t rows) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    try {
+      const auto j = nlohmann::json::parse(slurp(out / "results.checkpoint.json"));
+      const std::uint64_t done = j.at("rows_done").get<std::uint64_t>();
+      if (done >= rows) return done;
+    } catch (const std::exception&) {
+      // not there yet (or being replaced): try again
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return 0;
+}
+
+}  // namespace
+
+TEST(Sweep, ShardRowsTileTheTable) {
+  for (std::uint64_t rows : {0ull, 1ull, 7ull, 10ull, 1000003ull}) {
+    for (std::uint64_t n : {1ull, 2ull, 3ull, 16ull}) {
+      std::uint64_t at = 0;
+      for (std::uint64_t i = 0; i < n; ++i) {
+        const table::ShardInfo s = study::shard_rows(rows, {i, n});
+        EXPECT_EQ(s.row_begin, at);
+        EXPECT_LE(s.row_end - s.row_begin, rows / n + 1);
+        at = s.row_end;
+      }
+      EXPECT_EQ(at, rows);
+    }
+  }
+  // No overflow near UINT64_MAX.
+  const auto big = study::shard_rows(UINT64_MAX, {3, 4});
+  EXPECT_EQ(big.row_end, UINT64_MAX);
+  EXPECT_EQ(study::parse_shard("2/5").index, 2u);
+  EXPECT_THROW(study::parse_shard("5/5"), study::SweepError);
+  EXPECT_THROW(study::parse_shard("1/0"), study::SweepError);
+  EXPECT_THROW(study::parse_shard("a/3"), study::SweepError);
+  EXPECT_THROW(study::parse_shard("1/3x"), study::SweepError);
+}
+
+TEST(Sweep, SchemaPointMassVectorAxis) {
+  const fs::path d = fresh_dir("schema");
+  const study::Study s = study::load(write_study(d, case_study("schema", kSmallSweep)).string());
+  const study::SweepReport r = sweep(s, d / "out", 2);
+  ASSERT_EQ(r.outcome, study::SweepOutcome::complete);
+  const auto lines = lines_of(slurp(d / "out" / "results.csv"));
+  ASSERT_EQ(lines.size(), 1 + 7 * 2 * 17u);
+  EXPECT_EQ(lines[0],
+            "index,winch.drum_radius,winch.mount.offset[0],winch.mount.offset[1],"
+            "winch.mount.offset[2],cables[*].inclination,status,capacity_margin,"
+            "tension_min_0,tension_max_0,limit_0,tension_min_1,tension_max_1,limit_1,"
+            "tension_min_2,tension_max_2,limit_2,thrust_max_0,thrust_max_1,thrust_max_2,"
+            "manipulability");
+  // Row 1 * 17 + 3: drum radius 0.005, second offset, inclination 15 (last axis fastest).
+  const auto f = split(lines[1 + 20]);
+  ASSERT_EQ(f.size(), 21u);
+  EXPECT_EQ(f[0], "20");
+  EXPECT_EQ(f[1], "0.005");
+  EXPECT_EQ(f[2], "0.03");
+  EXPECT_EQ(f[4], "-0.05");
+  EXPECT_EQ(f[5], "15");
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto g = split(lines[k]);
+    ASSERT_EQ(g.size(), 21u) << lines[k];
+    EXPECT_EQ(g[0], std::to_string(k - 1));
+    EXPECT_TRUE(g[6] == "ok" || g[6] == "infeasible") << lines[k];
+  }
+  const auto j = nlohmann::json::parse(slurp(d / "out" / "results.json"));
+  EXPECT_EQ(j["study"]["sha256"], s.sha256);
+  EXPECT_EQ(j["study"]["rows"], 238);
+  EXPECT_EQ(j["program"]["version"], VACTS_VERSION);
+  EXPECT_EQ(j["rows"]["total"], 238);
+  EXPECT_EQ(j["rows"]["ok"].get<std::uint64_t>() + j["rows"]["infeasible"].get<std::uint64_t>(),
+            238u);
+  EXPECT_EQ(j["columns"].size(), 21u);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_TRUE(j["conventions"].contains("gravity_m_s2"));
+  EXPECT_TRUE(j["resolved"].is_object());
+  EXPECT_FALSE(fs::exists(d / "out" / "results.csv.partial"));
+  EXPECT_FALSE(fs::exists(d / "out" / "results.checkpoint.json"));
+  // The best row is the largest margin of the table itself.
+  double best = -std::numeric_limits<double>::infinity();
+  std::uint64_t best_index = 0;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto g = split(lines[k]);
+    double m = 0;
+    ASSERT_TRUE(table::parse_double(g[7], m));
+    if (g[6] == "ok" && m > best) {
+      best = m;
+      best_index = k - 1;
+    }
+  }
+  ASSERT_TRUE(j["best"].is_object());
+  EXPECT_EQ(j["best"]["index"], best_index);
+  EXPECT_EQ(j["best"]["capacity_margin"].get<double>(), best);
+  EXPECT_EQ(j["best"]["axes"]["cables[*].inclination"].get<double>(),
+            5.0 * static_cast<double>(best_index % 17));
+  fs::remove_all(d);
+}
+
+TEST(Sweep, NumbersAreThoseOfAnIndependentEvaluation) {
+  // Each CSV row must read back to exactly what analyze + manipulability give for that row's
+  // System, built here from the base with apply_row (one fresh copy per row, no reuse).
+  const fs::path d = fresh_dir("numbers");
+  const study::Study s = study::load(write_study(d, case_study("numbers", kSmallSweep)).string());
+  sweep(s, d / "out", 2, 16);
+  const auto lines = lines_of(slurp(d / "out" / "results.csv"));
+  wrench::Workspace ws(s.system);
+  for (std::uint64_t r = 0; r < s.row_count(); r += 13) {
+    model::System sys = s.system;
+    s.apply_row(r, sys);
+    const wrench::Analysis& a = wrench::analyze(sys, ws);
+    const auto f = split(lines[1 + r]);
+    double v = 0;
+    ASSERT_TRUE(table::parse_double(f[7], v));
+    EXPECT_EQ(f[6], a.status == wrench::Status::ok ? "ok" : "infeasible");
+    EXPECT_TRUE(same(v, a.capacity_margin)) << "row " << r;  // exact: round-trip numbers
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(table::parse_double(f[8 + 3 * i + 1], v));
+      EXPECT_TRUE(same(v, a.cables[static_cast<std::size_t>(i)].tension_max)) << "row " << r;
+      EXPECT_EQ(f[8 + 3 * i + 2], table::limit_word(a.cables[static_cast<std::size_t>(i)].limit));
+    }
+    ASSERT_TRUE(table::parse_double(f[17], v));
+    EXPECT_TRUE(same(v, a.quadrotors[0].thrust_max)) << "row " << r;
+    ASSERT_TRUE(table::parse_double(f[20], v));
+    const double w = dynamics::manipulability(sys, true);
+    if (std::isnan(w))
+      EXPECT_TRUE(f[20].empty());
+    else
+      EXPECT_EQ(v, w) << "row " << r;
+  }
+  fs::remove_all(d);
+}
+
+TEST(Sweep, SharedCablesAndRigidPayloadColumns) {
+  const fs::path d = fresh_dir("shapes");
+  // s_j = 2: cables 0 and 1 end on quadrotor 0 (two quadrotors, three cables).
+  const std::string shared = R"(vacts: 1
+name: shared
+system:
+  quadrotor: {mass: 1.05, arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8, thrust_max: 4.5}
+  winch: {mass: 0.15, drum_radius: 0.02, torque_max: 0.5886, axial_offset: 0.02}
+  payload: {type: point, mass: 0.5}
+  cables:
+    - {quadrotor: 0, azimuth: 0,   inclination: 40}
+    - {quadrotor: 0, azimuth: 90,  inclination: 40}
+    - {quadrotor: 1, azimuth: -135, inclination: 40}
+sweep:
+  - {path: "cables[*].inclination", values: [30, 45]}
+)";
+  const study::Study a = study::load(write_study(d, shared).string());
+  sweep(a, d / "shared", 1);
+  auto lines = lines_of(slurp(d / "shared" / "results.csv"));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0],
+            "index,cables[*].inclination,status,capacity_margin,tension_min_0,tension_max_0,"
+            "limit_0,tension_min_1,tension_max_1,limit_1,tension_min_2,tension_max_2,limit_2,"
+            "thrust_max_0,thrust_max_1,manipulability");
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto f = split(lines[k]);
+    ASSERT_EQ(f.size(), 16u);
+    EXPECT_TRUE(f.back().empty()) << "manipulability applies to s_j = 1 only: " << lines[k];
+  }
+  const std::string rigid = R"(vacts: 1
+name: rigid
+system:
+  quadrotor: {mass: 1.05, arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8, thrust_max: 4.5}
+  payload:
+    type: rigid
+    mass: 0.5
+    inertia: [0.01, 0.01, 0.01]
+    attachments: [[0.2, 0, 0], [-0.1, 0.17, 0], [-0.1, -0.17, 0]]
+  cables:
+    - {quadrotor: 0, attachment: 0, azimuth: 0,    inclination: 40}
+    - {quadrotor: 1, attachment: 1, azimuth: 120,  inclination: 40}
+    - {quadrotor: 2, attachment: 2, azimuth: -120, inclination: 40}
+sweep:
+  - {path: "payload.mass", values: [0.3, 0.6, 0.9]}
+)";
+  const study::Study b = study::load(write_study(d, rigid).string());
+  sweep(b, d / "rigid", 2);
+  lines = lines_of(slurp(d / "rigid" / "results.csv"));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(split(lines[0]).size(), 1 + 1 + 2 + 9 + 3 + 1u);
+  EXPECT_EQ(split(lines[0])[1], "payload.mass");
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto f = split(lines[k]);
+    ASSERT_EQ(f.size(), 17u);
+    EXPECT_TRUE(f.back().empty()) << "no manipulability for a rigid payload: " << lines[k];
+  }
+  fs::remove_all(d);
+}
+
+TEST(Sweep, SameBytesForAnyThreadCountAndChunkSize) {
+  const fs::path d = fresh_dir("threads");
+  const study::Study s = study::load(write_study(d, case_study("threads", kSmallSweep)).string());
+  sweep(s, d / "t1", 1);
+  sweep(s, d / "t2", 2, 7);  // many small chunks, out of order completion
+  sweep(s, d / "t3", 3, 100);
+  const std::string one = slurp(d / "t1" / "results.csv");
+  EXPECT_EQ(one, slurp(d / "t2" / "results.csv"));
+  EXPECT_EQ(one, slurp(d / "t3" / "results.csv"));
+  fs::remove_all(d);
+}
+
+TEST(Sweep, ThreeShardsMergedEqualOneRun) {
+  const fs::path d = fresh_dir("shards");
+  const study::Study s = study::load(write_study(d, case_study("shards", kSmallSweep)).string());
+  sweep(s, d / "whole", 2);
+  std::vector<fs::path> dirs;
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    dirs.push_back(d / ("s" + std::to_string(i)));
+    const auto r = sweep(s, dirs.back(), 1, 0, {i, 3});
+    EXPECT_EQ(r.shard.row_end - r.shard.row_begin, r.counts.total());
+  }
+  table::merge_tables({dirs[2], dirs[0], dirs[1]}, d / "merged");
+  EXPECT_EQ(slurp(d / "merged" / "results.csv"), slurp(d / "whole" / "results.csv"));
+  const auto a = nlohmann::json::parse(slurp(d / "whole" / "results.json"));
+  const auto b = nlohmann::json::parse(slurp(d / "merged" / "results.json"));
+  EXPECT_EQ(a["rows"], b["rows"]);
+  EXPECT_EQ(a["best"], b["best"]);
+  EXPECT_EQ(a["shard"], b["shard"]);
+  EXPECT_EQ(a["resolved"], b["resolved"]);
+  // Through the program too.
+  EXPECT_EQ(run_vacts({"merge", dirs[0].string(), dirs[1].string(), dirs[2].string(), "--out",
+                       (d / "merged2").string()},
+                      d),
+            0);
+  EXPECT_EQ(slurp(d / "merged2" / "results.csv"), slurp(d / "whole" / "results.csv"));
+  // A missing shard is refused with status 2.
+  EXPECT_EQ(
+      run_vacts({"merge", dirs[0].string(), dirs[2].string(), "--out", (d / "merged3").string()},
+                d),
+      2);
+  fs::remove_all(d);
+}
+
+TEST(Sweep, RowLimitNeedsForce) {
+  const fs::path d = fresh_dir("limit");
+  const study::Study s = study::load(write_study(d, case_study("limit", kSmallSweep)).string());
+  study::SweepOptions o;
+  o.out_dir = d / "out";
+  o.row_limit = 100;  // the study has 238 rows
+  EXPECT_THROW(study::run_sweep(s, o), study::Error);
+  EXPECT_FALSE(fs::exists(d / "out" / "results.csv.partial"));  // refused before any row
+  o.force = true;
+  EXPECT_EQ(study::run_sweep(s, o).counts.total(), 238u);
+  // The program's limit is 10^9: 2 x 10^5 x 10^5 rows are refused without --force (status 2).
+  const std::string huge = case_study("huge",
+                                      "  - {path: winch.drum_radius, values: {from: 0.01, to: "
+                                      "0.05, count: 100000}}\n"
+                                      "  - {path: \"cables[*].inclination\", values: {from: 0, "
+                                      "to: 80, count: 100000}}\n");
+  const fs::path hs = d / "huge.yaml";
+  std::ofstream(hs) << huge;
+  EXPECT_EQ(run_vacts({"sweep", hs.string(), "--out", (d / "huge").string()}, d), 2);
+  EXPECT_FALSE(fs::exists(d / "huge" / "results.csv.partial"));
+  EXPECT_NE(slurp(d / "stderr.txt").find("--force"), std::string::npos) << slurp(d / "stderr.txt");
+  fs::remove_all(d);
+}
+
+TEST(Sweep, ErrorRowKeepsTheRunGoingAndExitsOne) {
+  // thrust_min and thrust_max are each valid against the base, but the row (3, 2) breaks
+  // thrust_min <= thrust_max: an error row; every other row is evaluated as usual.
+  const fs::path d = fresh_dir("errors");
+  const fs::path p =
+      write_study(d, case_study("errors",
+                                "  - {path: quadrotor.thrust_min, values: [0, 3]}\n"
+                                "  - {path: quadrotor.thrust_max, values: [2, 4.5]}\n"));
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", (d / "out").string()}, d), 1);
+  const auto lines = lines_of(slurp(d / "out" / "results.csv"));
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(split(lines[3])[3].rfind("error: ", 0), 0u) << lines[3];  // row 2: (3, 2)
+  EXPECT_NE(lines[3].find("thrust_min"), std::string::npos) << lines[3];
+  EXPECT_EQ(split(lines[3]).size(), split(lines[0]).size());
+  for (int k : {1, 2, 4}) {
+    const auto f = split(lines[static_cast<std::size_t>(k)]);
+    EXPECT_TRUE(f[3] == "ok" || f[3] == "infeasible") << lines[static_cast<std::size_t>(k)];
+  }
+  const auto j = nlohmann::json::parse(slurp(d / "out" / "results.json"));
+  EXPECT_EQ(j["rows"]["error"], 1);
+  EXPECT_EQ(j["rows"]["total"], 4);
+  fs::remove_all(d);
+}
+
+namespace {
+// Long enough to be interrupted mid-run with one thread (the tests kill it as soon as a checkpoint
+// records 128 rows), short enough for the suite: 19,200 rows.
+const std::string kLongSweep =
+    "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 60}}\n"
+    "  - {path: winch.mount.rot_z, values: [0, 30, 60, 90]}\n"
+    "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: 80}}\n";
+}  // namespace
+
+TEST(Sweep, ResumeAfterSigkillGivesTheSameBytes) {
+  const fs::path d = fresh_dir("sigkill");
+  const fs::path p = write_study(d, case_study("long", kLongSweep));
+  const std::string out = (d / "out").string();
+  const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out, "--threads", "1",
+                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
+                                d);
+  ASSERT_GT(wait_for_checkpoint(out, 128), 0u) << "the sweep never checkpointed";
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
+  ASSERT_TRUE(fs::exists(d / "out" / "results.csv.partial"));
+  ASSERT_FALSE(fs::exists(d / "out" / "results.csv")) << "killed too late: make the sweep longer";
+  // Rows written after the last checkpoint are cut; a torn last line too.
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume", "--threads", "2"}, d), 0)
+      << slurp(d / "stderr.txt");
+  const study::Study s = study::load(p.string());
+  sweep(s, d / "ref", 2);
+  EXPECT_EQ(slurp(d / "out" / "results.csv"), slurp(d / "ref" / "results.csv"));
+  const auto a = nlohmann::json::parse(slurp(d / "out" / "results.json"));
+  const auto b = nlohmann::json::parse(slurp(d / "ref" / "results.json"));
+  EXPECT_EQ(a["rows"], b["rows"]);
+  EXPECT_EQ(a["best"], b["best"]);
+  EXPECT_EQ(a["resumed"], true);
+  fs::remove_all(d);
+}
+
+TEST(Sweep, SigintKeepsAResumablePartial) {
+  const fs::path d = fresh_dir("sigint");
+  const fs::path p = write_study(d, case_study("long", kLongSweep));
+  const std::string out = (d / "out").string();
+  const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out, "--threads", "1",
+                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
+                                d);
+  ASSERT_GT(wait_for_checkpoint(out, 128), 0u);
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid), 130);
+  EXPECT_FALSE(fs::exists(d / "out" / "results.csv"));
+  ASSERT_TRUE(fs::exists(d / "out" / "results.csv.partial"));
+  // The partial holds exactly the checkpointed rows, all complete lines.
+  const auto ck = nlohmann::json::parse(slurp(d / "out" / "results.checkpoint.json"));
+  const std::string partial = slurp(d / "out" / "results.csv.partial");
+  EXPECT_EQ(partial.size(), ck["bytes"].get<std::uint64_t>());
+  EXPECT_EQ(static_cast<std::uint64_t>(std::count(partial.begin(), partial.end(), '\n')),
+            1 + ck["rows_done"].get<std::uint64_t>());
+  EXPECT_NE(slurp(d / "stderr.txt").find("--resume"), std::string::npos);
+  // Without --resume the unfinished sweep is protected.
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out}, d), 2);
+  EXPECT_NE(slurp(d / "stderr.txt").find("--resume"), std::string::npos);
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume"}, d), 0);
+  const study::Study s = study::load(p.string());
+  sweep(s, d / "ref", 2);
+  EXPECT_EQ(slurp(d / "out" / "results.csv"), slurp(d / "ref" / "results.csv"));
+  fs::remove_all(d);
+}
+
+TEST(Sweep, ResumeRefusesAChangedStudyOrOtherOptions) {
+  const fs::path d = fresh_dir("changed");
+  const std::string text = case_study("changed", kLongSweep);
+  const fs::path p = write_study(d, text);
+  const std::string out = (d / "out").string();
+  const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out, "--threads", "1",
+                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
+                                d);
+  ASSERT_GT(wait_for_checkpoint(out, 128), 0u);
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 130);
+  ASSERT_TRUE(fs::exists(d / "out" / "results.csv.partial"));
+  // The same study with a changed value (same shape, other sha256).
+  std::string changed = text;
+  changed.replace(changed.find("mass: 1.0}"), 10, "mass: 1.1}");
+  std::ofstream(p) << changed;
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume"}, d), 2);
+  EXPECT_NE(slurp(d / "stderr.txt").find("study file changed"), std::string::npos)
+      << slurp(d / "stderr.txt");
+  // Back to the original study, but another shard: refused too.
+  std::ofstream(p) << text;
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume", "--shard", "1/2"}, d), 2);
+  EXPECT_NE(slurp(d / "stderr.txt").find("options differ"), std::string::npos)
+      << slurp(d / "stderr.txt");
+  // A truncated partial (shorter than its checkpoint) is refused, not silently continued.
+  const std::string partial = slurp(d / "out" / "results.csv.partial");
+  std::ofstream(d / "out" / "results.csv.partial", std::ios::binary | std::ios::trunc)
+      << partial.substr(0, partial.size() / 2);
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume"}, d), 2);
+  EXPECT_NE(slurp(d / "stderr.txt").find("shorter"), std::string::npos) << slurp(d / "stderr.txt");
+  EXPECT_FALSE(fs::exists(d / "out" / "results.csv"));
+  fs::remove_all(d);
+}
+
+TEST(Sweep, UnwritableOutputFolderIsBadInput) {
+  const fs::path d = fresh_dir("unwritable");
+  const fs::path p = write_study(d, case_study("unwritable", kSmallSweep));
+  // A folder below a regular file cannot be created, even by root.
+  std::ofstream(d / "file") << "x";
+  const fs::path out = d / "file" / "out";
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out.string()}, d), 2);
+  EXPECT_NE(slurp(d / "stderr.txt").find("cannot write results"), std::string::npos)
+      << slurp(d / "stderr.txt");
+  EXPECT_FALSE(fs::exists(out / "results.csv"));
+  if (::geteuid() != 0) {
+    fs::create_directories(d / "ro");
+    fs::permissions(d / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+    EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", (d / "ro").string()}, d), 2);
+    EXPECT_FALSE(fs::exists(d / "ro" / "results.csv"));
+    fs::permissions(d / "ro", fs::perms::owner_all);
+  }
+  fs::remove_all(d);
+}
+
+TEST(Sweep, WriteFailureMidRunKeepsNoFinalTableAndResumes) {
+  // A file-size limit (ulimit -f, SIGXFSZ ignored) makes a write fail with EFBIG part-way, as a
+  // full disk does with ENOSPC: exit status 1, a clear message, no results.csv, and --resume
+  // completes the table once there is room.
+  const fs::path d = fresh_dir("full");
+  const fs::path p = write_study(d, case_study("full", kLongSweep));
+  const std::string out = (d / "out").string();
+  const std::string cmd = "trap '' XFSZ; ulimit -f 256; exec '" + std::string(VACTS_EXECUTABLE) +
+                          "' sweep '" + p.string() + "' --out '" + out + "' --threads 1";
+  std::vector<std::string> args = {"/bin/sh", "-c", cmd};
+  std::vector<char*> argv;
+  for (auto& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, (d / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(wait_exit(pid), 1);
+  const std::string err = slurp(d / "stderr.txt");
+  EXPECT_NE(err.find("results.csv.partial: cannot write: File too large"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(d / "out" / "results.csv"));
+  EXPECT_TRUE(fs::exists(d / "out" / "results.csv.partial"));
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume"}, d), 0)
+      << slurp(d / "stderr.txt");
+  const study::Study s = study::load(p.string());
+  sweep(s, d / "ref", 2);
+  EXPECT_EQ(slurp(d / "out" / "results.csv"), slurp(d / "ref" / "results.csv"));
+  fs::remove_all(d);
+}
+
+#ifdef VACTS_HAVE_MPI
+TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
+  const fs::path d = fresh_dir("mpi");
+  const fs::path p = write_study(d, case_study("mpi", kSmallSweep));
+  const study::Study s = study::load(p.string());
+  sweep(s, d / "single", 2);
+  std::vector<std::string> args = {"--allow-run-as-root", "--oversubscribe", "-np",      "2",
+                                   VACTS_EXECUTABLE,      "sweep",           p.string(), "--out",
+                                   (d / "mpi").string(),  "--chunk-rows",    "16"};
+  std::vector<char*> argv;
+  std::string mpirun = "mpirun";
+  argv.push_back(mpirun.data());
+  for (auto& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawnp(&pid, "mpirun", nullptr, nullptr, argv.data(), environ), 0);
+  ASSERT_EQ(wait_exit(pid), 0);
+  EXPECT_EQ(slurp(d / "mpi" / "results.csv"), slurp(d / "single" / "results.csv"));
+  const auto j = nlohmann::json::parse(slurp(d / "mpi" / "results.json"));
+  EXPECT_EQ(j["ranks"], 2);
+  fs::remove_all(d);
+}
+#endif
