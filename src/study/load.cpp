@@ -1,12 +1,15 @@
 // Loading a study file (model.md section 8): hostile-input pre-scans, YAML parsing, resolution of
 // defaults and per-quadrotor / per-cable overrides into a model::System, and validation.
 #include <openssl/evp.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
@@ -22,11 +25,36 @@ std::string where_text(const Location& w) {
   return s;
 }
 
+// The message is one line whatever the input: control characters of keys or paths taken from
+// the file (a quoted "x\ny" key, a NUL in a path; found by fuzzing) are written as \n, \xNN.
+std::string one_line(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Error::Error(Location where, std::string path, std::string message)
-    : std::runtime_error(where_text(where) + ": " + (path.empty() ? "(document)" : path) + ": " +
-                         message),
+    : std::runtime_error(one_line(where_text(where) + ": " + (path.empty() ? "(document)" : path) +
+                                  ": " + message)),
       where_(std::move(where)),
       path_(std::move(path)),
       message_(std::move(message)) {}
@@ -531,6 +559,44 @@ bool valid_name(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+// Counts documents and records where the second one's content starts; every other event is
+// ignored (used only to count, before any node is built).
+struct DocumentCounter : YAML::EventHandler {
+  int documents = 0;
+  bool have_second = false;
+  YAML::Mark second;
+  void node(const YAML::Mark& mark) {
+    if (documents == 2 && !have_second) {
+      second = mark;
+      have_second = true;
+    }
+  }
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
 // Parses the sweep section into axes (axes.cpp).
 void read_sweep(const Reader& sweep, Study& study);
 
@@ -543,7 +609,25 @@ Study load_text(std::string_view text, const std::string& file) {
   check_nesting(text, file);
   std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(std::string(text));
+    // Count the documents before building any: yaml-cpp 0.7's LoadAll never ends on some inputs
+    // (a lone ',' yields null documents forever, found by fuzzing), so stop at the second one.
+    const std::string owned(text);
+    {
+      std::istringstream in(owned);
+      YAML::Parser parser(in);
+      DocumentCounter counter;
+      constexpr int kMaxDocuments = 64;
+      int count = 0;
+      while (count <= kMaxDocuments && parser.HandleNextDocument(counter))
+        ++count;
+      if (count > 1)
+        throw Error(Location{file, counter.second.line + 1, counter.second.column + 1}, "",
+                    "expected one YAML document, found " +
+                        (count > kMaxDocuments ? "more than " + std::to_string(kMaxDocuments)
+                                               : std::to_string(count)) +
+                        " (a '---' or stray text after the study?)");
+    }
+    docs.push_back(YAML::Load(owned));
   } catch (const YAML::Exception& e) {
     Location loc{file, 1, 1};
     if (!e.mark.is_null()) loc = Location{file, e.mark.line + 1, e.mark.column + 1};
