@@ -55,10 +55,34 @@ bool applicable(const model::System& sys) {
   return true;
 }
 
+// m = 3 (the case study, and every sweep row of it): A is square 9x9 and
+//   det(J_norm J_norm^T) = det(D)^2 det(R R^T) / det(A)^2,
+// with D = diag(1,1,1,l_1,l_1,...), R = [I] (ACTS, a permutation) or [I, -U] (VACTS, for which
+// R R^T = I + blockdiag(v_i v_i^T) has determinant prod(1 + |v_i|^2) = 2^m). So
+//   w_s = prod(l_i^2) 2^(m/2 if VACTS) / |det A|,
+// one fixed-size LU instead of a dynamic decomposition and an SVD: this is a sweep column and
+// ran at ~20 us per row the general way. The rank test uses the same relative threshold.
+double manipulability_square(const model::System& sys, bool variable_lengths) {
+  Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Zero();
+  double lengths = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    const model::Cable& c = sys.cables[static_cast<size_t>(i)];
+    A.block<3, 3>(3 * i, 0).setIdentity();
+    A.block<3, 2>(3 * i, 3 + 2 * i) =
+        c.length * model::cable_unit_jacobian(c.azimuth, c.inclination);
+    lengths *= c.length * c.length;
+  }
+  Eigen::FullPivLU<Eigen::Matrix<double, 9, 9>> lu(A);
+  lu.setThreshold(kRankTol);
+  if (lu.rank() < 9) return 0.0;
+  return lengths * (variable_lengths ? std::sqrt(8.0) : 1.0) / std::abs(lu.determinant());
+}
+
 }  // namespace
 
 double manipulability(const model::System& sys, bool variable_lengths) {
   if (!applicable(sys)) return kNaN;
+  if (sys.m() == 3) return manipulability_square(sys, variable_lengths);
   const int m = sys.m();
   const int nt = 3 + 2 * m;                           // task dimension
   const int nq = 3 * m + (variable_lengths ? m : 0);  // joint dimension (n = m)
