@@ -17,6 +17,8 @@ void required_wrench(const model::System& sys, int d, Vec6& center, Vec6& half) 
     center.tail<3>() = -(xc.cross(weight) + sys.required.external_moment) / L;
     half.tail<3>() = sys.required.disturbance_moment / L;
   }
+  // -(0 + 0) is -0: adding +0 turns negative zeros into +0 so reports and tables print "0".
+  center.array() += 0.0;
 }
 
 void required_box_vertices(int d, const Vec6& center, const Vec6& half, std::vector<Vec6>& out) {
