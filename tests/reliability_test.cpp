@@ -308,6 +308,30 @@ TEST(Faults, SigkillRightAfterStartThenResume) {
   fs::remove_all(d);
 }
 
+TEST(Faults, ResumeAfterAKillBeforeTheFirstCheckpoint) {
+  // The window SigkillRightAfterStartThenResume hits only sometimes: the partial table holds its
+  // header and no checkpoint exists yet. --resume must start again (no row can be lost: rows are
+  // appended only after the first checkpoint); a partial with rows but no checkpoint is refused.
+  const fs::path d = fresh_dir("header-only");
+  const fs::path p = write_long_study(d);
+  const std::string ref = reference_csv(p, d);
+  const std::string header = ref.substr(0, ref.find('\n') + 1);
+  fs::create_directories(d / "out");
+  { std::ofstream(d / "out" / "results.csv.partial", std::ios::binary) << header; }
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", (d / "out").string(), "--resume"}, d), 0)
+      << slurp(d / "stderr.txt");
+  EXPECT_TRUE(slurp(d / "out" / "results.csv") == ref);
+  fs::create_directories(d / "out2");
+  {
+    std::ofstream(d / "out2" / "results.csv.partial", std::ios::binary)
+        << ref.substr(0, ref.find('\n', header.size()) + 1);
+  }
+  EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", (d / "out2").string(), "--resume"}, d), 2);
+  EXPECT_NE(slurp(d / "stderr.txt").find("cannot be resumed safely"), std::string::npos)
+      << slurp(d / "stderr.txt");
+  fs::remove_all(d);
+}
+
 TEST(Faults, SigtermAndDoubleSigintKeepAResumablePartial) {
   const fs::path d = fresh_dir("signals");
   const fs::path p = write_long_study(d);

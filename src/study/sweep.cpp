@@ -323,8 +323,19 @@ class Sink {
     } catch (const table::IoError& e) {
       throw bad(std::string("cannot write results: ") + e.what());
     }
-    const bool has_partial = fs::exists(paths_.partial);
+    bool has_partial = fs::exists(paths_.partial);
     const bool has_ck = fs::exists(paths_.checkpoint);
+    if (opt_.resume && has_partial && !has_ck) {
+      // Killed between creating the partial table and its first checkpoint (written right after
+      // the header, before any row): at most the header is there, nothing is lost by starting
+      // again. A partial holding more than that without its checkpoint is still refused below.
+      std::error_code ec;
+      const auto size = fs::file_size(paths_.partial, ec);
+      if (!ec && size <= header_.size()) {
+        fs::remove(paths_.partial, ec);
+        has_partial = fs::exists(paths_.partial);
+      }
+    }
     if ((has_partial || has_ck) && !opt_.resume)
       throw bad(paths_.partial.string() +
                 ": an unfinished sweep is there: continue it with --resume, or delete " +
