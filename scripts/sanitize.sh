@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer (-DVACTS_SANITIZE=ON,
-# -O1 with assertions on) into build-asan and runs it with CTest (docs/reliability.md).
+# -O1, line tables only (-g1: symbolised reports, quicker to build), assertions on) into build-asan and runs it with CTest (docs/reliability.md).
 # Any sanitizer report fails the test that triggered it (halt_on_error), hence this script.
 #
 # Tests excluded under ASan: those labelled `slow` (set by their owners for tests that take
@@ -17,7 +17,7 @@ build=build-asan
 start=$(date +%s)
 generator=()
 if command -v ninja >/dev/null 2>&1 && [ ! -f "$build/Makefile" ]; then generator=(-G Ninja); fi
-cmake -S . -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+cmake -S . -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DVACTS_SANITIZE=ON -DVACTS_BENCHMARKS=OFF -DVACTS_TESTS=ON >/dev/null
 cmake --build "$build" -j "$jobs"
 built=$(date +%s)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
 
@@ -477,8 +478,11 @@ struct DesignModel::Impl {
   }
 };
 
-DesignModel::DesignModel(DesignSpec spec) : impl_(new Impl) {
-  Impl& I = *impl_;
+DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
+  // Owned until the body has validated everything: a throw below must not leak the Impl (the
+  // destructor does not run for a constructor that throws; found by LeakSanitizer).
+  auto owner = std::make_unique<Impl>();
+  Impl& I = *owner;
   I.spec = std::move(spec);
   const model::System& base = I.spec.base;
   I.nx = static_cast<int>(I.spec.variables.size());
@@ -643,6 +647,7 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(new Impl) {
     for (std::size_t r = side_begin; r < I.names.size(); ++r)
       I.lifted_names.push_back(I.names[r]);
   }
+  impl_ = owner.release();
 }
 
 DesignModel::~DesignModel() {

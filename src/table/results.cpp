@@ -126,8 +126,10 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
       p = put_double(p, c.tension_max);
       *p++ = ',';
       const std::string_view w = limit_word(c.limit);
-      std::memcpy(p, w.data(), w.size());
-      p += w.size();
+      if (!w.empty()) {  // memcpy from an empty view's null data() is undefined (UBSan)
+        std::memcpy(p, w.data(), w.size());
+        p += w.size();
+      }
     } else {
       *p++ = ',';
       *p++ = ',';

@@ -28,7 +28,7 @@ bool needs_quotes(std::string_view field) {
 
 char* put_field(char* p, std::string_view field) {
   if (!needs_quotes(field)) {
-    std::memcpy(p, field.data(), field.size());
+    if (!field.empty()) std::memcpy(p, field.data(), field.size());  // data() may be null
     return p + field.size();
   }
   *p++ = '"';
@@ -60,7 +60,7 @@ bool parse_double(std::string_view text, double& value) {
 
 void TextBuffer::append(std::string_view s) {
   char* p = room(s.size());
-  std::memcpy(p, s.data(), s.size());
+  if (!s.empty()) std::memcpy(p, s.data(), s.size());  // data() may be null
   commit(p + s.size());
 }
 
