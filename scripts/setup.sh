@@ -21,6 +21,7 @@ packages=(
   clang libclang-rt-14-dev     # libFuzzer and sanitizer runtimes
   valgrind
   python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
+  python3-yaml                 # study files in the independent reference (scripts/reference/)
 )
 
 missing=()
