@@ -10,11 +10,18 @@
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "statics.hpp"
+#include "vacts/optimize/leg_statics.hpp"
 
 namespace vacts::optimize {
 
 using namespace detail;
+using wrench::QuadStaticsModel;
+using wrench::QuadStaticsModelT;
+using wrench::QuadStaticsStateT;
+template <class T>
+using V3 = wrench::Vec3T<T>;
+template <class T>
+using M3 = wrench::Mat3T<T>;
 
 const char* to_string(Quantity q) {
   switch (q) {
@@ -52,8 +59,8 @@ AD make_ad(double v, const Der& d) {
 
 /// The tension interval of one leg (model.md section 5, T_i): the longest feasible piece of
 /// [tension_min, t_upper] on a 48-point scan, with both ends refined by bisection to machine
-/// precision. `lo_active` / `hi_active` name the leg constraint (statics.hpp) active at each end;
-/// lo_active = -1 when the lower end is tension_min itself.
+/// precision. `lo_active` / `hi_active` name the leg constraint (leg_statics.hpp) active at each
+/// end; lo_active = -1 when the lower end is tension_min itself.
 struct Interval {
   bool ok = false;
   double lo = 0.0, hi = 0.0;
@@ -63,17 +70,17 @@ struct Interval {
 
 constexpr int kScan = 48;
 
-/// max_k c_k(t): <= 0 iff t is feasible; +inf where no attitude exists. `arg` gets the argmax.
-double leg_violation(const LegParams<double>& p, const LegShape& shape, const V3<double>& v,
-                     double t, int* arg) {
-  const LegState<double> s = leg_state(p, shape, v, t);
-  if (!s.ok) {
+/// max_k c_k(t) at tension t (N): <= 0 iff t is feasible; +inf where no attitude exists. `arg`
+/// gets the argmax.
+double leg_violation(const QuadStaticsModel& q, double t, int* arg) {
+  const QuadStaticsStateT<double> s = leg_state(q, t);
+  if (!s.attitude_ok) {
     if (arg) *arg = -1;
     return model::kInf;
   }
   double worst = -model::kInf;
   for (int k = 0; k < kLegConstraints; ++k) {
-    const double c = leg_constraint(p, shape, s, t, k);
+    const double c = leg_constraint(q, s, t, k);
     if (c > worst) {
       worst = c;
       if (arg) *arg = k;
@@ -82,29 +89,29 @@ double leg_violation(const LegParams<double>& p, const LegShape& shape, const V3
   return worst;
 }
 
-/// Bisection between a feasible `a` and an infeasible `b` down to adjacent doubles; returns the
-/// feasible end and the constraint violated just beyond it.
-double refine(const LegParams<double>& p, const LegShape& shape, const V3<double>& v, double a,
-              double b, int& active) {
+/// Bisection between a feasible `a` and an infeasible `b` (either order) down to adjacent
+/// doubles; returns the feasible end and the constraint violated just beyond it.
+double refine(const QuadStaticsModel& q, double a, double b, int& active) {
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (a + b);
     if (mid == a || mid == b) break;
-    if (leg_violation(p, shape, v, mid, nullptr) <= 0.0)
+    if (leg_violation(q, mid, nullptr) <= 0.0)
       a = mid;
     else
       b = mid;
   }
-  leg_violation(p, shape, v, b, &active);
+  leg_violation(q, b, &active);
   return a;
 }
 
-Interval tension_interval(const LegParams<double>& p, const LegShape& shape, const V3<double>& v) {
+/// T_i of a leg (s = 1) from its statics model q (tensions in N).
+Interval tension_interval(const QuadStaticsModel& q) {
   Interval out;
-  const double mj = p[kMassQ] + (shape.has_winch ? p[kMassW] : 0.0);
   // |f_j| >= t - m_j g0 and f_z <= 4 f_max: no tension above 4 f_max + m_j g0 is feasible.
-  const double physical = 1.1 * (4.0 * p[kThrustMax] + mj * p[kGravity]) + 1.0;
-  const double t0 = p[kTensionMin];
-  const double t1 = std::min(physical, p[kTensionCap]);
+  const double physical = 1.1 * (4.0 * q.f_max + q.mass * q.g0) + 1.0;
+  const double t0 = q.cable[0].tension_min;
+  const double cap = q.cable[0].tension_cap;
+  const double t1 = std::min(physical, cap);
   if (!(t1 >= t0)) return out;
   double best_len = -1.0;
   int i = 0;
@@ -112,7 +119,7 @@ Interval tension_interval(const LegParams<double>& p, const LegShape& shape, con
   std::array<bool, kScan + 1> feas{};
   for (int k = 0; k <= kScan; ++k) {
     ts[k] = t0 + (t1 - t0) * k / kScan;
-    feas[k] = leg_violation(p, shape, v, ts[k], nullptr) <= 0.0;
+    feas[k] = leg_violation(q, ts[k], nullptr) <= 0.0;
   }
   while (i <= kScan) {
     if (!feas[i]) {
@@ -129,26 +136,16 @@ Interval tension_interval(const LegParams<double>& p, const LegShape& shape, con
       piece.lo = t0;
       piece.lo_active = -1;
     } else {
-      // Refine from the feasible side downwards: swap roles (feasible a = ts[i], infeasible b).
-      double a = ts[i], b = ts[i - 1];
-      for (int it = 0; it < 200; ++it) {
-        const double mid = 0.5 * (a + b);
-        if (mid == a || mid == b) break;
-        if (leg_violation(p, shape, v, mid, nullptr) <= 0.0)
-          a = mid;
-        else
-          b = mid;
-      }
-      leg_violation(p, shape, v, b, &piece.lo_active);
-      piece.lo = a;
+      // Refined from the feasible side downwards (feasible ts[i], infeasible ts[i - 1]).
+      piece.lo = refine(q, ts[i], ts[i - 1], piece.lo_active);
     }
     if (j == kScan) {
       piece.hi = t1;
       // At the end of the scan: the cap (value exactly 0) or, if ever, the nearest constraint.
-      leg_violation(p, shape, v, t1, &piece.hi_active);
-      if (t1 == p[kTensionCap]) piece.hi_active = 9;
+      leg_violation(q, t1, &piece.hi_active);
+      if (t1 == cap) piece.hi_active = 9;
     } else {
-      piece.hi = refine(p, shape, v, ts[j], ts[j + 1], piece.hi_active);
+      piece.hi = refine(q, ts[j], ts[j + 1], piece.hi_active);
     }
     if (piece.hi - piece.lo > best_len) {
       best_len = piece.hi - piece.lo;
@@ -230,6 +227,8 @@ struct DesignModel::Impl {
     model::Mat3 Rp = model::Mat3::Identity();
     std::vector<LegParams<double>> pd;
     std::vector<LegParams<AD>> pa;
+    std::vector<QuadStaticsModelT<double>> md;  // leg_model(pd): the statics of each leg
+    std::vector<QuadStaticsModelT<AD>> ma;      // leg_model(pa), after seed_parameters
     std::array<double, kPayloadCount> qd{};
     std::array<AD, kPayloadCount> qa{};
     std::vector<Interval> iv;
@@ -256,10 +255,12 @@ struct DesignModel::Impl {
     for (int c = 0; c < C; ++c) {
       Config& K = cfg[static_cast<std::size_t>(c)];
       set_design(K.sys, x, c);
-      for (int i = 0; i < m; ++i)
-        extract_leg(K.sys, i, K.pd[i], K.shape[i]);
-      extract_payload(K.sys, K.qd);
       K.Rp = K.sys.payload.orientation;
+      for (int i = 0; i < m; ++i) {
+        extract_leg(K.sys, i, K.pd[i], K.shape[i]);
+        K.md[i] = leg_model(K.pd[i], K.shape[i], K.Rp);
+      }
+      extract_payload(K.sys, K.qd);
     }
   }
 
@@ -269,8 +270,7 @@ struct DesignModel::Impl {
     if (K.iv_x.size() == x.size() && K.iv_x == x) return K.iv_ok;
     bool ok = true;
     for (int i = 0; i < m; ++i) {
-      const V3<double> v = cable_direction(K.pd[i], K.Rp);
-      K.iv[i] = tension_interval(K.pd[i], K.shape[i], v);
+      K.iv[i] = tension_interval(K.md[i]);
       if (!K.iv[i].ok) {
         ok = false;
         K.tmin_d[i] = K.tmax_d[i] = 0.0;
@@ -284,9 +284,9 @@ struct DesignModel::Impl {
     return ok;
   }
 
-  /// AutoDiff seeds of the loaded parameters and the implicit derivatives of the tension ends.
-  bool seed(Config& K, int c) {
-    (void)c;
+  /// AutoDiff copies of the loaded parameters, seeded with their (constant) derivatives with
+  /// respect to the design variables, and the leg statics models built from them.
+  void seed_parameters(Config& K) {
     for (int i = 0; i < m; ++i) {
       for (int k = 0; k < kLegCount; ++k) {
         Der d = Der::Zero();
@@ -294,14 +294,19 @@ struct DesignModel::Impl {
         if (std::isfinite(pv)) d.head(nx) = K.dleg[i].row(k).transpose();
         K.pa[i][k] = make_ad(pv, d);
       }
+      K.ma[i] = leg_model(K.pa[i], K.shape[i], K.Rp);
     }
     for (int k = 0; k < kPayloadCount; ++k) {
       Der d = Der::Zero();
       d.head(nx) = K.dpay.row(k).transpose();
       K.qa[k] = make_ad(K.qd[k], d);
     }
+  }
+
+  /// AutoDiff seeds of the loaded parameters and the implicit derivatives of the tension ends.
+  bool seed(Config& K) {
+    seed_parameters(K);
     for (int i = 0; i < m; ++i) {
-      const V3<AD> v = cable_direction(K.pa[i], K.Rp);
       auto end = [&](double t, int active, AD& out) -> bool {
         if (active < 0) {  // the lower bound tension_min itself
           out = K.pa[i][kTensionMin];
@@ -311,9 +316,9 @@ struct DesignModel::Impl {
         Der dt = Der::Zero();
         dt[nx] = 1.0;
         const AD ta = make_ad(t, dt);
-        const LegState<AD> s = leg_state(K.pa[i], K.shape[i], v, ta);
-        if (!s.ok) return false;
-        const AD cst = leg_constraint(K.pa[i], K.shape[i], s, ta, active);
+        const QuadStaticsStateT<AD> s = leg_state(K.ma[i], ta);
+        if (!s.attitude_ok) return false;
+        const AD cst = leg_constraint(K.ma[i], s, ta, active);
         const double ct = cst.derivatives()[nx];
         if (!(std::abs(ct) > 1e-300)) return false;
         Der d = Der::Zero();
@@ -328,16 +333,17 @@ struct DesignModel::Impl {
   }
 
   /// Every smooth row of one configuration (<= 0 when satisfied), templated: doubles for values,
-  /// AutoDiff for values and derivatives. Optionally fills the report of the configuration.
+  /// AutoDiff for values and derivatives. p: leg parameters, legs: their statics models
+  /// (leg_model(p)). Optionally fills the report of the configuration.
   template <class T>
-  bool rows(const Config& K, const std::vector<LegParams<T>>& p,
+  bool rows(const std::vector<LegParams<T>>& p, const std::vector<QuadStaticsModelT<T>>& legs,
             const std::array<T, kPayloadCount>& q, const std::vector<T>& tmin,
             const std::vector<T>& tmax, const T& s, T* out, ConfigEvaluation* ev,
             const std::vector<T>* tlo = nullptr, const std::vector<T>* thi = nullptr) const {
     using std::sqrt;
     std::array<V3<T>, 64> v;  // m <= 64 checked at construction
     for (int i = 0; i < m; ++i)
-      v[i] = cable_direction(p[i], K.Rp);
+      v[i] = legs[i].cable[0].v;
     // Required wrench w_r = -(m_p g + f_e) (model.md section 5) and its disturbance-box vertices.
     const V3<T> fe(q[kForceExt], q[kForceExt + 1], q[kForceExt + 2]);
     V3<T> wc = -fe;
@@ -388,15 +394,15 @@ struct DesignModel::Impl {
       // (model.md section 4), tlo <= thi, and tlo >= tension_min.
       for (int i = 0; i < m; ++i)
         for (const std::vector<T>* tv : {tlo, thi}) {
-          const LegState<T> st = leg_state(p[i], K.shape[i], v[i], (*tv)[i]);
-          if (!st.ok) return false;
+          const QuadStaticsStateT<T> st = leg_state(legs[i], (*tv)[i]);
+          if (!st.attitude_ok) return false;
           for (int k = 0; k < kLegConstraints; ++k)
-            out[r++] = leg_constraint(p[i], K.shape[i], st, (*tv)[i], k);
+            out[r++] = leg_constraint(legs[i], st, (*tv)[i], k);
         }
       for (int i = 0; i < m; ++i)
         out[r++] = (*tlo)[i] - (*thi)[i];
       for (int i = 0; i < m; ++i)
-        out[r++] = p[i][kTensionMin] - (*tlo)[i];
+        out[r++] = legs[i].cable[0].tension_min - (*tlo)[i];
     }
     // Equilibrium tensions (minimum norm, exact for m = 3): V t = w_r, t = V^T (V V^T)^{-1} w_r.
     M3<T> VVt = M3<T>::Zero();
@@ -408,9 +414,9 @@ struct DesignModel::Impl {
     std::array<T, 64> teq;
     for (int i = 0; i < m; ++i) {
       teq[i] = full_rank ? T(v[i].dot(y)) : T(0.0);
-      const LegState<T> st = leg_state(p[i], K.shape[i], v[i], teq[i]);
-      if (!st.ok) return false;
-      rel[i] = p[i][kLength] * v[i] - st.R * st.x_I;
+      const QuadStaticsStateT<T> st = leg_state(legs[i], teq[i]);
+      if (!st.attitude_ok) return false;
+      rel[i] = p[i][kLength] * v[i] - st.R * st.xI[0];
     }
     const int n = m;  // s_j = 1
     if (foot_rows > 0) {
@@ -440,7 +446,7 @@ struct DesignModel::Impl {
           return tmax[e];
         case Quantity::thrust_max: {
           const int i = cable_of_quad[static_cast<std::size_t>(e)];
-          return leg_state(p[i], K.shape[i], v[i], tmax[i]).fz_hi;
+          return leg_fz_hi(legs[i], leg_state(legs[i], tmax[i]));
         }
         case Quantity::footprint: {
           const int i = cable_of_quad[static_cast<std::size_t>(e)];
@@ -530,6 +536,8 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
     K.shape.resize(static_cast<std::size_t>(I.m));
     K.pd.resize(static_cast<std::size_t>(I.m));
     K.pa.resize(static_cast<std::size_t>(I.m));
+    K.md.resize(static_cast<std::size_t>(I.m));
+    K.ma.resize(static_cast<std::size_t>(I.m));
     K.iv.resize(static_cast<std::size_t>(I.m));
     K.tmin_d.resize(static_cast<std::size_t>(I.m));
     K.tmax_d.resize(static_cast<std::size_t>(I.m));
@@ -703,7 +711,7 @@ bool DesignModel::evaluate(const Eigen::VectorXd& x, std::vector<ConfigEvaluatio
       ev.tension_max = K.tmax_d;
       continue;
     }
-    ev.feasible = I.rows(K, K.pd, K.qd, K.tmin_d, K.tmax_d, 0.0, K.rows_d.data(), &ev);
+    ev.feasible = I.rows(K.pd, K.md, K.qd, K.tmin_d, K.tmax_d, 0.0, K.rows_d.data(), &ev);
     // keep limit names (rows() does not touch them)
     if (!ev.feasible) all = false;
   }
@@ -721,16 +729,16 @@ bool DesignModel::constraints(const Eigen::VectorXd& x, double s, Eigen::VectorX
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     if (!I.intervals(K, x)) return false;
     if (!jac) {
-      if (!I.rows(K, K.pd, K.qd, K.tmin_d, K.tmax_d, s, K.rows_d.data(), nullptr)) return false;
+      if (!I.rows(K.pd, K.md, K.qd, K.tmin_d, K.tmax_d, s, K.rows_d.data(), nullptr)) return false;
       for (int r = 0; r < R; ++r)
         g[c * R + r] = K.rows_d[r];
       continue;
     }
-    if (!I.seed(K, c)) return false;
+    if (!I.seed(K)) return false;
     Der ds = Der::Zero();
     ds[I.nx] = 1.0;
     const AD sa = make_ad(s, ds);
-    if (!I.rows(K, K.pa, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr)) return false;
+    if (!I.rows(K.pa, K.ma, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr)) return false;
     for (int r = 0; r < R; ++r) {
       g[c * R + r] = K.rows_a[r].value();
       jac->row(c * R + r) = K.rows_a[r].derivatives().head(I.nx + 1).transpose();
@@ -761,7 +769,7 @@ bool DesignModel::lifted_constraints(const Eigen::VectorXd& x, double s, const E
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     if (reduced) {
       if (!I.intervals(K, x)) return false;
-      if (!I.seed(K, c)) return false;
+      if (!I.seed(K)) return false;
     } else {
       // Only the parameters' seeds are needed; the reduced tensions are unused placeholders.
       K.iv_x.resize(0);  // the placeholders overwrite the cached intervals
@@ -770,18 +778,7 @@ bool DesignModel::lifted_constraints(const Eigen::VectorXd& x, double s, const E
         K.iv[i].lo_active = -1;
         K.iv[i].hi_active = 9;
       }
-      for (int i = 0; i < m; ++i)
-        for (int k = 0; k < kLegCount; ++k) {
-          Der d = Der::Zero();
-          const double pv = K.pd[i][k];
-          if (std::isfinite(pv)) d.head(nx) = K.dleg[i].row(k).transpose();
-          K.pa[i][k] = make_ad(pv, d);
-        }
-      for (int k = 0; k < kPayloadCount; ++k) {
-        Der d = Der::Zero();
-        d.head(nx) = K.dpay.row(k).transpose();
-        K.qa[k] = make_ad(K.qd[k], d);
-      }
+      I.seed_parameters(K);
       for (int i = 0; i < m; ++i)
         K.tmin_a[i] = K.tmax_a[i] = AD(0.0, Der::Zero());
     }
@@ -795,7 +792,7 @@ bool DesignModel::lifted_constraints(const Eigen::VectorXd& x, double s, const E
     Der ds = Der::Zero();
     ds[nx] = 1.0;
     const AD sa = make_ad(s, ds);
-    if (!I.rows(K, K.pa, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr, &K.tlo_a,
+    if (!I.rows(K.pa, K.ma, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr, &K.tlo_a,
                 &K.thi_a))
       return false;
     for (int r = 0; r < R; ++r) {

@@ -1,5 +1,6 @@
-// Flattening of a System's continuous leg parameters for the templated statics (statics.hpp).
-#include "statics.hpp"
+// Flattening of a System's continuous leg parameters for the optimiser's leg statics
+// (include/vacts/optimize/leg_statics.hpp).
+#include "vacts/optimize/leg_statics.hpp"
 
 namespace vacts::optimize::detail {
 
@@ -38,17 +39,15 @@ void extract_leg(const model::System& sys, int i, LegParams<double>& p, LegShape
   shape.side = q.winch.side >= 0 ? 1 : -1;
   // Parameters the statics does not read are zeroed, so that a design variable acting only on
   // them is detected as having no effect (DesignModel refuses it).
+  auto zero3 = [&p](int at) { p[at] = p[at + 1] = p[at + 2] = 0.0; };
   if (!shape.has_winch) {
     for (int k : {kMassW, kRotZ, kRotY, kRotX, kDrumRadius, kAxialOffset, kTorqueMax})
       p[k] = 0.0;
-    for (int k = 0; k < 3; ++k)
-      p[kComW + k] = p[kOffset + k] = p[kPoint + k] = 0.0;
+    for (int at : {kComW, kOffset, kPoint})
+      zero3(at);
   } else {
-    for (int k = 0; k < 3; ++k)
-      p[kAttach + k] = 0.0;
-    if (!shape.fixed_exit)
-      for (int k = 0; k < 3; ++k)
-        p[kPoint + k] = 0.0;
+    zero3(kAttach);
+    if (!shape.fixed_exit) zero3(kPoint);
   }
 }
 
