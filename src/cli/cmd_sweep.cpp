@@ -64,7 +64,9 @@ struct Args {
 };
 
 #ifdef VACTS_HAVE_MPI
-// Launched by mpirun/srun? (MPI is initialised only then, so a plain run needs no MPI runtime.)
+// Launched by mpirun/srun? (MPI is initialised only then, so a plain run never touches MPI and
+// behaves exactly like the build without MPI.) OpenMPI's mpirun sets OMPI_COMM_WORLD_SIZE and
+// PMIX_RANK, Slurm's srun PMI_SIZE (pmi2) or PMIX_RANK (pmix), MPICH's hydra MPI_LOCALNRANKS.
 bool launched_by_mpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
     if (std::getenv(v) != nullptr) return true;
@@ -80,7 +82,7 @@ int run_sweep_command(const Args& a) {
   struct MpiSession {
     bool active = false;
     ~MpiSession() {
-      if (active) MPI_Finalize();
+      if (active) PMPI_Finalize();  // PMPI_: see PMPI_Comm_rank below
     }
   } session;
   if (launched_by_mpi()) {
@@ -91,7 +93,10 @@ int run_sweep_command(const Args& a) {
       std::cerr << "vacts sweep: the MPI library does not provide MPI_THREAD_SERIALIZED\n";
       MPI_Abort(MPI_COMM_WORLD, 2);
     }
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    // PMPI_, not MPI_: Debian's Ipopt links the sequential MUMPS, whose libmpiseq exports dummy
+    // MPI_Init, MPI_Comm_rank and MPI_Finalize (rank 0 of 1) that come first in the symbol search
+    // order; the profiling names exist only in the real library (docs/sweep.md, MPI caveats).
+    PMPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
     mpi = true;
   }

@@ -508,7 +508,9 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
   int rank = 0, ranks = 1;
 #ifdef VACTS_HAVE_MPI
   if (opt.use_mpi) {
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    // PMPI_Comm_rank: the sequential MUMPS under Ipopt exports a dummy MPI_Comm_rank (always 0)
+    // that shadows the real one (cmd_sweep.cpp).
+    PMPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   }
 #endif
