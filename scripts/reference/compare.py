@@ -7,6 +7,8 @@ independent reference and compared, column by column, with these tolerances:
 - tension_min_i, tension_max_i: |diff| <= TOL_T = 1e-9 N + 1e-12 N + 1e-14 |t|. vacts documents
   that each reported end is a feasible tension within 1e-9 N of the boundary (docs/wrench.md,
   tension_tolerance); the reference's bisection bracket is 1e-12 N; 1e-14 |t| covers rounding.
+  Each reported end must also lie on the feasible side: not beyond the reference's infeasible
+  bracket end by more than 1e-14 |t| (docs/wrench.md: the reported bounds are always feasible).
 - capacity_margin: |diff| <= m TOL_T + 1e-12 N. Each facet offset is sum_i t_i (n . v_i) with
   |n . v_i| <= 1 and t_i an interval end, so m ends off by TOL_T move gamma by at most m TOL_T.
   -inf must match exactly.
@@ -14,14 +16,15 @@ independent reference and compared, column by column, with these tolerances:
   does not inherit the 1e-9 N freedom of t_max), |diff| <= TOL_F = 1e-10 N: both sides do a few
   dozen floating-point operations on numbers of order 10 N (rounding ~1e-14 N); 1e-10 leaves room
   for the attitude's sensitivity near a vertical thrust, and is 10^4 below a 1e-6 N error.
-- manipulability: relative |diff| / |ref| <= TOL_W = 1e-9, or both exactly 0 (singular A: the
-  pseudo-inverse loses rank). numpy's SVD has a relative error of about eps cond(J_norm); the
-  studies keep cond(A) <= 1e5 (the largest cond(A) seen is printed), so 1e-9 is 100x that.
+- manipulability: relative |diff| / |ref| <= TOL_W = 1e-9, or both exactly 0 (A of lower rank at
+  inclination 0: the pseudo-inverse loses rank). The relative error of a product of singular
+  values from numpy's SVD is about eps cond(A): 2.2e-11 for cond(A) = 1e5, the order of the
+  largest seen on full-rank rows (printed as "largest cond(A)"); 1e-9 leaves a factor 45.
 - axis columns: the reference's own expansion of the sweep, relative 1e-12 (an ulp of a different
   but equivalent formula for from/to/count or from/to/step).
 - status (ok / infeasible / error) and every limit_i must be equal; a limit the reference finds
   ambiguous (two constraints crossing within 1e-12 N) accepts either. An empty T_i must be written
-  as vacts documents it: tension_min = tension_max = 0, no limit, thrust_max 0.
+  as vacts writes it: tension_min = tension_max = 0, no limit, thrust_max 0.
 
 Exit status: 0 every compared row agrees; 1 some value differs (each such row is printed with both
 values); 2 bad input (unreadable or malformed study or table, a study the reference refuses).
@@ -187,6 +190,17 @@ def compare_row(study, table, line, row, index, r, chk):
             continue
         for col, got, want in ((cols[0], tmin, T["tmin"]), (cols[1], tmax, T["tmax"])):
             chk.close(index, col, "tension", got, want, TOL_T_ABS + TOL_T_REL * abs(want))
+        # vacts reports feasible ends (docs/wrench.md): they must not lie beyond the reference's
+        # infeasible bracket end, up to rounding.
+        for col, got, bad, sign in ((cols[0], tmin, T["bad_lo"], -1.0),
+                                    (cols[1], tmax, T["bad"], 1.0)):
+            if bad is not None:
+                beyond = sign * (got - bad)
+                chk.record("feasible side (beyond the boundary)", beyond, index, got, bad,
+                           TOL_T_REL * abs(bad))
+                if beyond > TOL_T_REL * abs(bad):
+                    chk.mismatch(index, col, got, bad, "vacts' end lies past the reference's "
+                                 "first infeasible tension")
         chk.record("pieces", T["pieces"], index, None, None, None)
         if limit != T["limit"] and not T["ambiguous"]:
             chk.mismatch(index, cols[2], limit, T["limit"], "limit differs")
@@ -208,7 +222,7 @@ def compare_row(study, table, line, row, index, r, chk):
     else:
         chk.close(index, "manipulability", "manipulability (relative)", w, r["manipulability"],
                   TOL_W, relative=True)
-    if math.isfinite(r["cond_A"]):
+    if r["manipulability"] != 0:  # rows where A has full rank
         chk.max_cond = max(chk.max_cond, r["cond_A"])
     return r["status"]
 
@@ -282,7 +296,7 @@ def main(argv):
             print(f"  {'most pieces of one T_i':<32} {measure:>10d} {'':>10}  {idx}")
             continue
         print(f"  {q:<32} {measure:>10.3g} {tol:>10.3g}  {idx}  {got!r} / {want!r}")
-    print(f"  largest cond(A) of the manipulability: {chk.max_cond:.3g}")
+    print(f"  largest cond(A) where A has full rank: {chk.max_cond:.3g}")
     if chk.mismatches:
         rows = sorted({m[0] for m in chk.mismatches})
         print(f"MISMATCH in {len(rows)} row(s) of {name} ({len(chk.mismatches)} value(s)):")

@@ -531,13 +531,6 @@ def resolve(system, doc, structural=False):
 
 
 # ---------------------------------------------------------------- statics of one quadrotor (model.md 4)
-def _cross(a, b):
-    """Row-wise a x b of (k, 3) arrays (np.cross is slow on small arrays)."""
-    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-                     a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1)
-
-
 _EXIT = {"acts": 0, "fixed": 1, "tangent": 2}
 
 
@@ -566,68 +559,86 @@ class Cables:
         self.M = np.array([Q["M"] for Q in models])
 
 
+def _cross3(a, b):
+    """a x b for 3-tuples of arrays or scalars (component form: numpy is fastest on 1-D arrays)."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot3(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
 def statics(C, cid, t):
     """Quasi-static equilibrium (model.md 4) of the quadrotor of cable cid[k] at tension t[k] (N).
 
-    cid is an int array like t, or one int (every point on the same cable: no gathering, the
-    3x3 and 4x4 products go to BLAS). Returns feasible (bool), propeller forces f_p (N, (k, 4)),
-    winch torque tau (N m), the moment demand m_b (N m, F_j) and the violations (propeller,
-    winch) normalised by f_max and tau_max.
+    cid is an int array like t, or one int (every point on the same cable: the parameters stay
+    scalars). Returns feasible (bool), propeller forces f_p (N, (k, 4)), winch torque tau (N m),
+    the moment demand m_b (N m, F_j, (k, 3)) and the violations (propeller, winch) normalised by
+    f_max and tau_max.
     """
     t = np.asarray(t, dtype=float)
     one = np.ndim(cid) == 0
-    g = (lambda a: a[cid]) if one else (lambda a: a[np.asarray(cid)])
+    idx = cid if one else np.asarray(cid)
 
-    def rot_t(R, x):  # R^T x per point
-        return x @ R if one else np.einsum("kji,kj->ki", R, x)
+    def g(a):  # parameter per point: a scalar (one cable) or a gathered array
+        return a[idx]
 
-    def rot(R, x):  # R x per point
-        return x @ R.T if one else np.einsum("kij,kj->ki", R, x)
+    def vec(a):  # (m, 3) parameter -> 3-tuple of components
+        x = a[idx]
+        return (x[0], x[1], x[2]) if one else (x[:, 0], x[:, 1], x[:, 2])
 
-    def col(a):  # per-point scalar as a column
-        return a if one else a[:, None]
+    def mat(a):  # (m, r, c) parameter -> nested tuples of components
+        x = a[idx]
+        r, c = a.shape[1], a.shape[2]
+        return [[x[i, j] if one else x[:, i, j] for j in range(c)] for i in range(r)]
 
-    v = g(C.v)
-    f = t[:, None] * v
-    f[:, 2] += g(C.mg)  # f_j = t v + m_j g0 e3 (world)
-    fz = np.sqrt(np.einsum("ij,ij->i", f, f))
+    v = vec(C.v)
+    mg = g(C.mg)
+    f = (t * v[0], t * v[1], t * v[2] + mg)  # f_j = t v + m_j g0 e3 (world)
+    fz = np.sqrt(_dot3(f, f))
     with np.errstate(invalid="ignore", divide="ignore"):
-        b3 = f / fz[:, None]
-        c = _cross(b3, np.broadcast_to(g(C.b1d), b3.shape))
-        cn = np.sqrt(np.einsum("ij,ij->i", c, c))
-        b2 = c / cn[:, None]
-        b1 = _cross(b2, b3)
+        b3 = tuple(fk / fz for fk in f)
+        c = _cross3(b3, vec(C.b1d))
+        cn = np.sqrt(_dot3(c, c))
+        b2 = tuple(ck / cn for ck in c)
+        b1 = _cross3(b2, b3)
     att_ok = (fz > 1e-12) & (cn > 1e-12)  # docs/model.md: no attitude -> infeasible
     if not att_ok.all():
-        b1, b2, b3 = (np.where(att_ok[:, None], b, 0.0) for b in (b1, b2, b3))
-    R = np.stack([b1, b2, b3], axis=2)  # R_j = [b1 b2 b3] per point
-    vb = np.einsum("kji,kj->ki", R, np.broadcast_to(v, f.shape))  # R_j^T v
-    e3b = R[:, 2, :]  # R_j^T e3
+        b1, b2, b3 = (tuple(np.where(att_ok, x, 0.0) for x in b) for b in (b1, b2, b3))
+    vb = (_dot3(b1, v), _dot3(b2, v), _dot3(b3, v))  # R_j^T v, R_j = [b1 b2 b3]
+    e3b = (b1[2], b2[2], b3[2])  # R_j^T e3
     ex, rd = g(C.exit), g(C.rd)
-    # Tangent exit (model.md 3): d = R_w^T (-R_j^T v), from I towards the payload, in F_w.
-    Rw = g(C.Rw)
-    d = -rot_t(Rw, vb)
-    d[:, 0] = 0.0  # d_perp = d - (d.x) x, x = drum axis
-    dpn = np.sqrt(np.einsum("ij,ij->i", d, d))
+    # Tangent exit (model.md 3): d = R_w^T (-R_j^T v), from I towards the payload, in F_w;
+    # d_perp = d - (d.x) x with x the drum axis: its components 1 and 2.
+    Rw = mat(C.Rw)
+    d1 = -(Rw[0][1] * vb[0] + Rw[1][1] * vb[1] + Rw[2][1] * vb[2])
+    d2 = -(Rw[0][2] * vb[0] + Rw[1][2] * vb[1] + Rw[2][2] * vb[2])
+    dpn = np.sqrt(d1 * d1 + d2 * d2)
     big = dpn > TANGENT_EPS
-    e = d / np.where(big, dpn, 1.0)[:, None]
-    xIw = np.zeros_like(vb)
-    xIw[:, 0] = g(C.a)
+    safe = np.where(big, dpn, 1.0)
     coef = np.where(big, g(C.side) * rd, 0.0)
-    xIw[:, 1] = -coef * e[:, 2]  # x cross e = [0, -e_z, e_y]
-    xIw[:, 2] = coef * e[:, 1]
-    xI_tan = g(C.xw) + rot(Rw, xIw)
-    xI = np.where(np.reshape(ex == 2, (-1, 1)), xI_tan, g(C.xI))
-    tau = np.where(ex == 2, np.where(big, t * rd * dpn, 0.0), np.where(ex == 1, t * rd, 0.0))
-    mb = col(g(C.mg)) * _cross(np.broadcast_to(g(C.xG), vb.shape), e3b) + t[:, None] * _cross(xI, vb)
-    rhs = np.concatenate([fz[:, None], mb], axis=1)
-    fp = rot(g(C.Minv), rhs)
-    fmin, fmax = col(g(C.fmin)), col(g(C.fmax))
-    prop_viol = np.max(np.maximum(fmin - fp, fp - fmax), axis=1) / g(C.fmax)
+    xIw = (g(C.a) + 0.0 * t, -coef * d2 / safe, coef * d1 / safe)  # a x + side r_d (x cross e)
+    xw = vec(C.xw)
+    xI_tan = tuple(xw[i] + Rw[i][0] * xIw[0] + Rw[i][1] * xIw[1] + Rw[i][2] * xIw[2]
+                   for i in range(3))
+    xI_given = vec(C.xI)
+    tangent = ex == 2
+    xI = tuple(np.where(tangent, xI_tan[i], xI_given[i]) for i in range(3))
+    tau = np.where(tangent, np.where(big, t * rd * dpn, 0.0), np.where(ex == 1, t * rd, 0.0))
+    mg_xG_e3 = _cross3(vec(C.xG), e3b)
+    xI_vb = _cross3(xI, vb)
+    mb = tuple(mg * mg_xG_e3[i] + t * xI_vb[i] for i in range(3))
+    rhs = (fz, mb[0], mb[1], mb[2])
+    Mi = mat(C.Minv)
+    fp = [Mi[k][0] * rhs[0] + Mi[k][1] * rhs[1] + Mi[k][2] * rhs[2] + Mi[k][3] * rhs[3]
+          for k in range(4)]
+    fmin, fmax = g(C.fmin), g(C.fmax)
+    prop_viol = np.maximum.reduce([np.maximum(fmin - p, p - fmax) for p in fp]) / fmax
     with np.errstate(invalid="ignore"):
         winch_viol = np.where(ex == 0, -1.0, (tau - g(C.taumax)) / g(C.taumax))
     feasible = att_ok & (prop_viol <= 0) & (winch_viol <= 0)
-    return dict(feasible=feasible, fp=fp, tau=tau, mb=mb, prop=prop_viol, winch=winch_viol,
+    return dict(feasible=feasible, fp=np.stack(fp, axis=1), tau=tau,
+                mb=np.stack(np.broadcast_arrays(*mb), axis=1), prop=prop_viol, winch=winch_viol,
                 att=att_ok)
 
 
@@ -699,9 +710,10 @@ def tension_intervals(C):
     lo_ends = [None if r is None else [r[0][s] for s in r[1]] for r in runs]
     hi_ends = [None if r is None else [r[0][e] for e in r[2]] for r in runs]
     hi_bad = [None if r is None else [None] * len(r[2]) for r in runs]
+    lo_bad = [None if r is None else [None] * len(r[1]) for r in runs]
     for (i, kind, k), gk, bk in zip(where, g, b):
         if kind == "s":
-            lo_ends[i][k] = gk
+            lo_ends[i][k], lo_bad[i][k] = gk, bk
         else:
             hi_ends[i][k], hi_bad[i][k] = gk, bk
     out = []
@@ -712,7 +724,7 @@ def tension_intervals(C):
         lengths = [h - l for l, h in zip(lo_ends[i], hi_ends[i])]
         best = int(np.argmax(lengths))  # the longest piece (the first of equal ones)
         T = dict(tmin=lo_ends[i][best], tmax=hi_ends[i][best], pieces=len(run[1]),
-                 ambiguous=False, bad=hi_bad[i][best])
+                 ambiguous=False, bad=hi_bad[i][best], bad_lo=lo_bad[i][best])
         if T["bad"] is None:  # the scan ended feasible: the cap, or the thrust bound
             T["limit"] = "cap" if run[0][-1] == C.tcap[i] else "propeller"
         out.append(T)
@@ -783,6 +795,10 @@ def manipulability(models, n, acts):
     r = min(3 * m, 3 + 2 * m)
     sa = np.linalg.svd(A, compute_uv=False)
     cond = sa[0] / sa[-1] if sa[-1] > 0 else math.inf
+    # A of rank < r (an azimuth undefined at inclination 0 or 180 deg): J = A^+ [..] has rank < r,
+    # so w_s = 0 exactly; the SVD would return a product of rounding noise (~1e-66) instead.
+    if np.sum(sa > sa[0] * max(A.shape) * np.finfo(float).eps) < r:
+        return 0.0, cond
     return float(np.prod(s[:r])), cond
 
 
