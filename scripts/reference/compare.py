@@ -235,6 +235,8 @@ def main(argv):
                     help="compare a seeded random sample of K rows (0: every row)")
     ap.add_argument("--seed", type=int, default=20261215, help="seed of the sample")
     ap.add_argument("--rows", help="compare only these comma-separated row indices")
+    ap.add_argument("--partial", action="store_true",
+                    help="the table may hold only some rows (a shard of `vacts sweep --shard`)")
     ap.add_argument("--show", type=int, default=20, help="mismatches to print")
     args = ap.parse_args(argv)
     name = os.path.basename(args.study)
@@ -260,6 +262,14 @@ def main(argv):
             by_index[int(idx_text)] = (line, row)
         if not by_index:
             table.fail(2, 1, "(rows)", "expected at least one row")
+        # A whole table has every row of the expansion, in order (a shard: --partial).
+        order = [int(row["index"][0]) for _, row in table.rows]
+        if not args.partial and order != list(range(study.rows)):
+            bad = next((k for k, i in enumerate(order) if i != k), len(order))
+            line = table.rows[bad][0] if bad < len(order) else len(order) + 2
+            table.fail(line, 1, "index", f"expected rows 0..{study.rows - 1} in order (the sweep "
+                       f"expands to {study.rows} rows), found "
+                       f"{'row ' + str(order[bad]) if bad < len(order) else 'the end of the table'}")
         indices = sorted(by_index)
         sampled = ""
         if args.rows:

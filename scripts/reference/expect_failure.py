@@ -1,11 +1,11 @@
 #!/usr/bin/python3
 """Negative test of compare.py: it must reject a table that is wrong by a little.
 
-expect_failure.py STUDY CSV --out BAD_CSV --row R --column C (--add X | --scale F | --set V)
+expect_failure.py STUDY CSV --out BAD_CSV --row R --column C (--add X | --scale F | --set V | --drop)
                   [--expect 1] [--mention TEXT] [compare options...]
 
 Copies CSV to BAD_CSV with one cell changed (row index R, column C: plus X, times F, or replaced
-by the text V), runs compare.py on it and succeeds only when compare exits with --expect
+by the text V; or the whole row removed), runs compare.py on it and succeeds only when compare exits with --expect
 (default 1: mismatch) and its output mentions TEXT (default "row R C" for a mismatch), so that the
 test fails if compare.py accepts a wrong table or rejects it for another reason.
 """
@@ -31,6 +31,7 @@ def main(argv):
     change.add_argument("--add", type=float)
     change.add_argument("--scale", type=float)
     change.add_argument("--set")
+    change.add_argument("--drop", action="store_true", help="remove the row instead")
     ap.add_argument("--expect", type=int, default=1)
     ap.add_argument("--mention")
     args, rest = ap.parse_known_args(argv)
@@ -44,6 +45,10 @@ def main(argv):
     col = header.index(args.column)
     for k, line in enumerate(lines[1:], start=1):
         fields = [v for v, _ in compare.split_line(line)] if line else []
+        if fields and fields[0] == str(args.row) and args.drop:
+            old, new = "(row)", "(removed)"
+            del lines[k]
+            break
         if fields and fields[0] == str(args.row):
             old = fields[col]
             if args.set is not None:

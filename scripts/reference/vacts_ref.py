@@ -316,7 +316,7 @@ class Axis:
                     doc.fail(where, f"'{self.text}' does not name a number or a 3-vector the "
                              f"reference can sweep")
                 if idx and (name not in VECTORS or len(idx) != 1 or idx[0] not in (0, 1, 2)):
-                    doc.fail(where, f"expected a component [0], [1] or [2] of a 3-vector")
+                    doc.fail(where, "expected a component [0], [1] or [2] of a 3-vector")
             else:
                 if name in lists:
                     if len(idx) != 1:

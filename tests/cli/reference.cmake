@@ -57,6 +57,7 @@ set(_ref_negative
     "limit_winch|--row 3 --column limit_1 --set propeller"
     "empty_T|--row 150 --column tension_max_0 --set 0.5"
     "axis_value|--row 20 --column cables[*].inclination --set 25.000001"
+    "missing_row|--row 215 --column index --drop --expect 2 --mention 'index: expected rows 0..215 in order'"
     "bad_number|--row 20 --column tension_max_1 --set 4.2x --expect 2 --mention 'tension_max_1: expected a number'")
 foreach(case IN LISTS _ref_negative)
   string(REPLACE "|" ";" _parts "${case}")
