@@ -9,7 +9,7 @@ set(_ref_dir ${PROJECT_SOURCE_DIR}/scripts/reference)
 set(_ref_out ${CMAKE_CURRENT_BINARY_DIR}/reference)
 file(GLOB _ref_studies CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/reference/*.yaml)
 
-# name;study;compare options (a sample for the paper's 7790-row table)
+# name|study|compare options (a seeded sample of the paper's 7790-row table)
 set(_ref_cases)
 foreach(study IN LISTS _ref_studies)
   get_filename_component(_name ${study} NAME_WE)
@@ -37,12 +37,9 @@ foreach(case IN LISTS _ref_cases)
     set_tests_properties(reference.sweep.${_name} PROPERTIES
                          PASS_REGULAR_EXPRESSION "192 rows \\(ok 96, infeasible 72, error 24\\)")
   endif()
-  # The Python side repeats the Release numbers under the sanitizers: `slow` keeps it out of
-  # scripts/sanitize.sh (the sweeps themselves still run there).
   set_tests_properties(reference.compare.${_name} PROPERTIES FIXTURES_REQUIRED ref_${_name}
-                       LABELS "reference;slow" TIMEOUT 120)
+                       LABELS "reference" TIMEOUT 120)
 endforeach()
-set_tests_properties(reference.sweep.paper_drum_radius PROPERTIES LABELS "cli;reference;slow")
 
 # Negative tests: one cell of the limits table changed; compare.py must exit 1 and name the cell.
 set(_ref_limits ${PROJECT_SOURCE_DIR}/tests/data/reference/limits.yaml)
@@ -69,7 +66,7 @@ foreach(case IN LISTS _ref_negative)
                    ${_ref_out}/limits/results.csv --out ${_ref_out}/limits_bad_${_name}.csv ${_opts}
                    --rows 3,20,150)
   set_tests_properties(reference.negative.${_name} PROPERTIES FIXTURES_REQUIRED ref_limits
-                       LABELS "reference;slow" TIMEOUT 120)
+                       LABELS "reference" TIMEOUT 120)
 endforeach()
 
 # The reference refuses what it does not implement instead of guessing (exit 2, one line).
