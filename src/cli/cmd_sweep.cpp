@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -74,44 +75,68 @@ bool launched_by_mpi() {
 }
 #endif
 
-int run_sweep_command(const Args& a) {
+// One MPI session per process (only when launched by mpirun/srun); without MPI: one rank.
+struct Ranks {
   int rank = 0;
-  [[maybe_unused]] int ranks = 1;
+  int count = 1;
   bool mpi = false;
 #ifdef VACTS_HAVE_MPI
-  struct MpiSession {
-    bool active = false;
-    ~MpiSession() {
-      if (active) PMPI_Finalize();  // PMPI_: see PMPI_Comm_rank below
-    }
-  } session;
-  if (launched_by_mpi()) {
+  Ranks() {
+    if (!launched_by_mpi()) return;
     int provided = 0;
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
-    session.active = true;
-    if (provided < MPI_THREAD_SERIALIZED) {
-      std::cerr << "vacts sweep: the MPI library does not provide MPI_THREAD_SERIALIZED\n";
-      MPI_Abort(MPI_COMM_WORLD, 2);
-    }
+    mpi = true;
     // PMPI_, not MPI_: Debian's Ipopt links the sequential MUMPS, whose libmpiseq exports dummy
     // MPI_Init, MPI_Comm_rank and MPI_Finalize (rank 0 of 1) that come first in the symbol search
     // order; the profiling names exist only in the real library (docs/sweep.md, MPI caveats).
     PMPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-    mpi = true;
+    MPI_Comm_size(MPI_COMM_WORLD, &count);
+    if (provided < MPI_THREAD_SERIALIZED) {
+      if (rank == 0)
+        std::cerr << "vacts sweep: the MPI library does not provide MPI_THREAD_SERIALIZED\n";
+      MPI_Abort(MPI_COMM_WORLD, 2);
+    }
   }
-  // With several ranks an error must end the whole job, or the others would wait forever.
-  const auto fail = [&](int code) {
-    if (ranks > 1) MPI_Abort(MPI_COMM_WORLD, code);
-    return code;
-  };
+  ~Ranks() {
+    if (mpi) PMPI_Finalize();  // PMPI_: see PMPI_Comm_rank above
+  }
 #else
-  const auto fail = [](int code) { return code; };
+  Ranks() = default;
 #endif
-  const bool speak = rank == 0;
+  Ranks(const Ranks&) = delete;
+  Ranks& operator=(const Ranks&) = delete;
+
+  /// Ends this process's part with `code`. A failure that only this rank knows of must end the
+  /// whole job (MPI_Abort), or the other ranks would wait for it forever; failures every rank
+  /// meets the same way (`collective`) return normally, so that MPI_Finalize is reached and
+  /// mpirun reports the status without an abort.
+  int fail(int code, [[maybe_unused]] bool collective) const {
+#ifdef VACTS_HAVE_MPI
+    if (count > 1 && !collective) {
+      std::cerr.flush();
+      MPI_Abort(MPI_COMM_WORLD, code);
+    }
+#endif
+    return code;
+  }
+};
+
+// Everything before the first row: the study file and the options. Every rank reads the study
+// itself; with MPI the ranks then agree (they must all have read the same bytes, and one rank's
+// failure is everybody's), so that a bad input ends every rank with status 2 and one message.
+struct Prepared {
+  std::optional<study::Study> study;
+  study::SweepOptions opt;
+  int code = 0;  // 0 ready, else the exit status
+  std::string message;
+};
+
+Prepared prepare(const Args& a, const Ranks& ranks) {
+  Prepared p;
   try {
-    const study::Study s = study::load(a.study);
-    study::SweepOptions opt;
+    p.study.emplace(study::load(a.study));
+    const study::Study& s = *p.study;
+    study::SweepOptions& opt = p.opt;
     if (!a.shard.empty()) opt.shard = study::parse_shard(a.shard);
     if (!a.out.empty())
       opt.out_dir = a.out;
@@ -126,11 +151,55 @@ int run_sweep_command(const Args& a) {
     opt.force = a.force;
     opt.chunk_rows = a.chunk_rows;
     opt.checkpoint_interval_s = a.checkpoint_interval;
-    opt.progress = (!a.no_progress && speak && ::isatty(STDERR_FILENO)) ? stderr : nullptr;
+    opt.progress =
+        (!a.no_progress && ranks.rank == 0 && ::isatty(STDERR_FILENO)) ? stderr : nullptr;
     opt.stop = &g_stop;
-    opt.use_mpi = mpi;
+    opt.use_mpi = ranks.mpi;
+  } catch (const study::Error& e) {
+    p.code = 2;
+    p.message = e.what();
+  } catch (const study::SweepError& e) {
+    p.code = e.kind() == study::SweepError::Kind::bad_input ? 2 : 1;
+    p.message = std::string("vacts sweep: ") + e.what();
+  } catch (const std::exception& e) {
+    p.code = 1;
+    p.message = std::string("vacts sweep: error: ") + e.what();
+  }
+#ifdef VACTS_HAVE_MPI
+  if (ranks.count > 1) {
+    char sha[65] = {};  // rank 0's study sha256 (hex), empty when it failed to read it
+    if (ranks.rank == 0 && p.code == 0) p.study->sha256.copy(sha, 64);
+    MPI_Bcast(sha, 65, MPI_CHAR, 0, MPI_COMM_WORLD);
+    if (p.code == 0 && sha[0] != '\0' && p.study->sha256 != sha) {
+      p.code = 2;
+      p.message = "vacts sweep: " + a.study + ": rank " + std::to_string(ranks.rank) +
+                  " read other bytes than rank 0 (sha256 " + p.study->sha256 + ", rank 0 has " +
+                  sha + "): every rank must see the same study file";
+    }
+    int worst = 0;
+    MPI_Allreduce(&p.code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    // Only the lowest rank that failed speaks (rank 0 when it failed), so one message appears.
+    int mine = p.code != 0 ? ranks.rank : ranks.count, speaker = ranks.count;
+    MPI_Allreduce(&mine, &speaker, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (ranks.rank != speaker) p.message.clear();
+    p.code = worst;
+  }
+#endif
+  return p;
+}
+
+int run_sweep_command(const Args& a) {
+  const Ranks ranks;
+  const bool speak = ranks.rank == 0;
+  Prepared p = prepare(a, ranks);
+  if (p.code != 0) {
+    if (!p.message.empty()) std::cerr << p.message << '\n';
+    return ranks.fail(p.code, true);
+  }
+  const study::SweepOptions& opt = p.opt;
+  try {
     SignalGuard signals;
-    const study::SweepReport r = study::run_sweep(s, opt);
+    const study::SweepReport r = study::run_sweep(*p.study, opt);
     if (r.outcome == study::SweepOutcome::interrupted) {
       if (speak)
         std::cerr << "vacts sweep: interrupted after " << r.rows_done << " of "
@@ -138,7 +207,8 @@ int run_sweep_command(const Args& a) {
                   << opt.out_dir.string() << ": continue with `vacts sweep " << a.study << " --out "
                   << opt.out_dir.string() << (a.shard.empty() ? "" : " --shard " + a.shard)
                   << " --resume`\n";
-      return fail(130);
+      // With MPI only rank 0 stops (after its checkpoint): it ends the other ranks.
+      return ranks.fail(130, false);
     }
     if (speak)
       std::cout << r.counts.total() << " rows (ok " << r.counts.ok << ", infeasible "
@@ -148,14 +218,18 @@ int run_sweep_command(const Args& a) {
                 << (opt.out_dir / "results.csv").string() << '\n';
     return r.counts.error > 0 ? 1 : 0;
   } catch (const study::Error& e) {
+    // The row limit: checked the same way on every rank before any work.
     if (speak) std::cerr << e.what() << '\n';
-    return fail(2);
+    return ranks.fail(2, true);
   } catch (const study::SweepError& e) {
-    if (speak) std::cerr << "vacts sweep: " << e.what() << '\n';
-    return fail(e.kind() == study::SweepError::Kind::bad_input ? 2 : 1);
+    // bad_input: found before the first row, on every rank or broadcast by rank 0 (run_sweep);
+    // io: a failure mid-run that only this rank knows of.
+    const bool collective = e.kind() == study::SweepError::Kind::bad_input;
+    if (speak || !collective) std::cerr << "vacts sweep: " << e.what() << '\n';
+    return ranks.fail(collective ? 2 : 1, collective);
   } catch (const std::exception& e) {
     std::cerr << "vacts sweep: error: " << e.what() << '\n';
-    return fail(1);
+    return ranks.fail(1, false);
   }
 }
 

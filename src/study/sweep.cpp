@@ -4,20 +4,26 @@
 // of threads, chunk size, shard grouping or MPI ranks.
 #include "vacts/study/sweep.hpp"
 
+#include <fcntl.h>
 #include <oneapi/tbb/concurrent_queue.h>
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_pipeline.h>
 #include <oneapi/tbb/task_arena.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <optional>
 #include <system_error>
+#include <thread>
 
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/table/files.hpp"
@@ -294,6 +300,64 @@ struct Paths {
         checkpoint(dir / "results.checkpoint.json") {}
 };
 
+#ifdef VACTS_HAVE_MPI
+// A chunk travels from rank r to rank 0 as a fixed-size header (its rows, statistics and text
+// size) followed by its text in pieces of at most 1 GiB: MPI counts are ints, and a chunk of
+// 2^24 rows can exceed 2^31 bytes. Messages from one rank with one tag arrive in the order they
+// were sent (MPI's non-overtaking rule), which keeps each rank's chunks in order. The ranks are
+// assumed to share the byte order and the double format (a homogeneous cluster).
+struct ChunkHeader {
+  std::uint64_t begin, end, ok, infeasible, error, found, best_index, text_bytes;
+  double best_margin;
+};
+constexpr int kHeaderTag = 1;
+constexpr int kTextTag = 2;
+constexpr std::size_t kMaxPiece = std::size_t{1} << 30;
+
+void send_chunk(const Chunk& c) {
+  const ChunkHeader h{c.begin,
+                      c.end,
+                      c.counts.ok,
+                      c.counts.infeasible,
+                      c.counts.error,
+                      c.best.found ? 1u : 0u,
+                      c.best.index,
+                      c.text.size(),
+                      c.best.capacity_margin};
+  MPI_Send(&h, static_cast<int>(sizeof h), MPI_BYTE, 0, kHeaderTag, MPI_COMM_WORLD);
+  const std::string_view text = c.text.view();
+  for (std::size_t off = 0; off < text.size(); off += kMaxPiece) {
+    const std::size_t n = std::min(kMaxPiece, text.size() - off);
+    MPI_Send(text.data() + off, static_cast<int>(n), MPI_BYTE, 0, kTextTag, MPI_COMM_WORLD);
+  }
+}
+
+// Rank 0: receives the next chunk of rank `src`, which must hold the rows [begin, end).
+void receive_chunk(int src, std::uint64_t begin, std::uint64_t end, Chunk& into) {
+  ChunkHeader h{};
+  MPI_Recv(&h, static_cast<int>(sizeof h), MPI_BYTE, src, kHeaderTag, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  if (h.begin != begin || h.end != end)
+    throw SweepError(SweepError::Kind::io,
+                     "MPI: rank " + std::to_string(src) + " sent rows " + std::to_string(h.begin) +
+                         ".." + std::to_string(h.end) + " where rows " + std::to_string(begin) +
+                         ".." + std::to_string(end) + " were expected");
+  into.begin = h.begin;
+  into.end = h.end;
+  into.counts = {h.ok, h.infeasible, h.error};
+  into.best = {};
+  if (h.found != 0) into.best.offer(h.best_index, h.best_margin);
+  into.text.clear();
+  char* dst = into.text.room(h.text_bytes);
+  for (std::uint64_t off = 0; off < h.text_bytes; off += kMaxPiece) {
+    const std::size_t n = std::min<std::uint64_t>(kMaxPiece, h.text_bytes - off);
+    MPI_Recv(dst + off, static_cast<int>(n), MPI_BYTE, src, kTextTag, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+  }
+  into.text.commit(dst + h.text_bytes);
+}
+#endif
+
 SweepError bad(const std::string& what) {
   return SweepError(SweepError::Kind::bad_input, what);
 }
@@ -323,6 +387,7 @@ class Sink {
     } catch (const table::IoError& e) {
       throw bad(std::string("cannot write results: ") + e.what());
     }
+    lock_folder();
     bool has_partial = fs::exists(paths_.partial);
     const bool has_ck = fs::exists(paths_.checkpoint);
     if (opt_.resume && has_partial && !has_ck) {
@@ -387,6 +452,12 @@ class Sink {
     return true;
   }
 
+  Sink(const Sink&) = delete;
+  Sink& operator=(const Sink&) = delete;
+  ~Sink() {
+    if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the folder's lock
+  }
+
   [[nodiscard]] std::uint64_t rows_done() const { return ck_.rows_done; }
   [[nodiscard]] const table::Checkpoint& state() const { return ck_; }
   [[nodiscard]] double elapsed() const {
@@ -441,6 +512,25 @@ class Sink {
   }
 
  private:
+  // One writer per folder: a second `vacts sweep` into the same folder, or the ranks of an
+  // mpirun killed by SIGKILL (they outlive it by about a second), would interleave rows. The
+  // kernel releases a flock when its holder dies, however it dies, so a stale lock cannot stay.
+  // A holder that is still there is waited for (at most 10 s: a dying job), then refused.
+  void lock_folder() {
+    lock_fd_ = ::open(opt_.out_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (lock_fd_ < 0) return;  // a folder that cannot be opened for reading: no lock to take
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    while (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (errno == EINTR) continue;
+      if (errno != EWOULDBLOCK) return;  // a file system without locks (ENOLCK, EOPNOTSUPP)
+      if (Clock::now() >= deadline)
+        throw bad(opt_.out_dir.string() +
+                  ": another vacts sweep is writing into this folder (still after 10 s); wait "
+                  "for it to end, or use another --out");
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+
   void check_matches(const table::Checkpoint& old) const {
     const std::string where = paths_.checkpoint.string() + ": cannot resume: ";
     if (old.study_sha256 != ck_.study_sha256)
@@ -475,6 +565,7 @@ class Sink {
   double prior_elapsed_ = 0.0;
   Clock::time_point start_ = Clock::now();
   Clock::time_point last_checkpoint_ = Clock::now();
+  int lock_fd_ = -1;
 };
 
 std::uint64_t auto_chunk(std::uint64_t rows, unsigned workers) {
@@ -517,19 +608,20 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
   report.rank = rank;
   report.ranks = ranks;
 
-  // Rank 0 validates the output side and finds where to start; the others learn it from it.
+  // Rank 0 validates the output side and finds where to start; the others learn it from it, so a
+  // refusal ends every rank the same way (SweepError bad_input on all: no rank waits forever).
   std::optional<Sink> sink;
   std::uint64_t start_row = range.row_begin;
   bool table_complete = false;
-  std::string refusal;
+  std::exception_ptr refusal;
   if (rank == 0) {
     sink.emplace(study, opt, range);
     try {
       table_complete = !sink->open();
       start_row = range.row_begin + sink->rows_done();
-    } catch (const SweepError& e) {
+    } catch (...) {
       if (ranks == 1) throw;
-      refusal = e.what();
+      refusal = std::current_exception();
     }
   }
   const std::uint64_t total_rows = range.row_end - range.row_begin;
@@ -537,10 +629,10 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
       opt.chunk_rows > 0 ? opt.chunk_rows : auto_chunk(total_rows, threads * ranks);
 #ifdef VACTS_HAVE_MPI
   if (ranks > 1) {
-    std::uint64_t msg[4] = {refusal.empty() ? 1u : 0u, start_row, chunk, table_complete ? 1u : 0u};
+    std::uint64_t msg[4] = {refusal ? 0u : 1u, start_row, chunk, table_complete ? 1u : 0u};
     MPI_Bcast(msg, 4, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     if (msg[0] == 0) {
-      if (rank == 0) throw bad(refusal);
+      if (rank == 0) std::rethrow_exception(refusal);
       throw bad("rank 0 refused the sweep");
     }
     start_row = msg[1];
@@ -566,95 +658,80 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
     bool stopped = false;
 #ifdef VACTS_HAVE_MPI
     Chunk incoming;  // rank 0: a chunk received from another rank
-    std::vector<char> message;
-    // A chunk travels as its text followed by its statistics.
-    struct Trailer {
-      std::uint64_t ok, infeasible, error, found, index;
-      double margin;
-    };
 #endif
+
+    // Stage 1 (serial): hands out this rank's chunks in order. Only the writing process obeys a
+    // stop request; with MPI, rank 0 then ends the job after its checkpoint (docs/sweep.md).
+    const auto take = [&](tbb::flow_control& fc) -> Chunk* {
+      if (next >= nchunks || (rank == 0 && stop_requested(opt))) {
+        stopped = next < nchunks;
+        fc.stop();
+        return nullptr;
+      }
+      Chunk* c = nullptr;
+      if (!free_chunks.try_pop(c)) {
+        pool.push_back(std::make_unique<Chunk>());
+        c = pool.back().get();
+      }
+      c->begin = chunk_begin(next);
+      c->end = chunk_end(next);
+      next += static_cast<std::uint64_t>(ranks);
+      return c;
+    };
+    // Stage 2 (parallel): evaluates and formats the rows of a chunk.
+    const auto evaluate = [&](Chunk* c) {
+      std::unique_ptr<RowEngine>& e = engines.local();
+      if (!e) e = std::make_unique<RowEngine>(study, opt.analysis);
+      c->text.clear();
+      c->counts = {};
+      c->best = {};
+      e->rows(c->begin, c->end, c->text, c->counts, c->best);
+      return c;
+    };
+    // Stage 3 (serial, in order): rank 0 writes its chunk c, then receives and writes the chunks
+    // c+1 .. c+K-1 of the other ranks, so the file grows in index order; the other ranks send.
+    // This stage is the only one that calls MPI (MPI_THREAD_SERIALIZED is enough).
+    const auto output = [&](Chunk* c) {
+      if (rank == 0) {
+        sink->write(c->text.view(), c->end, c->counts, c->best);
+#ifdef VACTS_HAVE_MPI
+        const std::uint64_t own = (c->begin - start_row) / chunk;
+        const std::uint64_t last = std::min(nchunks, own + static_cast<std::uint64_t>(ranks));
+        for (std::uint64_t k = own + 1; k < last; ++k) {
+          receive_chunk(static_cast<int>(k % static_cast<std::uint64_t>(ranks)), chunk_begin(k),
+                        chunk_end(k), incoming);
+          sink->write(incoming.text.view(), incoming.end, incoming.counts, incoming.best);
+        }
+#endif
+      } else {
+#ifdef VACTS_HAVE_MPI
+        send_chunk(*c);
+#endif
+      }
+      free_chunks.push(c);
+    };
 
     tbb::task_arena arena(static_cast<int>(threads));
     try {
       arena.execute([&] {
         tbb::parallel_pipeline(
-            tokens,
-            tbb::make_filter<void, Chunk*>(tbb::filter_mode::serial_in_order,
-                                           [&](tbb::flow_control& fc) -> Chunk* {
-                                             // Only the writing process obeys a stop request (MPI:
-                                             // rank 0 aborts the job after its checkpoint,
-                                             // docs/sweep.md).
-                                             if (next >= nchunks ||
-                                                 (rank == 0 && stop_requested(opt))) {
-                                               stopped = next < nchunks;
-                                               fc.stop();
-                                               return nullptr;
-                                             }
-                                             Chunk* c = nullptr;
-                                             if (!free_chunks.try_pop(c)) {
-                                               pool.push_back(std::make_unique<Chunk>());
-                                               c = pool.back().get();
-                                             }
-                                             c->begin = chunk_begin(next);
-                                             c->end = chunk_end(next);
-                                             next += static_cast<std::uint64_t>(ranks);
-                                             return c;
-                                           }) &
-                tbb::make_filter<Chunk*, Chunk*>(
-                    tbb::filter_mode::parallel,
-                    [&](Chunk* c) {
-                      std::unique_ptr<RowEngine>& e = engines.local();
-                      if (!e) e = std::make_unique<RowEngine>(study, opt.analysis);
-                      c->text.clear();
-                      c->counts = {};
-                      c->best = {};
-                      e->rows(c->begin, c->end, c->text, c->counts, c->best);
-                      return c;
-                    }) &
-                tbb::make_filter<Chunk*, void>(tbb::filter_mode::serial_in_order, [&](Chunk* c) {
-                  if (rank == 0) {
-                    sink->write(c->text.view(), c->end, c->counts, c->best);
-#ifdef VACTS_HAVE_MPI
-                    // Then the chunks of the other ranks up to this rank's next one.
-                    const std::uint64_t own = (c->begin - start_row) / chunk;
-                    for (std::uint64_t k = own + 1;
-                         k < std::min(nchunks, own + static_cast<std::uint64_t>(ranks)); ++k) {
-                      const int src = static_cast<int>(k % static_cast<std::uint64_t>(ranks));
-                      MPI_Status st;
-                      MPI_Probe(src, 1, MPI_COMM_WORLD, &st);
-                      int n = 0;
-                      MPI_Get_count(&st, MPI_BYTE, &n);
-                      message.resize(static_cast<std::size_t>(n));
-                      MPI_Recv(message.data(), n, MPI_BYTE, src, 1, MPI_COMM_WORLD,
-                               MPI_STATUS_IGNORE);
-                      Trailer t;
-                      const std::size_t text = message.size() - sizeof t;
-                      std::memcpy(&t, message.data() + text, sizeof t);
-                      table::StatusCounts counts{t.ok, t.infeasible, t.error};
-                      table::BestRow best;
-                      if (t.found != 0) best.offer(t.index, t.margin);
-                      sink->write(std::string_view(message.data(), text), chunk_end(k), counts,
-                                  best);
-                    }
-#endif
-                  } else {
-#ifdef VACTS_HAVE_MPI
-                    Trailer t{c->counts.ok,    c->counts.infeasible,
-                              c->counts.error, c->best.found ? 1u : 0u,
-                              c->best.index,   c->best.capacity_margin};
-                    c->text.append(std::string_view(reinterpret_cast<const char*>(&t), sizeof t));
-                    MPI_Send(c->text.view().data(), static_cast<int>(c->text.size()), MPI_BYTE, 0,
-                             1, MPI_COMM_WORLD);
-#endif
-                  }
-                  free_chunks.push(c);
-                }));
+            tokens, tbb::make_filter<void, Chunk*>(tbb::filter_mode::serial_in_order, take) &
+                        tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::parallel, evaluate) &
+                        tbb::make_filter<Chunk*, void>(tbb::filter_mode::serial_in_order, output));
       });
     } catch (const table::IoError& e) {
       throw SweepError(
           SweepError::Kind::io,
           std::string(e.what()) +
               " (the rows up to the last checkpoint are kept: run again with --resume)");
+    } catch (const SweepError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // With several ranks only this one knows: the caller must end the job (MPI_Abort), which
+      // a SweepError of kind io tells it.
+      if (ranks == 1) throw;
+      throw SweepError(SweepError::Kind::io,
+                       std::string("rank ") + std::to_string(rank) + ": " + e.what());
     }
     if (stopped && rank == 0) {
       sink->interrupted();
