@@ -25,13 +25,4 @@ set_tests_properties(cli.sweep.merge_same_bytes PROPERTIES DEPENDS "cli.sweep.me
 set_tests_properties(cli.sweep.drum_radius cli.sweep.shard0 cli.sweep.shard1 PROPERTIES
                      FIXTURES_SETUP sweep_tables)
 set_tests_properties(cli.sweep.merge cli.sweep.merge_same_bytes PROPERTIES FIXTURES_REQUIRED sweep_tables)
-if(VACTS_MPI)
-  # Two ranks write the bytes of one process (--chunk-rows 64: many chunks per rank).
-  add_test(NAME cli.sweep.mpi
-           COMMAND mpirun --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:vacts> sweep
-                   ${_sweep_study} --out ${_sweep_out}/mpi --threads 1 --chunk-rows 64 --no-progress)
-  add_test(NAME cli.sweep.mpi_same_bytes
-           COMMAND ${CMAKE_COMMAND} -E compare_files ${_sweep_out}/whole/results.csv ${_sweep_out}/mpi/results.csv)
-  set_tests_properties(cli.sweep.mpi PROPERTIES FIXTURES_SETUP sweep_mpi)
-  set_tests_properties(cli.sweep.mpi_same_bytes PROPERTIES FIXTURES_REQUIRED "sweep_mpi;sweep_tables")
-endif()
+# The MPI tests are in sweep_mpi.cmake.
