@@ -169,7 +169,8 @@ def compare_row(study, table, line, row, index, r, chk):
     if got_status != r["status"]:
         chk.mismatch(index, "status", status, r["status"] + (f": {r['message']}" if r["status"] ==
                                                              "error" else ""), "status differs")
-        return r["status"]
+        if "error" in (got_status, r["status"]):
+            return r["status"]  # no numbers on one side; otherwise show which cells differ
     if r["status"] == "error":
         for col in table.header[table.header.index("status") + 1:]:
             if row[col][0] != "":
@@ -187,6 +188,10 @@ def compare_row(study, table, line, row, index, r, chk):
             if not (tmin == 0 and tmax == 0 and limit == ""):
                 chk.mismatch(index, cols[1], f"[{tmin}, {tmax}] {limit}", "empty T",
                              "the reference finds no feasible tension")
+            continue
+        if tmin == 0 and tmax == 0 and limit == "" and T["tmax"] > 0:
+            chk.mismatch(index, cols[1], "empty T", f"[{T['tmin']!r}, {T['tmax']!r}] "
+                         f"{T['limit']}", "vacts finds no feasible tension, the reference does")
             continue
         for col, got, want in ((cols[0], tmin, T["tmin"]), (cols[1], tmax, T["tmax"])):
             chk.close(index, col, "tension", got, want, TOL_T_ABS + TOL_T_REL * abs(want))
@@ -214,6 +219,8 @@ def compare_row(study, table, line, row, index, r, chk):
                 chk.mismatch(index, col, got, 0.0, "empty T is written as thrust_max 0")
             continue
         tmax_vacts = table.number(line, row, f"tension_max_{i}")
+        if tmax_vacts == 0 and row[f"limit_{i}"][0] == "":
+            continue  # vacts' empty T: reported with the tensions
         chk.close(index, col, "thrust_max (at vacts' t_max)", got,
                   ref.thrust_at(r, i, tmax_vacts), TOL_F)
     w = table.number(line, row, "manipulability", allow_empty=True)
