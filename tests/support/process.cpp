@@ -1,0 +1,88 @@
+#include "support/process.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace vacts::testing {
+
+namespace fs = std::filesystem;
+
+pid_t spawn_program(const std::vector<std::string>& args, const Redirect& io, bool search_path) {
+  std::vector<std::string> all = args;  // posix_spawn wants mutable strings
+  std::vector<char*> argv;
+  for (std::string& a : all)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (!io.out.empty())
+    posix_spawn_file_actions_addopen(&fa, 1, io.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!io.err.empty())
+    posix_spawn_file_actions_addopen(&fa, 2, io.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = search_path ? posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ)
+                             : posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(rc, 0) << "cannot start " << args.front();
+  return rc == 0 ? pid : -1;
+}
+
+pid_t spawn_vacts(const std::vector<std::string>& args, const fs::path& dir) {
+  std::vector<std::string> all = {VACTS_EXECUTABLE};
+  all.insert(all.end(), args.begin(), args.end());
+  return spawn_program(all, {dir / "stdout.txt", dir / "stderr.txt"});
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  if (pid <= 0 || ::waitpid(pid, &status, 0) != pid) return -1;
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
+}
+
+int run_vacts(const std::vector<std::string>& args, const fs::path& dir) {
+  return wait_exit(spawn_vacts(args, dir));
+}
+
+std::uint64_t wait_for_checkpoint(const fs::path& out, std::uint64_t rows) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    try {
+      const auto j = nlohmann::json::parse(read_text(out / "results.checkpoint.json"));
+      const std::uint64_t done = j.at("rows_done").get<std::uint64_t>();
+      if (done >= rows) return done;
+    } catch (const std::exception&) {
+      // not written yet, or being replaced: try again
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return 0;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_dir(const std::string& prefix, const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace vacts::testing
