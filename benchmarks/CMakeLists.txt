@@ -6,4 +6,6 @@ foreach(bench_file IN LISTS VACTS_BENCH_FILES)
   add_executable(${bench_name} ${bench_file})
   target_link_libraries(${bench_name} PRIVATE vacts::core benchmark::benchmark)
   target_compile_definitions(${bench_name} PRIVATE VACTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # tests/support/case_study.hpp (header-only, no GoogleTest): the case study shared with the tests.
+  target_include_directories(${bench_name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endforeach()

@@ -1,5 +1,6 @@
 // Throughput of the batch engine on the paper's case study (model.md section 7: 3 quadrotors,
-// point mass, tangent exit) with a winch axis (drum radius) and the common inclination swept:
+// point mass, tangent exit) with a winch axis (drum radius) and the common inclination swept
+// (studies/bench/throughput.yaml, 100 x 2000 rows):
 // compute only (analysis + manipulability per row), compute + CSV formatting, CSV number
 // formatting alone, and end to end (run_sweep writing results.csv) for 1 and 2 threads.
 // Counters: rows/s (items_per_second).
@@ -11,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "support/case_study.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/study/sweep.hpp"
 #include "vacts/table/text.hpp"
@@ -20,27 +22,10 @@ namespace {
 namespace fs = std::filesystem;
 using namespace vacts;
 
-std::string study_text(int radii, int inclinations) {
-  return R"(vacts: 1
-name: bench
-system:
-  quadrotor: {mass: 1.05, com: [0, 0, -0.02], arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8,
-              thrust_min: 0.0, thrust_max: 4.5}
-  winch: {mass: 0.15, drum_radius: 0.02, torque_max: 0.5886, axial_offset: 0.02}
-  payload: {type: point, mass: 1.0}
-  cables:
-    - {quadrotor: 0, azimuth: 0,    inclination: 50}
-    - {quadrotor: 1, azimuth: 120,  inclination: 50}
-    - {quadrotor: 2, azimuth: -120, inclination: 50}
-sweep:
-  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: )" +
-         std::to_string(radii) + R"(}}
-  - {path: "cables[*].inclination", values: {from: 0, to: 80, count: )" +
-         std::to_string(inclinations) + "}}\n";
-}
-
 const study::Study& bench_study() {
-  static const study::Study s = study::load_text(study_text(100, 2000), "bench.yaml");
+  // studies/bench/throughput.yaml with 100 x 2000 rows instead of its 1000 x 3000.
+  static const study::Study s =
+      study::load_text(vacts::testing::throughput_study_text({100, 2000}), "throughput.yaml");
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "support/case_study.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/wrench/analysis.hpp"
 #include "vacts/wrench/statics.hpp"
@@ -21,31 +22,7 @@ constexpr double kDeg = M_PI / 180.0;
 /// The case study of model.md section 7: 3 quadrotors, point mass 1 kg, VACTS, inclination 50 deg,
 /// drum radius 0.02 m, axial offset 0.02 m, tangent exit, winch at the quadrotor centre.
 model::System case_study() {
-  model::System s;
-  s.has_winch = true;
-  model::QuadrotorSlot q;
-  q.body.mass = 1.05;
-  q.body.com = model::Vec3(0, 0, -0.02);
-  q.body.arm_length = 0.125;
-  q.body.k_f = 3.55e-6;
-  q.body.k_m = 5.4e-8;
-  q.body.thrust_max = 4.5;
-  q.winch.mass = 0.15;
-  q.winch.drum_radius = 0.02;
-  q.winch.torque_max = 0.5886;
-  q.winch.axial_offset = 0.02;
-  s.quadrotors.assign(3, q);
-  const double az[3] = {0.0, 120.0, -120.0};
-  for (int i = 0; i < 3; ++i) {
-    model::Cable c;
-    c.quadrotor = i;
-    c.azimuth = az[i] * kDeg;
-    c.inclination = 50.0 * kDeg;
-    s.cables.push_back(c);
-  }
-  s.payload.mass = 1.0;
-  s.payload.attachments = {model::Vec3::Zero()};
-  return s;
+  return vacts::testing::case_study_system(true, 50.0);
 }
 
 void BM_AnalyzeCaseStudy(benchmark::State& state) {

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# End-to-end throughput of `vacts sweep` (docs/sweep.md "Figures"): generates the paper's case
-# study (model.md section 7) with the drum radius and the common inclination swept
-# (ROWS ~ 3 million by default), runs the real program with 1 thread and with every core, and
-# reports rows/s (wall clock, results.csv written and renamed, results.json written).
+# End-to-end throughput of `vacts sweep` (docs/sweep.md "Figures"): the paper's case study
+# (model.md section 7) with the drum radius and the common inclination swept
+# (studies/bench/throughput.yaml: 1000 x 3000 = 3 million rows by default), run by the real
+# program with 1 thread and with every core; reports rows/s (wall clock, results.csv written and
+# renamed, results.json written).
 # Usage: scripts/sweep_throughput.sh [path/to/vacts] [radii] [inclinations]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -12,22 +13,11 @@ inclinations=${3:-3000}
 [ -x "$vacts" ] || { echo "sweep_throughput: $vacts is not built (scripts/build.sh)" >&2; exit 2; }
 work=$(mktemp -d "${TMPDIR:-/tmp}/vacts-throughput.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-cat > "$work/study.yaml" <<YAML
-vacts: 1
-name: throughput
-system:
-  quadrotor: {mass: 1.05, com: [0, 0, -0.02], arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8,
-              thrust_min: 0.0, thrust_max: 4.5}
-  winch: {mass: 0.15, drum_radius: 0.02, torque_max: 0.5886, axial_offset: 0.02}
-  payload: {type: point, mass: 1.0}
-  cables:
-    - {quadrotor: 0, azimuth: 0,    inclination: 50}
-    - {quadrotor: 1, azimuth: 120,  inclination: 50}
-    - {quadrotor: 2, azimuth: -120, inclination: 50}
-sweep:
-  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: $radii}}
-  - {path: "cables[*].inclination", values: {from: 0, to: 80, count: $inclinations}}
-YAML
+# The committed workload, with the two `count:` of its sweep set to RADII and INCLINATIONS.
+awk -v radii="$radii" -v inclinations="$inclinations" '
+  /^sweep:/ { in_sweep = 1 }
+  in_sweep && /count: [0-9]+/ { k++; sub(/count: [0-9]+/, "count: " (k == 1 ? radii : inclinations)) }
+  { print }' "$here/studies/bench/throughput.yaml" > "$work/study.yaml"
 rows=$((radii * inclinations))
 cores=$(nproc)
 echo "sweep_throughput: $rows rows, $(uname -m), $cores cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <numbers>
 
+#include "support/case_study.hpp"
 #include "support/finite_difference.hpp"
 #include "vacts/model/frames.hpp"
 
@@ -122,29 +123,8 @@ TEST(Attitude, ConvergesFromAPerturbedAttitude) {
 }
 
 TEST(DesiredThrust, EqualsStaticThrustAtRestOnTheReference) {
-  model::System s;
-  s.has_winch = true;
-  for (int j = 0; j < 3; ++j) {
-    model::QuadrotorSlot q;
-    q.body.mass = 1.05;
-    q.body.com = Vec3(0, 0, -0.02);
-    q.body.arm_length = 0.125;
-    q.body.k_f = 3.55e-6;
-    q.body.k_m = 5.4e-8;
-    q.body.thrust_max = 4.5;
-    q.winch.mass = 0.15;
-    q.winch.drum_radius = 0.02;
-    q.winch.exit = model::ExitModel::fixed;
-    q.winch.point = Vec3(0, 0, -0.064);
-    s.quadrotors.push_back(q);
-    model::Cable c;
-    c.quadrotor = j;
-    c.azimuth = j * 2.0 * std::numbers::pi / 3.0;
-    c.inclination = 0.8;
-    s.cables.push_back(c);
-  }
-  s.payload.mass = 0.67;
-  s.payload.attachments = {Vec3::Zero()};
+  // The experiment's system (fixed exit, 0.67 kg), every cable at 0.8 rad.
+  const model::System s = vacts::testing::experiment_system(0.8 * 180.0 / std::numbers::pi);
   const dynamics::Model M = dynamics::make_model(s);
   control::ThrustData td(M);
   control::TaskReference ref(M.kin);

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 
+#include "support/case_study.hpp"
 #include "support/finite_difference.hpp"
 #include "vacts/model/frames.hpp"
 
@@ -31,40 +32,31 @@ Mat3 expmap(const Vec3& w) {
 // The paper's case study (model.md section 7) with a fixed exit; `rigid` gives a 6-cable rigid
 // payload instead of the point mass.
 model::System case_study(bool rigid) {
-  model::System s;
-  s.has_winch = true;
+  // The experiment's quadrotors and winches, with per-cable geometry made distinct so that no
+  // symmetry hides an index mix-up.
+  model::System s = vacts::testing::experiment_system();
   const int n = rigid ? 6 : 3;
+  s.quadrotors.assign(static_cast<size_t>(n), s.quadrotors[0]);
+  s.cables.assign(static_cast<size_t>(n), model::Cable{});
   for (int j = 0; j < n; ++j) {
-    model::QuadrotorSlot q;
-    q.body = {1.05, Vec3(0, 0, -0.02),           0.125, 3.55e-6, 5.4e-8, 0.0,
-              4.5,  Vec3(0.0123, 0.0123, 0.0224)};
-    q.winch.mass = 0.15;
-    q.winch.drum_radius = 0.02;
-    q.winch.torque_max = 0.5886;
-    q.winch.exit = model::ExitModel::fixed;
-    q.winch.point = Vec3(0.01 * j, -0.005 * j, -0.064);
-    q.winch.drum_inertia = 5e-3;
-    q.winch.speed_max = 6.5;
-    s.quadrotors.push_back(q);
-    model::Cable c;
+    s.quadrotors[static_cast<size_t>(j)].winch.point = Vec3(0.01 * j, -0.005 * j, -0.064);
+    model::Cable& c = s.cables[static_cast<size_t>(j)];
     c.quadrotor = j;
     c.attachment = rigid ? j : 0;
     c.azimuth = (rigid ? 60.0 * j : 120.0 * j) * kDeg;
     c.inclination = (rigid ? 40.0 + 5.0 * j : 50.0) * kDeg;
     c.length = 1.0 + 0.1 * j;
     c.mount.offset = Vec3(0.0, 0.0, -0.03);
-    s.cables.push_back(c);
   }
   s.payload.mass = rigid ? 2.0 : 1.0;
   if (rigid) {
     s.payload.type = model::PayloadType::rigid;
     s.payload.com = Vec3(0.01, -0.02, 0.03);
     s.payload.inertia = Vec3(0.02, 0.03, 0.04);
+    s.payload.attachments.clear();
     for (int j = 0; j < n; ++j)
       s.payload.attachments.push_back(
           Vec3(0.2 * std::cos(j * 1.1), 0.2 * std::sin(j * 1.1), (j % 2 ? 0.05 : -0.05)));
-  } else {
-    s.payload.attachments = {Vec3::Zero()};
   }
   return s;
 }

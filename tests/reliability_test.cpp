@@ -12,9 +12,7 @@
 // against `sha256sum`).
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/mount.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,28 +31,25 @@
 
 #include "../fuzz/path_bases.hpp"
 #include "../fuzz/study_checks.hpp"
+#include "support/case_study.hpp"
 #include "support/finite_difference.hpp"
+#include "support/process.hpp"
 #include "vacts/study/study.hpp"
 
-extern char** environ;
-
 namespace fs = std::filesystem;
+using vacts::testing::run_vacts;
+using vacts::testing::spawn_vacts;
+using vacts::testing::wait_exit;
+using vacts::testing::wait_for_checkpoint;
 
 namespace {
 
 std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return vacts::testing::read_text(p);
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("vacts_reliability_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return vacts::testing::fresh_dir("vacts_reliability", name);
 }
 
 // ---- fuzz regressions ---------------------------------------------------------------------------
@@ -124,76 +119,15 @@ TEST(FuzzRegressions, EveryKeptPathResolvesOrFailsCleanly) {
 
 // ---- the real program ---------------------------------------------------------------------------
 
-// Starts `vacts args...` with stdout/stderr into files of `dir`.
-pid_t spawn_vacts(const std::vector<std::string>& args, const fs::path& dir) {
-  std::vector<std::string> all = {VACTS_EXECUTABLE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, (dir / "stdout.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (dir / "stderr.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  EXPECT_EQ(rc, 0) << "cannot start " << VACTS_EXECUTABLE;
-  return pid;
-}
-
-// Exit status, or 128 + signal for a process killed by a signal.
-int wait_exit(pid_t pid) {
-  int status = 0;
-  if (::waitpid(pid, &status, 0) != pid) return -1;
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WEXITSTATUS(status);
-}
-
-int run_vacts(const std::vector<std::string>& args, const fs::path& dir) {
-  return wait_exit(spawn_vacts(args, dir));
-}
-
-// Rows recorded by the checkpoint in `out` once it reaches `rows` (0 after 60 s without).
-std::uint64_t wait_for_checkpoint(const fs::path& out, std::uint64_t rows) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline) {
-    try {
-      const auto j = nlohmann::json::parse(slurp(out / "results.checkpoint.json"));
-      const std::uint64_t done = j.at("rows_done").get<std::uint64_t>();
-      if (done >= rows) return done;
-    } catch (const std::exception&) {
-      // not written yet, or being replaced
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return 0;
-}
-
 // The paper's case study (model.md section 7) with a sweep of `a x b x c` rows: drum radius,
 // winch rotation and common inclination.
 std::string study_text(const std::string& name, int drums, int rotations, int inclinations) {
   std::ostringstream s;
-  s << "vacts: 1\nname: " << name << R"(
-system:
-  quadrotor: {mass: 1.05, com: [0, 0, -0.02], arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8,
-              thrust_min: 0.0, thrust_max: 4.5}
-  winch: {mass: 0.15, drum_radius: 0.02, torque_max: 0.5886, axial_offset: 0.02}
-  payload: {type: point, mass: 1.0}
-  cables:
-    - {quadrotor: 0, azimuth: 0,    inclination: 50}
-    - {quadrotor: 1, azimuth: 120,  inclination: 50}
-    - {quadrotor: 2, azimuth: -120, inclination: 50}
-sweep:
-)";
   s << "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: " << drums << "}}\n"
     << "  - {path: winch.mount.rot_z, values: {from: 0, to: 90, count: " << rotations << "}}\n"
     << "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: " << inclinations
     << "}}\n";
-  return s.str();
+  return vacts::testing::case_study_text(name, s.str());
 }
 
 // 14400 rows (~3 MB of CSV, under a second of CPU): long enough to be killed several times with

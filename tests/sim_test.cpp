@@ -4,9 +4,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <random>
 
+#include "support/case_study.hpp"
 #include "support/finite_difference.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
@@ -18,32 +18,7 @@ using Eigen::VectorXd;
 using model::Vec3;
 
 // The paper's experiment (studies/paper/experiment.yaml) built in code.
-model::System experiment_system() {
-  model::System s;
-  s.has_winch = true;
-  for (int j = 0; j < 3; ++j) {
-    model::QuadrotorSlot q;
-    q.body = {1.05, Vec3(0, 0, -0.02),           0.125, 3.55e-6, 5.4e-8, 0.0,
-              4.5,  Vec3(0.0123, 0.0123, 0.0224)};
-    q.winch.mass = 0.15;
-    q.winch.drum_radius = 0.02;
-    q.winch.torque_max = 0.5886;
-    q.winch.exit = model::ExitModel::fixed;
-    q.winch.point = Vec3(0, 0, -0.064);
-    q.winch.drum_inertia = 5e-3;
-    q.winch.speed_max = 6.5;
-    s.quadrotors.push_back(q);
-    model::Cable c;
-    c.quadrotor = j;
-    c.azimuth = (j == 0 ? 0.0 : j == 1 ? 120.0 : -120.0) * std::numbers::pi / 180.0;
-    c.inclination = 45.0 * std::numbers::pi / 180.0;
-    c.length = 1.0;
-    s.cables.push_back(c);
-  }
-  s.payload.mass = 0.67;
-  s.payload.attachments = {Vec3::Zero()};
-  return s;
-}
+using vacts::testing::experiment_system;
 
 // The free plant: no propellers, no servo torque, no cable damping, so the total energy is
 // conserved. Soft cables (50 N/m) pre-stretched by 20 cm keep every cable taut over the 48 ms

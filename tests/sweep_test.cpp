@@ -4,14 +4,10 @@
 // rows, refusals, and the CSV numbers against an independent evaluation of the same rows.
 #include "vacts/study/sweep.hpp"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,9 +15,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "support/case_study.hpp"
+#include "support/process.hpp"
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/table/files.hpp"
@@ -29,27 +26,19 @@
 #include "vacts/table/text.hpp"
 #include "vacts/wrench/analysis.hpp"
 
-extern char** environ;
-
 namespace fs = std::filesystem;
 using namespace vacts;
+using vacts::testing::run_vacts;
+using vacts::testing::spawn_program;
+using vacts::testing::spawn_vacts;
+using vacts::testing::wait_exit;
+using vacts::testing::wait_for_checkpoint;
 
 namespace {
 
 // The case study of model.md section 7 (3 quadrotors, point mass, tangent exit) with `sweep`.
 std::string case_study(const std::string& name, const std::string& sweep) {
-  return "vacts: 1\nname: " + name + R"(
-system:
-  quadrotor: {mass: 1.05, com: [0, 0, -0.02], arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8,
-              thrust_min: 0.0, thrust_max: 4.5}
-  winch: {mass: 0.15, drum_radius: 0.02, torque_max: 0.5886, axial_offset: 0.02}
-  payload: {type: point, mass: 1.0}
-  cables:
-    - {quadrotor: 0, azimuth: 0,    inclination: 50}
-    - {quadrotor: 1, azimuth: 120,  inclination: 50}
-    - {quadrotor: 2, azimuth: -120, inclination: 50}
-sweep:
-)" + sweep;
+  return vacts::testing::case_study_text(name, sweep);
 }
 
 const std::string kSmallSweep =
@@ -58,11 +47,7 @@ const std::string kSmallSweep =
     "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 5}}\n";
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("vacts_sweep_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return vacts::testing::fresh_dir("vacts_sweep_test", name);
 }
 
 fs::path write_study(const fs::path& dir, const std::string& text) {
@@ -72,7 +57,7 @@ fs::path write_study(const fs::path& dir, const std::string& text) {
 }
 
 std::string slurp(const fs::path& p) {
-  return table::read_file(p);
+  return vacts::testing::read_text(p);
 }
 
 std::vector<std::string> split(std::string_view line) {
@@ -119,58 +104,9 @@ study::SweepReport sweep(const study::Study& s, const fs::path& out, unsigned th
   return study::run_sweep(s, o);
 }
 
-// Runs the real `vacts` program; returns its pid (output to files in `dir`).
-pid_t spawn_vacts(const std::vector<std::string>& args, const fs::path& dir) {
-  std::vector<std::string> all = {VACTS_EXECUTABLE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, (dir / "stdout.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (dir / "stderr.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  EXPECT_EQ(rc, 0) << "cannot start " << VACTS_EXECUTABLE;
-  return pid;
-}
-
 // Exact equality, NaN equal to NaN (an empty field reads back as NaN).
 bool same(double a, double b) {
   return (std::isnan(a) && std::isnan(b)) || a == b;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  if (::waitpid(pid, &status, 0) != pid) return -1;
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WEXITSTATUS(status);
-}
-
-int run_vacts(const std::vector<std::string>& args, const fs::path& dir) {
-  return wait_exit(spawn_vacts(args, dir));
-}
-
-// Waits until the sweep writing into `out` has checkpointed at least `rows` rows (or gives up
-// after 60 s); returns the rows recorded.
-std::uint64_t wait_for_checkpoint(const fs::path& out, std::uint64_t rows) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline) {
-    try {
-      const auto j = nlohmann::json::parse(slurp(out / "results.checkpoint.json"));
-      const std::uint64_t done = j.at("rows_done").get<std::uint64_t>();
-      if (done >= rows) return done;
-    } catch (const std::exception&) {
-      // not there yet (or being replaced): try again
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return 0;
 }
 
 }  // namespace
@@ -570,18 +506,8 @@ TEST(Sweep, WriteFailureMidRunKeepsNoFinalTableAndResumes) {
   const std::string out = (d / "out").string();
   const std::string cmd = "trap '' XFSZ; ulimit -f 256; exec '" + std::string(VACTS_EXECUTABLE) +
                           "' sweep '" + p.string() + "' --out '" + out + "' --threads 1";
-  std::vector<std::string> args = {"/bin/sh", "-c", cmd};
-  std::vector<char*> argv;
-  for (auto& a : args)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 2, (d / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = spawn_program({"/bin/sh", "-c", cmd}, {"", d / "stderr.txt"});
+  ASSERT_GT(pid, 0);
   EXPECT_EQ(wait_exit(pid), 1);
   const std::string err = slurp(d / "stderr.txt");
   EXPECT_NE(err.find("results.csv.partial: cannot write: File too large"), std::string::npos)
@@ -603,17 +529,11 @@ TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
   const fs::path p = write_study(d, case_study("mpi", kSmallSweep));
   const study::Study s = study::load(p.string());
   sweep(s, d / "single", 2);
-  std::vector<std::string> args = {"--allow-run-as-root", "--oversubscribe", "-np",      "2",
-                                   VACTS_EXECUTABLE,      "sweep",           p.string(), "--out",
-                                   (d / "mpi").string(),  "--chunk-rows",    "16"};
-  std::vector<char*> argv;
-  std::string mpirun = "mpirun";
-  argv.push_back(mpirun.data());
-  for (auto& a : args)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawnp(&pid, "mpirun", nullptr, nullptr, argv.data(), environ), 0);
+  const pid_t pid = spawn_program(
+      {"mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", VACTS_EXECUTABLE, "sweep",
+       p.string(), "--out", (d / "mpi").string(), "--chunk-rows", "16"},
+      {}, true);
+  ASSERT_GT(pid, 0);
   ASSERT_EQ(wait_exit(pid), 0);
   EXPECT_EQ(slurp(d / "mpi" / "results.csv"), slurp(d / "single" / "results.csv"));
   const auto j = nlohmann::json::parse(slurp(d / "mpi" / "results.json"));
