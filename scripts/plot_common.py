@@ -38,6 +38,53 @@ def fail(message):
     sys.exit(2)
 
 
+def command_line(usage, positional, options=None):
+    """The command line of a plot script: `positional` arguments and options `--name X [Y ...]`.
+
+    usage: the usage line without "usage: " (script name first). options: {"--name": (count,
+    default)}, each taking `count` finite numbers. Returns (positional arguments, {name: value}),
+    value a float for count 1, a tuple of floats otherwise, or the default when absent. Anything
+    else is bad input: one line, exit status 2."""
+    args = sys.argv[1:]
+    values = {}
+    for name, (count, default) in (options or {}).items():
+        values[name] = default
+        if name not in args:
+            continue
+        k = args.index(name)
+        given = args[k + 1:k + 1 + count]
+        try:
+            got = [float(x) for x in given]
+        except ValueError:
+            got = []
+        if len(got) != count or not all(math.isfinite(x) for x in got):
+            fail(f"{name} {' '.join(given)}: expected {count} finite number(s); usage: {usage}")
+        values[name] = got[0] if count == 1 else tuple(got)
+        del args[k:k + 1 + count]
+    if len(args) != positional:
+        fail(f"usage: {usage}")
+    return args, values
+
+
+def find(node, test):
+    """Depth-first search of a JSON document (dicts and lists) for the first dict satisfying
+    `test`, or None: the resolved study's sections sit at different depths in results.json and in
+    `vacts analyze --json`."""
+    if isinstance(node, dict):
+        if test(node):
+            return node
+        for v in node.values():
+            r = find(v, test)
+            if r is not None:
+                return r
+    elif isinstance(node, list):
+        for v in node:
+            r = find(v, test)
+            if r is not None:
+                return r
+    return None
+
+
 def num(x):
     """A number of the program's JSON: finite doubles, the strings "inf"/"-inf", null for NaN."""
     if x is None:

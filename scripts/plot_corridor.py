@@ -22,7 +22,6 @@ Writes OUTDIR/corridor.{png,svg} and OUTDIR/corridor.csv (per width: best margin
 
 import math
 import os
-import sys
 
 import numpy as np
 
@@ -32,34 +31,17 @@ THETA = "cables[*].inclination"
 LENGTH = "cables[*].length"
 
 
-def find(node, test):
-    """Depth-first search of results.json for the first dict satisfying `test`."""
-    if isinstance(node, dict):
-        if test(node):
-            return node
-        for v in node.values():
-            r = find(v, test)
-            if r is not None:
-                return r
-    elif isinstance(node, list):
-        for v in node:
-            r = find(v, test)
-            if r is not None:
-                return r
-    return None
-
-
 def geometry(table):
     """(azimuths in rad, base lengths, R_q without the rotor, h_I) from the resolved study."""
     meta = table.meta
-    system = find(meta, lambda d: isinstance(d.get("cables"), list) and d["cables"]
+    system = pc.find(meta, lambda d: isinstance(d.get("cables"), list) and d["cables"]
                   and isinstance(d["cables"][0], dict) and "azimuth" in d["cables"][0])
     if system is None:
         pc.fail(f"{table.directory}/results.json: no resolved study with cables[*].azimuth; "
                 "expected the results.json of `vacts sweep`")
     az = np.radians([float(c["azimuth"]) for c in system["cables"]])
     base_len = np.array([float(c.get("length", 1.0)) for c in system["cables"]])
-    quad = find(meta, lambda d: "arm_length" in d)
+    quad = pc.find(meta, lambda d: "arm_length" in d)
     arm = float(quad["arm_length"]) if quad else 0.0
     winch = system.get("winch")
     if isinstance(winch, dict) and winch:
@@ -110,20 +92,13 @@ def rows_geometry(table, rotor):
 
 
 def main():
-    args = sys.argv[1:]
-    rotor = 0.0635
-    widths = (0.6, 5.0, 0.02)
-    if "--rotor-radius" in args:
-        k = args.index("--rotor-radius")
-        rotor = float(args[k + 1])
-        del args[k:k + 2]
-    if "--widths" in args:
-        k = args.index("--widths")
-        widths = tuple(float(x) for x in args[k + 1:k + 4])
-        del args[k:k + 4]
-    if len(args) != 3 or not (math.isfinite(rotor) and rotor >= 0):
-        pc.fail("usage: plot_corridor.py VACTS_DIR ACTS_DIR OUTDIR [--rotor-radius R>=0] "
-                "[--widths FROM TO STEP]")
+    usage = ("plot_corridor.py VACTS_DIR ACTS_DIR OUTDIR [--rotor-radius R>=0] "
+             "[--widths FROM TO STEP]")
+    args, opt = pc.command_line(usage, 3, {"--rotor-radius": (1, 0.0635),
+                                           "--widths": (3, (0.6, 5.0, 0.02))})
+    rotor, widths = opt["--rotor-radius"], opt["--widths"]
+    if not rotor >= 0:
+        pc.fail(f"usage: {usage}")
     vacts, acts, outdir = pc.Table(args[0]), pc.Table(args[1]), args[2]
     ws = np.arange(widths[0], widths[1] + 0.5 * widths[2], widths[2])
 

@@ -9,7 +9,6 @@ value is used). Right: the best margin over the swept inclinations, and which in
 Writes OUTDIR/drum_radius.{png,svg} and OUTDIR/drum_radius.csv (one row per mount and radius)."""
 
 import os
-import sys
 
 import numpy as np
 
@@ -41,14 +40,9 @@ def label(key):
 
 
 def main():
-    args = sys.argv[1:]
-    at = 50.0
-    if "--inclination" in args:
-        k = args.index("--inclination")
-        at = float(args[k + 1])
-        del args[k:k + 2]
-    if len(args) != 2:
-        pc.fail("usage: plot_drum_radius.py SWEEP_DIR OUTDIR [--inclination DEG]")
+    args, opt = pc.command_line("plot_drum_radius.py SWEEP_DIR OUTDIR [--inclination DEG]", 2,
+                                {"--inclination": (1, 50.0)})
+    at = opt["--inclination"]
     table, outdir = pc.Table(args[0]), args[1]
     theta = table.col(THETA)
     radius = table.col(RADIUS)

@@ -9,17 +9,25 @@ and SIM_DIR/summary.json; writes OUTDIR/experiment.{png,svg}."""
 import csv
 import json
 import os
-import sys
 
 import numpy as np
 
 import plot_common as pc
 
 
+def tracking(ax, t, series, ylabel, title):
+    """Simulated quantities (solid) against their references (dashed), one colour per pair.
+    series: [(label, simulated values, reference values)] over the times t (s)."""
+    for k, (label, y, yd) in enumerate(series):
+        ax.plot(t, y, "-", color=pc.COLORS[k], lw=1.5, label=label)
+        ax.plot(t, yd, "--", color=pc.COLORS[k], lw=1.0, label=f"{label} desired")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.legend(ncol=3, fontsize=7, loc="best")
+
+
 def main():
-    if len(sys.argv) != 3:
-        pc.fail("usage: plot_experiment.py SIM_DIR OUTDIR")
-    sim, outdir = sys.argv[1], sys.argv[2]
+    (sim, outdir), _ = pc.command_line("plot_experiment.py SIM_DIR OUTDIR", 2)
     path = os.path.join(sim, "trajectory.csv")
     if not os.path.isfile(path):
         pc.fail(f"{path}: missing; expected the output of `vacts simulate STUDY --out {sim}`")
@@ -44,18 +52,10 @@ def main():
     fig, axes = pc.plt.subplots(3, 1, figsize=(8, 9), sharex=True,
                                 gridspec_kw={"height_ratios": [3, 3, 2]})
     ax, bx, cx = axes
-    for k, a in enumerate("xyz"):
-        ax.plot(t, col[f"{a}_p"], "-", color=pc.COLORS[k], lw=1.5, label=f"{a}_p")
-        ax.plot(t, col[f"{a}d_p"], "--", color=pc.COLORS[k], lw=1.0, label=f"{a}_p desired")
-    ax.set_ylabel("payload position (m)")
-    ax.set_title("Payload tracking (Fig. realtracking, simulated)", fontsize=10)
-    ax.legend(ncol=3, fontsize=7, loc="best")
-    for i in range(m):
-        bx.plot(t, col[f"l_{i}"], "-", color=pc.COLORS[i], lw=1.5, label=f"l_{i + 1}")
-        bx.plot(t, col[f"ld_{i}"], "--", color=pc.COLORS[i], lw=1.0, label=f"l_{i + 1} desired")
-    bx.set_ylabel("cable length (m)")
-    bx.set_title("Cable length tracking (Fig. finalexp_l, simulated)", fontsize=10)
-    bx.legend(ncol=3, fontsize=7, loc="best")
+    tracking(ax, t, [(f"{a}_p", col[f"{a}_p"], col[f"{a}d_p"]) for a in "xyz"],
+             "payload position (m)", "Payload tracking (Fig. realtracking, simulated)")
+    tracking(bx, t, [(f"l_{i + 1}", col[f"l_{i}"], col[f"ld_{i}"]) for i in range(m)],
+             "cable length (m)", "Cable length tracking (Fig. finalexp_l, simulated)")
     for i in range(m):
         if f"tension_{i}" in col:
             cx.plot(t, col[f"tension_{i}"], "-", color=pc.COLORS[i], lw=1.0, label=f"t_{i + 1}")

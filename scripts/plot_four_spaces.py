@@ -16,28 +16,11 @@ import itertools
 import json
 import math
 import os
-import sys
 
 import numpy as np
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 import plot_common as pc
-
-
-def find(node, test):
-    if isinstance(node, dict):
-        if test(node):
-            return node
-        for v in node.values():
-            r = find(v, test)
-            if r is not None:
-                return r
-    elif isinstance(node, list):
-        for v in node:
-            r = find(v, test)
-            if r is not None:
-                return r
-    return None
 
 
 def need(doc, key, path):
@@ -123,25 +106,19 @@ def draw_wrench(ax, normals, offsets, verts, req, gamma, limiting):
 
 
 def main():
-    args = sys.argv[1:]
-    fmin, fmax = None, None
-    for opt in ("--fmin", "--fmax"):
-        if opt in args:
-            k = args.index(opt)
-            val = float(args[k + 1])
-            if not (math.isfinite(val) and val >= 0):
-                pc.fail(f"{opt} {args[k + 1]}: expected a finite force >= 0 (N)")
-            fmin, fmax = (val, fmax) if opt == "--fmin" else (fmin, val)
-            del args[k:k + 2]
-    if len(args) != 2:
-        pc.fail("usage: plot_four_spaces.py ANALYZE_JSON OUTDIR [--fmin N] [--fmax N]")
+    args, opt = pc.command_line("plot_four_spaces.py ANALYZE_JSON OUTDIR [--fmin N] [--fmax N]", 2,
+                                {"--fmin": (1, None), "--fmax": (1, None)})
+    fmin, fmax = opt["--fmin"], opt["--fmax"]
+    for name, val in opt.items():
+        if val is not None and not val >= 0:
+            pc.fail(f"{name} {val:g}: expected a finite force >= 0 (N)")
     path, outdir = args
     try:
         with open(path) as fh:
             doc = json.load(fh)
     except (OSError, json.JSONDecodeError) as e:
         pc.fail(f"{path}: {e}; expected the JSON of `vacts analyze STUDY --json`")
-    quad_params = find(doc, lambda d: "arm_length" in d and "thrust_max" in d)
+    quad_params = pc.find(doc, lambda d: "arm_length" in d and "thrust_max" in d)
     if quad_params is not None:
         fmin = float(quad_params.get("thrust_min", 0.0)) if fmin is None else fmin
         fmax = float(quad_params["thrust_max"]) if fmax is None else fmax

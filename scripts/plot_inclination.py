@@ -7,7 +7,6 @@ VACTS_DIR and ACTS_DIR hold results.csv/results.json of `vacts sweep`; the figur
 OUTDIR/inclination.{png,svg} and a per-inclination table to OUTDIR/inclination.csv."""
 
 import os
-import sys
 
 import numpy as np
 
@@ -35,9 +34,8 @@ def winch_limited(table, order):
 
 
 def main():
-    if len(sys.argv) != 4:
-        pc.fail("usage: plot_inclination.py VACTS_DIR ACTS_DIR OUTDIR")
-    vacts, acts, outdir = pc.Table(sys.argv[1]), pc.Table(sys.argv[2]), sys.argv[3]
+    args, _ = pc.command_line("plot_inclination.py VACTS_DIR ACTS_DIR OUTDIR", 3)
+    vacts, acts, outdir = pc.Table(args[0]), pc.Table(args[1]), args[2]
     fig, (ax, bx) = pc.plt.subplots(2, 1, figsize=(7.2, 7.0), sharex=True,
                                     gridspec_kw={"height_ratios": [3, 2]})
     rows = {}

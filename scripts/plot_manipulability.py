@@ -8,7 +8,6 @@ sweep has a cable-length axis, each length is its own line: w_s is normalised by
 (eq:normJ), so the lines should coincide. Writes OUTDIR/manipulability.{png,svg,csv}."""
 
 import os
-import sys
 
 import numpy as np
 
@@ -34,9 +33,8 @@ def curves(table):
 
 
 def main():
-    if len(sys.argv) != 4:
-        pc.fail("usage: plot_manipulability.py VACTS_DIR ACTS_DIR OUTDIR")
-    vacts, acts, outdir = pc.Table(sys.argv[1]), pc.Table(sys.argv[2]), sys.argv[3]
+    args, _ = pc.command_line("plot_manipulability.py VACTS_DIR ACTS_DIR OUTDIR", 3)
+    vacts, acts, outdir = pc.Table(args[0]), pc.Table(args[1]), args[2]
     fig, ax = pc.plt.subplots(figsize=(7.2, 4.6))
     styles = ["-", "--", ":", "-."]
     table_rows = {}

@@ -9,7 +9,6 @@ radius, with the paper's 6 kg.cm servo. Right: the capacity margin against tau_m
 inclination (default: where the 2 cm drum does best). Writes OUTDIR/servo.{png,svg} and OUTDIR/servo.csv."""
 
 import os
-import sys
 
 import numpy as np
 
@@ -22,14 +21,9 @@ PAPER_SERVO = 0.5886  # 6 kg.cm in N m
 
 
 def main():
-    args = sys.argv[1:]
-    at = None
-    if "--inclination" in args:
-        k = args.index("--inclination")
-        at = float(args[k + 1])
-        del args[k:k + 2]
-    if len(args) != 2:
-        pc.fail("usage: plot_servo.py SWEEP_DIR OUTDIR [--inclination DEG]")
+    args, opt = pc.command_line("plot_servo.py SWEEP_DIR OUTDIR [--inclination DEG]", 2,
+                                {"--inclination": (1, None)})
+    at = opt["--inclination"]
     table, outdir = pc.Table(args[0]), args[1]
     theta, radius, torque = table.col(THETA), table.col(RADIUS), table.col(TORQUE)
     gamma = table.margin()
