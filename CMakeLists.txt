@@ -52,14 +52,28 @@ foreach(area IN LISTS VACTS_AREAS)
   list(APPEND VACTS_CORE_SOURCES ${_srcs})
 endforeach()
 
+# CGAL needs -frounding-math (its interval filters); that flag also disables floating-point
+# optimisations, so it is confined to the one file that includes CGAL (src/wrench/hull.cpp) instead of
+# reaching the hot path (statics, tension intervals, zonotopes) through the library's usage flags.
+set(VACTS_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/hull.cpp)
+list(REMOVE_ITEM VACTS_CORE_SOURCES ${VACTS_CGAL_SOURCES})
+add_library(vacts_cgal STATIC ${VACTS_CGAL_SOURCES})
+target_include_directories(vacts_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(vacts_cgal PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(vacts_cgal PRIVATE Eigen3::Eigen CGAL::CGAL)
+set_target_properties(vacts_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(vacts_core STATIC ${VACTS_CORE_SOURCES})
 add_library(vacts::core ALIAS vacts_core)
 target_include_directories(vacts_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(vacts_core PUBLIC VACTS_VERSION="${PROJECT_VERSION}")
-target_compile_options(vacts_core PRIVATE -Wall -Wextra -Wpedantic)
+# -fno-math-errno: nothing in vacts reads errno after a math call, and without it GCC may not
+# vectorise sqrt (the batched statics kernel of the tension scan, src/wrench/tension_space.cpp).
+target_compile_options(vacts_core PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 target_link_libraries(vacts_core
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
-  PRIVATE CGAL::CGAL NLopt::nlopt PkgConfig::IPOPT OpenSSL::Crypto
+  PRIVATE NLopt::nlopt PkgConfig::IPOPT OpenSSL::Crypto
+          vacts_cgal
           $<IF:$<TARGET_EXISTS:vacts_suitesparse>,vacts_suitesparse,SuiteSparse::SPQR>)
 set_target_properties(vacts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(VACTS_MPI)

@@ -344,6 +344,64 @@ TEST(TensionSpace, ClosedFormForCentredActs) {
   }
 }
 
+TEST(TensionSpace, SingleCableEvaluatorEqualsGeneralStatics) {
+  // The specialised h(t) of the interval search against quad_statics + constraint_slacks on random
+  // configurations of every exit kind (yaw, mount offset and rotation, side, COM, f_min, cables in
+  // every direction) and tensions from 0 to beyond the thrust bound. Both compute the same
+  // expressions in a different order: slacks are O(1) and formed from O(10) N forces, so 1e-12
+  // absolute is ~100 ulp. The limiting constraint must be the same unless two slacks tie.
+  const unsigned seed = vacts::testing::test_seed(21);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int compared = 0, infeasible = 0;
+  for (int k = 0; k < 300; ++k) {
+    const int kind = k % 3;  // 0 tangent, 1 fixed, 2 ACTS
+    System s = case_study(kind != 2, 90.0 * (1.0 + U(rng)));
+    s.cables[0].azimuth = M_PI * U(rng);
+    model::QuadrotorSlot& q = s.quadrotors[0];
+    q.yaw = M_PI * U(rng);
+    q.body.com = model::Vec3(0.02 * U(rng), 0.02 * U(rng), -0.02 + 0.01 * U(rng));
+    q.body.thrust_min = 0.3 * (1.0 + U(rng));
+    q.attach = model::Vec3(0.03 * U(rng), 0.03 * U(rng), -0.05 + 0.02 * U(rng));
+    q.winch.side = U(rng) > 0 ? 1 : -1;
+    q.winch.drum_radius = 0.01 + 0.02 * (1.0 + U(rng));
+    q.winch.axial_offset = 0.03 * U(rng);
+    q.winch.torque_max = 0.2 + 0.4 * (1.0 + U(rng));
+    if (kind == 1) {
+      q.winch.exit = model::ExitModel::fixed;
+      q.winch.point = model::Vec3(0.01 * U(rng), 0.01 * U(rng), -0.064);
+    }
+    s.cables[0].mount.offset = model::Vec3(0.04 * U(rng), 0.04 * U(rng), -0.03 + 0.02 * U(rng));
+    s.cables[0].mount.rot_z = M_PI * U(rng);
+    s.cables[0].mount.rot_y = 0.3 * U(rng);
+    s.cables[0].mount.rot_x = 0.3 * U(rng);
+    const QuadStaticsModel qm = model_of(s, 0);
+    const SingleCableFeasibility fast(qm);
+    const double top = std::max(1.0, 1.2 * thrust_tension_bound(qm));
+    for (int i = 0; i <= 20; ++i) {
+      const double t = top * i / 20.0;
+      int a_ref = -1, a_fast = -1;
+      const double ref = feasibility(qm, &t, &a_ref);
+      const double got = fast(t, &a_fast);
+      ASSERT_NEAR(got, ref, 1e-12) << "case " << k << " t " << t;
+      ++compared;
+      if (ref < 0) ++infeasible;
+      if (a_fast != a_ref) {
+        // A tie: the two constraints' slacks agree to rounding.
+        QuadStaticsState st;
+        quad_statics(qm, &t, st);
+        double sl[10];
+        constraint_slacks(qm, st, sl);
+        EXPECT_NEAR(sl[a_fast], sl[a_ref], 1e-12) << "case " << k << " t " << t;
+      }
+    }
+  }
+  // The sample must exercise both sides of the boundary.
+  EXPECT_GT(infeasible, compared / 10);
+  EXPECT_LT(infeasible, compared * 9 / 10);
+}
+
 TEST(TensionSpace, IntervalMatchesDenseScanAndBoundsAreActive) {
   // Case study and variations: the reported interval against a 20001-point scan of h(t) on
   // [0, t_cap]; at t_max one constraint is active (to the tolerance) and all hold.

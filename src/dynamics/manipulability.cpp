@@ -58,24 +58,32 @@ bool applicable(const model::System& sys) {
 // m = 3 (the case study, and every sweep row of it): A is square 9x9 and
 //   det(J_norm J_norm^T) = det(D)^2 det(R R^T) / det(A)^2,
 // with D = diag(1,1,1,l_1,l_1,...), R = [I] (ACTS, a permutation) or [I, -U] (VACTS, for which
-// R R^T = I + blockdiag(v_i v_i^T) has determinant prod(1 + |v_i|^2) = 2^m). So
-//   w_s = prod(l_i^2) 2^(m/2 if VACTS) / |det A|,
-// one fixed-size LU instead of a dynamic decomposition and an SVD: this is a sweep column and
-// ran at ~20 us per row the general way. The rank test uses the same relative threshold.
+// R R^T = I + blockdiag(v_i v_i^T) has determinant prod(1 + |v_i|^2) = 2^m). det A itself has a
+// closed form: multiplying the rows of cable i by B_i^{-1}, B_i = [C_i, u_i] (C_i's columns are
+// orthogonal to the unit u_i, so the last row of B_i^{-1} is u_i^T), turns them into
+// [B_i^{-1}; l_i I_2 | u_i^T; 0], and expanding along the l_i I_2 blocks gives
+//   |det A| = prod_i (l_i^2 |det B_i|) |det [u_1 u_2 u_3]|,
+// so w_s = 2^(m/2 if VACTS) / (prod_i |det B_i| |det[u_1 u_2 u_3]|): the lengths cancel. This is
+// a sweep column (one call per row); the general path (decomposition + SVD) ran at ~20 us per row
+// and a 9x9 LU at ~1 us. Rank: A is singular exactly when a factor vanishes; a factor below
+// kRankTol (relative to its column norms, which are 1 for u_i and |c_1||c_2| for B_i) counts as
+// zero, the same relative threshold as the general path. Tests hold this against the SVD path.
 double manipulability_square(const model::System& sys, bool variable_lengths) {
-  Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Zero();
-  double lengths = 1.0;
+  double det_b = 1.0;
+  model::Mat3 U;
   for (int i = 0; i < 3; ++i) {
     const model::Cable& c = sys.cables[static_cast<size_t>(i)];
-    A.block<3, 3>(3 * i, 0).setIdentity();
-    A.block<3, 2>(3 * i, 3 + 2 * i) =
-        c.length * model::cable_unit_jacobian(c.azimuth, c.inclination);
-    lengths *= c.length * c.length;
+    const Eigen::Matrix<double, 3, 2> C = model::cable_unit_jacobian(c.azimuth, c.inclination);
+    const model::Vec3 u = model::cable_unit(c.azimuth, c.inclination);
+    const model::Vec3 n = C.col(0).cross(C.col(1));
+    const double bi = std::abs(n.dot(u));
+    if (!(bi > kRankTol * C.col(0).norm() * C.col(1).norm())) return 0.0;
+    det_b *= bi;
+    U.col(i) = u;
   }
-  Eigen::FullPivLU<Eigen::Matrix<double, 9, 9>> lu(A);
-  lu.setThreshold(kRankTol);
-  if (lu.rank() < 9) return 0.0;
-  return lengths * (variable_lengths ? std::sqrt(8.0) : 1.0) / std::abs(lu.determinant());
+  const double det_u = std::abs(U.determinant());
+  if (!(det_u > kRankTol)) return 0.0;
+  return (variable_lengths ? std::sqrt(8.0) : 1.0) / (det_b * det_u);
 }
 
 }  // namespace

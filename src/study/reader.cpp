@@ -71,13 +71,6 @@ NumberParse parse_number(const std::string& text, double& out) {
 // ---- Range
 // ---------------------------------------------------------------------------------------
 
-bool Range::contains(double x) const {
-  if (!std::isfinite(x)) return false;
-  if (lo_open ? !(x > lo) : !(x >= lo)) return false;
-  if (hi_open ? !(x < hi) : !(x <= hi)) return false;
-  return true;
-}
-
 std::string Range::describe() const {
   const bool has_lo = std::isfinite(lo);
   const bool has_hi = std::isfinite(hi);

@@ -18,18 +18,45 @@ std::string fmt(double x) {
   return detail::format_number(x);
 }
 
+// Where a value sits, built into a string only when it is reported: validate_system runs on every
+// sweep row, and building ~100 path strings per row (nearly all never shown) cost more than the
+// analysis itself. head[index]tail[component], with index/component omitted when negative.
+struct Path {
+  const char* head;
+  int index = -1;
+  const char* tail = "";
+  int component = -1;
+  [[nodiscard]] Path at(int c) const { return {head, index, tail, c}; }
+  [[nodiscard]] std::string str() const {
+    // append() rather than operator+: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
+    std::string out(head);
+    if (index >= 0) out.append("[").append(std::to_string(index)).append("]");
+    out.append(tail);
+    if (component >= 0) out.append("[").append(std::to_string(component)).append("]");
+    return out;
+  }
+};
+
 // Collects the first violation; every check is NaN-safe because Range::contains rejects NaN.
+// Messages are lambdas for the same reason as Path: they are formatted only on failure.
 struct Checker {
   std::optional<Violation> v;
-  void num(const std::string& path, double x, const Range& r) {
-    if (!v && !r.contains(x)) v = Violation{path, "expected " + r.describe() + ", found " + fmt(x)};
+  void num(const Path& path, double x, const Range& r) {
+    if (!v && !r.contains(x))
+      v = Violation{path.str(), "expected " + r.describe() + ", found " + fmt(x)};
   }
-  void vec(const std::string& path, const model::Vec3& x, const Range& r) {
+  /// An angle (rad) that must be finite: the same test as on its degrees, without converting.
+  void finite_angle(const Path& path, double rad) {
+    if (!v && !std::isfinite(rad * (180.0 / std::numbers::pi)))
+      v = Violation{path.str(), "expected a finite number, found " + fmt(to_degrees(rad))};
+  }
+  void vec(const Path& path, const model::Vec3& x, const Range& r) {
     for (int c = 0; c < 3; ++c)
-      num(path + "[" + std::to_string(c) + "]", x[c], r);
+      num(path.at(c), x[c], r);
   }
-  void rule(bool ok, const std::string& path, const std::string& message) {
-    if (!v && !ok) v = Violation{path, message};
+  template <class Message>
+  void rule(bool ok, const Path& path, Message&& message) {
+    if (!v && !ok) v = Violation{path.str(), message()};
   }
 };
 
@@ -108,94 +135,102 @@ std::string format_number(double x) {
 
 std::optional<Violation> validate_system(const model::System& sys) {
   Checker c;
-  c.num("gravity", sys.gravity, Range::positive());
+  c.num(Path{"gravity"}, sys.gravity, Range::positive());
   const int n = sys.n();
   const int m = sys.m();
-  c.rule(m >= 1 && m <= kMaxCables, "cables",
-         "expected 1 to " + std::to_string(kMaxCables) + " cables, found " + std::to_string(m));
-  c.rule(n >= 1, "quadrotors", "expected at least one quadrotor");
+  c.rule(m >= 1 && m <= kMaxCables, Path{"cables"}, [&] {
+    return "expected 1 to " + std::to_string(kMaxCables) + " cables, found " + std::to_string(m);
+  });
+  c.rule(n >= 1, Path{"quadrotors"}, [] { return std::string("expected at least one quadrotor"); });
   for (int j = 0; j < n && !c.v; ++j) {
     const model::QuadrotorSlot& s = sys.quadrotors[static_cast<std::size_t>(j)];
-    const std::string p = "quadrotors[" + std::to_string(j) + "].";
-    c.num(p + "yaw", to_degrees(s.yaw), Range::finite());
-    c.num(p + "quadrotor.mass", s.body.mass, Range::positive());
-    c.vec(p + "quadrotor.com", s.body.com, Range::finite());
-    c.num(p + "quadrotor.arm_length", s.body.arm_length, Range::positive());
-    c.num(p + "quadrotor.k_f", s.body.k_f, Range::positive());
-    c.num(p + "quadrotor.k_m", s.body.k_m, Range::non_negative());
-    c.num(p + "quadrotor.thrust_min", s.body.thrust_min, Range::non_negative());
-    c.num(p + "quadrotor.thrust_max", s.body.thrust_max, Range::positive());
-    c.rule(!(s.body.thrust_min > s.body.thrust_max), p + "quadrotor.thrust_min",
-           "expected thrust_min <= thrust_max, found " + fmt(s.body.thrust_min) + " > " +
-               fmt(s.body.thrust_max));
-    c.vec(p + "quadrotor.inertia", s.body.inertia, Range::non_negative());
-    c.vec(p + "attach", s.attach, Range::finite());
+    const auto P = [j](const char* tail) { return Path{"quadrotors", j, tail}; };
+    c.finite_angle(P(".yaw"), s.yaw);
+    c.num(P(".quadrotor.mass"), s.body.mass, Range::positive());
+    c.vec(P(".quadrotor.com"), s.body.com, Range::finite());
+    c.num(P(".quadrotor.arm_length"), s.body.arm_length, Range::positive());
+    c.num(P(".quadrotor.k_f"), s.body.k_f, Range::positive());
+    c.num(P(".quadrotor.k_m"), s.body.k_m, Range::non_negative());
+    c.num(P(".quadrotor.thrust_min"), s.body.thrust_min, Range::non_negative());
+    c.num(P(".quadrotor.thrust_max"), s.body.thrust_max, Range::positive());
+    c.rule(!(s.body.thrust_min > s.body.thrust_max), P(".quadrotor.thrust_min"), [&] {
+      return "expected thrust_min <= thrust_max, found " + fmt(s.body.thrust_min) + " > " +
+             fmt(s.body.thrust_max);
+    });
+    c.vec(P(".quadrotor.inertia"), s.body.inertia, Range::non_negative());
+    c.vec(P(".attach"), s.attach, Range::finite());
     const int sj = model::cables_on(sys, j);
-    c.rule(sj == 1 || sj == 2, p.substr(0, p.size() - 1),
-           "expected 1 or 2 cables on each quadrotor, found " + std::to_string(sj));
+    c.rule(sj == 1 || sj == 2, P(""),
+           [&] { return "expected 1 or 2 cables on each quadrotor, found " + std::to_string(sj); });
     if (sys.has_winch) {
       const model::WinchParams& w = s.winch;
-      c.num(p + "winch.mass", w.mass, Range::non_negative());
-      c.num(p + "winch.drum_radius", w.drum_radius, Range::positive());
-      c.vec(p + "winch.com", w.com, Range::finite());
-      c.num(p + "winch.torque_max", w.torque_max, Range::positive());
-      c.num(p + "winch.axial_offset", w.axial_offset, Range::finite());
-      c.rule(w.side == 1 || w.side == -1, p + "winch.side",
-             "expected -1 or 1, found " + std::to_string(w.side));
-      c.vec(p + "winch.point", w.point, Range::finite());
-      c.num(p + "winch.drum_inertia", w.drum_inertia, Range::non_negative());
-      c.num(p + "winch.speed_max", w.speed_max, Range::non_negative());
+      c.num(P(".winch.mass"), w.mass, Range::non_negative());
+      c.num(P(".winch.drum_radius"), w.drum_radius, Range::positive());
+      c.vec(P(".winch.com"), w.com, Range::finite());
+      c.num(P(".winch.torque_max"), w.torque_max, Range::positive());
+      c.num(P(".winch.axial_offset"), w.axial_offset, Range::finite());
+      c.rule(w.side == 1 || w.side == -1, P(".winch.side"),
+             [&] { return "expected -1 or 1, found " + std::to_string(w.side); });
+      c.vec(P(".winch.point"), w.point, Range::finite());
+      c.num(P(".winch.drum_inertia"), w.drum_inertia, Range::non_negative());
+      c.num(P(".winch.speed_max"), w.speed_max, Range::non_negative());
     }
   }
   const model::PayloadParams& pl = sys.payload;
-  c.num("payload.mass", pl.mass, Range::positive());
-  c.vec("payload.com", pl.com, Range::finite());
-  c.vec("payload.inertia", pl.inertia, Range::non_negative());
-  c.vec("payload.position", pl.position, Range::finite());
+  c.num(Path{"payload.mass"}, pl.mass, Range::positive());
+  c.vec(Path{"payload.com"}, pl.com, Range::finite());
+  c.vec(Path{"payload.inertia"}, pl.inertia, Range::non_negative());
+  c.vec(Path{"payload.position"}, pl.position, Range::finite());
   c.rule(pl.orientation.allFinite() &&
              (pl.orientation.transpose() * pl.orientation - model::Mat3::Identity()).norm() < 1e-9,
-         "payload.attitude", "expected a rotation matrix");
+         Path{"payload.attitude"}, [] { return std::string("expected a rotation matrix"); });
   const std::size_t na = pl.attachments.size();
-  c.rule(
-      na >= 1 && na <= static_cast<std::size_t>(kMaxCables), "payload.attachments",
-      "expected 1 to " + std::to_string(kMaxCables) + " attachments, found " + std::to_string(na));
+  c.rule(na >= 1 && na <= static_cast<std::size_t>(kMaxCables), Path{"payload.attachments"}, [&] {
+    return "expected 1 to " + std::to_string(kMaxCables) + " attachments, found " +
+           std::to_string(na);
+  });
   if (pl.type == model::PayloadType::point)
-    c.rule(na == 1 && pl.attachments[0].isZero(0.0), "payload.attachments",
-           "a point payload has one attachment, at its origin");
+    c.rule(na == 1 && pl.attachments[0].isZero(0.0), Path{"payload.attachments"},
+           [] { return std::string("a point payload has one attachment, at its origin"); });
   for (std::size_t k = 0; k < na; ++k)
-    c.vec("payload.attachments[" + std::to_string(k) + "]", pl.attachments[k], Range::finite());
+    c.vec(Path{"payload.attachments", static_cast<int>(k)}, pl.attachments[k], Range::finite());
   for (int i = 0; i < m && !c.v; ++i) {
     const model::Cable& cb = sys.cables[static_cast<std::size_t>(i)];
-    const std::string p = "cables[" + std::to_string(i) + "].";
-    c.rule(cb.quadrotor >= 0 && cb.quadrotor < n, p + "quadrotor",
-           "expected an index in [0, " + std::to_string(n - 1) + "], found " +
-               std::to_string(cb.quadrotor));
-    c.rule(cb.attachment >= 0 && static_cast<std::size_t>(cb.attachment) < na, p + "attachment",
-           "expected an index in [0, " + std::to_string(static_cast<long>(na) - 1) + "], found " +
-               std::to_string(cb.attachment));
-    c.num(p + "azimuth", to_degrees(cb.azimuth), Range::finite());
-    c.num(p + "inclination", to_degrees(cb.inclination), Range::closed(0.0, 180.0));
-    c.num(p + "length", cb.length, Range::positive());
-    c.num(p + "tension_min", cb.tension_min, Range::non_negative());
+    const auto P = [i](const char* tail) { return Path{"cables", i, tail}; };
+    c.rule(cb.quadrotor >= 0 && cb.quadrotor < n, P(".quadrotor"), [&] {
+      return "expected an index in [0, " + std::to_string(n - 1) + "], found " +
+             std::to_string(cb.quadrotor);
+    });
+    c.rule(cb.attachment >= 0 && static_cast<std::size_t>(cb.attachment) < na, P(".attachment"),
+           [&] {
+             return "expected an index in [0, " + std::to_string(static_cast<long>(na) - 1) +
+                    "], found " + std::to_string(cb.attachment);
+           });
+    c.finite_angle(P(".azimuth"), cb.azimuth);
+    c.num(P(".inclination"), to_degrees(cb.inclination), Range::closed(0.0, 180.0));
+    c.num(P(".length"), cb.length, Range::positive());
+    c.num(P(".tension_min"), cb.tension_min, Range::non_negative());
     // tension_max: +inf means "no cap"; any finite cap must be positive and >= tension_min.
     c.rule(cb.tension_max == model::kInf || Range::positive().contains(cb.tension_max),
-           p + "tension_max", "expected a finite number > 0, found " + fmt(cb.tension_max));
-    c.rule(!(cb.tension_min > cb.tension_max), p + "tension_min",
-           "expected tension_min <= tension_max, found " + fmt(cb.tension_min) + " > " +
-               fmt(cb.tension_max));
+           P(".tension_max"),
+           [&] { return "expected a finite number > 0, found " + fmt(cb.tension_max); });
+    c.rule(!(cb.tension_min > cb.tension_max), P(".tension_min"), [&] {
+      return "expected tension_min <= tension_max, found " + fmt(cb.tension_min) + " > " +
+             fmt(cb.tension_max);
+    });
     if (sys.has_winch) {
-      c.vec(p + "mount.offset", cb.mount.offset, Range::finite());
-      c.num(p + "mount.rot_z", to_degrees(cb.mount.rot_z), Range::finite());
-      c.num(p + "mount.rot_y", to_degrees(cb.mount.rot_y), Range::finite());
-      c.num(p + "mount.rot_x", to_degrees(cb.mount.rot_x), Range::finite());
+      c.vec(P(".mount.offset"), cb.mount.offset, Range::finite());
+      c.finite_angle(P(".mount.rot_z"), cb.mount.rot_z);
+      c.finite_angle(P(".mount.rot_y"), cb.mount.rot_y);
+      c.finite_angle(P(".mount.rot_x"), cb.mount.rot_x);
     }
   }
   const model::Required& rq = sys.required;
-  c.vec("required.force", rq.external_force, Range::finite());
-  c.vec("required.moment", rq.external_moment, Range::finite());
-  c.vec("required.disturbance.force", rq.disturbance_force, Range::non_negative());
-  c.vec("required.disturbance.moment", rq.disturbance_moment, Range::non_negative());
-  c.num("required.moment_scale", rq.moment_scale, Range::positive());
+  c.vec(Path{"required.force"}, rq.external_force, Range::finite());
+  c.vec(Path{"required.moment"}, rq.external_moment, Range::finite());
+  c.vec(Path{"required.disturbance.force"}, rq.disturbance_force, Range::non_negative());
+  c.vec(Path{"required.disturbance.moment"}, rq.disturbance_moment, Range::non_negative());
+  c.num(Path{"required.moment_scale"}, rq.moment_scale, Range::positive());
   return c.v;
 }
 

@@ -19,6 +19,133 @@ double feasibility(const QuadStaticsModel& q, const double* t, int* argmin) {
   return slack[best];
 }
 
+SingleCableFeasibility::SingleCableFeasibility(const QuadStaticsModel& q)
+    : exit_(q.exit),
+      v_(q.cable[0].v),
+      W_(q.mass * q.g0),
+      WxG_(q.mass * q.g0 * q.xG),
+      cy_(q.cos_yaw),
+      sy_(q.sin_yaw),
+      inv2r_(1.0 / (2.0 * q.r)),
+      inv4k_(1.0 / (4.0 * q.kappa)),
+      f_min_(q.f_min),
+      f_max_(q.f_max),
+      inv_f_(1.0 / q.f_max),
+      rd_(q.drum_radius),
+      tau_max_(q.tau_max),
+      inv_tau_(q.exit == ExitKind::attach ? 0.0 : 1.0 / q.tau_max),
+      a_(q.axial_offset),
+      side_rd_(q.side * q.drum_radius),
+      Rw_(q.cable[0].Rw),
+      xw_(q.cable[0].xw),
+      point_(q.cable[0].point) {}
+
+void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, double* h,
+                                          int* arg) const {
+  // Structure of arrays over the points; each loop is one step of `slacks` of the scalar form
+  // (model.md section 4; attitude as attitude_from_thrust_t; tangent exit as section 3).
+  constexpr int B = kBatch;
+  double fx[B], fy[B], fzc[B], fz[B], ok[B];
+  double b1[3][B], b2[3][B], b3[3][B], vb[3][B], mb[3][B], xI[3][B], tau[B];
+  for (int i = 0; i < n; ++i) {
+    fx[i] = t[i] * v_.x();
+    fy[i] = t[i] * v_.y();
+    fzc[i] = t[i] * v_.z() + W_;
+    const double n2 = fx[i] * fx[i] + fy[i] * fy[i] + fzc[i] * fzc[i];
+    ok[i] = n2 > 1e-24 ? 1.0 : 0.0;
+    fz[i] = std::sqrt(n2 > 1e-24 ? n2 : 1.0);
+  }
+  for (int i = 0; i < n; ++i) {
+    // One division and three products (divisions are the slowest vector operation here).
+    const double inv_fz = 1.0 / fz[i];
+    b3[0][i] = fx[i] * inv_fz;
+    b3[1][i] = fy[i] * inv_fz;
+    b3[2][i] = fzc[i] * inv_fz;
+    // b3 x b1d, b1d = (cos psi, sin psi, 0)
+    const double cx = -b3[2][i] * sy_, cy = b3[2][i] * cy_, cz = b3[0][i] * sy_ - b3[1][i] * cy_;
+    const double c2 = cx * cx + cy * cy + cz * cz;
+    if (!(c2 > 1e-24)) ok[i] = 0.0;
+    const double inv_nc = 1.0 / std::sqrt(c2 > 1e-24 ? c2 : 1.0);
+    b2[0][i] = cx * inv_nc;
+    b2[1][i] = cy * inv_nc;
+    b2[2][i] = cz * inv_nc;
+  }
+  for (int i = 0; i < n; ++i) {
+    // b1 = b2 x b3; R^T e3 = (b1_z, b2_z, b3_z); v_b = R^T v.
+    b1[0][i] = b2[1][i] * b3[2][i] - b2[2][i] * b3[1][i];
+    b1[1][i] = b2[2][i] * b3[0][i] - b2[0][i] * b3[2][i];
+    b1[2][i] = b2[0][i] * b3[1][i] - b2[1][i] * b3[0][i];
+    vb[0][i] = b1[0][i] * v_.x() + b1[1][i] * v_.y() + b1[2][i] * v_.z();
+    vb[1][i] = b2[0][i] * v_.x() + b2[1][i] * v_.y() + b2[2][i] * v_.z();
+    vb[2][i] = b3[0][i] * v_.x() + b3[1][i] * v_.y() + b3[2][i] * v_.z();
+    const double ex = b1[2][i], ey = b2[2][i], ez = b3[2][i];
+    mb[0][i] = WxG_.y() * ez - WxG_.z() * ey;
+    mb[1][i] = WxG_.z() * ex - WxG_.x() * ez;
+    mb[2][i] = WxG_.x() * ey - WxG_.y() * ex;
+  }
+  if (exit_ == ExitKind::tangent) {
+    for (int i = 0; i < n; ++i) {
+      // d = -(R_w^T v_b) in F_w; d_perp = (0, d_y, d_z); x_I^w = a x + side r_d (x cross e).
+      const double dy = -(Rw_(0, 1) * vb[0][i] + Rw_(1, 1) * vb[1][i] + Rw_(2, 1) * vb[2][i]);
+      const double dz = -(Rw_(0, 2) * vb[0][i] + Rw_(1, 2) * vb[1][i] + Rw_(2, 2) * vb[2][i]);
+      const double dp2 = dy * dy + dz * dz;
+      const bool exits = dp2 > 1e-18;
+      const double dp = std::sqrt(exits ? dp2 : 1.0);
+      const double k = side_rd_ / dp;
+      const double wy = exits ? -k * dz : 0.0, wz = exits ? k * dy : 0.0;
+      tau[i] = exits ? t[i] * rd_ * dp : 0.0;
+      for (int r = 0; r < 3; ++r)
+        xI[r][i] = xw_[r] + (Rw_(r, 0) * a_ + Rw_(r, 1) * wy + Rw_(r, 2) * wz);
+    }
+  } else {
+    const double per_newton = exit_ == ExitKind::fixed ? rd_ : 0.0;
+    for (int i = 0; i < n; ++i) {
+      tau[i] = t[i] * per_newton;
+      for (int r = 0; r < 3; ++r)
+        xI[r][i] = point_[r];
+    }
+  }
+  const int nc = count();
+  for (int i = 0; i < n; ++i) {
+    // m_b += t x_I x v_b; f_p = M^{-1}[f_z; m_b] (propeller.hpp); slacks as constraint_slacks.
+    const double mx = mb[0][i] + t[i] * (xI[1][i] * vb[2][i] - xI[2][i] * vb[1][i]);
+    const double my = mb[1][i] + t[i] * (xI[2][i] * vb[0][i] - xI[0][i] * vb[2][i]);
+    const double mz = mb[2][i] + t[i] * (xI[0][i] * vb[1][i] - xI[1][i] * vb[0][i]);
+    const double yaw = mz * inv4k_, roll = mx * inv2r_, pitch = my * inv2r_;
+    const double q = 0.25 * fz[i];
+    const double fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
+    const bool good = ok[i] != 0.0;
+    for (int k = 0; k < 4; ++k) {
+      out[k * B + i] = good ? (fp[k] - f_min_) * inv_f_ : -1.0;
+      out[(4 + k) * B + i] = good ? (f_max_ - fp[k]) * inv_f_ : -1.0;
+    }
+    if (nc == 9) out[8 * B + i] = good ? (tau_max_ - tau[i]) * inv_tau_ : -1.0;
+  }
+  for (int i = 0; i < n; ++i) {
+    int best = 0;
+    for (int k = 1; k < nc; ++k)
+      if (out[k * B + i] < out[best * B + i]) best = k;
+    arg[i] = best;
+    h[i] = out[best * B + i];
+  }
+}
+
+double SingleCableFeasibility::slacks(double t, double* out, int& argmin) const {
+  double all[9 * kBatch], h;
+  slacks_batch(&t, 1, all, &h, &argmin);
+  for (int k = 0; k < count(); ++k)
+    out[k] = all[k * kBatch];
+  return h;
+}
+
+double SingleCableFeasibility::operator()(double t, int* argmin) const {
+  double s[9];
+  int arg = 0;
+  const double h = slacks(t, s, arg);
+  if (argmin) *argmin = arg;
+  return h;
+}
+
 double thrust_tension_bound(const QuadStaticsModel& q) {
   const double W = q.mass * q.g0, F = 4.0 * q.f_max, vz = q.cable[0].v.z();
   const double disc = F * F - W * W * (1.0 - vz * vz);
@@ -82,6 +209,93 @@ Limit limit_beyond(const QuadStaticsModel& q, const double* t_outside) {
   return is_winch_constraint(arg) ? Limit::winch_torque : Limit::propeller;
 }
 
+namespace {
+
+/// A point of the scan with every slack: the refinement needs the slack of the constraint that
+/// turns out active at both ends of a bracket.
+struct Sample {
+  double t = 0.0;
+  double h = 0.0;
+  int arg = 0;
+  double s[9] = {};
+};
+
+/// The feasibility boundary between a feasible sample `a` (h >= 0) and an infeasible one `b`
+/// (h < 0), to |b - a| <= tol; returns the feasible end, and in b_arg the constraint violated at
+/// the infeasible end.
+///
+/// h = min_k g_k has kinks where the minimising constraint changes, and regula falsi on h itself
+/// ends in bisection-like steps (13 evaluations per boundary on the case study). Here secant steps
+/// run on the single constraint g_k violated at b, a smooth function, so the root estimate
+/// converges superlinearly; once a step is below tol the estimate is straddled at +-0.4 tol, which
+/// closes the bracket (4 evaluations on the case study). Every point is still classified by h: if
+/// another constraint j is violated first (g_k(c) >= 0 but h(c) < 0) the bracket shrinks to [a, c]
+/// and the iteration continues on g_j. So the returned point is always h-feasible and within tol
+/// of an h-infeasible point, the guarantee of refine_boundary. Safeguard: a bisection whenever the
+/// secant leaves the bracket or three steps did not halve it.
+double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const Sample& b0,
+                     double tol, int& evals, int* b_arg) {
+  Sample a = a0;
+  double b = b0.t;
+  int k = b0.arg, arg_b = b0.arg;
+  double x0 = a.t, g0 = a.s[k], x1 = b, g1 = b0.s[k];  // the secant pair, on g_k
+  Sample c;
+  const auto classify = [&](double x) {
+    c.t = x;
+    c.h = hc.slacks(x, c.s, c.arg);
+    ++evals;
+    if (c.h >= 0.0) {
+      a = c;
+    } else if (c.s[k] < 0.0) {
+      b = x;
+      arg_b = c.arg;
+    } else {  // another constraint is violated before g_k's root: continue on it, on [a, c]
+      b = x;
+      k = arg_b = c.arg;
+      x0 = a.t;
+      g0 = a.s[k];
+      x1 = x;
+      g1 = c.s[k];
+      return;
+    }
+    x0 = x1;
+    g0 = g1;
+    x1 = x;
+    g1 = c.s[k];
+  };
+  double width_ref = std::abs(b - a.t);
+  int since = 0;
+  for (int iter = 0; iter < 200 && std::abs(b - a.t) > tol; ++iter) {
+    const double lo = std::min(a.t, b), hi = std::max(a.t, b);
+    double x = g1 != g0 ? x1 - g1 * (x1 - x0) / (g1 - g0) : lo - 1.0;
+    if (since >= 3 || !(x > lo && x < hi)) {
+      since = 0;
+      width_ref = hi - lo;
+      classify(0.5 * (lo + hi));
+    } else if (std::abs(x - x1) <= tol) {
+      const double dir = b > a.t ? 1.0 : -1.0;  // from the feasible end towards the infeasible
+      const auto inside = [&](double y) {
+        const double l = std::min(a.t, b), h = std::max(a.t, b);
+        return std::clamp(y, l + 0.25 * tol, h - 0.25 * tol);
+      };
+      classify(inside(x - dir * 0.4 * tol));
+      if (std::abs(b - a.t) > tol) classify(inside(x + dir * 0.4 * tol));
+    } else {
+      classify(x);
+    }
+    if (std::abs(b - a.t) <= 0.5 * width_ref) {
+      since = 0;
+      width_ref = std::abs(b - a.t);
+    } else {
+      ++since;
+    }
+  }
+  if (b_arg) *b_arg = arg_b;
+  return a.t;
+}
+
+}  // namespace
+
 TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {
   TensionInterval out;
   const CableStaticsT<double>& c = q.cable[0];
@@ -90,58 +304,73 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
   const double lo = c.tension_min, hi = capped ? c.tension_cap : t_thrust;
   if (!(hi >= lo)) return out;  // empty (also when t_thrust is -inf)
   const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
-  auto h = [&q](double t) { return feasibility(q, &t); };
+  const SingleCableFeasibility hc(q);
   const int N = std::max(2, options.scan_points);
 
   // Scan, tracking the runs of feasible samples; only the longest run is kept, and each run's ends
-  // are refined (they decide which run is the longest).
-  double best_lo = 0.0, best_hi = -1.0, best_b = hi;
-  bool best_at_end = false;
-  double prev_t = lo, prev_h = 0.0;
+  // are refined (they decide which run is the longest). The samples are evaluated kBatch at a
+  // time (slacks_batch), then walked in order.
+  constexpr int B = SingleCableFeasibility::kBatch;
+  double best_lo = 0.0, best_hi = -1.0;
+  int best_arg = -1;  // constraint violated just beyond best_hi; -1: feasible to the end
   double run_lo = 0.0;
   bool in_run = false;
+  Sample prev, cur;
   const double step = (hi - lo) / (N - 1);
-  for (int i = 0; i < N; ++i) {
-    const double t = (i == N - 1) ? hi : lo + step * i;
-    const double ht = h(t);
-    ++out.evaluations;
-    const bool ok = ht >= 0.0;
-    if (ok && !in_run) {
-      in_run = true;
-      ++out.pieces;
-      run_lo = (i == 0) ? t : refine_boundary(h, t, ht, prev_t, prev_h, tol, out.evaluations);
+  double ts[B], hs[B], all[9 * B];
+  int args[B];
+  const int nc = hc.count();
+  for (int i0 = 0; i0 < N; i0 += B) {
+    const int nb = std::min(B, N - i0);
+    for (int k = 0; k < nb; ++k) {
+      const int i = i0 + k;
+      ts[k] = (i == N - 1) ? hi : lo + step * i;
     }
-    double run_hi = 0.0, b_out = hi;
-    bool closes = false, at_end = false;
-    if (!ok && in_run) {
-      run_hi = refine_boundary(h, prev_t, prev_h, t, ht, tol, out.evaluations, &b_out);
-      closes = true;
-    } else if (ok && i == N - 1) {
-      run_hi = t;
-      closes = true;
-      at_end = true;
-    }
-    if (closes) {
-      in_run = false;
-      if (run_hi - run_lo > best_hi - best_lo) {
-        best_lo = run_lo;
-        best_hi = run_hi;
-        best_b = b_out;
-        best_at_end = at_end;
+    hc.slacks_batch(ts, nb, all, hs, args);
+    out.evaluations += nb;
+    for (int k = 0; k < nb; ++k) {
+      const int i = i0 + k;
+      cur.t = ts[k];
+      cur.h = hs[k];
+      cur.arg = args[k];
+      for (int c = 0; c < nc; ++c)
+        cur.s[c] = all[c * B + k];
+      const bool ok = cur.h >= 0.0;
+      if (ok && !in_run) {
+        in_run = true;
+        ++out.pieces;
+        run_lo = (i == 0) ? cur.t : refine_active(hc, cur, prev, tol, out.evaluations, nullptr);
       }
+      double run_hi = 0.0;
+      int arg = -1;
+      bool closes = false;
+      if (!ok && in_run) {
+        run_hi = refine_active(hc, prev, cur, tol, out.evaluations, &arg);
+        closes = true;
+      } else if (ok && i == N - 1) {
+        run_hi = cur.t;
+        closes = true;
+      }
+      if (closes) {
+        in_run = false;
+        if (run_hi - run_lo > best_hi - best_lo) {
+          best_lo = run_lo;
+          best_hi = run_hi;
+          best_arg = arg;
+        }
+      }
+      std::swap(prev, cur);
     }
-    prev_t = t;
-    prev_h = ht;
   }
   if (out.pieces == 0) return out;
   out.lo = best_lo;
   out.hi = best_hi;
-  if (best_at_end) {
+  if (best_arg < 0) {
     // Feasible up to the end of the scan: the cable rating, or the total thrust with every
     // propeller at f_max (m_b = 0).
     out.limit = capped ? Limit::cap : Limit::propeller;
   } else {
-    out.limit = limit_beyond(q, &best_b);
+    out.limit = is_winch_constraint(best_arg) ? Limit::winch_torque : Limit::propeller;
   }
   return out;
 }

@@ -22,6 +22,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -51,8 +52,14 @@ struct Range {
   [[nodiscard]] static Range at_least(double lo) { return {lo, Range{}.hi, false, false}; }
   [[nodiscard]] static Range above(double lo) { return {lo, Range{}.hi, true, false}; }
 
-  /// True when x is finite and inside the range (false for NaN).
-  [[nodiscard]] bool contains(double x) const;
+  /// True when x is finite and inside the range (false for NaN). Inline: validate_system calls it
+  /// ~100 times per sweep row.
+  [[nodiscard]] bool contains(double x) const {
+    if (!std::isfinite(x)) return false;
+    if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+    if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+    return true;
+  }
   /// "a finite number > 0", "a number in [0, 180]", ...: used in messages.
   [[nodiscard]] std::string describe() const;
 };

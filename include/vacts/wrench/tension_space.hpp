@@ -26,6 +26,45 @@ double feasibility(const QuadStaticsModel& q, const double* t, int* argmin = nul
 /// t = 0... no tension reaches |f| <= F (discriminant < 0).
 double thrust_tension_bound(const QuadStaticsModel& q);
 
+/// h(t) of a quadrotor with one cable (s_j = 1), specialised for the tension-interval search: the
+/// same quantities as quad_statics + constraint_slacks (model.md section 4), with everything that
+/// does not depend on t folded into constants once per configuration, and no QuadStaticsState
+/// written. The scan and the root refinement call it ~25 times per cable and per sweep row, so it
+/// is the innermost loop of a sweep. Results equal `feasibility` to rounding (tests hold them to
+/// 1e-13 in normalised slack); `argmin` gets the same constraint index.
+class SingleCableFeasibility {
+ public:
+  /// From a model with q.s == 1 (build_statics_model). SI units; frames as in QuadStaticsModel.
+  explicit SingleCableFeasibility(const QuadStaticsModel& q);
+  /// Minimum normalised slack (>= 0 feasible) at tension t (N) of the quadrotor's cable.
+  double operator()(double t, int* argmin = nullptr) const;
+  /// Every normalised slack at tension t (N), in the order of constraint_slacks, into
+  /// out[0..count()); returns their minimum and its (first) index in `argmin`.
+  double slacks(double t, double* out, int& argmin) const;
+  /// Batch form for the scan: n tensions t[0..n) (N, n <= kBatch) -> slacks out[k * kBatch + i]
+  /// of constraint k at t[i], minima h[i] and their indices arg[i]. The points are independent,
+  /// so the kernel runs constraint by constraint over all of them: the sqrt/div latency chain
+  /// of one evaluation overlaps with the others' (and the loops vectorise). Same operations in
+  /// the same order as `slacks`, hence bitwise the same values.
+  static constexpr int kBatch = 16;
+  void slacks_batch(const double* t, int n, double* out, double* h, int* arg) const;
+  /// Number of constraints: 8 propeller bounds, plus the winch torque for a VACTS.
+  [[nodiscard]] int count() const { return exit_ == ExitKind::attach ? 8 : 9; }
+
+ private:
+  ExitKind exit_;
+  Vec3 v_;    // cable direction in F_0 (unit)
+  double W_;  // m_j g0 (N)
+  Vec3 WxG_;  // m_j g0 x_G (N m), x_G in F_j
+  double cy_, sy_;
+  double inv2r_, inv4k_, f_min_, f_max_, inv_f_;
+  double rd_, tau_max_, inv_tau_;
+  double a_, side_rd_;  // axial offset (m), side * r_d (m)
+  Mat3 Rw_;             // F_w in F_j
+  Vec3 xw_;             // winch origin in F_j (m)
+  Vec3 point_;          // x_I in F_j for the fixed and attach exits (m)
+};
+
 struct TensionInterval {
   double lo = 0.0;            ///< t_min (N)
   double hi = 0.0;            ///< t_max (N)
