@@ -11,6 +11,7 @@
 
 #include "support/finite_difference.hpp"
 #include "vacts/model/frames.hpp"
+#include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 #include "vacts/wrench/capacity_margin.hpp"
 #include "vacts/wrench/hull.hpp"
@@ -444,6 +445,55 @@ TEST(TensionSpace, IntervalMatchesDenseScanAndBoundsAreActive) {
       EXPECT_LE(st.tau[0], 0.5886 + 1e-12);
     }
   }
+}
+
+TEST(TensionSpace, NarrowPieceBetweenScanSamplesIsFound) {
+  // f_min close to f_max and a fixed exit off the axis (tests/data/reference/narrow_T.yaml, found
+  // by the independent reference): T_1 = [0.0093, 0.613] N lies between the first two of the 16
+  // samples of [0, ~10 N], all of which are infeasible. The peak search must find it; checked
+  // against a 200001-point scan (resolution 5e-5 N) of the same h.
+  const study::Study st = study::load_text(R"(vacts: 1
+system:
+  quadrotor: {mass: 1.098, com: [-0.008, 0.0057, -0.0226], arm_length: 0.125, k_f: 3.55e-6,
+              k_m: 5.4e-8, thrust_min: 2.8, thrust_max: 4.5}
+  winch: {mass: 0.15, drum_radius: 0.0052, torque_max: 0.109, exit: fixed,
+          point: [0.009, 0.0088, -0.0501], mount: {offset: [0.0304, 0.0028, 0.0182], rot_z: -130.8}}
+  payload: {type: point, mass: 0.5}
+  cables:
+    - {quadrotor: 0, azimuth: -10.28, inclination: 74}
+    - {quadrotor: 1, azimuth: 110,    inclination: 74}
+    - {quadrotor: 2, azimuth: -130,   inclination: 74}
+)",
+                                           "narrow.yaml");
+  const QuadStaticsModel q = model_of(st.system, 1);
+  const double cap = thrust_tension_bound(q);
+  int feasible_samples = 0;
+  for (int i = 0; i < 16; ++i) {
+    const double t = cap * i / 15.0;
+    if (feasibility(q, &t) >= 0) ++feasible_samples;
+  }
+  ASSERT_EQ(feasible_samples, 0) << "the configuration no longer exercises the peak search";
+  const TensionInterval T = tension_interval(q, Options{});
+  ASSERT_EQ(T.pieces, 1);
+  const int N = 200001;
+  double lo = NAN, hi = NAN;
+  for (int i = 0; i < N; ++i) {
+    const double t = cap * i / (N - 1);
+    if (feasibility(q, &t) >= 0) {
+      if (std::isnan(lo)) lo = t;
+      hi = t;
+    }
+  }
+  ASSERT_FALSE(std::isnan(lo));
+  const double res = cap / (N - 1);
+  EXPECT_LE(std::abs(T.lo - lo), res);
+  EXPECT_LE(std::abs(T.hi - hi), res);
+  EXPECT_GE(feasibility(q, &T.lo), 0.0);
+  EXPECT_GE(feasibility(q, &T.hi), 0.0);
+  const double below = T.lo - 2e-9, above = T.hi + 2e-9;
+  EXPECT_LT(feasibility(q, &below), 0.0);
+  EXPECT_LT(feasibility(q, &above), 0.0);
+  EXPECT_EQ(T.limit, Limit::propeller);
 }
 
 TEST(TensionSpace, CableRatingCapsTheInterval) {

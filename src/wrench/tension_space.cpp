@@ -320,6 +320,21 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
   double ts[B], hs[B], all[9 * B];
   int args[B];
   const int nc = hc.count();
+  // The two highest local maxima of the sampled h, each with its neighbours (for the search of a
+  // piece that falls between samples when none is feasible).
+  struct Peak {
+    double h = -model::kInf, left = 0.0, right = 0.0;
+  };
+  Peak peaks[2];
+  double win_t[2] = {lo, lo}, win_h[2] = {-model::kInf, -model::kInf};  // samples i-2, i-1
+  const auto offer_peak = [&](double left, double h_mid, double right) {
+    if (h_mid > peaks[0].h) {
+      peaks[1] = peaks[0];
+      peaks[0] = {h_mid, left, right};
+    } else if (h_mid > peaks[1].h) {
+      peaks[1] = {h_mid, left, right};
+    }
+  };
   for (int i0 = 0; i0 < N; i0 += B) {
     const int nb = std::min(B, N - i0);
     for (int k = 0; k < nb; ++k) {
@@ -335,6 +350,14 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
       cur.arg = args[k];
       for (int c = 0; c < nc; ++c)
         cur.s[c] = all[c * B + k];
+      // Sample i-1 is a local maximum if h(i-1) >= both neighbours (a missing one counts as -inf).
+      if (i >= 1 && win_h[1] >= win_h[0] && win_h[1] >= cur.h)
+        offer_peak(i >= 2 ? win_t[0] : win_t[1], win_h[1], cur.t);
+      if (i == N - 1 && cur.h >= win_h[1]) offer_peak(win_t[1], cur.h, cur.t);
+      win_t[0] = win_t[1];
+      win_h[0] = win_h[1];
+      win_t[1] = cur.t;
+      win_h[1] = cur.h;
       const bool ok = cur.h >= 0.0;
       if (ok && !in_run) {
         in_run = true;
@@ -362,7 +385,61 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
       std::swap(prev, cur);
     }
   }
-  if (out.pieces == 0) return out;
+  if (out.pieces == 0) {
+    // No sample is feasible, yet a piece narrower than the spacing may lie between two samples
+    // (seen with f_min close to f_max: a piece 0.6 N wide in a 10 N range). Search the highest
+    // local maxima of the sampled h for a feasible point: h is a minimum of smooth constraints,
+    // unimodal between the neighbours of a sampled peak, so a golden-section search converges to
+    // its maximum. Stop at the first feasible point (then refine the piece's two ends against the
+    // neighbours, infeasible samples), or when the bracket is below 1e-7 of the range: a piece
+    // narrower than that (1e-6 N on the case study) is reported missed (docs/wrench.md).
+    const double resolution = std::max(tol, 1e-7 * (hi - lo));
+    for (const Peak& pk : peaks) {
+      if (!(pk.h > -model::kInf) || !(pk.right > pk.left)) continue;
+      constexpr double g = 0.6180339887498949;  // (sqrt(5) - 1) / 2
+      double a = pk.left, b = pk.right;
+      Sample x1, x2, found;
+      bool feasible = false;
+      const auto eval = [&](Sample& smp, double t) {
+        smp.t = t;
+        smp.h = hc.slacks(t, smp.s, smp.arg);
+        ++out.evaluations;
+        if (smp.h >= 0.0 && !feasible) {
+          feasible = true;
+          found = smp;
+        }
+      };
+      eval(x1, b - g * (b - a));
+      eval(x2, a + g * (b - a));
+      while (!feasible && b - a > resolution) {
+        if (x1.h >= x2.h) {
+          b = x2.t;
+          x2 = x1;
+          eval(x1, b - g * (b - a));
+        } else {
+          a = x1.t;
+          x1 = x2;
+          eval(x2, a + g * (b - a));
+        }
+      }
+      if (!feasible) continue;
+      Sample left, right;
+      left.t = pk.left;
+      left.h = hc.slacks(left.t, left.s, left.arg);
+      right.t = pk.right;
+      right.h = hc.slacks(right.t, right.s, right.arg);
+      out.evaluations += 2;
+      // The neighbours are samples, infeasible; except at the ends of the range, where the peak's
+      // own sample (also infeasible) is its neighbour.
+      int arg = -1;
+      out.lo = refine_active(hc, found, left, tol, out.evaluations, nullptr);
+      out.hi = refine_active(hc, found, right, tol, out.evaluations, &arg);
+      out.pieces = 1;
+      out.limit = is_winch_constraint(arg) ? Limit::winch_torque : Limit::propeller;
+      return out;
+    }
+    return out;
+  }
   out.lo = best_lo;
   out.hi = best_hi;
   if (best_arg < 0) {
