@@ -41,22 +41,28 @@ struct Path {
 // Messages are lambdas for the same reason as Path: they are formatted only on failure.
 struct Checker {
   std::optional<Violation> v;
-  void num(const Path& path, double x, const Range& r) {
-    if (!v && !r.contains(x))
-      v = Violation{path.str(), "expected " + r.describe() + ", found " + fmt(x)};
+  // The checks are inline and the failures out of line: ~100 checks run per sweep row and nearly
+  // all pass, so a passing check must cost a comparison, not a call.
+  [[gnu::always_inline]] void num(const Path& path, double x, const Range& r) {
+    if (!r.contains(x)) [[unlikely]]
+      fail_num(path, x, r);
   }
   /// An angle (rad) that must be finite: the same test as on its degrees, without converting.
-  void finite_angle(const Path& path, double rad) {
-    if (!v && !std::isfinite(rad * (180.0 / std::numbers::pi)))
-      v = Violation{path.str(), "expected a finite number, found " + fmt(to_degrees(rad))};
+  [[gnu::always_inline]] void finite_angle(const Path& path, double rad) {
+    if (!std::isfinite(rad * (180.0 / std::numbers::pi))) [[unlikely]]
+      fail_num(path, to_degrees(rad), Range::finite());
   }
-  void vec(const Path& path, const model::Vec3& x, const Range& r) {
+  [[gnu::always_inline]] void vec(const Path& path, const model::Vec3& x, const Range& r) {
     for (int c = 0; c < 3; ++c)
       num(path.at(c), x[c], r);
   }
   template <class Message>
-  void rule(bool ok, const Path& path, Message&& message) {
-    if (!v && !ok) v = Violation{path.str(), message()};
+  [[gnu::always_inline]] void rule(bool ok, const Path& path, Message&& message) {
+    if (!ok && !v) [[unlikely]]
+      v = Violation{path.str(), message()};
+  }
+  [[gnu::cold, gnu::noinline]] void fail_num(const Path& path, double x, const Range& r) {
+    if (!v) v = Violation{path.str(), "expected " + r.describe() + ", found " + fmt(x)};
   }
 };
 
