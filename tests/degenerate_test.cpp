@@ -44,10 +44,11 @@ std::string study_text(const std::string& cables, const std::string& quadrotor_e
          "  payload: " + payload + "\n  cables:\n" + cables;
 }
 
+// Three cables, one per quadrotor; `extra0` is appended to the first cable's map (", key: value").
 std::string three_cables(double inc0, double inc1, double inc2, double az0 = 0, double az1 = 120,
-                         double az2 = -120) {
+                         double az2 = -120, const std::string& extra0 = "") {
   std::ostringstream s;
-  s << "    - {quadrotor: 0, azimuth: " << az0 << ", inclination: " << inc0 << "}\n"
+  s << "    - {quadrotor: 0, azimuth: " << az0 << ", inclination: " << inc0 << extra0 << "}\n"
     << "    - {quadrotor: 1, azimuth: " << az1 << ", inclination: " << inc1 << "}\n"
     << "    - {quadrotor: 2, azimuth: " << az2 << ", inclination: " << inc2 << "}\n";
   return s.str();
@@ -214,11 +215,8 @@ TEST(Degenerate, ZeroLengthCableSetInCode) {
         << "variable_lengths=" << vl << " w_s=" << w;
   }
   // The smallest length the loader accepts (1e-300 > 0) loads and analyses like the nominal one.
-  const std::string tiny =
-      "    - {quadrotor: 0, azimuth: 0, inclination: 50, length: 1e-300}\n"
-      "    - {quadrotor: 1, azimuth: 120, inclination: 50}\n"
-      "    - {quadrotor: 2, azimuth: -120, inclination: 50}\n";
-  const System t = load_system(study_text(tiny));
+  const System t =
+      load_system(study_text(three_cables(50, 50, 50, 0, 120, -120, ", length: 1e-300")));
   vacts::wrench::Workspace wt(t);
   const Analysis& at = run(t, wt);
   EXPECT_TRUE(no_nan(at));
@@ -262,11 +260,8 @@ TEST(Degenerate, PayloadHeavierThanTheFleetCanLift) {
 TEST(Degenerate, TensionFloorAboveWhatAQuadrotorCanHold) {
   // tension_min = 1000 N on one cable: its tension space is empty, hence T is empty, which is
   // `infeasible` with gamma = -inf (model.md section 5) and no NaN in the empty interval.
-  const std::string cables =
-      "    - {quadrotor: 0, azimuth: 0, inclination: 50, tension_min: 1000}\n"
-      "    - {quadrotor: 1, azimuth: 120, inclination: 50}\n"
-      "    - {quadrotor: 2, azimuth: -120, inclination: 50}\n";
-  const System sys = load_system(study_text(cables));
+  const System sys =
+      load_system(study_text(three_cables(50, 50, 50, 0, 120, -120, ", tension_min: 1000")));
   vacts::wrench::Workspace ws(sys);
   const Analysis& a = run(sys, ws);
   EXPECT_TRUE(no_nan(a));

@@ -386,16 +386,29 @@ const std::string kLongSweep =
     "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 60}}\n"
     "  - {path: winch.mount.rot_z, values: [0, 30, 60, 90]}\n"
     "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: 80}}\n";
+
+// Starts `vacts sweep study --out out` on one thread (64-row chunks, a checkpoint every 20 ms) and
+// waits until 128 rows are checkpointed: a run to interrupt mid-way. Returns its pid, or -1 (the
+// run killed) when it never checkpointed.
+pid_t interruptible_sweep(const fs::path& study, const std::string& out, const fs::path& dir) {
+  const pid_t pid = spawn_vacts({"sweep", study.string(), "--out", out, "--threads", "1",
+                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
+                                dir);
+  if (pid > 0 && wait_for_checkpoint(out, 128) > 0) return pid;
+  if (pid > 0) {
+    ::kill(pid, SIGKILL);
+    wait_exit(pid);
+  }
+  return -1;
+}
 }  // namespace
 
 TEST(Sweep, ResumeAfterSigkillGivesTheSameBytes) {
   const fs::path d = fresh_dir("sigkill");
   const fs::path p = write_study(d, case_study("long", kLongSweep));
   const std::string out = (d / "out").string();
-  const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out, "--threads", "1",
-                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
-                                d);
-  ASSERT_GT(wait_for_checkpoint(out, 128), 0u) << "the sweep never checkpointed";
+  const pid_t pid = interruptible_sweep(p, out, d);
+  ASSERT_GT(pid, 0) << "the sweep never checkpointed";
   ::kill(pid, SIGKILL);
   EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
   ASSERT_TRUE(fs::exists(d / "out" / "results.csv.partial"));
@@ -418,10 +431,8 @@ TEST(Sweep, SigintKeepsAResumablePartial) {
   const fs::path d = fresh_dir("sigint");
   const fs::path p = write_study(d, case_study("long", kLongSweep));
   const std::string out = (d / "out").string();
-  const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out, "--threads", "1",
-                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
-                                d);
-  ASSERT_GT(wait_for_checkpoint(out, 128), 0u);
+  const pid_t pid = interruptible_sweep(p, out, d);
+  ASSERT_GT(pid, 0) << "the sweep never checkpointed";
   ::kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 130);
   EXPECT_FALSE(fs::exists(d / "out" / "results.csv"));
@@ -448,10 +459,8 @@ TEST(Sweep, ResumeRefusesAChangedStudyOrOtherOptions) {
   const std::string text = case_study("changed", kLongSweep);
   const fs::path p = write_study(d, text);
   const std::string out = (d / "out").string();
-  const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out, "--threads", "1",
-                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
-                                d);
-  ASSERT_GT(wait_for_checkpoint(out, 128), 0u);
+  const pid_t pid = interruptible_sweep(p, out, d);
+  ASSERT_GT(pid, 0) << "the sweep never checkpointed";
   ::kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit(pid), 130);
   ASSERT_TRUE(fs::exists(d / "out" / "results.csv.partial"));
