@@ -42,8 +42,33 @@ SingleCableFeasibility::SingleCableFeasibility(const QuadStaticsModel& q)
 
 void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, double* h,
                                           int* arg) const {
+  // A full batch runs with a constant trip count (vectorised without remainder loops); a partial
+  // one is padded with its last point. Same operations either way, so the values do not depend
+  // on how the points are grouped.
+  if (n == kBatch) {
+    kernel<kBatch>(t, out, h, arg);
+    return;
+  }
+  double tp[kBatch], hp[kBatch];
+  int ap[kBatch];
+  for (int i = 0; i < kBatch; ++i)
+    tp[i] = t[std::min(i, n - 1)];
+  double all[9 * kBatch];
+  kernel<kBatch>(tp, all, hp, ap);
+  for (int k = 0; k < count(); ++k)
+    for (int i = 0; i < n; ++i)
+      out[k * kBatch + i] = all[k * kBatch + i];
+  for (int i = 0; i < n; ++i) {
+    h[i] = hp[i];
+    arg[i] = ap[i];
+  }
+}
+
+template <int n>
+void SingleCableFeasibility::kernel(const double* t, double* out, double* h, int* arg) const {
   // Structure of arrays over the points; each loop is one step of `slacks` of the scalar form
-  // (model.md section 4; attitude as attitude_from_thrust_t; tangent exit as section 3).
+  // (model.md section 4; attitude as attitude_from_thrust_t; tangent exit as section 3). Output
+  // slack k of point i at out[k * kBatch + i].
   constexpr int B = kBatch;
   double fx[B], fy[B], fzc[B], fz[B], ok[B];
   double b1[3][B], b2[3][B], b3[3][B], vb[3][B], mb[3][B], xI[3][B], tau[B];
@@ -132,7 +157,7 @@ void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, d
 
 double SingleCableFeasibility::slacks(double t, double* out, int& argmin) const {
   double all[9 * kBatch], h;
-  slacks_batch(&t, 1, all, &h, &argmin);
+  kernel<1>(&t, all, &h, &argmin);
   for (int k = 0; k < count(); ++k)
     out[k] = all[k * kBatch];
   return h;

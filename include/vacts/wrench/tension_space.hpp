@@ -52,6 +52,8 @@ class SingleCableFeasibility {
   [[nodiscard]] int count() const { return exit_ == ExitKind::attach ? 8 : 9; }
 
  private:
+  template <int n>
+  void kernel(const double* t, double* out, double* h, int* arg) const;
   ExitKind exit_;
   Vec3 v_;    // cable direction in F_0 (unit)
   double W_;  // m_j g0 (N)
