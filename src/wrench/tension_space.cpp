@@ -70,12 +70,18 @@ void SingleCableFeasibility::kernel(const double* t, double* out, double* h, int
   // (model.md section 4; attitude as attitude_from_thrust_t; tangent exit as section 3). Output
   // slack k of point i at out[k * kBatch + i].
   constexpr int B = kBatch;
+  // Members copied to locals: `out` could alias *this as far as the compiler knows, which would
+  // force a reload of every constant in every iteration and block vectorisation.
+  const double vx = v_.x(), vy = v_.y(), vz = v_.z(), W = W_, cyaw = cy_, syaw = sy_;
+  const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
+  const double inv2r = inv2r_, inv4k = inv4k_, f_min = f_min_, f_max = f_max_, inv_f = inv_f_;
+  const double rd = rd_, tau_max = tau_max_, inv_tau = inv_tau_, a = a_, side_rd = side_rd_;
   double fx[B], fy[B], fzc[B], fz[B], ok[B];
   double b1[3][B], b2[3][B], b3[3][B], vb[3][B], mb[3][B], xI[3][B], tau[B];
   for (int i = 0; i < n; ++i) {
-    fx[i] = t[i] * v_.x();
-    fy[i] = t[i] * v_.y();
-    fzc[i] = t[i] * v_.z() + W_;
+    fx[i] = t[i] * vx;
+    fy[i] = t[i] * vy;
+    fzc[i] = t[i] * vz + W;
     const double n2 = fx[i] * fx[i] + fy[i] * fy[i] + fzc[i] * fzc[i];
     ok[i] = n2 > 1e-24 ? 1.0 : 0.0;
     fz[i] = std::sqrt(n2 > 1e-24 ? n2 : 1.0);
@@ -87,7 +93,8 @@ void SingleCableFeasibility::kernel(const double* t, double* out, double* h, int
     b3[1][i] = fy[i] * inv_fz;
     b3[2][i] = fzc[i] * inv_fz;
     // b3 x b1d, b1d = (cos psi, sin psi, 0)
-    const double cx = -b3[2][i] * sy_, cy = b3[2][i] * cy_, cz = b3[0][i] * sy_ - b3[1][i] * cy_;
+    const double cx = -b3[2][i] * syaw, cy = b3[2][i] * cyaw,
+                 cz = b3[0][i] * syaw - b3[1][i] * cyaw;
     const double c2 = cx * cx + cy * cy + cz * cz;
     if (!(c2 > 1e-24)) ok[i] = 0.0;
     const double inv_nc = 1.0 / std::sqrt(c2 > 1e-24 ? c2 : 1.0);
@@ -100,34 +107,37 @@ void SingleCableFeasibility::kernel(const double* t, double* out, double* h, int
     b1[0][i] = b2[1][i] * b3[2][i] - b2[2][i] * b3[1][i];
     b1[1][i] = b2[2][i] * b3[0][i] - b2[0][i] * b3[2][i];
     b1[2][i] = b2[0][i] * b3[1][i] - b2[1][i] * b3[0][i];
-    vb[0][i] = b1[0][i] * v_.x() + b1[1][i] * v_.y() + b1[2][i] * v_.z();
-    vb[1][i] = b2[0][i] * v_.x() + b2[1][i] * v_.y() + b2[2][i] * v_.z();
-    vb[2][i] = b3[0][i] * v_.x() + b3[1][i] * v_.y() + b3[2][i] * v_.z();
+    vb[0][i] = b1[0][i] * vx + b1[1][i] * vy + b1[2][i] * vz;
+    vb[1][i] = b2[0][i] * vx + b2[1][i] * vy + b2[2][i] * vz;
+    vb[2][i] = b3[0][i] * vx + b3[1][i] * vy + b3[2][i] * vz;
     const double ex = b1[2][i], ey = b2[2][i], ez = b3[2][i];
-    mb[0][i] = WxG_.y() * ez - WxG_.z() * ey;
-    mb[1][i] = WxG_.z() * ex - WxG_.x() * ez;
-    mb[2][i] = WxG_.x() * ey - WxG_.y() * ex;
+    mb[0][i] = gy * ez - gz * ey;
+    mb[1][i] = gz * ex - gx * ez;
+    mb[2][i] = gx * ey - gy * ex;
   }
   if (exit_ == ExitKind::tangent) {
+    const Mat3 Rw = Rw_;
+    const Vec3 xw = xw_;
     for (int i = 0; i < n; ++i) {
       // d = -(R_w^T v_b) in F_w; d_perp = (0, d_y, d_z); x_I^w = a x + side r_d (x cross e).
-      const double dy = -(Rw_(0, 1) * vb[0][i] + Rw_(1, 1) * vb[1][i] + Rw_(2, 1) * vb[2][i]);
-      const double dz = -(Rw_(0, 2) * vb[0][i] + Rw_(1, 2) * vb[1][i] + Rw_(2, 2) * vb[2][i]);
+      const double dy = -(Rw(0, 1) * vb[0][i] + Rw(1, 1) * vb[1][i] + Rw(2, 1) * vb[2][i]);
+      const double dz = -(Rw(0, 2) * vb[0][i] + Rw(1, 2) * vb[1][i] + Rw(2, 2) * vb[2][i]);
       const double dp2 = dy * dy + dz * dz;
       const bool exits = dp2 > 1e-18;
       const double dp = std::sqrt(exits ? dp2 : 1.0);
-      const double k = side_rd_ / dp;
+      const double k = side_rd / dp;
       const double wy = exits ? -k * dz : 0.0, wz = exits ? k * dy : 0.0;
-      tau[i] = exits ? t[i] * rd_ * dp : 0.0;
+      tau[i] = exits ? t[i] * rd * dp : 0.0;
       for (int r = 0; r < 3; ++r)
-        xI[r][i] = xw_[r] + (Rw_(r, 0) * a_ + Rw_(r, 1) * wy + Rw_(r, 2) * wz);
+        xI[r][i] = xw[r] + (Rw(r, 0) * a + Rw(r, 1) * wy + Rw(r, 2) * wz);
     }
   } else {
-    const double per_newton = exit_ == ExitKind::fixed ? rd_ : 0.0;
+    const double per_newton = exit_ == ExitKind::fixed ? rd : 0.0;
+    const Vec3 p = point_;
     for (int i = 0; i < n; ++i) {
       tau[i] = t[i] * per_newton;
       for (int r = 0; r < 3; ++r)
-        xI[r][i] = point_[r];
+        xI[r][i] = p[r];
     }
   }
   const int nc = count();
@@ -136,22 +146,34 @@ void SingleCableFeasibility::kernel(const double* t, double* out, double* h, int
     const double mx = mb[0][i] + t[i] * (xI[1][i] * vb[2][i] - xI[2][i] * vb[1][i]);
     const double my = mb[1][i] + t[i] * (xI[2][i] * vb[0][i] - xI[0][i] * vb[2][i]);
     const double mz = mb[2][i] + t[i] * (xI[0][i] * vb[1][i] - xI[1][i] * vb[0][i]);
-    const double yaw = mz * inv4k_, roll = mx * inv2r_, pitch = my * inv2r_;
+    const double yaw = mz * inv4k, roll = mx * inv2r, pitch = my * inv2r;
     const double q = 0.25 * fz[i];
     const double fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
     const bool good = ok[i] != 0.0;
     for (int k = 0; k < 4; ++k) {
-      out[k * B + i] = good ? (fp[k] - f_min_) * inv_f_ : -1.0;
-      out[(4 + k) * B + i] = good ? (f_max_ - fp[k]) * inv_f_ : -1.0;
+      out[k * B + i] = good ? (fp[k] - f_min) * inv_f : -1.0;
+      out[(4 + k) * B + i] = good ? (f_max - fp[k]) * inv_f : -1.0;
     }
-    if (nc == 9) out[8 * B + i] = good ? (tau_max_ - tau[i]) * inv_tau_ : -1.0;
+    if (nc == 9) out[8 * B + i] = good ? (tau_max - tau[i]) * inv_tau : -1.0;
+  }
+  // Minimum over the constraints, first index kept on ties; constraint-major so that it
+  // vectorises like the rest.
+  double best[B], which[B];
+  for (int i = 0; i < n; ++i) {
+    best[i] = out[i];
+    which[i] = 0.0;
+  }
+  for (int k = 1; k < nc; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const double sk = out[k * B + i];
+      const bool lower = sk < best[i];
+      best[i] = lower ? sk : best[i];
+      which[i] = lower ? static_cast<double>(k) : which[i];
+    }
   }
   for (int i = 0; i < n; ++i) {
-    int best = 0;
-    for (int k = 1; k < nc; ++k)
-      if (out[k * B + i] < out[best * B + i]) best = k;
-    arg[i] = best;
-    h[i] = out[best * B + i];
+    h[i] = best[i];
+    arg[i] = static_cast<int>(which[i]);
   }
 }
 
