@@ -362,7 +362,7 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
   int best_arg = -1;  // constraint violated just beyond best_hi; -1: feasible to the end
   double run_lo = 0.0;
   bool in_run = false;
-  Sample prev, cur;
+  Sample last;  // the previous batch's last sample (the left neighbour of this batch's first)
   const double step = (hi - lo) / (N - 1);
   double ts[B], hs[B], all[9 * B];
   int args[B];
@@ -390,13 +390,20 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
     }
     hc.slacks_batch(ts, nb, all, hs, args);
     out.evaluations += nb;
+    // Samples with their slacks are made only where a boundary is refined.
+    const auto sample = [&](int k) {
+      if (k < 0) return last;
+      Sample smp;
+      smp.t = ts[k];
+      smp.h = hs[k];
+      smp.arg = args[k];
+      for (int c = 0; c < nc; ++c)
+        smp.s[c] = all[c * B + k];
+      return smp;
+    };
     for (int k = 0; k < nb; ++k) {
       const int i = i0 + k;
-      cur.t = ts[k];
-      cur.h = hs[k];
-      cur.arg = args[k];
-      for (int c = 0; c < nc; ++c)
-        cur.s[c] = all[c * B + k];
+      const Sample cur{ts[k], hs[k], args[k], {}};
       // Sample i-1 is a local maximum if h(i-1) >= both neighbours (a missing one counts as -inf).
       if (i >= 1 && win_h[1] >= win_h[0] && win_h[1] >= cur.h)
         offer_peak(i >= 2 ? win_t[0] : win_t[1], win_h[1], cur.t);
@@ -409,13 +416,15 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
       if (ok && !in_run) {
         in_run = true;
         ++out.pieces;
-        run_lo = (i == 0) ? cur.t : refine_active(hc, cur, prev, tol, out.evaluations, nullptr);
+        run_lo = (i == 0)
+                     ? cur.t
+                     : refine_active(hc, sample(k), sample(k - 1), tol, out.evaluations, nullptr);
       }
       double run_hi = 0.0;
       int arg = -1;
       bool closes = false;
       if (!ok && in_run) {
-        run_hi = refine_active(hc, prev, cur, tol, out.evaluations, &arg);
+        run_hi = refine_active(hc, sample(k - 1), sample(k), tol, out.evaluations, &arg);
         closes = true;
       } else if (ok && i == N - 1) {
         run_hi = cur.t;
@@ -429,8 +438,8 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
           best_arg = arg;
         }
       }
-      std::swap(prev, cur);
     }
+    last = sample(nb - 1);
   }
   if (out.pieces == 0) {
     // No sample is feasible, yet a piece narrower than the spacing may lie between two samples
