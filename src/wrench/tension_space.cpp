@@ -46,7 +46,7 @@ void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, d
   // one is padded with its last point. Same operations either way, so the values do not depend
   // on how the points are grouped.
   if (n == kBatch) {
-    kernel<kBatch>(t, out, h, arg);
+    full_batch(t, out, h, arg);
     return;
   }
   double tp[kBatch], hp[kBatch];
@@ -54,7 +54,7 @@ void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, d
   for (int i = 0; i < kBatch; ++i)
     tp[i] = t[std::min(i, n - 1)];
   double all[9 * kBatch];
-  kernel<kBatch>(tp, all, hp, ap);
+  full_batch(tp, all, hp, ap);
   for (int k = 0; k < count(); ++k)
     for (int i = 0; i < n; ++i)
       out[k * kBatch + i] = all[k * kBatch + i];
@@ -64,8 +64,32 @@ void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, d
   }
 }
 
+// The full batch is compiled twice: for the x86-64 baseline (SSE2, 2 doubles per vector) and for
+// AVX2 (4), chosen at run time. Neither enables FMA, so both round every operation the same way
+// and a table does not depend on the machine that computed it.
+#if defined(__GNUC__) && defined(__x86_64__)
+[[gnu::target("avx2")]] void SingleCableFeasibility::full_batch_avx2(const double* t, double* out,
+                                                                     double* h, int* arg) const {
+  kernel<kBatch>(t, out, h, arg);
+}
+
+void SingleCableFeasibility::full_batch(const double* t, double* out, double* h, int* arg) const {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
+    full_batch_avx2(t, out, h, arg);
+    return;
+  }
+  kernel<kBatch>(t, out, h, arg);
+}
+#else
+void SingleCableFeasibility::full_batch(const double* t, double* out, double* h, int* arg) const {
+  kernel<kBatch>(t, out, h, arg);
+}
+#endif
+
 template <int n>
-void SingleCableFeasibility::kernel(const double* t, double* out, double* h, int* arg) const {
+inline void SingleCableFeasibility::kernel(const double* t, double* out, double* h,
+                                           int* arg) const {
   // Structure of arrays over the points; each loop is one step of `slacks` of the scalar form
   // (model.md section 4; attitude as attitude_from_thrust_t; tangent exit as section 3). Output
   // slack k of point i at out[k * kBatch + i].

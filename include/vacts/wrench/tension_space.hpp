@@ -53,7 +53,10 @@ class SingleCableFeasibility {
 
  private:
   template <int n>
-  void kernel(const double* t, double* out, double* h, int* arg) const;
+  [[gnu::always_inline]] inline void kernel(const double* t, double* out, double* h,
+                                            int* arg) const;
+  void full_batch(const double* t, double* out, double* h, int* arg) const;
+  void full_batch_avx2(const double* t, double* out, double* h, int* arg) const;
   ExitKind exit_;
   Vec3 v_;    // cable direction in F_0 (unit)
   double W_;  // m_j g0 (N)
