@@ -546,6 +546,53 @@ TEST(StudyValidate, CrossFieldRulesOnAModifiedSystem) {
   EXPECT_EQ(v->path, "quadrotors[0]");
 }
 
+TEST(StudyValidate, RowsNeedValidationOnlyWhereAxesMeetInACrossFieldRule) {
+  const auto with_sweep = [](const std::string& sweep) {
+    return study::load_text(std::string(kMinimal) + "sweep:\n" + sweep, "sweep.yaml");
+  };
+  // Fields of no cross-field rule, or one axis per rule (checked value by value at load).
+  EXPECT_FALSE(study::rows_need_validation(
+      with_sweep("  - {path: winch.drum_radius, values: [0.01, 0.02]}\n"
+                 "  - {path: \"cables[*].inclination\", values: [40, 50]}\n")));
+  EXPECT_FALSE(study::rows_need_validation(
+      with_sweep("  - {path: quadrotor.thrust_min, values: [0, 1]}\n"
+                 "  - {path: \"cables[*].tension_max\", values: [5, 6]}\n")));
+  // Two axes in one rule: thrust_min against thrust_max, tension_min against tension_max.
+  const study::Study thrust = with_sweep(
+      "  - {path: quadrotor.thrust_min, values: [0, 3]}\n"
+      "  - {path: quadrotor.thrust_max, values: [2, 4.5]}\n");
+  EXPECT_TRUE(study::rows_need_validation(thrust));
+  // ... and such a row does break it (row 2: thrust_min 3 > thrust_max 2).
+  model::System s = thrust.system;
+  thrust.apply_row(2, s);
+  ASSERT_TRUE(study::validate_system(s).has_value());
+  EXPECT_TRUE(study::rows_need_validation(
+      with_sweep("  - {path: \"cables[0].tension_min\", values: [0, 3]}\n"
+                 "  - {path: \"cables[*].tension_max\", values: [2, 5]}\n")));
+  // The cable topology cannot be swept at all (it fixes the shape the workspaces are sized for).
+  EXPECT_THROW(with_sweep("  - {path: \"cables[0].quadrotor\", values: [0, 0]}\n"), study::Error);
+}
+
+TEST(StudyValidate, PaperSweepsThatSkipRowValidationHaveOnlyValidRows) {
+  // The claim behind rows_need_validation, on the real studies: where it says a row cannot break a
+  // rule, no row does.
+  int checked = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(VACTS_SOURCE_DIR) + "/studies/paper")) {
+    if (e.path().extension() != ".yaml") continue;
+    const study::Study st = study::load(e.path().string());
+    if (st.axes.empty() || study::rows_need_validation(st) || st.row_count() > 20000) continue;
+    model::System s = st.system;
+    for (std::uint64_t r = 0; r < st.row_count(); ++r) {
+      st.apply_row(r, s);
+      const auto v = study::validate_system(s);
+      ASSERT_FALSE(v.has_value()) << e.path() << " row " << r << ": " << v->path;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
 // ---- the Reader (for other areas' sections) ----------------------------------------------------
 
 TEST(StudyReader, TypedGettersPathsAndUnknownKeys) {

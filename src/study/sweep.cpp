@@ -172,6 +172,7 @@ struct RowEngine::Impl {
   std::vector<double> values;
   std::string message;
   bool variable_lengths;
+  bool validate_rows;  // rows_need_validation: only when two axes meet in a cross-field rule
   const wrench::Analysis* analysis = nullptr;
   double manipulability = std::numeric_limits<double>::quiet_NaN();
 
@@ -180,7 +181,8 @@ struct RowEngine::Impl {
         columns(columns_of(s)),
         sys(s.system),
         ws(s.system, o),
-        variable_lengths(s.system.has_winch) {
+        variable_lengths(s.system.has_winch),
+        validate_rows(rows_need_validation(s)) {
     values.reserve(columns.axes.size());
   }
 
@@ -198,10 +200,13 @@ struct RowEngine::Impl {
     try {
       study.apply_row(index, sys);
       // Axis values are validated one by one when the study is loaded; a combination can still
-      // break a cross-field rule (e.g. thrust_min > thrust_max): such a row is an error row.
-      if (auto v = validate_system(sys)) {
-        message = v->path + ": " + v->message;
-        return RowStatus::error;
+      // break a cross-field rule (e.g. thrust_min > thrust_max) when two axes set its fields:
+      // such a row is an error row.
+      if (validate_rows) {
+        if (auto v = validate_system(sys)) {
+          message = v->path + ": " + v->message;
+          return RowStatus::error;
+        }
       }
       const wrench::Analysis& a = wrench::analyze(sys, ws);
       analysis = &a;

@@ -240,6 +240,30 @@ std::optional<Violation> validate_system(const model::System& sys) {
   return c.v;
 }
 
+namespace {
+
+/// The cross-field rule of validate_system a swept path takes part in (0: none). The leaf is the
+/// last field name of the path, without an index ("cables[*].tension_min" -> tension_min).
+int cross_field_group(const std::string& path) {
+  std::string leaf = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+  leaf = leaf.substr(0, leaf.find('['));
+  if (leaf == "thrust_min" || leaf == "thrust_max") return 1;
+  if (leaf == "tension_min" || leaf == "tension_max") return 2;
+  if (leaf == "quadrotor" || leaf == "attachment" || leaf == "attachments") return 3;
+  return 0;
+}
+
+}  // namespace
+
+bool rows_need_validation(const Study& study) {
+  int axes_in_group[4] = {0, 0, 0, 0};
+  for (const Axis& a : study.axes)
+    ++axes_in_group[cross_field_group(a.target.path)];
+  // Topology: the loader probes a scalar axis at its extremes only, and an interior cable index can
+  // still give a quadrotor three cables, so any topology axis validates every row.
+  return axes_in_group[1] > 1 || axes_in_group[2] > 1 || axes_in_group[3] > 0;
+}
+
 nlohmann::json system_json(const model::System& sys) {
   nlohmann::json out;
   out["gravity"] = sys.gravity;

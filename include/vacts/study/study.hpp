@@ -130,6 +130,15 @@ struct Violation {
 /// areas may run it on a System they modified (e.g. the optimiser's design variables).
 std::optional<Violation> validate_system(const model::System& sys);
 
+/// Whether a row of `study`'s sweep can break a rule that no single axis value breaks, so that each
+/// row must be validated again. The loader checks every axis value on its own (ranges, and the
+/// whole system at the axis' extremes), so a row can only fail a *cross-field* rule whose fields
+/// two different axes set (thrust_min/thrust_max, tension_min/tension_max), or a rule on the cable
+/// topology (cable.quadrotor, cable.attachment, payload.attachments: any axis there, since an
+/// interior index value is not probed at load). False lets a sweep skip
+/// validate_system per row (~8 % of a case-study row). Keep in step with validate_system's rules.
+bool rows_need_validation(const Study& study);
+
 /// The System as the `system:` section of a study with every default filled in (file units:
 /// degrees). Loading it back as a study gives the same System.
 nlohmann::json system_json(const model::System& sys);
