@@ -298,12 +298,12 @@ struct Sample {
 /// h = min_k g_k has kinks where the minimising constraint changes, and regula falsi on h itself
 /// ends in bisection-like steps (13 evaluations per boundary on the case study). Here secant steps
 /// run on the single constraint g_k violated at b, a smooth function, so the root estimate
-/// converges superlinearly; once a step is below tol the estimate is straddled at +-0.4 tol, which
-/// closes the bracket (4 evaluations on the case study). Every point is still classified by h: if
-/// another constraint j is violated first (g_k(c) >= 0 but h(c) < 0) the bracket shrinks to [a, c]
-/// and the iteration continues on g_j. So the returned point is always h-feasible and within tol
-/// of an h-infeasible point, the guarantee of refine_boundary. Safeguard: a bisection whenever the
-/// secant leaves the bracket or three steps did not halve it.
+/// converges superlinearly; once a step is below tol/2, one point a quarter tolerance past the
+/// estimate closes the bracket (3 to 4 evaluations per boundary on the case study). Every point is
+/// still classified by h: if another constraint j is violated first (g_k(c) >= 0 but h(c) < 0) the
+/// bracket shrinks to [a, c] and the iteration continues on g_j. So the returned point is always
+/// h-feasible and within tol of an h-infeasible point, the guarantee of refine_boundary. Safeguard:
+/// a bisection whenever the secant leaves the bracket or three steps did not halve it.
 double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const Sample& b0,
                      double tol, int& evals, int* b_arg) {
   Sample a = a0;
@@ -343,14 +343,13 @@ double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const S
       since = 0;
       width_ref = hi - lo;
       classify(0.5 * (lo + hi));
-    } else if (std::abs(x - x1) <= tol) {
+    } else if (std::abs(x - x1) <= 0.5 * tol) {
+      // Converged: one point a quarter tolerance past the estimate, on the side opposite to the
+      // last iterate x1 (an end of the bracket), closes the bracket to <= 0.75 tol.
       const double dir = b > a.t ? 1.0 : -1.0;  // from the feasible end towards the infeasible
-      const auto inside = [&](double y) {
-        const double l = std::min(a.t, b), h = std::max(a.t, b);
-        return std::clamp(y, l + 0.25 * tol, h - 0.25 * tol);
-      };
-      classify(inside(x - dir * 0.4 * tol));
-      if (std::abs(b - a.t) > tol) classify(inside(x + dir * 0.4 * tol));
+      const double l = std::min(a.t, b), h = std::max(a.t, b);
+      const double y = x1 == a.t ? x + dir * 0.25 * tol : x - dir * 0.25 * tol;
+      classify(std::clamp(y, l + 0.25 * tol, h - 0.25 * tol));
     } else {
       classify(x);
     }
