@@ -26,9 +26,11 @@ sweep:
   file(WRITE ${_mpi_dir}/mixed.yaml "${_mpi_mixed}  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 5}}
   - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 5}}
 ")
-  # Long enough to be stopped mid-run (96,600 rows: about 0.7 s of CPU).
+  # Long enough to be stopped mid-run: mpirun passes SIGINT on to the ranks only a second later,
+  # so the sweep must last well beyond that on an idle machine (386,400 rows: about 2.5 s of CPU;
+  # its reference table is made once, by cli.sweep.mpi.long_reference).
   string(REPLACE "NAME" "mpi_long" _mpi_long "${_mpi_system}")
-  file(WRITE ${_mpi_dir}/long.yaml "${_mpi_long}  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 150}}
+  file(WRITE ${_mpi_dir}/long.yaml "${_mpi_long}  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 600}}
   - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 0.5}}
 ")
   macro(_vacts_mpi_test name timeout)
@@ -42,6 +44,13 @@ sweep:
   _vacts_mpi_test(np3 60 identity ${_mpiexec} ${_vacts} ${_mpi_dir}/np3 ${_mpi_dir}/mixed.yaml 3 13)
   _vacts_mpi_test(shard 60 shard ${_mpiexec} ${_vacts} ${_mpi_dir}/shard ${_mpi_dir}/mixed.yaml 2 1/3)
   _vacts_mpi_test(refusal 60 refusal ${_mpiexec} ${_vacts} ${_mpi_dir}/refusal ${_mpi_dir}/mixed.yaml 2)
-  _vacts_mpi_test(resume_after_kill 90 kill ${_mpiexec} ${_vacts} ${_mpi_dir}/kill ${_mpi_dir}/long.yaml 2 3)
-  _vacts_mpi_test(interrupt 90 interrupt ${_mpiexec} ${_vacts} ${_mpi_dir}/interrupt ${_mpi_dir}/long.yaml 2)
+  _vacts_mpi_test(long_reference 90 reference ${_mpiexec} ${_vacts} ${_mpi_dir}/long_reference
+                  ${_mpi_dir}/long.yaml)
+  _vacts_mpi_test(resume_after_kill 90 kill ${_mpiexec} ${_vacts} ${_mpi_dir}/kill ${_mpi_dir}/long.yaml
+                  2 3 ${_mpi_dir}/long_reference/table)
+  _vacts_mpi_test(interrupt 90 interrupt ${_mpiexec} ${_vacts} ${_mpi_dir}/interrupt
+                  ${_mpi_dir}/long.yaml 2 ${_mpi_dir}/long_reference/table)
+  set_tests_properties(cli.sweep.mpi.long_reference PROPERTIES FIXTURES_SETUP sweep_mpi_long)
+  set_tests_properties(cli.sweep.mpi.resume_after_kill cli.sweep.mpi.interrupt PROPERTIES
+                       FIXTURES_REQUIRED sweep_mpi_long)
 endif()

@@ -5,14 +5,15 @@
 #   identity NP CHUNK   mpirun -np NP gives the single-process results.csv byte for byte, and
 #                       results.json apart from wall_time_s / threads / ranks; status 1 (error rows)
 #   shard NP SHARD      the same with --shard SHARD
-#   kill NP NP2         SIGKILL of mpirun after the first checkpoint with rows, then --resume under
-#                       mpirun -np NP2 (it waits for the orphaned ranks' folder lock): identical table
-#   interrupt NP        SIGINT to mpirun: the checkpointed rows are kept (no results.csv), mpirun
-#                       exits non-zero, then --resume without mpirun completes: identical table
+#   reference           the single-process table of STUDY into WORKDIR (for kill and interrupt)
+#   kill NP NP2 REF     SIGKILL of mpirun after the first checkpoint with rows, then --resume under
+#                       mpirun -np NP2 (it waits for the orphaned ranks' folder lock): the table REF
+#   interrupt NP REF    SIGINT to mpirun: the checkpointed rows are kept (no results.csv), mpirun
+#                       exits non-zero, then --resume without mpirun completes: the table REF
 #   refusal NP          an unfinished sweep without --resume, and an --out that is a file: status 2
 #                       from mpirun, exactly one line on stderr, no hang
 #
-# Every scenario that needs it makes its single-process reference in WORKDIR/ref-<name>. Every
+# identity and shard make their single-process reference in WORKDIR/ref-<name>. Every
 # mpirun runs under `timeout` (a deadlock fails the test instead of blocking CI), and CTest adds
 # its own TIMEOUT. OpenMPI specifics: --oversubscribe (3 ranks on a 2-core CI machine), -q (no
 # banners: the test counts stderr lines), OMPI_ALLOW_RUN_AS_ROOT* (CI containers run as root).
@@ -67,6 +68,12 @@ wait_for_rows() {  # wait_for_rows DIR PID: until DIR's checkpoint records rows 
 }
 
 case $scenario in
+  reference)
+    rm -rf table
+    timeout -s KILL 60 "$vacts" sweep "$study" --out table --threads 2 --no-progress >/dev/null
+    rc=$?
+    [ "$rc" -eq 1 ] || fail "single-process reference exited $rc, expected 1 (error rows)"
+    ;;
   identity)
     np=$1 chunk=$2
     reference "np$np"
@@ -88,17 +95,13 @@ case $scenario in
     same_tables shard ref-shard
     ;;
   kill)
-    np=$1 np2=$2
-    reference kill
+    np=$1 np2=$2 ref=$3
     rm -rf killed
-    timeout -s KILL 60 "$mpiexec" -q --oversubscribe -np "$np" "$vacts" sweep "$study" --out killed \
-      --threads 1 --checkpoint-interval 0.05 --no-progress >/dev/null 2>&1 &
+    "$mpiexec" -q --oversubscribe -np "$np" "$vacts" sweep "$study" --out killed --threads 1 \
+      --checkpoint-interval 0.05 --no-progress >/dev/null 2>&1 &
     pid=$!
-    # The timeout process runs mpirun in the foreground of its own: kill mpirun itself.
     wait_for_rows killed $pid
-    mpirun_pid=$(pgrep -P $pid | head -1)
-    [ -n "$mpirun_pid" ] || fail "mpirun is not running"
-    kill -KILL "$mpirun_pid"
+    kill -KILL $pid
     wait $pid 2>/dev/null
     [ ! -f killed/results.csv ] || fail "the sweep completed before it was killed"
     done_rows=$(json_field killed/results.checkpoint.json rows_done)
@@ -106,19 +109,19 @@ case $scenario in
     mpi "$np2" sweep "$study" --out killed --threads 1 --resume --no-progress >/dev/null
     rc=$?
     [ "$rc" -eq 1 ] || fail "the --resume under mpirun -np $np2 exited $rc, expected 1"
-    same_tables killed ref-kill
+    same_tables killed "$ref"
     [ "$(json_field killed/results.json resumed)" = True ] || fail "results.json: resumed is not true"
     ;;
   interrupt)
-    np=$1
-    reference interrupt
+    np=$1 ref=$2
     rm -rf interrupted
     "$mpiexec" -q --oversubscribe -np "$np" "$vacts" sweep "$study" --out interrupted --threads 1 \
       --checkpoint-interval 0.05 --no-progress >/dev/null 2>interrupted.stderr &
     pid=$!
     wait_for_rows interrupted $pid
     kill -INT $pid
-    # mpirun forwards the signal; rank 0 checkpoints and ends the job. A hang is a failure.
+    # mpirun sends the ranks SIGCONT, then SIGTERM a second later, then SIGKILL (OpenMPI 4.1);
+    # rank 0 checkpoints on SIGTERM and ends the job. A hang is a failure.
     for _ in $(seq 1 300); do
       kill -0 $pid 2>/dev/null || break
       sleep 0.05
@@ -140,7 +143,7 @@ case $scenario in
     timeout -s KILL 60 "$vacts" sweep "$study" --out interrupted --resume --no-progress >/dev/null
     rc=$?
     [ "$rc" -eq 1 ] || fail "the --resume without mpirun exited $rc, expected 1"
-    same_tables interrupted ref-interrupt
+    same_tables interrupted "$ref"
     ;;
   refusal)
     np=$1
