@@ -85,19 +85,3 @@ foreach(_case IN ITEMS "shared_quadrotor|s_j = 2" "rigid_payload|point masses on
                        PASS_REGULAR_EXPRESSION "unsupported by the reference: .*${_why}"
                        LABELS "reference" TIMEOUT 60)
 endforeach()
-
-# A known discrepancy (docs/results.md, "Independent reference"): vacts' 16-point tension scan
-# misses tension spaces narrower than 1/15 of the scanned range (docs/wrench.md, "Known
-# limitation"). This test passes while compare.py reports it; when vacts finds those pieces it
-# fails: then move tests/data/reference/known/narrow_T.yaml to tests/data/reference/.
-set(_ref_known ${PROJECT_SOURCE_DIR}/tests/data/reference/known/narrow_T.yaml)
-add_test(NAME reference.known.narrow_T.sweep
-         COMMAND vacts sweep ${_ref_known} --out ${_ref_out}/known_narrow_T --threads 2 --no-progress)
-add_test(NAME reference.known.narrow_T
-         COMMAND ${VACTS_REF_PYTHON} ${_ref_dir}/compare.py ${_ref_known}
-                 ${_ref_out}/known_narrow_T/results.csv)
-set_tests_properties(reference.known.narrow_T.sweep PROPERTIES FIXTURES_SETUP ref_known_narrow_T
-                     LABELS "cli;reference" TIMEOUT 120)
-set_tests_properties(reference.known.narrow_T PROPERTIES FIXTURES_REQUIRED ref_known_narrow_T
-                     PASS_REGULAR_EXPRESSION "vacts finds no feasible tension, the reference does"
-                     LABELS "reference" TIMEOUT 120)

@@ -1,9 +1,8 @@
-# KNOWN DISCREPANCY (tests/cli/reference.cmake: reference.known.narrow_T expects compare.py to
-# report it): with f_min = 2.8-3.3 N of f_max = 4.5 N, some cables have a tension space that is a
-# single piece narrower than 1/15 of the scanned range [0, t_cap ~ 10 N], e.g. T_1 = [0.006, 0.63] N
-# at 74 deg. vacts' 16-point scan (docs/wrench.md, "Known limitation") misses it and reports T
-# empty and the row infeasible; the reference's 4001-point scan finds it. Found by a random search
-# with the reference. When vacts finds these pieces, move this file up to tests/data/reference/.
+# Reference study: with f_min = 2.8-3.3 N of f_max = 4.5 N and a fixed exit off the axis, some
+# cables have a tension space that is a single piece narrower than 1/15 of the scanned range
+# [0, t_cap ~ 10 N], e.g. T_1 = [0.009, 0.61] N at 74 deg, that lies between two samples of a
+# 16-point scan. Found by a random search with the reference. vacts before 94cc7e2 reported T
+# empty and 10 of these rows infeasible; since 94cc7e2 every row agrees.
 # 6 x 13 = 78 rows.
 vacts: 1
 name: ref_narrow_T
