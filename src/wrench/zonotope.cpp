@@ -97,23 +97,40 @@ ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::ve
     Eigen::Matrix<double, D, Q> A;
     for (int i = 0; i < Q; ++i)
       A.col(i) = s.unit[static_cast<size_t>(comb[i])].template head<D>();
-    Eigen::HouseholderQR<Eigen::Matrix<double, D, Q>> qr(A);
+    // 3-D: the normal of the plane of two unit generators is their cross product, no QR needed
+    // (|u_i x g_k| is the norm of g_k's projection on span(u_i)^perp, the same rank test).
+    // d-D: an orthonormal basis (e1, e2) of span(comb)^perp from a Householder QR.
     bool full = true;
-    for (int i = 0; i < Q; ++i)
-      full = full && std::abs(qr.matrixQR()(i, i)) > kRankTol;
+    VecD<D> e1 = VecD<D>::Zero(), e2 = VecD<D>::Zero();
+    if constexpr (D != 3) {
+      Eigen::HouseholderQR<Eigen::Matrix<double, D, Q>> qr(A);
+      for (int i = 0; i < Q; ++i)
+        full = full && std::abs(qr.matrixQR()(i, i)) > kRankTol;
+      if (full) {
+        const Eigen::Matrix<double, D, D> Qm = qr.householderQ();
+        e1 = Qm.col(D - 2);
+        e2 = Qm.col(D - 1);
+      }
+    }
     const int first_k = comb[Q - 1] + 1;
     if (!full) {
       candidates += static_cast<std::uint64_t>(n - first_k);
     } else {
-      const Eigen::Matrix<double, D, D> Qm = qr.householderQ();
-      const VecD<D> e1 = Qm.col(D - 2), e2 = Qm.col(D - 1);
       for (int k = first_k; k < n; ++k) {
         ++candidates;
         const VecD<D> gk = s.unit[static_cast<size_t>(k)].template head<D>();
-        const double p1 = gk.dot(e1), p2 = gk.dot(e2);
-        const double pn = std::hypot(p1, p2);
-        if (!(pn > kRankTol)) continue;
-        const VecD<D> nrm = (p2 * e1 - p1 * e2) / pn;
+        VecD<D> nrm;
+        if constexpr (D == 3) {
+          const VecD<3> cr = A.col(0).cross(gk);
+          const double pn = cr.norm();
+          if (!(pn > kRankTol)) continue;
+          nrm = cr / pn;
+        } else {
+          const double p1 = gk.dot(e1), p2 = gk.dot(e2);
+          const double pn = std::hypot(p1, p2);
+          if (!(pn > kRankTol)) continue;
+          nrm = (p2 * e1 - p1 * e2) / pn;
+        }
         double support = 0.0;
         int plane = 0;
         for (int i = 0; i < n; ++i) {
