@@ -209,6 +209,21 @@ double SingleCableFeasibility::slacks(double t, double* out, int& argmin) const 
   return h;
 }
 
+void SingleCableFeasibility::slacks2(const double* t, double* out0, double* out1, double& h0,
+                                     double& h1, int& arg0, int& arg1) const {
+  double all[9 * kBatch], h[2];
+  int arg[2];
+  kernel<2>(t, all, h, arg);
+  for (int k = 0; k < count(); ++k) {
+    out0[k] = all[k * kBatch];
+    out1[k] = all[k * kBatch + 1];
+  }
+  h0 = h[0];
+  h1 = h[1];
+  arg0 = arg[0];
+  arg1 = arg[1];
+}
+
 double SingleCableFeasibility::operator()(double t, int* argmin) const {
   double s[9];
   int arg = 0;
@@ -298,58 +313,78 @@ struct Sample {
 /// h = min_k g_k has kinks where the minimising constraint changes, and regula falsi on h itself
 /// ends in bisection-like steps (13 evaluations per boundary on the case study). Here secant steps
 /// run on the single constraint g_k violated at b, a smooth function, so the root estimate
-/// converges superlinearly; once a step is below tol/2, one point a quarter tolerance past the
-/// estimate closes the bracket (3 to 4 evaluations per boundary on the case study). Every point is
+/// converges superlinearly (the first estimate may come from the caller's interpolation of the
+/// scan); once the estimated error is below tol/10, the pair of points a quarter tolerance either
+/// side of the estimate, evaluated as one vector, closes the bracket (2 sequential evaluations
+/// per boundary on the case study). Every point is
 /// still classified by h: if another constraint j is violated first (g_k(c) >= 0 but h(c) < 0) the
 /// bracket shrinks to [a, c] and the iteration continues on g_j. So the returned point is always
 /// h-feasible and within tol of an h-infeasible point, the guarantee of refine_boundary. Safeguard:
 /// a bisection whenever the secant leaves the bracket or three steps did not halve it.
 double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const Sample& b0,
-                     double tol, int& evals, int* b_arg) {
+                     double tol, int& evals, int* b_arg,
+                     double guess = std::numeric_limits<double>::quiet_NaN()) {
   Sample a = a0;
   double b = b0.t;
   int k = b0.arg, arg_b = b0.arg;
   double x0 = a.t, g0 = a.s[k], x1 = b, g1 = b0.s[k];  // the secant pair, on g_k
   Sample c;
-  const auto classify = [&](double x) {
-    c.t = x;
-    c.h = hc.slacks(x, c.s, c.arg);
-    ++evals;
-    if (c.h >= 0.0) {
-      a = c;
-    } else if (c.s[k] < 0.0) {
-      b = x;
-      arg_b = c.arg;
-    } else {  // another constraint is violated before g_k's root: continue on it, on [a, c]
-      b = x;
-      k = arg_b = c.arg;
+  // Files an evaluated point into the bracket (a feasible, b infeasible) and the secant pair.
+  const auto file = [&](const Sample& p) {
+    if (p.h >= 0.0) {
+      a = p;
+    } else if (p.s[k] < 0.0) {
+      b = p.t;
+      arg_b = p.arg;
+    } else {  // another constraint is violated before g_k's root: continue on it, on [a, p]
+      b = p.t;
+      k = arg_b = p.arg;
       x0 = a.t;
       g0 = a.s[k];
-      x1 = x;
-      g1 = c.s[k];
+      x1 = p.t;
+      g1 = p.s[k];
       return;
     }
     x0 = x1;
     g0 = g1;
-    x1 = x;
-    g1 = c.s[k];
+    x1 = p.t;
+    g1 = p.s[k];
+  };
+  const auto classify = [&](double x) {
+    c.t = x;
+    c.h = hc.slacks(x, c.s, c.arg);
+    ++evals;
+    file(c);
   };
   double width_ref = std::abs(b - a.t);
   int since = 0;
   for (int iter = 0; iter < 200 && std::abs(b - a.t) > tol; ++iter) {
     const double lo = std::min(a.t, b), hi = std::max(a.t, b);
     double x = g1 != g0 ? x1 - g1 * (x1 - x0) / (g1 - g0) : lo - 1.0;
+    if (iter == 0 && guess > lo && guess < hi) x = guess;  // the caller's interpolated root
+    // Once both points of the secant pair are near the root (from the third step on), the steps
+    // shrink superlinearly and |x - x1|^2 / |x1 - x0| estimates the error of x.
+    const double step = std::abs(x - x1);
+    const bool converged =
+        step <= 0.5 * tol || (iter >= 2 && step * step <= 0.1 * tol * std::abs(x1 - x0));
     if (since >= 3 || !(x > lo && x < hi)) {
       since = 0;
       width_ref = hi - lo;
       classify(0.5 * (lo + hi));
-    } else if (std::abs(x - x1) <= 0.5 * tol) {
-      // Converged: one point a quarter tolerance past the estimate, on the side opposite to the
-      // last iterate x1 (an end of the bracket), closes the bracket to <= 0.75 tol.
+    } else if (converged) {
+      // Converged: the two points a quarter tolerance either side of the estimate, evaluated
+      // together (one vector evaluation), close the bracket to <= 0.5 tol.
       const double dir = b > a.t ? 1.0 : -1.0;  // from the feasible end towards the infeasible
-      const double l = std::min(a.t, b), h = std::max(a.t, b);
-      const double y = x1 == a.t ? x + dir * 0.25 * tol : x - dir * 0.25 * tol;
-      classify(std::clamp(y, l + 0.25 * tol, h - 0.25 * tol));
+      const double y[2] = {std::clamp(x - dir * 0.25 * tol, lo + 0.125 * tol, hi - 0.125 * tol),
+                           std::clamp(x + dir * 0.25 * tol, lo + 0.125 * tol, hi - 0.125 * tol)};
+      Sample p[2];
+      hc.slacks2(y, p[0].s, p[1].s, p[0].h, p[1].h, p[0].arg, p[1].arg);
+      evals += 2;
+      p[0].t = y[0];
+      p[1].t = y[1];
+      // Each point only where it still shrinks the bracket (p[0] may have moved an end past p[1]).
+      for (const Sample& pt : p)
+        if (pt.t > std::min(a.t, b) && pt.t < std::max(a.t, b)) file(pt);
     } else {
       classify(x);
     }
@@ -362,6 +397,34 @@ double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const S
   }
   if (b_arg) *b_arg = arg_b;
   return a.t;
+}
+
+}  // namespace
+
+namespace {
+
+/// First estimate of where constraint c crosses zero between samples k-1 and k of a batch: the
+/// inverse cubic (Lagrange in g) through samples k-2..k+1 (as many as the batch has, at least 3),
+/// when g_c is strictly monotone over them; NaN otherwise. g_c is smooth, so this is ~100 times
+/// closer than the secant through the two bracketing samples and saves one of the refinement's
+/// sequential evaluations.
+double interpolated_root(const double* ts, const double* all, int nb, int k, int c) {
+  constexpr int B = SingleCableFeasibility::kBatch;
+  const int first = std::max(0, k - 2), last = std::min(nb - 1, k + 1);
+  if (k < 1 || last - first < 2) return std::numeric_limits<double>::quiet_NaN();
+  const double* g = all + c * B;
+  const bool up = g[k] > g[k - 1];
+  for (int i = first; i < last; ++i)
+    if (up ? !(g[i + 1] > g[i]) : !(g[i + 1] < g[i]))
+      return std::numeric_limits<double>::quiet_NaN();
+  double t = 0.0;
+  for (int i = first; i <= last; ++i) {
+    double w = 1.0;
+    for (int j = first; j <= last; ++j)
+      if (j != i) w *= (0.0 - g[j]) / (g[i] - g[j]);
+    t += w * ts[i];
+  }
+  return t;
 }
 
 }  // namespace
@@ -447,7 +510,8 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
       int arg = -1;
       bool closes = false;
       if (!ok && in_run) {
-        run_hi = refine_active(hc, sample(k - 1), sample(k), tol, out.evaluations, &arg);
+        run_hi = refine_active(hc, sample(k - 1), sample(k), tol, out.evaluations, &arg,
+                               interpolated_root(ts, all, nb, k, args[k]));
         closes = true;
       } else if (ok && i == N - 1) {
         run_hi = cur.t;

@@ -47,6 +47,10 @@ class SingleCableFeasibility {
   /// of one evaluation overlaps with the others' (and the loops vectorise). Same operations in
   /// the same order as `slacks`, hence bitwise the same values.
   static constexpr int kBatch = 16;
+  /// Two points t[0], t[1] at once (the closing pair of a refinement): slacks into out0 and out1,
+  /// minima and their indices.
+  void slacks2(const double* t, double* out0, double* out1, double& h0, double& h1, int& arg0,
+               int& arg1) const;
   void slacks_batch(const double* t, int n, double* out, double* h, int* arg) const;
   /// Number of constraints: 8 propeller bounds, plus the winch torque for a VACTS.
   [[nodiscard]] int count() const { return exit_ == ExitKind::attach ? 8 : 9; }
