@@ -3,7 +3,9 @@
 # (model.md section 7) with the drum radius and the common inclination swept
 # (studies/bench/throughput.yaml: 1000 x 3000 = 3 million rows by default), run by the real
 # program with 1 thread and with every core; reports rows/s (wall clock, results.csv written and
-# renamed, results.json written).
+# renamed, results.json written), the CPU time per row, and the share of the machine's CPU time
+# the hypervisor stole meanwhile (/proc/stat "steal": on a shared virtual machine the wall-clock
+# rate falls with it while the CPU time per row does not).
 # Usage: scripts/sweep_throughput.sh [path/to/vacts] [radii] [inclinations]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -21,13 +23,21 @@ awk -v radii="$radii" -v inclinations="$inclinations" '
 rows=$((radii * inclinations))
 cores=$(nproc)
 echo "sweep_throughput: $rows rows, $(uname -m), $cores cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+steal_now() { awk '/^cpu /{print $9, $2+$3+$4+$5+$6+$7+$8+$9}' /proc/stat; }
 for threads in 1 "$cores"; do
   rm -rf "$work/out"
+  s0=$(steal_now)
   start=$(date +%s.%N)
-  "$vacts" sweep "$work/study.yaml" --out "$work/out" --threads "$threads" --no-progress >/dev/null
+  /usr/bin/time -f "%U %S" -o "$work/cpu" \
+    "$vacts" sweep "$work/study.yaml" --out "$work/out" --threads "$threads" --no-progress >/dev/null
   end=$(date +%s.%N)
+  s1=$(steal_now)
   bytes=$(stat -c %s "$work/out/results.csv")
-  awk -v r="$rows" -v s="$start" -v e="$end" -v t="$threads" -v b="$bytes" 'BEGIN {
-    printf "threads %d: %.2f s, %.0f rows/s, %.1f MB/s of CSV (%d bytes)\n", t, e - s, r / (e - s),
-           b / (e - s) / 1e6, b }'
+  read -r user sys < "$work/cpu"
+  awk -v r="$rows" -v s="$start" -v e="$end" -v t="$threads" -v b="$bytes" -v u="$user" \
+      -v y="$sys" -v st="$s0 $s1" 'BEGIN {
+    split(st, x, " ");
+    printf "threads %d: %.2f s, %.0f rows/s, %.1f MB/s of CSV (%d bytes), %.2f us CPU per row, steal %.0f%%\n",
+           t, e - s, r / (e - s), b / (e - s) / 1e6, b, (u + y) / r * 1e6,
+           100 * (x[3] - x[1]) / (x[4] - x[2]) }'
 done
