@@ -9,6 +9,7 @@
 #include <random>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "support/case_study.hpp"
 #include "support/finite_difference.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/study/study.hpp"
@@ -33,36 +34,9 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-/// The paper's case study (model.md section 7): 3 quadrotors, point mass 1 kg, VACTS with tangent
-/// exit, drum radius 2 cm, axial offset 2 cm, winch at the centroid; inclination `incl_deg`.
+/// The paper's case study (model.md section 7): tests/support/case_study.hpp.
 System case_study(bool winch = true, double incl_deg = 50.0) {
-  System s;
-  s.gravity = 9.81;
-  s.has_winch = winch;
-  model::QuadrotorSlot q;
-  q.body.mass = 1.05;
-  q.body.com = model::Vec3(0, 0, -0.02);
-  q.body.arm_length = 0.125;
-  q.body.k_f = 3.55e-6;
-  q.body.k_m = 5.4e-8;
-  q.body.thrust_min = 0.0;
-  q.body.thrust_max = 4.5;
-  q.winch.mass = 0.15;
-  q.winch.drum_radius = 0.02;
-  q.winch.torque_max = 0.5886;
-  q.winch.axial_offset = 0.02;
-  s.quadrotors.assign(3, q);
-  const double az[3] = {0.0, 120.0, -120.0};
-  for (int i = 0; i < 3; ++i) {
-    model::Cable c;
-    c.quadrotor = i;
-    c.azimuth = az[i] * kDeg;
-    c.inclination = incl_deg * kDeg;
-    s.cables.push_back(c);
-  }
-  s.payload.mass = 1.0;
-  s.payload.attachments = {model::Vec3::Zero()};
-  return s;
+  return vacts::testing::case_study_system(winch, incl_deg);
 }
 
 /// A rigid payload with one cable per quadrotor from attachments on a 0.3 m circle (6 cables).
@@ -93,6 +67,19 @@ QuadStaticsModel model_of(const System& s, int j) {
   QuadStaticsModel q;
   EXPECT_TRUE(build_statics_model(s, j, idx.data(), static_cast<int>(idx.size()), q));
   return q;
+}
+
+/// The first and last feasible tensions (N) of an N-point scan of h on [0, cap]; NaN when none.
+std::pair<double, double> dense_feasible_range(const QuadStaticsModel& q, double cap, int N) {
+  double lo = NAN, hi = NAN;
+  for (int i = 0; i < N; ++i) {
+    const double t = cap * i / (N - 1);
+    if (feasibility(q, &t) >= 0) {
+      if (std::isnan(lo)) lo = t;
+      hi = t;
+    }
+  }
+  return {lo, hi};
 }
 
 #ifdef VACTS_HAVE_GLPK
@@ -415,14 +402,7 @@ TEST(TensionSpace, IntervalMatchesDenseScanAndBoundsAreActive) {
       const TensionInterval T = tension_interval(q, Options{});
       const double cap = thrust_tension_bound(q);
       const int N = 20001;
-      double lo = NAN, hi = NAN;
-      for (int i = 0; i < N; ++i) {
-        const double t = cap * i / (N - 1);
-        if (feasibility(q, &t) >= 0) {
-          if (std::isnan(lo)) lo = t;
-          hi = t;
-        }
-      }
+      const auto [lo, hi] = dense_feasible_range(q, cap, N);
       if (std::isnan(lo)) {
         EXPECT_EQ(T.pieces, 0);
         continue;
@@ -476,14 +456,7 @@ system:
   const TensionInterval T = tension_interval(q, Options{});
   ASSERT_EQ(T.pieces, 1);
   const int N = 200001;
-  double lo = NAN, hi = NAN;
-  for (int i = 0; i < N; ++i) {
-    const double t = cap * i / (N - 1);
-    if (feasibility(q, &t) >= 0) {
-      if (std::isnan(lo)) lo = t;
-      hi = t;
-    }
-  }
+  const auto [lo, hi] = dense_feasible_range(q, cap, N);
   ASSERT_FALSE(std::isnan(lo));
   const double res = cap / (N - 1);
   EXPECT_LE(std::abs(T.lo - lo), res);
