@@ -245,7 +245,8 @@ namespace {
 /// The cross-field rule of validate_system a swept path takes part in (0: none). The leaf is the
 /// last field name of the path, without an index ("cables[*].tension_min" -> tension_min).
 int cross_field_group(const std::string& path) {
-  std::string leaf = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+  const std::size_t dot = path.rfind('.');
+  std::string leaf = path.substr(dot == std::string::npos ? 0 : dot + 1);
   leaf = leaf.substr(0, leaf.find('['));
   if (leaf == "thrust_min" || leaf == "thrust_max") return 1;
   if (leaf == "tension_min" || leaf == "tension_max") return 2;

@@ -201,11 +201,20 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
   }
 }
 
+namespace {
+
+/// The slacks of point i of a kernel's output (constraint-major, kBatch points per constraint).
+void copy_point(const double* all, int i, int count, double* out) {
+  for (int k = 0; k < count; ++k)
+    out[k] = all[k * SingleCableFeasibility::kBatch + i];
+}
+
+}  // namespace
+
 double SingleCableFeasibility::slacks(double t, double* out, int& argmin) const {
   double all[9 * kBatch], h;
   kernel<1>(&t, all, &h, &argmin);
-  for (int k = 0; k < count(); ++k)
-    out[k] = all[k * kBatch];
+  copy_point(all, 0, count(), out);
   return h;
 }
 
@@ -214,10 +223,8 @@ void SingleCableFeasibility::slacks2(const double* t, double* out0, double* out1
   double all[9 * kBatch], h[2];
   int arg[2];
   kernel<2>(t, all, h, arg);
-  for (int k = 0; k < count(); ++k) {
-    out0[k] = all[k * kBatch];
-    out1[k] = all[k * kBatch + 1];
-  }
+  copy_point(all, 0, count(), out0);
+  copy_point(all, 1, count(), out1);
   h0 = h[0];
   h1 = h[1];
   arg0 = arg[0];
@@ -247,8 +254,7 @@ namespace {
 /// at least tol/2 from both ends (so the far end moves once the root is found), and (iii) a
 /// bisection is forced when three steps did not halve the bracket.
 template <class H>
-double refine_boundary(H&& h, double a, double fa, double b, double fb, double tol, int& evals,
-                       double* b_out = nullptr) {
+double refine_boundary(H&& h, double a, double fa, double b, double fb, double tol, int& evals) {
   int side = 0, since = 0;
   double width_ref = std::abs(b - a);
   for (int iter = 0; iter < 200 && std::abs(b - a) > tol; ++iter) {
@@ -283,7 +289,6 @@ double refine_boundary(H&& h, double a, double fa, double b, double fb, double t
       ++since;
     }
   }
-  if (b_out) *b_out = b;
   return a;
 }
 
@@ -315,12 +320,12 @@ struct Sample {
 /// run on the single constraint g_k violated at b, a smooth function, so the root estimate
 /// converges superlinearly (the first estimate may come from the caller's interpolation of the
 /// scan); once the estimated error is below tol/10, the pair of points a quarter tolerance either
-/// side of the estimate, evaluated as one vector, closes the bracket (2 sequential evaluations
-/// per boundary on the case study). Every point is
-/// still classified by h: if another constraint j is violated first (g_k(c) >= 0 but h(c) < 0) the
-/// bracket shrinks to [a, c] and the iteration continues on g_j. So the returned point is always
-/// h-feasible and within tol of an h-infeasible point, the guarantee of refine_boundary. Safeguard:
-/// a bisection whenever the secant leaves the bracket or three steps did not halve it.
+/// side of the estimate, evaluated as one vector, closes the bracket (4 evaluations, 3 of them
+/// sequential, per boundary on the case study). Every point is still classified by h: if another
+/// constraint j is violated first (g_k(c) >= 0 but h(c) < 0) the bracket shrinks to [a, c] and the
+/// iteration continues on g_j. So the returned point is always h-feasible and within tol of an
+/// h-infeasible point, the guarantee of refine_boundary. Safeguard: a bisection whenever the secant
+/// leaves the bracket or three steps did not halve it.
 double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const Sample& b0,
                      double tol, int& evals, int* b_arg,
                      double guess = std::numeric_limits<double>::quiet_NaN()) {
@@ -483,8 +488,7 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
       smp.t = ts[k];
       smp.h = hs[k];
       smp.arg = args[k];
-      for (int c = 0; c < nc; ++c)
-        smp.s[c] = all[c * B + k];
+      copy_point(all, k, nc, smp.s);
       return smp;
     };
     for (int k = 0; k < nb; ++k) {

@@ -4,8 +4,9 @@
 // below its stall torque.
 //
 // s_j = 1: an interval found by scanning a feasibility function h(t) = min of the normalised slacks
-// on Options::scan_points points of [tension_min, t_cap] and refining each feasible/infeasible
-// boundary with a safeguarded Illinois (regula falsi) root solver to Options::tension_tolerance.
+// on Options::scan_points points of [tension_min, t_cap] (SingleCableFeasibility, batched) and
+// refining each feasible/infeasible boundary by secant steps on the constraint violated there, to
+// Options::tension_tolerance (docs/wrench.md).
 // s_j = 2: a convex polygon in (t_a, t_b) whose vertices lie on the boundary of the feasible set
 // (rays from an interior point, each refined to the tolerance), counter-clockwise.
 
