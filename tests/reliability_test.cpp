@@ -38,7 +38,7 @@
 
 namespace fs = std::filesystem;
 using vacts::testing::run_vacts;
-using vacts::testing::spawn_vacts;
+using vacts::testing::spawn_slow_vacts;
 using vacts::testing::wait_exit;
 using vacts::testing::wait_for_checkpoint;
 
@@ -130,9 +130,12 @@ std::string study_text(const std::string& name, int drums, int rotations, int in
   return vacts::testing::case_study_text(name, s.str());
 }
 
-// 14400 rows (~3 MB of CSV, under a second of CPU): long enough to be killed several times with
-// checkpoints every 20 ms, short enough to run several times in the suite.
+// 14400 rows (~3 MB of CSV, about 0.07 s of CPU): short enough to run several times in the
+// suite. The runs a test interrupts pause kChunkDelayMs after each chunk (spawn_slow_vacts), so
+// they last 0.2-1 s on any machine and are killed mid-run with checkpoints every 20 ms; the
+// uninterrupted runs do not pause.
 constexpr int kLongRows = 40 * 3 * 120;
+constexpr double kChunkDelayMs = 2.0;
 
 fs::path write_long_study(const fs::path& d) {
   const fs::path p = d / "long.yaml";
@@ -184,7 +187,6 @@ TEST(Faults, RepeatedSigkillAtRandomMomentsLosesNoRow) {
   const fs::path p = write_long_study(d);
   const std::string out = (d / "out").string();
   std::uint64_t done = 0;
-  int kills = 0;
   for (int round = 0; round < 3; ++round) {
     std::vector<std::string> args = {"sweep",
                                      p.string(),
@@ -197,21 +199,18 @@ TEST(Faults, RepeatedSigkillAtRandomMomentsLosesNoRow) {
                                      "--checkpoint-interval",
                                      "0.02"};
     if (round > 0) args.push_back("--resume");
-    const pid_t pid = spawn_vacts(args, d);
+    const pid_t pid = spawn_slow_vacts(args, d, kChunkDelayMs);
     // A target a little beyond what is done, at a random point of the next ~15 % of the table.
     const std::uint64_t target =
         done + 1 + std::uniform_int_distribution<std::uint64_t>(0, kLongRows / 7)(rng);
     const std::uint64_t seen = wait_for_checkpoint(out, target);
     ::kill(pid, SIGKILL);
     const int rc = wait_exit(pid);
-    if (rc == 0) break;  // finished before the kill: nothing left to test in this round
     ASSERT_EQ(rc, 128 + SIGKILL) << slurp(d / "stderr.txt");
     ASSERT_GT(seen, 0u) << "no checkpoint within 60 s";
-    ++kills;
     done = seen;
     ASSERT_FALSE(fs::exists(d / "out" / "results.csv")) << "killed after the end: longer sweep?";
   }
-  EXPECT_GE(kills, 1);
   EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume", "--threads", "2"}, d), 0)
       << slurp(d / "stderr.txt");
   const std::string csv = slurp(d / "out" / "results.csv");
@@ -231,7 +230,9 @@ TEST(Faults, SigkillRightAfterStartThenResume) {
   const fs::path d = fresh_dir("early");
   const fs::path p = write_long_study(d);
   const std::string out = (d / "out").string();
-  const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out, "--threads", "1"}, d);
+  const pid_t pid = spawn_slow_vacts(
+      {"sweep", p.string(), "--out", out, "--threads", "1", "--chunk-rows", "64"}, d,
+      kChunkDelayMs);
   std::this_thread::sleep_for(std::chrono::milliseconds(3));
   ::kill(pid, SIGKILL);
   EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
@@ -281,7 +282,7 @@ TEST(Faults, SigtermAndDoubleSigintKeepAResumablePartial) {
                                          "--checkpoint-interval",
                                          "0.02"};
   // SIGTERM: like SIGINT, status 130 and the --resume command on stderr.
-  pid_t pid = spawn_vacts(base, d);
+  pid_t pid = spawn_slow_vacts(base, d, kChunkDelayMs);
   ASSERT_GT(wait_for_checkpoint(out, 200), 0u);
   ::kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit(pid), 130);
@@ -295,7 +296,7 @@ TEST(Faults, SigtermAndDoubleSigintKeepAResumablePartial) {
   // checkpoint still holds.
   std::vector<std::string> again = base;
   again.push_back("--resume");
-  pid = spawn_vacts(again, d);
+  pid = spawn_slow_vacts(again, d, kChunkDelayMs);
   ASSERT_GT(wait_for_checkpoint(out, after_term + 200), 0u);
   ::kill(pid, SIGINT);
   ::kill(pid, SIGINT);
@@ -409,9 +410,9 @@ TEST(Faults, DamagedResumeStateIsRefusedWithTheReason) {
   const fs::path out = d / "out";
   const auto interrupted = [&] {
     fs::remove_all(out);
-    const pid_t pid = spawn_vacts({"sweep", p.string(), "--out", out.string(), "--threads", "1",
-                                   "--checkpoint-interval", "0.02"},
-                                  d);
+    const pid_t pid = spawn_slow_vacts({"sweep", p.string(), "--out", out.string(), "--threads",
+                                        "1", "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
+                                       d, kChunkDelayMs);
     EXPECT_GT(wait_for_checkpoint(out, 300), 0u);
     ::kill(pid, SIGINT);
     EXPECT_EQ(wait_exit(pid), 130);

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 using namespace vacts;
 using vacts::testing::run_vacts;
 using vacts::testing::spawn_program;
-using vacts::testing::spawn_vacts;
+using vacts::testing::spawn_slow_vacts;
 using vacts::testing::wait_exit;
 using vacts::testing::wait_for_checkpoint;
 
@@ -380,20 +380,21 @@ TEST(Sweep, ErrorRowKeepsTheRunGoingAndExitsOne) {
 }
 
 namespace {
-// Long enough to be interrupted mid-run with one thread (the tests kill it as soon as a checkpoint
-// records 128 rows), short enough for the suite: 19,200 rows.
+// 19,200 rows (about 4 MB of CSV): big enough for a write to fail part-way under `ulimit -f 256`,
+// and interrupted mid-run by the tests below (interruptible_sweep), small enough for the suite.
 const std::string kLongSweep =
     "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 60}}\n"
     "  - {path: winch.mount.rot_z, values: [0, 30, 60, 90]}\n"
     "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: 80}}\n";
 
-// Starts `vacts sweep study --out out` on one thread (64-row chunks, a checkpoint every 20 ms) and
-// waits until 128 rows are checkpointed: a run to interrupt mid-way. Returns its pid, or -1 (the
-// run killed) when it never checkpointed.
+// Starts `vacts sweep study --out out` on one thread (64-row chunks, each followed by a 2 ms pause
+// so that the run lasts about 0.6 s on any machine; a checkpoint every 20 ms) and waits until 128
+// rows are checkpointed: a run to interrupt mid-way. Returns its pid, or -1 (the run killed) when
+// it never checkpointed.
 pid_t interruptible_sweep(const fs::path& study, const std::string& out, const fs::path& dir) {
-  const pid_t pid = spawn_vacts({"sweep", study.string(), "--out", out, "--threads", "1",
-                                 "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
-                                dir);
+  const pid_t pid = spawn_slow_vacts({"sweep", study.string(), "--out", out, "--threads", "1",
+                                      "--chunk-rows", "64", "--checkpoint-interval", "0.02"},
+                                     dir, 2.0);
   if (pid > 0 && wait_for_checkpoint(out, 128) > 0) return pid;
   if (pid > 0) {
     ::kill(pid, SIGKILL);
@@ -483,6 +484,31 @@ TEST(Sweep, ResumeRefusesAChangedStudyOrOtherOptions) {
   EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume"}, d), 2);
   EXPECT_NE(slurp(d / "stderr.txt").find("shorter"), std::string::npos) << slurp(d / "stderr.txt");
   EXPECT_FALSE(fs::exists(d / "out" / "results.csv"));
+  fs::remove_all(d);
+}
+
+TEST(Sweep, ChunkDelayHookKeepsTheTableAndRefusesBadValues) {
+  // VACTS_TEST_CHUNK_DELAY_MS (the interrupt tests' pause after each chunk) must not change a
+  // byte of the table; a value that is not milliseconds in [0, 10000] is bad input (status 2)
+  // naming the variable, before anything is written.
+  const fs::path d = fresh_dir("chunk_delay");
+  const fs::path p = write_study(d, case_study("chunk_delay", kSmallSweep));
+  const pid_t slow = spawn_slow_vacts(
+      {"sweep", p.string(), "--out", (d / "slow").string(), "--chunk-rows", "50"}, d, 1.0);
+  ASSERT_EQ(wait_exit(slow), 0) << slurp(d / "stderr.txt");
+  ASSERT_EQ(run_vacts({"sweep", p.string(), "--out", (d / "plain").string()}, d), 0);
+  EXPECT_EQ(slurp(d / "slow" / "results.csv"), slurp(d / "plain" / "results.csv"));
+  for (const char* bad : {"abc", "-1", "nan", "1e9", "5ms"}) {
+    const pid_t pid = vacts::testing::spawn_program(
+        {VACTS_EXECUTABLE, "sweep", p.string(), "--out", (d / "bad").string()},
+        {d / "stdout.txt", d / "stderr.txt"}, false,
+        {std::string("VACTS_TEST_CHUNK_DELAY_MS=") + bad});
+    EXPECT_EQ(wait_exit(pid), 2) << bad;
+    EXPECT_NE(slurp(d / "stderr.txt").find("VACTS_TEST_CHUNK_DELAY_MS: expected milliseconds"),
+              std::string::npos)
+        << bad << ": " << slurp(d / "stderr.txt");
+    EXPECT_FALSE(fs::exists(d / "bad")) << bad;
+  }
   fs::remove_all(d);
 }
 

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -131,6 +132,21 @@ struct Prepared {
   std::string message;
 };
 
+// VACTS_TEST_CHUNK_DELAY_MS (milliseconds, in [0, 10000]): the tests' fault-injection hook
+// (study::SweepOptions::chunk_delay_s). Unset or empty: 0. Anything else is bad input.
+double chunk_delay_from_environment() {
+  const char* v = std::getenv("VACTS_TEST_CHUNK_DELAY_MS");
+  if (v == nullptr || *v == '\0') return 0.0;
+  char* end = nullptr;
+  const double ms = std::strtod(v, &end);
+  if (*end != '\0' || !(std::isfinite(ms) && ms >= 0 && ms <= 10000))
+    throw study::SweepError(study::SweepError::Kind::bad_input,
+                            std::string("VACTS_TEST_CHUNK_DELAY_MS: expected milliseconds in "
+                                        "[0, 10000] (a test hook), got '") +
+                                v + "'");
+  return ms / 1000.0;
+}
+
 Prepared prepare(const Args& a, const Ranks& ranks) {
   Prepared p;
   try {
@@ -155,6 +171,7 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
         (!a.no_progress && ranks.rank == 0 && ::isatty(STDERR_FILENO)) ? stderr : nullptr;
     opt.stop = &g_stop;
     opt.use_mpi = ranks.mpi;
+    opt.chunk_delay_s = chunk_delay_from_environment();
   } catch (const study::Error& e) {
     p.code = 2;
     p.message = e.what();

@@ -595,6 +595,9 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
     throw bad("--shard: expected i/N with 0 <= i < N");
   if (!(std::isfinite(opt.checkpoint_interval_s) && opt.checkpoint_interval_s >= 0))
     throw bad("--checkpoint-interval: expected a finite number of seconds >= 0");
+  if (!(std::isfinite(opt.chunk_delay_s) && opt.chunk_delay_s >= 0 && opt.chunk_delay_s <= 10))
+    throw bad("chunk delay (VACTS_TEST_CHUNK_DELAY_MS): expected a finite number of seconds in "
+              "[0, 10]");
   const table::ShardInfo range = shard_rows(report.study_rows, opt.shard);
   report.shard = range;
   const unsigned threads =
@@ -691,6 +694,8 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
       c->counts = {};
       c->best = {};
       e->rows(c->begin, c->end, c->text, c->counts, c->best);
+      if (opt.chunk_delay_s > 0)
+        std::this_thread::sleep_for(std::chrono::duration<double>(opt.chunk_delay_s));
       return c;
     };
     // Stage 3 (serial, in order): rank 0 writes its chunk c, then receives and writes the chunks

@@ -26,11 +26,12 @@ sweep:
   file(WRITE ${_mpi_dir}/mixed.yaml "${_mpi_mixed}  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 5}}
   - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 5}}
 ")
-  # Long enough to be stopped mid-run: mpirun passes SIGINT on to the ranks only a second later,
-  # so the sweep must last well beyond that on an idle machine (386,400 rows: about 2.5 s of CPU;
-  # its reference table is made once, by cli.sweep.mpi.long_reference).
+  # Stopped mid-run by the kill and interrupt tests: 96,600 rows (about 0.6 s of CPU), which those
+  # runs evaluate in 387 chunks of 250 rows with a 20 ms pause after each (sweep_mpi.sh), about
+  # 4 s with 2 ranks on any machine: mpirun passes SIGINT on to the ranks only a second later. Its
+  # reference table is made once, by cli.sweep.mpi.long_reference.
   string(REPLACE "NAME" "mpi_long" _mpi_long "${_mpi_system}")
-  file(WRITE ${_mpi_dir}/long.yaml "${_mpi_long}  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 600}}
+  file(WRITE ${_mpi_dir}/long.yaml "${_mpi_long}  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 150}}
   - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 0.5}}
 ")
   macro(_vacts_mpi_test name timeout)

@@ -57,6 +57,10 @@ PY
 json_field() {  # json_field FILE KEY
   /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' "$1" "$2"
 }
+# The runs that kill and interrupt pause 20 ms after each 250-row chunk (the fault-injection hook
+# VACTS_TEST_CHUNK_DELAY_MS, docs/reliability.md), so that they last about 4 s however fast the
+# machine: mpirun passes SIGINT on only a second later. The table is the same as without it.
+slow=(-x VACTS_TEST_CHUNK_DELAY_MS=20)
 wait_for_rows() {  # wait_for_rows DIR PID: until DIR's checkpoint records rows (PID still running)
   for _ in $(seq 1 600); do
     # grep, not json_field: polled every 20 ms (the checkpoint is replaced atomically)
@@ -97,8 +101,8 @@ case $scenario in
   kill)
     np=$1 np2=$2 ref=$3
     rm -rf killed
-    "$mpiexec" -q --oversubscribe -np "$np" "$vacts" sweep "$study" --out killed --threads 1 \
-      --checkpoint-interval 0.05 --no-progress >/dev/null 2>&1 &
+    "$mpiexec" -q --oversubscribe -np "$np" "${slow[@]}" "$vacts" sweep "$study" --out killed \
+      --threads 1 --chunk-rows 250 --checkpoint-interval 0.05 --no-progress >/dev/null 2>&1 &
     pid=$!
     wait_for_rows killed $pid
     kill -KILL $pid
@@ -115,8 +119,9 @@ case $scenario in
   interrupt)
     np=$1 ref=$2
     rm -rf interrupted
-    "$mpiexec" -q --oversubscribe -np "$np" "$vacts" sweep "$study" --out interrupted --threads 1 \
-      --checkpoint-interval 0.05 --no-progress >/dev/null 2>interrupted.stderr &
+    "$mpiexec" -q --oversubscribe -np "$np" "${slow[@]}" "$vacts" sweep "$study" --out interrupted \
+      --threads 1 --chunk-rows 250 --checkpoint-interval 0.05 --no-progress \
+      >/dev/null 2>interrupted.stderr &
     pid=$!
     wait_for_rows interrupted $pid
     kill -INT $pid

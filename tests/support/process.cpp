@@ -18,12 +18,20 @@ namespace vacts::testing {
 
 namespace fs = std::filesystem;
 
-pid_t spawn_program(const std::vector<std::string>& args, const Redirect& io, bool search_path) {
+pid_t spawn_program(const std::vector<std::string>& args, const Redirect& io, bool search_path,
+                    const std::vector<std::string>& extra_env) {
   std::vector<std::string> all = args;  // posix_spawn wants mutable strings
   std::vector<char*> argv;
   for (std::string& a : all)
     argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> added = extra_env;
+  std::vector<char*> envp;
+  for (char** e = environ; *e != nullptr; ++e)
+    envp.push_back(*e);
+  for (std::string& e : added)
+    envp.push_back(e.data());
+  envp.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   if (!io.out.empty())
@@ -31,8 +39,8 @@ pid_t spawn_program(const std::vector<std::string>& args, const Redirect& io, bo
   if (!io.err.empty())
     posix_spawn_file_actions_addopen(&fa, 2, io.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
-  const int rc = search_path ? posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ)
-                             : posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  const int rc = search_path ? posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), envp.data())
+                             : posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   EXPECT_EQ(rc, 0) << "cannot start " << args.front();
   return rc == 0 ? pid : -1;
@@ -42,6 +50,14 @@ pid_t spawn_vacts(const std::vector<std::string>& args, const fs::path& dir) {
   std::vector<std::string> all = {VACTS_EXECUTABLE};
   all.insert(all.end(), args.begin(), args.end());
   return spawn_program(all, {dir / "stdout.txt", dir / "stderr.txt"});
+}
+
+pid_t spawn_slow_vacts(const std::vector<std::string>& args, const fs::path& dir,
+                       double chunk_delay_ms) {
+  std::vector<std::string> all = {VACTS_EXECUTABLE};
+  all.insert(all.end(), args.begin(), args.end());
+  return spawn_program(all, {dir / "stdout.txt", dir / "stderr.txt"}, false,
+                       {"VACTS_TEST_CHUNK_DELAY_MS=" + std::to_string(chunk_delay_ms)});
 }
 
 int wait_exit(pid_t pid) {

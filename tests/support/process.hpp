@@ -20,13 +20,20 @@ struct Redirect {
 };
 
 /// Starts argv[0] with arguments argv (argv[0] a path, or with `search_path` a name looked up in
-/// PATH), in the test's environment. Returns its pid; a failure to start is a test failure and
-/// returns -1.
+/// PATH), in the test's environment plus `extra_env` ("NAME=value" entries). Returns its pid; a
+/// failure to start is a test failure and returns -1.
 pid_t spawn_program(const std::vector<std::string>& argv, const Redirect& io = {},
-                    bool search_path = false);
+                    bool search_path = false, const std::vector<std::string>& extra_env = {});
 
 /// Starts `vacts args...` with stdout and stderr into dir/stdout.txt and dir/stderr.txt.
 pid_t spawn_vacts(const std::vector<std::string>& args, const std::filesystem::path& dir);
+
+/// spawn_vacts for a sweep that a test interrupts: every chunk of rows pauses `chunk_delay_ms`
+/// (VACTS_TEST_CHUNK_DELAY_MS, docs/reliability.md), so the run lasts about
+/// chunks x delay / threads however fast the machine, and a signal sent after a checkpoint
+/// lands mid-run. The table is the same as without the pause.
+pid_t spawn_slow_vacts(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                       double chunk_delay_ms);
 
 /// Waits for `pid`: its exit status, 128 + the signal for a process killed by one, -1 when
 /// waitpid fails (e.g. pid -1 from a failed start).

@@ -64,6 +64,11 @@ struct SweepOptions {
   bool use_mpi = false;  ///< share rows between the ranks of MPI_COMM_WORLD (VACTS_HAVE_MPI only;
                          ///< the caller initialised MPI with at least MPI_THREAD_SERIALIZED)
   wrench::Options analysis;  ///< analysis settings (tolerances, scan points)
+  /// Fault-injection hook for the kill/interrupt tests (docs/reliability.md): every worker sleeps
+  /// this long (s, finite, in [0, 10]) after each chunk, so that a test's signal lands mid-run on
+  /// any machine however fast. Does not change the table. The program sets it from the
+  /// environment variable VACTS_TEST_CHUNK_DELAY_MS; 0 for every real run.
+  double chunk_delay_s = 0.0;
 };
 
 enum class SweepOutcome { complete, interrupted };
