@@ -70,6 +70,13 @@ target_compile_definitions(vacts_core PUBLIC VACTS_VERSION="${PROJECT_VERSION}")
 # -fno-math-errno: nothing in vacts reads errno after a math call, and without it GCC may not
 # vectorise sqrt (the batched statics kernel of the tension scan, src/wrench/tension_space.cpp).
 target_compile_options(vacts_core PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+# -fno-trapping-math for the batched kernel only: vacts never reads floating-point exception
+# flags, and with the default GCC will not turn the kernel's selects (a degenerate attitude, a
+# cable that leaves the drum axially) into vector blends, so two of its four passes stayed scalar.
+# The flag permits no value-changing transformation (no reassociation, no contraction): the
+# tables are bitwise the same.
+set_source_files_properties(src/wrench/tension_space.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-trapping-math)
 target_link_libraries(vacts_core
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
   PRIVATE NLopt::nlopt PkgConfig::IPOPT OpenSSL::Crypto

@@ -47,6 +47,19 @@ std::string slurp(const fs::path& p) {
 
 }  // namespace
 
+TEST(Text, RepeatedDoubleWritesWhatPutDoubleWrites) {
+  // The cache compares bits, so 0.0 after -0.0 (equal as doubles, different text), NaN after NaN
+  // and a value after its neighbour must each come out as put_double writes them.
+  const double vals[] = {0.0,  -0.0, -0.0, 0.0, std::nan(""), std::nan(""), 0.1, 0.1,
+                         std::nextafter(0.1, 1.0), 0.1, std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity(), 1e-300, 1e-300, 2.5};
+  RepeatedDouble cache;
+  for (double v : vals) {
+    char buf[kMaxDoubleChars];
+    EXPECT_EQ(std::string(buf, cache.put(buf, v)), fmt(v)) << v;
+  }
+}
+
 TEST(Text, SpecialValues) {
   EXPECT_EQ(fmt(-std::numeric_limits<double>::infinity()), "-inf");
   EXPECT_EQ(fmt(std::numeric_limits<double>::infinity()), "inf");

@@ -170,6 +170,7 @@ struct RowEngine::Impl {
   model::System sys;  // this thread's copy of the base, rows written into it by apply_row
   wrench::Workspace ws;
   std::vector<double> values;
+  std::vector<table::RepeatedDouble> axis_text;  // the axes' last text, one per axis
   std::string message;
   bool variable_lengths;
   bool validate_rows;  // rows_need_validation: only when two axes meet in a cross-field rule
@@ -184,6 +185,7 @@ struct RowEngine::Impl {
         variable_lengths(s.system.has_winch),
         validate_rows(rows_need_validation(s)) {
     values.reserve(columns.axes.size());
+    axis_text.resize(columns.axes.size());
   }
 
   // A non-finite number where a finite one is expected makes the row an error (it would
@@ -252,7 +254,8 @@ struct RowEngine::Impl {
     study.row_values(index, values);
     table::append_row(out, columns, index, values.data(), st,
                       st == RowStatus::error ? std::string_view(message) : std::string_view(),
-                      st == RowStatus::error ? nullptr : analysis, manipulability);
+                      st == RowStatus::error ? nullptr : analysis, manipulability,
+                      axis_text.data());
     return st;
   }
 };

@@ -86,7 +86,8 @@ char* put_error_status(char* p, std::string_view message) {
 
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
-                const wrench::Analysis* analysis, double manipulability) {
+                const wrench::Analysis* analysis, double manipulability,
+                RepeatedDouble* axis_text) {
   const std::size_t nf = field_count(columns);
   // Every field is at most kMaxDoubleChars (limit words are shorter), plus separators.
   const std::size_t bound = nf * (kMaxDoubleChars + 1) + 2 * message.size() + 16;
@@ -94,7 +95,7 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
   p = put_uint(p, index);
   for (std::size_t k = 0; k < columns.axes.size(); ++k) {
     *p++ = ',';
-    p = put_double(p, axis_values[k]);
+    p = axis_text != nullptr ? axis_text[k].put(p, axis_values[k]) : put_double(p, axis_values[k]);
   }
   *p++ = ',';
   const std::size_t rest = 1 + 3 * static_cast<std::size_t>(columns.cables) +

@@ -58,9 +58,12 @@ bool build_statics_model(const model::System& sys, int j, const int* cable_idx, 
     // x_G = (m_q x_Q + m_w sum_k (x_w,k + R_w,k x_A)) / m_j over this quadrotor's cables only.
     Vec3 moment = b.mass * b.com;
     for (int k = 0; k < s; ++k) {
+      if (cable_idx[k] < 0 || cable_idx[k] >= sys.m()) return false;
       const model::Cable& c = sys.cables[static_cast<size_t>(cable_idx[k])];
       if (!finite_rot(c.mount)) return false;
-      moment += w.mass * (c.mount.offset + model::mount_rotation(c.mount) * w.com);
+      // R_w once per cable (its sines and cosines are a visible share of a sweep row).
+      q.cable[static_cast<size_t>(k)].Rw = model::mount_rotation(c.mount);
+      moment += w.mass * (c.mount.offset + q.cable[static_cast<size_t>(k)].Rw * w.com);
     }
     q.xG = moment / q.mass;
   } else {
@@ -85,8 +88,7 @@ bool build_statics_model(const model::System& sys, int j, const int* cable_idx, 
     cs.tension_min = c.tension_min;
     cs.tension_cap = c.tension_max;
     if (sys.has_winch) {
-      cs.Rw = model::mount_rotation(c.mount);
-      cs.xw = c.mount.offset;
+      cs.xw = c.mount.offset;  // cs.Rw set with x_G above
       cs.point = slot.winch.point;
     } else {
       cs.Rw.setIdentity();

@@ -2,6 +2,7 @@
 #include "vacts/wrench/tension_space.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -120,7 +121,7 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
     const double cx = -b3[2][i] * syaw, cy = b3[2][i] * cyaw,
                  cz = b3[0][i] * syaw - b3[1][i] * cyaw;
     const double c2 = cx * cx + cy * cy + cz * cz;
-    if (!(c2 > 1e-24)) ok[i] = 0.0;
+    ok[i] = c2 > 1e-24 ? ok[i] : 0.0;  // a select, not a branch: the loop vectorises
     const double inv_nc = 1.0 / std::sqrt(c2 > 1e-24 ? c2 : 1.0);
     b2[0][i] = cx * inv_nc;
     b2[1][i] = cy * inv_nc;
@@ -150,8 +151,12 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
       const bool exits = dp2 > 1e-18;
       const double dp = std::sqrt(exits ? dp2 : 1.0);
       const double k = side_rd / dp;
-      const double wy = exits ? -k * dz : 0.0, wz = exits ? k * dy : 0.0;
-      tau[i] = exits ? t[i] * rd * dp : 0.0;
+      // Every operation runs unconditionally and the results are selected: GCC does not
+      // if-convert a floating-point operation that only one branch evaluates (it could trap), and
+      // the loop would stay scalar. Same values as the branches.
+      const double kdz = -k * dz, kdy = k * dy, tau_i = t[i] * rd * dp;
+      const double wy = exits ? kdz : 0.0, wz = exits ? kdy : 0.0;
+      tau[i] = exits ? tau_i : 0.0;
       for (int r = 0; r < 3; ++r)
         xI[r][i] = xw[r] + (Rw(r, 0) * a + Rw(r, 1) * wy + Rw(r, 2) * wz);
     }
@@ -175,10 +180,16 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
     const double fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
     const bool good = ok[i] != 0.0;
     for (int k = 0; k < 4; ++k) {
-      out[k * B + i] = good ? (fp[k] - f_min) * inv_f : -1.0;
-      out[(4 + k) * B + i] = good ? (f_max - fp[k]) * inv_f : -1.0;
+      const double below = (fp[k] - f_min) * inv_f, above = (f_max - fp[k]) * inv_f;
+      out[k * B + i] = good ? below : -1.0;
+      out[(4 + k) * B + i] = good ? above : -1.0;
     }
-    if (nc == 9) out[8 * B + i] = good ? (tau_max - tau[i]) * inv_tau : -1.0;
+  }
+  if (nc == 9) {
+    for (int i = 0; i < n; ++i) {
+      const double winch = (tau_max - tau[i]) * inv_tau;
+      out[8 * B + i] = ok[i] != 0.0 ? winch : -1.0;
+    }
   }
   // Minimum over the constraints, first index kept on ties; constraint-major so that it
   // vectorises like the rest.
@@ -473,6 +484,14 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
       peaks[1] = {h_mid, left, right};
     }
   };
+  const auto close_run = [&](double run_hi, int arg) {
+    in_run = false;
+    if (run_hi - run_lo > best_hi - best_lo) {
+      best_lo = run_lo;
+      best_hi = run_hi;
+      best_arg = arg;
+    }
+  };
   for (int i0 = 0; i0 < N; i0 += B) {
     const int nb = std::min(B, N - i0);
     for (int k = 0; k < nb; ++k) {
@@ -491,46 +510,48 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
       copy_point(all, k, nc, smp.s);
       return smp;
     };
-    for (int k = 0; k < nb; ++k) {
-      const int i = i0 + k;
-      const Sample cur{ts[k], hs[k], args[k], {}};
-      // Sample i-1 is a local maximum if h(i-1) >= both neighbours (a missing one counts as -inf).
-      if (i >= 1 && win_h[1] >= win_h[0] && win_h[1] >= cur.h)
-        offer_peak(i >= 2 ? win_t[0] : win_t[1], win_h[1], cur.t);
-      if (i == N - 1 && cur.h >= win_h[1]) offer_peak(win_t[1], cur.h, cur.t);
-      win_t[0] = win_t[1];
-      win_h[0] = win_h[1];
-      win_t[1] = cur.t;
-      win_h[1] = cur.h;
-      const bool ok = cur.h >= 0.0;
-      if (ok && !in_run) {
-        in_run = true;
-        ++out.pieces;
-        run_lo = (i == 0)
-                     ? cur.t
-                     : refine_active(hc, sample(k), sample(k - 1), tol, out.evaluations, nullptr);
-      }
-      double run_hi = 0.0;
-      int arg = -1;
-      bool closes = false;
-      if (!ok && in_run) {
-        run_hi = refine_active(hc, sample(k - 1), sample(k), tol, out.evaluations, &arg,
-                               interpolated_root(ts, all, nb, k, args[k]));
-        closes = true;
-      } else if (ok && i == N - 1) {
-        run_hi = cur.t;
-        closes = true;
-      }
-      if (closes) {
-        in_run = false;
-        if (run_hi - run_lo > best_hi - best_lo) {
-          best_lo = run_lo;
-          best_hi = run_hi;
-          best_arg = arg;
-        }
+    static_assert(B < 32, "one bit per sample of a batch");
+    std::uint32_t feasible = 0;  // bit k: sample k has h >= 0 (NaN counts as infeasible)
+    for (int k = 0; k < nb; ++k)
+      feasible |= static_cast<std::uint32_t>(hs[k] >= 0.0) << k;
+    if (feasible == 0 && out.pieces == 0) {
+      // Nothing feasible so far: track the local maxima of h, for the search below. (Once a
+      // sample is feasible they are never used, so a scan with a feasible sample skips this.)
+      for (int k = 0; k < nb; ++k) {
+        const int i = i0 + k;
+        // Sample i-1 is a local maximum if h(i-1) >= both neighbours (a missing one is -inf).
+        if (i >= 1 && win_h[1] >= win_h[0] && win_h[1] >= hs[k])
+          offer_peak(i >= 2 ? win_t[0] : win_t[1], win_h[1], ts[k]);
+        if (i == N - 1 && hs[k] >= win_h[1]) offer_peak(win_t[1], hs[k], ts[k]);
+        win_t[0] = win_t[1];
+        win_h[0] = win_h[1];
+        win_t[1] = ts[k];
+        win_h[1] = hs[k];
       }
     }
-    last = sample(nb - 1);
+    // Walk only the samples where feasibility changes: a run starts at a feasible sample after an
+    // infeasible one (refined against it unless it is the first sample of the scan) and ends at
+    // an infeasible sample after a feasible one (refined, with the interpolated first estimate).
+    const std::uint32_t before = (feasible << 1) | (in_run ? 1u : 0u);
+    std::uint32_t change = (feasible ^ before) & ((std::uint32_t{1} << nb) - 1);
+    while (change != 0) {
+      const int k = __builtin_ctz(change);
+      change &= change - 1;
+      if ((feasible >> k) & 1u) {
+        in_run = true;
+        ++out.pieces;
+        run_lo = (i0 + k == 0)
+                     ? ts[k]
+                     : refine_active(hc, sample(k), sample(k - 1), tol, out.evaluations, nullptr);
+      } else {
+        int arg = -1;
+        const double run_hi = refine_active(hc, sample(k - 1), sample(k), tol, out.evaluations,
+                                            &arg, interpolated_root(ts, all, nb, k, args[k]));
+        close_run(run_hi, arg);
+      }
+    }
+    if (i0 + nb == N && in_run) close_run(ts[nb - 1], -1);  // feasible up to the end of the scan
+    if (i0 + B < N) last = sample(nb - 1);
   }
   if (out.pieces == 0) {
     // No sample is feasible, yet a piece narrower than the spacing may lie between two samples

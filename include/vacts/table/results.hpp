@@ -42,9 +42,11 @@ std::string_view limit_word(wrench::Limit l);
 /// For RowStatus::error only index, axes and `error: <message>` are written (every result field
 /// empty); otherwise the numbers of `analysis` (NaN -> empty) and `manipulability`. Line breaks in
 /// `message` become spaces so that one row is always one line (merge and resume count lines).
+/// `axis_text` (optional): one RepeatedDouble per axis, kept by the caller from row to row.
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
-                const wrench::Analysis* analysis, double manipulability);
+                const wrench::Analysis* analysis, double manipulability,
+                RepeatedDouble* axis_text = nullptr);
 
 /// Rows per status.
 struct StatusCounts {

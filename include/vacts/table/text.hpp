@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -21,6 +22,31 @@ inline constexpr std::size_t kMaxUintChars = 20;
 /// `-inf` / `inf` for infinities, and nothing for NaN (an empty CSV field). `p` must have
 /// kMaxDoubleChars bytes of room. Returns the end of what was written.
 char* put_double(char* p, double v);
+
+/// put_double with a memory of the last value written: a sweep's slower axes keep their value for
+/// many rows in a row (the first axis changes once per product of the others' counts), and the
+/// shortest-form conversion is the dearest step of a row's text. Same bytes as put_double.
+class RepeatedDouble {
+ public:
+  /// Writes `v` at `p` (kMaxDoubleChars bytes of room) as put_double does; returns the end.
+  char* put(char* p, double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);  // the same bits, not ==: 0.0 and -0.0 differ in text
+    if (!valid_ || bits != bits_) {
+      len_ = static_cast<std::size_t>(put_double(text_, v) - text_);
+      bits_ = bits;
+      valid_ = true;
+    }
+    std::memcpy(p, text_, len_);
+    return p + len_;
+  }
+
+ private:
+  std::uint64_t bits_ = 0;
+  std::size_t len_ = 0;
+  bool valid_ = false;
+  char text_[kMaxDoubleChars] = {};
+};
 
 /// Writes the decimal digits of `v` at `p` (kMaxUintChars bytes of room); returns the end.
 char* put_uint(char* p, std::uint64_t v);
