@@ -29,6 +29,8 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(NLopt REQUIRED)
+# {fmt} (header-only, in src/table/text.cpp only): Dragonbox's shortest digits of a double.
+find_package(fmt 9 REQUIRED)
 find_package(OpenSSL REQUIRED)  # SHA-256 of study files (provenance of result tables)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -77,6 +79,12 @@ target_compile_options(vacts_core PRIVATE -Wall -Wextra -Wpedantic -fno-math-err
 # tables are bitwise the same.
 set_source_files_properties(src/wrench/tension_space.cpp PROPERTIES COMPILE_OPTIONS
                             -fno-trapping-math)
+# {fmt} in the one file that formats numbers, header-only (its Dragonbox inlines there).
+get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
+# Debian's is /usr/include, which must not become an -I (it would break libstdc++'s include_next).
+list(REMOVE_ITEM VACTS_FMT_INCLUDE ${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES})
+set_source_files_properties(src/table/text.cpp PROPERTIES INCLUDE_DIRECTORIES "${VACTS_FMT_INCLUDE}"
+                            COMPILE_DEFINITIONS FMT_HEADER_ONLY=1)
 target_link_libraries(vacts_core
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
   PRIVATE NLopt::nlopt PkgConfig::IPOPT OpenSSL::Crypto

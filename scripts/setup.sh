@@ -12,6 +12,7 @@ packages=(
   libsuitesparse-dev           # SPQR/CHOLMOD: sparse kinematics for large systems
   libyaml-cpp-dev              # study files
   nlohmann-json3-dev           # result metadata, --json output
+  libfmt-dev                   # {fmt}'s Dragonbox: the shortest round-trip numbers of the tables
   libcli11-dev                 # command line
   libtbb-dev                   # parallel sweeps
   libssl-dev                   # SHA-256 of study files recorded in results

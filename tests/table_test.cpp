@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -46,6 +48,59 @@ std::string slurp(const fs::path& p) {
 }
 
 }  // namespace
+
+TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
+  // put_double lays out Dragonbox's digits itself (src/table/text.cpp); it must write exactly
+  // what std::to_chars (the C++ standard's shortest form, %f or %e whichever is shorter) writes,
+  // byte for byte: tables do not depend on which formatter wrote them. Doubles of every kind:
+  // random bit patterns (every exponent, subnormals), uniform values of the sizes a sweep writes,
+  // integers around 2^53 and beyond (where %f holds the exact digits), powers of ten and their
+  // neighbours (the %f/%e ties and the exponent widths), and the extremes. Exhaustive testing is
+  // impossible; 3.4 million cases run in about a second.
+  const unsigned seed = vacts::testing::test_seed(20261215);
+  std::printf("seed %u (set VACTS_SEED to repeat)\n", seed);
+  std::mt19937_64 rng(seed);
+  int failures = 0;
+  const auto check = [&](double v) {
+    if (std::isnan(v) || std::isinf(v)) return;
+    char a[kMaxDoubleChars], b[kMaxDoubleChars];
+    const std::string mine(a, put_double(a, v));
+    const std::string ref(b, std::to_chars(b, b + sizeof b, v).ptr);
+    if (mine != ref && failures++ < 10)
+      ADD_FAILURE() << "put_double " << mine << " but std::to_chars " << ref << " (bits 0x"
+                    << std::hex << std::bit_cast<std::uint64_t>(v) << std::dec << ")";
+  };
+  for (int i = 0; i < 2000000; ++i)
+    check(std::bit_cast<double>(rng()));
+  std::uniform_real_distribution<double> u(-100.0, 100.0);
+  for (int i = 0; i < 1000000; ++i)
+    check(u(rng));
+  for (int i = 0; i < 200000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 64);
+    const std::uint64_t x = rng() >> (64 - bits);
+    check(static_cast<double>(x));
+    check(-static_cast<double>(x));
+  }
+  for (int k = -325; k <= 309; ++k) {
+    const double p10 = std::pow(10.0, k);
+    for (double m : {1.0, 1.5, 2.5, 9.5, 1.2345678901234567, 9.999999999999999})
+      for (double x : {m * p10, std::nextafter(m * p10, 0.0), std::nextafter(m * p10, 1e308)}) {
+        check(x);
+        check(-x);
+      }
+  }
+  for (int k = 0; k < 1100; ++k) {
+    const double two_k = std::ldexp(1.0, k - 1074);
+    check(two_k);
+    check(std::nextafter(two_k, 0.0));
+  }
+  for (double x : {std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
+                   std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::epsilon(),
+                   9007199254740992.0, 9007199254740993.0, 1e15, 1e16, 1e17, 123456789012345680.0,
+                   0.0001, 0.00001, 1e-4, 1.5e-5, 100.0, 1e21, 1e22, 1e23})
+    check(x);
+  EXPECT_EQ(failures, 0);
+}
 
 TEST(Text, RepeatedDoubleWritesWhatPutDoubleWrites) {
   // The cache compares bits, so 0.0 after -0.0 (equal as doubles, different text), NaN after NaN
