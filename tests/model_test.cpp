@@ -24,6 +24,20 @@ TEST(Frames, CableUnitJacobianMatchesFiniteDifferences) {
   EXPECT_TRUE(vacts::testing::jacobian_matches(f, x, cable_unit_jacobian(x[0], x[1])));
 }
 
+TEST(Frames, CableUnitAndJacobianTogetherAreTheSameBits) {
+  // The sweep's manipulability uses the combined form: it must give exactly the separate values
+  // (tables are compared byte for byte). A fixed grid of angles over every quadrant.
+  for (int a = -12; a <= 12; ++a)
+    for (int b = -6; b <= 12; ++b) {
+      const double phi = 0.27 * a, theta = 0.31 * b;
+      Vec3 u;
+      Eigen::Matrix<double, 3, 2> C;
+      cable_unit_and_jacobian(phi, theta, u, C);
+      EXPECT_TRUE(u == cable_unit(phi, theta)) << phi << " " << theta;
+      EXPECT_TRUE(C == cable_unit_jacobian(phi, theta)) << phi << " " << theta;
+    }
+}
+
 TEST(Frames, AttitudeFromThrustFollowsLee2010) {
   Mat3 R;
   ASSERT_TRUE(attitude_from_thrust(Vec3(0.0, 0.0, 5.0), 0.0, R));

@@ -73,8 +73,9 @@ double manipulability_square(const model::System& sys, bool variable_lengths) {
   model::Mat3 U;
   for (int i = 0; i < 3; ++i) {
     const model::Cable& c = sys.cables[static_cast<size_t>(i)];
-    const Eigen::Matrix<double, 3, 2> C = model::cable_unit_jacobian(c.azimuth, c.inclination);
-    const model::Vec3 u = model::cable_unit(c.azimuth, c.inclination);
+    Eigen::Matrix<double, 3, 2> C;
+    model::Vec3 u;
+    model::cable_unit_and_jacobian(c.azimuth, c.inclination, u, C);
     const model::Vec3 n = C.col(0).cross(C.col(1));
     const double bi = std::abs(n.dot(u));
     if (!(bi > kRankTol * C.col(0).norm() * C.col(1).norm())) return 0.0;

@@ -25,6 +25,16 @@ inline Vec3 cable_unit(double azimuth, double inclination) {
 /// Partial derivatives of u with respect to (phi, theta): the 3x2 matrix C_i of eq:C.
 Eigen::Matrix<double, 3, 2> cable_unit_jacobian(double azimuth, double inclination);
 
+/// u_i and C_i together (rad): one sine and cosine per angle instead of two (a sweep row needs
+/// both for every cable); the same values as cable_unit and cable_unit_jacobian, bit for bit.
+inline void cable_unit_and_jacobian(double azimuth, double inclination, Vec3& u,
+                                    Eigen::Matrix<double, 3, 2>& C) {
+  const double cp = std::cos(azimuth), sp = std::sin(azimuth);
+  const double ct = std::cos(inclination), st = std::sin(inclination);
+  u = {cp * st, sp * st, ct};
+  C << -sp * st, cp * ct, cp * st, sp * ct, 0.0, -st;
+}
+
 /// Attitude R_j = [b1 b2 b3] from a thrust vector f in F_0 (N) and a yaw psi (rad), as Lee et al.
 /// 2010: b3 = f/|f|, b1d = [cos psi, sin psi, 0], b2 = b3 x b1d / |b3 x b1d|, b1 = b2 x b3.
 /// Returns false (and leaves R untouched) when |f| or |b3 x b1d| is below 1e-12: no attitude exists.
