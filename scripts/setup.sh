@@ -20,6 +20,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # optional distributed sweeps (-DVACTS_MPI=ON)
   clang libclang-rt-14-dev     # libFuzzer and sanitizer runtimes
+  clang-tidy                   # scripts/tidy.sh: static analysis (run-clang-tidy)
   valgrind
   python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
   python3-yaml                 # study files in the independent reference (scripts/reference/)
