@@ -181,9 +181,10 @@ TEST(StudyLoad, PaperStudiesLoad) {
   EXPECT_DOUBLE_EQ(st.system.cables[0].inclination, rad(50));
   EXPECT_DOUBLE_EQ(model::quadrotor_mass(st.system, 1), 1.2);
   for (const auto& e :
-       std::filesystem::directory_iterator(std::string(VACTS_SOURCE_DIR) + "/studies/paper"))
+       std::filesystem::directory_iterator(std::string(VACTS_SOURCE_DIR) + "/studies/paper")) {
     if (e.path().extension() == ".yaml")
       EXPECT_NO_THROW(study::load(e.path().string())) << e.path();
+  }
 }
 
 TEST(StudyLoad, ResolvedJsonLoadsBackToTheSameSystem) {
@@ -456,8 +457,8 @@ TEST(StudySweep, FirstAxisIsSlowest) {
   ASSERT_EQ(st.row_count(), 12u);
   std::vector<double> v;
   std::uint64_t index = 0;
-  for (double g : {9.0, 10.0})
-    for (double l : {1.0, 2.0, 3.0})
+  for (double g : {9.0, 10.0}) {
+    for (double l : {1.0, 2.0, 3.0}) {
       for (int o = 0; o < 2; ++o, ++index) {
         model::System s = st.system;
         st.apply_row(index, s);
@@ -467,6 +468,8 @@ TEST(StudySweep, FirstAxisIsSlowest) {
         st.row_values(index, v);
         EXPECT_EQ(v, (std::vector<double>{g, l, o * 1.0, o * 2.0, o * 3.0}));
       }
+    }
+  }
 }
 
 TEST(StudySweep, OverlappingAxesLaterAxisWins) {
@@ -497,7 +500,8 @@ TEST(StudySweep, RandomRowsMatchMixedRadixDigits) {
     const std::uint64_t index = rng() % st.row_count();
     st.row_values(index, v);
     // Digits computed here: index = (d0 * 13 + d1) * 5 + d2; value = digit + 1.
-    EXPECT_EQ(v[0], static_cast<double>(index / 65 + 1));
+    const std::uint64_t d0 = index / 65;
+    EXPECT_EQ(v[0], static_cast<double>(d0 + 1));
     EXPECT_EQ(v[1], static_cast<double>((index / 5) % 13 + 1));
     EXPECT_EQ(v[2], static_cast<double>(index % 5 + 1));
   }
@@ -625,7 +629,7 @@ TEST(StudyReader, TypedGettersPathsAndUnknownKeys) {
     EXPECT_EQ(e.message(), "expected a number in [0, 10], found 50");
   }
   EXPECT_NO_THROW(r.finish());  // every key was asked for
-  const study::Reader v0 = vars[0];
+  const study::Reader& v0 = vars[0];
   (void)v0.string("path");
   try {
     v0.finish();

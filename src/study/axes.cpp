@@ -19,15 +19,17 @@ std::vector<double> step_values(const Reader& vals, double from, double to, doub
   if (!(step != 0.0)) vals.fail("step", "expected a non-zero step, found 0");
   const double span = to - from;
   if (span == 0.0) return {from};
-  if ((span > 0.0) != (step > 0.0))
+  if ((span > 0.0) != (step > 0.0)) {
     vals.fail("step", "step " + detail::format_number(step) + " moves away from 'to' (from " +
                           detail::format_number(from) + " to " + detail::format_number(to) +
                           "); expected a step of the sign of to - from");
+  }
   const double q = span / step;
-  if (!(q < static_cast<double>(kMaxAxisValues)))
+  if (!(q < static_cast<double>(kMaxAxisValues))) {
     vals.fail("step", "expected at most " + std::to_string(kMaxAxisValues) +
                           " values on one axis, found about " +
                           detail::format_number(std::floor(q) + 1));
+  }
   const double nearest = std::round(q);
   const bool exact = std::abs(q - nearest) <= 1e-9;
   const auto last = static_cast<std::size_t>(exact ? nearest : std::floor(q));
@@ -42,10 +44,11 @@ std::vector<double> count_values(const Reader& vals, double from, double to) {
   const auto count =
       static_cast<std::size_t>(vals.integer("count", 1, static_cast<std::int64_t>(kMaxAxisValues)));
   if (count == 1) {
-    if (from != to)
+    if (from != to) {
       vals.fail("count", "count 1 gives one value, but from (" + detail::format_number(from) +
                              ") and to (" + detail::format_number(to) +
                              ") differ; expected from == to, or a count >= 2");
+    }
     return {from};
   }
   std::vector<double> out(count);
@@ -91,11 +94,12 @@ void read_sweep(const Reader& sweep, Study& st) {
         }
       }
     } else if (vals.is_map()) {
-      if (w != 1)
+      if (w != 1) {
         vals.fail("'" + axis.target.path +
                   "' is a 3-vector: expected a list of [x, y, z] values (ranges need a scalar path "
                   "such as '" +
                   axis.target.path + "[0]')");
+      }
       const double from = vals.number("from");
       const double to = vals.number("to");
       const bool has_count = vals.has("count");
@@ -125,13 +129,15 @@ void read_sweep(const Reader& sweep, Study& st) {
              detail::format_number(axis.values[k * 3 + 1]) + ", " +
              detail::format_number(axis.values[k * 3 + 2]) + "]";
     };
-    for (std::size_t k = 0; k < count; ++k)
+    for (std::size_t k = 0; k < count; ++k) {
       for (std::size_t c = 0; c < w; ++c) {
         const std::string why = axis.target.check(axis.values[k * w + c]);
-        if (!why.empty())
+        if (!why.empty()) {
           throw Error(value_where(k), vpath + std::to_string(k) + "]",
                       axis.target.path + " = " + value_text(k) + ": " + why);
+        }
       }
+    }
     std::vector<std::size_t> probe;
     if (w == 1 && count > 2) {
       const auto [lo, hi] = std::minmax_element(axis.values.begin(), axis.values.end());
@@ -144,14 +150,16 @@ void read_sweep(const Reader& sweep, Study& st) {
     for (std::size_t k : probe) {
       model::System copy = st.system;
       axis.target.set(copy, &axis.values[k * w]);
-      if (const auto v = validate_system(copy))
+      if (const auto v = validate_system(copy)) {
         throw Error(
             value_where(k), vpath + std::to_string(k) + "]",
             axis.target.path + " = " + value_text(k) + " breaks " + v->path + ": " + v->message);
+      }
     }
-    for (const Axis& other : st.axes)
+    for (const Axis& other : st.axes) {
       if (other.target.path == axis.target.path)
         item.fail("path", "the path '" + axis.target.path + "' is already swept by another axis");
+    }
     if (w == 1) {
       axis.columns = {axis.target.path};
     } else {

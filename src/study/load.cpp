@@ -223,10 +223,11 @@ nlohmann::json yaml_to_json(const YAML::Node& n, std::size_t& budget, const std:
                             const std::string& path, int depth = 0) {
   // An alias may point into its own anchor (`&a [*a]`): the tree is then cyclic, so depth is
   // bounded as well as size.
-  if (depth > kMaxNesting)
+  if (depth > kMaxNesting) {
     throw Error(location_of(n, file), path.size() > 60 ? path.substr(0, 60) + "..." : path,
                 "nesting deeper than " + std::to_string(kMaxNesting) +
                     " levels (a YAML alias inside its own anchor?)");
+  }
   if (budget == 0)
     throw Error(location_of(n, file), path, "section too large (more than 100000 nodes)");
   --budget;
@@ -242,7 +243,9 @@ nlohmann::json yaml_to_json(const YAML::Node& n, std::size_t& budget, const std:
     nlohmann::json o = nlohmann::json::object();
     for (const auto& kv : n) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
-      o[key] = yaml_to_json(kv.second, budget, file, path + "." + key, depth + 1);
+      std::string child = path;
+      child.append(".").append(key);
+      o[key] = yaml_to_json(kv.second, budget, file, child, depth + 1);
     }
     return o;
   }
@@ -394,11 +397,13 @@ Resolved read_system(const Reader& s) {
   pl.mass = p.number("mass", Range::positive());
   pl.position = p.vec3("position", model::Vec3::Zero());
   if (pl.type == model::PayloadType::point) {
-    for (std::string_view key : {"com", "inertia", "attachments", "attitude"})
-      if (p.has(key))
+    for (std::string_view key : {"com", "inertia", "attachments", "attitude"}) {
+      if (p.has(key)) {
         p.fail(key,
                "applies to a rigid payload only (payload.type: rigid); a point payload has "
                "one attachment at its origin");
+      }
+    }
     pl.attachments = {model::Vec3::Zero()};
   } else {
     pl.com = p.vec3("com", model::Vec3::Zero());
@@ -424,19 +429,21 @@ Resolved read_system(const Reader& s) {
     cb.quadrotor = static_cast<int>(c.integer("quadrotor", 0, kMaxCables - 1));
     cable_q_where.push_back(c.where("quadrotor"));
     cb.attachment = static_cast<int>(c.integer("attachment", 0, 0, kMaxCables - 1));
-    if (static_cast<std::size_t>(cb.attachment) >= pl.attachments.size())
+    if (static_cast<std::size_t>(cb.attachment) >= pl.attachments.size()) {
       c.fail("attachment", "expected an attachment index in [0, " +
                                std::to_string(pl.attachments.size() - 1) +
                                "] (payload.attachments), found " + std::to_string(cb.attachment));
+    }
     cb.azimuth = to_radians(c.number("azimuth", Range::finite()));
     cb.inclination = to_radians(c.number("inclination", Range::closed(0.0, 180.0)));
     cb.length = c.number("length", 1.0, Range::positive());
     cb.tension_min = c.number("tension_min", 0.0, Range::non_negative());
     cb.tension_max = c.number("tension_max", model::kInf, Range::positive());
-    if (cb.tension_min > cb.tension_max)
+    if (cb.tension_min > cb.tension_max) {
       c.fail("tension_max", "expected tension_max >= tension_min (" +
                                 detail::format_number(cb.tension_min) + "), found " +
                                 detail::format_number(cb.tension_max));
+    }
     cable_mounts.push_back(c.field("mount"));
     if (!sys.has_winch && !cable_mounts.back().is_null())
       c.fail("mount", "a winch mount needs a winch, but system.winch is absent (an ACTS)");
@@ -499,27 +506,31 @@ Resolved read_system(const Reader& s) {
   std::vector<std::vector<int>> on(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < sys.cables.size(); ++i) {
     const int j = sys.cables[i].quadrotor;
-    if (j >= n)
+    if (j >= n) {
       throw Error(cable_q_where[i], "system.cables[" + std::to_string(i) + "].quadrotor",
                   "expected a quadrotor index in [0, " + std::to_string(n - 1) + "] (" +
                       std::to_string(n) + " quadrotors in system.quadrotors), found " +
                       std::to_string(j));
+    }
     auto& list = on[static_cast<std::size_t>(j)];
-    if (list.size() == 2)
+    if (list.size() == 2) {
       throw Error(cable_q_where[i], "system.cables[" + std::to_string(i) + "].quadrotor",
                   "quadrotor " + std::to_string(j) + " already carries cables " +
                       std::to_string(list[0]) + " and " + std::to_string(list[1]) +
                       "; expected at most 2 cables per quadrotor");
+    }
     list.push_back(static_cast<int>(i));
   }
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
     if (on[static_cast<std::size_t>(j)].empty()) {
-      if (!quads.empty())
+      if (!quads.empty()) {
         quads[static_cast<std::size_t>(j)].fail(
             "quadrotor " + std::to_string(j) + " carries no cable; expected 1 or 2 cables on each");
+      }
       s.fail("cables", "quadrotor " + std::to_string(j) +
                            " carries no cable; expected 1 or 2 cables on each");
     }
+  }
 
   // Cable mounts: the cable's own keys over its quadrotor's winch.mount over the base winch.mount.
   for (std::size_t i = 0; i < sys.cables.size(); ++i) {
@@ -551,9 +562,10 @@ Resolved read_system(const Reader& s) {
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 128 || s.front() == '.') return false;
-  for (char c : s)
+  for (char c : s) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
       return false;
+  }
   return true;
 }
 
@@ -601,10 +613,11 @@ struct DocumentCounter : YAML::EventHandler {
 void read_sweep(const Reader& sweep, Study& study);
 
 Study load_text(std::string_view text, const std::string& file) {
-  if (text.size() > kMaxFileBytes)
+  if (text.size() > kMaxFileBytes) {
     throw Error(Location{file, 1, 1}, "",
                 "file is " + std::to_string(text.size()) + " bytes; expected at most " +
                     std::to_string(kMaxFileBytes) + " (16 MiB)");
+  }
   check_text(text, file);
   check_nesting(text, file);
   std::vector<YAML::Node> docs;
@@ -620,12 +633,13 @@ Study load_text(std::string_view text, const std::string& file) {
       int count = 0;
       while (count <= kMaxDocuments && parser.HandleNextDocument(counter))
         ++count;
-      if (count > 1)
+      if (count > 1) {
         throw Error(Location{file, counter.second.line + 1, counter.second.column + 1}, "",
                     "expected one YAML document, found " +
                         (count > kMaxDocuments ? "more than " + std::to_string(kMaxDocuments)
                                                : std::to_string(count)) +
                         " (a '---' or stray text after the study?)");
+      }
     }
     docs.push_back(YAML::Load(owned));
   } catch (const YAML::Exception& e) {
@@ -633,16 +647,19 @@ Study load_text(std::string_view text, const std::string& file) {
     if (!e.mark.is_null()) loc = Location{file, e.mark.line + 1, e.mark.column + 1};
     throw Error(loc, "", "YAML syntax error: " + e.msg);
   }
-  if (docs.size() > 1)
+  if (docs.size() > 1) {
     throw Error(location_of(docs[1], file), "",
                 "expected one YAML document, found " + std::to_string(docs.size()));
-  if (docs.empty() || docs[0].IsNull())
+  }
+  if (docs.empty() || docs[0].IsNull()) {
     throw Error(Location{file, 1, 1}, "",
                 "empty study: expected a map with at least the keys 'vacts' and 'system'");
+  }
   const Reader root(docs[0], "", file, Location{file, 1, 1});
-  if (!docs[0].IsMap())
+  if (!docs[0].IsMap()) {
     root.fail("expected a map with at least the keys 'vacts' and 'system', found " +
               describe_node(docs[0]));
+  }
 
   Study st;
   st.file = file;
@@ -656,11 +673,12 @@ Study load_text(std::string_view text, const std::string& file) {
   std::string stem = std::filesystem::path(file).stem().string();
   if (!valid_name(stem)) stem = "study";
   st.name = root.string("name", stem);
-  if (!valid_name(st.name))
+  if (!valid_name(st.name)) {
     root.fail("name",
               "expected a name of letters, digits, '_', '-' or '.' (not starting with '.', "
               "at most 128), found \"" +
                   st.name.substr(0, 40) + "\"");
+  }
   Resolved r = read_system(root.required("system"));
   st.system = std::move(r.sys);
   st.overrides = std::move(r.over);
@@ -705,14 +723,16 @@ Study load(const std::string& path) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw Error(Location{path, 0, 0}, "", "cannot read the study file: " + ec.message());
-  if (size > kMaxFileBytes)
+  if (size > kMaxFileBytes) {
     throw Error(Location{path, 1, 1}, "",
                 "file is " + std::to_string(size) + " bytes; expected at most " +
                     std::to_string(kMaxFileBytes) + " (16 MiB)");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in)
+  if (!in) {
     throw Error(Location{path, 0, 0}, "",
                 std::string("cannot open the study file: ") + std::strerror(errno));
+  }
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
   if (static_cast<std::uintmax_t>(in.gcount()) != size)

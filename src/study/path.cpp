@@ -73,9 +73,10 @@ struct Compiler {
       }
       segs.push_back(std::move(seg));
       if (i == s.size()) break;
-      if (s[i] != '.')
+      if (s[i] != '.') {
         fail("bad path: expected '.' or '[' at character " + std::to_string(i + 1) + ", found '" +
              std::string(1, s[i]) + "'");
+      }
       ++i;
     }
   }
@@ -84,7 +85,8 @@ struct Compiler {
   // -----------------------------------------------------------------------------
 
   template <class Obj>
-  PathRef scalar(Targets t, ObjAt<Obj> at, double Obj::*m, const Range& r, bool angle) const {
+  PathRef scalar(const Targets& t, ObjAt<Obj> at, double Obj::*m, const Range& r,
+                 bool angle) const {
     if (t.empty()) no_targets();
     PathRef ref;
     ref.path = path;
@@ -105,7 +107,8 @@ struct Compiler {
 
   // A 3-vector leaf: the whole vector (width 3) or one component `comp`.
   template <class Obj>
-  PathRef vector(Targets t, ObjAt<Obj> at, model::Vec3 Obj::*m, int comp, const Range& r) const {
+  PathRef vector(const Targets& t, ObjAt<Obj> at, model::Vec3 Obj::*m, int comp,
+                 const Range& r) const {
     if (t.empty()) no_targets();
     PathRef ref;
     ref.path = path;
@@ -154,31 +157,35 @@ struct Compiler {
     const auto& idx = segs[k].idx;
     if (idx.empty()) return -1;
     if (idx.size() > 1) fail("'" + segs[k].name + "' is a 3-vector: expected at most one index");
-    if (idx[0] == kStar)
+    if (idx[0] == kStar) {
       fail("'" + segs[k].name +
            "[*]': a vector component must be 0, 1 or 2 (or give the whole "
            "vector: '" +
            segs[k].name + "')");
-    if (idx[0] > 2)
+    }
+    if (idx[0] > 2) {
       fail("index " + std::to_string(idx[0]) + " out of range: '" + segs[k].name +
            "' is a 3-vector with components 0..2");
+    }
     return idx[0];
   }
   // One index of a list segment: its targets among `size` elements.
   Targets list_targets(std::size_t k, std::size_t size, const char* what) const {
     const auto& idx = segs[k].idx;
-    if (idx.empty())
+    if (idx.empty()) {
       fail("'" + segs[k].name + "' is a list: expected '" + segs[k].name + "[k]' or '" +
            segs[k].name + "[*]'");
+    }
     Targets t;
     if (idx[0] == kStar) {
       for (std::size_t i = 0; i < size; ++i)
         t.push_back(i);
     } else {
-      if (static_cast<std::size_t>(idx[0]) >= size)
+      if (static_cast<std::size_t>(idx[0]) >= size) {
         fail("index " + std::to_string(idx[0]) + " out of range: there " +
              (size == 1 ? "is 1 " : "are " + std::to_string(size) + " ") + what + " (0.." +
              std::to_string(size - 1) + ")");
+      }
       t.push_back(static_cast<std::size_t>(idx[0]));
     }
     return t;
@@ -219,12 +226,14 @@ struct Compiler {
     if (f.name == "thrust_min")
       return sc(&model::QuadrotorParams::thrust_min, Range::non_negative());
     if (f.name == "thrust_max") return sc(&model::QuadrotorParams::thrust_max, Range::positive());
-    if (f.name == "com")
+    if (f.name == "com") {
       return vector(targets("quadrotor.com"), at, &model::QuadrotorParams::com, vector_component(k),
                     Range::finite());
-    if (f.name == "inertia")
+    }
+    if (f.name == "inertia") {
       return vector(targets("quadrotor.inertia"), at, &model::QuadrotorParams::inertia,
                     vector_component(k), Range::non_negative());
+    }
     unknown(k, "quadrotor", "mass, com, arm_length, k_f, k_m, thrust_min, thrust_max, inertia");
   }
 
@@ -234,9 +243,10 @@ struct Compiler {
     const ObjAt<model::WinchMount> at = [](model::System& s, std::size_t i) -> model::WinchMount& {
       return s.cables[i].mount;
     };
-    if (f.name == "offset")
+    if (f.name == "offset") {
       return vector(targets("offset"), at, &model::WinchMount::offset, vector_component(k),
                     Range::finite());
+    }
     if (f.name == "rot_z" || f.name == "rot_y" || f.name == "rot_x") {
       expect_scalar_end(k);
       double model::WinchMount::*m = f.name == "rot_z"   ? &model::WinchMount::rot_z
@@ -268,12 +278,14 @@ struct Compiler {
     if (f.name == "drum_inertia")
       return sc(&model::WinchParams::drum_inertia, Range::non_negative());
     if (f.name == "speed_max") return sc(&model::WinchParams::speed_max, Range::non_negative());
-    if (f.name == "com")
+    if (f.name == "com") {
       return vector(targets("winch.com"), at, &model::WinchParams::com, vector_component(k),
                     Range::finite());
-    if (f.name == "point")
+    }
+    if (f.name == "point") {
       return vector(targets("winch.point"), at, &model::WinchParams::point, vector_component(k),
                     Range::finite());
+    }
     if (f.name == "side") {
       expect_scalar_end(k);
       const Targets t = targets("winch.side");
@@ -342,9 +354,10 @@ struct Compiler {
       expect_scalar_end(k);
       return scalar(Targets{0}, at, &model::PayloadParams::mass, Range::positive(), false);
     }
-    if (f.name == "position")
+    if (f.name == "position") {
       return vector(Targets{0}, at, &model::PayloadParams::position, vector_component(k),
                     Range::finite());
+    }
     if (f.name == "com") {
       rigid_only();
       return vector(Targets{0}, at, &model::PayloadParams::com, vector_component(k),
@@ -375,10 +388,11 @@ struct Compiler {
       ref.check = range_check(Range::finite());
       ref.set = [t, comp](model::System& s, const double* v) {
         for (std::size_t i : t) {
-          if (comp < 0)
+          if (comp < 0) {
             s.payload.attachments[i] = model::Vec3(v[0], v[1], v[2]);
-          else
+          } else {
             s.payload.attachments[i][comp] = v[0];
+          }
         }
       };
       ref.get = [t, comp](const model::System& s, double* v) {
@@ -406,11 +420,12 @@ struct Compiler {
       // away from pitch = +-90 deg, where roll and yaw are not separable).
       ref.set = [comp](model::System& s, const double* v) {
         model::Vec3 rpy = detail::attitude_angles(s.payload.orientation);
-        if (comp < 0)
+        if (comp < 0) {
           rpy = model::Vec3(detail::to_radians(v[0]), detail::to_radians(v[1]),
                             detail::to_radians(v[2]));
-        else
+        } else {
           rpy[comp] = detail::to_radians(v[0]);
+        }
         s.payload.orientation = detail::attitude_matrix(rpy);
       };
       ref.get = [comp](const model::System& s, double* v) {
@@ -437,22 +452,26 @@ struct Compiler {
       expect_scalar_end(k);
       return scalar(Targets{0}, at, &model::Required::moment_scale, Range::positive(), false);
     }
-    if (f.name == "force")
+    if (f.name == "force") {
       return vector(Targets{0}, at, &model::Required::external_force, vector_component(k),
                     Range::finite());
-    if (f.name == "moment")
+    }
+    if (f.name == "moment") {
       return vector(Targets{0}, at, &model::Required::external_moment, vector_component(k),
                     Range::finite());
+    }
     if (f.name == "disturbance") {
       need_field_after(k, "a map (force, moment)");
       if (!f.idx.empty()) fail("'disturbance' is a map, not a list: remove the [...]");
       const Seg& g = segs[k + 1];
-      if (g.name == "force")
+      if (g.name == "force") {
         return vector(Targets{0}, at, &model::Required::disturbance_force, vector_component(k + 1),
                       Range::non_negative());
-      if (g.name == "moment")
+      }
+      if (g.name == "moment") {
         return vector(Targets{0}, at, &model::Required::disturbance_moment, vector_component(k + 1),
                       Range::non_negative());
+      }
       unknown(k + 1, "required.disturbance", "force, moment");
     }
     unknown(k, "required", "force, moment, disturbance, moment_scale");
@@ -520,6 +539,7 @@ struct Compiler {
       if (head.idx.size() > 1) fail("'quadrotors' takes one index");
       need_field_after(0, "a list of quadrotors");
       const Seg& f = segs[1];
+      // NOLINTNEXTLINE(performance-no-automatic-move): a capture is never implicitly moved
       const auto fixed = [t](const std::string&) { return t; };
       if (f.name == "yaw") {
         expect_scalar_end(1);
@@ -545,9 +565,10 @@ struct Compiler {
         if (!f.idx.empty()) fail("'winch' is a map, not a list: remove the [...]");
         need_field_after(1, "a map");
         Targets their_cables;
-        for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t i = 0; i < m; ++i) {
           for (std::size_t j : t)
             if (static_cast<std::size_t>(sys.cables[i].quadrotor) == j) their_cables.push_back(i);
+        }
         return winch(2, fixed, [&co, their_cables](const std::string& field) {
           Targets c;
           for (std::size_t i : their_cables)

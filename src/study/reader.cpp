@@ -31,12 +31,13 @@ std::string clip(const std::string& s) {
       out += "...";
       break;
     }
-    if (c == '\n')
+    if (c == '\n') {
       out += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20)
+    } else if (static_cast<unsigned char>(c) < 0x20) {
       out += '?';
-    else
+    } else {
       out += c;
+    }
   }
   return out;
 }
@@ -112,26 +113,27 @@ std::string describe_node(const YAML::Node& node) {
 // ---- Reader
 // --------------------------------------------------------------------------------------
 
-Reader::Reader(YAML::Node node, std::string path, std::string file)
-    : Reader(std::move(node), std::move(path), std::move(file), Location{}) {}
+Reader::Reader(const YAML::Node& node, std::string path, std::string file)
+    : Reader(node, std::move(path), std::move(file), Location{}) {}
 
-Reader::Reader(YAML::Node node, std::string path, std::string file, Location fallback)
-    : node_(std::move(node)),
+Reader::Reader(const YAML::Node& node, std::string path, std::string file, Location fallback)
+    : node_(node),
       path_(std::move(path)),
       file_(std::move(file)),
       asked_(std::make_shared<std::set<std::string, std::less<>>>()) {
   where_ = location_of(node_, file_);
   if (where_.line == 0) {
-    where_ = fallback;
+    where_ = std::move(fallback);
     where_.file = file_;
   }
   if (node_.IsDefined() && node_.IsMap()) {
     // yaml-cpp keeps duplicate keys of a map; a study must not (which value would win?).
     std::set<std::string, std::less<>> seen;
     for (const auto& kv : node_) {
-      if (!kv.first.IsScalar())
+      if (!kv.first.IsScalar()) {
         throw Error(location_of(kv.first, file_), path_,
                     "expected a plain key (a name), found " + describe_node(kv.first));
+      }
       const std::string& k = kv.first.Scalar();
       if (!seen.insert(k).second)
         throw Error(location_of(kv.first, file_), child_path(k), "duplicate key '" + clip(k) + "'");
@@ -247,12 +249,14 @@ std::vector<Reader> Reader::as_list(std::size_t min_size, std::size_t max_size) 
   if (is_null() && min_size == 0) return out;
   if (!is_list()) fail("expected a list, found " + describe_node(node_));
   const std::size_t n = node_.size();
-  if (n < min_size)
+  if (n < min_size) {
     fail("expected a list of at least " + std::to_string(min_size) + " element" +
          (min_size == 1 ? "" : "s") + ", found " + std::to_string(n));
-  if (n > max_size)
+  }
+  if (n > max_size) {
     fail("expected a list of at most " + std::to_string(max_size) + " element" +
          (max_size == 1 ? "" : "s") + ", found " + std::to_string(n));
+  }
   out.reserve(n);
   for (std::size_t k = 0; k < n; ++k)
     out.emplace_back(node_[k], path_ + "[" + std::to_string(k) + "]", file_, where_);
@@ -269,9 +273,10 @@ std::vector<double> Reader::as_numbers(const Range& range, std::size_t min_size,
 }
 
 model::Vec3 Reader::as_vec3(const Range& range) const {
-  if (!is_list() || node_.size() != 3)
+  if (!is_list() || node_.size() != 3) {
     fail("expected a list of 3 numbers [x, y, z], found " +
          (is_list() ? "a list of " + std::to_string(node_.size()) : describe_node(node_)));
+  }
   const std::vector<Reader> e = as_list();
   return {e[0].as_number(range), e[1].as_number(range), e[2].as_number(range)};
 }
@@ -292,11 +297,12 @@ Reader Reader::field(std::string_view key) const {
   expect_map();
   asked_->emplace(key);
   if (!is_null()) {
-    for (const auto& kv : node_)
+    for (const auto& kv : node_) {
       if (kv.first.IsScalar() && kv.first.Scalar() == key) {
         Location fallback = location_of(kv.first, file_);
         return Reader(kv.second, child_path(key), file_, fallback);
       }
+    }
   }
   return Reader(YAML::Node(), child_path(key), file_, where_);
 }
@@ -327,9 +333,10 @@ std::optional<double> Reader::optional_number(std::string_view key, const Range&
 
 std::int64_t Reader::integer(std::string_view key, std::int64_t lo, std::int64_t hi) const {
   Reader r = field(key);
-  if (r.is_null())
+  if (r.is_null()) {
     fail(key, "missing required key '" + std::string(key) + "': expected an integer in [" +
                   std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
   return r.as_integer(lo, hi);
 }
 

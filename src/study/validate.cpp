@@ -195,9 +195,10 @@ std::optional<Violation> validate_system(const model::System& sys) {
     return "expected 1 to " + std::to_string(kMaxCables) + " attachments, found " +
            std::to_string(na);
   });
-  if (pl.type == model::PayloadType::point)
+  if (pl.type == model::PayloadType::point) {
     c.rule(na == 1 && pl.attachments[0].isZero(0.0), Path{"payload.attachments"},
            [] { return std::string("a point payload has one attachment, at its origin"); });
+  }
   for (std::size_t k = 0; k < na; ++k)
     c.vec(Path{"payload.attachments", static_cast<int>(k)}, pl.attachments[k], Range::finite());
   for (int i = 0; i < m && !c.v; ++i) {
@@ -286,10 +287,11 @@ nlohmann::json system_json(const model::System& sys) {
   nlohmann::json quads = nlohmann::json::array();
   for (const model::QuadrotorSlot& s : sys.quadrotors) {
     nlohmann::json q = {{"yaw", to_degrees(s.yaw)}, {"quadrotor", quadrotor_json(s.body)}};
-    if (sys.has_winch)
+    if (sys.has_winch) {
       q["winch"] = winch_json(s.winch);
-    else
+    } else {
       q["attach"] = vec_json(s.attach);
+    }
     quads.push_back(std::move(q));
   }
   out["quadrotors"] = std::move(quads);

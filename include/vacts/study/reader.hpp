@@ -76,9 +76,9 @@ class Reader {
  public:
   /// `node` at `path` (e.g. "optimize") in `file`. When `node` is a map, duplicate keys and
   /// non-scalar keys are rejected here. A Null or undefined node reads as an empty map.
-  Reader(YAML::Node node, std::string path, std::string file);
+  Reader(const YAML::Node& node, std::string path, std::string file);
   /// The same, with the location to report when `node` has no mark of its own (an absent key).
-  Reader(YAML::Node node, std::string path, std::string file, Location fallback);
+  Reader(const YAML::Node& node, std::string path, std::string file, Location fallback);
 
   [[nodiscard]] const YAML::Node& node() const { return node_; }
   [[nodiscard]] const std::string& path() const { return path_; }
