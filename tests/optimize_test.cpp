@@ -190,9 +190,10 @@ TEST(NLopt, DirectLFindsTheGlobalWell) {
   EXPECT_NEAR(r.best_x[1], -0.5, 0.05);
   EXPECT_LT(r.best_value, -1.9);
   EXPECT_EQ(r.starts.size(), 3u);
-  for (std::size_t i = 0; i < r.starts.size(); ++i)
+  for (std::size_t i = 0; i < r.starts.size(); ++i) {
     for (std::size_t j = i + 1; j < r.starts.size(); ++j)
       EXPECT_GE(((r.starts[i].x - r.starts[j].x) / 6.0).norm(), 0.05 * std::sqrt(2.0) - 1e-12);
+  }
 }
 
 TEST(NLopt, HaltonSampleIsDeterministicAndInTheBox) {
@@ -305,11 +306,12 @@ void expect_lifted_jacobian_matches(vo::DesignModel& model, const VectorXd& x, d
                                     const std::vector<vo::ConfigEvaluation>& ev) {
   const int m = static_cast<int>(ev[0].tension_max.size());
   VectorXd tau(model.tension_variable_count());
-  for (int c = 0; c < model.config_count(); ++c)
+  for (int c = 0; c < model.config_count(); ++c) {
     for (int i = 0; i < m; ++i) {
       tau[c * 2 * m + i] = ev[static_cast<std::size_t>(c)].tension_min[i] + 0.3;
       tau[c * 2 * m + m + i] = ev[static_cast<std::size_t>(c)].tension_max[i] - 0.2;
     }
+  }
   VectorXd g;
   MatrixXd J;
   ASSERT_TRUE(model.lifted_constraints(x, s, tau, g, &J));
@@ -422,7 +424,7 @@ TEST(LegStatics, ModelIsTheWrenchAreasModel) {
   // Both evaluate the same closed forms in a different order (e.g. R_w as one product or factor
   // by factor): agreement to a few ulps of O(1) quantities, 1e-14 absolute.
   constexpr double tol = 1e-14;
-  for (const vm::System& sys : systems)
+  for (const vm::System& sys : systems) {
     for (int i = 0; i < sys.m(); ++i) {
       SCOPED_TRACE("cable " + std::to_string(i));
       vo::detail::LegParams<double> p;
@@ -458,6 +460,7 @@ TEST(LegStatics, ModelIsTheWrenchAreasModel) {
         EXPECT_LE((a.cable[0].point - b.cable[0].point).cwiseAbs().maxCoeff(), tol);
       }
     }
+  }
 }
 
 /// The capacity margin and tension bounds of the design model agree with the wrench area's
@@ -578,12 +581,13 @@ TEST(Optimize, WinchPlacementBeatsAGridAndReportsEveryStart) {
     EXPECT_FALSE(s.ipopt.status.empty());
   // Grid 41 x 41 on [-0.05, 0.05] x [-0.08, 0]: steps 2.5 mm and 2 mm.
   double best = -vm::kInf;
-  for (int i = 0; i <= 40; ++i)
+  for (int i = 0; i <= 40; ++i) {
     for (int k = 0; k <= 40; ++k) {
       VectorXd x(2);
       x << -0.05 + 0.1 * i / 40, -0.08 + 0.08 * k / 40;
       best = std::max(best, gamma_at(model, x));
     }
+  }
   // Never worse than the grid (1e-7 N: Ipopt's tolerance on s).
   EXPECT_GE(r.margin, best - 1e-7);
   std::printf("winch x, z optimum (%.5f, %.5f) m: gamma %.6f N; grid best %.6f N\n", r.design[0],

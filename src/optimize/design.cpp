@@ -95,10 +95,11 @@ double refine(const QuadStaticsModel& q, double a, double b, int& active) {
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (a + b);
     if (mid == a || mid == b) break;
-    if (leg_violation(q, mid, nullptr) <= 0.0)
+    if (leg_violation(q, mid, nullptr) <= 0.0) {
       a = mid;
-    else
+    } else {
       b = mid;
+    }
   }
   leg_violation(q, b, &active);
   return a;
@@ -162,9 +163,8 @@ const char* limit_name(int active) {
   if (active < 0) return "tension_min";
   switch (leg_limit_kind(active)) {
     case LegLimit::propeller_max:
+    case LegLimit::propeller_min:  // model.md section 9: either propeller bound
       return "propeller";
-    case LegLimit::propeller_min:
-      return "propeller";  // model.md section 9: either propeller bound
     case LegLimit::winch_torque:
       return "winch_torque";
     case LegLimit::cap:
@@ -351,9 +351,10 @@ struct DesignModel::Impl {
     std::array<V3<T>, 8> w;
     for (int k = 0; k < V; ++k) {
       w[k] = wc;
-      if (V > 1)
+      if (V > 1) {
         for (int a = 0; a < 3; ++a)
           w[k][a] += ((k >> a) & 1 ? 1.0 : -1.0) * q[kDistForce + a];
+      }
     }
     int r = 0;
     double gamma = model::kInf;
@@ -392,13 +393,14 @@ struct DesignModel::Impl {
     if (thi) {
       // Lifted rows: both ends of every tension box must be feasible tensions of their leg
       // (model.md section 4), tlo <= thi, and tlo >= tension_min.
-      for (int i = 0; i < m; ++i)
+      for (int i = 0; i < m; ++i) {
         for (const std::vector<T>* tv : {tlo, thi}) {
           const QuadStaticsStateT<T> st = leg_state(legs[i], (*tv)[i]);
           if (!st.attitude_ok) return false;
           for (int k = 0; k < kLegConstraints; ++k)
             out[r++] = leg_constraint(legs[i], st, (*tv)[i], k);
         }
+      }
       for (int i = 0; i < m; ++i)
         out[r++] = (*tlo)[i] - (*thi)[i];
       for (int i = 0; i < m; ++i)
@@ -508,16 +510,19 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
       bad("optimize: needs one cable per quadrotor (s_j = 1)");
     I.cable_of_quad[static_cast<std::size_t>(j)] = i;
   }
-  for (const DesignVariable& v : I.spec.variables)
+  for (const DesignVariable& v : I.spec.variables) {
     if (!(std::isfinite(v.lower) && std::isfinite(v.upper) && v.lower <= v.upper))
       bad("optimize: variable " + v.path + ": bounds must be finite with lower <= upper");
+  }
   I.C = I.spec.operating.empty() ? 1 : static_cast<int>(I.spec.operating.size());
-  for (int a = 0; a < I.m; ++a)
+  for (int a = 0; a < I.m; ++a) {
     for (int b = a + 1; b < I.m; ++b)
       I.pair_index.emplace_back(a, b);
-  for (int a = 0; a < base.n(); ++a)
+  }
+  for (int a = 0; a < base.n(); ++a) {
     for (int b = a + 1; b < base.n(); ++b)
       I.qpair_index.emplace_back(a, b);
+  }
   I.pairs = static_cast<int>(I.pair_index.size());
   I.qpairs = static_cast<int>(I.qpair_index.size());
 
@@ -580,11 +585,13 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
       }
     }
   }
-  for (int k = 0; k < I.nx; ++k)
-    if (!has_effect[static_cast<std::size_t>(k)])
+  for (int k = 0; k < I.nx; ++k) {
+    if (!has_effect[static_cast<std::size_t>(k)]) {
       bad("optimize: variable " + I.spec.variables[static_cast<std::size_t>(k)].path +
           " changes nothing the capacity margin depends on (or every operating configuration "
           "overrides it)");
+    }
+  }
   I.V = any_disturbance ? 8 : 1;
 
   // Row layout per configuration: epigraph, footprint, distance, bounds.
@@ -607,9 +614,10 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
       I.epi_rows + I.foot_rows + I.dist_rows + static_cast<int>(I.bound_rows.size());
   I.lifted_rows = I.m * 2 * kLegConstraints + 2 * I.m;
   I.lifted_per_config = I.rows_per_config + I.lifted_rows;
-  if (I.nx + 1 + 2 * I.m > kDirections)
+  if (I.nx + 1 + 2 * I.m > kDirections) {
     bad("optimize: too many design variables and cables for the lifted formulation (need "
         "variables + 1 + 2 x cables <= 32)");
+  }
   for (int c = 0; c < I.C; ++c) {
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     K.rows_d.resize(static_cast<std::size_t>(I.rows_per_config));
@@ -617,11 +625,14 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
     K.tlo_a.resize(static_cast<std::size_t>(I.m));
     K.thi_a.resize(static_cast<std::size_t>(I.m));
     const std::string cs = "c" + std::to_string(c) + " ";
-    for (const auto& [a, b] : I.pair_index)
-      for (const char* sg : {"+", "-"})
-        for (int k = 0; k < I.V; ++k)
+    for (const auto& [a, b] : I.pair_index) {
+      for (const char* sg : {"+", "-"}) {
+        for (int k = 0; k < I.V; ++k) {
           I.names.push_back(cs + "margin facet(" + std::to_string(a) + "," + std::to_string(b) +
                             "," + sg + ") vertex " + std::to_string(k));
+        }
+      }
+    }
     const std::size_t epi_end = I.names.size();
     for (std::size_t r = epi_end - static_cast<std::size_t>(I.epi_rows); r < epi_end; ++r)
       I.lifted_names.push_back(I.names[r]);
@@ -630,23 +641,29 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
                                                      "propeller 0 >= f_min", "propeller 1 >= f_min",
                                                      "propeller 2 >= f_min", "propeller 3 >= f_min",
                                                      "winch torque",         "tension cap"};
-    for (int i = 0; i < I.m; ++i)
-      for (const char* end : {"tension_lo", "tension_hi"})
-        for (int k = 0; k < kLegConstraints; ++k)
+    for (int i = 0; i < I.m; ++i) {
+      for (const char* end : {"tension_lo", "tension_hi"}) {
+        for (int k = 0; k < kLegConstraints; ++k) {
           I.lifted_names.push_back(cs + "leg cable " + std::to_string(i) + " " + end + ": " +
                                    kLegNames[k]);
+        }
+      }
+    }
     for (int i = 0; i < I.m; ++i)
       I.lifted_names.push_back(cs + "leg cable " + std::to_string(i) + " tension_lo <= tension_hi");
-    for (int i = 0; i < I.m; ++i)
+    for (int i = 0; i < I.m; ++i) {
       I.lifted_names.push_back(cs + "leg cable " + std::to_string(i) +
                                " tension_lo >= tension_min");
+    }
     const std::size_t side_begin = I.names.size();
     for (int j = 0; j < I.foot_rows; ++j)
       I.names.push_back(cs + "footprint_radius quadrotor " + std::to_string(j));
-    if (I.dist_rows > 0)
-      for (const auto& [a, b] : I.qpair_index)
+    if (I.dist_rows > 0) {
+      for (const auto& [a, b] : I.qpair_index) {
         I.names.push_back(cs + "min_distance quadrotors " + std::to_string(a) + "," +
                           std::to_string(b));
+      }
+    }
     for (const auto& br : I.bound_rows) {
       const QuantityBound& qb = I.spec.constraints.bounds[static_cast<std::size_t>(br.bound)];
       I.names.push_back(cs + qb.label + " [" + std::to_string(br.element) + "] " +
@@ -723,8 +740,8 @@ bool DesignModel::constraints(const Eigen::VectorXd& x, double s, Eigen::VectorX
   Impl& I = *impl_;
   I.load(x);
   const int R = I.rows_per_config;
-  g.resize(I.C * R);
-  if (jac) jac->resize(I.C * R, I.nx + 1);
+  g.resize(Eigen::Index{I.C} * R);
+  if (jac) jac->resize(Eigen::Index{I.C} * R, I.nx + 1);
   for (int c = 0; c < I.C; ++c) {
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     if (!I.intervals(K, x)) return false;
@@ -763,8 +780,8 @@ bool DesignModel::lifted_constraints(const Eigen::VectorXd& x, double s, const E
   I.load(x);
   const int R = I.lifted_per_config, m = I.m, nx = I.nx;
   const bool reduced = !I.bound_rows.empty();  // bound rows need the true tension intervals
-  g.resize(I.C * R);
-  if (jac) jac->setZero(I.C * R, nx + 1 + I.C * 2 * m);
+  g.resize(Eigen::Index{I.C} * R);
+  if (jac) jac->setZero(Eigen::Index{I.C} * R, nx + 1 + I.C * 2 * m);
   for (int c = 0; c < I.C; ++c) {
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     if (reduced) {
@@ -844,7 +861,7 @@ void EpigraphProblem::jacobian_structure(std::vector<int>& rows, std::vector<int
   const int nx = model_.variable_count(), C = model_.config_count();
   const int R = model_.lifted_constraint_count() / C;
   const int tpc = model_.tension_variable_count() / C;
-  for (int c = 0; c < C; ++c)
+  for (int c = 0; c < C; ++c) {
     for (int r = 0; r < R; ++r) {
       for (int k = 0; k <= nx; ++k) {
         rows.push_back(c * R + r);
@@ -855,6 +872,7 @@ void EpigraphProblem::jacobian_structure(std::vector<int>& rows, std::vector<int
         cols.push_back(nx + 1 + c * tpc + k);
       }
     }
+  }
 }
 Eigen::VectorXd EpigraphProblem::design(const Eigen::VectorXd& z) const {
   return lo_ + span_.cwiseProduct(z.head(lo_.size()));
@@ -882,9 +900,10 @@ bool EpigraphProblem::eval_g(const Eigen::VectorXd& z, Eigen::VectorXd& g, Eigen
   x_ = design(z);
   tau_ = z.tail(model_.tension_variable_count());
   if (!model_.lifted_constraints(x_, z[nx], tau_, g, jac)) return false;
-  if (jac)  // chain rule through the scaling x = lo + span u
+  if (jac) {  // chain rule through the scaling x = lo + span u
     for (int k = 0; k < nx; ++k)
       jac->col(k) *= span_[k];
+  }
   return true;
 }
 
@@ -961,23 +980,25 @@ OptimizeResult optimize(DesignModel& model) {
     // Tension variables start at the true intervals of the start design (0 where empty).
     const int m = spec.base.m();
     Eigen::VectorXd tau0 = Eigen::VectorXd::Zero(model.tension_variable_count());
-    for (int c = 0; c < model.config_count(); ++c)
+    for (int c = 0; c < model.config_count(); ++c) {
       for (int i = 0; i < m; ++i) {
         const ConfigEvaluation& e = ev[static_cast<std::size_t>(c)];
         if (e.tension_max.size() != static_cast<std::size_t>(m)) continue;
         tau0[c * 2 * m + i] = std::max(0.0, e.tension_min[i]);
         tau0[c * 2 * m + m + i] = std::max(0.0, e.tension_max[i]);
       }
+    }
     so.ipopt = solve_ipopt(problem, problem.scaled(xs, s0, tau0), st);
     so.design = problem.design(so.ipopt.x);
     // Record the history in file units: the design and s (the tension variables are left out).
-    for (IterationRecord& rec : so.ipopt.history)
+    for (IterationRecord& rec : so.ipopt.history) {
       if (rec.x.size() == problem.n()) {
         const double s = rec.x[nx];
         rec.x = problem.design(rec.x);
         rec.x.conservativeResize(nx + 1);
         rec.x[nx] = s;
       }
+    }
     const bool ok = model.evaluate(so.design, ev);
     so.margin = ok ? min_margin(ev) : -model::kInf;
     so.max_violation = violation(so.design);
@@ -1003,10 +1024,11 @@ OptimizeResult optimize(DesignModel& model) {
   res.design = best.design;
   res.margin = best.margin;
   model.evaluate(res.design, res.configs);
-  if (!best.feasible)
+  if (!best.feasible) {
     res.status = "infeasible";
-  else
+  } else {
     res.status = best.ipopt.converged ? "optimal" : "not_converged";
+  }
 
   // Active constraints at the best design.
   if (model.constraints(res.design, res.margin, g, nullptr)) {
@@ -1023,10 +1045,11 @@ OptimizeResult optimize(DesignModel& model) {
   for (int k = 0; k < nx; ++k) {
     const double span = upper[k] - lower[k];
     const std::string& p = spec.variables[static_cast<std::size_t>(k)].path;
-    if (res.design[k] <= lower[k] + 1e-7 * span)
+    if (res.design[k] <= lower[k] + 1e-7 * span) {
       res.active.push_back(p + " at lower bound");
-    else if (res.design[k] >= upper[k] - 1e-7 * span)
+    } else if (res.design[k] >= upper[k] - 1e-7 * span) {
       res.active.push_back(p + " at upper bound");
+    }
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -103,9 +103,10 @@ class Adapter final : public Ipopt::TNLP {
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
                           bool init_lambda, Number*) override {
     if (init_z || init_lambda) return false;  // we never ask for a warm start of the duals
-    if (init_x)
+    if (init_x) {
       for (Index i = 0; i < n; ++i)
         x[i] = x0_[i];
+    }
     return true;
   }
 

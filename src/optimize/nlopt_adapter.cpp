@@ -27,11 +27,12 @@ const char* to_string(GlobalAlgorithm a) {
 
 bool parse_global_algorithm(const std::string& text, GlobalAlgorithm& out) {
   for (GlobalAlgorithm a : {GlobalAlgorithm::none, GlobalAlgorithm::direct_l, GlobalAlgorithm::crs2,
-                            GlobalAlgorithm::halton})
+                            GlobalAlgorithm::halton}) {
     if (text == to_string(a)) {
       out = a;
       return true;
     }
+  }
   return false;
 }
 
@@ -176,11 +177,12 @@ GlobalResult global_search(const std::function<double(const Eigen::VectorXd&)>& 
   for (std::size_t k : order) {
     if (static_cast<int>(out.starts.size()) >= starts) break;
     bool distinct = true;
-    for (const Candidate& c : out.starts)
+    for (const Candidate& c : out.starts) {
       if (((rec.seen[k].x - c.x).cwiseQuotient(span)).norm() < min_sep) {
         distinct = false;
         break;
       }
+    }
     if (distinct) out.starts.push_back(rec.seen[k]);
   }
   if (!out.starts.empty()) {

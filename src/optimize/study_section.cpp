@@ -42,9 +42,10 @@ std::vector<double> read_values(const Reader& vals, int width) {
     }
     return out;
   }
-  if (!vals.is_map() || vals.is_null())
+  if (!vals.is_map() || vals.is_null()) {
     vals.fail("expected a list of values, {from, to, count} or {from, to, step}; found " +
               study::describe_node(vals.node()));
+  }
   if (width != 1) vals.fail("a 3-vector path takes a list of [x, y, z] values");
   const double from = vals.number("from");
   const double to = vals.number("to");
@@ -55,11 +56,12 @@ std::vector<double> read_values(const Reader& vals, int width) {
     const auto count = vals.integer("count", 1, 100000);
     if (count == 1 && from != to)
       vals.fail("count", "count 1 gives one value, but from and to differ; expected from == to");
-    for (std::int64_t i = 0; i < count; ++i)
+    for (std::int64_t i = 0; i < count; ++i) {
       out.push_back(count == 1 ? from
                                : (i == count - 1 ? to
                                                  : from + (to - from) * static_cast<double>(i) /
                                                               static_cast<double>(count - 1)));
+    }
   } else {
     const double step = vals.number("step");
     if (!(step != 0.0)) vals.fail("step", "expected a non-zero step, found 0");
@@ -90,10 +92,11 @@ DesignSpec read_spec(const study::Study& st) {
   spec.name = st.name;
   spec.base = st.system;
   Reader r(st.optimize, "optimize", st.file);
-  if (r.is_null())
+  if (r.is_null()) {
     r.fail(
         "the study has no 'optimize:' section; expected one with at least 'variables' "
         "(see docs/optimize.md)");
+  }
   r.expect_map();
 
   // Design variables.
@@ -102,9 +105,16 @@ DesignSpec read_spec(const study::Study& st) {
     v.expect_map();
     const std::string path = v.string("path");
     study::PathRef ref = study::compile_path(st, path, v.where("path"));
-    if (ref.width != 1)
-      v.fail("path", "'" + path + "' is a 3-vector; a design variable is one number: use '" + path +
-                         "[0]', '" + path + "[1]' or '" + path + "[2]'");
+    if (ref.width != 1) {
+      std::string msg = "'" + path + "' is a 3-vector; a design variable is one number: use '";
+      msg.append(path)
+          .append("[0]', '")
+          .append(path)
+          .append("[1]' or '")
+          .append(path)
+          .append("[2]'");
+      v.fail("path", msg);
+    }
     const double lo = v.number("lower");
     const double hi = v.number("upper");
     if (!(lo < hi)) v.fail("upper", "expected upper > lower (" + num(lo) + "), found " + num(hi));
@@ -129,24 +139,30 @@ DesignSpec read_spec(const study::Study& st) {
   }
   // Cross-field rules (e.g. thrust_min <= thrust_max) at both ends of every variable's range, the
   // others at their initial values: the rules are monotone comparisons, so the ends stand for all.
-  for (std::size_t a = 0; a < spec.variables.size(); ++a)
+  for (std::size_t a = 0; a < spec.variables.size(); ++a) {
     for (const bool upper : {false, true}) {
       model::System probe = st.system;
-      for (std::size_t b = 0; b < spec.variables.size(); ++b)
+      for (std::size_t b = 0; b < spec.variables.size(); ++b) {
         spec.variables[b].set(probe,
                               b != a ? spec.variables[b].initial
                                      : (upper ? spec.variables[a].upper : spec.variables[a].lower));
-      if (auto bad = study::validate_system(probe))
+      }
+      if (auto bad = study::validate_system(probe)) {
         vars[a].fail(upper ? "upper" : "lower",
                      spec.variables[a].path + " = " +
                          num(upper ? spec.variables[a].upper : spec.variables[a].lower) +
                          " makes the system invalid: " + bad->path + ": " + bad->message);
+      }
     }
-  for (std::size_t a = 0; a < spec.variables.size(); ++a)
-    for (std::size_t b = a + 1; b < spec.variables.size(); ++b)
-      if (spec.variables[a].path == spec.variables[b].path)
+  }
+  for (std::size_t a = 0; a < spec.variables.size(); ++a) {
+    for (std::size_t b = a + 1; b < spec.variables.size(); ++b) {
+      if (spec.variables[a].path == spec.variables[b].path) {
         vars[b].fail("path", "'" + spec.variables[b].path + "' is already design variable " +
                                  std::to_string(a));
+      }
+    }
+  }
 
   // Operating set: Cartesian product of sweep-syntax axes, first axis slowest.
   struct OpAxis {
@@ -166,9 +182,10 @@ DesignSpec read_spec(const study::Study& st) {
       check_value(ax.ref, x, o, "values");
     o.finish();
     total *= ax.values.size() / static_cast<std::size_t>(ax.ref.width);
-    if (total > kMaxOperatingPoints)
+    if (total > kMaxOperatingPoints) {
       o.fail("values", "the operating set has more than " + std::to_string(kMaxOperatingPoints) +
                            " configurations; expected fewer (it is a product of the axes)");
+    }
     axes.push_back(std::move(ax));
   }
   if (!axes.empty()) {
@@ -195,9 +212,10 @@ DesignSpec read_spec(const study::Study& st) {
       for (const auto& dv : spec.variables)
         dv.set(probe, dv.initial);
       op.apply(probe);
-      if (auto bad = study::validate_system(probe))
+      if (auto bad = study::validate_system(probe)) {
         r.fail("operating",
                "configuration " + std::to_string(idx) + ": " + bad->path + ": " + bad->message);
+      }
       spec.operating.push_back(std::move(op));
     }
   }
@@ -214,34 +232,37 @@ DesignSpec read_spec(const study::Study& st) {
     QuantityBound qb;
     qb.label = b.string("quantity");
     std::smatch mt;
-    if (!std::regex_match(qb.label, mt, qre))
+    if (!std::regex_match(qb.label, mt, qre)) {
       b.fail("quantity",
              "expected 'cables[i].tension_min', 'cables[i].tension_max', "
              "'quadrotors[j].thrust_max' or 'quadrotors[j].footprint' (i, j an index "
              "or *), found '" +
                  qb.label + "'");
+    }
     const bool cables = mt[1] == "cables";
     const std::string field = mt[3].str();
-    if (cables && field == "tension_min")
+    if (cables && field == "tension_min") {
       qb.quantity = Quantity::tension_min;
-    else if (cables && field == "tension_max")
+    } else if (cables && field == "tension_max") {
       qb.quantity = Quantity::tension_max;
-    else if (!cables && field == "thrust_max")
+    } else if (!cables && field == "thrust_max") {
       qb.quantity = Quantity::thrust_max;
-    else if (!cables && field == "footprint")
+    } else if (!cables && field == "footprint") {
       qb.quantity = Quantity::footprint;
-    else
+    } else {
       b.fail("quantity", "'" + field + "' is not a bounded quantity of " + std::string(mt[1]) +
                              "; expected " +
                              (cables ? "tension_min or tension_max" : "thrust_max or footprint"));
+    }
     const int count = cables ? st.system.m() : st.system.n();
     if (mt[2] == "*") {
       qb.index = -1;
     } else {
       const long k = std::stol(mt[2].str());
-      if (k >= count)
+      if (k >= count) {
         b.fail("quantity", "index " + std::to_string(k) + " out of range; the system has " +
                                std::to_string(count) + " " + std::string(mt[1]));
+      }
       qb.index = static_cast<int>(k);
     }
     const auto lo = b.optional_number("min");
@@ -318,9 +339,10 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
     const ConfigEvaluation& e = res.configs[static_cast<std::size_t>(c)];
     json cj;
     json vals = json::object();
-    if (!spec.operating.empty())
+    if (!spec.operating.empty()) {
       for (const auto& [p, v] : spec.operating[static_cast<std::size_t>(c)].values)
         vals[p] = v.size() == 1 ? json(v[0]) : json(v);
+    }
     cj["operating"] = vals;
     cj["status"] = e.feasible ? "ok" : "infeasible";
     cj["capacity_margin"] = finite_or_null(e.capacity_margin);
@@ -330,7 +352,7 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
     cj["analysis"] = {{"status", wrench::to_string(a.status)},
                       {"capacity_margin", finite_or_null(a.capacity_margin)}};
     json cables = json::array();
-    for (std::size_t i = 0; i < e.tension_max.size(); ++i)
+    for (std::size_t i = 0; i < e.tension_max.size(); ++i) {
       cables.push_back({{"tension_min", e.tension_min[i]},
                         {"tension_max", e.tension_max[i]},
                         {"limit", e.limit[i]},
@@ -338,6 +360,7 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
                         {"equilibrium_tension", i < e.equilibrium_tension.size()
                                                     ? finite_or_null(e.equilibrium_tension[i])
                                                     : json(nullptr)}});
+    }
     cj["cables"] = cables;
     json quads = json::array();
     for (std::size_t q = 0; q < e.thrust_max.size(); ++q)
@@ -349,7 +372,7 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
   j["operating"] = configs;
   j["active_constraints"] = res.active;
   json starts = json::array();
-  for (const StartOutcome& s : res.starts)
+  for (const StartOutcome& s : res.starts) {
     starts.push_back({{"origin", s.origin},
                       {"start", vec(s.start)},
                       {"start_capacity_margin", finite_or_null(s.start_margin)},
@@ -363,6 +386,7 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
                       {"capacity_margin", finite_or_null(s.margin)},
                       {"max_violation", finite_or_null(s.max_violation)},
                       {"feasible", s.feasible}});
+  }
   j["starts"] = starts;
   j["best_start"] = res.best;
   j["global"] = {{"algorithm", to_string(spec.global.algorithm)},
@@ -404,7 +428,7 @@ std::string history_csv(const DesignModel& model, const OptimizeResult& res) {
   for (const DesignVariable& v : model.spec().variables)
     o << ",\"" << v.path << '"';
   o << ",margin\n";
-  for (std::size_t s = 0; s < res.starts.size(); ++s)
+  for (std::size_t s = 0; s < res.starts.size(); ++s) {
     for (const IterationRecord& r : res.starts[s].ipopt.history) {
       o << s << ',' << r.iteration << ',' << (r.restoration ? 1 : 0) << ',' << num(r.objective)
         << ',' << num(r.inf_pr) << ',' << num(r.inf_du) << ',' << num(r.mu) << ','
@@ -413,6 +437,7 @@ std::string history_csv(const DesignModel& model, const OptimizeResult& res) {
         o << ',' << num(r.x[k]);
       o << '\n';
     }
+  }
   return o.str();
 }
 
@@ -433,12 +458,13 @@ std::string summary_text(const DesignModel& model, const OptimizeResult& res) {
   for (int c = 0; c < model.config_count(); ++c) {
     const ConfigEvaluation& e = res.configs[static_cast<std::size_t>(c)];
     o << "configuration " << c;
-    if (!spec.operating.empty())
+    if (!spec.operating.empty()) {
       for (const auto& [p, v] : spec.operating[static_cast<std::size_t>(c)].values) {
         o << ' ' << p << '=';
         for (std::size_t i = 0; i < v.size(); ++i)
           o << (i ? "," : "") << num(v[i]);
       }
+    }
     o << ": gamma " << num(e.capacity_margin) << " N, limits";
     for (const std::string& l : e.limit)
       o << ' ' << l;

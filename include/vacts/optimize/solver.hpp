@@ -34,11 +34,12 @@ class SmoothProblem {
   virtual void jacobian_structure(std::vector<int>& rows, std::vector<int>& cols) const {
     rows.clear();
     cols.clear();
-    for (int i = 0; i < m(); ++i)
+    for (int i = 0; i < m(); ++i) {
       for (int j = 0; j < n(); ++j) {
         rows.push_back(i);
         cols.push_back(j);
       }
+    }
   }
 };
 
