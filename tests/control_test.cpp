@@ -144,7 +144,7 @@ TEST(DesiredThrust, EqualsStaticThrustAtRestOnTheReference) {
   const Vec3 t = W.inverse() * Vec3(0, 0, 0.67 * 9.81);
   for (int j = 0; j < 3; ++j) {
     const Vec3 fj = t[j] * W.col(j) + Vec3(0, 0, 1.2 * 9.81);
-    EXPECT_LT((td.f.segment<3>(3 * j) - fj).norm(), 1e-10);
+    EXPECT_LT((td.f.segment<3>(3 * Eigen::Index{j}) - fj).norm(), 1e-10);
     EXPECT_NEAR(td.t[j], t[j], 1e-10);
   }
 }

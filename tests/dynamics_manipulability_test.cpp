@@ -40,9 +40,10 @@ System point_mass_system(const std::vector<double>& azimuths_deg,
 // Input [x_p, phi_1, theta_1, ..., l_1..l_m] -> output [q_1, ..., q_m].
 Eigen::VectorXd geometric(const Eigen::VectorXd& x, int m) {
   Eigen::VectorXd q(3 * m);
-  for (int i = 0; i < m; ++i)
-    q.segment<3>(3 * i) =
+  for (int i = 0; i < m; ++i) {
+    q.segment<3>(3 * Eigen::Index{i}) =
         x.head<3>() + x[3 + 2 * m + i] * vacts::model::cable_unit(x[3 + 2 * i], x[4 + 2 * i]);
+  }
   return q;
 }
 
@@ -61,9 +62,9 @@ double manipulability_fd(const System& sys, bool variable_lengths) {
       [m](const Eigen::VectorXd& v) { return geometric(v, m); }, x);
   const Eigen::MatrixXd A = JA.leftCols(3 + 2 * m);
   const Eigen::MatrixXd U = JA.rightCols(m);  // d q / d l = u_i in the rows of cable i
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Identity(3 * m, 3 * m);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Identity(3 * Eigen::Index{m}, 3 * Eigen::Index{m});
   if (variable_lengths) {
-    rhs.conservativeResize(3 * m, 4 * m);
+    rhs.conservativeResize(3 * Eigen::Index{m}, 4 * Eigen::Index{m});
     rhs.rightCols(m) = -U;
   }
   // Pseudo-inverse by SVD (a different decomposition from the code's complete orthogonal one).

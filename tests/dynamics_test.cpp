@@ -54,9 +54,10 @@ model::System case_study(bool rigid) {
     s.payload.com = Vec3(0.01, -0.02, 0.03);
     s.payload.inertia = Vec3(0.02, 0.03, 0.04);
     s.payload.attachments.clear();
-    for (int j = 0; j < n; ++j)
+    for (int j = 0; j < n; ++j) {
       s.payload.attachments.push_back(
           Vec3(0.2 * std::cos(j * 1.1), 0.2 * std::sin(j * 1.1), (j % 2 ? 0.05 : -0.05)));
+    }
   }
   return s;
 }
@@ -118,13 +119,14 @@ TEST_P(Dynamics, InverseModelAgainstForwardDynamics) {
   for (int i = 0; i < m; ++i) {
     const int j = k.quad_of[static_cast<size_t>(i)];
     const double mj = M.quads[static_cast<size_t>(j)].mass;
-    const auto Ai = d.kin.A.middleRows(3 * i, 3);
+    const auto Ai = d.kin.A.middleRows(3 * Eigen::Index{i}, 3);
     K.block(np + 3 * j, 0, 3, np) = mj * Ai.leftCols(np);
     K.block(np + 3 * j, np + 2 * i, 3, 2) = mj * Ai.middleCols(k.cable_col(i), 2);
     K.block(np + 3 * j, np + 2 * m + i, 3, 1) = d.W.block(0, i, 3, 1);
-    rhs.segment<3>(np + 3 * j) =
-        f.segment<3>(3 * j) - d.d.segment<3>(3 * j) -
-        mj * (d.kin.b.segment<3>(3 * i) + Ai.col(k.cable_col(i) + 2) * xdd[k.cable_col(i) + 2]);
+    rhs.segment<3>(np + 3 * j) = f.segment<3>(3 * Eigen::Index{j}) -
+                                 d.d.segment<3>(3 * Eigen::Index{j}) -
+                                 mj * (d.kin.b.segment<3>(3 * Eigen::Index{i}) +
+                                       Ai.col(k.cable_col(i) + 2) * xdd[k.cable_col(i) + 2]);
   }
   const VectorXd z = K.fullPivLu().solve(rhs);
   // Both sides are O(10) numbers through well-conditioned 12x12 / 24x24 solves: 1e-9.
@@ -167,7 +169,7 @@ TEST(DynamicsPointMass, InverseModelAgainstGeometricSecondDifferences) {
     kinematics::quadrotor_positions(k, cs, qs);
     VectorXd out(3 * k.n);
     for (int j = 0; j < k.n; ++j)
-      out.segment<3>(3 * j) = qs.x[static_cast<size_t>(j)];
+      out.segment<3>(3 * Eigen::Index{j}) = qs.x[static_cast<size_t>(j)];
     return out;
   };
   const double h = 1e-4;
@@ -195,7 +197,7 @@ TEST_P(Dynamics, HoverCarriesTheTotalWeight) {
   Vec3 total = Vec3::Zero();
   double weight = M.m_p * M.g0;
   for (int j = 0; j < M.kin.n; ++j) {
-    total += d.Gq.segment<3>(3 * j);
+    total += d.Gq.segment<3>(3 * Eigen::Index{j});
     weight += M.quads[static_cast<size_t>(j)].mass * M.g0;
   }
   // Sum of eq:quadforce and the payload's: thrusts carry everything (round-off, 1e-10 N).

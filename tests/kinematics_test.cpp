@@ -40,13 +40,14 @@ Model random_model(Random& r, int n, int pairs, bool rigid) {
   k.n = n;
   k.rigid = rigid;
   k.cables_on.assign(static_cast<size_t>(n), 0);
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
     for (int s = 0; s < (j < pairs ? 2 : 1); ++s) {
       k.quad_of.push_back(j);
       ++k.cables_on[static_cast<size_t>(j)];
       k.x_B.push_back(rigid ? r.v(0.3) : Vec3::Zero());
       k.x_I.push_back(r.v(0.08));
     }
+  }
   k.m = static_cast<int>(k.quad_of.size());
   return k;
 }
@@ -82,7 +83,7 @@ VectorXd payload_side(const Model& k, const Configuration& c0, const VectorXd& x
   const Mat3 Rp = k.rigid ? Mat3(expmap(x.segment<3>(3)) * c0.R_p) : c0.R_p;
   for (int i = 0; i < k.m; ++i) {
     const int col = k.cable_col(i);
-    out.segment<3>(3 * i) =
+    out.segment<3>(3 * Eigen::Index{i}) =
         x.head<3>() + Rp * (k.x_B[static_cast<size_t>(i)] +
                             x[col + 2] * vacts::model::cable_unit(x[col], x[col + 1]));
   }
@@ -158,18 +159,21 @@ TEST_F(Kinematics, ForwardJacobianAgainstFiniteDifferences) {
     Quadrotors q = random_quadrotors(r, k.n);
     VectorXd xq(3 * k.n);
     for (int j = 0; j < k.n; ++j)
-      xq.segment<3>(3 * j) = r.v(1.0);
+      xq.segment<3>(3 * Eigen::Index{j}) = r.v(1.0);
     auto quad_side = [&](const VectorXd& v) {
       VectorXd out(3 * k.m);
       for (int i = 0; i < k.m; ++i) {
         const int j = k.quad_of[static_cast<size_t>(i)];
-        out.segment<3>(3 * i) =
-            v.segment<3>(3 * j) + q.R[static_cast<size_t>(j)] * k.x_I[static_cast<size_t>(i)];
+        out.segment<3>(3 * Eigen::Index{i}) =
+            v.segment<3>(3 * Eigen::Index{j}) +
+            q.R[static_cast<size_t>(j)] * k.x_I[static_cast<size_t>(i)];
       }
       return out;
     };
     EXPECT_TRUE(vacts::testing::jacobian_matches(quad_side, xq, d.B));
-    EXPECT_LT((d.Bpinv * d.B - MatrixXd::Identity(3 * k.n, 3 * k.n)).norm(), 1e-14);
+    EXPECT_LT(
+        (d.Bpinv * d.B - MatrixXd::Identity(3 * Eigen::Index{k.n}, 3 * Eigen::Index{k.n})).norm(),
+        1e-14);
   }
 }
 
@@ -191,7 +195,7 @@ TEST_F(Kinematics, FirstOrderModel) {
     vacts::kinematics::task_velocity(k, c, vp, wp, q, xdot);
     VectorXd qdot(3 * k.n);
     for (int j = 0; j < k.n; ++j)
-      qdot.segment<3>(3 * j) = q.v[static_cast<size_t>(j)];
+      qdot.segment<3>(3 * Eigen::Index{j}) = q.v[static_cast<size_t>(j)];
     const VectorXd mn = d.J * qdot + d.a;
     EXPECT_LT((d.A * (xdot - mn)).norm(), 1e-10);
     EXPECT_LE(mn.norm(), xdot.norm() + 1e-12);
@@ -240,7 +244,7 @@ TEST_F(Kinematics, SecondOrderModelAgainstSecondDifferences) {
       for (int i = 0; i < k.m; ++i) {
         const auto j = static_cast<size_t>(k.quad_of[static_cast<size_t>(i)]);
         const Mat3 Rj = expmap(s * q.omega[j] + 0.5 * s * s * q.alpha[j]) * q.R[j];
-        out.segment<3>(3 * i) -= Rj * k.x_I[static_cast<size_t>(i)];  // = x_j(s)
+        out.segment<3>(3 * Eigen::Index{i}) -= Rj * k.x_I[static_cast<size_t>(i)];  // = x_j(s)
       }
       return out;
     };

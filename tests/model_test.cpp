@@ -27,7 +27,7 @@ TEST(Frames, CableUnitJacobianMatchesFiniteDifferences) {
 TEST(Frames, CableUnitAndJacobianTogetherAreTheSameBits) {
   // The sweep's manipulability uses the combined form: it must give exactly the separate values
   // (tables are compared byte for byte). A fixed grid of angles over every quadrant.
-  for (int a = -12; a <= 12; ++a)
+  for (int a = -12; a <= 12; ++a) {
     for (int b = -6; b <= 12; ++b) {
       const double phi = 0.27 * a, theta = 0.31 * b;
       Vec3 u;
@@ -36,6 +36,7 @@ TEST(Frames, CableUnitAndJacobianTogetherAreTheSameBits) {
       EXPECT_TRUE(u == cable_unit(phi, theta)) << phi << " " << theta;
       EXPECT_TRUE(C == cable_unit_jacobian(phi, theta)) << phi << " " << theta;
     }
+  }
 }
 
 TEST(Frames, AttitudeFromThrustFollowsLee2010) {

@@ -36,11 +36,14 @@ Model make_model(const model::System& sys) {
     q.mass = model::quadrotor_mass(sys, j);
     q.com = model::quadrotor_com(sys, j);
     q.inertia = Mat3(slot.body.inertia.asDiagonal()) + point_inertia(slot.body.mass, slot.body.com);
-    if (sys.has_winch)
-      for (const model::Cable& c : sys.cables)
-        if (c.quadrotor == j)
+    if (sys.has_winch) {
+      for (const model::Cable& c : sys.cables) {
+        if (c.quadrotor == j) {
           q.inertia += point_inertia(
               slot.winch.mass, c.mount.offset + model::mount_rotation(c.mount) * slot.winch.com);
+        }
+      }
+    }
     const double kappa = slot.body.k_f > 0.0 ? slot.body.k_m / slot.body.k_f : 0.0;
     q.alloc = wrench::allocation_matrix(slot.body.arm_length, kappa);
     q.alloc_inv = q.alloc.inverse();
@@ -85,8 +88,10 @@ Data::Data(const Model& model)
       WpMp(MatrixXd::Zero(model.kin.m, model.kin.nt())),
       cod(model.kin.payload_dofs(), model.kin.m) {
   for (int j = 0; j < model.kin.n; ++j) {
-    Mq.block<3, 3>(3 * j, 3 * j) = model.quads[static_cast<size_t>(j)].mass * Mat3::Identity();
-    d.segment<3>(3 * j) = Vec3(0.0, 0.0, model.quads[static_cast<size_t>(j)].mass * model.g0);
+    Mq.block<3, 3>(3 * Eigen::Index{j}, 3 * Eigen::Index{j}) =
+        model.quads[static_cast<size_t>(j)].mass * Mat3::Identity();
+    d.segment<3>(3 * Eigen::Index{j}) =
+        Vec3(0.0, 0.0, model.quads[static_cast<size_t>(j)].mass * model.g0);
   }
 }
 
@@ -126,17 +131,18 @@ bool inverse_dynamics(const Model& model, const kinematics::Configuration& cfg,
   const bool ok_w = payload_terms(model, cfg, omega_p, data);
   data.U.setZero();
   for (int i = 0; i < km.m; ++i)
-    data.U.block<3, 1>(3 * km.quad_of[static_cast<size_t>(i)], i) = data.W.block<3, 1>(0, i);
+    data.U.block<3, 1>(3 * Eigen::Index{km.quad_of[static_cast<size_t>(i)]}, i) =
+        data.W.block<3, 1>(0, i);
   const int np = km.payload_dofs();
   data.WpMp.leftCols(np).noalias() = data.Wpinv * data.Mp;
   // D_q = M_q B^+ A + U W^+ [M_p 0]; M_q is diagonal per quadrotor, applied blockwise.
   data.Dq.noalias() = data.kin.Bpinv * data.kin.A;
   for (int j = 0; j < km.n; ++j)
-    data.Dq.middleRows<3>(3 * j) *= model.quads[static_cast<size_t>(j)].mass;
+    data.Dq.middleRows<3>(3 * Eigen::Index{j}) *= model.quads[static_cast<size_t>(j)].mass;
   data.Dq.noalias() += data.U * data.WpMp;
   data.Gq.noalias() = data.kin.Bpinv * data.kin.b;
   for (int j = 0; j < km.n; ++j)
-    data.Gq.segment<3>(3 * j) *= model.quads[static_cast<size_t>(j)].mass;
+    data.Gq.segment<3>(3 * Eigen::Index{j}) *= model.quads[static_cast<size_t>(j)].mass;
   data.Gq.noalias() += data.U * (data.Wpinv * data.c);
   data.Gq += data.d;
   return ok_a && ok_w;

@@ -39,16 +39,18 @@ Model make_model(const model::System& sys) {
   model.cables_on.assign(static_cast<size_t>(model.n), 0);
   for (int i = 0; i < model.m; ++i) {
     const model::Cable& c = sys.cables[static_cast<size_t>(i)];
-    if (c.quadrotor < 0 || c.quadrotor >= model.n)
+    if (c.quadrotor < 0 || c.quadrotor >= model.n) {
       throw std::invalid_argument("cable " + std::to_string(i) + " names quadrotor " +
                                   std::to_string(c.quadrotor) + " of " + std::to_string(model.n));
+    }
     model.quad_of.push_back(c.quadrotor);
     ++model.cables_on[static_cast<size_t>(c.quadrotor)];
     Vec3 xb = Vec3::Zero();
     if (model.rigid) {
-      if (c.attachment < 0 || c.attachment >= static_cast<int>(sys.payload.attachments.size()))
+      if (c.attachment < 0 || c.attachment >= static_cast<int>(sys.payload.attachments.size())) {
         throw std::invalid_argument("cable " + std::to_string(i) + " names attachment " +
                                     std::to_string(c.attachment) + " that does not exist");
+      }
       xb = sys.payload.attachments[static_cast<size_t>(c.attachment)];
     }
     model.x_B.push_back(xb);
@@ -59,20 +61,20 @@ Model make_model(const model::System& sys) {
 }
 
 Data::Data(const Model& model)
-    : A(MatrixXd::Zero(3 * model.m, model.nt())),
-      B(MatrixXd::Zero(3 * model.m, model.nq())),
-      Bpinv(MatrixXd::Zero(model.nq(), 3 * model.m)),
+    : A(MatrixXd::Zero(3 * Eigen::Index{model.m}, model.nt())),
+      B(MatrixXd::Zero(3 * Eigen::Index{model.m}, model.nq())),
+      Bpinv(MatrixXd::Zero(model.nq(), 3 * Eigen::Index{model.m})),
       J(MatrixXd::Zero(model.nt(), model.nq())),
       a(VectorXd::Zero(model.nt())),
-      rhs(VectorXd::Zero(3 * model.m)),
-      b(VectorXd::Zero(3 * model.m)),
-      cod(3 * model.m, model.nt()) {
+      rhs(VectorXd::Zero(3 * Eigen::Index{model.m})),
+      b(VectorXd::Zero(3 * Eigen::Index{model.m})),
+      cod(3 * Eigen::Index{model.m}, model.nt()) {
   // B and B^+ do not depend on the configuration (eq:B): fill them once. B^T B = diag(s_j I_3),
   // so B^+ = (B^T B)^{-1} B^T averages the rows of the cables of each quadrotor.
   for (int i = 0; i < model.m; ++i) {
     const int j = model.quad_of[static_cast<size_t>(i)];
-    B.block<3, 3>(3 * i, 3 * j).setIdentity();
-    Bpinv.block<3, 3>(3 * j, 3 * i) =
+    B.block<3, 3>(3 * Eigen::Index{i}, 3 * Eigen::Index{j}).setIdentity();
+    Bpinv.block<3, 3>(3 * Eigen::Index{j}, 3 * Eigen::Index{i}) =
         Mat3::Identity() / static_cast<double>(model.cables_on[static_cast<size_t>(j)]);
   }
 }
@@ -138,11 +140,12 @@ void task_velocity(const Model& model, const Configuration& cfg, const Vec3& v_p
 void jacobians(const Model& model, const Configuration& cfg, Data& data) {
   for (int i = 0; i < model.m; ++i) {
     const Vec3 u = model::cable_unit(cfg.phi[i], cfg.theta[i]);
-    auto rows = data.A.middleRows(3 * i, 3);
+    auto rows = data.A.middleRows(3 * Eigen::Index{i}, 3);
     rows.leftCols<3>().setIdentity();
-    if (model.rigid)  // A_i2 = [R_p (x_B + l u)]_x^T
+    if (model.rigid) {  // A_i2 = [R_p (x_B + l u)]_x^T
       rows.middleCols<3>(3) =
           model::skew(cfg.R_p * (model.x_B[static_cast<size_t>(i)] + cfg.l[i] * u)).transpose();
+    }
     const int k = model.cable_col(i);
     rows.middleCols<2>(k) =
         cfg.l[i] * cfg.R_p * model::cable_unit_jacobian(cfg.phi[i], cfg.theta[i]);
@@ -156,7 +159,7 @@ namespace {
 void drift_rhs(const Model& model, const Quadrotors& quads, Data& data) {
   for (int i = 0; i < model.m; ++i) {
     const auto j = static_cast<size_t>(model.quad_of[static_cast<size_t>(i)]);
-    data.rhs.segment<3>(3 * i) =
+    data.rhs.segment<3>(3 * Eigen::Index{i}) =
         quads.omega[j].cross(quads.R[j] * model.x_I[static_cast<size_t>(i)]);
   }
 }
@@ -195,7 +198,7 @@ bool first_order_sparse(const Model& model, const Configuration& cfg, const Quad
       }
     }
   }
-  Eigen::SparseMatrix<double> A(3 * model.m, model.nt());
+  Eigen::SparseMatrix<double> A(3 * Eigen::Index{model.m}, model.nt());
   A.setFromTriplets(trip.begin(), trip.end());
   data.A = MatrixXd(A);
   drift_rhs(model, quads, data);
@@ -230,10 +233,10 @@ void second_order(const Model& model, const Configuration& cfg, const VectorXd& 
     const Vec3 xI = quads.R[j] * model.x_I[static_cast<size_t>(i)];
     const Vec3& wj = quads.omega[j];
     // eq:bi with xdot_I = xddot_I = 0.
-    data.b.segment<3>(3 * i) = w_p.cross(w_p.cross(rho)) + 2.0 * ld * w_p.cross(cfg.R_p * u) +
-                               2.0 * ld * (cfg.R_p * Ca) + 2.0 * l * w_p.cross(cfg.R_p * Ca) +
-                               l * (cfg.R_p * Cda) - quads.alpha[j].cross(xI) -
-                               wj.cross(wj.cross(xI));
+    data.b.segment<3>(3 * Eigen::Index{i}) =
+        w_p.cross(w_p.cross(rho)) + 2.0 * ld * w_p.cross(cfg.R_p * u) + 2.0 * ld * (cfg.R_p * Ca) +
+        2.0 * l * w_p.cross(cfg.R_p * Ca) + l * (cfg.R_p * Cda) - quads.alpha[j].cross(xI) -
+        wj.cross(wj.cross(xI));
   }
 }
 

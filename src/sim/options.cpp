@@ -14,9 +14,10 @@ using study::Reader;
 // A loop rate must give a whole number of integrator steps per period.
 void check_rate(const Reader& r, std::string_view key, double rate, double step) {
   const double k = 1.0 / (rate * step);
-  if (!(std::abs(k - std::round(k)) <= 1e-6 * k && std::round(k) >= 1.0))
+  if (!(std::abs(k - std::round(k)) <= 1e-6 * k && std::round(k) >= 1.0)) {
     r.fail(key, "expected a rate whose period is a whole number of steps (step " +
                     std::to_string(step) + " s), found " + std::to_string(rate) + " Hz");
+  }
 }
 
 }  // namespace
@@ -64,9 +65,10 @@ Options parse_options(const study::Study& st) {
     o.noise_velocity = m.number("noise_velocity", 0.0, Range::non_negative());
     o.latency = m.number("latency", 0.0, Range::closed(0.0, 1.0));
     const double k = o.latency / o.step;
-    if (!(std::abs(k - std::round(k)) <= 1e-6 * std::max(1.0, k)))
+    if (!(std::abs(k - std::round(k)) <= 1e-6 * std::max(1.0, k))) {
       m.fail("latency", "expected a multiple of the step " + std::to_string(o.step) + " s, found " +
                             std::to_string(o.latency));
+    }
     o.seed = static_cast<unsigned>(m.integer("seed", 1, 0, 4294967295LL));
     m.finish();
   }

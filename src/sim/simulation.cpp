@@ -32,10 +32,11 @@ Mat3 rotation_of(const VectorXd& x, int off) {
 int steps_per(double rate, double h, const char* what) {
   const double k = 1.0 / (rate * h);
   const long r = std::lround(k);
-  if (r < 1 || std::abs(k - static_cast<double>(r)) > 1e-6 * k)
+  if (r < 1 || std::abs(k - static_cast<double>(r)) > 1e-6 * k) {
     throw std::invalid_argument(std::string(what) + " rate " + std::to_string(rate) +
                                 " Hz is not an integer fraction of the integrator rate " +
                                 std::to_string(1.0 / h) + " Hz");
+  }
   return static_cast<int>(r);
 }
 
@@ -43,25 +44,28 @@ int steps_per(double rate, double h, const char* what) {
 
 Simulation::Simulation(const model::System& sys, Options options)
     : sys_(sys), opt_(std::move(options)) {
-  if (sys_.payload.type != model::PayloadType::point)
+  if (sys_.payload.type != model::PayloadType::point) {
     throw std::invalid_argument(
         "simulate supports a point-mass payload only (system.payload.type)");
+  }
   n_ = sys_.n();
   m_ = sys_.m();
   if (n_ < 1 || m_ < 1)
     throw std::invalid_argument("simulate needs at least one quadrotor and one cable");
-  for (int j = 0; j < n_; ++j)
+  for (int j = 0; j < n_; ++j) {
     if (model::cables_on(sys_, j) < 1)
       throw std::invalid_argument("quadrotor " + std::to_string(j) + " carries no cable");
+  }
   if (!(std::isfinite(opt_.step) && opt_.step > 0.0))
     throw std::invalid_argument("step must be > 0");
   if (sys_.has_winch) {
     for (model::QuadrotorSlot& q : sys_.quadrotors) {
       if (!(q.winch.drum_inertia > 0.0)) q.winch.drum_inertia = opt_.drum_inertia;
       if (!(q.winch.speed_max > 0.0)) q.winch.speed_max = opt_.speed_max;
-      if (!(q.winch.drum_radius > 0.0 && q.winch.torque_max > 0.0))
+      if (!(q.winch.drum_radius > 0.0 && q.winch.torque_max > 0.0)) {
         throw std::invalid_argument(
             "simulate needs winch.drum_radius > 0 and winch.torque_max > 0");
+      }
     }
   }
   sys_.payload.orientation = Mat3::Identity();
@@ -78,18 +82,21 @@ Simulation::Simulation(const model::System& sys, Options options)
     cfg.l[i] = sys_.cables[static_cast<size_t>(i)].length;
   }
   dynamics::Data dd(dyn_);
-  if (!dynamics::payload_terms(dyn_, cfg, Vec3::Zero(), dd))
+  if (!dynamics::payload_terms(dyn_, cfg, Vec3::Zero(), dd)) {
     throw std::invalid_argument(
         "the cables cannot hold the payload (the wrench matrix W is rank deficient)");
+  }
   VectorXd t0;
   dynamics::tensions(dd, VectorXd::Zero(3), t0);
   if (!((dd.W * t0 - dd.c).norm() <= 1e-9 * (1.0 + dd.c.norm())))
     throw std::invalid_argument("the cables cannot hold the payload at the start configuration");
-  for (int i = 0; i < m_; ++i)
-    if (!(t0[i] > 0.0))
+  for (int i = 0; i < m_; ++i) {
+    if (!(t0[i] > 0.0)) {
       throw std::invalid_argument("cable " + std::to_string(i) +
                                   " would be slack in hover (tension " + std::to_string(t0[i]) +
                                   " N)");
+    }
+  }
   kinematics::Quadrotors quads(n_);
   std::vector<Vec3> moments(static_cast<size_t>(n_),
                             Vec3::Zero());  // about J, F_0, from cables and gravity
@@ -106,9 +113,10 @@ Simulation::Simulation(const model::System& sys, Options options)
   for (int i = 0; i < m_; ++i) {
     const auto j = static_cast<size_t>(km.quad_of[static_cast<size_t>(i)]);
     const Vec3 tip = cfg.x_p + cfg.l[i] * model::cable_unit(cfg.phi[i], cfg.theta[i]);
-    if (!((quads.x[j] + quads.R[j] * km.x_I[static_cast<size_t>(i)] - tip).norm() < 1e-6))
+    if (!((quads.x[j] + quads.R[j] * km.x_I[static_cast<size_t>(i)] - tip).norm() < 1e-6)) {
       throw std::invalid_argument("cable " + std::to_string(i) +
                                   " does not close the loop of its quadrotor at the start");
+    }
   }
   hover_fp_.assign(static_cast<size_t>(n_), Eigen::Vector4d::Zero());
   for (int j = 0; j < n_; ++j) {
@@ -144,9 +152,10 @@ Simulation::Simulation(const model::System& sys, Options options)
   {
     x_[quad_offset(n_) + kWinch * i] = cfg.l[i] - t0[i] / opt_.cable_stiffness;
     // The servo's integral already holds the static tension (zero speed error at rest).
-    if (dyn_.has_winch && opt_.servo_integral > 0.0)
+    if (dyn_.has_winch && opt_.servo_integral > 0.0) {
       x_[quad_offset(n_) + kWinch * i + 2] =
           -dyn_.winches[static_cast<size_t>(i)].lever * t0[i] / opt_.servo_integral;
+    }
   }
   k1_ = k2_ = k3_ = k4_ = tmp_ = VectorXd::Zero(N);
 }
@@ -240,9 +249,10 @@ double Simulation::energy(const VectorXd& x) const {
     const double d = (x.segment<3>(o) + R * km.x_I[static_cast<size_t>(i)] - x.head<3>()).norm();
     const double s = d - x[wo + kWinch * i];
     if (s > 0.0) E += 0.5 * opt_.cable_stiffness * s * s;
-    if (dyn_.has_winch)
+    if (dyn_.has_winch) {
       E += 0.5 * dyn_.winches[static_cast<size_t>(i)].drum_inertia *
            std::pow(x[wo + kWinch * i + 1], 2);
+    }
   }
   return E;
 }
@@ -277,9 +287,10 @@ void Simulation::step_plant(VectorXd* tension) {
     for (int i = 0; i < m_; ++i) {
       x_[wo + kWinch * i + 1] += h * k1_[wo + kWinch * i + 1];
       x_[wo + kWinch * i + 2] += h * k1_[wo + kWinch * i + 2];
-      if (dyn_.has_winch)
+      if (dyn_.has_winch) {
         x_[wo + kWinch * i] +=
             h * dyn_.winches[static_cast<size_t>(i)].drum_radius * x_[wo + kWinch * i + 1];
+      }
     }
   }
   for (int j = 0; j < n_; ++j)
@@ -407,18 +418,19 @@ Summary Simulation::run(const std::function<void(const Row&)>& on_row) {
           cfg.x_p[c] += opt_.noise_position * gauss(rng);
           vp[c] += opt_.noise_velocity * gauss(rng);
         }
-        for (int j = 0; j < n_; ++j)
+        for (int j = 0; j < n_; ++j) {
           for (int c = 0; c < 3; ++c) {
             quads.x[static_cast<size_t>(j)][c] += opt_.noise_position * gauss(rng);
             quads.v[static_cast<size_t>(j)][c] += opt_.noise_velocity * gauss(rng);
           }
+        }
       }
       kinematics::cable_parameters(km, quads, cfg);
       kinematics::task_velocity(km, cfg, vp, Vec3::Zero(), quads, xdot_t);
       eval_ref(t);
       control::desired_thrust(dyn_, cfg, xdot_t, quads, ref, gains, td);
       for (int j = 0; j < n_; ++j)
-        f_des[static_cast<size_t>(j)] = td.f.segment<3>(3 * j);
+        f_des[static_cast<size_t>(j)] = td.f.segment<3>(3 * Eigen::Index{j});
       t_expected = td.t;
       for (int i = 0; i < m_; ++i)
         cable_dir[static_cast<size_t>(i)] = model::cable_unit(cfg.phi[i], cfg.theta[i]);
@@ -464,10 +476,12 @@ Summary Simulation::run(const std::function<void(const Row&)>& on_row) {
         if (opt_.moment_feedforward) {
           // Expected moments about J of gravity and of the cables (tensions of eq:DM1).
           Vec3 M = (R * q.com).cross(Vec3(0.0, 0.0, -q.mass * dyn_.g0));
-          for (int i = 0; i < m_; ++i)
-            if (km.quad_of[static_cast<size_t>(i)] == j)
+          for (int i = 0; i < m_; ++i) {
+            if (km.quad_of[static_cast<size_t>(i)] == j) {
               M += (R * km.x_I[static_cast<size_t>(i)])
                        .cross(-t_expected[i] * cable_dir[static_cast<size_t>(i)]);
+            }
+          }
           ff = -(R.transpose() * M);
         }
         double fz = 0.0;
