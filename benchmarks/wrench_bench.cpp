@@ -77,9 +77,10 @@ void BM_HyperplaneShifting6D(benchmark::State& state) {
   std::normal_distribution<double> N(0, 1);
   std::vector<Vec6> g(static_cast<size_t>(m));
   std::vector<double> h(static_cast<size_t>(m), 1.0);
-  for (auto& v : g)
+  for (auto& v : g) {
     for (int a = 0; a < 6; ++a)
       v[a] = N(rng);
+  }
   std::vector<Facet> facets;
   facets.reserve(2 * binomial(m, 5));
   ZonotopeScratch scratch;

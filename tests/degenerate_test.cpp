@@ -347,9 +347,10 @@ TEST(Degenerate, RigidPayloadWithAllAttachmentsAtTheCentre) {
   // 6-D wrench matrix has rank 3: a flat W_a, `infeasible`, -inf.
   std::string cables;
   const int az[6] = {0, 60, 120, 180, 240, 300};
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < 6; ++i) {
     cables += "    - {quadrotor: " + std::to_string(i) +
               ", attachment: 0, azimuth: " + std::to_string(az[i]) + ", inclination: 45}\n";
+  }
   const std::string payload =
       "{type: rigid, mass: 1.0, inertia: [0.01, 0.01, 0.02], attachments: [[0, 0, 0]]}";
   expect_flat(load_system(study_text(cables, "", payload)));

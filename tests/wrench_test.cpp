@@ -545,9 +545,10 @@ std::vector<Vec6> all_vertices(const RandomZonotope& z) {
         break;
       }
     }
-    if (!found)
+    if (!found) {
       return ::testing::AssertionFailure() << "facet n = " << f.normal.head(d).transpose()
                                            << ", d = " << f.offset << " has no match";
+    }
   }
   return ::testing::AssertionSuccess();
 }
@@ -818,9 +819,10 @@ TEST(CapacityMargin, RigidPayloadMatchesCgalAndLp) {
   EXPECT_TRUE(same_facets(6, a.wrench_set.facets, cg, 1e-9));
   // gamma from the closed form = the minimum over the box vertices, directly.
   double direct = model::kInf;
-  for (const Vec6& w : a.required_vertices)
+  for (const Vec6& w : a.required_vertices) {
     for (const Facet& f : a.wrench_set.facets)
       direct = std::min(direct, f.offset - f.normal.dot(w));
+  }
   EXPECT_NEAR(a.capacity_margin, direct, 1e-12);
   const Facet& lim = a.wrench_set.facets[a.limiting_facet];
   EXPECT_NEAR(lim.offset - lim.normal.dot(a.required_vertices[a.limiting_vertex]),

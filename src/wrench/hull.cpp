@@ -29,7 +29,7 @@ using T6 = CGAL::Triangulation<K6>;
 /// ~1e-16 of the largest, so a smaller threshold would call rounding noise a dimension.
 bool spans(int d, const std::vector<Vec6>& pts, Vec6& centroid) {
   centroid.setZero();
-  if (pts.size() < static_cast<size_t>(d + 1)) return false;
+  if (pts.size() < static_cast<size_t>(d) + 1) return false;
   for (const Vec6& p : pts)
     centroid.head(d) += p.head(d);
   centroid.head(d) /= static_cast<double>(pts.size());
@@ -78,11 +78,12 @@ void refit_facets(int d, const std::vector<Vec6>& pts, double scale, std::vector
         off = std::max(off, f.normal.head(d).dot(p.head(d)));
       Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
       int count = 0;
-      for (const Vec6& p : pts)
+      for (const Vec6& p : pts) {
         if (f.normal.head(d).dot(p.head(d)) >= off - tol) {
           mean += p.head(d);
           ++count;
         }
+      }
       f.offset = off;
       if (count < d) {
         f.offset = model::kInf;  // marks "not a facet"
@@ -90,11 +91,12 @@ void refit_facets(int d, const std::vector<Vec6>& pts, double scale, std::vector
       }
       mean /= count;
       Eigen::MatrixXd C = Eigen::MatrixXd::Zero(d, d);
-      for (const Vec6& p : pts)
+      for (const Vec6& p : pts) {
         if (f.normal.head(d).dot(p.head(d)) >= off - tol) {
           const Eigen::VectorXd q = p.head(d) - mean;
           C.noalias() += q * q.transpose();
         }
+      }
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C);
       if (!(eig.eigenvalues()[1] > 1e-18 * eig.eigenvalues()[d - 1])) {
         f.offset = model::kInf;
@@ -287,9 +289,10 @@ HullStatus minkowski_sum_vertices(int d, const std::vector<std::vector<Vec6>>& s
   for (size_t k = 1; k < sets.size(); ++k) {
     next.clear();
     next.reserve(cur.size() * sets[k].size());
-    for (const Vec6& a : cur)
+    for (const Vec6& a : cur) {
       for (const Vec6& b : sets[k])
         next.push_back(a + b);
+    }
     s = hull_vertices(d, next, pruned);
     if (s == HullStatus::failed) return s;
     if (s == HullStatus::flat) {
