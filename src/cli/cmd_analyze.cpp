@@ -154,13 +154,14 @@ void print_report(const study::Study& st, const wrench::Analysis& a, double w_s)
                                                               : "point-mass payload ")
             << fmt(sys.payload.mass) << " kg\n";
   std::cout << "status:    " << wrench::to_string(a.status);
-  if (a.status == wrench::Status::ok)
+  if (a.status == wrench::Status::ok) {
     std::cout << (a.capacity_margin >= 0 ? " (feasible: the required wrench set lies in W_a)"
                                          : " (infeasible: the required wrench set leaves W_a)");
-  else if (a.status == wrench::Status::infeasible)
+  } else if (a.status == wrench::Status::infeasible) {
     std::cout << " (empty tension space or flat W_a: no capacity margin)";
-  else
+  } else {
     std::cout << ": " << wrench::message(a.error);
+  }
   std::cout << "\n\nquadrotor  cables  thrust_max at t_max (N)  propeller forces at t_max (N)"
                "            roll, pitch, yaw (deg)\n";
   for (int q = 0; q < sys.n(); ++q) {

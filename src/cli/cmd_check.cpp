@@ -36,9 +36,10 @@ int run_check(const CheckArgs& args) {
     std::cout << "sweep:    none (one configuration)\n";
   } else {
     std::cout << "sweep:    " << st.axes.size() << " axes, first slowest\n";
-    for (const study::Axis& a : st.axes)
+    for (const study::Axis& a : st.axes) {
       std::cout << "  " << a.target.path << (a.target.width == 3 ? " (3-vector)" : "")
                 << (a.target.angle ? " (deg)" : "") << ": " << a.count() << " values\n";
+    }
   }
   const std::uint64_t rows = st.row_count();
   std::cout << "rows:     "

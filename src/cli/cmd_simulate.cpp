@@ -92,11 +92,12 @@ int run_simulate(const SimulateArgs& a) {
       csv += ',';
       put(csv, r.thrust[j]);
     }
-    for (int i = 0; i < m; ++i)
+    for (int i = 0; i < m; ++i) {
       for (double v : {r.l[i], r.l_desired[i], r.tension[i], r.winch_speed[i]}) {
         csv += ',';
         put(csv, v);
       }
+    }
     csv += '\n';
   });
 

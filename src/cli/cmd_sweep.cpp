@@ -139,11 +139,12 @@ double chunk_delay_from_environment() {
   if (v == nullptr || *v == '\0') return 0.0;
   char* end = nullptr;
   const double ms = std::strtod(v, &end);
-  if (*end != '\0' || !(std::isfinite(ms) && ms >= 0 && ms <= 10000))
+  if (*end != '\0' || !(std::isfinite(ms) && ms >= 0 && ms <= 10000)) {
     throw study::SweepError(study::SweepError::Kind::bad_input,
                             std::string("VACTS_TEST_CHUNK_DELAY_MS: expected milliseconds in "
                                         "[0, 10000] (a test hook), got '") +
                                 v + "'");
+  }
   return ms / 1000.0;
 }
 
@@ -154,14 +155,15 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
     const study::Study& s = *p.study;
     study::SweepOptions& opt = p.opt;
     if (!a.shard.empty()) opt.shard = study::parse_shard(a.shard);
-    if (!a.out.empty())
+    if (!a.out.empty()) {
       opt.out_dir = a.out;
-    else if (opt.shard.count > 1)
+    } else if (opt.shard.count > 1) {
       opt.out_dir =
           std::filesystem::path("results") / s.name /
           ("shard-" + std::to_string(opt.shard.index) + "-of-" + std::to_string(opt.shard.count));
-    else
+    } else {
       opt.out_dir = std::filesystem::path("results") / s.name;
+    }
     opt.threads = a.threads;
     opt.resume = a.resume;
     opt.force = a.force;
@@ -218,21 +220,23 @@ int run_sweep_command(const Args& a) {
     SignalGuard signals;
     const study::SweepReport r = study::run_sweep(*p.study, opt);
     if (r.outcome == study::SweepOutcome::interrupted) {
-      if (speak)
+      if (speak) {
         std::cerr << "vacts sweep: interrupted after " << r.rows_done << " of "
                   << (r.shard.row_end - r.shard.row_begin) << " rows; the partial table is in "
                   << opt.out_dir.string() << ": continue with `vacts sweep " << a.study << " --out "
                   << opt.out_dir.string() << (a.shard.empty() ? "" : " --shard " + a.shard)
                   << " --resume`\n";
+      }
       // With MPI only rank 0 stops (after its checkpoint): it ends the other ranks.
       return ranks.fail(130, false);
     }
-    if (speak)
+    if (speak) {
       std::cout << r.counts.total() << " rows (ok " << r.counts.ok << ", infeasible "
                 << r.counts.infeasible << ", error " << r.counts.error << ") in " << r.run_time_s
                 << " s with " << r.threads << " threads" << (r.ranks > 1 ? " x " : "")
                 << (r.ranks > 1 ? std::to_string(r.ranks) + " ranks" : "") << " -> "
                 << (opt.out_dir / "results.csv").string() << '\n';
+    }
     return r.counts.error > 0 ? 1 : 0;
   } catch (const study::Error& e) {
     // The row limit: checked the same way on every rank before any work.

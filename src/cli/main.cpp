@@ -21,10 +21,11 @@ int guarded(const std::function<int()>& body) {
 
 }  // namespace vacts::cli
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   using namespace vacts::cli;
-  CLI::App app{"vacts " VACTS_VERSION
-               ": design-space exploration and optimisation of Variable Aerial Cable Towed Systems"};
+  CLI::App app{
+      "vacts " VACTS_VERSION
+      ": design-space exploration and optimisation of Variable Aerial Cable Towed Systems"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("vacts ") + VACTS_VERSION);
   std::vector<Run> runs(6);
@@ -44,4 +45,8 @@ int main(int argc, char** argv) {
   for (const Run& run : runs)
     if (run) return guarded(run);
   return 2;
+} catch (const std::exception& e) {
+  // Building the command line itself failed (CLI11 setup, allocation): a bug, not bad input.
+  std::cerr << "vacts: error: " << e.what() << '\n';
+  return 1;
 }
