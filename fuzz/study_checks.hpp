@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -153,10 +154,12 @@ inline std::string check_study(const study::Study& st, const std::string& file) 
       a.target.set(one, values.data() + col);
       double back[3] = {0, 0, 0};
       a.target.get(one, back);
-      for (int k = 0; k < a.target.width; ++k)
-        if (!close(back[k], values[col + static_cast<std::size_t>(k)]))
+      for (int k = 0; k < a.target.width; ++k) {
+        if (!close(back[k], values[col + static_cast<std::size_t>(k)])) {
           return where + ": " + a.target.path + " reads back " + std::to_string(back[k]) +
                  " after setting " + std::to_string(values[col + static_cast<std::size_t>(k)]);
+        }
+      }
       col += static_cast<std::size_t>(a.target.width);
     }
   }
@@ -167,13 +170,15 @@ inline std::string check_study(const study::Study& st, const std::string& file) 
 /// check_error's. Any other exception propagates (the caller reports it: the CLI would exit 1
 /// instead of the bad-input status 2).
 inline std::string check_load(std::string_view text, const std::string& file) {
-  study::Study st;
+  // Constructed in place: Study's move assignment goes through YAML::Node::operator=, which may
+  // throw (bugprone-exception-escape).
+  std::optional<study::Study> st;
   try {
-    st = study::load_text(text, file);
+    st.emplace(study::load_text(text, file));
   } catch (const study::Error& e) {
     return check_error(e, file);
   }
-  return check_study(st, file);
+  return check_study(*st, file);
 }
 
 /// compile_path on `path` against the valid study `st`: either an Error that keeps check_error's
@@ -206,10 +211,12 @@ inline std::string check_path(const study::Study& st, const std::string& path) {
   ref.set(sys, value);
   double after[3] = {0, 0, 0};
   ref.get(sys, after);
-  for (int k = 0; k < ref.width; ++k)
-    if (!close(after[k], value[k]))
+  for (int k = 0; k < ref.width; ++k) {
+    if (!close(after[k], value[k])) {
       return path + " reads back " + std::to_string(after[k]) + " after setting " +
              std::to_string(value[k]);
+    }
+  }
   if (sys.n() != st.system.n() || sys.m() != st.system.m()) return path + " changed the shape";
   return {};
 }

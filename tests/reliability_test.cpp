@@ -138,7 +138,7 @@ constexpr int kLongRows = 40 * 3 * 120;
 constexpr double kChunkDelayMs = 2.0;
 
 fs::path write_long_study(const fs::path& d) {
-  const fs::path p = d / "long.yaml";
+  fs::path p = d / "long.yaml";
   std::ofstream(p) << study_text("long", 40, 3, 120);
   return p;
 }
@@ -230,9 +230,9 @@ TEST(Faults, SigkillRightAfterStartThenResume) {
   const fs::path d = fresh_dir("early");
   const fs::path p = write_long_study(d);
   const std::string out = (d / "out").string();
-  const pid_t pid = spawn_slow_vacts(
-      {"sweep", p.string(), "--out", out, "--threads", "1", "--chunk-rows", "64"}, d,
-      kChunkDelayMs);
+  const pid_t pid =
+      spawn_slow_vacts({"sweep", p.string(), "--out", out, "--threads", "1", "--chunk-rows", "64"},
+                       d, kChunkDelayMs);
   std::this_thread::sleep_for(std::chrono::milliseconds(3));
   ::kill(pid, SIGKILL);
   EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);

@@ -51,7 +51,7 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 fs::path write_study(const fs::path& dir, const std::string& text) {
-  const fs::path p = dir / "study.yaml";
+  fs::path p = dir / "study.yaml";
   std::ofstream(p) << text;
   return p;
 }
@@ -220,10 +220,11 @@ TEST(Sweep, NumbersAreThoseOfAnIndependentEvaluation) {
     EXPECT_TRUE(same(v, a.quadrotors[0].thrust_max)) << "row " << r;
     ASSERT_TRUE(table::parse_double(f[20], v));
     const double w = dynamics::manipulability(sys, true);
-    if (std::isnan(w))
+    if (std::isnan(w)) {
       EXPECT_TRUE(f[20].empty());
-    else
+    } else {
       EXPECT_EQ(v, w) << "row " << r;
+    }
   }
   fs::remove_all(d);
 }

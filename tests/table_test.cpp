@@ -31,7 +31,7 @@ std::string fmt(double v) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
+  fs::path d =
       fs::temp_directory_path() / ("vacts_table_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
@@ -66,9 +66,10 @@ TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
     char a[kMaxDoubleChars], b[kMaxDoubleChars];
     const std::string mine(a, put_double(a, v));
     const std::string ref(b, std::to_chars(b, b + sizeof b, v).ptr);
-    if (mine != ref && failures++ < 10)
+    if (mine != ref && failures++ < 10) {
       ADD_FAILURE() << "put_double " << mine << " but std::to_chars " << ref << " (bits 0x"
                     << std::hex << std::bit_cast<std::uint64_t>(v) << std::dec << ")";
+    }
   };
   for (int i = 0; i < 2000000; ++i)
     check(std::bit_cast<double>(rng()));
@@ -83,21 +84,23 @@ TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
   }
   for (int k = -325; k <= 309; ++k) {
     const double p10 = std::pow(10.0, k);
-    for (double m : {1.0, 1.5, 2.5, 9.5, 1.2345678901234567, 9.999999999999999})
+    for (double m : {1.0, 1.5, 2.5, 9.5, 1.2345678901234567, 9.999999999999999}) {
       for (double x : {m * p10, std::nextafter(m * p10, 0.0), std::nextafter(m * p10, 1e308)}) {
         check(x);
         check(-x);
       }
+    }
   }
   for (int k = 0; k < 1100; ++k) {
     const double two_k = std::ldexp(1.0, k - 1074);
     check(two_k);
     check(std::nextafter(two_k, 0.0));
   }
-  for (double x : {std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
-                   std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::epsilon(),
-                   9007199254740992.0, 9007199254740993.0, 1e15, 1e16, 1e17, 123456789012345680.0,
-                   0.0001, 0.00001, 1e-4, 1.5e-5, 100.0, 1e21, 1e22, 1e23})
+  for (double x :
+       {std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
+        std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::epsilon(),
+        9007199254740992.0, 9007199254740993.0, 1e15, 1e16, 1e17, 123456789012345680.0, 0.0001,
+        0.00001, 1e-4, 1.5e-5, 100.0, 1e21, 1e22, 1e23})
     check(x);
   EXPECT_EQ(failures, 0);
 }
@@ -105,9 +108,21 @@ TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
 TEST(Text, RepeatedDoubleWritesWhatPutDoubleWrites) {
   // The cache compares bits, so 0.0 after -0.0 (equal as doubles, different text), NaN after NaN
   // and a value after its neighbour must each come out as put_double writes them.
-  const double vals[] = {0.0,  -0.0, -0.0, 0.0, std::nan(""), std::nan(""), 0.1, 0.1,
-                         std::nextafter(0.1, 1.0), 0.1, std::numeric_limits<double>::infinity(),
-                         -std::numeric_limits<double>::infinity(), 1e-300, 1e-300, 2.5};
+  const double vals[] = {0.0,
+                         -0.0,
+                         -0.0,
+                         0.0,
+                         std::nan(""),
+                         std::nan(""),
+                         0.1,
+                         0.1,
+                         std::nextafter(0.1, 1.0),
+                         0.1,
+                         std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity(),
+                         1e-300,
+                         1e-300,
+                         2.5};
   RepeatedDouble cache;
   for (double v : vals) {
     char buf[kMaxDoubleChars];
@@ -145,7 +160,7 @@ TEST(Text, NumbersReadBackToTheSameDouble) {
     ASSERT_LE(s.size(), kMaxDoubleChars);
     double back = 0;
     ASSERT_TRUE(parse_double(s, back)) << s;
-    ASSERT_EQ(std::memcmp(&back, &v, sizeof v), 0) << s;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(back), bits) << s;
     // Shortest: dropping the last significant digit must not round-trip in general, but the
     // text must never be longer than the 17 significant digits of %.17g.
     char g[64];
@@ -360,7 +375,7 @@ nlohmann::json shard_meta(std::uint64_t i, std::uint64_t n, std::uint64_t b, std
 // Writes a shard of the table whose row r is "r,r/2,ok,margin(r),".
 fs::path make_shard(const fs::path& root, std::uint64_t i, std::uint64_t n, std::uint64_t b,
                     std::uint64_t e, std::uint64_t rows, const std::string& sha = "s1") {
-  const fs::path d = root / ("shard" + std::to_string(i));
+  fs::path d = root / ("shard" + std::to_string(i));
   fs::create_directories(d);
   std::string csv = kHeader;
   BestRow best;

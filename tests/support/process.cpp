@@ -12,8 +12,6 @@
 #include <sstream>
 #include <thread>
 
-extern char** environ;
-
 namespace vacts::testing {
 
 namespace fs = std::filesystem;
@@ -22,6 +20,7 @@ pid_t spawn_program(const std::vector<std::string>& args, const Redirect& io, bo
                     const std::vector<std::string>& extra_env) {
   std::vector<std::string> all = args;  // posix_spawn wants mutable strings
   std::vector<char*> argv;
+  argv.reserve(all.size() + 1);
   for (std::string& a : all)
     argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -94,8 +93,7 @@ std::string read_text(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& prefix, const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()) + "_" + name);
+  fs::path d = fs::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
