@@ -130,9 +130,10 @@ bool inverse_dynamics(const Model& model, const kinematics::Configuration& cfg,
   const Vec3 omega_p = km.rigid ? Vec3(xdot_t.segment<3>(3)) : Vec3::Zero();
   const bool ok_w = payload_terms(model, cfg, omega_p, data);
   data.U.setZero();
-  for (int i = 0; i < km.m; ++i)
+  for (int i = 0; i < km.m; ++i) {
     data.U.block<3, 1>(3 * Eigen::Index{km.quad_of[static_cast<size_t>(i)]}, i) =
         data.W.block<3, 1>(0, i);
+  }
   const int np = km.payload_dofs();
   data.WpMp.leftCols(np).noalias() = data.Wpinv * data.Mp;
   // D_q = M_q B^+ A + U W^+ [M_p 0]; M_q is diagonal per quadrotor, applied blockwise.
