@@ -8,8 +8,9 @@
 # Needs a configured build dir with compile_commands.json: VACTS_BUILD (default build; e.g.
 # `cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DVACTS_MPI=ON`). The fuzz targets are
 # only in a clang fuzz build, so their files are checked with the flags of a library file of that
-# build dir. Takes about 15 min on 2 idle cores (about 30 s per file with -j 2); that is why
-# .ci/run does not call it. The full clang-tidy output is kept in <build dir>/tidy.log.
+# build dir. Takes 23 min of CPU (about 24 s per file): about 12 min on 2 idle cores, 30 min of
+# wall measured on the shared 2-core machine; that is why .ci/run does not call it. The full
+# clang-tidy output is kept in <build dir>/tidy.log.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
