@@ -48,10 +48,11 @@ bool applicable(const model::System& sys) {
   if (sys.m() < 1 || sys.n() != sys.m()) return false;
   for (int j = 0; j < sys.n(); ++j)
     if (model::cables_on(sys, j) != 1) return false;
-  for (const model::Cable& c : sys.cables)
+  for (const model::Cable& c : sys.cables) {
     if (!(std::isfinite(c.length) && c.length > 0.0 && std::isfinite(c.azimuth) &&
           std::isfinite(c.inclination)))
       return false;
+  }
   return true;
 }
 
@@ -92,15 +93,15 @@ double manipulability_square(const model::System& sys, bool variable_lengths) {
 double manipulability(const model::System& sys, bool variable_lengths) {
   if (!applicable(sys)) return kNaN;
   if (sys.m() == 3) return manipulability_square(sys, variable_lengths);
-  const int m = sys.m();
-  const int nt = 3 + 2 * m;                           // task dimension
-  const int nq = 3 * m + (variable_lengths ? m : 0);  // joint dimension (n = m)
+  const Eigen::Index m = sys.m();
+  const Eigen::Index nt = 3 + 2 * m;                           // task dimension
+  const Eigen::Index nq = 3 * m + (variable_lengths ? m : 0);  // joint dimension (n = m)
   thread_local Workspace ws;
   ws.A.setZero(3 * m, nt);
   ws.rhs.setZero(3 * m, nq);
-  for (int i = 0; i < m; ++i) {
+  for (Eigen::Index i = 0; i < m; ++i) {
     const model::Cable& c = sys.cables[static_cast<size_t>(i)];
-    const int j = c.quadrotor;
+    const Eigen::Index j = c.quadrotor;
     ws.A.block<3, 3>(3 * i, 0).setIdentity();
     ws.A.block<3, 2>(3 * i, 3 + 2 * i) =
         c.length * model::cable_unit_jacobian(c.azimuth, c.inclination);
@@ -111,15 +112,15 @@ double manipulability(const model::System& sys, bool variable_lengths) {
   }
   ws.cod.setThreshold(kRankTol);
   ws.cod.compute(ws.A);
-  const int r = std::min(3 * m, nt);
+  const Eigen::Index r = std::min(3 * m, nt);
   if (ws.cod.rank() < r) return 0.0;
   ws.Jn.noalias() = ws.cod.solve(ws.rhs);  // A^+ rhs (minimum-norm least squares)
-  for (int i = 0; i < m; ++i)
+  for (Eigen::Index i = 0; i < m; ++i)
     ws.Jn.middleRows(3 + 2 * i, 2) *= sys.cables[static_cast<size_t>(i)].length;
   ws.svd.compute(ws.Jn);  // singular values only
   const auto& s = ws.svd.singularValues();
   double w = 1.0;
-  for (int k = 0; k < r; ++k)
+  for (Eigen::Index k = 0; k < r; ++k)
     w *= s[k];
   return w;
 }

@@ -63,7 +63,7 @@ Shard parse_shard(std::string_view text) {
 
 table::ShardInfo shard_rows(std::uint64_t rows, Shard s) {
   // floor(i R / N) without overflow: 128-bit product (a GCC/Clang extension).
-  __extension__ typedef unsigned __int128 u128;
+  __extension__ using u128 = unsigned __int128;
   const auto edge = [&](std::uint64_t i) {
     return static_cast<std::uint64_t>(static_cast<u128>(rows) * i / s.count);
   };
@@ -224,13 +224,15 @@ struct RowEngine::Impl {
       } else if (!finite_or_error(a.capacity_margin, "capacity_margin", -1)) {
         return RowStatus::error;
       } else {
-        for (std::size_t i = 0; i < a.cables.size(); ++i)
+        for (std::size_t i = 0; i < a.cables.size(); ++i) {
           if (!finite_or_error(a.cables[i].tension_min, "tension_min", static_cast<int>(i)) ||
               !finite_or_error(a.cables[i].tension_max, "tension_max", static_cast<int>(i)))
             return RowStatus::error;
-        for (std::size_t j = 0; j < a.quadrotors.size(); ++j)
+        }
+        for (std::size_t j = 0; j < a.quadrotors.size(); ++j) {
           if (!finite_or_error(a.quadrotors[j].thrust_max, "thrust_max", static_cast<int>(j)))
             return RowStatus::error;
+        }
       }
       manipulability = dynamics::manipulability(sys, variable_lengths);
       if (std::isinf(manipulability)) {  // NaN means "not applicable", infinity is a failure
@@ -409,14 +411,16 @@ class Sink {
         has_partial = fs::exists(paths_.partial);
       }
     }
-    if ((has_partial || has_ck) && !opt_.resume)
+    if ((has_partial || has_ck) && !opt_.resume) {
       throw bad(paths_.partial.string() +
                 ": an unfinished sweep is there: continue it with --resume, or delete " +
                 paths_.partial.string() + " and " + paths_.checkpoint.string() + " to start again");
+    }
     if (opt_.resume && (has_partial || has_ck)) {
-      if (!has_ck)
+      if (!has_ck) {
         throw bad(paths_.checkpoint.string() + ": missing, so " + paths_.partial.string() +
                   " cannot be resumed safely; delete it to start again");
+      }
       table::Checkpoint old;
       try {
         old =
@@ -531,27 +535,31 @@ class Sink {
     while (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
       if (errno == EINTR) continue;
       if (errno != EWOULDBLOCK) return;  // a file system without locks (ENOLCK, EOPNOTSUPP)
-      if (Clock::now() >= deadline)
+      if (Clock::now() >= deadline) {
         throw bad(opt_.out_dir.string() +
                   ": another vacts sweep is writing into this folder (still after 10 s); wait "
                   "for it to end, or use another --out");
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
 
   void check_matches(const table::Checkpoint& old) const {
     const std::string where = paths_.checkpoint.string() + ": cannot resume: ";
-    if (old.study_sha256 != ck_.study_sha256)
+    if (old.study_sha256 != ck_.study_sha256) {
       throw bad(where + "the study file changed since the unfinished sweep started (sha256 " +
                 ck_.study_sha256 + ", the checkpoint has " + old.study_sha256 +
                 "); restore it, or delete " + paths_.partial.string() + " to start again");
+    }
     if (old.shard.index != ck_.shard.index || old.shard.count != ck_.shard.count ||
-        old.shard.row_begin != ck_.shard.row_begin || old.shard.row_end != ck_.shard.row_end)
+        old.shard.row_begin != ck_.shard.row_begin || old.shard.row_end != ck_.shard.row_end) {
       throw bad(where + "the options differ: the unfinished sweep is --shard " +
                 shard_text(old.shard) + ", this one is --shard " + shard_text(ck_.shard));
-    if (old.version != ck_.version)
+    }
+    if (old.version != ck_.version) {
       throw bad(where + "it was written by vacts " + old.version + ", this is vacts " +
                 ck_.version);
+    }
     if (old.header_sha256 != ck_.header_sha256)
       throw bad(where + "its columns differ from this study's");
     if (old.rows_done > ck_.shard.row_end - ck_.shard.row_begin)
@@ -598,9 +606,11 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
     throw bad("--shard: expected i/N with 0 <= i < N");
   if (!(std::isfinite(opt.checkpoint_interval_s) && opt.checkpoint_interval_s >= 0))
     throw bad("--checkpoint-interval: expected a finite number of seconds >= 0");
-  if (!(std::isfinite(opt.chunk_delay_s) && opt.chunk_delay_s >= 0 && opt.chunk_delay_s <= 10))
-    throw bad("chunk delay (VACTS_TEST_CHUNK_DELAY_MS): expected a finite number of seconds in "
-              "[0, 10]");
+  if (!(std::isfinite(opt.chunk_delay_s) && opt.chunk_delay_s >= 0 && opt.chunk_delay_s <= 10)) {
+    throw bad(
+        "chunk delay (VACTS_TEST_CHUNK_DELAY_MS): expected a finite number of seconds in "
+        "[0, 10]");
+  }
   const table::ShardInfo range = shard_rows(report.study_rows, opt.shard);
   report.shard = range;
   const unsigned threads =

@@ -18,6 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only through nlohmann::json's destructor (no throw)
 struct Part {
   fs::path dir;
   nlohmann::json meta;
@@ -84,9 +85,10 @@ void copy_rows(const Part& part, const std::string& header, AppendFile& out) {
         first_checked = true;
         std::uint64_t idx = 0;
         auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), idx);
-        if (ec != std::errc() || ptr != first.data() + first.size() || idx != part.begin)
+        if (ec != std::errc() || ptr != first.data() + first.size() || idx != part.begin) {
           throw MergeError(csv.string() + ": its first row is '" + first + "', expected index " +
                            std::to_string(part.begin) + " (results.json shard.row_begin)");
+        }
       }
     }
     if (p < e) {
@@ -97,11 +99,12 @@ void copy_rows(const Part& part, const std::string& header, AppendFile& out) {
   }
   if (in_header) throw MergeError(csv.string() + ": no header line");
   if (!ends_with_newline) throw MergeError(csv.string() + ": its last row is incomplete");
-  if (lines != part.end - part.begin)
+  if (lines != part.end - part.begin) {
     throw MergeError(csv.string() + ": holds " + std::to_string(lines) +
                      " rows, results.json says " + std::to_string(part.end - part.begin) +
                      " (rows " + std::to_string(part.begin) + ".." + std::to_string(part.end) +
                      ")");
+  }
 }
 
 }  // namespace
@@ -116,10 +119,11 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
       throw MergeError(d.string() + ": is also the --out folder; merge into another folder");
     const fs::path json = d / "results.json";
     if (!fs::exists(json)) {
-      if (fs::exists(d / "results.csv.partial"))
+      if (fs::exists(d / "results.csv.partial")) {
         throw MergeError(d.string() +
                          ": this shard is unfinished (results.csv.partial): complete it "
                          "with `vacts sweep ... --resume` first");
+      }
       throw MergeError(d.string() + ": no results.json: not the output folder of `vacts sweep`");
     }
     Part part;
@@ -144,14 +148,16 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   const nlohmann::json columns = ref.meta.value("columns", nlohmann::json());
   for (const Part& p : parts) {
     const fs::path j = p.dir / "results.json";
-    if (str_at(p.meta, P("/study/sha256"), j) != sha)
+    if (str_at(p.meta, P("/study/sha256"), j) != sha) {
       throw MergeError(j.string() + ": comes from another study file (sha256 " +
                        str_at(p.meta, P("/study/sha256"), j) + ", " + ref_json.string() + " has " +
                        sha + ")");
-    if (str_at(p.meta, P("/program/version"), j) != version)
+    }
+    if (str_at(p.meta, P("/program/version"), j) != version) {
       throw MergeError(j.string() + ": written by vacts " +
                        str_at(p.meta, P("/program/version"), j) + ", " + ref_json.string() +
                        " by vacts " + version);
+    }
     if (u64_at(p.meta, P("/study/rows"), j) != rows ||
         p.meta.value("columns", nlohmann::json()) != columns)
       throw MergeError(j.string() + ": its rows or columns differ from " + ref_json.string());
@@ -160,18 +166,21 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
                    [](const Part& a, const Part& b) { return a.begin < b.begin; });
   std::uint64_t at = 0;
   for (const Part& p : parts) {
-    if (p.begin > at)
+    if (p.begin > at) {
       throw MergeError("merge: rows " + std::to_string(at) + ".." + std::to_string(p.begin) +
                        " are in no shard (missing shard before " + p.dir.string() + ")");
-    if (p.begin < at)
+    }
+    if (p.begin < at) {
       throw MergeError(p.dir.string() + ": its rows " + std::to_string(p.begin) + ".." +
                        std::to_string(p.end) + " overlap another shard's (rows before " +
                        std::to_string(at) + " are already covered)");
+    }
     at = p.end;
   }
-  if (at != rows)
+  if (at != rows) {
     throw MergeError("merge: rows " + std::to_string(at) + ".." + std::to_string(rows) +
                      " are in no shard (the study has " + std::to_string(rows) + " rows)");
+  }
 
   // Header: the columns recorded in results.json, as csv_header writes them.
   std::string header;

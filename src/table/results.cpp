@@ -2,6 +2,7 @@
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -23,7 +24,12 @@ std::string csv_header(const Columns& columns) {
   h += ",status,capacity_margin";
   for (int i = 0; i < columns.cables; ++i) {
     const std::string s = std::to_string(i);
-    h += ",tension_min_" + s + ",tension_max_" + s + ",limit_" + s;
+    h.append(",tension_min_")
+        .append(s)
+        .append(",tension_max_")
+        .append(s)
+        .append(",limit_")
+        .append(s);
   }
   for (int j = 0; j < columns.quadrotors; ++j)
     h += ",thrust_max_" + std::to_string(j);
@@ -109,13 +115,7 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
     return;
   }
   const wrench::Analysis& a = *analysis;
-  if (status == RowStatus::ok) {
-    std::memcpy(p, "ok", 2);
-    p += 2;
-  } else {
-    std::memcpy(p, "infeasible", 10);
-    p += 10;
-  }
+  p = status == RowStatus::ok ? std::copy_n("ok", 2, p) : std::copy_n("infeasible", 10, p);
   *p++ = ',';
   p = put_double(p, a.capacity_margin);
   for (int i = 0; i < columns.cables; ++i) {
@@ -236,8 +236,8 @@ std::string sha256_hex(std::string_view bytes) {
   if (EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr) != 1)
     throw std::runtime_error("SHA-256 failed");
   static const char* hex = "0123456789abcdef";
-  std::string out(2 * len, '0');
-  for (unsigned int i = 0; i < len; ++i) {
+  std::string out(2 * static_cast<std::size_t>(len), '0');
+  for (std::size_t i = 0; i < len; ++i) {
     out[2 * i] = hex[md[i] >> 4];
     out[2 * i + 1] = hex[md[i] & 15];
   }

@@ -8,6 +8,7 @@
 // (FMT_HEADER_ONLY is defined for this file by CMakeLists.txt.)
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -29,7 +30,7 @@ constexpr char kDigitPairs[] =
 void put_digits32(char* end, std::uint32_t v, int n) {
   while (n >= 2) {
     end -= 2;
-    std::memcpy(end, kDigitPairs + 2 * (v % 100), 2);
+    std::memcpy(end, kDigitPairs + 2 * static_cast<std::size_t>(v % 100), 2);
     v /= 100;
     n -= 2;
   }
@@ -90,8 +91,7 @@ char* put_double(char* p, double v) {
   if (std::isnan(v)) return p;  // NaN is never written: an empty field (model.md section 9)
   if (std::isinf(v)) {
     if (v < 0) *p++ = '-';
-    std::memcpy(p, "inf", 3);
-    return p + 3;
+    return std::copy_n("inf", 3, p);
   }
   if (v == 0.0) {
     if (std::signbit(v)) *p++ = '-';

@@ -107,9 +107,10 @@ Workspace::Workspace(const model::System& shape, const Options& options) : impl_
   a.quadrotors.resize(static_cast<size_t>(w.n));
   for (int j = 0; j < w.n; ++j) {
     a.quadrotors[static_cast<size_t>(j)].cables = w.s[static_cast<size_t>(j)];
-    if (w.s[static_cast<size_t>(j)] == 2)
+    if (w.s[static_cast<size_t>(j)] == 2) {
       a.quadrotors[static_cast<size_t>(j)].polygon.reserve(
           static_cast<size_t>(options.polygon_rays) + 8);
+    }
   }
   a.wrench_set.dimension = w.d;
   if (w.all_single && w.shape_ok) a.wrench_set.facets.reserve(2 * binomial(w.m, w.d - 1));
@@ -347,9 +348,10 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
       }
     }
     HullStatus hs = minkowski_sum_vertices(d, w.sets, w.vertex_scratch);
-    if (hs == HullStatus::ok)
+    if (hs == HullStatus::ok) {
       hs = convex_hull(d, w.vertex_scratch, ws_out.facets,
                        w.options.want_vertices ? &ws_out.vertices : nullptr);
+    }
     ws_out.candidate_count = w.vertex_scratch.size();
     if (hs == HullStatus::failed) {
       a.error = ErrorCode::hull_failed;

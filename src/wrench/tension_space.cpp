@@ -2,8 +2,9 @@
 #include "vacts/wrench/tension_space.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 
 namespace vacts::wrench {
@@ -56,9 +57,10 @@ void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, d
     tp[i] = t[std::min(i, n - 1)];
   double all[9 * kBatch];
   full_batch(tp, all, hp, ap);
-  for (int k = 0; k < count(); ++k)
+  for (int k = 0; k < count(); ++k) {
     for (int i = 0; i < n; ++i)
       out[k * kBatch + i] = all[k * kBatch + i];
+  }
   for (int i = 0; i < n; ++i) {
     h[i] = hp[i];
     arg[i] = ap[i];
@@ -428,11 +430,12 @@ double interpolated_root(const double* ts, const double* all, int nb, int k, int
   constexpr int B = SingleCableFeasibility::kBatch;
   const int first = std::max(0, k - 2), last = std::min(nb - 1, k + 1);
   if (k < 1 || last - first < 2) return std::numeric_limits<double>::quiet_NaN();
-  const double* g = all + c * B;
+  const double* g = all + static_cast<std::ptrdiff_t>(c) * B;
   const bool up = g[k] > g[k - 1];
-  for (int i = first; i < last; ++i)
+  for (int i = first; i < last; ++i) {
     if (up ? !(g[i + 1] > g[i]) : !(g[i + 1] < g[i]))
       return std::numeric_limits<double>::quiet_NaN();
+  }
   double t = 0.0;
   for (int i = first; i <= last; ++i) {
     double w = 1.0;

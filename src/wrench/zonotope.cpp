@@ -14,7 +14,7 @@ std::uint64_t binomial(int n, int k) {
   // r * (n - k + i) is divisible by i at every step (it is i * C(n - k + i, i)).
   std::uint64_t r = 1;
   for (int i = 1; i <= k; ++i) {
-    const auto f = static_cast<std::uint64_t>(n - k + i);
+    const std::uint64_t f = static_cast<std::uint64_t>(n - k) + static_cast<std::uint64_t>(i);
     if (r > UINT64_MAX / f) return UINT64_MAX;
     r = r * f / static_cast<std::uint64_t>(i);
   }

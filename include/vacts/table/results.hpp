@@ -54,12 +54,13 @@ struct StatusCounts {
   std::uint64_t infeasible = 0;
   std::uint64_t error = 0;
   void add(RowStatus s) {
-    if (s == RowStatus::ok)
+    if (s == RowStatus::ok) {
       ++ok;
-    else if (s == RowStatus::infeasible)
+    } else if (s == RowStatus::infeasible) {
       ++infeasible;
-    else
+    } else {
       ++error;
+    }
   }
   void add(const StatusCounts& o) {
     ok += o.ok;
