@@ -1,8 +1,10 @@
 #include "vacts/table/text.hpp"
 
 // {fmt}'s Dragonbox (Debian's libfmt-dev), header-only so that it inlines here: the shortest
-// decimal digits of a double that read back to it, the closest of them to the double, about 4x
-// faster than libstdc++'s std::to_chars (Ryu plus its choice of layout). It is {fmt}'s internal
+// decimal digits of a double that read back to it, the closest of them to the double. With the
+// layout below it takes 2/3 of the instructions of libstdc++'s std::to_chars (Ryu plus its choice
+// of layout; callgrind, a sweep's numbers) and 54-61 ns instead of 61-79 ns per number
+// (sweep_bench BM_FormatDouble, a quiet 2-vCPU Xeon). It is {fmt}'s internal
 // API (fmt::detail), so it is used in this one function only, and tests/table_test.cpp holds
 // put_double equal to std::to_chars byte for byte on millions of doubles of every kind.
 // (FMT_HEADER_ONLY is defined for this file by CMakeLists.txt.)
