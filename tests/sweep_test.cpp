@@ -500,10 +500,9 @@ TEST(Sweep, ChunkDelayHookKeepsTheTableAndRefusesBadValues) {
   ASSERT_EQ(run_vacts({"sweep", p.string(), "--out", (d / "plain").string()}, d), 0);
   EXPECT_EQ(slurp(d / "slow" / "results.csv"), slurp(d / "plain" / "results.csv"));
   for (const char* bad : {"abc", "-1", "nan", "1e9", "5ms"}) {
-    const pid_t pid = vacts::testing::spawn_program(
-        {VACTS_EXECUTABLE, "sweep", p.string(), "--out", (d / "bad").string()},
-        {d / "stdout.txt", d / "stderr.txt"}, false,
-        {std::string("VACTS_TEST_CHUNK_DELAY_MS=") + bad});
+    const pid_t pid =
+        vacts::testing::spawn_vacts({"sweep", p.string(), "--out", (d / "bad").string()}, d,
+                                    {std::string("VACTS_TEST_CHUNK_DELAY_MS=") + bad});
     EXPECT_EQ(wait_exit(pid), 2) << bad;
     EXPECT_NE(slurp(d / "stderr.txt").find("VACTS_TEST_CHUNK_DELAY_MS: expected milliseconds"),
               std::string::npos)

@@ -45,18 +45,16 @@ pid_t spawn_program(const std::vector<std::string>& args, const Redirect& io, bo
   return rc == 0 ? pid : -1;
 }
 
-pid_t spawn_vacts(const std::vector<std::string>& args, const fs::path& dir) {
+pid_t spawn_vacts(const std::vector<std::string>& args, const fs::path& dir,
+                  const std::vector<std::string>& extra_env) {
   std::vector<std::string> all = {VACTS_EXECUTABLE};
   all.insert(all.end(), args.begin(), args.end());
-  return spawn_program(all, {dir / "stdout.txt", dir / "stderr.txt"});
+  return spawn_program(all, {dir / "stdout.txt", dir / "stderr.txt"}, false, extra_env);
 }
 
 pid_t spawn_slow_vacts(const std::vector<std::string>& args, const fs::path& dir,
                        double chunk_delay_ms) {
-  std::vector<std::string> all = {VACTS_EXECUTABLE};
-  all.insert(all.end(), args.begin(), args.end());
-  return spawn_program(all, {dir / "stdout.txt", dir / "stderr.txt"}, false,
-                       {"VACTS_TEST_CHUNK_DELAY_MS=" + std::to_string(chunk_delay_ms)});
+  return spawn_vacts(args, dir, {"VACTS_TEST_CHUNK_DELAY_MS=" + std::to_string(chunk_delay_ms)});
 }
 
 int wait_exit(pid_t pid) {

@@ -25,8 +25,10 @@ struct Redirect {
 pid_t spawn_program(const std::vector<std::string>& argv, const Redirect& io = {},
                     bool search_path = false, const std::vector<std::string>& extra_env = {});
 
-/// Starts `vacts args...` with stdout and stderr into dir/stdout.txt and dir/stderr.txt.
-pid_t spawn_vacts(const std::vector<std::string>& args, const std::filesystem::path& dir);
+/// Starts `vacts args...` with stdout and stderr into dir/stdout.txt and dir/stderr.txt, in the
+/// test's environment plus `extra_env` ("NAME=value" entries).
+pid_t spawn_vacts(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                  const std::vector<std::string>& extra_env = {});
 
 /// spawn_vacts for a sweep that a test interrupts: every chunk of rows pauses `chunk_delay_ms`
 /// (VACTS_TEST_CHUNK_DELAY_MS, docs/reliability.md), so the run lasts about
