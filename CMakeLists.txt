@@ -29,7 +29,7 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(NLopt REQUIRED)
-# {fmt} (header-only, in src/table/text.cpp only): Dragonbox's shortest digits of a double.
+# {fmt} (header-only, in src/io/text.cpp only): Dragonbox's shortest digits of a double.
 find_package(fmt 9 REQUIRED)
 find_package(OpenSSL REQUIRED)  # SHA-256 of study files (provenance of result tables)
 find_package(Threads REQUIRED)
@@ -47,7 +47,7 @@ if(NOT SuiteSparse_FOUND)
 endif()
 
 # The library: one folder per area of the paper (see docs/architecture in README).
-set(VACTS_AREAS model wrench kinematics dynamics control sim study table optimize)
+set(VACTS_AREAS model wrench kinematics dynamics control sim study io sweep optimize)
 set(VACTS_CORE_SOURCES)
 foreach(area IN LISTS VACTS_AREAS)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/*.cpp)
@@ -83,7 +83,7 @@ set_source_files_properties(src/wrench/tension_space.cpp PROPERTIES COMPILE_OPTI
 get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
 # Debian's is /usr/include, which must not become an -I (it would break libstdc++'s include_next).
 list(REMOVE_ITEM VACTS_FMT_INCLUDE ${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES})
-set_source_files_properties(src/table/text.cpp PROPERTIES INCLUDE_DIRECTORIES "${VACTS_FMT_INCLUDE}"
+set_source_files_properties(src/io/text.cpp PROPERTIES INCLUDE_DIRECTORIES "${VACTS_FMT_INCLUDE}"
                             COMPILE_DEFINITIONS FMT_HEADER_ONLY=1)
 target_link_libraries(vacts_core
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
@@ -92,7 +92,7 @@ target_link_libraries(vacts_core
           $<IF:$<TARGET_EXISTS:vacts_suitesparse>,vacts_suitesparse,SuiteSparse::SPQR>)
 set_target_properties(vacts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(VACTS_MPI)
-  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/study/sweep.cpp and
+  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/sweep/sweep.cpp and
   # src/cli/cmd_sweep.cpp call MPI, through its C API (so the C++ bindings are skipped).
   set(MPI_CXX_SKIP_MPICXX ON)
   find_package(MPI REQUIRED COMPONENTS CXX)

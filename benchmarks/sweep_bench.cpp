@@ -14,8 +14,8 @@
 
 #include "support/case_study.hpp"
 #include "vacts/study/study.hpp"
-#include "vacts/study/sweep.hpp"
-#include "vacts/table/text.hpp"
+#include "vacts/sweep/sweep.hpp"
+#include "vacts/io/text.hpp"
 
 namespace {
 
@@ -47,7 +47,7 @@ BENCHMARK(BM_ComputeOnly);
 void BM_ComputeAndFormat(benchmark::State& state) {
   const study::Study& s = bench_study();
   study::RowEngine e(s, {});
-  table::TextBuffer b;
+  io::TextBuffer b;
   std::uint64_t r = 0;
   const std::uint64_t rows = s.row_count();
   for (auto _ : state) {
@@ -65,10 +65,10 @@ void BM_FormatDouble(benchmark::State& state) {
   std::vector<double> v(4096);
   for (double& x : v)
     x = u(rng);
-  char buf[table::kMaxDoubleChars];
+  char buf[io::kMaxDoubleChars];
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(table::put_double(buf, v[k]));
+    benchmark::DoNotOptimize(io::put_double(buf, v[k]));
     k = (k + 1) & 4095;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));

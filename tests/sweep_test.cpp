@@ -2,7 +2,7 @@
 // docs/sweep.md). Checks the table schema, byte-identical output for any thread count, chunk
 // size, shard grouping (and MPI ranks when built with MPI), resume after SIGKILL and SIGINT, error
 // rows, refusals, and the CSV numbers against an independent evaluation of the same rows.
-#include "vacts/study/sweep.hpp"
+#include "vacts/sweep/sweep.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -21,9 +21,9 @@
 #include "support/process.hpp"
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/study/study.hpp"
-#include "vacts/table/files.hpp"
-#include "vacts/table/merge.hpp"
-#include "vacts/table/text.hpp"
+#include "vacts/io/files.hpp"
+#include "vacts/io/merge.hpp"
+#include "vacts/io/text.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace fs = std::filesystem;
@@ -116,7 +116,7 @@ TEST(Sweep, ShardRowsTileTheTable) {
     for (std::uint64_t n : {1ull, 2ull, 3ull, 16ull}) {
       std::uint64_t at = 0;
       for (std::uint64_t i = 0; i < n; ++i) {
-        const table::ShardInfo s = study::shard_rows(rows, {i, n});
+        const io::ShardInfo s = study::shard_rows(rows, {i, n});
         EXPECT_EQ(s.row_begin, at);
         EXPECT_LE(s.row_end - s.row_begin, rows / n + 1);
         at = s.row_end;
@@ -180,7 +180,7 @@ TEST(Sweep, SchemaPointMassVectorAxis) {
   for (std::size_t k = 1; k < lines.size(); ++k) {
     const auto g = split(lines[k]);
     double m = 0;
-    ASSERT_TRUE(table::parse_double(g[7], m));
+    ASSERT_TRUE(io::parse_double(g[7], m));
     if (g[6] == "ok" && m > best) {
       best = m;
       best_index = k - 1;
@@ -208,17 +208,17 @@ TEST(Sweep, NumbersAreThoseOfAnIndependentEvaluation) {
     const wrench::Analysis& a = wrench::analyze(sys, ws);
     const auto f = split(lines[1 + r]);
     double v = 0;
-    ASSERT_TRUE(table::parse_double(f[7], v));
+    ASSERT_TRUE(io::parse_double(f[7], v));
     EXPECT_EQ(f[6], a.status == wrench::Status::ok ? "ok" : "infeasible");
     EXPECT_TRUE(same(v, a.capacity_margin)) << "row " << r;  // exact: round-trip numbers
     for (int i = 0; i < 3; ++i) {
-      ASSERT_TRUE(table::parse_double(f[8 + 3 * i + 1], v));
+      ASSERT_TRUE(io::parse_double(f[8 + 3 * i + 1], v));
       EXPECT_TRUE(same(v, a.cables[static_cast<std::size_t>(i)].tension_max)) << "row " << r;
-      EXPECT_EQ(f[8 + 3 * i + 2], table::limit_word(a.cables[static_cast<std::size_t>(i)].limit));
+      EXPECT_EQ(f[8 + 3 * i + 2], io::limit_word(a.cables[static_cast<std::size_t>(i)].limit));
     }
-    ASSERT_TRUE(table::parse_double(f[17], v));
+    ASSERT_TRUE(io::parse_double(f[17], v));
     EXPECT_TRUE(same(v, a.quadrotors[0].thrust_max)) << "row " << r;
-    ASSERT_TRUE(table::parse_double(f[20], v));
+    ASSERT_TRUE(io::parse_double(f[20], v));
     const double w = dynamics::manipulability(sys, true);
     if (std::isnan(w)) {
       EXPECT_TRUE(f[20].empty());
@@ -310,7 +310,7 @@ TEST(Sweep, ThreeShardsMergedEqualOneRun) {
     const auto r = sweep(s, dirs.back(), 1, 0, {i, 3});
     EXPECT_EQ(r.shard.row_end - r.shard.row_begin, r.counts.total());
   }
-  table::merge_tables({dirs[2], dirs[0], dirs[1]}, d / "merged");
+  io::merge_tables({dirs[2], dirs[0], dirs[1]}, d / "merged");
   EXPECT_EQ(slurp(d / "merged" / "results.csv"), slurp(d / "whole" / "results.csv"));
   const auto a = nlohmann::json::parse(slurp(d / "whole" / "results.json"));
   const auto b = nlohmann::json::parse(slurp(d / "merged" / "results.json"));

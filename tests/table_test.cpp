@@ -15,13 +15,13 @@
 #include <sstream>
 
 #include "support/finite_difference.hpp"
-#include "vacts/table/files.hpp"
-#include "vacts/table/merge.hpp"
-#include "vacts/table/results.hpp"
-#include "vacts/table/text.hpp"
+#include "vacts/io/files.hpp"
+#include "vacts/io/merge.hpp"
+#include "vacts/io/results.hpp"
+#include "vacts/io/text.hpp"
 
 namespace fs = std::filesystem;
-using namespace vacts::table;
+using namespace vacts::io;
 
 namespace {
 
@@ -50,7 +50,7 @@ std::string slurp(const fs::path& p) {
 }  // namespace
 
 TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
-  // put_double lays out Dragonbox's digits itself (src/table/text.cpp); it must write exactly
+  // put_double lays out Dragonbox's digits itself (src/io/text.cpp); it must write exactly
   // what std::to_chars (the C++ standard's shortest form, %f or %e whichever is shorter) writes,
   // byte for byte: tables do not depend on which formatter wrote them. Doubles of every kind:
   // random bit patterns (every exponent, subnormals), uniform values of the sizes a sweep writes,

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "vacts/table/files.hpp"
-#include "vacts/table/merge.hpp"
+#include "vacts/io/files.hpp"
+#include "vacts/io/merge.hpp"
 
 namespace vacts::cli {
 
@@ -21,15 +21,15 @@ struct MergeArgs {
 int run_merge(const MergeArgs& a) {
   try {
     std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
-    const table::MergeReport r = table::merge_tables(dirs, a.out);
+    const io::MergeReport r = io::merge_tables(dirs, a.out);
     std::cout << r.shards << " tables, " << r.counts.total() << " rows (ok " << r.counts.ok
               << ", infeasible " << r.counts.infeasible << ", error " << r.counts.error << ") -> "
               << (std::filesystem::path(a.out) / "results.csv").string() << '\n';
     return r.counts.error > 0 ? 1 : 0;
-  } catch (const table::MergeError& e) {
+  } catch (const io::MergeError& e) {
     std::cerr << "vacts merge: " << e.what() << '\n';
     return 2;
-  } catch (const table::IoError& e) {
+  } catch (const io::IoError& e) {
     std::cerr << "vacts merge: " << e.what() << '\n';
     return 2;
   }

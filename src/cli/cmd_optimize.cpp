@@ -10,7 +10,7 @@
 #include "commands.hpp"
 #include "vacts/optimize/study_section.hpp"
 #include "vacts/study/study.hpp"
-#include "vacts/table/files.hpp"
+#include "vacts/io/files.hpp"
 
 namespace vacts::cli {
 
@@ -28,11 +28,11 @@ int run_optimize(const OptimizeArgs& args) {
   optimize::DesignModel model = optimize::make_model(st, std::move(spec));
   const std::filesystem::path dir = args.out.empty() ? std::filesystem::path("results") / st.name
                                                      : std::filesystem::path(args.out);
-  table::ensure_writable_directory(dir);  // fail before the solve, not after it
+  io::ensure_writable_directory(dir);  // fail before the solve, not after it
   const optimize::OptimizeResult res = optimize::optimize(model);
   const nlohmann::json j = optimize::result_json(st, model, res);
-  table::write_file_atomic(dir / "optimum.json", j.dump(2) + "\n");
-  table::write_file_atomic(dir / "history.csv", optimize::history_csv(model, res));
+  io::write_file_atomic(dir / "optimum.json", j.dump(2) + "\n");
+  io::write_file_atomic(dir / "history.csv", optimize::history_csv(model, res));
   if (!args.quiet) {
     std::cout << optimize::summary_text(model, res);
     std::cout << "wrote " << (dir / "optimum.json").string() << " and "

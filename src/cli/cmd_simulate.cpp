@@ -13,7 +13,7 @@
 #include "commands.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
-#include "vacts/table/files.hpp"
+#include "vacts/io/files.hpp"
 
 namespace vacts::cli {
 namespace {
@@ -134,8 +134,8 @@ int run_simulate(const SimulateArgs& a) {
 
   const std::filesystem::path dir(a.out);
   std::filesystem::create_directories(dir);
-  table::write_file_atomic(dir / "trajectory.csv", csv);
-  table::write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+  io::write_file_atomic(dir / "trajectory.csv", csv);
+  io::write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
   if (!a.quiet) {
     std::cout << "simulated " << S.simulated_time << " s in " << S.wall_time << " s wall ("
               << (S.wall_time > 0 ? S.simulated_time / S.wall_time : 0.0) << " x real time)"

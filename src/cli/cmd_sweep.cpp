@@ -15,7 +15,7 @@
 
 #include "commands.hpp"
 #include "vacts/study/study.hpp"
-#include "vacts/study/sweep.hpp"
+#include "vacts/sweep/sweep.hpp"
 
 #ifdef VACTS_HAVE_MPI
 #include <mpi.h>

@@ -1,4 +1,4 @@
-#include "vacts/table/text.hpp"
+#include "vacts/io/text.hpp"
 
 // {fmt}'s Dragonbox (Debian's libfmt-dev), header-only so that it inlines here: the shortest
 // decimal digits of a double that read back to it, the closest of them to the double. With the
@@ -16,7 +16,7 @@
 #include <cstring>
 #include <limits>
 
-namespace vacts::table {
+namespace vacts::io {
 
 namespace {
 
@@ -208,4 +208,4 @@ void TextBuffer::grow(std::size_t n) {
   capacity_ = cap;
 }
 
-}  // namespace vacts::table
+}  // namespace vacts::io

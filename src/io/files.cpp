@@ -1,4 +1,4 @@
-#include "vacts/table/files.hpp"
+#include "vacts/io/files.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -10,7 +10,7 @@
 #include <system_error>
 #include <utility>
 
-namespace vacts::table {
+namespace vacts::io {
 
 namespace fs = std::filesystem;
 
@@ -165,4 +165,4 @@ void ensure_writable_directory(const fs::path& dir) {
   ::unlink(probe.c_str());
 }
 
-}  // namespace vacts::table
+}  // namespace vacts::io

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 
-namespace vacts::table {
+namespace vacts::io {
 
 class Progress {
  public:
@@ -28,4 +28,4 @@ class Progress {
   std::chrono::steady_clock::time_point last_;
 };
 
-}  // namespace vacts::table
+}  // namespace vacts::io

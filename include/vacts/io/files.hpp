@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-namespace vacts::table {
+namespace vacts::io {
 
 /// An input/output failure: what() is "PATH: WHAT: REASON" (e.g. "out/results.csv.partial:
 /// cannot write: No space left on device").
@@ -74,4 +74,4 @@ std::string read_file(const std::filesystem::path& path,
 /// a clear reason otherwise ("cannot create folder", "folder is not writable").
 void ensure_writable_directory(const std::filesystem::path& dir);
 
-}  // namespace vacts::table
+}  // namespace vacts::io

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-namespace vacts::table {
+namespace vacts::io {
 
 /// Longest text `put_double` can produce ("-2.2250738585072014e-308" is 24 characters).
 inline constexpr std::size_t kMaxDoubleChars = 32;
@@ -93,4 +93,4 @@ class TextBuffer {
   std::size_t capacity_ = 0;
 };
 
-}  // namespace vacts::table
+}  // namespace vacts::io

@@ -1,4 +1,4 @@
-#include "vacts/table/merge.hpp"
+#include "vacts/io/merge.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
-#include "vacts/table/files.hpp"
+#include "vacts/io/files.hpp"
 
-namespace vacts::table {
+namespace vacts::io {
 
 namespace fs = std::filesystem;
 
@@ -245,4 +245,4 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   return report;
 }
 
-}  // namespace vacts::table
+}  // namespace vacts::io

@@ -1,6 +1,6 @@
-#include "vacts/table/progress.hpp"
+#include "vacts/io/progress.hpp"
 
-namespace vacts::table {
+namespace vacts::io {
 
 Progress::Progress(std::uint64_t total, std::uint64_t done, std::FILE* out)
     : total_(total),
@@ -35,4 +35,4 @@ void Progress::draw(std::uint64_t done, bool final) {
   std::fflush(out_);
 }
 
-}  // namespace vacts::table
+}  // namespace vacts::io

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "vacts/study/study.hpp"
-#include "vacts/table/results.hpp"
-#include "vacts/table/text.hpp"
+#include "vacts/io/results.hpp"
+#include "vacts/io/text.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace vacts::study {
@@ -48,7 +48,7 @@ Shard parse_shard(std::string_view text);
 
 /// The contiguous block of rows of slice `s` among `rows`: [floor(i R / N), floor((i+1) R / N)),
 /// so the N slices cover every row exactly once and differ in size by at most one.
-table::ShardInfo shard_rows(std::uint64_t rows, Shard s);
+io::ShardInfo shard_rows(std::uint64_t rows, Shard s);
 
 struct SweepOptions {
   std::filesystem::path out_dir;            ///< where results.csv / results.json go
@@ -75,9 +75,9 @@ enum class SweepOutcome { complete, interrupted };
 
 struct SweepReport {
   SweepOutcome outcome = SweepOutcome::complete;
-  table::StatusCounts counts;      ///< rows of this table by status (all runs, after resume)
-  table::BestRow best;             ///< max capacity margin among ok rows
-  table::ShardInfo shard;          ///< rows of this table
+  io::StatusCounts counts;      ///< rows of this table by status (all runs, after resume)
+  io::BestRow best;             ///< max capacity margin among ok rows
+  io::ShardInfo shard;          ///< rows of this table
   std::uint64_t study_rows = 0;    ///< rows of the whole study
   std::uint64_t rows_done = 0;     ///< rows of this table written (== shard size when complete)
   std::uint64_t resumed_from = 0;  ///< rows already there when this run started (resume)
@@ -95,7 +95,7 @@ struct SweepReport {
 SweepReport run_sweep(const Study& study, const SweepOptions& options);
 
 /// The columns of a study's table.
-table::Columns columns_of(const Study& study);
+io::Columns columns_of(const Study& study);
 
 /// The conventions of model.md and docs/model.md that a study's results depend on.
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis);
@@ -114,13 +114,13 @@ class RowEngine {
   RowEngine& operator=(const RowEngine&) = delete;
 
   /// Evaluates row `index` and appends its CSV line to `out`; returns its status.
-  table::RowStatus row(std::uint64_t index, table::TextBuffer& out);
+  io::RowStatus row(std::uint64_t index, io::TextBuffer& out);
   /// Evaluates without formatting (benchmarks: the compute-only rate); returns the status and
   /// the capacity margin in `margin`.
-  table::RowStatus evaluate(std::uint64_t index, double& margin);
+  io::RowStatus evaluate(std::uint64_t index, double& margin);
   /// Rows [begin, end) appended to `out`, with their statuses and best row accumulated.
-  void rows(std::uint64_t begin, std::uint64_t end, table::TextBuffer& out,
-            table::StatusCounts& counts, table::BestRow& best);
+  void rows(std::uint64_t begin, std::uint64_t end, io::TextBuffer& out,
+            io::StatusCounts& counts, io::BestRow& best);
 
  private:
   struct Impl;

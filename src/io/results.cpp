@@ -1,4 +1,4 @@
-#include "vacts/table/results.hpp"
+#include "vacts/io/results.hpp"
 
 #include <openssl/evp.h>
 
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace vacts::table {
+namespace vacts::io {
 
 std::string csv_header(const Columns& columns) {
   std::string h = "index";
@@ -244,4 +244,4 @@ std::string sha256_hex(std::string_view bytes) {
   return out;
 }
 
-}  // namespace vacts::table
+}  // namespace vacts::io

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "vacts/table/results.hpp"
+#include "vacts/io/results.hpp"
 
-namespace vacts::table {
+namespace vacts::io {
 
 /// A merge refused (bad input: CLI exit status 2). what() names the folder and the reason.
 class MergeError : public std::runtime_error {
@@ -33,4 +33,4 @@ struct MergeReport {
 MergeReport merge_tables(const std::vector<std::filesystem::path>& dirs,
                          const std::filesystem::path& out);
 
-}  // namespace vacts::table
+}  // namespace vacts::io

@@ -2,7 +2,7 @@
 // thread evaluates from its own copy of the base System, and apply_row sets every axis), and
 // rows reach the file through a serial in-order stage, so the bytes are the same for any number
 // of threads, chunk size, shard grouping or MPI ranks.
-#include "vacts/study/sweep.hpp"
+#include "vacts/sweep/sweep.hpp"
 
 #include <fcntl.h>
 #include <oneapi/tbb/concurrent_queue.h>
@@ -26,8 +26,8 @@
 #include <thread>
 
 #include "vacts/dynamics/manipulability.hpp"
-#include "vacts/table/files.hpp"
-#include "vacts/table/progress.hpp"
+#include "vacts/io/files.hpp"
+#include "vacts/io/progress.hpp"
 
 #ifdef VACTS_HAVE_MPI
 #include <mpi.h>
@@ -36,7 +36,7 @@
 namespace vacts::study {
 
 namespace fs = std::filesystem;
-using table::RowStatus;
+using io::RowStatus;
 
 // ---------------------------------------------------------------------------------------------
 // Shards
@@ -61,7 +61,7 @@ Shard parse_shard(std::string_view text) {
   return s;
 }
 
-table::ShardInfo shard_rows(std::uint64_t rows, Shard s) {
+io::ShardInfo shard_rows(std::uint64_t rows, Shard s) {
   // floor(i R / N) without overflow: 128-bit product (a GCC/Clang extension).
   __extension__ using u128 = unsigned __int128;
   const auto edge = [&](std::uint64_t i) {
@@ -73,7 +73,7 @@ table::ShardInfo shard_rows(std::uint64_t rows, Shard s) {
 // ---------------------------------------------------------------------------------------------
 // Columns, conventions, metadata
 
-table::Columns columns_of(const Study& study) {
+io::Columns columns_of(const Study& study) {
   return {study.axis_columns(), study.system.m(), study.system.n()};
 }
 
@@ -110,21 +110,21 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
 
 nlohmann::json results_json(const Study& study, const SweepReport& r,
                             const wrench::Options& analysis) {
-  const table::Columns cols = columns_of(study);
+  const io::Columns cols = columns_of(study);
   nlohmann::json best = nullptr;
   if (r.best.found) {
     std::vector<double> v;
     study.row_values(r.best.index, v);
     nlohmann::json axes = nlohmann::json::object();
     for (std::size_t k = 0; k < cols.axes.size() && k < v.size(); ++k)
-      axes[cols.axes[k]] = table::json_number(v[k]);
+      axes[cols.axes[k]] = io::json_number(v[k]);
     best = {{"index", r.best.index},
-            {"capacity_margin", table::json_number(r.best.capacity_margin)},
+            {"capacity_margin", io::json_number(r.best.capacity_margin)},
             {"axes", axes}};
   }
   nlohmann::json columns = nlohmann::json::array();
   {
-    const std::string h = table::csv_header(cols);
+    const std::string h = io::csv_header(cols);
     std::string_view rest(h.data(), h.size() - 1);
     // Header names hold no commas except quoted axis paths (not produced by the study grammar).
     std::size_t p = 0;
@@ -166,11 +166,11 @@ nlohmann::json results_json(const Study& study, const SweepReport& r,
 
 struct RowEngine::Impl {
   const Study& study;
-  table::Columns columns;
+  io::Columns columns;
   model::System sys;  // this thread's copy of the base, rows written into it by apply_row
   wrench::Workspace ws;
   std::vector<double> values;
-  std::vector<table::RepeatedDouble> axis_text;  // the axes' last text, one per axis
+  std::vector<io::RepeatedDouble> axis_text;  // the axes' last text, one per axis
   std::string message;
   bool variable_lengths;
   bool validate_rows;  // rows_need_validation: only when two axes meet in a cross-field rule
@@ -251,10 +251,10 @@ struct RowEngine::Impl {
     return RowStatus::error;
   }
 
-  RowStatus row(std::uint64_t index, table::TextBuffer& out) {
+  RowStatus row(std::uint64_t index, io::TextBuffer& out) {
     const RowStatus st = evaluate(index);
     study.row_values(index, values);
-    table::append_row(out, columns, index, values.data(), st,
+    io::append_row(out, columns, index, values.data(), st,
                       st == RowStatus::error ? std::string_view(message) : std::string_view(),
                       st == RowStatus::error ? nullptr : analysis, manipulability,
                       axis_text.data());
@@ -266,19 +266,19 @@ RowEngine::RowEngine(const Study& study, const wrench::Options& analysis)
     : impl_(std::make_unique<Impl>(study, analysis)) {}
 RowEngine::~RowEngine() = default;
 
-table::RowStatus RowEngine::row(std::uint64_t index, table::TextBuffer& out) {
+io::RowStatus RowEngine::row(std::uint64_t index, io::TextBuffer& out) {
   return impl_->row(index, out);
 }
 
-table::RowStatus RowEngine::evaluate(std::uint64_t index, double& margin) {
+io::RowStatus RowEngine::evaluate(std::uint64_t index, double& margin) {
   const RowStatus st = impl_->evaluate(index);
   margin = impl_->analysis != nullptr ? impl_->analysis->capacity_margin
                                       : -std::numeric_limits<double>::infinity();
   return st;
 }
 
-void RowEngine::rows(std::uint64_t begin, std::uint64_t end, table::TextBuffer& out,
-                     table::StatusCounts& counts, table::BestRow& best) {
+void RowEngine::rows(std::uint64_t begin, std::uint64_t end, io::TextBuffer& out,
+                     io::StatusCounts& counts, io::BestRow& best) {
   for (std::uint64_t r = begin; r < end; ++r) {
     const RowStatus st = impl_->row(r, out);
     counts.add(st);
@@ -296,9 +296,9 @@ using Clock = std::chrono::steady_clock;
 struct Chunk {
   std::uint64_t begin = 0;
   std::uint64_t end = 0;
-  table::TextBuffer text;
-  table::StatusCounts counts;
-  table::BestRow best;
+  io::TextBuffer text;
+  io::StatusCounts counts;
+  io::BestRow best;
 };
 
 struct Paths {
@@ -372,7 +372,7 @@ SweepError bad(const std::string& what) {
   return SweepError(SweepError::Kind::bad_input, what);
 }
 
-std::string shard_text(const table::ShardInfo& s) {
+std::string shard_text(const io::ShardInfo& s) {
   return std::to_string(s.index) + "/" + std::to_string(s.count) + " (rows " +
          std::to_string(s.row_begin) + ".." + std::to_string(s.row_end) + ")";
 }
@@ -380,12 +380,12 @@ std::string shard_text(const table::ShardInfo& s) {
 // The output side, on the process that writes (rank 0): partial table, checkpoints, progress.
 class Sink {
  public:
-  Sink(const Study& study, const SweepOptions& opt, const table::ShardInfo& range)
+  Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& range)
       : study_(study), opt_(opt), paths_(opt.out_dir), range_(range) {
-    header_ = table::csv_header(columns_of(study));
+    header_ = io::csv_header(columns_of(study));
     ck_.study_sha256 = study.sha256;
     ck_.version = VACTS_VERSION;
-    ck_.header_sha256 = table::sha256_hex(header_);
+    ck_.header_sha256 = io::sha256_hex(header_);
     ck_.shard = range;
   }
 
@@ -393,8 +393,8 @@ class Sink {
   /// false when the table is already complete (only results.json was missing).
   bool open() {
     try {
-      table::ensure_writable_directory(opt_.out_dir);
-    } catch (const table::IoError& e) {
+      io::ensure_writable_directory(opt_.out_dir);
+    } catch (const io::IoError& e) {
       throw bad(std::string("cannot write results: ") + e.what());
     }
     lock_folder();
@@ -421,10 +421,10 @@ class Sink {
         throw bad(paths_.checkpoint.string() + ": missing, so " + paths_.partial.string() +
                   " cannot be resumed safely; delete it to start again");
       }
-      table::Checkpoint old;
+      io::Checkpoint old;
       try {
         old =
-            table::checkpoint_from_json(nlohmann::json::parse(table::read_file(paths_.checkpoint)));
+            io::checkpoint_from_json(nlohmann::json::parse(io::read_file(paths_.checkpoint)));
       } catch (const std::exception& e) {
         throw bad(paths_.checkpoint.string() + ": not a valid checkpoint: " + e.what());
       }
@@ -445,8 +445,8 @@ class Sink {
         const std::string head = read_prefix(paths_.partial, header_.size());
         if (head != header_)
           throw bad(paths_.partial.string() + ": its header differs from this study's columns");
-        file_.emplace(table::AppendFile::reopen_at(paths_.partial, old.bytes));
-      } catch (const table::IoError& e) {
+        file_.emplace(io::AppendFile::reopen_at(paths_.partial, old.bytes));
+      } catch (const io::IoError& e) {
         throw bad(std::string("cannot resume: ") + e.what());
       }
       ck_ = old;
@@ -454,11 +454,11 @@ class Sink {
       return true;
     }
     try {
-      file_.emplace(table::AppendFile::create(paths_.partial));
+      file_.emplace(io::AppendFile::create(paths_.partial));
       file_->write(header_);
       ck_.bytes = file_->size();
       checkpoint();
-    } catch (const table::IoError& e) {
+    } catch (const io::IoError& e) {
       throw bad(std::string("cannot write results: ") + e.what());
     }
     return true;
@@ -471,7 +471,7 @@ class Sink {
   }
 
   [[nodiscard]] std::uint64_t rows_done() const { return ck_.rows_done; }
-  [[nodiscard]] const table::Checkpoint& state() const { return ck_; }
+  [[nodiscard]] const io::Checkpoint& state() const { return ck_; }
   [[nodiscard]] double elapsed() const {
     return prior_elapsed_ + std::chrono::duration<double>(Clock::now() - start_).count();
   }
@@ -481,8 +481,8 @@ class Sink {
   }
 
   /// Appends the rows [begin, end) of one chunk (they follow the rows already written).
-  void write(std::string_view text, std::uint64_t end, const table::StatusCounts& counts,
-             const table::BestRow& best) {
+  void write(std::string_view text, std::uint64_t end, const io::StatusCounts& counts,
+             const io::BestRow& best) {
     file_->write(text);
     ck_.rows_done = end - range_.row_begin;
     ck_.counts.add(counts);
@@ -498,7 +498,7 @@ class Sink {
     file_->sync();
     ck_.bytes = file_->size();
     ck_.elapsed_s = elapsed();
-    table::write_file_atomic(paths_.checkpoint, to_json(ck_).dump(1) + "\n");
+    io::write_file_atomic(paths_.checkpoint, to_json(ck_).dump(1) + "\n");
     last_checkpoint_ = Clock::now();
   }
 
@@ -513,14 +513,14 @@ class Sink {
     if (file_) {
       checkpoint();
       file_->close();
-      table::rename_durable(paths_.partial, paths_.final_csv);
+      io::rename_durable(paths_.partial, paths_.final_csv);
     }
     if (progress_) progress_->finish(ck_.rows_done);
-    table::write_file_atomic(paths_.json,
+    io::write_file_atomic(paths_.json,
                              results_json(study_, report, opt_.analysis).dump(2) + "\n");
     std::error_code ec;
     fs::remove(paths_.checkpoint, ec);
-    table::sync_directory(opt_.out_dir);
+    io::sync_directory(opt_.out_dir);
   }
 
  private:
@@ -544,7 +544,7 @@ class Sink {
     }
   }
 
-  void check_matches(const table::Checkpoint& old) const {
+  void check_matches(const io::Checkpoint& old) const {
     const std::string where = paths_.checkpoint.string() + ": cannot resume: ";
     if (old.study_sha256 != ck_.study_sha256) {
       throw bad(where + "the study file changed since the unfinished sweep started (sha256 " +
@@ -567,17 +567,17 @@ class Sink {
   }
 
   static std::string read_prefix(const fs::path& p, std::size_t n) {
-    return table::read_file(p, n);  // the partial table can be gigabytes: read its header only
+    return io::read_file(p, n);  // the partial table can be gigabytes: read its header only
   }
 
   const Study& study_;
   const SweepOptions& opt_;
   Paths paths_;
-  table::ShardInfo range_;
+  io::ShardInfo range_;
   std::string header_;
-  table::Checkpoint ck_;
-  std::optional<table::AppendFile> file_;
-  std::optional<table::Progress> progress_;
+  io::Checkpoint ck_;
+  std::optional<io::AppendFile> file_;
+  std::optional<io::Progress> progress_;
   double prior_elapsed_ = 0.0;
   Clock::time_point start_ = Clock::now();
   Clock::time_point last_checkpoint_ = Clock::now();
@@ -611,7 +611,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
         "chunk delay (VACTS_TEST_CHUNK_DELAY_MS): expected a finite number of seconds in "
         "[0, 10]");
   }
-  const table::ShardInfo range = shard_rows(report.study_rows, opt.shard);
+  const io::ShardInfo range = shard_rows(report.study_rows, opt.shard);
   report.shard = range;
   const unsigned threads =
       opt.threads > 0 ? opt.threads : static_cast<unsigned>(tbb::info::default_concurrency());
@@ -742,7 +742,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
                         tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::parallel, evaluate) &
                         tbb::make_filter<Chunk*, void>(tbb::filter_mode::serial_in_order, output));
       });
-    } catch (const table::IoError& e) {
+    } catch (const io::IoError& e) {
       throw SweepError(
           SweepError::Kind::io,
           std::string(e.what()) +
@@ -771,7 +771,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
     if (report.outcome == SweepOutcome::complete) {
       try {
         sink->complete(report);
-      } catch (const table::IoError& e) {
+      } catch (const io::IoError& e) {
         throw SweepError(SweepError::Kind::io, e.what());
       }
     }

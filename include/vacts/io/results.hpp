@@ -10,10 +10,10 @@
 #include <string_view>
 #include <vector>
 
-#include "vacts/table/text.hpp"
+#include "vacts/io/text.hpp"
 #include "vacts/wrench/analysis.hpp"
 
-namespace vacts::table {
+namespace vacts::io {
 
 /// The shape of a table: axis column names (vector axes already split into path[k]) and the
 /// numbers of cables m and quadrotors n of the swept system (which the sweep never changes).
@@ -124,4 +124,4 @@ nlohmann::json json_number(double v);
 /// Inverse of json_number; throws std::runtime_error for anything else.
 double from_json_number(const nlohmann::json& j);
 
-}  // namespace vacts::table
+}  // namespace vacts::io
