@@ -15,6 +15,7 @@ option(VACTS_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VACTS_MPI "Distributed sweeps with MPI (OpenMPI)" OFF)
 option(VACTS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VACTS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(VACTS_PYTHON "Build the Python module vacts (pybind11) into build/python" ON)
 
 if(VACTS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -35,6 +36,7 @@ find_package(OpenSSL REQUIRED)  # SHA-256 of study files (provenance of result t
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+include(GNUInstallDirs)
 find_package(SuiteSparse QUIET CONFIG)
 if(NOT SuiteSparse_FOUND)
   find_library(SPQR_LIBRARY spqr REQUIRED)
@@ -46,32 +48,99 @@ if(NOT SuiteSparse_FOUND)
                                                     ${SUITESPARSECONFIG_LIBRARY})
 endif()
 
-# The library: one folder per area of the paper (see docs/architecture in README).
-set(VACTS_AREAS model wrench kinematics dynamics control sim study io sweep optimize)
-set(VACTS_CORE_SOURCES)
-foreach(area IN LISTS VACTS_AREAS)
-  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/*.cpp)
-  list(APPEND VACTS_CORE_SOURCES ${_srcs})
-endforeach()
+if(NOT SuiteSparse_FOUND)
+  set(VACTS_SUITESPARSE vacts_suitesparse)
+else()
+  set(VACTS_SUITESPARSE SuiteSparse::SPQR)
+endif()
+set(VACTS_MPI_TARGET)
+if(VACTS_MPI)
+  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/sweep/sweep.cpp and
+  # src/cli/cmd_sweep.cpp call MPI, through its C API (so the C++ bindings are skipped).
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  message(STATUS "vacts: MPI sweeps with MPI ${MPI_CXX_VERSION}, tests run ${MPIEXEC_EXECUTABLE}")
+  set(VACTS_MPI_TARGET MPI::MPI_CXX)
+endif()
+
+# Sources compiled in a target of their own rather than in their area's (see vacts_hull below).
+set(VACTS_OWN_TARGET_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/hull.cpp)
+set(VACTS_AREAS)
+# vacts_area(NAME PUBLIC deps... [PRIVATE deps...]): the static library vacts_NAME (vacts::NAME)
+# of src/NAME/*.cpp. A dependency that names an area of the table means that area's target.
+function(vacts_area name)
+  cmake_parse_arguments(PARSE_ARGV 1 A "" "" "PUBLIC;PRIVATE")
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(srcs)
+    list(REMOVE_ITEM srcs ${VACTS_OWN_TARGET_SOURCES})
+  endif()
+  set(lib vacts_${name})
+  add_library(${lib} STATIC ${srcs})
+  add_library(vacts::${name} ALIAS ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME vacts_${name}
+                                          POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${lib} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_definitions(${lib} PUBLIC VACTS_VERSION="${PROJECT_VERSION}")
+  # -fno-math-errno: nothing in vacts reads errno after a math call, and without it GCC may not
+  # vectorise sqrt (the batched statics kernel of the tension scan, src/wrench/tension_space.cpp).
+  target_compile_options(${lib} PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+  foreach(scope PUBLIC PRIVATE)
+    foreach(dep IN LISTS A_${scope})
+      if(dep MATCHES "^[a-z]+$" AND NOT TARGET ${dep})
+        set(dep vacts_${dep})  # an area (defined before or after this one)
+      endif()
+      target_link_libraries(${lib} ${scope} ${dep})
+    endforeach()
+  endforeach()
+  if(name STREQUAL "sweep" AND VACTS_MPI)
+    target_compile_definitions(${lib} PRIVATE VACTS_HAVE_MPI=1)
+  endif()
+  set(VACTS_AREAS ${VACTS_AREAS} ${name} PARENT_SCOPE)
+endfunction()
+# Every src/<dir>/ with sources except the program's (src/cli) needs a row of the table.
+function(vacts_check_areas)
+  file(GLOB dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/src/*)
+  foreach(dir IN LISTS dirs)
+    get_filename_component(name ${dir} NAME)
+    file(GLOB srcs ${dir}/*.cpp)
+    if(IS_DIRECTORY ${dir} AND srcs AND NOT name STREQUAL "cli" AND NOT name IN_LIST VACTS_AREAS)
+      message(FATAL_ERROR "src/${name}/ has sources but no vacts_area(${name} ...) row in "
+                          "CMakeLists.txt's table of areas")
+    endif()
+  endforeach()
+endfunction()
+
+# The library: one static target per area of the paper (docs/architecture.md), vacts::<area>, built
+# from every src/<area>/*.cpp (a new file joins its area's target on the next configure). Each area
+# links PUBLIC what its public headers include (other areas, Eigen, yaml-cpp, nlohmann) and PRIVATE
+# what only its sources use, so that e.g. TBB reaches the sweep engine only and Ipopt the optimiser
+# only. vacts::vacts is the umbrella (every area). A new area is a new row here; configuring fails
+# on a src/<area>/ without one.
+#
+#          area        PUBLIC (areas / packages its headers include)   PRIVATE (its sources only)
+vacts_area(model       PUBLIC Eigen3::Eigen)
+vacts_area(wrench      PUBLIC model                                    PRIVATE vacts_hull)
+vacts_area(kinematics  PUBLIC model                                    PRIVATE ${VACTS_SUITESPARSE})
+vacts_area(dynamics    PUBLIC model kinematics wrench)
+vacts_area(control     PUBLIC model kinematics dynamics)
+vacts_area(study       PUBLIC model yaml-cpp nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+vacts_area(sim         PUBLIC model kinematics dynamics control study)
+vacts_area(io          PUBLIC wrench study sim nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+vacts_area(sweep       PUBLIC study io wrench dynamics                 PRIVATE TBB::tbb Threads::Threads ${VACTS_MPI_TARGET})
+vacts_area(optimize    PUBLIC model study wrench                       PRIVATE NLopt::nlopt PkgConfig::IPOPT)
+vacts_check_areas()
 
 # CGAL needs -frounding-math (its interval filters); that flag also disables floating-point
-# optimisations, so it is confined to the one file that includes CGAL (src/wrench/hull.cpp) instead of
-# reaching the hot path (statics, tension intervals, zonotopes) through the library's usage flags.
-set(VACTS_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/hull.cpp)
-list(REMOVE_ITEM VACTS_CORE_SOURCES ${VACTS_CGAL_SOURCES})
-add_library(vacts_cgal STATIC ${VACTS_CGAL_SOURCES})
-target_include_directories(vacts_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(vacts_cgal PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(vacts_cgal PRIVATE Eigen3::Eigen CGAL::CGAL)
-set_target_properties(vacts_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# optimisations, so it is confined to the one file that includes CGAL (src/wrench/hull.cpp, its own
+# target vacts_hull, linked privately by vacts::wrench) instead of reaching the hot path (statics,
+# tension intervals, zonotopes).
+add_library(vacts_hull STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/hull.cpp)
+target_include_directories(vacts_hull PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(vacts_hull PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(vacts_hull PRIVATE Eigen3::Eigen CGAL::CGAL)
+set_target_properties(vacts_hull PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(vacts_core STATIC ${VACTS_CORE_SOURCES})
-add_library(vacts::core ALIAS vacts_core)
-target_include_directories(vacts_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(vacts_core PUBLIC VACTS_VERSION="${PROJECT_VERSION}")
-# -fno-math-errno: nothing in vacts reads errno after a math call, and without it GCC may not
-# vectorise sqrt (the batched statics kernel of the tension scan, src/wrench/tension_space.cpp).
-target_compile_options(vacts_core PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 # -fno-trapping-math for the batched kernel only: vacts never reads floating-point exception
 # flags, and with the default GCC will not turn the kernel's selects (a degenerate attitude, a
 # cable that leaves the drum axially) into vector blends, so two of its four passes stayed scalar.
@@ -85,36 +154,69 @@ get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIR
 list(REMOVE_ITEM VACTS_FMT_INCLUDE ${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES})
 set_source_files_properties(src/io/text.cpp PROPERTIES INCLUDE_DIRECTORIES "${VACTS_FMT_INCLUDE}"
                             COMPILE_DEFINITIONS FMT_HEADER_ONLY=1)
-target_link_libraries(vacts_core
-  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
-  PRIVATE NLopt::nlopt PkgConfig::IPOPT OpenSSL::Crypto
-          vacts_cgal
-          $<IF:$<TARGET_EXISTS:vacts_suitesparse>,vacts_suitesparse,SuiteSparse::SPQR>)
-set_target_properties(vacts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-if(VACTS_MPI)
-  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/sweep/sweep.cpp and
-  # src/cli/cmd_sweep.cpp call MPI, through its C API (so the C++ bindings are skipped).
-  set(MPI_CXX_SKIP_MPICXX ON)
-  find_package(MPI REQUIRED COMPONENTS CXX)
-  message(STATUS "vacts: MPI sweeps with MPI ${MPI_CXX_VERSION}, tests run ${MPIEXEC_EXECUTABLE}")
-  target_compile_definitions(vacts_core PUBLIC VACTS_HAVE_MPI=1)
-  target_link_libraries(vacts_core PUBLIC MPI::MPI_CXX)
-endif()
+
+# The umbrella: every area (the target name `vacts` is the program's, so the library target is
+# vacts_all, exported as vacts::vacts). vacts::core: its old name, kept for tests and benchmarks.
+add_library(vacts_all INTERFACE)
+set_target_properties(vacts_all PROPERTIES EXPORT_NAME vacts)
+foreach(area IN LISTS VACTS_AREAS)
+  target_link_libraries(vacts_all INTERFACE vacts_${area})
+endforeach()
+add_library(vacts::vacts ALIAS vacts_all)
+add_library(vacts::core ALIAS vacts_all)
 
 # The program: the CLI only parses and wires.
 file(GLOB VACTS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(vacts ${VACTS_CLI_SOURCES})
 target_compile_options(vacts PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(vacts PRIVATE vacts::core CLI11::CLI11)
+target_link_libraries(vacts PRIVATE vacts::vacts CLI11::CLI11 ${VACTS_MPI_TARGET})
+if(VACTS_MPI)
+  target_compile_definitions(vacts PRIVATE VACTS_HAVE_MPI=1)
+endif()
 set_target_properties(vacts PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(VACTS_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+if(VACTS_PYTHON)
+  # Debian's interpreter (python3-pybind11, python3-pandas, python3-pytest), not one first on PATH.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  add_subdirectory(python)
+endif()
+add_subdirectory(examples)
 if(VACTS_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 if(VACTS_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The installable package (docs/model.md §15): `cmake --install build --prefix P` puts the headers in
+# P/include/vacts, the area libraries in P/lib, the program in P/bin, the Python module in
+# P/lib/python3/dist-packages/vacts and the CMake package in P/lib/cmake/vacts, so that an outside
+# project's find_package(vacts) gives vacts::vacts (every area) and vacts::<area>.
+include(CMakePackageConfigHelpers)
+set(VACTS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vacts)
+set(VACTS_EXPORTED vacts_all vacts_hull)
+foreach(area IN LISTS VACTS_AREAS)
+  list(APPEND VACTS_EXPORTED vacts_${area})
+endforeach()
+if(TARGET vacts_suitesparse)
+  list(APPEND VACTS_EXPORTED vacts_suitesparse)
+endif()
+install(TARGETS ${VACTS_EXPORTED} EXPORT vactsTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS vacts RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT program)
+install(DIRECTORY include/vacts DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+install(EXPORT vactsTargets NAMESPACE vacts:: DESTINATION ${VACTS_CMAKE_DIR} COMPONENT dev)
+configure_package_config_file(cmake/vactsConfig.cmake.in ${PROJECT_BINARY_DIR}/vactsConfig.cmake
+                              INSTALL_DESTINATION ${VACTS_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vactsConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/vactsConfig.cmake ${PROJECT_BINARY_DIR}/vactsConfigVersion.cmake
+        DESTINATION ${VACTS_CMAKE_DIR} COMPONENT dev)
+include(cmake/package.cmake)

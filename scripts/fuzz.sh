@@ -21,7 +21,7 @@ build=build-fuzz
 start=$(date +%s)
 
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ \
-  -DVACTS_FUZZ=ON -DVACTS_TESTS=OFF -DVACTS_BENCHMARKS=OFF >/dev/null
+  -DVACTS_FUZZ=ON -DVACTS_TESTS=OFF -DVACTS_BENCHMARKS=OFF -DVACTS_PYTHON=OFF >/dev/null
 cmake --build "$build" -j "$jobs" --target study_load_fuzz study_path_fuzz
 built=$(date +%s)
 echo "fuzz: build took $(( built - start )) s"

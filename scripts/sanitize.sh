@@ -18,7 +18,7 @@ start=$(date +%s)
 generator=()
 if command -v ninja >/dev/null 2>&1 && [ ! -f "$build/Makefile" ]; then generator=(-G Ninja); fi
 cmake -S . -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DVACTS_SANITIZE=ON -DVACTS_BENCHMARKS=OFF -DVACTS_TESTS=ON >/dev/null
+  -DVACTS_SANITIZE=ON -DVACTS_BENCHMARKS=OFF -DVACTS_TESTS=ON -DVACTS_PYTHON=OFF >/dev/null
 cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 echo "sanitize: build took $(( built - start )) s"

@@ -24,6 +24,9 @@ packages=(
   valgrind
   python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
   python3-yaml                 # study files in the independent reference (scripts/reference/)
+  pybind11-dev python3-pybind11 python3-dev   # the Python module `vacts` (python/, docs/model.md §15)
+  python3-pandas               # vacts.sweep/simulate return DataFrames; the examples use them
+  python3-pytest               # the module's tests (python/tests, run by ctest)
 )
 
 missing=()

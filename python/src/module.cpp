@@ -1,0 +1,205 @@
+// The C++ side of the Python module `vacts` (docs/model.md §15): each function takes a study as
+// the text of a study file (YAML or JSON) and a file name, or as a path, calls the same library
+// functions as the `vacts` program, and returns JSON or CSV text that python/vacts/__init__.py
+// turns into dicts and DataFrames. The GIL is released around the C++ work; a long sweep checks
+// for Ctrl-C between batches of rows.
+#include <pybind11/pybind11.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "vacts/dynamics/manipulability.hpp"
+#include "vacts/io/analysis_report.hpp"
+#include "vacts/io/simulation_report.hpp"
+#include "vacts/optimize/study_section.hpp"
+#include "vacts/sim/simulation.hpp"
+#include "vacts/study/study.hpp"
+#include "vacts/sweep/memory.hpp"
+#include "vacts/sweep/sweep.hpp"
+#include "vacts/wrench/analysis.hpp"
+
+namespace py = pybind11;
+using namespace vacts;
+
+namespace {
+
+/// A study given as a path (`is_path`) or as the text of a file named `name` in messages.
+struct Source {
+  std::string text_or_path;
+  bool is_path = true;
+  std::string name;
+};
+
+/// Bad input as Python sees it: ValueError with the CLI's one line. For a study given as a dict
+/// (no file), line and column of its JSON text mean nothing to the caller: the message is
+/// "PATH: MESSAGE" (the field's path) instead of "FILE:LINE:COLUMN: PATH: MESSAGE".
+struct StudyError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+study::Study load(const Source& s) {
+  try {
+    return s.is_path ? study::load(s.text_or_path) : study::load_text(s.text_or_path, s.name);
+  } catch (const study::Error& e) {
+    if (s.is_path) throw StudyError(e.what());
+    throw StudyError(e.path().empty() ? e.message() : e.path() + ": " + e.message());
+  }
+}
+
+/// Runs `body` without the GIL, turning a bad study into StudyError (ValueError) as `load` does.
+template <class F>
+auto without_gil(const Source& s, F&& body) {
+  py::gil_scoped_release release;
+  try {
+    return body();
+  } catch (const study::Error& e) {
+    if (s.is_path) throw StudyError(e.what());
+    throw StudyError(e.path().empty() ? e.message() : e.path() + ": " + e.message());
+  } catch (const study::SweepError& e) {
+    if (e.kind() == study::SweepError::Kind::bad_input) throw StudyError(e.what());
+    throw;
+  }
+}
+
+Source source(const std::string& text_or_path, bool is_path, const std::string& name) {
+  return Source{text_or_path, is_path, name};
+}
+
+std::string analyze_json(const std::string& study, bool is_path, const std::string& name) {
+  const Source s = source(study, is_path, name);
+  return without_gil(s, [&] {
+    const study::Study st = load(s);
+    wrench::Options opt;
+    opt.want_vertices = true;  // as `vacts analyze`: the report lists W_a's vertices
+    wrench::Workspace ws(st.system, opt);
+    const wrench::Analysis& a = wrench::analyze(st.system, ws);
+    const double w_s = dynamics::manipulability(st.system, st.system.has_winch);
+    return io::analysis_json(st, a, w_s).dump();
+  });
+}
+
+std::string check_json(const std::string& study, bool is_path, const std::string& name) {
+  const Source s = source(study, is_path, name);
+  return without_gil(s, [&] {
+    const study::Study st = load(s);
+    nlohmann::json out = st.resolved;  // as `vacts check --json`
+    out["sha256"] = st.sha256;
+    out["rows"] = st.row_count();
+    return out.dump();
+  });
+}
+
+py::tuple optimize_json(const std::string& study, bool is_path, const std::string& name) {
+  const Source s = source(study, is_path, name);
+  auto [j, history] = without_gil(s, [&] {
+    const study::Study st = load(s);
+    optimize::DesignSpec spec = optimize::read_spec(st);
+    optimize::DesignModel model = optimize::make_model(st, std::move(spec));
+    const optimize::OptimizeResult res = optimize::optimize(model);
+    return std::pair{optimize::result_json(st, model, res).dump(),
+                     optimize::history_csv(model, res)};
+  });
+  return py::make_tuple(j, history);
+}
+
+py::tuple simulate(const std::string& study, bool is_path, const std::string& name) {
+  const Source s = source(study, is_path, name);
+  auto [j, csv] = without_gil(s, [&] {
+    const study::Study st = load(s);
+    const sim::Options opt = sim::parse_options(st);
+    std::unique_ptr<sim::Simulation> simulation;
+    try {
+      simulation = std::make_unique<sim::Simulation>(st.system, opt);
+    } catch (const std::invalid_argument& e) {  // as `vacts simulate`
+      throw study::Error(study::Location{st.file, 0, 0}, "simulate", e.what());
+    }
+    const int n = st.system.n(), m = st.system.m();
+    std::string text = io::trajectory_header(n, m);
+    const sim::Summary S =
+        simulation->run([&](const sim::Row& r) { io::append_trajectory_row(text, r, n, m); });
+    return std::pair{io::simulation_summary_json(st, opt, S).dump(), std::move(text)};
+  });
+  return py::make_tuple(j, csv);
+}
+
+/// Draws "rows done / total" on stderr (a carriage return, no new line until the end).
+void draw_progress(std::uint64_t done, std::uint64_t total) {
+  std::fprintf(stderr, "\rvacts.sweep: %llu / %llu rows", static_cast<unsigned long long>(done),
+               static_cast<unsigned long long>(total));
+  if (done == total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+/// In memory (out empty): returns (csv text, results.json text). With `out`: runs the program's
+/// engine (run_sweep: results.csv and results.json written to `out`, as `vacts sweep --out`)
+/// and returns ("", "") for Python to read the files back. Ctrl-C (SIGINT: Python's handler sets
+/// a flag that PyErr_CheckSignals reports) stops the sweep and raises KeyboardInterrupt.
+py::tuple sweep(const std::string& study, bool is_path, const std::string& name, unsigned threads,
+                bool progress, const std::string& out) {
+  const Source s = source(study, is_path, name);
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+  if (out.empty()) {
+    study::MemorySweep res = without_gil(s, [&] {
+      const study::Study st = load(s);
+      study::MemorySweepOptions opt;
+      opt.threads = threads;
+      opt.progress = [&](std::uint64_t done, std::uint64_t total) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) {
+          interrupted = true;
+          return false;
+        }
+        if (progress) draw_progress(done, total);
+        return true;
+      };
+      return study::run_sweep_in_memory(st, opt);
+    });
+    if (interrupted) throw py::error_already_set();
+    return py::make_tuple(py::bytes(res.csv), res.metadata.dump());
+  }
+  // run_sweep has no callback: it runs in a worker thread while this one polls for signals.
+  without_gil(s, [&] {
+    const study::Study st = load(s);
+    study::SweepOptions opt;
+    opt.out_dir = out;
+    opt.threads = threads;
+    opt.stop = &stop;
+    opt.progress = progress ? stderr : nullptr;
+    std::future<study::SweepReport> f =
+        std::async(std::launch::async, [&] { return study::run_sweep(st, opt); });
+    while (f.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      py::gil_scoped_acquire acquire;
+      if (!interrupted && PyErr_CheckSignals() != 0) {
+        interrupted = true;
+        stop = true;  // run_sweep flushes the partial table and its checkpoint
+      }
+    }
+    return f.get();
+  });
+  if (interrupted) throw py::error_already_set();
+  return py::make_tuple(py::bytes(""), std::string());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_vacts, m) {
+  m.doc() = "C++ core of the vacts Python module (use the functions of `vacts`, not these)";
+  m.attr("version") = VACTS_VERSION;
+  py::register_exception<StudyError>(m, "StudyError", PyExc_ValueError);  // vacts.StudyError
+  m.def("analyze_json", &analyze_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
+  m.def("check_json", &check_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
+  m.def("optimize_json", &optimize_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
+  m.def("simulate", &simulate, py::arg("study"), py::arg("is_path"), py::arg("name"));
+  m.def("sweep", &sweep, py::arg("study"), py::arg("is_path"), py::arg("name"), py::arg("threads"),
+        py::arg("progress"), py::arg("out"));
+}

@@ -1,0 +1,174 @@
+"""The Python module against the `vacts` program (docs/model.md §15): the same fields and exactly
+the same numbers (JSON numbers and CSV fields are shortest round-trip text on both sides, read back
+exactly: json.loads, pandas' round_trip parser), and bad input as ValueError with the program's
+one-line message."""
+import json
+import os
+import signal
+import threading
+import time
+
+import pandas as pd
+import pytest
+import yaml
+
+import vacts
+from conftest import PAPER, cli_json, run_cli
+
+# Fields that time a run, or that name the study's file (a dict has no file).
+TIMES = {"wall_time_s", "wall_time", "simulated_seconds_per_wall_second", "seconds", "time"}
+
+
+def without(d, keys):
+    """d without `keys` at any depth (timings differ between two runs)."""
+    if isinstance(d, dict):
+        return {k: without(v, keys) for k, v in d.items() if k not in keys}
+    if isinstance(d, list):
+        return [without(v, keys) for v in d]
+    return d
+
+
+def as_dict(path):
+    """A study file's content as a dict (PyYAML's YAML 1.1: exponents such as 3.55e-6 without a
+    dot stay strings, which the study loader reads as numbers as it does in a file)."""
+    with open(path, encoding="utf-8") as f:
+        return yaml.safe_load(f)
+
+
+@pytest.mark.parametrize("name", ["case_study", "four_spaces", "winch_placement"])
+def test_analyze_path_equals_cli(name):
+    path = str(PAPER / f"{name}.yaml")
+    assert vacts.analyze(path) == cli_json("analyze", path, "--json")
+
+
+def test_analyze_dict_equals_cli():
+    path = PAPER / "case_study.yaml"
+    cli = cli_json("analyze", path, "--json")
+    got = vacts.analyze(as_dict(path))
+    assert got["study"] == "<dict>"
+    assert without(got, {"study", "sha256"}) == without(cli, {"study", "sha256"})
+    assert isinstance(got["capacity_margin"], float)
+
+
+def test_analyze_pathlike_and_type_errors():
+    assert vacts.analyze(PAPER / "case_study.yaml")["name"] == "case_study"
+    with pytest.raises(TypeError):
+        vacts.analyze(42)
+
+
+def test_check_equals_cli():
+    path = str(PAPER / "inclination.yaml")
+    got = vacts.check(path)
+    assert got == cli_json("check", path, "--json")
+    assert got["rows"] == 81
+
+
+def test_sweep_equals_results_csv(tmp_path):
+    path = str(PAPER / "inclination.yaml")
+    run_cli("sweep", path, "--out", tmp_path / "cli", "--no-progress")
+    expected = pd.read_csv(tmp_path / "cli" / "results.csv", float_precision="round_trip")
+    with open(tmp_path / "cli" / "results.json", encoding="utf-8") as f:
+        meta = json.load(f)
+    before = set(os.listdir(tmp_path))
+    df = vacts.sweep(path, threads=2)
+    assert set(os.listdir(tmp_path)) == before  # nothing written
+    assert list(df.columns) == list(expected.columns) == meta["columns"]
+    pd.testing.assert_frame_equal(df, expected, check_exact=True)
+    assert without(df.attrs, TIMES) == without(meta, TIMES)
+
+
+def test_sweep_thread_count_and_dict_give_the_same_table():
+    path = PAPER / "corridor.yaml"
+    one = vacts.sweep(path, threads=1)
+    two = vacts.sweep(as_dict(path), threads=2)
+    pd.testing.assert_frame_equal(one, two, check_exact=True)
+    assert one.attrs["rows"] == two.attrs["rows"]
+    assert one.attrs["rows"]["total"] == len(one) == 891
+
+
+def test_sweep_out_writes_the_programs_files(tmp_path):
+    path = str(PAPER / "inclination_acts.yaml")
+    df = vacts.sweep(path, out=tmp_path / "py")
+    run_cli("sweep", path, "--out", tmp_path / "cli", "--no-progress")
+    for f in ("results.csv",):
+        assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes()
+    pd.testing.assert_frame_equal(df, vacts.sweep(path), check_exact=True)
+
+
+def test_sweep_bad_threads():
+    with pytest.raises(ValueError, match="threads"):
+        vacts.sweep(PAPER / "case_study.yaml", threads=0)
+
+
+def bad_study_text():
+    text = (PAPER / "case_study.yaml").read_text(encoding="utf-8")
+    assert "drum_radius: 0.02 " in text
+    return text.replace("drum_radius: 0.02 ", "drum_radius: -0.02", 1)
+
+
+def test_bad_study_file_raises_the_cli_message(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(bad_study_text(), encoding="utf-8")
+    r = run_cli("analyze", bad, "--json", check=False)
+    assert r.returncode == 2
+    line = r.stderr.strip()
+    assert line.startswith(f"{bad}:") and "drum_radius" in line
+    for call in (vacts.analyze, vacts.check, vacts.sweep, vacts.simulate, vacts.optimize):
+        with pytest.raises(ValueError) as e:
+            call(str(bad))
+        assert str(e.value) == line
+
+
+def test_bad_study_dict_names_the_field():
+    d = yaml.safe_load(bad_study_text())
+    with pytest.raises(ValueError) as e:
+        vacts.analyze(d)
+    msg = str(e.value)
+    assert msg.startswith("winch.drum_radius: ") or msg.startswith("system.winch.drum_radius: "), msg
+    assert "\n" not in msg
+    d = as_dict(PAPER / "case_study.yaml")
+    d["system"]["payload"]["mass"] = float("nan")
+    with pytest.raises(ValueError, match="not JSON data"):
+        vacts.analyze(d)
+
+
+def test_optimize_equals_cli(tmp_path):
+    path = str(PAPER / "winch_placement.yaml")
+    got = vacts.optimize(path)
+    run_cli("optimize", path, "--out", tmp_path, "--quiet")
+    with open(tmp_path / "optimum.json", encoding="utf-8") as f:
+        cli = json.load(f)
+    history = got.pop("history")
+    assert without(got, TIMES) == without(cli, TIMES)
+    expected = pd.read_csv(tmp_path / "history.csv", float_precision="round_trip")
+    pd.testing.assert_frame_equal(history, expected, check_exact=True)
+
+
+def test_simulate_equals_cli(tmp_path):
+    path = str(PAPER / "experiment.yaml")
+    summary, trajectory = vacts.simulate(path)
+    run_cli("simulate", path, "--out", tmp_path, "--quiet")
+    with open(tmp_path / "summary.json", encoding="utf-8") as f:
+        cli = json.load(f)
+    assert without(summary, TIMES) == without(cli, TIMES)
+    expected = pd.read_csv(tmp_path / "trajectory.csv", float_precision="round_trip")
+    pd.testing.assert_frame_equal(trajectory, expected, check_exact=True)
+
+
+def test_ctrl_c_in_a_sweep_raises_keyboard_interrupt():
+    # A sweep of about 10^6 rows (tens of seconds on one thread); SIGINT after 0.5 s must end it
+    # within a batch of rows and leave the interpreter usable.
+    d = as_dict(PAPER / "drum_radius.yaml")
+    d["sweep"] = [{"path": "cables[*].inclination", "values": {"from": 0, "to": 80, "count": 1000}},
+                  {"path": "winch.drum_radius", "values": {"from": 0.005, "to": 0.04,
+                                                           "count": 1000}}]
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    t0 = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vacts.sweep(d, threads=1)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - t0 < 10
+    assert vacts.analyze(PAPER / "case_study.yaml")["status"] == "ok"

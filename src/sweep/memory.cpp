@@ -1,0 +1,82 @@
+// A sweep into memory: chunks of rows evaluated by one RowEngine per worker thread (TBB), each
+// into its own buffer, then appended in row order, so the bytes do not depend on the thread count
+// (docs/model.md §15). Batches of a few chunks per worker bound the memory held outside the table
+// and the time between two progress calls.
+#include "vacts/sweep/memory.hpp"
+
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "vacts/io/results.hpp"
+#include "vacts/io/text.hpp"
+
+namespace vacts::study {
+
+MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& opt) {
+  check_row_limit(study, opt.force, opt.row_limit);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t rows = study.row_count();
+  const unsigned threads =
+      opt.threads > 0 ? opt.threads : static_cast<unsigned>(tbb::info::default_concurrency());
+  // As run_sweep's automatic chunk: >= 8 chunks per worker for small sweeps, <= 4096 rows.
+  const std::uint64_t chunk =
+      opt.chunk_rows > 0 ? opt.chunk_rows
+                         : std::clamp<std::uint64_t>(rows / (8ull * threads) + 1, 64, 4096);
+  const std::uint64_t batch_chunks = 4ull * threads;
+
+  MemorySweep out;
+  SweepReport& r = out.report;
+  r.shard = shard_rows(rows, Shard{});
+  r.study_rows = rows;
+  r.threads = threads;
+  out.csv = io::csv_header(columns_of(study));
+
+  tbb::task_arena arena(static_cast<int>(threads));
+  tbb::enumerable_thread_specific<std::unique_ptr<RowEngine>> engines;
+  struct Piece {
+    io::TextBuffer text;
+    io::StatusCounts counts;
+    io::BestRow best;
+  };
+  std::vector<Piece> pieces(static_cast<std::size_t>(batch_chunks));
+  std::uint64_t done = 0;
+  while (done < rows) {
+    if (opt.stop != nullptr && opt.stop->load(std::memory_order_relaxed)) break;
+    const std::uint64_t n_chunks = std::min(batch_chunks, (rows - done + chunk - 1) / chunk);
+    arena.execute([&] {
+      tbb::parallel_for(std::uint64_t{0}, n_chunks, [&](std::uint64_t k) {
+        std::unique_ptr<RowEngine>& e = engines.local();
+        if (!e) e = std::make_unique<RowEngine>(study, opt.analysis);
+        Piece& p = pieces[static_cast<std::size_t>(k)];
+        p.text.clear();
+        p.counts = {};
+        p.best = {};
+        const std::uint64_t begin = done + k * chunk;
+        e->rows(begin, std::min(rows, begin + chunk), p.text, p.counts, p.best);
+      });
+    });
+    for (std::uint64_t k = 0; k < n_chunks; ++k) {
+      const Piece& p = pieces[static_cast<std::size_t>(k)];
+      out.csv.append(p.text.view());
+      r.counts.add(p.counts);
+      r.best.offer(p.best);
+    }
+    done = std::min(rows, done + n_chunks * chunk);
+    if (opt.progress && !opt.progress(done, rows)) break;
+  }
+  r.rows_done = done;
+  r.outcome = done == rows ? SweepOutcome::complete : SweepOutcome::interrupted;
+  r.run_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_time_s = r.run_time_s;
+  out.metadata = results_json(study, r, opt.analysis);
+  return out;
+}
+
+}  // namespace vacts::study
