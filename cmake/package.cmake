@@ -13,9 +13,9 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # The shared libraries the program and the module need, found by dpkg-shlibdeps.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(VACTS_DEB_DEPENDS
-    "libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libtbb-dev, libssl-dev, libnlopt-cxx-dev,"
-    " coinor-libipopt-dev, libcgal-dev, libsuitesparse-dev")
+string(CONCAT VACTS_DEB_DEPENDS
+       "libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libtbb-dev, libssl-dev, "
+       "libnlopt-cxx-dev, coinor-libipopt-dev, libcgal-dev, libsuitesparse-dev")
 if(VACTS_PYTHON)
   string(APPEND VACTS_DEB_DEPENDS ", python3 (>= 3.11), python3 (<< 3.12), python3-pandas")
 endif()

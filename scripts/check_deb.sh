@@ -20,10 +20,10 @@ deb=$(ls "$work"/pkg/vacts_*.deb)
 echo "check_deb: built $(basename "$deb") ($(du -k "$deb" | cut -f1) kB) in $(( $(date +%s) - start )) s"
 
 # Control fields: name, version, architecture, and the dependencies a Debian 12 system must bring.
-info=$(dpkg-deb -I "$deb")
-grep -q '^ Package: vacts$' <<<"$info" || fail "Package field"
-grep -q '^ Architecture: amd64$' <<<"$info" || fail "Architecture field"
-depends=$(sed -n 's/^ Depends: //p' <<<"$info")
+# dpkg-deb -f parses the control file (a malformed field fails here).
+[ "$(dpkg-deb -f "$deb" Package)" = vacts ] || fail "Package field"
+[ "$(dpkg-deb -f "$deb" Architecture)" = amd64 ] || fail "Architecture field"
+depends=$(dpkg-deb -f "$deb" Depends) || fail "unparsable control file"
 for d in libc6 libstdc++6 libyaml-cpp libtbb libssl libnlopt libipopt python3-pandas libeigen3-dev \
          nlohmann-json3-dev libcgal-dev; do
   grep -q "$d" <<<"$depends" || fail "Depends lacks $d: $depends"
