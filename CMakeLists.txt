@@ -46,9 +46,6 @@ if(NOT SuiteSparse_FOUND)
   target_include_directories(vacts_suitesparse INTERFACE /usr/include/suitesparse)
   target_link_libraries(vacts_suitesparse INTERFACE ${SPQR_LIBRARY} ${CHOLMOD_LIBRARY}
                                                     ${SUITESPARSECONFIG_LIBRARY})
-endif()
-
-if(NOT SuiteSparse_FOUND)
   set(VACTS_SUITESPARSE vacts_suitesparse)
 else()
   set(VACTS_SUITESPARSE SuiteSparse::SPQR)
