@@ -155,20 +155,51 @@ def test_simulate_equals_cli(tmp_path):
     pd.testing.assert_frame_equal(trajectory, expected, check_exact=True)
 
 
-def test_ctrl_c_in_a_sweep_raises_keyboard_interrupt():
-    # A sweep of about 10^6 rows (tens of seconds on one thread); SIGINT after 0.5 s must end it
-    # within a batch of rows and leave the interpreter usable.
+def long_sweep():
+    """A sweep of 10^6 rows (over ten seconds on one thread)."""
     d = as_dict(PAPER / "drum_radius.yaml")
     d["sweep"] = [{"path": "cables[*].inclination", "values": {"from": 0, "to": 80, "count": 1000}},
                   {"path": "winch.drum_radius", "values": {"from": 0.005, "to": 0.04,
                                                            "count": 1000}}]
+    return d
+
+
+@pytest.mark.parametrize("to_disk", [False, True])
+def test_ctrl_c_in_a_sweep_raises_keyboard_interrupt(tmp_path, to_disk):
+    # SIGINT 0.5 s into the sweep must end it within a batch of rows (in memory) or a poll (50 ms,
+    # then run_sweep's flush: out=) and leave the interpreter usable; with out= the partial table
+    # and its checkpoint stay for `vacts sweep --resume`.
+    out = tmp_path / "out" if to_disk else None
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     t0 = time.monotonic()
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            vacts.sweep(d, threads=1)
+            vacts.sweep(long_sweep(), threads=1, out=out)
     finally:
         timer.cancel()
     assert time.monotonic() - t0 < 10
+    if to_disk:
+        assert sorted(os.listdir(out)) == ["results.checkpoint.json", "results.csv.partial"]
     assert vacts.analyze(PAPER / "case_study.yaml")["status"] == "ok"
+
+
+def test_the_gil_is_released_during_a_sweep():
+    # A sweep of 50000 rows on one thread (about a second) in a second Python thread: with the
+    # GIL released this thread keeps waking every 10 ms; held, it would wake once per batch of
+    # rows (16384 rows, a quarter of a second or more), a handful of times in all.
+    d = long_sweep()
+    d["sweep"][0]["values"]["count"] = 50
+    result = {}
+    worker = threading.Thread(target=lambda: result.update(df=vacts.sweep(d, threads=1)))
+    t0 = time.monotonic()
+    worker.start()
+    wakeups = 0
+    while worker.is_alive():
+        time.sleep(0.01)
+        wakeups += 1
+    elapsed = time.monotonic() - t0
+    assert len(result["df"]) == 50000
+    assert elapsed > 0.3, "the sweep was too short to tell"
+    assert wakeups >= max(20, elapsed / 0.01 / 10), (wakeups, elapsed)
+    print(f"{wakeups} wake-ups in {elapsed:.2f} s")
