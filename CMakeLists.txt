@@ -94,6 +94,9 @@ function(vacts_area name)
     target_compile_definitions(${lib} PRIVATE VACTS_HAVE_MPI=1)
   endif()
   set(VACTS_AREAS ${VACTS_AREAS} ${name} PARENT_SCOPE)
+  # For vactsConfig.cmake: the areas and packages this area links (find_package COMPONENTS).
+  set_property(GLOBAL APPEND_STRING PROPERTY VACTS_AREA_TABLE
+               "set(_vacts_links_${name} \"${A_PUBLIC};${A_PRIVATE}\")\n")
 endfunction()
 # Every src/<dir>/ with sources except the program's (src/cli) needs a row of the table.
 function(vacts_check_areas)
@@ -210,6 +213,7 @@ install(TARGETS ${VACTS_EXPORTED} EXPORT vactsTargets
 install(TARGETS vacts RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT program)
 install(DIRECTORY include/vacts DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 install(EXPORT vactsTargets NAMESPACE vacts:: DESTINATION ${VACTS_CMAKE_DIR} COMPONENT dev)
+get_property(VACTS_AREA_TABLE GLOBAL PROPERTY VACTS_AREA_TABLE)
 configure_package_config_file(cmake/vactsConfig.cmake.in ${PROJECT_BINARY_DIR}/vactsConfig.cmake
                               INSTALL_DESTINATION ${VACTS_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/vactsConfigVersion.cmake

@@ -13,8 +13,12 @@ function(run)
 endfunction()
 string(TIMESTAMP t0 "%s")
 run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix})
+# COMPONENTS study wrench: the packages of the sweep engine (oneTBB, MPI) and of the optimiser
+# (NLopt) must not be needed: their find_package is made to fail.
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/cpp -B ${tree} -G ${GENERATOR}
-    -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_DISABLE_FIND_PACKAGE_TBB=ON -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON
+    -DCMAKE_DISABLE_FIND_PACKAGE_MPI=ON)
 run(${CMAKE_COMMAND} --build ${tree})
 string(TIMESTAMP t1 "%s")
 set(study ${SOURCE_DIR}/studies/paper/case_study.yaml)

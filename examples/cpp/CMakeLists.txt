@@ -6,7 +6,7 @@ project(vacts_example_cpp LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(vacts 0.1 REQUIRED)
+find_package(vacts 0.1 REQUIRED COMPONENTS study wrench)
 add_executable(capacity_margin capacity_margin.cpp)
 # vacts::study loads the file and vacts::wrench analyses it; vacts::vacts would bring every area.
 target_link_libraries(capacity_margin PRIVATE vacts::study vacts::wrench)
