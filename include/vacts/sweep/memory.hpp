@@ -29,6 +29,7 @@ struct MemorySweepOptions {
   std::function<bool(std::uint64_t done, std::uint64_t total)> progress;
 };
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only through nlohmann::json's destructor (no throw)
 struct MemorySweep {
   SweepReport report;       ///< outcome, counts, best row, times (rank 0 of 1 process, one shard)
   std::string csv;          ///< results.csv's bytes: the header and every row done, in row order
