@@ -1,4 +1,4 @@
-// Throughput of the batch engine on the paper's case study (model.md section 7: 3 quadrotors,
+// Throughput of the batch engine on the paper's case study (docs/model.md §7: 3 quadrotors,
 // point mass, tangent exit) with a winch axis (drum radius) and the common inclination swept
 // (studies/bench/throughput.yaml, 100 x 2000 rows):
 // compute only (analysis + manipulability per row), compute + CSV formatting, CSV number

@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-/// The case study of model.md section 7: 3 quadrotors, point mass 1 kg, VACTS, inclination 50 deg,
+/// The case study of docs/model.md §7: 3 quadrotors, point mass 1 kg, VACTS, inclination 50 deg,
 /// drum radius 0.02 m, axial offset 0.02 m, tangent exit, winch at the quadrotor centre.
 model::System case_study() {
   return vacts::testing::case_study_system(true, 50.0);

@@ -1,5 +1,5 @@
 #pragma once
-// Invariants of the study loader that hold for EVERY input (model.md section 8, study.hpp):
+// Invariants of the study loader that hold for EVERY input (docs/model.md §8, study.hpp):
 // shared by the libFuzzer targets (fuzz/*_fuzz.cpp) and the regression replay in
 // tests/reliability_test.cpp, so that a crash or a broken promise found by fuzzing stays tested.
 //

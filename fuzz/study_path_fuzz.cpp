@@ -28,7 +28,7 @@ const std::vector<vacts::study::Study>& bases() {
       for (const char* text : vacts::fuzzcheck::kPathBases)
         s.push_back(vacts::study::load_text(text, "base.yaml"));
     } catch (const std::exception& e) {
-      // The base studies are valid by model.md section 8: refusing one is a loader bug.
+      // The base studies are valid by docs/model.md §8: refusing one is a loader bug.
       broken(std::string("a valid base study was refused: ") + e.what());
     }
     return s;

@@ -1,5 +1,5 @@
 """Shared helpers of the scripts/plot_*.py figures: reading the tables `vacts sweep` writes
-(model.md section 9: results.csv and results.json), marking infeasible regions, saving PNG + SVG.
+(docs/model.md §9: results.csv and results.json), marking infeasible regions, saving PNG + SVG.
 
 The scripts read only what the program writes; they never recompute the wrench analysis.
 Run them with /usr/bin/python3 (Debian's matplotlib and numpy, see scripts/setup.sh)."""
@@ -142,7 +142,7 @@ class Table:
                 self.meta = json.load(fh)
         for required in ("index", "status", "capacity_margin"):
             if required not in self.cols:
-                fail(f"{path}:1:1: no column `{required}`; expected model.md section 9 columns")
+                fail(f"{path}:1:1: no column `{required}`; expected docs/model.md §9 columns")
 
     def col(self, name):
         if name not in self.cols:

@@ -3,7 +3,7 @@
 # output file byte for byte with `cmp`.
 #
 #   scripts/regress.sh [--work DIR] [--ignore REGEX]... OLD_VACTS NEW_VACTS
-#   scripts/regress.sh /work/ref/build/vacts build/vacts
+#   scripts/regress.sh old-build/vacts build/vacts   # old-build/: a build of the code before the change
 #
 # What is run, by both programs, on the study files of THIS checkout (the same absolute paths, so
 # that the paths the programs print are equal):

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end throughput of `vacts sweep` (docs/sweep.md "Figures"): the paper's case study
-# (model.md section 7) with the drum radius and the common inclination swept
+# (docs/model.md §7) with the drum radius and the common inclination swept
 # (studies/bench/throughput.yaml: 1000 x 3000 = 3 million rows by default), run by the real
 # program with 1 thread and with every core; reports rows/s (wall clock, results.csv written and
 # renamed, results.json written), the CPU time per row, and the share of the machine's CPU time

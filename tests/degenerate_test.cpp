@@ -4,7 +4,7 @@
 //
 // Each case must give a clear status (ok or infeasible for a valid system; error only with an
 // ErrorCode for an invalid one) and finite numbers or none: never a NaN in the Analysis
-// (model.md section 5: a flat W_a or an empty T is `infeasible` with capacity margin -inf).
+// (docs/model.md §5: a flat W_a or an empty T is `infeasible` with capacity margin -inf).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,7 +30,7 @@ using vacts::model::System;
 using vacts::wrench::Analysis;
 using vacts::wrench::Status;
 
-// The paper's case study (model.md section 7) with three fields left to the caller: the cable
+// The paper's case study (docs/model.md §7) with three fields left to the caller: the cable
 // lines, and extra lines for the quadrotor and payload maps.
 std::string study_text(const std::string& cables, const std::string& quadrotor_extra = "",
                        const std::string& payload = "{type: point, mass: 1.0}",
@@ -103,7 +103,7 @@ const Analysis& run(const System& sys, vacts::wrench::Workspace& ws) {
 // have normals n = +-(v_a x v_b)/|v_a x v_b| for each pair (a, b), and the offset of a facet is
 // the support value over the box, which only the third generator c changes:
 // d = t_a(n.v_a) + ... = max(n.v_c t_min,c, n.v_c t_max,c) (n.v_a = n.v_b = 0).
-// gamma = min over facets of d - n.w_r with w_r = -m_p g = [0, 0, m_p g0] (model.md section 5).
+// gamma = min over facets of d - n.w_r with w_r = -m_p g = [0, 0, m_p g0] (docs/model.md §5).
 double parallelepiped_margin(const System& sys, const Analysis& a) {
   vacts::model::Vec3 v[3];
   for (int i = 0; i < 3; ++i) {
@@ -130,7 +130,7 @@ double parallelepiped_margin(const System& sys, const Analysis& a) {
 }
 
 // A flat available wrench set (rank-deficient wrench matrix) is `infeasible` with gamma = -inf
-// (model.md section 5), whatever the tensions.
+// (docs/model.md §5), whatever the tensions.
 void expect_flat(const System& sys) {
   vacts::wrench::Options opt;
   opt.want_vertices = true;  // the vertex path must cope with a flat set too
@@ -162,7 +162,7 @@ TEST(Degenerate, VerticalCablesInclinationZero) {
     EXPECT_TRUE(std::isfinite(c.tension_min));
     EXPECT_TRUE(std::isfinite(c.tension_max));
   }
-  // The manipulability index of model.md section 6 is singular there (C_i = d u / d phi = 0 at
+  // The manipulability index of docs/model.md §6 is singular there (C_i = d u / d phi = 0 at
   // theta = 0): a number >= 0, never NaN, for ACTS and VACTS.
   for (bool vl : {false, true}) {
     const double w = vacts::dynamics::manipulability(sys, vl);
@@ -189,7 +189,7 @@ TEST(Degenerate, MixedVerticalAndHorizontalCablesSpanSpace) {
 }
 
 TEST(Degenerate, ZeroLengthCableSetInCode) {
-  // The loader refuses length 0 (model.md section 8: length > 0); a program building Systems in
+  // The loader refuses length 0 (docs/model.md §8: length > 0); a program building Systems in
   // code can still pass one. The statics do not depend on l_i, so the analysis must give either
   // exactly the result of the nominal length, or an explicit error status; never NaN.
   const System nominal = load_system(study_text(three_cables(50, 50, 50)));
@@ -259,7 +259,7 @@ TEST(Degenerate, PayloadHeavierThanTheFleetCanLift) {
 
 TEST(Degenerate, TensionFloorAboveWhatAQuadrotorCanHold) {
   // tension_min = 1000 N on one cable: its tension space is empty, hence T is empty, which is
-  // `infeasible` with gamma = -inf (model.md section 5) and no NaN in the empty interval.
+  // `infeasible` with gamma = -inf (docs/model.md §5) and no NaN in the empty interval.
   const System sys =
       load_system(study_text(three_cables(50, 50, 50, 0, 120, -120, ", tension_min: 1000")));
   vacts::wrench::Workspace ws(sys);
@@ -303,7 +303,7 @@ TEST(Degenerate, ThrustMinEqualsThrustMax) {
 TEST(Degenerate, TangentExitWithTheCableAlongTheDrumAxis) {
   // Cable 0 is vertical and its winch is pitched by 90 deg (rot_y), so the drum axis x_w is -z_j:
   // the cable leaves along the drum axis, |d_perp| = |cos(pi/2)| ~ 6e-17 <= 1e-9, the coincident
-  // point is x_I = R_w (a, 0, 0) = (0, 0, -a) and the winch needs no torque (model.md section 3).
+  // point is x_I = R_w (a, 0, 0) = (0, 0, -a) and the winch needs no torque (docs/model.md §3).
   // The winch is made so weak (0.01 N m) that every other cable is torque-bound.
   const std::string cables =
       "    - {quadrotor: 0, azimuth: 0, inclination: 0, mount: {rot_y: 90}}\n"

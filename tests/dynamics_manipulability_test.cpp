@@ -77,7 +77,7 @@ double manipulability_fd(const System& sys, bool variable_lengths) {
     J.middleRows(3 + 2 * i, 2) *= sys.cables[i].length;
   const int r = std::min(3 * m, 3 + 2 * m);
   if (3 + 2 * m <= J.cols() && r == 3 + 2 * m)
-    return std::sqrt((J * J.transpose()).determinant());  // the definition of model.md section 6
+    return std::sqrt((J * J.transpose()).determinant());  // the definition of docs/model.md §6
   Eigen::JacobiSVD<Eigen::MatrixXd> svdJ(J);
   double w = 1.0;
   for (int k = 0; k < r; ++k)

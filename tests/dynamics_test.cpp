@@ -29,7 +29,7 @@ Mat3 expmap(const Vec3& w) {
   return a > 0 ? Eigen::AngleAxisd(a, w / a).toRotationMatrix() : Mat3::Identity();
 }
 
-// The paper's case study (model.md section 7) with a fixed exit; `rigid` gives a 6-cable rigid
+// The paper's case study (docs/model.md §7) with a fixed exit; `rigid` gives a 6-cable rigid
 // payload instead of the point mass.
 model::System case_study(bool rigid) {
   // The experiment's quadrotors and winches, with per-cable geometry made distinct so that no

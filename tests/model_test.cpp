@@ -1,4 +1,4 @@
-// Model area: frames, attitude, masses and centres of mass (model.md sections 1-2).
+// Model area: frames, attitude, masses and centres of mass (docs/model.md §1-§2).
 #include <gtest/gtest.h>
 
 #include <cmath>

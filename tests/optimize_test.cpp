@@ -1,6 +1,6 @@
 // Tests of the optimize area: the Ipopt and NLopt adapters on problems with known optima, the
 // exact gradients of the design model against finite differences, and design optima against dense
-// grids and the paper's case study (model.md section 7).
+// grids and the paper's case study (docs/model.md §7).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -219,7 +219,7 @@ TEST(NLopt, HaltonSampleIsDeterministicAndInTheBox) {
 
 // ---- the design model ------------------------------------------------------------------------
 
-/// The paper's case study (model.md section 7) with every winch 5 cm below J, so that the winch's
+/// The paper's case study (docs/model.md §7) with every winch 5 cm below J, so that the winch's
 /// own moment arm matters (winch_placement.yaml's z offset).
 vm::System case_study(bool winch) {
   vm::System s = vacts::testing::case_study_system(winch);
@@ -464,7 +464,7 @@ TEST(LegStatics, ModelIsTheWrenchAreasModel) {
 }
 
 /// The capacity margin and tension bounds of the design model agree with the wrench area's
-/// analysis (an independent implementation of model.md sections 4-5).
+/// analysis (an independent implementation of docs/model.md §4-§5).
 TEST(DesignModel, AgreesWithWrenchAnalysis) {
   for (bool winch : {false, true}) {
     vo::DesignSpec spec;
@@ -520,10 +520,10 @@ TEST(Optimize, ActsOptimalInclinationNearThePapers50Degrees) {
   const vo::OptimizeResult r = vo::optimize(model);
   ASSERT_EQ(r.status, "optimal");
   // "Near 50 deg": the paper reads 50 deg off its own figure, with propeller geometry (r, k_f,
-  // k_m) it does not state; with model.md's chosen values this model puts the optimum at 43.7 deg,
-  // and the wrench area's independent analysis agrees (AgreesWithWrenchAnalysis, and the grid
-  // below). 7 deg is the distance we can defend as "near"; a modelling error (e.g. a wrong moment
-  // sign) moves the optimum by tens of degrees.
+  // k_m) it does not state; with docs/model.md §7's chosen values this model puts the optimum
+  // at 43.7 deg, and the wrench area's independent analysis agrees (AgreesWithWrenchAnalysis, and
+  // the grid below). 7 deg is the distance we can defend as "near"; a modelling error (e.g. a wrong
+  // moment sign) moves the optimum by tens of degrees.
   EXPECT_NEAR(r.design[0], 50.0, 7.0);
   // Dense grid of the same problem (0.05 deg): the optimum is never worse than the grid's best,
   // and the grid's best is within the grid's resolution of it (gamma's slope is < 1 N/deg).

@@ -119,7 +119,7 @@ TEST(FuzzRegressions, EveryKeptPathResolvesOrFailsCleanly) {
 
 // ---- the real program ---------------------------------------------------------------------------
 
-// The paper's case study (model.md section 7) with a sweep of `a x b x c` rows: drum radius,
+// The paper's case study (docs/model.md §7) with a sweep of `a x b x c` rows: drum radius,
 // winch rotation and common inclination.
 std::string study_text(const std::string& name, int drums, int rotations, int inclinations) {
   std::ostringstream s;

@@ -1,4 +1,4 @@
-// Sweep area: the batch engine behind `vacts sweep` and `vacts merge` (model.md sections 8-9,
+// Sweep area: the batch engine behind `vacts sweep` and `vacts merge` (docs/model.md §8-§9,
 // docs/sweep.md). Checks the table schema, byte-identical output for any thread count, chunk
 // size, shard grouping (and MPI ranks when built with MPI), resume after SIGKILL and SIGINT, error
 // rows, refusals, and the CSV numbers against an independent evaluation of the same rows.
@@ -36,7 +36,7 @@ using vacts::testing::wait_for_checkpoint;
 
 namespace {
 
-// The case study of model.md section 7 (3 quadrotors, point mass, tangent exit) with `sweep`.
+// The case study of docs/model.md §7 (3 quadrotors, point mass, tangent exit) with `sweep`.
 std::string case_study(const std::string& name, const std::string& sweep) {
   return vacts::testing::case_study_text(name, sweep);
 }

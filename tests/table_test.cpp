@@ -1,5 +1,5 @@
 // Table area: CSV number formatting, RFC 4180 fields, row layout, checkpoints, durable files and
-// `merge` of shard tables (model.md section 9). Independent of the analysis: rows are built from
+// `merge` of shard tables (docs/model.md §9). Independent of the analysis: rows are built from
 // hand-made Analysis values.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -146,7 +146,7 @@ TEST(Text, SpecialValues) {
 
 TEST(Text, NumbersReadBackToTheSameDouble) {
   // Random bit patterns cover every exponent and subnormals; the check is exact (==), because
-  // model.md section 9 asks for round-trip numbers, not approximations.
+  // docs/model.md §9 asks for round-trip numbers, not approximations.
   const unsigned seed = vacts::testing::test_seed(20261214u);
   std::cout << "seed " << seed << '\n';
   std::mt19937_64 rng(seed);

@@ -1,5 +1,5 @@
 // Wrench area: propeller allocation, thrust space, statics, tension space, zonotope, capacity
-// margin and their composition (model.md sections 2-5). Every number is checked against something
+// margin and their composition (docs/model.md §2-§5). Every number is checked against something
 // independent: closed forms, GLPK linear programs, finite differences, brute-force scans, CGAL.
 #include <gtest/gtest.h>
 
@@ -34,7 +34,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-/// The paper's case study (model.md section 7): tests/support/case_study.hpp.
+/// The paper's case study (docs/model.md §7): tests/support/case_study.hpp.
 System case_study(bool winch = true, double incl_deg = 50.0) {
   return vacts::testing::case_study_system(winch, incl_deg);
 }
@@ -259,7 +259,7 @@ TEST(Statics, TangentExitIsTangentToTheDrum) {
 }
 
 TEST(Statics, CableAlongDrumAxisHasNoTorque) {
-  // Cable direction in F_w along x_w: |d_perp| = 0, so x_I^w = a x and tau = 0 (model.md 3).
+  // Cable direction in F_w along x_w: |d_perp| = 0, so x_I^w = a x and tau = 0 (docs/model.md §3).
   // Vertical cable (inclination 0: v = e3, level attitude, so R^T v = e3) and the drum axis
   // turned vertical: RotY(-90 deg) maps x_w to +z_j.
   System s = case_study(true, 0.0);

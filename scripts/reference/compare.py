@@ -255,7 +255,7 @@ def main(argv):
         if table.header != expected:
             bad = next((k for k, (a, b) in enumerate(zip(table.header, expected)) if a != b),
                        min(len(table.header), len(expected)))
-            table.fail(1, 1, "(header)", f"expected the columns of model.md 9 for this study "
+            table.fail(1, 1, "(header)", f"expected the columns of docs/model.md §9 for this study "
                        f"({len(expected)} columns); column {bad + 1} is "
                        f"'{table.header[bad] if bad < len(table.header) else '(missing)'}', "
                        f"expected '{expected[bad] if bad < len(expected) else '(none)'}'")

@@ -1,16 +1,16 @@
 #!/usr/bin/python3
 """Independent brute-force reference for `vacts sweep` tables (issue #3).
 
-Written from ../shared/design/model.md sections 2-6, 8 and 9 (and the conventions vacts documents
-in docs/model.md where model.md is silent), not from the C++ sources. It shares no code with vacts:
+Written from docs/model.md §2-§6, §8 and §9 (the model, and the choices vacts makes where the
+paper is silent), not from the C++ sources. It shares no code with vacts:
 it parses the study with PyYAML, expands the sweep itself and recomputes every quantity of a row
 by brute force:
 
-- T (model.md 5): a dense scan of the feasibility of model.md section 4 on SCAN_POINTS equally
+- T (docs/model.md §5): a dense scan of the feasibility of docs/model.md §4 on SCAN_POINTS equally
   spaced tensions of [tension_min, min(tension_max, t_thrust)], where t_thrust is the tension at
   which |f_j| = 4 f_max (no feasible tension lies beyond: f_z = sum f_p <= 4 f_max by eq:quad);
   every end of a feasible run is refined by bisection to BISECT_TOL; the longest run is reported.
-- W_a (model.md 5): the 3-D zonotope's facet normals by enumerating every pair of generators
+- W_a (docs/model.md §5): the 3-D zonotope's facet normals by enumerating every pair of generators
   (n = v_a x v_b), offsets from the support function sum_i max(t_min,i n.v_i, t_max,i n.v_i).
 - gamma: min over the 2^3 vertices of the required box and over the facets of d - n.w.
 - thrust_max_j (eq:optimf): the largest f_z with M^-1 [f_z; m_b] in P at t_max, by linearity of
@@ -40,7 +40,7 @@ import yaml
 
 SCAN_POINTS = 4001  # dense tension scan: a piece narrower than range/4000 can be missed
 BISECT_TOL = 1e-12  # N: width of the final bisection bracket
-TANGENT_EPS = 1e-9  # model.md 3: |d_perp| <= 1e-9 -> x_I^w = a x, tau = 0
+TANGENT_EPS = 1e-9  # docs/model.md §3: |d_perp| <= 1e-9 -> x_I^w = a x, tau = 0
 FLAT_RATIO = 1e-7  # W_a flat when sigma_min / sigma_max of its generators <= 1e-7 (docs/wrench.md)
 EXTENT_EPS = 1e-14  # generators of relative extent <= 1e-14 are points, not directions
 E3 = np.array([0.0, 0.0, 1.0])
@@ -120,7 +120,7 @@ class Doc:
         raise BadInput(f"{self.filename}:{line}:{col}: {path or '(document)'}: {message}")
 
 
-# ---------------------------------------------------------------- schema (model.md 8, study-format.md)
+# ---------------------------------------------------------------- schema (docs/model.md §8, study-format.md)
 VECTORS = {"com", "inertia", "offset", "point", "attach", "force", "moment", "position"}
 KEYS = {
     "top": {"vacts", "name", "system", "sweep", "optimize", "simulate"},
@@ -220,7 +220,7 @@ def validate_structure(doc):
         _check_numbers(doc, sub, f"system.{key}")
 
 
-# ---------------------------------------------------------------- sweep axes (model.md 8)
+# ---------------------------------------------------------------- sweep axes (docs/model.md §8)
 _SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((\[(\*|[0-9]+)\])*)$")
 
 
@@ -299,7 +299,7 @@ class Axis:
         return [f"{self.name}[{c}]" for c in range(3)] if self.vector else [self.name]
 
     def _check_leaf(self, doc, where):
-        """The path names a numeric leaf of the schema (model.md 8), not a map or a structure
+        """The path names a numeric leaf of the schema (docs/model.md §8), not a map or a structure
         index: an unknown path is refused, never silently added."""
         kind = "system"
         maps = {"quadrotor", "winch", "mount", "payload", "required", "disturbance"}
@@ -438,7 +438,7 @@ def _merge(base, over):
 
 
 def resolve(system, doc, structural=False):
-    """Raw system map -> list of per-cable quasi-static models (model.md 2-4) + payload data."""
+    """Raw system map -> list of per-cable quasi-static models (docs/model.md §2-4) + payload data."""
     g0 = float(system.get("gravity", 9.81))
     cables = system["cables"]
     quads = system.get("quadrotors")
@@ -525,12 +525,12 @@ def resolve(system, doc, structural=False):
     fe = _v(required.get("force"))
     df = _v(dist.get("force"))
     mp = float(payload["mass"])
-    # model.md 5: w_r = -(m_p g + f_e), g = [0, 0, -g0]; box of half-widths df around it.
+    # docs/model.md §5: w_r = -(m_p g + f_e), g = [0, 0, -g0]; box of half-widths df around it.
     wr = -(mp * np.array([0.0, 0.0, -g0]) + fe)
     return dict(models=models, n=n, wr=wr, df=df, acts=base_w is None)
 
 
-# ---------------------------------------------------------------- statics of one quadrotor (model.md 4)
+# ---------------------------------------------------------------- statics of one quadrotor (docs/model.md §4)
 _EXIT = {"acts": 0, "fixed": 1, "tangent": 2}
 
 
@@ -569,7 +569,7 @@ def _dot3(a, b):
 
 
 def statics(C, cid, t):
-    """Quasi-static equilibrium (model.md 4) of the quadrotor of cable cid[k] at tension t[k] (N).
+    """Quasi-static equilibrium (docs/model.md §4) of the quadrotor of cable cid[k] at tension t[k] (N).
 
     cid is an int array like t, or one int (every point on the same cable: the parameters stay
     scalars). Returns feasible (bool), propeller forces f_p (N, (k, 4)), winch torque tau (N m),
@@ -602,13 +602,13 @@ def statics(C, cid, t):
         cn = np.sqrt(_dot3(c, c))
         b2 = tuple(ck / cn for ck in c)
         b1 = _cross3(b2, b3)
-    att_ok = (fz > 1e-12) & (cn > 1e-12)  # docs/model.md: no attitude -> infeasible
+    att_ok = (fz > 1e-12) & (cn > 1e-12)  # docs/model.md §1: no attitude -> infeasible
     if not att_ok.all():
         b1, b2, b3 = (tuple(np.where(att_ok, x, 0.0) for x in b) for b in (b1, b2, b3))
     vb = (_dot3(b1, v), _dot3(b2, v), _dot3(b3, v))  # R_j^T v, R_j = [b1 b2 b3]
     e3b = (b1[2], b2[2], b3[2])  # R_j^T e3
     ex, rd = g(C.exit), g(C.rd)
-    # Tangent exit (model.md 3): d = R_w^T (-R_j^T v), from I towards the payload, in F_w;
+    # Tangent exit (docs/model.md §3): d = R_w^T (-R_j^T v), from I towards the payload, in F_w;
     # d_perp = d - (d.x) x with x the drum axis: its components 1 and 2.
     Rw = mat(C.Rw)
     d1 = -(Rw[0][1] * vb[0] + Rw[1][1] * vb[1] + Rw[2][1] * vb[2])
@@ -664,7 +664,7 @@ def bisect(C, cid, good, bad):
 
 
 def tension_intervals(C):
-    """T_i of model.md 5 for every cable (s_j = 1): dicts (t_min, t_max, limit, pieces,
+    """T_i of docs/model.md §5 for every cable (s_j = 1): dicts (t_min, t_max, limit, pieces,
     ambiguous), None for an empty T_i."""
     scans = []
     for i in range(C.m):
@@ -772,7 +772,7 @@ def capacity_margin(V, tmin, tmax, wr, df):
     return gamma, ratio
 
 
-# ---------------------------------------------------------------- manipulability (model.md 6)
+# ---------------------------------------------------------------- manipulability (docs/model.md §6)
 def manipulability(models, n, acts):
     m = len(models)
     A = np.zeros((3 * m, 3 + 2 * m))
@@ -804,7 +804,7 @@ def manipulability(models, n, acts):
 
 # ---------------------------------------------------------------- one row
 def analyze_rows(study, indices, batch=64):
-    """Every results.csv quantity (model.md 9) of the rows `indices`, as dicts. Rows are analysed
+    """Every results.csv quantity (docs/model.md §9) of the rows `indices`, as dicts. Rows are analysed
     in batches so that one bisection refines the tension-interval ends of many rows at once."""
     out = []
     indices = list(indices)

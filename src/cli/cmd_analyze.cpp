@@ -1,6 +1,6 @@
 // `vacts analyze STUDY [--json]`: the four-space wrench analysis (P -> H -> T -> W_a -> capacity
-// margin) of the study's base configuration, without its sweep (model.md sections 4-5 and 9).
-// Default: a readable report. --json: one object with the fields of model.md section 9 and more.
+// margin) of the study's base configuration, without its sweep (docs/model.md §4-§5 and §9).
+// Default: a readable report. --json: one object with the fields of docs/model.md §9 and more.
 // Exit 0 when analysed (feasible or not), 1 when the analysis itself failed, 2 on a bad study.
 #include <algorithm>
 #include <cmath>
@@ -135,10 +135,12 @@ nlohmann::json to_json(const study::Study& st, const wrench::Analysis& a, double
                    {"limiting_vertex", a.limiting_vertex},
                    {"moment_scale", num(sys.required.moment_scale)}};
   j["conventions"] = {
-      {"frames", "F_0 z up, gravity [0,0,-g0]; cable u from payload to quadrotor (model.md 1)"},
+      {"frames",
+       "F_0 z up, gravity [0,0,-g0]; cable u from payload to quadrotor (docs/model.md §1)"},
       {"wrench",
        d == 3 ? "w = sum t_i v_i (N)" : "w = sum t_i [v_i; (R_p x_Bi) x v_i / L] (N, N m / L)"},
-      {"capacity_margin", "min over required vertices and facets of d_j - n_j . w (model.md 5)"},
+      {"capacity_margin",
+       "min over required vertices and facets of d_j - n_j . w (docs/model.md §5)"},
       {"tension_tolerance_N", 1e-9},
       {"infinity", "\"inf\" / \"-inf\"; NaN is null"}};
   return j;
@@ -225,7 +227,7 @@ void add_analyze(CLI::App& app, Run& run) {
   auto* cmd = app.add_subcommand(
       "analyze", "Four-space wrench analysis (P, H, T, W_a, capacity margin) of a study's system");
   cmd->add_option("STUDY", args->study, "study file (YAML, or JSON)")->required();
-  cmd->add_flag("--json", args->json, "print one JSON object (model.md section 9)");
+  cmd->add_flag("--json", args->json, "print one JSON object (docs/model.md §9)");
   cmd->callback([&run, args] { run = [args] { return run_analyze(*args); }; });
 }
 

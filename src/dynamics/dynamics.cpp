@@ -63,7 +63,7 @@ Model make_model(const model::System& sys) {
       w.speed_max = p.speed_max;
       w.lever = p.drum_radius;
       if (p.exit == model::ExitModel::tangent) {
-        // tau = t r_d |d_perp| (model.md section 3), at the model's level attitude.
+        // tau = t r_d |d_perp| (docs/model.md §3), at the model's level attitude.
         const Vec3 v = sys.payload.orientation * model::cable_unit(c.azimuth, c.inclination);
         const Vec3 d = -(model::mount_rotation(c.mount).transpose() * v);
         w.lever = p.drum_radius * std::hypot(d.y(), d.z());

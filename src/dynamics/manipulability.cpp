@@ -10,7 +10,7 @@
 //   J_norm = diag(1, 1, 1, l_1, l_1, ..., l_m, l_m) J   (angular rates scaled to m/s)
 //   w_s = product of the r = min(3m, 3 + 2m) largest singular values of J_norm.
 // For m = 3, A is square and invertible away from singularities: A^+ = A^{-1} and w_s is exactly
-// sqrt(det(J_norm J_norm^T)) (model.md section 6). For m > 3, A is tall (the quadrotor velocities
+// sqrt(det(J_norm J_norm^T)) (docs/model.md §6). For m > 3, A is tall (the quadrotor velocities
 // are over-determined), A^+ is the least-squares inverse of eq:1KM, J_norm has full row rank
 // 3 + 2m and again w_s = sqrt(det(J_norm J_norm^T)). For m < 3, A is wide (the payload can swing
 // without the quadrotors moving), A^+ is the minimum-norm inverse of eq:1KM, J_norm has rank

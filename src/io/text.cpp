@@ -90,7 +90,7 @@ int count_digits(std::uint64_t v) {
 }  // namespace
 
 char* put_double(char* p, double v) {
-  if (std::isnan(v)) return p;  // NaN is never written: an empty field (model.md section 9)
+  if (std::isnan(v)) return p;  // NaN is never written: an empty field (docs/model.md §9)
   if (std::isinf(v)) {
     if (v < 0) *p++ = '-';
     return std::copy_n("inf", 3, p);

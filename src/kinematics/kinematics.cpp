@@ -20,7 +20,7 @@ Vec3 coincident_point(const model::System& sys, int i, const Vec3& v, const Mat3
   if (!sys.has_winch) return q.attach;
   const model::WinchParams& w = q.winch;
   if (w.exit == model::ExitModel::fixed) return w.point;
-  // Tangent exit (model.md section 3): d points from I towards the payload, in F_w.
+  // Tangent exit (docs/model.md §3): d points from I towards the payload, in F_w.
   const Mat3 R_w = model::mount_rotation(c.mount);
   const Vec3 x = Vec3::UnitX();
   const Vec3 d = -(R_w.transpose() * (R_j.transpose() * v));

@@ -57,7 +57,7 @@ AD make_ad(double v, const Der& d) {
   return AD(v, d);
 }
 
-/// The tension interval of one leg (model.md section 5, T_i): the longest feasible piece of
+/// The tension interval of one leg (docs/model.md §5, T_i): the longest feasible piece of
 /// [tension_min, t_upper] on a 48-point scan, with both ends refined by bisection to machine
 /// precision. `lo_active` / `hi_active` name the leg constraint (leg_statics.hpp) active at each
 /// end; lo_active = -1 when the lower end is tension_min itself.
@@ -163,7 +163,7 @@ const char* limit_name(int active) {
   if (active < 0) return "tension_min";
   switch (leg_limit_kind(active)) {
     case LegLimit::propeller_max:
-    case LegLimit::propeller_min:  // model.md section 9: either propeller bound
+    case LegLimit::propeller_min:  // docs/model.md §9: either propeller bound
       return "propeller";
     case LegLimit::winch_torque:
       return "winch_torque";
@@ -344,7 +344,7 @@ struct DesignModel::Impl {
     std::array<V3<T>, 64> v;  // m <= 64 checked at construction
     for (int i = 0; i < m; ++i)
       v[i] = legs[i].cable[0].v;
-    // Required wrench w_r = -(m_p g + f_e) (model.md section 5) and its disturbance-box vertices.
+    // Required wrench w_r = -(m_p g + f_e) (docs/model.md §5) and its disturbance-box vertices.
     const V3<T> fe(q[kForceExt], q[kForceExt + 1], q[kForceExt + 2]);
     V3<T> wc = -fe;
     wc[2] += q[kPayloadMass] * q[kPGravity];
@@ -392,7 +392,7 @@ struct DesignModel::Impl {
     }
     if (thi) {
       // Lifted rows: both ends of every tension box must be feasible tensions of their leg
-      // (model.md section 4), tlo <= thi, and tlo >= tension_min.
+      // (docs/model.md §4), tlo <= thi, and tlo >= tension_min.
       for (int i = 0; i < m; ++i) {
         for (const std::vector<T>* tv : {tlo, thi}) {
           const QuadStaticsStateT<T> st = leg_state(legs[i], (*tv)[i]);

@@ -73,7 +73,7 @@ Simulation::Simulation(const model::System& sys, Options options)
   const kinematics::Model& km = dyn_.kin;
 
   // Hover equilibrium at the start: static tensions t = W^+ c, thrust vectors by eq:quadforce with
-  // zero accelerations, attitudes by model.md section 1, positions by eq:GM.
+  // zero accelerations, attitudes by docs/model.md §1, positions by eq:GM.
   kinematics::Configuration cfg(m_);
   cfg.x_p = opt_.start;
   for (int i = 0; i < m_; ++i) {

@@ -1,4 +1,4 @@
-// Sweep axes (model.md section 8): values as a list, {from, to, count} or {from, to, step}; the
+// Sweep axes (docs/model.md §8): values as a list, {from, to, count} or {from, to, step}; the
 // Cartesian product with the first axis slowest; row expansion into a System.
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-// Loading a study file (model.md section 8): hostile-input pre-scans, YAML parsing, resolution of
+// Loading a study file (docs/model.md §8): hostile-input pre-scans, YAML parsing, resolution of
 // defaults and per-quadrotor / per-cable overrides into a model::System, and validation.
 #include <openssl/evp.h>
 #include <yaml-cpp/eventhandler.h>

@@ -1,4 +1,4 @@
-// Numeric paths into a System (model.md section 8): `a.b.c`, `list[k].field`, `list[*].field`,
+// Numeric paths into a System (docs/model.md §8): `a.b.c`, `list[k].field`, `list[*].field`,
 // `vector[k]`, with or without a leading `system.`. A compiled path is a setter/getter pair over
 // fixed indices, so expanding a sweep row does no string work.
 #include <cctype>

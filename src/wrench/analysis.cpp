@@ -1,4 +1,4 @@
-// The four-space analysis P -> H -> T -> W_a -> gamma (model.md sections 4-5): composition.
+// The four-space analysis P -> H -> T -> W_a -> gamma (docs/model.md §4-§5): composition.
 #include "vacts/wrench/analysis.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Required wrench set and capacity margin (model.md section 5).
+// Required wrench set and capacity margin (docs/model.md §5).
 #include "vacts/wrench/capacity_margin.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Statics model of one quadrotor from a System (model.md sections 2-4).
+// Statics model of one quadrotor from a System (docs/model.md §2-§4).
 #include "vacts/wrench/statics.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Tension space T (model.md section 5): intervals (s_j = 1) and polygons (s_j = 2).
+// Tension space T (docs/model.md §5): intervals (s_j = 1) and polygons (s_j = 2).
 #include "vacts/wrench/tension_space.hpp"
 
 #include <algorithm>
@@ -94,7 +94,7 @@ template <int n>
 inline void SingleCableFeasibility::kernel(const double* t, double* out, double* h,
                                            int* arg) const {
   // Structure of arrays over the points; each loop is one step of `slacks` of the scalar form
-  // (model.md section 4; attitude as attitude_from_thrust_t; tangent exit as section 3). Output
+  // (docs/model.md §4; attitude as attitude_from_thrust_t; tangent exit as section 3). Output
   // slack k of point i at out[k * kBatch + i].
   constexpr int B = kBatch;
   // Members copied to locals: `out` could alias *this as far as the compiler knows, which would

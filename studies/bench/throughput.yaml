@@ -1,4 +1,4 @@
-# Throughput workload of the batch engine: the paper's case study (model.md section 7: three
+# Throughput workload of the batch engine: the paper's case study (docs/model.md §7: three
 # quadrotors with one winch each, tangent exit, a 1 kg point mass, azimuths 0, 120, -120 deg) with
 # the drum radius and the common inclination swept, 1000 x 3000 = 3 million rows.
 #   scripts/sweep_throughput.sh [VACTS] [RADII] [INCLINATIONS]  runs it (counts overridable)

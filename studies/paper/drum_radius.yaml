@@ -3,7 +3,7 @@
 # the winch frame in F_j, and its rotation RotZ about z_j), with the coincident point 2 cm along the
 # drum axis (axial_offset). The common inclination is swept too, so that the plot can show the
 # margin both at the paper's ACTS optimum (50 deg) and at the best inclination of every design.
-# Values the paper leaves open are those of model.md section 7.
+# Values the paper leaves open are those of docs/model.md §7.
 vacts: 1
 name: drum_radius
 system:

@@ -3,7 +3,7 @@
 # through a guide hole at x_I = [0, 0, -0.064] m in F_j (fixed exit). The system takes off and
 # hovers, then the cable lengths go from 1.0 m to 1.4 m and back to 1.0 m by fifth-order
 # polynomials while the payload is held in place. Main loop 50 Hz, attitude loop 200 Hz, winch speed
-# limited to 70 % of its range. Values of model.md section 7; what the paper does not give (the
+# limited to 70 % of its range. Values of docs/model.md §7; what the paper does not give (the
 # inclination, the drum radius, the servo's no-load speed and reflected inertia, the timing) is
 # chosen here and listed in docs/simulation.md.
 #   vacts simulate studies/paper/experiment.yaml --out out/experiment

@@ -1,5 +1,5 @@
 # ACTS twin of manipulability.yaml (no winches: the cable lengths are not actuated, so
-# J = A^-1 instead of A^-1 [I, -U], model.md section 6). 1/w_s against the common inclination.
+# J = A^-1 instead of A^-1 [I, -U], docs/model.md §6). 1/w_s against the common inclination.
 vacts: 1
 name: manipulability_acts
 system:

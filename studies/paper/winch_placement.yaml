@@ -1,4 +1,4 @@
-# Optimal winch placement (docs/optimize.md): the paper's VACTS case study (model.md section 7:
+# Optimal winch placement (docs/optimize.md): the paper's VACTS case study (docs/model.md §7:
 # three quadrotors, three winches, a 1 kg point mass, cables at 50 deg) with the five placement
 # parameters of every winch free: mount offset x, y, z in F_j, rotation about z_j, drum radius.
 # `vacts optimize studies/paper/winch_placement.yaml` maximises the capacity margin gamma at the

@@ -1,5 +1,5 @@
 # Winch placement over an operating set (docs/optimize.md): the paper's VACTS case study
-# (model.md section 7) with the five placement parameters of every winch free (mount offset x, y,
+# (docs/model.md §7) with the five placement parameters of every winch free (mount offset x, y,
 # z in F_j, rotation about z_j, drum radius), and the design must serve 10 configurations:
 # payload 0.5..1.3 kg x cable inclination 40 or 50 deg. The objective is the worst capacity
 # margin over the 10; every quadrotor must stay within 0.85 m of the payload horizontally and

@@ -1,5 +1,5 @@
 # `vacts analyze`: the paper's four-spaces study analyses (exit 0), its JSON carries the fields of
-# model.md section 9 and parses, an infeasible system still exits 0, a bad study exits 2.
+# docs/model.md §9 and parses, an infeasible system still exits 0, a bad study exits 2.
 set(_vacts_four_spaces ${PROJECT_SOURCE_DIR}/studies/paper/four_spaces.yaml)
 add_test(NAME cli.analyze.report COMMAND vacts analyze ${_vacts_four_spaces})
 set_tests_properties(cli.analyze.report PROPERTIES

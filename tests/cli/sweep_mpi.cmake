@@ -4,7 +4,7 @@
 if(VACTS_MPI)
   set(_mpi_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_mpi)
   set(_mpi_script ${CMAKE_CURRENT_LIST_DIR}/sweep_mpi.sh)
-  # The case study of model.md section 7 with rows of all three statuses: thrust_min 3 with
+  # The case study of docs/model.md §7 with rows of all three statuses: thrust_min 3 with
   # thrust_max 2 breaks thrust_min <= thrust_max (error rows), small inclinations and the low
   # thrust bound are infeasible. 340 rows: not a multiple of the chunk sizes used (7, 13).
   set(_mpi_system "vacts: 1

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's case study (model.md section 7) for tests and benchmarks, written once: the System
+// The paper's case study (docs/model.md §7) for tests and benchmarks, written once: the System
 // built in code (for the areas below `study`), and study text whose system is the committed
 // studies/bench/throughput.yaml (for the sweep engine and the program), with the caller's sweep.
 //
@@ -16,7 +16,7 @@
 
 namespace vacts::testing {
 
-/// The case study's quadrotor body (model.md section 7): m_q = 1.05 kg, x_Q = [0, 0, -0.02] m in
+/// The case study's quadrotor body (docs/model.md §7): m_q = 1.05 kg, x_Q = [0, 0, -0.02] m in
 /// F_j, arm r = 0.125 m, k_f = 3.55e-6, k_m = 5.4e-8, f_p in [0, 4.5] N, principal inertia
 /// [0.0123, 0.0123, 0.0224] kg m^2 (studies/paper/*.yaml).
 inline model::QuadrotorParams case_study_quadrotor() {
@@ -72,7 +72,7 @@ inline model::System case_study_system(bool winch = true, double inclination_deg
   return s;
 }
 
-/// The paper's experiment (model.md section 7, studies/paper/experiment.yaml): the case study with
+/// The paper's experiment (docs/model.md §7, studies/paper/experiment.yaml): the case study with
 /// a 0.67 kg payload and the prototype's guide-hole exit x_I = [0, 0, -0.064] m in F_j, with the
 /// servo's reflected drum inertia 5e-3 kg m^2 and no-load speed 6.5 rad/s that experiment.yaml
 /// chooses.

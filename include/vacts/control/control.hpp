@@ -81,7 +81,7 @@ double winch_command(const dynamics::WinchModel& w, double ldot_d, double l_d, d
                      double tension, double fraction, bool& saturated);
 
 /// Geometric attitude controller (Lee, Leok, McClamroch 2010, eq. (15)-(16) there) for one
-/// quadrotor: desired attitude R_d = attitude(f^d, yaw) (model.md section 1), scalar thrust
+/// quadrotor: desired attitude R_d = attitude(f^d, yaw) (docs/model.md §1), scalar thrust
 /// f_z = f^d . R e3 (N), moment (N m, F_j)
 ///   M = -k_R e_R - k_w e_w + w x I w,  e_R = vee(R_d^T R - R^T R_d)/2,  e_w = w (w_d = 0, the
 /// reference is held over a main-loop period), with k_R = I omega_a^2 and k_w = 2 zeta I omega_a.

@@ -1,5 +1,5 @@
 #pragma once
-// Manipulability and reconfigurability (model.md section 6; the paper's eq:manipulability,
+// Manipulability and reconfigurability (docs/model.md §6; the paper's eq:manipulability,
 // eq:normJ and comparisons (iii), (iv)).
 
 #include "vacts/model/system.hpp"

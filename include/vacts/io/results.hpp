@@ -1,5 +1,5 @@
 #pragma once
-// The result table of a sweep (model.md section 9): CSV columns and rows, per-status counts, the
+// The result table of a sweep (docs/model.md §9): CSV columns and rows, per-status counts, the
 // best row, the checkpoint of an unfinished table, and the results.json metadata.
 
 #include <cstdint>
@@ -98,7 +98,7 @@ struct ShardInfo {
 };
 
 /// What a checkpoint records: enough to continue a killed sweep and to refuse one that does not
-/// match (model.md section 9; docs/sweep.md "Resume protocol").
+/// match (docs/model.md §9; docs/sweep.md "Resume protocol").
 struct Checkpoint {
   std::string study_sha256;
   std::string version;        ///< VACTS_VERSION that wrote the rows

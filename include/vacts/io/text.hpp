@@ -1,6 +1,6 @@
 #pragma once
 // Cheap CSV text: shortest round-trip numbers (std::to_chars), RFC 4180 fields, and a growable
-// byte buffer written through a raw cursor (model.md section 9: "numbers are written so that they
+// byte buffer written through a raw cursor (docs/model.md §9: "numbers are written so that they
 // read back to the same double"). No iostreams and no per-field allocation: a sweep formats
 // millions of rows per second into per-chunk buffers.
 

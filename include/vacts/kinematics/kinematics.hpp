@@ -45,11 +45,11 @@ struct Model {
   [[nodiscard]] int cable_col(int i) const { return payload_dofs() + 3 * i; }
 };
 
-/// Builds the Model (x_I per model.md section 3). Throws std::invalid_argument when a cable names
+/// Builds the Model (x_I per docs/model.md §3). Throws std::invalid_argument when a cable names
 /// a quadrotor or attachment that does not exist.
 Model make_model(const model::System& sys);
 
-/// Coincident point x_I of cable i in F_j (m), model.md section 3, for a cable whose world
+/// Coincident point x_I of cable i in F_j (m), docs/model.md §3, for a cable whose world
 /// direction (from B_i towards the quadrotor) is `v` and a quadrotor attitude R_j. Fixed exit: the
 /// guide hole; tangent exit: tangent to the drum; ACTS: the attachment.
 Vec3 coincident_point(const model::System& sys, int i, const Vec3& v, const Mat3& R_j);

@@ -1,5 +1,5 @@
 #pragma once
-// Frames and rotations (model.md section 1). All angles in radians.
+// Frames and rotations (docs/model.md §1). All angles in radians.
 
 #include <cmath>
 

@@ -1,9 +1,9 @@
 #pragma once
 // The immutable description of one (V)ACTS configuration: quadrotors, winches, cables and payload.
-// Plain value types; SI units inside (angles in radians), see docs/model.md and
-// ../shared/design/model.md sections 1-3 and 8. A `System` is what the study loader produces after
-// defaults and per-quadrotor / per-cable overrides are resolved: every quadrotor slot and every cable
-// holds its own complete parameters, so the analysis never looks anything up.
+// Plain value types; SI units inside (angles in radians), see
+// docs/model.md §1-§3 and §8. A `System` is what the study loader produces after
+// defaults and per-quadrotor / per-cable overrides are resolved: every quadrotor slot and every
+// cable holds its own complete parameters, so the analysis never looks anything up.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -21,7 +21,7 @@ using Mat4 = Eigen::Matrix4d;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Quadrotor body without winches (model.md section 2; the paper's eq:quad).
+/// Quadrotor body without winches (docs/model.md §2; the paper's eq:quad).
 struct QuadrotorParams {
   double mass = 0.0;             ///< m_q (kg), body only
   Vec3 com = Vec3::Zero();       ///< x_Q, COM of the body in F_j (m)
@@ -35,7 +35,7 @@ struct QuadrotorParams {
 
 enum class ExitModel { tangent, fixed };
 
-/// Pose of a winch frame F_w in the quadrotor frame F_j (model.md section 3).
+/// Pose of a winch frame F_w in the quadrotor frame F_j (docs/model.md §3).
 /// R_w = RotZ(rot_z) * RotY(rot_y) * RotX(rot_x); the drum axis is x_w.
 struct WinchMount {
   Vec3 offset = Vec3::Zero();  ///< x_w, origin of F_w in F_j (m)
@@ -44,7 +44,7 @@ struct WinchMount {
   double rot_x = 0.0;          ///< (rad), optional
 };
 
-/// Winch design shared by the cables of one quadrotor (model.md section 3). The mount is per cable.
+/// Winch design shared by the cables of one quadrotor (docs/model.md §3). The mount is per cable.
 struct WinchParams {
   double mass = 0.0;             ///< m_w (kg), one winch
   double drum_radius = 0.0;      ///< r_d (m)
@@ -78,7 +78,7 @@ struct QuadrotorSlot {
   Vec3 attach = Vec3::Zero();  ///< ACTS only: cable attachment x_I in F_j (m)
 };
 
-/// One cable, from payload attachment B_i to quadrotor `quadrotor` (model.md section 1).
+/// One cable, from payload attachment B_i to quadrotor `quadrotor` (docs/model.md §1).
 struct Cable {
   int quadrotor = 0;             ///< index j of the quadrotor it ends on
   int attachment = 0;            ///< index into PayloadParams::attachments
@@ -90,7 +90,7 @@ struct Cable {
   WinchMount mount;              ///< resolved mount of this cable's winch (VACTS only)
 };
 
-/// The wrench the cables must supply (model.md section 5).
+/// The wrench the cables must supply (docs/model.md §5).
 struct Required {
   Vec3 external_force = Vec3::Zero();    ///< f_e on the payload, in F_0 (N)
   Vec3 external_moment = Vec3::Zero();   ///< m_e on the payload, in F_0 (N m)
@@ -121,7 +121,7 @@ std::vector<int> cable_indices_on(const System& sys, int j);
 /// Mass m_j = m_q + s_j m_w of quadrotor j (kg); ACTS: m_q.
 double quadrotor_mass(const System& sys, int j);
 
-/// COM x_G of quadrotor j with its winches, in F_j (m) (model.md section 2).
+/// COM x_G of quadrotor j with its winches, in F_j (m) (docs/model.md §2).
 Vec3 quadrotor_com(const System& sys, int j);
 
 }  // namespace vacts::model

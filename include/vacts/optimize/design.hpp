@@ -5,7 +5,7 @@
 //
 // The smooth problem (epigraph form of max_x min_{c,j,k} gamma): variables z = [u; s] with u the
 // design variables scaled to [0, 1] and s the margin (N); minimise -s subject to, for every
-// operating configuration c, every facet j of the zonotope W_a(c) (model.md section 5) and every
+// operating configuration c, every facet j of the zonotope W_a(c) (docs/model.md §5) and every
 // required vertex k,
 //   s |N_j| - (D_j - N_j . w_r,k) <= 0,
 // where N_j = +-(v_a x v_b) is the unnormalised normal of the facet spanned by generators a, b and
@@ -48,7 +48,7 @@ struct OperatingPoint {
   std::function<void(model::System&)> apply;                        ///< may be empty: the base
 };
 
-/// A reported quantity that a bound may constrain (model.md section 9 columns).
+/// A reported quantity that a bound may constrain (docs/model.md §9 columns).
 enum class Quantity { tension_min, tension_max, thrust_max, footprint };
 const char* to_string(Quantity q);
 

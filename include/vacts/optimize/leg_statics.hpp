@@ -1,8 +1,8 @@
 #pragma once
 // The optimiser's view of one leg: cable i and its quadrotor j (s_j = 1), with every continuous
 // System parameter the quasi-static equilibrium reads in one flat array (`LegParams`, indexed by
-// `LP`). The equilibrium itself is the wrench area's (vacts/wrench/statics.hpp: model.md sections
-// 2-4, the paper's eq:quadforce and eq:quadmoment at zero rates, eq:quad, eq:propellerspace):
+// `LP`). The equilibrium itself is the wrench area's (vacts/wrench/statics.hpp: docs/model.md
+// §2-§4, the paper's eq:quadforce and eq:quadmoment at zero rates, eq:quad, eq:propellerspace):
 // `leg_model` maps the array onto wrench::QuadStaticsModelT<T> and wrench::quad_statics does the
 // rest, with T = double or Eigen's AutoDiffScalar.
 //
@@ -23,7 +23,7 @@
 namespace vacts::optimize::detail {
 
 /// Indices of the continuous parameters of one leg (cable i and its quadrotor j), SI units,
-/// angles in radians, vectors in F_j (quadrotor body) or F_w (winch frame) as in model.md.
+/// angles in radians, vectors in F_j (quadrotor body) or F_w (winch frame) as in docs/model.md §1.
 enum LP : int {
   kAzimuth,             ///< phi_i (rad), in F_p
   kInclination,         ///< theta_i (rad)
@@ -53,7 +53,7 @@ enum LP : int {
   kLegCount
 };
 
-/// Payload-level parameters: what the required wrench depends on (model.md section 5).
+/// Payload-level parameters: what the required wrench depends on (docs/model.md §5).
 enum PP : int {
   kPayloadMass,                ///< m_p (kg)
   kPGravity,                   ///< g0 (m/s^2)
@@ -103,8 +103,8 @@ wrench::Vec3T<T> param3(const LegParams<T>& p, int at) {
 /// The wrench statics model of the leg (s = 1) from its parameters: what
 /// wrench::build_statics_model computes from the System, with the parameters' derivatives carried
 /// through. Rp: payload orientation R_p (F_p in F_0), a constant of the design.
-/// v = R_p u(phi, theta) (model.md section 1), R_w = RotZ RotY RotX of the mount, m_j = m_q + m_w,
-/// x_G = (m_q x_Q + m_w (x_w + R_w x_A)) / m_j (model.md section 2), kappa = k_m / k_f.
+/// v = R_p u(phi, theta) (docs/model.md §1), R_w = RotZ RotY RotX of the mount, m_j = m_q + m_w,
+/// x_G = (m_q x_Q + m_w (x_w + R_w x_A)) / m_j (docs/model.md §2), kappa = k_m / k_f.
 template <class T>
 wrench::QuadStaticsModelT<T> leg_model(const LegParams<T>& p, const LegShape& shape,
                                        const model::Mat3& Rp) {
@@ -149,7 +149,7 @@ wrench::QuadStaticsModelT<T> leg_model(const LegParams<T>& p, const LegShape& sh
 /// Number of inequality functions c_k(t) <= 0 that bound a leg's tension interval.
 inline constexpr int kLegConstraints = 10;
 
-/// What each constraint index means (model.md section 9 `limit_<i>`): 0-3 propeller at f_max,
+/// What each constraint index means (docs/model.md §9 `limit_<i>`): 0-3 propeller at f_max,
 /// 4-7 propeller at f_min, 8 winch torque, 9 tension cap.
 enum class LegLimit : int { propeller_max, propeller_min, winch_torque, cap };
 inline LegLimit leg_limit_kind(int k) {

@@ -1,5 +1,5 @@
 #pragma once
-// A small validating reader for study-file sections (model.md section 8). Every area that owns a
+// A small validating reader for study-file sections (docs/model.md §8). Every area that owns a
 // section of a study (`optimize:`, `simulate:`) reads it through this, so that every bad input
 // gives the same one-line error: "FILE:LINE:COLUMN: PATH: MESSAGE", where PATH is the full dotted
 // path (e.g. `optimize.variables[2].lower`) and MESSAGE says what was expected and what was found.

@@ -1,5 +1,5 @@
 #pragma once
-// Study files (model.md section 8): load, resolve against defaults, validate, and compile the sweep
+// Study files (docs/model.md §8): load, resolve against defaults, validate, and compile the sweep
 // axes into setters so that expanding a row is a few stores into a System copy (no string
 // look-ups).
 
@@ -46,7 +46,7 @@ using Setter = std::function<void(model::System&, const double* value)>;
 /// Reads the same leaf back, in study-file units, into `width` numbers.
 using Getter = std::function<void(const model::System&, double* value)>;
 
-/// A compiled path into the System (model.md section 8: a.b.c, list[k].field, list[*].field,
+/// A compiled path into the System (docs/model.md §8: a.b.c, list[k].field, list[*].field,
 /// vector[k]). A path into a base section (quadrotor.*, winch.*) also reaches every quadrotor or
 /// cable that did not override that field.
 struct PathRef {

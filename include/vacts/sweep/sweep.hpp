@@ -1,5 +1,5 @@
 #pragma once
-// The batch engine behind `vacts sweep` (model.md sections 8-9; docs/sweep.md): evaluates every
+// The batch engine behind `vacts sweep` (docs/model.md §8-§9; docs/sweep.md): evaluates every
 // row of a study's Cartesian product -- a copy of the base System with the axis values set, the
 // four-space analysis (wrench::analyze) and the manipulability -- in parallel chunks, and streams
 // the rows in order into DIR/results.csv(.partial) with periodic checkpoints, so that a killed
@@ -97,7 +97,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& options);
 /// The columns of a study's table.
 io::Columns columns_of(const Study& study);
 
-/// The conventions of model.md and docs/model.md that a study's results depend on.
+/// The conventions of docs/model.md that a study's results depend on.
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis);
 
 /// results.json of a (complete or partial) sweep.

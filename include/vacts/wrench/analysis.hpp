@@ -1,6 +1,6 @@
 #pragma once
 // The four-space wrench analysis of one configuration: P -> H -> T -> W_a -> capacity margin
-// (the paper's section "Wrench Analysis"; model.md sections 4-5).
+// (the paper's section "Wrench Analysis"; docs/model.md §4-§5).
 //
 // Hot path: `analyze` runs millions of times in a sweep. It allocates nothing once the Workspace is
 // sized from the System's shape (n, m, s_j, payload type), throws nothing and prints nothing: every

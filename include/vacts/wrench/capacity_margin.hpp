@@ -1,5 +1,5 @@
 #pragma once
-// Required wrench set and capacity margin (model.md section 5; Ruiz et al., ARACHNIS; as CASPR).
+// Required wrench set and capacity margin (docs/model.md §5; Ruiz et al., ARACHNIS; as CASPR).
 
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Convex hulls in the wrench space (d = 3 or 6) for the general case of model.md section 5 (some
+// Convex hulls in the wrench space (d = 3 or 6) for the general case of docs/model.md §5 (some
 // quadrotor carries two cables, so W_a is not a zonotope), and as the independent oracle of the
 // hyperplane shifting in the tests. Backed by CGAL (convex_hull_3 and the dD Triangulation with
 // Epick_d<Dimension_tag<6>>); all CGAL code lives in src/wrench/hull.cpp so that its heavy headers

@@ -1,5 +1,5 @@
 #pragma once
-// Propeller allocation of a quadrotor (the paper's eq:quad; model.md section 2).
+// Propeller allocation of a quadrotor (the paper's eq:quad; docs/model.md §2).
 //
 // [f_z, m_x, m_y, m_z]^T = M f_p with propellers 1..4 at (+r,0), (0,+r), (-r,0), (0,-r) in F_j and
 // kappa = k_m / k_f. M is square and invertible for r > 0, kappa > 0, so the inverse is written out

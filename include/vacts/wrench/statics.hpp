@@ -1,6 +1,6 @@
 #pragma once
 // Quasi-static equilibrium of one quadrotor (the paper's eq:quadforce and eq:quadmoment with zero
-// rates; model.md sections 3-4), written once as a template on the scalar type S so that it runs
+// rates; docs/model.md §3-§4), written once as a template on the scalar type S so that it runs
 // both as the hot double path and with Eigen's AutoDiffScalar (exact derivatives of the constraint
 // functions with respect to tensions and design parameters, for the optimiser).
 //
@@ -94,10 +94,10 @@ bool attitude_from_thrust_t(const Vec3T<S>& f, const S& cos_yaw, const S& sin_ya
   return true;
 }
 
-/// Equilibrium of quadrotor j at tensions t[0..s-1] (N) of its cables (model.md section 4):
+/// Equilibrium of quadrotor j at tensions t[0..s-1] (N) of its cables (docs/model.md §4):
 /// f = sum t_k v_k + m_j g0 e3, f_z = |f|, R_j = attitude(f, psi_j),
 /// m_b = m_j g0 (x_G x R_j^T e3) + sum t_k (x_I,k x R_j^T v_k), f_p = M^{-1}[f_z; m_b].
-/// Tangent exit (section 3): d = -(R_w^T R_j^T v), d_perp = d - (d.x)x; if |d_perp| > 1e-9,
+/// Tangent exit (docs/model.md §3): d = -(R_w^T R_j^T v), d_perp = d - (d.x)x; if |d_perp| > 1e-9,
 /// x_I^w = a x + side r_d (x cross d_perp/|d_perp|) and tau = t r_d |d_perp|; else x_I^w = a x,
 /// tau = 0. Fixed exit: x_I given, tau = t r_d. ACTS: x_I = attach, tau = 0.
 template <class S>

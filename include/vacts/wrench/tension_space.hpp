@@ -1,5 +1,5 @@
 #pragma once
-// Tension space T of one quadrotor (model.md section 5): the tensions of its cables for which the
+// Tension space T of one quadrotor (docs/model.md §5): the tensions of its cables for which the
 // quasi-static equilibrium (statics.hpp) keeps every propeller force in P and every winch torque
 // below its stall torque.
 //
@@ -28,7 +28,7 @@ double feasibility(const QuadStaticsModel& q, const double* t, int* argmin = nul
 double thrust_tension_bound(const QuadStaticsModel& q);
 
 /// h(t) of a quadrotor with one cable (s_j = 1), specialised for the tension-interval search: the
-/// same quantities as quad_statics + constraint_slacks (model.md section 4), with everything that
+/// same quantities as quad_statics + constraint_slacks (docs/model.md §4), with everything that
 /// does not depend on t folded into constants once per configuration, and no QuadStaticsState
 /// written. The scan and the root refinement call it ~25 times per cable and per sweep row, so it
 /// is the innermost loop of a sweep. Results equal `feasibility` to rounding (tests hold them to

@@ -1,5 +1,5 @@
 #pragma once
-// Thrust space H of one quadrotor (the paper's eq:optimf; model.md section 5).
+// Thrust space H of one quadrotor (the paper's eq:optimf; docs/model.md §5).
 //
 // For a moment demand m_b, f_p = (f_z/4) 1 + b(m_b) (propeller.hpp), so f_min <= f_p,k <= f_max for
 // all k is the interval fz_lo = 4 max_k (f_min - b_k) <= f_z <= fz_hi = 4 min_k (f_max - b_k): the

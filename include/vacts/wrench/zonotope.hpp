@@ -1,6 +1,6 @@
 #pragma once
 // Facets of a zonotope Z = c + sum_i [-1, 1] h_i g_i by hyperplane shifting (Bouchard, Gosselin and
-// Moore 2010; model.md section 5): every (d-1)-subset of generators of rank d-1 spans a hyperplane
+// Moore 2010; docs/model.md §5): every (d-1)-subset of generators of rank d-1 spans a hyperplane
 // with normal n; the two facets are n . w <= n . c + sum_i h_i |n . g_i| and the same with -n.
 //
 // The normals are enumerated as: for every (d-2)-subset Q (lexicographic), an orthonormal basis

@@ -1,4 +1,4 @@
-# The prototype: a guide hole fixes the coincident point (model.md section 7, the experiment).
+# The prototype: a guide hole fixes the coincident point (docs/model.md §7, the experiment).
 vacts: 1
 name: fixed_exit
 system:

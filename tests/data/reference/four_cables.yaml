@@ -1,5 +1,5 @@
 # Reference study: four quadrotors (m = n = 4): the zonotope has 4 generators (6 pairs of facets) and
-# the manipulability goes through the pseudo-inverse of the 12 x 11 matrix A (docs/model.md:
+# the manipulability goes through the pseudo-inverse of the 12 x 11 matrix A (docs/model.md §6:
 # product of the 11 largest singular values of J_norm). Per-quadrotor winch overrides and per-cable
 # mounts. 3 x 4 x 6 = 72 rows.
 vacts: 1

@@ -1,6 +1,6 @@
 # Reference study (scripts/reference/compare.py): winch mount offsets and RotZ swept together, with
 # an extra RotY on one cable's own mount (cables[1].mount, merged key by key over winch.mount).
-# Tangent exit, 2 cm axial offset, the case study's quadrotors (model.md 7). 4 x 8 x 3 = 96 rows.
+# Tangent exit, 2 cm axial offset, the case study's quadrotors (docs/model.md §7). 4 x 8 x 3 = 96 rows.
 vacts: 1
 name: ref_mount_offset_rotz
 system:

@@ -1,4 +1,4 @@
-# Reference study: tension spaces of two pieces (model.md 5: the longest is reported). Found by a
+# Reference study: tension spaces of two pieces (docs/model.md §5: the longest is reported). Found by a
 # random search with the reference: a fixed exit off the axis, f_min = 1.5 N, COM and winch
 # above the propeller plane, and the cables below the payload's horizon (inclination > 90 deg),
 # so that the propeller bounds are crossed four times along t. Rows 18-22 have a T_0 of two pieces.
