@@ -1,0 +1,28 @@
+#pragma once
+// The report of `vacts analyze`: one configuration's four-space analysis (P -> H -> T -> W_a ->
+// capacity margin, docs/model.md §5) and its manipulability (§6), as one JSON object (the fields
+// of docs/model.md §9 and more) or as a readable text. A writer of the io area, so that the CLI
+// and the Python module print the same bytes.
+
+#include <ostream>
+
+#include "vacts/study/study.hpp"
+#include "vacts/wrench/analysis.hpp"
+
+namespace vacts::io {
+
+/// Writes the JSON report of `analysis` (of `study.system`, analysed with
+/// `wrench::Options::want_vertices` so that W_a's vertices are listed) and the manipulability
+/// `w_s` (dimensionless, NaN where it does not apply) to `out`: one object indented by 2, then a
+/// newline. Forces in N, moments divided by the study's moment scale L (N), angles in degrees,
+/// attitudes as row-major 3x3 rotation matrices F_j -> F_0; infinities as "inf" / "-inf", NaN as
+/// null (docs/model.md §9).
+void write_analysis_json(std::ostream& out, const study::Study& study,
+                         const wrench::Analysis& analysis, double w_s);
+
+/// Writes the readable report of the same quantities to `out` (tables of the quadrotors and the
+/// cables, W_a's size, the required wrench, gamma with its limiting facet and vertex).
+void write_analysis_text(std::ostream& out, const study::Study& study,
+                         const wrench::Analysis& analysis, double w_s);
+
+}  // namespace vacts::io

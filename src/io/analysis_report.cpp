@@ -1,0 +1,206 @@
+// The report of `vacts analyze` (docs/model.md §9): see vacts/io/analysis_report.hpp.
+#include "vacts/io/analysis_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "vacts/io/results.hpp"
+#include "vacts/model/system.hpp"
+
+namespace vacts::io {
+
+namespace {
+
+/// A vector of doubles in JSON, each by the results.json number convention (json_number).
+nlohmann::json vec(const double* v, int n) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < n; ++i)
+    a.push_back(json_number(v[i]));
+  return a;
+}
+
+/// Roll, pitch, yaw (deg) of R = RotZ(yaw) RotY(pitch) RotX(roll).
+model::Vec3 rpy_deg(const model::Mat3& R) {
+  const double k = 180.0 / M_PI;
+  return {std::atan2(R(2, 1), R(2, 2)) * k, std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) * k,
+          std::atan2(R(1, 0), R(0, 0)) * k};
+}
+
+std::string fmt_num(double v, const char* f = "%.6g") {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string fmt_vec(const double* v, int n, const char* f = "%.6g") {
+  std::string s = "[";
+  for (int i = 0; i < n; ++i)
+    s += (i ? ", " : "") + fmt_num(v[i], f);
+  return s + "]";
+}
+
+nlohmann::json to_json(const study::Study& st, const wrench::Analysis& a, double w_s) {
+  const model::System& sys = st.system;
+  const int d = a.wrench_set.dimension;
+  nlohmann::json j;
+  j["vacts_version"] = VACTS_VERSION;
+  j["study"] = st.file;
+  j["name"] = st.name;
+  j["sha256"] = st.sha256;
+  j["status"] = wrench::to_string(a.status);
+  if (a.status == wrench::Status::error) j["error"] = wrench::message(a.error);
+  j["capacity_margin"] = json_number(a.capacity_margin);
+  j["manipulability"] = json_number(w_s);
+  j["system"] = {{"kind", sys.has_winch ? "VACTS" : "ACTS"},
+                 {"quadrotors", sys.n()},
+                 {"cables", sys.m()},
+                 {"payload",
+                  {{"type", sys.payload.type == model::PayloadType::rigid ? "rigid" : "point"},
+                   {"mass", json_number(sys.payload.mass)}}},
+                 {"gravity", json_number(sys.gravity)}};
+  nlohmann::json cables = nlohmann::json::array();
+  for (int i = 0; i < sys.m(); ++i) {
+    const wrench::CableResult& c = a.cables[static_cast<size_t>(i)];
+    cables.push_back({{"quadrotor", sys.cables[static_cast<size_t>(i)].quadrotor},
+                      {"tension_min", json_number(c.tension_min)},
+                      {"tension_max", json_number(c.tension_max)},
+                      {"limit", wrench::to_string(c.limit)},
+                      {"pieces", c.pieces}});
+  }
+  j["cables"] = cables;
+  nlohmann::json quads = nlohmann::json::array();
+  for (int q = 0; q < sys.n(); ++q) {
+    const wrench::QuadrotorResult& r = a.quadrotors[static_cast<size_t>(q)];
+    nlohmann::json att = nlohmann::json::array();
+    for (int row = 0; row < 3; ++row) {
+      const model::Vec3 v = r.attitude.row(row).transpose();
+      att.push_back(vec(v.data(), 3));
+    }
+    const model::Vec3 e = rpy_deg(r.attitude);
+    nlohmann::json qj = {
+        {"cables", r.cables},
+        {"thrust_max", json_number(r.thrust_max)},
+        {"propeller_forces_at_tension_max", vec(r.propeller_forces_at_tension_max.data(), 4)},
+        {"attitude", att},
+        {"roll_pitch_yaw_deg", vec(e.data(), 3)},
+        {"thrust_min_per_propeller",
+         json_number(sys.quadrotors[static_cast<size_t>(q)].body.thrust_min)},
+        {"thrust_max_per_propeller",
+         json_number(sys.quadrotors[static_cast<size_t>(q)].body.thrust_max)}};
+    if (r.cables == 2) {
+      nlohmann::json poly = nlohmann::json::array();
+      for (const model::Vec2& p : r.polygon)
+        poly.push_back(vec(p.data(), 2));
+      qj["tension_polygon"] = poly;
+    }
+    quads.push_back(qj);
+  }
+  j["quadrotors"] = quads;
+  nlohmann::json facets = nlohmann::json::array();
+  for (const wrench::Facet& f : a.wrench_set.facets)
+    facets.push_back({{"normal", vec(f.normal.data(), d)}, {"offset", json_number(f.offset)}});
+  nlohmann::json verts = nlohmann::json::array();
+  for (const wrench::Vec6& v : a.wrench_set.vertices)
+    verts.push_back(vec(v.data(), d));
+  j["wrench_set"] = {{"dimension", d},
+                     {"facets", facets},
+                     {"vertices", verts},
+                     {"candidates", a.wrench_set.candidate_count},
+                     {"limiting_facet", a.limiting_facet}};
+  nlohmann::json rv = nlohmann::json::array();
+  for (const wrench::Vec6& v : a.required_vertices)
+    rv.push_back(vec(v.data(), d));
+  j["required"] = {{"center", vec(a.required_center.data(), d)},
+                   {"vertices", rv},
+                   {"limiting_vertex", a.limiting_vertex},
+                   {"moment_scale", json_number(sys.required.moment_scale)}};
+  j["conventions"] = {
+      {"frames",
+       "F_0 z up, gravity [0,0,-g0]; cable u from payload to quadrotor (docs/model.md §1)"},
+      {"wrench",
+       d == 3 ? "w = sum t_i v_i (N)" : "w = sum t_i [v_i; (R_p x_Bi) x v_i / L] (N, N m / L)"},
+      {"capacity_margin",
+       "min over required vertices and facets of d_j - n_j . w (docs/model.md §5)"},
+      {"tension_tolerance_N", 1e-9},
+      {"infinity", "\"inf\" / \"-inf\"; NaN is null"}};
+  return j;
+}
+
+void print_report(std::ostream& out, const study::Study& st, const wrench::Analysis& a,
+                  double w_s) {
+  const model::System& sys = st.system;
+  const int d = a.wrench_set.dimension;
+  out << "study:     " << st.name << " (" << st.file << ")\n"
+      << "system:    " << (sys.has_winch ? "VACTS (winches)" : "ACTS (fixed cables)")
+      << ", n = " << sys.n() << " quadrotors, m = " << sys.m() << " cables, "
+      << (sys.payload.type == model::PayloadType::rigid ? "rigid payload " : "point-mass payload ")
+      << fmt_num(sys.payload.mass) << " kg\n";
+  out << "status:    " << wrench::to_string(a.status);
+  if (a.status == wrench::Status::ok) {
+    out << (a.capacity_margin >= 0 ? " (feasible: the required wrench set lies in W_a)"
+                                   : " (infeasible: the required wrench set leaves W_a)");
+  } else if (a.status == wrench::Status::infeasible) {
+    out << " (empty tension space or flat W_a: no capacity margin)";
+  } else {
+    out << ": " << wrench::message(a.error);
+  }
+  out << "\n\nquadrotor  cables  thrust_max at t_max (N)  propeller forces at t_max (N)"
+         "            roll, pitch, yaw (deg)\n";
+  for (int q = 0; q < sys.n(); ++q) {
+    const wrench::QuadrotorResult& r = a.quadrotors[static_cast<size_t>(q)];
+    const model::Vec3 e = rpy_deg(r.attitude);
+    char line[256];
+    std::snprintf(line, sizeof line, "%-10d %-7d %-24s %-40s %s\n", q, r.cables,
+                  fmt_num(r.thrust_max).c_str(),
+                  fmt_vec(r.propeller_forces_at_tension_max.data(), 4, "%.4f").c_str(),
+                  fmt_vec(e.data(), 3, "%.2f").c_str());
+    out << line;
+  }
+  out << "  (propeller bounds [" << fmt_num(sys.quadrotors[0].body.thrust_min) << ", "
+      << fmt_num(sys.quadrotors[0].body.thrust_max) << "] N; thrust_max is fz_hi for the moment "
+      << "demand at the tension upper bound)\n";
+  out << "\ncable  quadrotor  tension_min (N)  tension_max (N)  limit         pieces\n";
+  for (int i = 0; i < sys.m(); ++i) {
+    const wrench::CableResult& c = a.cables[static_cast<size_t>(i)];
+    char line[256];
+    std::snprintf(line, sizeof line, "%-6d %-10d %-16s %-16s %-13s %d\n", i,
+                  sys.cables[static_cast<size_t>(i)].quadrotor,
+                  fmt_num(c.tension_min, "%.9g").c_str(), fmt_num(c.tension_max, "%.9g").c_str(),
+                  wrench::to_string(c.limit), c.pieces);
+    out << line;
+  }
+  out << "\nW_a:       dimension " << d << ", " << a.wrench_set.facets.size() << " facets, "
+      << a.wrench_set.vertices.size() << " vertices\n";
+  out << "required:  w_r = " << fmt_vec(a.required_center.data(), d) << " ("
+      << a.required_vertices.size() << " vertex" << (a.required_vertices.size() == 1 ? "" : "es")
+      << " with the disturbance box)\n";
+  out << "capacity margin: " << fmt_num(a.capacity_margin) << (d == 3 ? " N" : " (N, N m / L)");
+  if (a.limiting_facet >= 0) {
+    const wrench::Facet& f = a.wrench_set.facets[static_cast<size_t>(a.limiting_facet)];
+    out << ", limited by facet " << a.limiting_facet
+        << " (n = " << fmt_vec(f.normal.data(), d, "%.4f") << ", offset " << fmt_num(f.offset)
+        << ") at required vertex " << a.limiting_vertex;
+  }
+  out << "\nmanipulability:  "
+      << (std::isnan(w_s) ? std::string("n/a (rigid payload or shared quadrotor)") : fmt_num(w_s))
+      << "\n";
+}
+
+}  // namespace
+
+void write_analysis_json(std::ostream& out, const study::Study& study,
+                         const wrench::Analysis& analysis, double w_s) {
+  out << to_json(study, analysis, w_s).dump(2) << '\n';
+}
+
+void write_analysis_text(std::ostream& out, const study::Study& study,
+                         const wrench::Analysis& analysis, double w_s) {
+  print_report(out, study, analysis, w_s);
+}
+
+}  // namespace vacts::io
