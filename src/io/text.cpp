@@ -152,6 +152,12 @@ char* put_double(char* p, double v) {
   return q;
 }
 
+std::string shortest_text(double v) {
+  if (std::isnan(v)) return "nan";
+  char b[kMaxDoubleChars];
+  return {b, put_double(b, v)};
+}
+
 char* put_uint(char* p, std::uint64_t v) {
   return std::to_chars(p, p + kMaxUintChars, v).ptr;
 }

@@ -1,4 +1,4 @@
-// Sweep axes (docs/model.md §8): values as a list, {from, to, count} or {from, to, step}; the
+// Sweep axes (docs/model.md §8): values (read by study/values.cpp), the
 // Cartesian product with the first axis slowest; row expansion into a System.
 #include <algorithm>
 #include <array>
@@ -7,59 +7,9 @@
 #include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
 #include "vacts/study/study.hpp"
+#include "vacts/study/values.hpp"
 
 namespace vacts::study {
-
-namespace {
-
-// Both ends included. The last value is `to` itself when (to - from)/step is within 1e-9 of an
-// integer: 0.1 steps from 0 to 1 then give 11 values ending exactly at 1, not 10 values or
-// 0.9999999999999999.
-std::vector<double> step_values(const Reader& vals, double from, double to, double step) {
-  if (!(step != 0.0)) vals.fail("step", "expected a non-zero step, found 0");
-  const double span = to - from;
-  if (span == 0.0) return {from};
-  if ((span > 0.0) != (step > 0.0)) {
-    vals.fail("step", "step " + detail::format_number(step) + " moves away from 'to' (from " +
-                          detail::format_number(from) + " to " + detail::format_number(to) +
-                          "); expected a step of the sign of to - from");
-  }
-  const double q = span / step;
-  if (!(q < static_cast<double>(kMaxAxisValues))) {
-    vals.fail("step", "expected at most " + std::to_string(kMaxAxisValues) +
-                          " values on one axis, found about " +
-                          detail::format_number(std::floor(q) + 1));
-  }
-  const double nearest = std::round(q);
-  const bool exact = std::abs(q - nearest) <= 1e-9;
-  const auto last = static_cast<std::size_t>(exact ? nearest : std::floor(q));
-  std::vector<double> out(last + 1);
-  for (std::size_t i = 0; i <= last; ++i)
-    out[i] = from + static_cast<double>(i) * step;
-  if (exact) out[last] = to;
-  return out;
-}
-
-std::vector<double> count_values(const Reader& vals, double from, double to) {
-  const auto count =
-      static_cast<std::size_t>(vals.integer("count", 1, static_cast<std::int64_t>(kMaxAxisValues)));
-  if (count == 1) {
-    if (from != to) {
-      vals.fail("count", "count 1 gives one value, but from (" + detail::format_number(from) +
-                             ") and to (" + detail::format_number(to) +
-                             ") differ; expected from == to, or a count >= 2");
-    }
-    return {from};
-  }
-  std::vector<double> out(count);
-  const double d = (to - from) / static_cast<double>(count - 1);
-  for (std::size_t i = 0; i < count; ++i)
-    out[i] = from + static_cast<double>(i) * d;
-  out[count - 1] = to;
-  return out;
-}
-
-}  // namespace
 
 void read_sweep(const Reader& sweep, Study& st);
 
@@ -80,39 +30,8 @@ void read_sweep(const Reader& sweep, Study& st) {
     const Reader vals = item.required("values");
     // Where each value came from, for messages (a list element, or the values map).
     std::vector<Reader> value_nodes;
-    if (vals.is_list()) {
-      value_nodes = vals.as_list();
-      if (value_nodes.empty()) vals.fail("expected at least one value, found an empty list");
-      if (value_nodes.size() > kMaxAxisValues)
-        vals.fail("expected at most " + std::to_string(kMaxAxisValues) + " values");
-      for (const Reader& v : value_nodes) {
-        if (w == 1) {
-          axis.values.push_back(v.as_number());
-        } else {
-          const model::Vec3 x = v.as_vec3();
-          axis.values.insert(axis.values.end(), {x[0], x[1], x[2]});
-        }
-      }
-    } else if (vals.is_map()) {
-      if (w != 1) {
-        vals.fail("'" + axis.target.path +
-                  "' is a 3-vector: expected a list of [x, y, z] values (ranges need a scalar path "
-                  "such as '" +
-                  axis.target.path + "[0]')");
-      }
-      const double from = vals.number("from");
-      const double to = vals.number("to");
-      const bool has_count = vals.has("count");
-      const bool has_step = vals.has("step");
-      if (has_count == has_step)
-        vals.fail("expected exactly one of 'count' and 'step' with from and to");
-      axis.values = has_count ? count_values(vals, from, to)
-                              : step_values(vals, from, to, vals.number("step"));
-      vals.finish();
-    } else {
-      vals.fail("expected a list of values, {from, to, count} or {from, to, step}; found " +
-                describe_node(vals.node()));
-    }
+    axis.values =
+        read_values(vals, axis.target.width, axis.target.path, kMaxAxisValues, &value_nodes);
     item.finish();
 
     // Every value against the leaf's own range, then the system rules (e.g. thrust_min <=

@@ -1,6 +1,5 @@
 // Loading a study file (docs/model.md §8): hostile-input pre-scans, YAML parsing, resolution of
 // defaults and per-quadrotor / per-cable overrides into a model::System, and validation.
-#include <openssl/evp.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
@@ -11,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "vacts/io/sha256.hpp"
 #include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
 #include "vacts/study/study.hpp"
@@ -201,20 +201,6 @@ void check_nesting(std::string_view t, const std::string& file) {
     prev = (quote != 0 && ch == '\\' && prev == '\\') ? ' ' : ch;
     if ((static_cast<unsigned char>(ch) & 0xC0) != 0x80) ++column;
   }
-}
-
-std::string sha256_hex(std::string_view bytes) {
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr) != 1)
-    throw std::runtime_error("SHA-256 failed (OpenSSL EVP_Digest)");
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (unsigned int k = 0; k < len; ++k) {
-    out += hex[md[k] >> 4];
-    out += hex[md[k] & 15];
-  }
-  return out;
 }
 
 // The raw optimize/simulate sections are kept for their areas; results.json shows them as JSON.
@@ -663,7 +649,7 @@ Study load_text(std::string_view text, const std::string& file) {
 
   Study st;
   st.file = file;
-  st.sha256 = sha256_hex(text);
+  st.sha256 = io::sha256_hex(text);
   if (!root.has("vacts"))
     root.fail("vacts", "missing required key 'vacts': expected 1 (the schema version)");
   const Reader ver = root.field("vacts");

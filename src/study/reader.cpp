@@ -7,15 +7,15 @@
 #include <system_error>
 #include <unordered_set>
 
+#include "vacts/io/text.hpp"
+
 namespace vacts::study {
 
 namespace {
 
 // Shortest text that reads back to the same double (messages quote ranges with it).
 std::string fmt(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
+  return io::shortest_text(x);
 }
 
 // A quoted scalar has the non-specific tag "!" in yaml-cpp; a plain one "?" (or an explicit tag).

@@ -1,9 +1,9 @@
 // Range and cross-field rules of a resolved System, and its JSON form (study.hpp).
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numbers>
 
+#include "vacts/io/text.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
@@ -132,9 +132,7 @@ model::Mat3 attitude_matrix(const model::Vec3& rpy) {
 }
 
 std::string format_number(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
+  return io::shortest_text(x);
 }
 
 }  // namespace detail

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vacts/io/sha256.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -114,9 +115,6 @@ struct Checkpoint {
 nlohmann::json to_json(const Checkpoint& c);
 /// Throws std::runtime_error naming the missing or wrong field.
 Checkpoint checkpoint_from_json(const nlohmann::json& j);
-
-/// SHA-256 of bytes, lowercase hex.
-std::string sha256_hex(std::string_view bytes);
 
 /// A double in a JSON document: the shortest round-trip text for a finite number, the string
 /// "-inf"/"inf" for infinities, null for NaN (JSON has no infinities).

@@ -23,6 +23,11 @@ inline constexpr std::size_t kMaxUintChars = 20;
 /// kMaxDoubleChars bytes of room. Returns the end of what was written.
 char* put_double(char* p, double v);
 
+/// `v` as text: what put_double writes for a finite value or an infinity, and `nan` for NaN (of
+/// either sign). The one shortest-double formatter of the program, for messages, reports and
+/// text files alike (a CSV field keeps put_double's empty NaN).
+std::string shortest_text(double v);
+
 /// put_double with a memory of the last value written: a sweep's slower axes keep their value for
 /// many rows in a row (the first axis changes once per product of the others' counts), and the
 /// shortest-form conversion is the dearest step of a row's text. Same bytes as put_double.
