@@ -1,13 +1,11 @@
 // `vacts analyze STUDY [--json]`: the four-space wrench analysis (P -> H -> T -> W_a -> capacity
-// margin) of the study's base configuration, without its sweep (model.md sections 4-5 and 9).
-// Default: a readable report. --json: one object with the fields of model.md section 9 and more.
-// Exit 0 when analysed (feasible or not), 1 when the analysis itself failed, 2 on a bad study.
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
+// margin) of the study's base configuration, without its sweep (docs/model.md §4-§5 and §9).
+// Default: a readable report. --json: one object with the fields of docs/model.md §9 and more.
+// The CLI loads, analyses and hands the result to the io area's writer
+// (vacts/io/analysis_report.hpp). Exit 0 when analysed (feasible or not), 1 when the analysis
+// itself failed, 2 on a bad study.
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.hpp"
@@ -25,80 +23,6 @@ struct AnalyzeArgs {
   bool json = false;
 };
 
-std::string fmt(double v, const char* f = "%.6g") {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-std::string fmtv(const double* v, int n, const char* f = "%.6g") {
-  std::string s = "[";
-  for (int i = 0; i < n; ++i)
-    s += (i ? ", " : "") + fmt(v[i], f);
-  return s + "]";
-}
-
-void print_report(const study::Study& st, const wrench::Analysis& a, double w_s) {
-  const model::System& sys = st.system;
-  const int d = a.wrench_set.dimension;
-  std::cout << "study:     " << st.name << " (" << st.file << ")\n"
-            << "system:    " << (sys.has_winch ? "VACTS (winches)" : "ACTS (fixed cables)")
-            << ", n = " << sys.n() << " quadrotors, m = " << sys.m() << " cables, "
-            << (sys.payload.type == model::PayloadType::rigid ? "rigid payload "
-                                                              : "point-mass payload ")
-            << fmt(sys.payload.mass) << " kg\n";
-  std::cout << "status:    " << wrench::to_string(a.status);
-  if (a.status == wrench::Status::ok) {
-    std::cout << (a.capacity_margin >= 0 ? " (feasible: the required wrench set lies in W_a)"
-                                         : " (infeasible: the required wrench set leaves W_a)");
-  } else if (a.status == wrench::Status::infeasible) {
-    std::cout << " (empty tension space or flat W_a: no capacity margin)";
-  } else {
-    std::cout << ": " << wrench::message(a.error);
-  }
-  std::cout << "\n\nquadrotor  cables  thrust_max at t_max (N)  propeller forces at t_max (N)"
-               "            roll, pitch, yaw (deg)\n";
-  for (int q = 0; q < sys.n(); ++q) {
-    const wrench::QuadrotorResult& r = a.quadrotors[static_cast<size_t>(q)];
-    const model::Vec3 e = io::rpy_deg(r.attitude);
-    char line[256];
-    std::snprintf(line, sizeof line, "%-10d %-7d %-24s %-40s %s\n", q, r.cables,
-                  fmt(r.thrust_max).c_str(),
-                  fmtv(r.propeller_forces_at_tension_max.data(), 4, "%.4f").c_str(),
-                  fmtv(e.data(), 3, "%.2f").c_str());
-    std::cout << line;
-  }
-  std::cout << "  (propeller bounds [" << fmt(sys.quadrotors[0].body.thrust_min) << ", "
-            << fmt(sys.quadrotors[0].body.thrust_max) << "] N; thrust_max is fz_hi for the moment "
-            << "demand at the tension upper bound)\n";
-  std::cout << "\ncable  quadrotor  tension_min (N)  tension_max (N)  limit         pieces\n";
-  for (int i = 0; i < sys.m(); ++i) {
-    const wrench::CableResult& c = a.cables[static_cast<size_t>(i)];
-    char line[256];
-    std::snprintf(line, sizeof line, "%-6d %-10d %-16s %-16s %-13s %d\n", i,
-                  sys.cables[static_cast<size_t>(i)].quadrotor, fmt(c.tension_min, "%.9g").c_str(),
-                  fmt(c.tension_max, "%.9g").c_str(), wrench::to_string(c.limit), c.pieces);
-    std::cout << line;
-  }
-  std::cout << "\nW_a:       dimension " << d << ", " << a.wrench_set.facets.size() << " facets, "
-            << a.wrench_set.vertices.size() << " vertices\n";
-  std::cout << "required:  w_r = " << fmtv(a.required_center.data(), d) << " ("
-            << a.required_vertices.size() << " vertex"
-            << (a.required_vertices.size() == 1 ? "" : "es") << " with the disturbance box)\n";
-  std::cout << "capacity margin: " << fmt(a.capacity_margin) << (d == 3 ? " N" : " (N, N m / L)");
-  if (a.limiting_facet >= 0) {
-    const wrench::Facet& f = a.wrench_set.facets[static_cast<size_t>(a.limiting_facet)];
-    std::cout << ", limited by facet " << a.limiting_facet
-              << " (n = " << fmtv(f.normal.data(), d, "%.4f") << ", offset " << fmt(f.offset)
-              << ") at required vertex " << a.limiting_vertex;
-  }
-  std::cout << "\nmanipulability:  "
-            << (std::isnan(w_s) ? std::string("n/a (rigid payload or shared quadrotor)") : fmt(w_s))
-            << "\n";
-}
-
 int run_analyze(const AnalyzeArgs& args) {
   const study::Study st = study::load(args.study);
   wrench::Options opt;
@@ -107,9 +31,9 @@ int run_analyze(const AnalyzeArgs& args) {
   const wrench::Analysis& a = wrench::analyze(st.system, ws);
   const double w_s = dynamics::manipulability(st.system, st.system.has_winch);
   if (args.json) {
-    std::cout << io::analysis_json(st, a, w_s).dump(2) << '\n';
+    io::write_analysis_json(std::cout, st, a, w_s);
   } else {
-    print_report(st, a, w_s);
+    io::write_analysis_text(std::cout, st, a, w_s);
   }
   return a.status == wrench::Status::error ? 1 : 0;
 }
@@ -121,7 +45,7 @@ void add_analyze(CLI::App& app, Run& run) {
   auto* cmd = app.add_subcommand(
       "analyze", "Four-space wrench analysis (P, H, T, W_a, capacity margin) of a study's system");
   cmd->add_option("STUDY", args->study, "study file (YAML, or JSON)")->required();
-  cmd->add_flag("--json", args->json, "print one JSON object (model.md section 9)");
+  cmd->add_flag("--json", args->json, "print one JSON object (docs/model.md §9)");
   cmd->callback([&run, args] { run = [args] { return run_analyze(*args); }; });
 }
 

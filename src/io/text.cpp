@@ -90,7 +90,7 @@ int count_digits(std::uint64_t v) {
 }  // namespace
 
 char* put_double(char* p, double v) {
-  if (std::isnan(v)) return p;  // NaN is never written: an empty field (model.md section 9)
+  if (std::isnan(v)) return p;  // NaN is never written: an empty field (docs/model.md §9)
   if (std::isinf(v)) {
     if (v < 0) *p++ = '-';
     return std::copy_n("inf", 3, p);
@@ -150,6 +150,12 @@ char* put_double(char* p, double v) {
   *q++ = static_cast<char>('0' + (abs_exp / 10) % 10);
   *q++ = static_cast<char>('0' + abs_exp % 10);
   return q;
+}
+
+std::string shortest_text(double v) {
+  if (std::isnan(v)) return "nan";
+  char b[kMaxDoubleChars];
+  return {b, put_double(b, v)};
 }
 
 char* put_uint(char* p, std::uint64_t v) {

@@ -1,25 +1,38 @@
 #pragma once
-// The JSON report of `vacts analyze --json` (docs/model.md §9): one object with the four-space
-// analysis of a study's base configuration. Shared by the program and the Python module
-// (docs/model.md §15), so that both print the same fields and the same numbers.
+// The report of `vacts analyze`: one configuration's four-space analysis (P -> H -> T -> W_a ->
+// capacity margin, docs/model.md §5) and its manipulability (§6), as one JSON object (the fields
+// of docs/model.md §9 and more) or as a readable text. A writer of the io area, so that the CLI
+// and the Python module print the same bytes.
 
 #include <nlohmann/json.hpp>
+#include <ostream>
 
-#include "vacts/model/frames.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace vacts::io {
 
-/// The report of `analysis` (of `study.system`, computed with Options::want_vertices) and the
-/// manipulability `manipulability` (NaN when not defined). Numbers: shortest round-trip, NaN ->
-/// null, infinities -> "inf" / "-inf" (the convention of results.json). Forces in N, moments in
-/// N m / L for a rigid payload (docs/model.md §5), angles in degrees.
+/// The JSON report of `analysis` as an object (the value write_analysis_json prints): for callers
+/// that keep it in memory (the Python module).
 nlohmann::json analysis_json(const study::Study& study, const wrench::Analysis& analysis,
-                             double manipulability);
+                             double w_s);
 
 /// Roll, pitch, yaw (deg) of R = RotZ(yaw) RotY(pitch) RotX(roll) (R: body to F_0, docs/model.md
-/// §1).
+/// §1), as printed in the reports.
 model::Vec3 rpy_deg(const model::Mat3& R);
+
+/// Writes the JSON report of `analysis` (of `study.system`, analysed with
+/// `wrench::Options::want_vertices` so that W_a's vertices are listed) and the manipulability
+/// `w_s` (dimensionless, NaN where it does not apply) to `out`: one object indented by 2, then a
+/// newline. Forces in N, moments divided by the study's moment scale L (N), angles in degrees,
+/// attitudes as row-major 3x3 rotation matrices F_j -> F_0; infinities as "inf" / "-inf", NaN as
+/// null (docs/model.md §9).
+void write_analysis_json(std::ostream& out, const study::Study& study,
+                         const wrench::Analysis& analysis, double w_s);
+
+/// Writes the readable report of the same quantities to `out` (tables of the quadrotors and the
+/// cables, W_a's size, the required wrench, gamma with its limiting facet and vertex).
+void write_analysis_text(std::ostream& out, const study::Study& study,
+                         const wrench::Analysis& analysis, double w_s);
 
 }  // namespace vacts::io

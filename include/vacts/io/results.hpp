@@ -1,5 +1,5 @@
 #pragma once
-// The result table of a sweep (model.md section 9): CSV columns and rows, per-status counts, the
+// The result table of a sweep (docs/model.md §9): CSV columns and rows, per-status counts, the
 // best row, the checkpoint of an unfinished table, and the results.json metadata.
 
 #include <cstdint>
@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vacts/io/sha256.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -98,7 +99,7 @@ struct ShardInfo {
 };
 
 /// What a checkpoint records: enough to continue a killed sweep and to refuse one that does not
-/// match (model.md section 9; docs/sweep.md "Resume protocol").
+/// match (docs/model.md §9; docs/sweep.md "Resume protocol").
 struct Checkpoint {
   std::string study_sha256;
   std::string version;        ///< VACTS_VERSION that wrote the rows
@@ -114,9 +115,6 @@ struct Checkpoint {
 nlohmann::json to_json(const Checkpoint& c);
 /// Throws std::runtime_error naming the missing or wrong field.
 Checkpoint checkpoint_from_json(const nlohmann::json& j);
-
-/// SHA-256 of bytes, lowercase hex.
-std::string sha256_hex(std::string_view bytes);
 
 /// A double in a JSON document: the shortest round-trip text for a finite number, the string
 /// "-inf"/"inf" for infinities, null for NaN (JSON has no infinities).

@@ -1,6 +1,6 @@
 #pragma once
 // Cheap CSV text: shortest round-trip numbers (std::to_chars), RFC 4180 fields, and a growable
-// byte buffer written through a raw cursor (model.md section 9: "numbers are written so that they
+// byte buffer written through a raw cursor (docs/model.md §9: "numbers are written so that they
 // read back to the same double"). No iostreams and no per-field allocation: a sweep formats
 // millions of rows per second into per-chunk buffers.
 
@@ -22,6 +22,11 @@ inline constexpr std::size_t kMaxUintChars = 20;
 /// `-inf` / `inf` for infinities, and nothing for NaN (an empty CSV field). `p` must have
 /// kMaxDoubleChars bytes of room. Returns the end of what was written.
 char* put_double(char* p, double v);
+
+/// `v` as text: what put_double writes for a finite value or an infinity, and `nan` for NaN (of
+/// either sign). The one shortest-double formatter of the program, for messages, reports and
+/// text files alike (a CSV field keeps put_double's empty NaN).
+std::string shortest_text(double v);
 
 /// put_double with a memory of the last value written: a sweep's slower axes keep their value for
 /// many rows in a row (the first axis changes once per product of the others' counts), and the
