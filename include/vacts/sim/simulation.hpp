@@ -1,10 +1,13 @@
 #pragma once
-// Closed-loop simulation of a VACTS (or ACTS) with a point-mass payload: the plant (quadrotor
-// rigid bodies with clipped propellers, winch drums with inertia and a speed-torque limited
-// motor, unilateral stiff spring-damper cables, the payload), a fixed-step integrator (classic
-// RK4, order 4, or semi-implicit Euler, order 1) and the paper's controller run at its own rates
-// (main loop: measurement, eq:vactscontrollaw1 and eq:vactscontrollaw2; attitude loop: Lee et al.).
-// The `simulate:` section of a study file is described in docs/simulation.md.
+// Closed-loop simulation of a VACTS (or ACTS) with a point-mass or a rigid (6-DOF) payload: the
+// plant (quadrotor rigid bodies with clipped propellers, winch drums with inertia and a
+// speed-torque limited motor, unilateral stiff spring-damper cables, the payload as a point mass
+// or a rigid body), a fixed-step integrator (classic RK4, order 4, or semi-implicit Euler, order
+// 1) and the paper's controller run at its own rates (main loop: measurement,
+// eq:vactscontrollaw1 extended to the payload pose with the tension distribution of
+// docs/model.md §13, eq:vactscontrollaw2; attitude loop: Lee et al.). The `simulate:` section of a
+// study file is described in docs/simulation.md. Sources: hover.cpp (start equilibrium),
+// plant.cpp (derivative, energy, steps), reference.cpp, scheduler.cpp (the loops), summary.cpp.
 
 #include <Eigen/Core>
 #include <functional>
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "vacts/control/control.hpp"
+#include "vacts/control/tension_distribution.hpp"
 #include "vacts/dynamics/dynamics.hpp"
 #include "vacts/kinematics/kinematics.hpp"
 #include "vacts/model/system.hpp"
@@ -35,6 +39,7 @@ enum class Integrator { rk4, euler };
 struct Waypoint {
   double time = 0.0;
   std::optional<Vec3> payload;          ///< x_p (m, F_0)
+  std::optional<Vec3> attitude;         ///< roll, pitch, yaw of F_p (rad), R_p = R_z R_y R_x; rigid
   std::optional<VectorXd> lengths;      ///< l (m), m values
   std::optional<VectorXd> azimuth;      ///< phi (rad), m values
   std::optional<VectorXd> inclination;  ///< theta (rad), m values
@@ -54,6 +59,8 @@ struct Options {
   double attitude_cutoff = 25.0;    ///< omega_a of the attitude loop (rad/s)
   double attitude_damping = 1.0;    ///< zeta_a of the attitude loop
   bool moment_feedforward = false;  ///< add the expected cable and gravity moments (Lee et al.)
+  double tension_min = 1.0;         ///< floor of the tension distribution (N), rigid payloads; the
+                                    ///< larger of it and each cable's tension_min is used
   double cable_stiffness = 2.0e4;   ///< k (N/m) of the taut cable
   double cable_damping = 20.0;      ///< c (N s/m) of the taut cable
   double servo_gain = 0.5;          ///< winch servo speed loop, proportional gain (N m s/rad)
@@ -66,7 +73,8 @@ struct Options {
   unsigned seed = 1;                ///< noise seed
   int output_every = 10;            ///< one trajectory row every k steps
   Vec3 start = Vec3::Zero();        ///< initial payload position (m); hover equilibrium
-  std::vector<Waypoint> waypoints;  ///< increasing times
+  Vec3 start_attitude = Vec3::Zero();  ///< initial roll, pitch, yaw of a rigid payload (rad)
+  std::vector<Waypoint> waypoints;     ///< increasing times
 };
 
 /// Reads and validates `study.simulate` (errors: study::Error with file, line, column, path).
@@ -77,6 +85,11 @@ Options parse_options(const study::Study& study);
 struct Summary {
   Vec3 payload_error_mean = Vec3::Zero(), payload_error_std = Vec3::Zero();
   Vec3 payload_error_rms = Vec3::Zero(), payload_error_max = Vec3::Zero();
+  /// Rigid payloads: attitude error, the rotation vector of R_p R_p,d^T (rad, F_0) per axis.
+  Vec3 attitude_error_mean = Vec3::Zero(), attitude_error_std = Vec3::Zero();
+  Vec3 attitude_error_rms = Vec3::Zero(), attitude_error_max = Vec3::Zero();
+  double tension_infeasible_time = 0.0;  ///< rigid: time the distribution found no t >= t_min (s)
+  int tension_iterations_max = 0;        ///< rigid: most NNLS passive-set changes in one solve
   VectorXd length_error_mean, length_error_std, length_error_max;  ///< m values
   VectorXd winch_saturation_time;          ///< time the speed limit was active, per winch (s)
   double propeller_saturation_time = 0.0;  ///< time any propeller was clipped (s)
@@ -91,6 +104,9 @@ struct Summary {
 struct Row {
   double t = 0.0;
   Vec3 x_p, v_p, x_p_desired;
+  Eigen::Vector4d q_p = Eigen::Vector4d(1, 0, 0, 0);  ///< rigid: payload quaternion (w, x, y, z)
+  Vec3 w_p = Vec3::Zero();                            ///< rigid: angular velocity (rad/s, F_0)
+  Vec3 attitude_desired = Vec3::Zero();               ///< rigid: reference roll, pitch, yaw (rad)
   std::vector<Vec3> x_q, v_q;
   std::vector<Eigen::Vector4d> q_q;             ///< quaternions (w, x, y, z)
   VectorXd l, l_desired, tension, winch_speed;  ///< l: geometric B-I distance (m); winch rad/s
@@ -100,22 +116,30 @@ struct Row {
 /// Plant and controller of one run.
 class Simulation {
  public:
-  /// Checks that the system can be simulated (point mass, winch parameters) and places it in
-  /// hover equilibrium at options.start. Throws std::invalid_argument with a reason.
+  /// Checks that the system can be simulated (winch parameters; a rigid payload needs W of full
+  /// rank 6 and a feasible tension distribution) and places it in hover equilibrium at
+  /// options.start (and options.start_attitude for a rigid payload). Throws
+  /// std::invalid_argument with a reason.
   Simulation(const model::System& sys, Options options);
 
   /// Runs to the end; `on_row` receives every output row (may be empty).
   Summary run(const std::function<void(const Row&)>& on_row);
 
   // ---- plant (public for tests) ---------------------------------------------------------------
-  /// State: [x_p, v_p, (x_j, v_j, q_j (w,x,y,z), omega_j (F_0)) per quadrotor,
-  /// (l_w, omega_r, integral of the servo speed error) per winch]: 6 + 13 n + 3 m. l_w is the
-  /// unstretched cable length (m), omega_r the drum speed (rad/s; positive pays out).
+  /// State: [payload, (x_j, v_j, q_j (w,x,y,z), omega_j (F_0)) per quadrotor,
+  /// (l_w, omega_r, integral of the servo speed error) per winch]: p + 13 n + 3 m. The payload
+  /// block is [x_p, v_p] (p = 6) for a point mass, [x_p, v_p, q_p, omega_p (F_0)] (p = 13) for a
+  /// rigid payload (x_p: the origin P of F_p, not its COM). l_w is the unstretched cable length
+  /// (m), omega_r the drum speed (rad/s; positive pays out).
   [[nodiscard]] const VectorXd& state() const { return x_; }
   VectorXd& mutable_state() { return x_; }
   /// Time derivative of the plant state with the held inputs (propeller forces, winch speed
   /// commands); writes the cable tensions (N) into `tension` when non-null.
   void derivative(const VectorXd& x, VectorXd& dx, VectorXd* tension = nullptr) const;
+  /// Offset of quadrotor j's block in the state.
+  [[nodiscard]] int quad_offset(int j) const { return np_ + 13 * j; }
+  /// Offset of cable i's winch block in the state.
+  [[nodiscard]] int winch_offset(int i) const { return np_ + 13 * n_ + 3 * i; }
   /// Total mechanical energy (J): kinetic (payload, quadrotor bodies about J, drums) plus
   /// gravitational plus cable strain energy. Conserved by the free plant (no propellers, servo
   /// gain 0, cable damping 0).
@@ -135,7 +159,11 @@ class Simulation {
   model::System sys_;
   Options opt_;
   dynamics::Model dyn_;
-  int n_ = 0, m_ = 0;
+  int n_ = 0, m_ = 0, np_ = 6;
+  bool rigid_ = false;
+  dynamics::QuadrotorModel payload_body_;  // rigid payload as a body about P (mass, x_C, I_P)
+  VectorXd t_floor_;                       // tension floor per cable (N)
+  control::TensionData qp_;                // tension distribution workspace
   VectorXd x_, k1_, k2_, k3_, k4_, tmp_;
   std::vector<Eigen::Vector4d> f_p_, hover_fp_;
   VectorXd omega_cmd_;
