@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "vacts/sim/simulation.hpp"
+#include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
 
 namespace vacts::sim {
@@ -47,6 +48,7 @@ Options parse_options(const study::Study& st) {
     o.attitude_cutoff = c.number("attitude_cutoff", o.attitude_cutoff, Range::positive());
     o.attitude_damping = c.number("attitude_damping", o.attitude_damping, Range::positive());
     o.moment_feedforward = c.boolean("moment_feedforward", o.moment_feedforward);
+    o.tension_min = c.number("tension_min", o.tension_min, Range::non_negative());
     c.finish();
   }
   {
@@ -78,6 +80,9 @@ Options parse_options(const study::Study& st) {
     out.finish();
   }
   o.start = r.vec3("start", st.system.payload.position);
+  const bool rigid = st.system.payload.type == model::PayloadType::rigid;
+  // A rigid payload starts at the system's attitude (payload.attitude), the reference's origin.
+  if (rigid) o.start_attitude = study::detail::attitude_angles(st.system.payload.orientation);
   const int m = st.system.m();
   const double deg = std::numbers::pi / 180.0;
   double prev = 0.0;
@@ -86,6 +91,21 @@ Options parse_options(const study::Study& st) {
     wp.time = w.number("time", Range::above(prev));
     prev = wp.time;
     if (w.has("payload")) wp.payload = w.vec3("payload");
+    if (w.has("attitude")) {
+      if (!rigid) {
+        w.fail("attitude",
+               "applies to a rigid payload only (system.payload.type: rigid); a point mass has no "
+               "attitude");
+      }
+      // roll and yaw within one turn; pitch inside (-90, 90) deg, where the angles are unique
+      const std::vector<double> a = w.numbers("attitude", Range::closed(-360.0, 360.0), 3, 3);
+      if (!(std::abs(a[1]) < 90.0)) {
+        w.fail("attitude",
+               "expected a pitch (second angle) strictly between -90 and 90 deg, found " +
+                   std::to_string(a[1]));
+      }
+      wp.attitude = Vec3(a[0] * deg, a[1] * deg, a[2] * deg);
+    }
     auto per_cable = [&](std::string_view key, const Range& range, double scale,
                          std::optional<VectorXd>& out) {
       if (!w.has(key)) return;
