@@ -1,0 +1,38 @@
+# cmake -P check of a rigid-payload `vacts simulate` run (tests/cli/simulate_rigid.cmake):
+# -DSUMMARY=summary.json -DTRAJECTORY=trajectory.csv. Fails (FATAL_ERROR) unless the run is ok,
+# the mean position errors are below 5 cm, the mean attitude errors below 2 deg, the run faster
+# than 10 x real time, and the trajectory has the rigid payload's and the tensions' columns.
+file(READ ${SUMMARY} _j)
+string(JSON _status GET "${_j}" status)
+if(NOT _status STREQUAL "ok")
+  message(FATAL_ERROR "status ${_status}")
+endif()
+foreach(_key payload_error payload_attitude_error)
+  string(JSON _t TYPE "${_j}" ${_key})
+  if(NOT _t STREQUAL "OBJECT")
+    message(FATAL_ERROR "summary.json has no ${_key}")
+  endif()
+endforeach()
+foreach(_axis 0 1 2)
+  string(JSON _e GET "${_j}" payload_error mean ${_axis})
+  string(JSON _a GET "${_j}" payload_attitude_error mean ${_axis})
+  # |e| < limit without floating-point arithmetic in CMake: compare the string as a number
+  # (CMake's LESS/GREATER parse doubles).
+  if(NOT (_e LESS 0.05 AND _e GREATER -0.05))
+    message(FATAL_ERROR "mean position error ${_e} m on axis ${_axis}")
+  endif()
+  if(NOT (_a LESS 2 AND _a GREATER -2))
+    message(FATAL_ERROR "mean attitude error ${_a} deg on axis ${_axis}")
+  endif()
+endforeach()
+string(JSON _speed GET "${_j}" simulated_seconds_per_wall_second)
+if(NOT _speed GREATER 10)
+  message(FATAL_ERROR "${_speed} x real time (expected > 10)")
+endif()
+file(STRINGS ${TRAJECTORY} _header LIMIT_COUNT 1)
+foreach(_col qw_p wx_p yaw_p yawd_p tension_0 tension_5)
+  if(NOT _header MATCHES ",${_col},")
+    message(FATAL_ERROR "trajectory.csv has no column ${_col}")
+  endif()
+endforeach()
+message(STATUS "rigid run ok: ${_speed} x real time")
