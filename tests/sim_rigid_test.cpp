@@ -13,6 +13,7 @@
 #include <random>
 
 #include "support/finite_difference.hpp"
+#include "vacts/io/simulate_spec.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/sim/reference.hpp"
 #include "vacts/sim/simulation.hpp"
@@ -89,7 +90,7 @@ TEST(RigidPlant, FreeFallConservesEnergyOver10s) {
   model::System sys = st.system;
   sys.has_winch = false;
   // (the hover start is built from the study's cables; the spinning state then replaces it)
-  sim::Options o = sim::parse_options(st);
+  sim::Options o = io::parse_simulate_spec(st);
   o.cable_damping = 0.0;
   o.servo_gain = 0.0;
   o.servo_integral = 0.0;
@@ -164,7 +165,7 @@ TEST(RigidReference, AttitudeRatesMatchFiniteDifferences) {
 
 TEST(RigidSimulation, HoverEquilibriumHolds) {
   const study::Study st = platform_study();
-  sim::Options o = sim::parse_options(st);
+  sim::Options o = io::parse_simulate_spec(st);
   o.waypoints.clear();
   o.duration = 2.0;
   sim::Simulation s(st.system, o);
@@ -215,12 +216,13 @@ void take_off_and_turn(const model::System& sys, const sim::Options& base, const
 
 TEST(RigidSimulation, SixQuadrotorPlatformTakesOffAndTurns) {
   const study::Study st = platform_study();
-  take_off_and_turn(st.system, sim::parse_options(st), "2 kg VACTS platform");
+  take_off_and_turn(st.system, io::parse_simulate_spec(st), "2 kg VACTS platform");
 }
 
 TEST(RigidSimulation, SecondPlatformTakesOffAndTurns) {
   const study::Study st = platform_study();
-  take_off_and_turn(second_platform(), sim::parse_options(st), "1.2 kg ACTS platform, COM offset");
+  take_off_and_turn(second_platform(), io::parse_simulate_spec(st),
+                    "1.2 kg ACTS platform, COM offset");
 }
 
 TEST(RigidSimulation, RejectsAPayloadTheCablesCannotHold) {
@@ -233,7 +235,7 @@ TEST(RigidSimulation, RejectsAPayloadTheCablesCannotHold) {
 
 TEST(SimulateSection, AttitudeWaypoints) {
   const study::Study st = platform_study();
-  const sim::Options o = sim::parse_options(st);
+  const sim::Options o = io::parse_simulate_spec(st);
   ASSERT_EQ(o.waypoints.size(), 6u);
   ASSERT_TRUE(o.waypoints[2].attitude.has_value());
   EXPECT_NEAR((*o.waypoints[2].attitude)[2], 15.0 * kDeg, 1e-15);
@@ -249,7 +251,7 @@ TEST(SimulateSection, AttitudeWaypoints) {
     ASSERT_NE(at, std::string::npos) << from;
     t.replace(at, from.size(), to);
     try {
-      (void)sim::parse_options(study::load_text(t, "bad.yaml"));
+      (void)io::parse_simulate_spec(study::load_text(t, "bad.yaml"));
       ADD_FAILURE() << "accepted " << to;
     } catch (const study::Error& e) {
       const std::string w = e.what();

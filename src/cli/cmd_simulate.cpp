@@ -9,6 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "vacts/io/simulate_spec.hpp"
 #include "vacts/io/simulation_output.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
@@ -24,7 +25,7 @@ struct SimulateArgs {
 
 int run_simulate(const SimulateArgs& a) {
   const study::Study st = study::load(a.study);
-  const sim::Options opt = sim::parse_options(st);
+  const sim::Options opt = io::parse_simulate_spec(st);
   std::unique_ptr<sim::Simulation> simulation;
   try {
     simulation = std::make_unique<sim::Simulation>(st.system, opt);

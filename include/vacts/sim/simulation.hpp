@@ -7,7 +7,8 @@
 // eq:vactscontrollaw1 extended to the payload pose with the tension distribution of
 // docs/model.md §13, eq:vactscontrollaw2; attitude loop: Lee et al.). The `simulate:` section of a
 // study file is described in docs/simulation.md. Sources: hover.cpp (start equilibrium),
-// plant.cpp (derivative, energy, steps), reference.cpp, scheduler.cpp (the loops), summary.cpp.
+// plant.cpp (derivative, energy, steps), reference.cpp, scheduler.cpp (the loops and the
+// summary), state.hpp (state access, error statistics).
 
 #include <Eigen/Core>
 #include <functional>
@@ -20,10 +21,6 @@
 #include "vacts/dynamics/dynamics.hpp"
 #include "vacts/kinematics/kinematics.hpp"
 #include "vacts/model/system.hpp"
-
-namespace vacts::study {
-struct Study;
-}
 
 namespace vacts::sim {
 
@@ -45,8 +42,10 @@ struct Waypoint {
   std::optional<VectorXd> inclination;  ///< theta (rad), m values
 };
 
-/// Everything `simulate:` sets (SI units; defaults are docs/simulation.md's).
-struct Options {
+/// Everything `simulate:` sets, typed and in SI units (defaults are docs/simulation.md's); parsed
+/// from a study by io::parse_simulate_spec (vacts/io/simulate_spec.hpp), so that the simulation
+/// itself depends on no file format.
+struct SimulateSpec {
   Integrator integrator = Integrator::rk4;
   double step = 1e-3;               ///< integrator step h (s)
   double main_rate = 50.0;          ///< main loop (Hz): measurement, thrust law, winch loop
@@ -77,8 +76,7 @@ struct Options {
   std::vector<Waypoint> waypoints;     ///< increasing times
 };
 
-/// Reads and validates `study.simulate` (errors: study::Error with file, line, column, path).
-Options parse_options(const study::Study& study);
+using Options = SimulateSpec;  ///< the name the simulation's code and tests use
 
 /// Run summary (docs/simulation.md): tracking errors sampled at the main-loop rate as a MoCap
 /// would (actual - desired), per payload axis and per cable, in metres.

@@ -1,12 +1,18 @@
-// The `simulate:` section of a study file (docs/simulation.md), read with the validating reader.
+// The `simulate:` section of a study file (docs/simulation.md), read with the validating reader
+// into the typed sim::SimulateSpec; see simulate_spec.hpp.
+#include "vacts/io/simulate_spec.hpp"
+
 #include <cmath>
 #include <numbers>
 
-#include "vacts/sim/simulation.hpp"
 #include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
 
-namespace vacts::sim {
+namespace vacts::io {
+
+using sim::Vec3;
+using sim::VectorXd;
+using sim::Waypoint;
 namespace {
 
 using study::Range;
@@ -23,12 +29,12 @@ void check_rate(const Reader& r, std::string_view key, double rate, double step)
 
 }  // namespace
 
-Options parse_options(const study::Study& st) {
-  Options o;
+sim::SimulateSpec parse_simulate_spec(const study::Study& st) {
+  sim::SimulateSpec o;
   const Reader r(st.simulate, "simulate", st.file);
   r.expect_map();
-  o.integrator = r.choice("integrator", {"rk4", "euler"}, "rk4") == "rk4" ? Integrator::rk4
-                                                                          : Integrator::euler;
+  o.integrator = r.choice("integrator", {"rk4", "euler"}, "rk4") == "rk4" ? sim::Integrator::rk4
+                                                                          : sim::Integrator::euler;
   o.step = r.number("step", o.step, Range::closed(1e-6, 0.1));
   o.duration = r.number("duration", 0.0, Range::closed(0.0, 1e5));
   {
@@ -127,4 +133,4 @@ Options parse_options(const study::Study& st) {
   return o;
 }
 
-}  // namespace vacts::sim
+}  // namespace vacts::io
