@@ -225,6 +225,54 @@ TEST(RigidSimulation, SecondPlatformTakesOffAndTurns) {
                     "1.2 kg ACTS platform, COM offset");
 }
 
+// Eight quadrotors on a platform whose COM is 1 cm off centre: redundant cables (W is 6 x 8), so
+// the distribution has a null space. The min-norm tensions at hover range from 2.40 to 4.00 N;
+// the largest smallest tension any distribution reaches is 2.64 N (an LP, scipy's linprog,
+// offline), so a 2.5 N floor is feasible and active. With the floor a take-off keeps every cable
+// above it; without, the same run goes below it. (Outward cables of one inclination cannot hold
+// a COM far off centre: at 12 cm no t >= 0 exists, which the start check reports.)
+TEST(RigidSimulation, RedundantCablesStayAboveTheFloor) {
+  const study::Study st = platform_study();
+  model::System s = st.system;
+  s.payload.com = Vec3(0.01, 0.0, 0.0);
+  model::QuadrotorSlot slot = s.quadrotors[0];
+  s.quadrotors.assign(8, slot);
+  s.payload.attachments.clear();
+  s.cables.resize(8, s.cables[0]);
+  for (int k = 0; k < 8; ++k) {
+    const double a = 45.0 * k * kDeg;
+    s.payload.attachments.push_back(0.3 * Vec3(std::cos(a), std::sin(a), 0.0));
+    model::Cable& c = s.cables[static_cast<size_t>(k)];
+    c.quadrotor = k;
+    c.attachment = k;
+    c.azimuth = a + (k % 2 == 0 ? 15.0 : -15.0) * kDeg;
+  }
+  double lowest[2] = {0.0, 0.0};
+  for (int with_floor = 0; with_floor < 2; ++with_floor) {
+    sim::Options o = io::parse_simulate_spec(st);
+    o.tension_min = with_floor ? 2.5 : 0.0;
+    o.waypoints.resize(2);
+    o.waypoints[0] = sim::Waypoint{5.0};
+    o.waypoints[0].payload = Vec3(0.0, 0.0, 1.0);
+    o.waypoints[1] = sim::Waypoint{7.0};
+    sim::Simulation sim(s, o);
+    const sim::Summary S = sim.run({});
+    ASSERT_FALSE(S.diverged);
+    EXPECT_EQ(S.tension_infeasible_time, 0.0);
+    EXPECT_LT(S.payload_error_mean.cwiseAbs().maxCoeff(), 0.05);
+    EXPECT_LT(S.attitude_error_mean.cwiseAbs().maxCoeff(), 2.0 * kDeg);
+    lowest[with_floor] = S.tension_min.minCoeff();
+    std::printf(
+        "floor %.1f N: lowest cable tension %.3f N, worst position error %.2e m, "
+        "%d NNLS changes at most\n",
+        o.tension_min, lowest[with_floor], S.payload_error_max.maxCoeff(),
+        S.tension_iterations_max);
+  }
+  EXPECT_LT(lowest[0], 2.45);
+  // The plant's tensions follow the distributed ones up to the cables' dynamics (~1 %).
+  EXPECT_GT(lowest[1], 0.98 * 2.5);
+}
+
 TEST(RigidSimulation, RejectsAPayloadTheCablesCannotHold) {
   // Radial cables give no yaw moment: W has rank 5.
   model::System s = platform_study().system;
