@@ -74,6 +74,15 @@ if [ -f studies/paper/experiment.yaml ]; then
   cp "$runs/experiment/summary.json" "$out/experiment/summary.json"
   $py scripts/plot_experiment.py "$runs/experiment" "$out"
 fi
+if [ -f studies/paper/rigid_platform.yaml ]; then
+  # The rigid-payload variant: six quadrotors, a 2 kg platform, a yaw turn and a resize.
+  "$VACTS" simulate studies/paper/rigid_platform.yaml --out "$runs/rigid_platform" \
+    >"$runs/rigid_platform.log"
+  tail -n 4 "$runs/rigid_platform.log" | sed 's/^/reproduce: simulate: /'
+  mkdir -p "$out/rigid_platform"
+  cp "$runs/rigid_platform/summary.json" "$out/rigid_platform/summary.json"
+  $py scripts/plot_rigid_platform.py "$runs/rigid_platform" "$out"
+fi
 if [ -f studies/paper/winch_placement.yaml ]; then
   # Exit status 1 is "not converged" (the optimum is still written); anything else is a failure.
   rc=0
