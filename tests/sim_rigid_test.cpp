@@ -273,6 +273,47 @@ TEST(RigidSimulation, RedundantCablesStayAboveTheFloor) {
   EXPECT_GT(lowest[1], 0.98 * 2.5);
 }
 
+// s_j = 2: three quadrotors with winches, two cables each, on a 1.5 kg platform (each pair of
+// cables leaves the quadrotor's guide hole, so the loop closes whatever the quadrotor's
+// attitude). The cable parameters come from the library's inverse geometric model (eq:GM) with
+// the guide holes placed at radius 0.9 m, 0.8 m above the platform, between their two
+// attachments; the propellers are rated 6 N (two winches weigh 0.3 kg).
+TEST(RigidSimulation, TwoCablesPerQuadrotorTakeOffAndTurn) {
+  const study::Study st = platform_study();
+  model::System s = st.system;
+  s.payload.mass = 1.5;
+  model::QuadrotorSlot slot = s.quadrotors[0];
+  slot.body.thrust_max = 6.0;
+  s.quadrotors.assign(3, slot);
+  for (int i = 0; i < 6; ++i)
+    s.cables[static_cast<size_t>(i)].quadrotor = i / 2;
+  const kinematics::Model km = kinematics::make_model(s);
+  kinematics::Quadrotors q(3);
+  for (int j = 0; j < 3; ++j) {
+    const double a = (120.0 * j + 30.0) * kDeg;
+    q.x[static_cast<size_t>(j)] =
+        Vec3(0.9 * std::cos(a), 0.9 * std::sin(a), 0.8) - km.x_I[static_cast<size_t>(2 * j)];
+  }
+  kinematics::Configuration cfg(6);
+  ASSERT_TRUE(kinematics::cable_parameters(km, q, cfg));
+  for (int i = 0; i < 6; ++i) {
+    s.cables[static_cast<size_t>(i)].azimuth = cfg.phi[i];
+    s.cables[static_cast<size_t>(i)].inclination = cfg.theta[i];
+    s.cables[static_cast<size_t>(i)].length = cfg.l[i];
+  }
+  sim::Options o = io::parse_simulate_spec(st);
+  o.waypoints.clear();
+  o.duration = 1.0;
+  {
+    sim::Simulation hover(s, o);
+    const sim::Summary S = hover.run({});
+    ASSERT_FALSE(S.diverged);
+    EXPECT_LT(S.payload_error_max.maxCoeff(), 1e-9);
+    EXPECT_LT(S.attitude_error_max.maxCoeff(), 1e-9);
+  }
+  take_off_and_turn(s, o, "s_j = 2: 3 quadrotors, 6 cables, 1.5 kg");
+}
+
 TEST(RigidSimulation, RejectsAPayloadTheCablesCannotHold) {
   // Radial cables give no yaw moment: W has rank 5.
   model::System s = platform_study().system;

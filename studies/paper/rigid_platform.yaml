@@ -4,7 +4,7 @@
 # (alternately), so that the cables also hold yaw (radial cables would give W rank 5). The
 # platform takes off, hovers, turns 15 deg in yaw, hovers, and is resized at a fixed pose: the
 # cables lengthen from 1.0 m to 1.3 m while their inclination drops from 40 deg to 30 deg (the
-# quadrotors come closer together and climb), then it hovers again. docs/simulation.md discusses
+# quadrotors climb by 0.36 m at about the same horizontal reach), then it hovers again. docs/simulation.md discusses
 # the run; scripts/reproduce.sh draws it.
 #   vacts simulate studies/paper/rigid_platform.yaml --out out/rigid_platform
 vacts: 1
