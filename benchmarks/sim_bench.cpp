@@ -4,6 +4,8 @@
 // plant derivative, of one main-loop control update and of the tension distribution QP.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -107,6 +109,79 @@ void BM_DesiredThrust(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DesiredThrust);
+
+// Stiff cables, a large fleet: twelve quadrotors (one cable each, 10^5 N/m) carry a 4 kg
+// platform 0.5 m in radius up by 0.3 m in 2 s, closed loop. Each run's error is the distance of
+// its final payload position from that of RK4 at h = 0.125 ms (counter `error_m`); the time is
+// the cost of the 2 s run. Args: integrator (0 RK4, 2 implicit midpoint), step in microseconds.
+vacts::model::System fleet12() {
+  vacts::model::System s = platform().system;
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  s.payload.mass = 4.0;
+  s.payload.inertia = Eigen::Vector3d(0.25, 0.25, 0.5);
+  const vacts::model::QuadrotorSlot slot = s.quadrotors[0];
+  s.quadrotors.assign(12, slot);
+  const vacts::model::Cable c0 = s.cables[0];
+  s.cables.assign(12, c0);
+  s.payload.attachments.clear();
+  for (int k = 0; k < 12; ++k) {
+    const double a = 30.0 * k * deg;
+    s.payload.attachments.emplace_back(0.5 * std::cos(a), 0.5 * std::sin(a), 0.0);
+    vacts::model::Cable& c = s.cables[static_cast<size_t>(k)];
+    c.quadrotor = k;
+    c.attachment = k;
+    c.azimuth = a + (k % 2 == 0 ? 15.0 : -15.0) * deg;
+  }
+  return s;
+}
+
+vacts::sim::Options fleet12_options(vacts::sim::Integrator integ, double h) {
+  vacts::sim::Options o = vacts::io::parse_simulate_spec(platform());
+  o.integrator = integ;
+  o.step = h;
+  o.cable_stiffness = 1e5;
+  o.waypoints.assign(1, vacts::sim::Waypoint{2.0});
+  o.waypoints[0].payload = Eigen::Vector3d(0.0, 0.0, 0.3);
+  return o;
+}
+
+Eigen::Vector3d fleet12_final(vacts::sim::Integrator integ, double h) {
+  vacts::sim::Simulation s(fleet12(), fleet12_options(integ, h));
+  (void)s.run({});
+  return s.state().head<3>();
+}
+
+void BM_Fleet12StiffCables(benchmark::State& state) {
+  static const Eigen::Vector3d ref = fleet12_final(vacts::sim::Integrator::rk4, 1.25e-4);
+  const auto integ = static_cast<vacts::sim::Integrator>(state.range(0));
+  const double h = 1e-6 * static_cast<double>(state.range(1));
+  const vacts::model::System sys = fleet12();
+  const vacts::sim::Options o = fleet12_options(integ, h);
+  double err = 0.0, simulated = 0.0;
+  long jac = 0, newton = 0, steps = 0;
+  for (auto _ : state) {
+    vacts::sim::Simulation s(sys, o);
+    const vacts::sim::Summary S = s.run({});
+    err = (s.state().head<3>() - ref).norm();
+    if (S.diverged) err = std::numeric_limits<double>::infinity();
+    simulated += S.simulated_time;
+    jac = s.implicit_stats().jacobians;
+    newton = s.implicit_stats().newton_iterations;
+    steps = S.steps;
+  }
+  state.counters["error_m"] = err;
+  state.counters["jacobians"] = static_cast<double>(jac);
+  state.counters["newton_per_step"] = steps > 0 ? static_cast<double>(newton) / steps : 0.0;
+  state.counters["sim_s_per_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Fleet12StiffCables)
+    ->Args({0, 1000})
+    ->Args({0, 2500})
+    ->Args({0, 5000})
+    ->Args({2, 1000})
+    ->Args({2, 2500})
+    ->Args({2, 5000})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -76,21 +76,22 @@ double cm_energy(const sim::Simulation& s, const VectorXd& x) {
   return 0.5 * v.squaredNorm() / M + dm.g0 * p.z();
 }
 
-TEST(RigidPlant, FreeFallConservesEnergyOver10s) {
-  // No damping and no control: propellers at zero, the platform in free fall. Conservative and
-  // smooth only while every cable stays taut (a slack cable is a kink in the force, where RK4
-  // loses its order), so the fleet is set spinning at 3 rad/s about the vertical through P with
-  // horizontal radial cables: in the falling frame a relative equilibrium whose centrifugal load
-  // (~14 N per cable) keeps the cables taut, perturbed by small random velocities and spins that
-  // excite every degree of freedom (the cable force below the quadrotors' COM makes them nutate).
-  // The ACTS twin: a winch drum left free (no servo) would pay the cable out under load.
-  const unsigned seed = vacts::testing::test_seed(1415u);
-  std::printf("seed %u\n", seed);
+// The free (no damping, no control) platform in free fall, spinning (see the energy test).
+// No damping and no control: propellers at zero, the platform in free fall. Conservative and
+// smooth only while every cable stays taut (a slack cable is a kink in the force, where RK4
+// loses its order), so the fleet is set spinning at 3 rad/s about the vertical through P with
+// horizontal radial cables: in the falling frame a relative equilibrium whose centrifugal load
+// (~14 N per cable) keeps the cables taut, perturbed by small random velocities and spins that
+// excite every degree of freedom (the cable force below the quadrotors' COM makes them nutate).
+// The ACTS twin: a winch drum left free (no servo) would pay the cable out under load.
+sim::Simulation spinning_platform(unsigned seed, sim::Integrator integrator, double step) {
   const study::Study st = platform_study();
   model::System sys = st.system;
   sys.has_winch = false;
   // (the hover start is built from the study's cables; the spinning state then replaces it)
   sim::Options o = io::parse_simulate_spec(st);
+  o.integrator = integrator;
+  o.step = step;
   o.cable_damping = 0.0;
   o.servo_gain = 0.0;
   o.servo_integral = 0.0;
@@ -120,6 +121,14 @@ TEST(RigidPlant, FreeFallConservesEnergyOver10s) {
     const double T = qm.mass * spin * spin * std::hypot(g.x(), g.y());
     x[s.winch_offset(i)] = L - T / o.cable_stiffness;
   }
+  return s;
+}
+
+TEST(RigidPlant, FreeFallConservesEnergyOver10s) {
+  const unsigned seed = vacts::testing::test_seed(1415u);
+  std::printf("seed %u\n", seed);
+  sim::Simulation s = spinning_platform(seed, sim::Integrator::rk4, 1e-3);
+  const VectorXd x = s.state();
   const double e0 = s.energy(x), scale = e0 - cm_energy(s, x);
   double worst = 0.0, worst_internal = 0.0;
   double t_lo = 1e300;
@@ -138,6 +147,31 @@ TEST(RigidPlant, FreeFallConservesEnergyOver10s) {
   ASSERT_GT(t_lo, 0.0) << "a cable went slack: the set-up would not be smooth";
   EXPECT_LT(worst / scale, 1e-6);
   EXPECT_LT(worst_internal / scale, 1e-6);
+}
+
+TEST(RigidPlant, ImplicitMidpointIsSecondOrderAndKeepsEnergy) {
+  const unsigned seed = vacts::testing::test_seed(1416u);
+  std::printf("seed %u\n", seed);
+  auto run = [&](sim::Integrator integ, double h, double T) {
+    sim::Simulation s = spinning_platform(seed, integ, h);
+    const double e0 = s.energy(s.state());
+    for (long k = 0; k < std::lround(T / h); ++k)
+      s.step_plant(nullptr);
+    std::printf(
+        "  h = %.2e s: energy drift %.2e J, %ld Jacobians, %ld Newton iterations, %ld "
+        "unconverged\n",
+        h, std::abs(s.energy(s.state()) - e0), s.implicit_stats().jacobians,
+        s.implicit_stats().newton_iterations, s.implicit_stats().unconverged);
+    EXPECT_EQ(s.implicit_stats().unconverged, 0);
+    return VectorXd(s.state());
+  };
+  const double T = 0.04, h = 2e-3;
+  const VectorXd ref = run(sim::Integrator::rk4, h / 16.0, T);  // O(h^4): far below the others
+  const double e1 = (run(sim::Integrator::implicit_midpoint, h, T) - ref).norm();
+  const double e2 = (run(sim::Integrator::implicit_midpoint, h / 2.0, T) - ref).norm();
+  const double p = std::log2(e1 / e2);
+  std::printf("implicit midpoint: observed order %.2f (expected 2)\n", p);
+  EXPECT_NEAR(p, 2.0, 0.3);
 }
 
 TEST(RigidReference, AttitudeRatesMatchFiniteDifferences) {

@@ -33,8 +33,14 @@ sim::SimulateSpec parse_simulate_spec(const study::Study& st) {
   sim::SimulateSpec o;
   const Reader r(st.simulate, "simulate", st.file);
   r.expect_map();
-  o.integrator = r.choice("integrator", {"rk4", "euler"}, "rk4") == "rk4" ? sim::Integrator::rk4
-                                                                          : sim::Integrator::euler;
+  {
+    const std::string integ = r.choice("integrator", {"rk4", "euler", "implicit_midpoint"}, "rk4");
+    o.integrator = integ == "rk4"     ? sim::Integrator::rk4
+                   : integ == "euler" ? sim::Integrator::euler
+                                      : sim::Integrator::implicit_midpoint;
+  }
+  o.jacobian_every = static_cast<int>(r.integer("jacobian_every", o.jacobian_every, 1, 1000000));
+  o.newton_tolerance = r.number("newton_tolerance", o.newton_tolerance, Range::closed(1e-15, 1e-3));
   o.step = r.number("step", o.step, Range::closed(1e-6, 0.1));
   o.duration = r.number("duration", 0.0, Range::closed(0.0, 1e5));
   {

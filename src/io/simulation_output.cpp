@@ -103,7 +103,8 @@ std::string summary_json(const SimulationInfo& info, const sim::Options& opt,
   j["version"] = VACTS_VERSION;
   j["status"] = S.diverged ? "diverged" : "ok";
   j["integrator"] = opt.integrator == sim::Integrator::rk4 ? "rk4 (classic Runge-Kutta, order 4)"
-                                                           : "semi-implicit Euler (order 1)";
+                    : opt.integrator == sim::Integrator::euler ? "semi-implicit Euler (order 1)"
+                                                               : "implicit midpoint (order 2)";
   j["step"] = opt.step;
   j["rates"] = {
       {"integrator", 1.0 / opt.step}, {"main", opt.main_rate}, {"attitude", opt.attitude_rate}};

@@ -150,6 +150,10 @@ double Simulation::energy(const VectorXd& x) const {
 }
 
 void Simulation::step_plant(VectorXd* tension) {
+  if (opt_.integrator == Integrator::implicit_midpoint) {
+    step_implicit(tension);
+    return;
+  }
   const double h = opt_.step;
   derivative(x_, k1_, tension);
   if (opt_.integrator == Integrator::rk4) {

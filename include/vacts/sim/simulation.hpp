@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +30,13 @@ using kinematics::MatrixXd;
 using kinematics::Vec3;
 using kinematics::VectorXd;
 
-enum class Integrator { rk4, euler };
+/// rk4: classic Runge-Kutta, order 4; euler: semi-implicit Euler, order 1; implicit_midpoint:
+/// order 2, A-stable and symplectic, for stiff cables (its Newton matrix I - h/2 J is sparse:
+/// each quadrotor couples only with the payload and its own winches; factorised by SuiteSparse
+/// SPQR, docs/simulation.md).
+enum class Integrator { rk4, euler, implicit_midpoint };
+
+struct ImplicitWork;  // Newton workspace of the implicit integrator (plant_implicit.cpp)
 
 /// The end of one reference segment: at `time` (s) the reference reaches these values, from the
 /// previous waypoint's, along a rest-to-rest quintic. Absent fields hold their previous value.
@@ -47,7 +54,9 @@ struct Waypoint {
 /// itself depends on no file format.
 struct SimulateSpec {
   Integrator integrator = Integrator::rk4;
-  double step = 1e-3;               ///< integrator step h (s)
+  double step = 1e-3;       ///< integrator step h (s)
+  int jacobian_every = 20;  ///< implicit: steps between Jacobian refreshes (modified Newton)
+  double newton_tolerance = 1e-10;  ///< implicit: Newton stops at |dx| <= tol (1 + |x|), inf-norm
   double main_rate = 50.0;          ///< main loop (Hz): measurement, thrust law, winch loop
   double attitude_rate = 200.0;     ///< attitude loop (Hz)
   double duration = 0.0;            ///< simulated time (s); 0: the last waypoint's time
@@ -145,6 +154,12 @@ class Simulation {
   /// Advances the plant alone by one step h with the held inputs; writes the tensions at the start
   /// of the step (N) into `tension` when non-null.
   void step_plant(VectorXd* tension = nullptr);
+  /// Implicit integrator counters: Jacobian evaluations (each N derivative calls plus one sparse
+  /// factorisation), Newton iterations, steps whose Newton iteration did not converge.
+  struct ImplicitStats {
+    long jacobians = 0, newton_iterations = 0, unconverged = 0;
+  };
+  [[nodiscard]] ImplicitStats implicit_stats() const;
   /// Held inputs.
   std::vector<Eigen::Vector4d>& propellers() { return f_p_; }
   VectorXd& winch_speed_command() { return omega_cmd_; }
@@ -159,9 +174,12 @@ class Simulation {
   dynamics::Model dyn_;
   int n_ = 0, m_ = 0, np_ = 6;
   bool rigid_ = false;
-  dynamics::QuadrotorModel payload_body_;  // rigid payload as a body about P (mass, x_C, I_P)
-  VectorXd t_floor_;                       // tension floor per cable (N)
-  control::TensionData qp_;                // tension distribution workspace
+  dynamics::QuadrotorModel payload_body_;   // rigid payload as a body about P (mass, x_C, I_P)
+  VectorXd t_floor_;                        // tension floor per cable (N)
+  control::TensionData qp_;                 // tension distribution workspace
+  std::shared_ptr<ImplicitWork> implicit_;  // allocated on the first implicit step
+  void step_implicit(VectorXd* tension);
+  void implicit_jacobian(const VectorXd& xm);
   VectorXd x_, k1_, k2_, k3_, k4_, tmp_;
   std::vector<Eigen::Vector4d> f_p_, hover_fp_;
   VectorXd omega_cmd_;
