@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 
@@ -112,8 +113,9 @@ BENCHMARK(BM_DesiredThrust);
 
 // Stiff cables, a large fleet: twelve quadrotors (one cable each, 10^5 N/m) carry a 4 kg
 // platform 0.5 m in radius up by 0.3 m in 2 s, closed loop. Each run's error is the distance of
-// its final payload position from that of RK4 at h = 0.125 ms (counter `error_m`); the time is
-// the cost of the 2 s run. Args: integrator (0 RK4, 2 implicit midpoint), step in microseconds.
+// its final payload position from that of RK4 at h = 0.125 ms (counter `error_m`; inf: diverged);
+// the time is the cost of the 2 s run. Args: integrator (0 RK4, 2 implicit midpoint), step in
+// microseconds, log10 of the cable stiffness (N/m).
 vacts::model::System fleet12() {
   vacts::model::System s = platform().system;
   constexpr double deg = 3.14159265358979323846 / 180.0;
@@ -135,35 +137,39 @@ vacts::model::System fleet12() {
   return s;
 }
 
-vacts::sim::Options fleet12_options(vacts::sim::Integrator integ, double h) {
+vacts::sim::Options fleet12_options(vacts::sim::Integrator integ, double h, double k) {
   vacts::sim::Options o = vacts::io::parse_simulate_spec(platform());
   o.integrator = integ;
   o.step = h;
-  o.cable_stiffness = 1e5;
+  o.cable_stiffness = k;
   o.waypoints.assign(1, vacts::sim::Waypoint{2.0});
   o.waypoints[0].payload = Eigen::Vector3d(0.0, 0.0, 0.3);
   return o;
 }
 
-Eigen::Vector3d fleet12_final(vacts::sim::Integrator integ, double h) {
-  vacts::sim::Simulation s(fleet12(), fleet12_options(integ, h));
+Eigen::Vector3d fleet12_final(vacts::sim::Integrator integ, double h, double k) {
+  vacts::sim::Simulation s(fleet12(), fleet12_options(integ, h, k));
   (void)s.run({});
   return s.state().head<3>();
 }
 
 void BM_Fleet12StiffCables(benchmark::State& state) {
-  static const Eigen::Vector3d ref = fleet12_final(vacts::sim::Integrator::rk4, 1.25e-4);
+  const double k = std::pow(10.0, static_cast<double>(state.range(2)));
+  static std::map<int64_t, Eigen::Vector3d> refs;
+  if (!refs.count(state.range(2)))
+    refs[state.range(2)] = fleet12_final(vacts::sim::Integrator::rk4, 1.25e-4, k);
+  const Eigen::Vector3d ref = refs[state.range(2)];
   const auto integ = static_cast<vacts::sim::Integrator>(state.range(0));
   const double h = 1e-6 * static_cast<double>(state.range(1));
   const vacts::model::System sys = fleet12();
-  const vacts::sim::Options o = fleet12_options(integ, h);
+  const vacts::sim::Options o = fleet12_options(integ, h, k);
   double err = 0.0, simulated = 0.0;
   long jac = 0, newton = 0, steps = 0;
   for (auto _ : state) {
     vacts::sim::Simulation s(sys, o);
     const vacts::sim::Summary S = s.run({});
     err = (s.state().head<3>() - ref).norm();
-    if (S.diverged) err = std::numeric_limits<double>::infinity();
+    if (S.diverged || !std::isfinite(err)) err = std::numeric_limits<double>::infinity();
     simulated += S.simulated_time;
     jac = s.implicit_stats().jacobians;
     newton = s.implicit_stats().newton_iterations;
@@ -175,12 +181,16 @@ void BM_Fleet12StiffCables(benchmark::State& state) {
   state.counters["sim_s_per_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Fleet12StiffCables)
-    ->Args({0, 1000})
-    ->Args({0, 2500})
-    ->Args({0, 5000})
-    ->Args({2, 1000})
-    ->Args({2, 2500})
-    ->Args({2, 5000})
+    ->Args({0, 1000, 5})
+    ->Args({0, 2500, 5})
+    ->Args({0, 5000, 5})
+    ->Args({2, 1000, 5})
+    ->Args({2, 2500, 5})
+    ->Args({2, 5000, 5})
+    ->Args({0, 500, 7})
+    ->Args({0, 1000, 7})
+    ->Args({2, 1000, 7})
+    ->Args({2, 5000, 7})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -174,6 +174,39 @@ TEST(RigidPlant, ImplicitMidpointIsSecondOrderAndKeepsEnergy) {
   EXPECT_NEAR(p, 2.0, 0.3);
 }
 
+// The closed loop integrated by two methods: implicit midpoint at 2.5 ms (parsed from the study
+// text) against RK4 at 1 ms, the six-quadrotor platform taking off by 0.3 m in 2 s. Both are
+// within 1e-7 m of each other at the end (the benchmark's errors against a fine RK4 are ~6e-8 m
+// and ~5e-10 m on the twelve-quadrotor fleet).
+TEST(RigidSimulation, ImplicitMidpointClosedLoopMatchesRk4) {
+  std::string text;
+  {
+    std::ifstream f(std::string(VACTS_SOURCE_DIR) + "/studies/paper/rigid_platform.yaml");
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  text.replace(text.find("integrator: rk4"), 15, "integrator: implicit_midpoint");
+  text.replace(text.find("step: 0.001"), 11, "step: 0.0025");
+  const study::Study st = study::load_text(text, "implicit.yaml");
+  sim::Options implicit = io::parse_simulate_spec(st);
+  ASSERT_EQ(implicit.integrator, sim::Integrator::implicit_midpoint);
+  implicit.waypoints.assign(1, sim::Waypoint{2.0});
+  implicit.waypoints[0].payload = Vec3(0.0, 0.0, 0.3);
+  sim::Options rk4 = implicit;
+  rk4.integrator = sim::Integrator::rk4;
+  rk4.step = 1e-3;
+  sim::Simulation a(st.system, implicit), b(st.system, rk4);
+  const sim::Summary Sa = a.run({}), Sb = b.run({});
+  ASSERT_FALSE(Sa.diverged || Sb.diverged);
+  const double d = (a.state().head<3>() - b.state().head<3>()).norm();
+  std::printf(
+      "implicit midpoint (2.5 ms) vs RK4 (1 ms): %.2e m apart; %ld Jacobians, %.2f Newton "
+      "iterations per step\n",
+      d, a.implicit_stats().jacobians,
+      static_cast<double>(a.implicit_stats().newton_iterations) / Sa.steps);
+  EXPECT_LT(d, 1e-7);
+  EXPECT_EQ(a.implicit_stats().unconverged, 0);
+}
+
 TEST(RigidReference, AttitudeRatesMatchFiniteDifferences) {
   // omega from skew(omega) = Rdot R^T, alpha from the derivative of omega, both by central
   // differences of R_z R_y R_x along a smooth angle path.
