@@ -19,7 +19,8 @@
 
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/io/analysis_report.hpp"
-#include "vacts/io/simulation_report.hpp"
+#include "vacts/io/simulate_spec.hpp"
+#include "vacts/io/simulation_output.hpp"
 #include "vacts/optimize/study_section.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
@@ -115,18 +116,17 @@ py::tuple simulate(const std::string& study, bool is_path, const std::string& na
   const Source s = source(study, is_path, name);
   auto [j, csv] = without_gil(s, [&] {
     const study::Study st = load(s);
-    const sim::Options opt = sim::parse_options(st);
+    const sim::Options opt = io::parse_simulate_spec(st);
     std::unique_ptr<sim::Simulation> simulation;
     try {
       simulation = std::make_unique<sim::Simulation>(st.system, opt);
     } catch (const std::invalid_argument& e) {  // as `vacts simulate`
       throw study::Error(study::Location{st.file, 0, 0}, "simulate", e.what());
     }
-    const int n = st.system.n(), m = st.system.m();
-    std::string text = io::trajectory_header(n, m);
-    const sim::Summary S =
-        simulation->run([&](const sim::Row& r) { io::append_trajectory_row(text, r, n, m); });
-    return std::pair{io::simulation_summary_json(st, opt, S).dump(), std::move(text)};
+    const bool rigid = st.system.payload.type == model::PayloadType::rigid;
+    io::TrajectoryWriter trajectory(st.system.n(), st.system.m(), rigid);
+    const sim::Summary S = simulation->run([&](const sim::Row& r) { trajectory.add(r); });
+    return std::pair{io::summary_json({st.file, st.sha256, rigid}, opt, S), trajectory.text()};
   });
   return py::make_tuple(j, csv);
 }

@@ -2,17 +2,15 @@
 // (its sweep, if any, is ignored) with the `simulate:` section (docs/simulation.md). Writes
 // DIR/trajectory.csv and DIR/summary.json atomically (temporary file + rename).
 // Exit 0 when the run completed, 1 when it diverged, 2 on bad input.
-#include <charconv>
-#include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <nlohmann/json.hpp>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
-#include "vacts/io/files.hpp"
-#include "vacts/io/simulation_report.hpp"
+#include "vacts/io/simulate_spec.hpp"
+#include "vacts/io/simulation_output.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
 
@@ -27,29 +25,30 @@ struct SimulateArgs {
 
 int run_simulate(const SimulateArgs& a) {
   const study::Study st = study::load(a.study);
-  const sim::Options opt = sim::parse_options(st);
+  const sim::Options opt = io::parse_simulate_spec(st);
   std::unique_ptr<sim::Simulation> simulation;
   try {
     simulation = std::make_unique<sim::Simulation>(st.system, opt);
   } catch (const std::invalid_argument& e) {
     throw study::Error(study::Location{st.file, 0, 0}, "simulate", e.what());
   }
-  const int n = st.system.n(), m = st.system.m();
-  std::string csv = io::trajectory_header(n, m);
-  csv.reserve(1 << 20);
-  const sim::Summary S =
-      simulation->run([&](const sim::Row& r) { io::append_trajectory_row(csv, r, n, m); });
-  const nlohmann::json j = io::simulation_summary_json(st, opt, S);
+  const bool rigid = st.system.payload.type == model::PayloadType::rigid;
+  io::TrajectoryWriter trajectory(st.system.n(), st.system.m(), rigid);
+  const sim::Summary S = simulation->run([&](const sim::Row& r) { trajectory.add(r); });
   const std::filesystem::path dir(a.out);
-  std::filesystem::create_directories(dir);
-  io::write_file_atomic(dir / "trajectory.csv", csv);
-  io::write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+  io::write_simulation(dir, trajectory, io::summary_json({st.file, st.sha256, rigid}, opt, S));
   if (!a.quiet) {
     std::cout << "simulated " << S.simulated_time << " s in " << S.wall_time << " s wall ("
               << (S.wall_time > 0 ? S.simulated_time / S.wall_time : 0.0) << " x real time)"
               << (S.diverged ? ", DIVERGED" : "") << "\n";
     std::cout << "payload error mean [cm]: " << 100 * S.payload_error_mean.transpose()
               << "   std [cm]: " << 100 * S.payload_error_std.transpose() << "\n";
+    if (rigid) {
+      std::cout << "attitude error mean [deg]: "
+                << (180.0 / std::numbers::pi) * S.attitude_error_mean.transpose()
+                << "   std [deg]: " << (180.0 / std::numbers::pi) * S.attitude_error_std.transpose()
+                << "\n";
+    }
     std::cout << "length error mean [cm]: " << 100 * S.length_error_mean.transpose()
               << "   std [cm]: " << 100 * S.length_error_std.transpose() << "\n";
     std::cout << "wrote " << (dir / "trajectory.csv").string() << " and "

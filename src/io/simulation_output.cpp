@@ -1,12 +1,16 @@
-// The outputs of `vacts simulate` (moved out of src/cli/cmd_simulate.cpp so that the Python
-// module formats the same bytes).
-#include "vacts/io/simulation_report.hpp"
+// trajectory.csv and summary.json of `vacts simulate`; see simulation_output.hpp.
+#include "vacts/io/simulation_output.hpp"
 
+#include <Eigen/Geometry>
 #include <charconv>
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "vacts/io/files.hpp"
+#include "vacts/study/detail.hpp"
 
 namespace vacts::io {
-
 namespace {
 
 void put(std::string& s, double v) {
@@ -30,8 +34,11 @@ nlohmann::json arr(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-std::string trajectory_header(int n, int m) {
+TrajectoryWriter::TrajectoryWriter(int n, int m, bool rigid) : n_(n), m_(m), rigid_(rigid) {
   std::string h = "t,x_p,y_p,z_p,vx_p,vy_p,vz_p,xd_p,yd_p,zd_p";
+  if (rigid_) {
+    h += ",qw_p,qx_p,qy_p,qz_p,wx_p,wy_p,wz_p,roll_p,pitch_p,yaw_p,rolld_p,pitchd_p,yawd_p";
+  }
   for (int j = 0; j < n; ++j) {
     const std::string s = std::to_string(j);
     for (const char* f :
@@ -43,10 +50,12 @@ std::string trajectory_header(int n, int m) {
     for (const char* f : {"l_", "ld_", "tension_", "winch_speed_"})
       h += "," + std::string(f) + s;
   }
-  return h + "\n";
+  csv_ = h + "\n";
+  csv_.reserve(1 << 20);
 }
 
-void append_trajectory_row(std::string& csv, const sim::Row& r, int n, int m) {
+void TrajectoryWriter::add(const sim::Row& r) {
+  std::string& csv = csv_;
   put(csv, r.t);
   auto v3 = [&](const Eigen::Vector3d& v) {
     for (int c = 0; c < 3; ++c) {
@@ -57,7 +66,17 @@ void append_trajectory_row(std::string& csv, const sim::Row& r, int n, int m) {
   v3(r.x_p);
   v3(r.v_p);
   v3(r.x_p_desired);
-  for (int j = 0; j < n; ++j) {
+  if (rigid_) {
+    for (int c = 0; c < 4; ++c) {
+      csv += ',';
+      put(csv, r.q_p[c]);
+    }
+    v3(r.w_p);
+    const Eigen::Quaterniond q(r.q_p[0], r.q_p[1], r.q_p[2], r.q_p[3]);
+    v3(study::detail::attitude_angles(q.normalized().toRotationMatrix()));
+    v3(r.attitude_desired);
+  }
+  for (int j = 0; j < n_; ++j) {
     v3(r.x_q[static_cast<size_t>(j)]);
     v3(r.v_q[static_cast<size_t>(j)]);
     for (int c = 0; c < 4; ++c) {
@@ -67,7 +86,7 @@ void append_trajectory_row(std::string& csv, const sim::Row& r, int n, int m) {
     csv += ',';
     put(csv, r.thrust[j]);
   }
-  for (int i = 0; i < m; ++i) {
+  for (int i = 0; i < m_; ++i) {
     for (double v : {r.l[i], r.l_desired[i], r.tension[i], r.winch_speed[i]}) {
       csv += ',';
       put(csv, v);
@@ -76,15 +95,16 @@ void append_trajectory_row(std::string& csv, const sim::Row& r, int n, int m) {
   csv += '\n';
 }
 
-nlohmann::json simulation_summary_json(const study::Study& st, const sim::Options& opt,
-                                       const sim::Summary& S) {
+std::string summary_json(const SimulationInfo& info, const sim::Options& opt,
+                         const sim::Summary& S) {
   nlohmann::json j;
-  j["study"] = st.file;
-  j["study_sha256"] = st.sha256;
+  j["study"] = info.study;
+  j["study_sha256"] = info.study_sha256;
   j["version"] = VACTS_VERSION;
   j["status"] = S.diverged ? "diverged" : "ok";
   j["integrator"] = opt.integrator == sim::Integrator::rk4 ? "rk4 (classic Runge-Kutta, order 4)"
-                                                           : "semi-implicit Euler (order 1)";
+                    : opt.integrator == sim::Integrator::euler ? "semi-implicit Euler (order 1)"
+                                                               : "implicit midpoint (order 2)";
   j["step"] = opt.step;
   j["rates"] = {
       {"integrator", 1.0 / opt.step}, {"main", opt.main_rate}, {"attitude", opt.attitude_rate}};
@@ -94,6 +114,19 @@ nlohmann::json simulation_summary_json(const study::Study& st, const sim::Option
                         {"std", arr(S.payload_error_std)},
                         {"rms", arr(S.payload_error_rms)},
                         {"max_abs", arr(S.payload_error_max)}};
+  if (info.rigid) {
+    const double deg = 180.0 / std::numbers::pi;
+    j["payload_attitude_error"] = {
+        {"axes", {"x", "y", "z"}},
+        {"definition", "rotation vector of R_p R_p,desired^T in F_0 (deg)"},
+        {"mean", arr(deg * S.attitude_error_mean)},
+        {"std", arr(deg * S.attitude_error_std)},
+        {"rms", arr(deg * S.attitude_error_rms)},
+        {"max_abs", arr(deg * S.attitude_error_max)}};
+    j["tension_distribution"] = {{"floor", opt.tension_min},
+                                 {"infeasible_time", S.tension_infeasible_time},
+                                 {"iterations_max", S.tension_iterations_max}};
+  }
   j["length_error"] = {{"mean", arr(S.length_error_mean)},
                        {"std", arr(S.length_error_std)},
                        {"max_abs", arr(S.length_error_max)}};
@@ -108,8 +141,14 @@ nlohmann::json simulation_summary_json(const study::Study& st, const sim::Option
   j["simulated_seconds_per_wall_second"] =
       num(S.wall_time > 0 ? S.simulated_time / S.wall_time : NAN);
   j["units"] = "SI: m, s, N, rad/s; errors are actual - desired";
+  return j.dump(2) + "\n";
+}
 
-  return j;
+void write_simulation(const std::filesystem::path& dir, const TrajectoryWriter& trajectory,
+                      const std::string& summary) {
+  std::filesystem::create_directories(dir);
+  write_file_atomic(dir / "trajectory.csv", trajectory.text());
+  write_file_atomic(dir / "summary.json", summary);
 }
 
 }  // namespace vacts::io

@@ -1,11 +1,18 @@
-// The `simulate:` section of a study file (docs/simulation.md), read with the validating reader.
+// The `simulate:` section of a study file (docs/simulation.md), read with the validating reader
+// into the typed sim::SimulateSpec; see simulate_spec.hpp.
+#include "vacts/io/simulate_spec.hpp"
+
 #include <cmath>
 #include <numbers>
 
-#include "vacts/sim/simulation.hpp"
+#include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
 
-namespace vacts::sim {
+namespace vacts::io {
+
+using sim::Vec3;
+using sim::VectorXd;
+using sim::Waypoint;
 namespace {
 
 using study::Range;
@@ -22,12 +29,18 @@ void check_rate(const Reader& r, std::string_view key, double rate, double step)
 
 }  // namespace
 
-Options parse_options(const study::Study& st) {
-  Options o;
+sim::SimulateSpec parse_simulate_spec(const study::Study& st) {
+  sim::SimulateSpec o;
   const Reader r(st.simulate, "simulate", st.file);
   r.expect_map();
-  o.integrator = r.choice("integrator", {"rk4", "euler"}, "rk4") == "rk4" ? Integrator::rk4
-                                                                          : Integrator::euler;
+  {
+    const std::string integ = r.choice("integrator", {"rk4", "euler", "implicit_midpoint"}, "rk4");
+    o.integrator = integ == "rk4"     ? sim::Integrator::rk4
+                   : integ == "euler" ? sim::Integrator::euler
+                                      : sim::Integrator::implicit_midpoint;
+  }
+  o.jacobian_every = static_cast<int>(r.integer("jacobian_every", o.jacobian_every, 1, 1000000));
+  o.newton_tolerance = r.number("newton_tolerance", o.newton_tolerance, Range::closed(1e-15, 1e-3));
   o.step = r.number("step", o.step, Range::closed(1e-6, 0.1));
   o.duration = r.number("duration", 0.0, Range::closed(0.0, 1e5));
   {
@@ -47,6 +60,7 @@ Options parse_options(const study::Study& st) {
     o.attitude_cutoff = c.number("attitude_cutoff", o.attitude_cutoff, Range::positive());
     o.attitude_damping = c.number("attitude_damping", o.attitude_damping, Range::positive());
     o.moment_feedforward = c.boolean("moment_feedforward", o.moment_feedforward);
+    o.tension_min = c.number("tension_min", o.tension_min, Range::non_negative());
     c.finish();
   }
   {
@@ -78,6 +92,9 @@ Options parse_options(const study::Study& st) {
     out.finish();
   }
   o.start = r.vec3("start", st.system.payload.position);
+  const bool rigid = st.system.payload.type == model::PayloadType::rigid;
+  // A rigid payload starts at the system's attitude (payload.attitude), the reference's origin.
+  if (rigid) o.start_attitude = study::detail::attitude_angles(st.system.payload.orientation);
   const int m = st.system.m();
   const double deg = std::numbers::pi / 180.0;
   double prev = 0.0;
@@ -86,6 +103,21 @@ Options parse_options(const study::Study& st) {
     wp.time = w.number("time", Range::above(prev));
     prev = wp.time;
     if (w.has("payload")) wp.payload = w.vec3("payload");
+    if (w.has("attitude")) {
+      if (!rigid) {
+        w.fail("attitude",
+               "applies to a rigid payload only (system.payload.type: rigid); a point mass has no "
+               "attitude");
+      }
+      // roll and yaw within one turn; pitch inside (-90, 90) deg, where the angles are unique
+      const std::vector<double> a = w.numbers("attitude", Range::closed(-360.0, 360.0), 3, 3);
+      if (!(std::abs(a[1]) < 90.0)) {
+        w.fail("attitude",
+               "expected a pitch (second angle) strictly between -90 and 90 deg, found " +
+                   std::to_string(a[1]));
+      }
+      wp.attitude = Vec3(a[0] * deg, a[1] * deg, a[2] * deg);
+    }
     auto per_cable = [&](std::string_view key, const Range& range, double scale,
                          std::optional<VectorXd>& out) {
       if (!w.has(key)) return;
@@ -107,4 +139,4 @@ Options parse_options(const study::Study& st) {
   return o;
 }
 
-}  // namespace vacts::sim
+}  // namespace vacts::io
