@@ -61,7 +61,9 @@ if(VACTS_MPI)
 endif()
 
 # Sources compiled in a target of their own rather than in their area's (see vacts_hull below).
-set(VACTS_OWN_TARGET_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/hull.cpp)
+set(VACTS_OWN_TARGET_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/hull.cpp
+                             ${CMAKE_CURRENT_SOURCE_DIR}/src/io/text.cpp
+                             ${CMAKE_CURRENT_SOURCE_DIR}/src/io/sha256.cpp)
 set(VACTS_AREAS)
 # vacts_area(NAME PUBLIC deps... [PRIVATE deps...]): the static library vacts_NAME (vacts::NAME)
 # of src/NAME/*.cpp. A dependency that names an area of the table means that area's target.
@@ -124,9 +126,9 @@ vacts_area(wrench      PUBLIC model                                    PRIVATE v
 vacts_area(kinematics  PUBLIC model                                    PRIVATE ${VACTS_SUITESPARSE})
 vacts_area(dynamics    PUBLIC model kinematics wrench)
 vacts_area(control     PUBLIC model kinematics dynamics)
-vacts_area(study       PUBLIC model yaml-cpp nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+vacts_area(study       PUBLIC model yaml-cpp nlohmann_json::nlohmann_json vacts_text)
 vacts_area(sim         PUBLIC model kinematics dynamics control         PRIVATE ${VACTS_SUITESPARSE})
-vacts_area(io          PUBLIC wrench study sim nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+vacts_area(io          PUBLIC wrench study sim nlohmann_json::nlohmann_json vacts_text)
 vacts_area(sweep       PUBLIC study io wrench dynamics                 PRIVATE TBB::tbb Threads::Threads ${VACTS_MPI_TARGET})
 vacts_area(optimize    PUBLIC model study wrench                       PRIVATE NLopt::nlopt PkgConfig::IPOPT)
 vacts_check_areas()
@@ -140,6 +142,18 @@ target_include_directories(vacts_hull PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_compile_options(vacts_hull PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(vacts_hull PRIVATE Eigen3::Eigen CGAL::CGAL)
 set_target_properties(vacts_hull PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The number and hash primitives of the io area (src/io/text.cpp: shortest round-trip doubles;
+# src/io/sha256.cpp: SHA-256 of study files) in a target of their own, vacts_text, below `study`:
+# the loader formats numbers in its messages and hashes the file it reads, and io (whose report
+# writers take a study::Study) sits above study, so the two files cannot live in vacts::io.
+add_library(vacts_text STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/io/text.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/io/sha256.cpp)
+target_include_directories(vacts_text PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(vacts_text PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(vacts_text PRIVATE OpenSSL::Crypto)
+set_target_properties(vacts_text PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # -fno-trapping-math for the batched kernel only: vacts never reads floating-point exception
 # flags, and with the default GCC will not turn the kernel's selects (a degenerate attitude, a
@@ -200,7 +214,7 @@ endif()
 # project's find_package(vacts) gives vacts::vacts (every area) and vacts::<area>.
 include(CMakePackageConfigHelpers)
 set(VACTS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vacts)
-set(VACTS_EXPORTED vacts_all vacts_hull)
+set(VACTS_EXPORTED vacts_all vacts_hull vacts_text)
 foreach(area IN LISTS VACTS_AREAS)
   list(APPEND VACTS_EXPORTED vacts_${area})
 endforeach()

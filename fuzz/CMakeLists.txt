@@ -24,6 +24,13 @@ foreach(area IN LISTS VACTS_FUZZ_AREAS)
   endforeach()
 endforeach()
 
+# The loader's number and hash primitives (the vacts_text target of the top-level CMakeLists.txt).
+list(APPEND VACTS_FUZZ_CORE_SOURCES ${PROJECT_SOURCE_DIR}/src/io/text.cpp
+                                    ${PROJECT_SOURCE_DIR}/src/io/sha256.cpp)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/io/text.cpp PROPERTIES
+                            INCLUDE_DIRECTORIES "${VACTS_FMT_INCLUDE}"
+                            COMPILE_DEFINITIONS FMT_HEADER_ONLY=1)
+
 set(VACTS_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                      -fno-omit-frame-pointer -g -O1)
 
