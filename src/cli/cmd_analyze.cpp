@@ -141,6 +141,7 @@ nlohmann::json to_json(const study::Study& st, const wrench::Analysis& a, double
       {"capacity_margin", "min over required vertices and facets of d_j - n_j . w (model.md 5)"},
       {"tension_tolerance_N", 1e-9},
       {"infinity", "\"inf\" / \"-inf\"; NaN is null"}};
+  if (st.resolved.contains("analysis")) j["conventions"]["polygon_rays"] = st.analysis.polygon_rays;
   return j;
 }
 
@@ -207,6 +208,7 @@ int run_analyze(const AnalyzeArgs& args) {
   const study::Study st = study::load(args.study);
   wrench::Options opt;
   opt.want_vertices = true;
+  opt.polygon_rays = st.analysis.polygon_rays;  // the study's `analysis:` section
   wrench::Workspace ws(st.system, opt);
   const wrench::Analysis& a = wrench::analyze(st.system, ws);
   const double w_s = dynamics::manipulability(st.system, st.system.has_winch);

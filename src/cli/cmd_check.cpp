@@ -32,6 +32,23 @@ int run_check(const CheckArgs& args) {
             << "n = " << sys.n() << " quadrotors, m = " << sys.m() << " cables, payload "
             << (sys.payload.type == model::PayloadType::point ? "point mass" : "rigid body") << " "
             << sys.payload.mass << " kg\n";
+  // The size of the work per analysis (docs/model.md §10): each quadrotor with two cables has a
+  // tension polygon of polygon_rays rays, and those polygons make W_a a Minkowski sum.
+  int polygons = 0;
+  int placed = 0;
+  for (int j = 0; j < sys.n(); ++j) {
+    polygons += model::cables_on(sys, j) == 2 ? 1 : 0;
+    placed += sys.quadrotors[static_cast<std::size_t>(j)].placed ? 1 : 0;
+  }
+  if (polygons > 0) {
+    std::cout << "analysis: " << polygons << " tension polygon" << (polygons > 1 ? "s" : "")
+              << " of " << st.analysis.polygon_rays << " rays (analysis.polygon_rays), wrench "
+              << (sys.payload.type == model::PayloadType::rigid ? 6 : 3) << "-D\n";
+  }
+  if (placed > 0) {
+    std::cout << "placed:   " << placed << " quadrotor" << (placed > 1 ? "s" : "")
+              << " by position (their cables derived, docs/model.md §10b)\n";
+  }
   if (st.axes.empty()) {
     std::cout << "sweep:    none (one configuration)\n";
   } else {

@@ -1,5 +1,7 @@
 #include "vacts/io/progress.hpp"
 
+#include <algorithm>
+
 namespace vacts::io {
 
 Progress::Progress(std::uint64_t total, std::uint64_t done, std::FILE* out)
@@ -7,24 +9,44 @@ Progress::Progress(std::uint64_t total, std::uint64_t done, std::FILE* out)
       start_done_(done),
       out_(out),
       start_(std::chrono::steady_clock::now()),
-      last_(start_) {}
+      last_(start_),
+      written_(done) {}
 
 void Progress::update(std::uint64_t done) {
   if (out_ == nullptr) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_ < std::chrono::milliseconds(200)) return;
-  last_ = now;
-  draw(done, false);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  written_ = done;
+  if (std::chrono::steady_clock::now() - last_ < std::chrono::milliseconds(200)) return;
+  draw(false);
+}
+
+void Progress::evaluated(std::uint64_t rows) {
+  if (out_ == nullptr) return;
+  evaluated_.fetch_add(rows, std::memory_order_relaxed);
+  // Workers never wait for the terminal: whoever holds the lock draws.
+  const std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) return;
+  if (drawn_ && std::chrono::steady_clock::now() - last_ < std::chrono::milliseconds(200)) return;
+  draw(false);
 }
 
 void Progress::finish(std::uint64_t done) {
   if (out_ == nullptr) return;
-  draw(done, true);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  written_ = done;
+  draw(true);
 }
 
-void Progress::draw(std::uint64_t done, bool final) {
-  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double rate = t > 0 ? static_cast<double>(done - start_done_) / t : 0.0;
+void Progress::draw(bool final) {
+  const auto now = std::chrono::steady_clock::now();
+  last_ = now;
+  drawn_ = true;
+  const double t = std::chrono::duration<double>(now - start_).count();
+  // Rows evaluated in this run, or written when that is more (a caller that only writes).
+  const std::uint64_t run =
+      std::max(evaluated_.load(std::memory_order_relaxed), written_ - start_done_);
+  const std::uint64_t done = final ? written_ : std::min(total_, start_done_ + run);
+  const double rate = t > 0 ? static_cast<double>(final ? written_ - start_done_ : run) / t : 0.0;
   const double pct =
       total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;

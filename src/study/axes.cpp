@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "vacts/study/detail.hpp"
+#include "vacts/study/geometry.hpp"
 #include "vacts/study/reader.hpp"
 #include "vacts/study/study.hpp"
 
@@ -149,8 +150,20 @@ void read_sweep(const Reader& sweep, Study& st) {
     }
     for (std::size_t k : probe) {
       model::System copy = st.system;
-      axis.target.set(copy, &axis.values[k * w]);
-      if (const auto v = validate_system(copy)) {
+      // A position path places its quadrotors as it sets them and throws when it cannot; any
+      // other axis may move a placed quadrotor's cables too (a mount, an attachment).
+      std::string why;
+      try {
+        axis.target.set(copy, &axis.values[k * w]);
+        if (st.any_placed) why = place_quadrotors(copy);
+      } catch (const std::runtime_error& e) {
+        why = e.what();
+      }
+      if (!why.empty()) {
+        throw Error(value_where(k), vpath + std::to_string(k) + "]",
+                    axis.target.path + " = " + value_text(k) + " breaks " + why);
+      }
+      if (const auto v = detail::validate_fields(copy)) {
         throw Error(
             value_where(k), vpath + std::to_string(k) + "]",
             axis.target.path + " = " + value_text(k) + " breaks " + v->path + ": " + v->message);
@@ -202,6 +215,12 @@ void Study::apply_row(std::uint64_t index, model::System& sys) const {
     ax.target.set(
         sys,
         &ax.values[static_cast<std::size_t>(digit[a]) * static_cast<std::size_t>(ax.target.width)]);
+  }
+  // Placed quadrotors' cables follow from the row's values (docs/model.md §10b), after every
+  // axis: a mount or an attachment moves them as well as a position does.
+  if (any_placed) {
+    const std::string why = place_quadrotors(sys);
+    if (!why.empty()) throw std::runtime_error(why);
   }
 }
 

@@ -263,303 +263,6 @@ nlohmann::json yaml_to_json(const YAML::Node& n, std::size_t& budget, const std:
   return s;
 }
 
-// ---- resolution of the system section ----------------------------------------------------------
-
-using Fields = std::set<std::string, std::less<>>;
-
-// Reads a quadrotor section: the base (every required key) when `partial` is false, else an
-// override map whose keys replace those of `q` and are recorded in `set`.
-void read_quadrotor(const Reader& r, bool partial, model::QuadrotorParams& q, Fields& set) {
-  r.expect_map();
-  const auto num = [&](std::string_view key, double& dst, const Range& range, bool required) {
-    if (partial || !required) {
-      if (r.has(key)) {
-        dst = r.number(key, range);
-        set.insert("quadrotor." + std::string(key));
-      }
-    } else {
-      dst = r.number(key, range);
-    }
-  };
-  const auto vec = [&](std::string_view key, model::Vec3& dst, const Range& range) {
-    if (r.has(key)) {
-      dst = r.vec3(key, range);
-      set.insert("quadrotor." + std::string(key));
-    }
-  };
-  num("mass", q.mass, Range::positive(), true);
-  vec("com", q.com, Range::finite());
-  num("arm_length", q.arm_length, Range::positive(), true);
-  num("k_f", q.k_f, Range::positive(), true);
-  num("k_m", q.k_m, Range::non_negative(), true);
-  num("thrust_min", q.thrust_min, Range::non_negative(), false);
-  num("thrust_max", q.thrust_max, Range::positive(), true);
-  vec("inertia", q.inertia, Range::non_negative());
-  r.finish();
-  if (q.thrust_min > q.thrust_max) {
-    const std::string_view key = r.has("thrust_min") ? "thrust_min" : "thrust_max";
-    r.fail(key, "expected thrust_min <= thrust_max, found " + detail::format_number(q.thrust_min) +
-                    " > " + detail::format_number(q.thrust_max));
-  }
-}
-
-// A winch mount map: keys replace those of `m`; `prefix` ("winch.mount." or "mount.") names them
-// in `set`.
-void read_mount(const Reader& r, model::WinchMount& m, Fields& set, const std::string& prefix) {
-  r.expect_map();
-  if (r.has("offset")) {
-    m.offset = r.vec3("offset");
-    set.insert(prefix + "offset");
-  }
-  const auto angle = [&](std::string_view key, double& dst) {
-    if (r.has(key)) {
-      dst = to_radians(r.number(key, Range::finite()));
-      set.insert(prefix + std::string(key));
-    }
-  };
-  angle("rot_z", m.rot_z);
-  angle("rot_y", m.rot_y);
-  angle("rot_x", m.rot_x);
-  r.finish();
-}
-
-void read_winch(const Reader& r, bool partial, model::WinchParams& w, model::WinchMount& mount,
-                Fields& set) {
-  r.expect_map();
-  const auto num = [&](std::string_view key, double& dst, const Range& range, bool required) {
-    if (partial || !required) {
-      if (r.has(key)) {
-        dst = r.number(key, range);
-        set.insert("winch." + std::string(key));
-      }
-    } else {
-      dst = r.number(key, range);
-    }
-  };
-  const auto vec = [&](std::string_view key, model::Vec3& dst) {
-    if (r.has(key)) {
-      dst = r.vec3(key);
-      set.insert("winch." + std::string(key));
-    }
-  };
-  num("mass", w.mass, Range::non_negative(), true);
-  num("drum_radius", w.drum_radius, Range::positive(), true);
-  vec("com", w.com);
-  num("torque_max", w.torque_max, Range::positive(), true);
-  num("axial_offset", w.axial_offset, Range::finite(), false);
-  if (r.has("exit")) {
-    w.exit = r.choice("exit", {"tangent", "fixed"}) == "fixed" ? model::ExitModel::fixed
-                                                               : model::ExitModel::tangent;
-    set.insert("winch.exit");
-  }
-  if (r.has("side")) {
-    const std::int64_t side = r.integer("side", -1, 1);
-    if (side == 0) r.fail("side", "expected -1 or 1, found 0");
-    w.side = static_cast<int>(side);
-    set.insert("winch.side");
-  }
-  vec("point", w.point);
-  num("drum_inertia", w.drum_inertia, Range::non_negative(), false);
-  num("speed_max", w.speed_max, Range::non_negative(), false);
-  if (r.has("mount")) read_mount(r.map("mount"), mount, set, "winch.mount.");
-  r.finish();
-}
-
-struct Resolved {
-  model::System sys;
-  Overrides over;
-};
-
-Resolved read_system(const Reader& s) {
-  Resolved out;
-  model::System& sys = out.sys;
-  s.expect_map();
-  sys.gravity = s.number("gravity", 9.81, Range::positive());
-
-  // Base sections.
-  model::QuadrotorParams base_q;
-  Fields unused;
-  read_quadrotor(s.required("quadrotor"), false, base_q, unused);
-  sys.has_winch = s.has("winch");
-  model::WinchParams base_w;
-  model::WinchMount base_mount;
-  Location fixed_without_point;
-  if (sys.has_winch) read_winch(s.map("winch"), false, base_w, base_mount, unused);
-  // `attach` is the ACTS attachment point; with a winch it is accepted and ignored (the coincident
-  // point follows from the winch), so that a file keeps working when its winch is removed.
-  const model::Vec3 base_attach = s.vec3("attach", model::Vec3::Zero());
-
-  // Payload.
-  const Reader p = s.required("payload").expect_map();
-  model::PayloadParams& pl = sys.payload;
-  pl.type = p.choice("type", {"point", "rigid"}, "point") == "rigid" ? model::PayloadType::rigid
-                                                                     : model::PayloadType::point;
-  pl.mass = p.number("mass", Range::positive());
-  pl.position = p.vec3("position", model::Vec3::Zero());
-  if (pl.type == model::PayloadType::point) {
-    for (std::string_view key : {"com", "inertia", "attachments", "attitude"}) {
-      if (p.has(key)) {
-        p.fail(key,
-               "applies to a rigid payload only (payload.type: rigid); a point payload has "
-               "one attachment at its origin");
-      }
-    }
-    pl.attachments = {model::Vec3::Zero()};
-  } else {
-    pl.com = p.vec3("com", model::Vec3::Zero());
-    pl.inertia = p.vec3("inertia", model::Vec3::Zero(), Range::non_negative());
-    for (const Reader& a : p.list("attachments", 1, kMaxCables))
-      pl.attachments.push_back(a.as_vec3());
-    const model::Vec3 att = p.vec3("attitude", model::Vec3::Zero());
-    pl.orientation =
-        detail::attitude_matrix({to_radians(att[0]), to_radians(att[1]), to_radians(att[2])});
-  }
-  p.finish();
-
-  // Cables (before the quadrotor count is known: n may follow from them).
-  const Reader cables_r = s.field("cables");
-  if (cables_r.is_null())
-    s.fail("cables", "missing required key 'cables': expected a list of 1 to 24 cables");
-  const std::vector<Reader> cables = cables_r.as_list(1, kMaxCables);
-  std::vector<Reader> cable_mounts;
-  std::vector<Location> cable_q_where;
-  for (const Reader& c : cables) {
-    c.expect_map();
-    model::Cable cb;
-    cb.quadrotor = static_cast<int>(c.integer("quadrotor", 0, kMaxCables - 1));
-    cable_q_where.push_back(c.where("quadrotor"));
-    cb.attachment = static_cast<int>(c.integer("attachment", 0, 0, kMaxCables - 1));
-    if (static_cast<std::size_t>(cb.attachment) >= pl.attachments.size()) {
-      c.fail("attachment", "expected an attachment index in [0, " +
-                               std::to_string(pl.attachments.size() - 1) +
-                               "] (payload.attachments), found " + std::to_string(cb.attachment));
-    }
-    cb.azimuth = to_radians(c.number("azimuth", Range::finite()));
-    cb.inclination = to_radians(c.number("inclination", Range::closed(0.0, 180.0)));
-    cb.length = c.number("length", 1.0, Range::positive());
-    cb.tension_min = c.number("tension_min", 0.0, Range::non_negative());
-    cb.tension_max = c.number("tension_max", model::kInf, Range::positive());
-    if (cb.tension_min > cb.tension_max) {
-      c.fail("tension_max", "expected tension_max >= tension_min (" +
-                                detail::format_number(cb.tension_min) + "), found " +
-                                detail::format_number(cb.tension_max));
-    }
-    cable_mounts.push_back(c.field("mount"));
-    if (!sys.has_winch && !cable_mounts.back().is_null())
-      c.fail("mount", "a winch mount needs a winch, but system.winch is absent (an ACTS)");
-    c.finish();
-    sys.cables.push_back(cb);
-  }
-
-  // Quadrotors: n from the override list, else from the cables.
-  const Reader quads_r = s.field("quadrotors");
-  const std::vector<Reader> quads =
-      quads_r.is_null() ? std::vector<Reader>{} : quads_r.as_list(1, kMaxCables);
-  int n = 0;
-  if (!quads_r.is_null()) {
-    n = static_cast<int>(quads.size());
-  } else {
-    for (const model::Cable& cb : sys.cables)
-      n = std::max(n, cb.quadrotor + 1);
-  }
-  out.over.quadrotor.assign(static_cast<std::size_t>(n), {});
-  out.over.cable.assign(sys.cables.size(), {});
-  std::vector<model::WinchMount> quad_mounts(static_cast<std::size_t>(n), base_mount);
-  sys.quadrotors.resize(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) {
-    model::QuadrotorSlot& slot = sys.quadrotors[static_cast<std::size_t>(j)];
-    slot.body = base_q;
-    slot.winch = base_w;
-    slot.attach = base_attach;
-    Fields& set = out.over.quadrotor[static_cast<std::size_t>(j)];
-    if (quads.empty()) continue;
-    const Reader& q = quads[static_cast<std::size_t>(j)];
-    q.expect_map();
-    slot.yaw = to_radians(q.number("yaw", 0.0, Range::finite()));
-    if (q.has("yaw")) set.insert("yaw");
-    if (q.has("quadrotor")) read_quadrotor(q.map("quadrotor"), true, slot.body, set);
-    if (q.has("winch")) {
-      if (!sys.has_winch)
-        q.fail("winch", "a winch override needs a winch, but system.winch is absent (an ACTS)");
-      read_winch(q.map("winch"), true, slot.winch, quad_mounts[static_cast<std::size_t>(j)], set);
-    }
-    if (q.has("attach")) {
-      slot.attach = q.vec3("attach");
-      set.insert("attach");
-    }
-    q.finish();
-    if (sys.has_winch && set.count("winch.exit") && slot.winch.exit == model::ExitModel::fixed &&
-        !set.count("winch.point") && !s.map("winch").has("point"))
-      q.fail("winch", "exit: fixed needs winch.point (the guide hole x_I in F_j, m)");
-  }
-  if (sys.has_winch && base_w.exit == model::ExitModel::fixed && !s.map("winch").has("point")) {
-    // Every quadrotor that keeps the fixed exit needs a point; report at the base winch.
-    for (int j = 0; j < n; ++j) {
-      const model::QuadrotorSlot& slot = sys.quadrotors[static_cast<std::size_t>(j)];
-      if (slot.winch.exit == model::ExitModel::fixed &&
-          !out.over.quadrotor[static_cast<std::size_t>(j)].count("winch.point"))
-        s.map("winch").fail("exit: fixed needs winch.point (the guide hole x_I in F_j, m)");
-    }
-  }
-
-  // Cable-to-quadrotor structure: indices exist, s_j in {1, 2}.
-  std::vector<std::vector<int>> on(static_cast<std::size_t>(n));
-  for (std::size_t i = 0; i < sys.cables.size(); ++i) {
-    const int j = sys.cables[i].quadrotor;
-    if (j >= n) {
-      throw Error(cable_q_where[i], "system.cables[" + std::to_string(i) + "].quadrotor",
-                  "expected a quadrotor index in [0, " + std::to_string(n - 1) + "] (" +
-                      std::to_string(n) + " quadrotors in system.quadrotors), found " +
-                      std::to_string(j));
-    }
-    auto& list = on[static_cast<std::size_t>(j)];
-    if (list.size() == 2) {
-      throw Error(cable_q_where[i], "system.cables[" + std::to_string(i) + "].quadrotor",
-                  "quadrotor " + std::to_string(j) + " already carries cables " +
-                      std::to_string(list[0]) + " and " + std::to_string(list[1]) +
-                      "; expected at most 2 cables per quadrotor");
-    }
-    list.push_back(static_cast<int>(i));
-  }
-  for (int j = 0; j < n; ++j) {
-    if (on[static_cast<std::size_t>(j)].empty()) {
-      if (!quads.empty()) {
-        quads[static_cast<std::size_t>(j)].fail(
-            "quadrotor " + std::to_string(j) + " carries no cable; expected 1 or 2 cables on each");
-      }
-      s.fail("cables", "quadrotor " + std::to_string(j) +
-                           " carries no cable; expected 1 or 2 cables on each");
-    }
-  }
-
-  // Cable mounts: the cable's own keys over its quadrotor's winch.mount over the base winch.mount.
-  for (std::size_t i = 0; i < sys.cables.size(); ++i) {
-    model::Cable& cb = sys.cables[i];
-    cb.mount = quad_mounts[static_cast<std::size_t>(cb.quadrotor)];
-    if (!cable_mounts[i].is_null())
-      read_mount(cable_mounts[i], cb.mount, out.over.cable[i], "mount.");
-  }
-
-  // Required wrench.
-  const Reader rq = s.map("required");
-  model::Required& req = sys.required;
-  req.external_force = rq.vec3("force", model::Vec3::Zero());
-  req.external_moment = rq.vec3("moment", model::Vec3::Zero());
-  const Reader dist = rq.map("disturbance");
-  req.disturbance_force = dist.vec3("force", model::Vec3::Zero(), Range::non_negative());
-  req.disturbance_moment = dist.vec3("moment", model::Vec3::Zero(), Range::non_negative());
-  dist.finish();
-  req.moment_scale = rq.number("moment_scale", 1.0, Range::positive());
-  rq.finish();
-  s.finish();
-
-  // Everything was checked with its location above; this is the same rule set the swept values
-  // meet, run once more on the resolved whole (a mismatch is a bug, reported as such).
-  if (const auto v = validate_system(sys))
-    s.fail("internal check failed after resolution: " + v->path + ": " + v->message);
-  return out;
-}
-
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 128 || s.front() == '.') return false;
   for (char c : s) {
@@ -679,13 +382,17 @@ Study load_text(std::string_view text, const std::string& file) {
               "at most 128), found \"" +
                   st.name.substr(0, 40) + "\"");
   }
-  Resolved r = read_system(root.required("system"));
+  detail::ResolvedSystem r = detail::read_system(root.required("system"));
   st.system = std::move(r.sys);
   st.overrides = std::move(r.over);
   st.optimize = root.field("optimize").node();
   st.simulate = root.field("simulate").node();
   if (!st.optimize.IsDefined()) st.optimize = YAML::Node();
   if (!st.simulate.IsDefined()) st.simulate = YAML::Node();
+  for (const model::QuadrotorSlot& q : st.system.quadrotors)
+    st.any_placed = st.any_placed || q.placed;
+  const Reader analysis = root.field("analysis");
+  detail::read_analysis(analysis, st.analysis);
   const Reader sweep = root.field("sweep");
   st.sweep_where = sweep.is_null() ? Location{file, 1, 1} : sweep.where();
   root.finish();
@@ -696,6 +403,12 @@ Study load_text(std::string_view text, const std::string& file) {
   j["vacts"] = 1;
   j["name"] = st.name;
   j["system"] = system_json(st.system);
+  // Shown when given or when it acts (a quadrotor with two cables has a tension polygon), so the
+  // resolved form of the studies before the key existed is unchanged.
+  bool pairs = false;
+  for (int q = 0; q < st.system.n(); ++q)
+    pairs = pairs || model::cables_on(st.system, q) == 2;
+  if (!analysis.is_null() || pairs) j["analysis"] = detail::analysis_json(st.analysis);
   nlohmann::json axes = nlohmann::json::array();
   for (const Axis& a : st.axes) {
     nlohmann::json vals = nlohmann::json::array();

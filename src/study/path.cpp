@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "vacts/study/detail.hpp"
+#include "vacts/study/geometry.hpp"
 #include "vacts/study/reader.hpp"
 #include "vacts/study/study.hpp"
 
@@ -325,6 +326,17 @@ struct Compiler {
       expect_scalar_end(k);
       return scalar(cables, at, m, r, angle);
     };
+    if (f.name == "azimuth" || f.name == "inclination" || f.name == "length") {
+      for (std::size_t i : cables) {
+        const int j = st.system.cables[i].quadrotor;
+        if (st.system.quadrotors[static_cast<std::size_t>(j)].placed) {
+          fail("cable " + std::to_string(i) + " ends on quadrotor " + std::to_string(j) +
+               ", which is placed by quadrotors[" + std::to_string(j) +
+               "].position: its direction and length follow from the position; sweep the "
+               "position instead");
+        }
+      }
+    }
     if (f.name == "azimuth") return sc(&model::Cable::azimuth, Range::finite(), true);
     if (f.name == "inclination") return sc(&model::Cable::inclination, Range::closed(0, 180), true);
     if (f.name == "length") return sc(&model::Cable::length, Range::positive(), false);
@@ -477,6 +489,34 @@ struct Compiler {
     unknown(k, "required", "force, moment, disturbance, moment_scale");
   }
 
+  // quadrotors[t].position (whole or one component, m, F_0): the setter re-derives the cables of
+  // each quadrotor it reaches (docs/model.md §10b), so every user of the path (sweep rows, design
+  // variables) moves the cables with the quadrotor; a position that cannot be placed throws
+  // std::runtime_error with the reason.
+  PathRef position(const Targets& t) const {
+    for (std::size_t j : t) {
+      if (!st.system.quadrotors[j].placed) {
+        fail("quadrotor " + std::to_string(j) +
+             " is not placed by a position (its cables give azimuth, inclination and length); "
+             "give it quadrotors[" +
+             std::to_string(j) + "].position to sweep where it is");
+      }
+    }
+    const ObjAt<model::QuadrotorSlot> at =
+        [](model::System& s, std::size_t j) -> model::QuadrotorSlot& { return s.quadrotors[j]; };
+    PathRef ref =
+        vector(t, at, &model::QuadrotorSlot::position, vector_component(1), Range::finite());
+    ref.set = [t, set = ref.set](model::System& s, const double* v) {
+      set(s, v);
+      for (std::size_t j : t) {
+        const std::string why = place_quadrotor(s, static_cast<int>(j));
+        if (!why.empty())
+          throw std::runtime_error("quadrotors[" + std::to_string(j) + "].position: " + why);
+      }
+    };
+    return ref;
+  }
+
   PathRef compile() {
     if (path.rfind("system.", 0) == 0) path = path.substr(7);
     parse();
@@ -556,6 +596,7 @@ struct Compiler {
         };
         return vector(t, at, &model::QuadrotorSlot::attach, vector_component(1), Range::finite());
       }
+      if (f.name == "position") return position(t);
       if (f.name == "quadrotor") {
         if (!f.idx.empty()) fail("'quadrotor' is a map, not a list: remove the [...]");
         need_field_after(1, "a map");
@@ -576,7 +617,7 @@ struct Compiler {
           return c;
         });
       }
-      unknown(1, "a quadrotor", "yaw, quadrotor, winch, attach");
+      unknown(1, "a quadrotor", "yaw, quadrotor, winch, attach, position");
     }
     if (head.name == "cables") {
       if (head.idx.size() > 1) fail("'cables' takes one index");

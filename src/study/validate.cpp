@@ -6,6 +6,7 @@
 
 #include "vacts/model/frames.hpp"
 #include "vacts/study/detail.hpp"
+#include "vacts/study/geometry.hpp"
 #include "vacts/study/reader.hpp"
 #include "vacts/study/study.hpp"
 
@@ -139,7 +140,7 @@ std::string format_number(double x) {
 
 }  // namespace detail
 
-std::optional<Violation> validate_system(const model::System& sys) {
+std::optional<Violation> detail::validate_fields(const model::System& sys) {
   Checker c;
   c.num(Path{"gravity"}, sys.gravity, Range::positive());
   const int n = sys.n();
@@ -241,6 +242,14 @@ std::optional<Violation> validate_system(const model::System& sys) {
   return c.v;
 }
 
+std::optional<Violation> validate_system(const model::System& sys) {
+  if (auto v = detail::validate_fields(sys)) return v;
+  // Geometry that closes (docs/model.md §10b), once the indices it follows are known valid.
+  if (const auto g = first_open_pair(sys))
+    return Violation{"cables[" + std::to_string(g->b) + "]", g->message()};
+  return std::nullopt;
+}
+
 namespace {
 
 /// The cross-field rule of validate_system a swept path takes part in (0: none). The leaf is the
@@ -252,18 +261,36 @@ int cross_field_group(const std::string& path) {
   if (leaf == "thrust_min" || leaf == "thrust_max") return 1;
   if (leaf == "tension_min" || leaf == "tension_max") return 2;
   if (leaf == "quadrotor" || leaf == "attachment" || leaf == "attachments") return 3;
+  // The closure of two cables on one quadrotor (docs/model.md §10b): their directions and
+  // lengths, and what places their exit points (winch mounts, the drum).
+  if (leaf == "azimuth" || leaf == "inclination" || leaf == "length" || leaf == "offset" ||
+      leaf == "rot_z" || leaf == "rot_y" || leaf == "rot_x" || leaf == "axial_offset" ||
+      leaf == "drum_radius")
+    return 4;
   return 0;
+}
+
+// Whether some quadrotor carries two cables whose geometry is given (not derived from a
+// position): only those can stop closing when an axis changes a direction, length or mount.
+bool has_given_pair(const model::System& sys) {
+  for (int j = 0; j < sys.n(); ++j)
+    if (!sys.quadrotors[static_cast<std::size_t>(j)].placed && model::cables_on(sys, j) == 2)
+      return true;
+  return false;
 }
 
 }  // namespace
 
 bool rows_need_validation(const Study& study) {
-  int axes_in_group[4] = {0, 0, 0, 0};
+  int axes_in_group[5] = {0, 0, 0, 0, 0};
   for (const Axis& a : study.axes)
     ++axes_in_group[cross_field_group(a.target.path)];
   // Topology: the loader probes a scalar axis at its extremes only, and an interior cable index can
-  // still give a quadrotor three cables, so any topology axis validates every row.
-  return axes_in_group[1] > 1 || axes_in_group[2] > 1 || axes_in_group[3] > 0;
+  // still give a quadrotor three cables, so any topology axis validates every row. Closure: the
+  // loader does not probe it per axis (two axes may close a pair together), so every row is
+  // checked when an axis moves the geometry of a given pair.
+  return axes_in_group[1] > 1 || axes_in_group[2] > 1 || axes_in_group[3] > 0 ||
+         (axes_in_group[4] > 0 && has_given_pair(study.system));
 }
 
 nlohmann::json system_json(const model::System& sys) {
@@ -292,6 +319,7 @@ nlohmann::json system_json(const model::System& sys) {
     } else {
       q["attach"] = vec_json(s.attach);
     }
+    if (s.placed) q["position"] = vec_json(s.position);
     quads.push_back(std::move(q));
   }
   out["quadrotors"] = std::move(quads);
@@ -311,12 +339,17 @@ nlohmann::json system_json(const model::System& sys) {
   out["payload"] = std::move(payload);
   nlohmann::json cables = nlohmann::json::array();
   for (const model::Cable& cb : sys.cables) {
-    nlohmann::json c = {{"quadrotor", cb.quadrotor},
-                        {"attachment", cb.attachment},
-                        {"azimuth", to_degrees(cb.azimuth)},
-                        {"inclination", to_degrees(cb.inclination)},
-                        {"length", cb.length},
-                        {"tension_min", cb.tension_min}};
+    nlohmann::json c = {{"quadrotor", cb.quadrotor}, {"attachment", cb.attachment}};
+    // A placed quadrotor's cables are derived from its position (docs/model.md §10b): giving them
+    // again would be refused, and loading the JSON derives the same values.
+    const bool placed = cb.quadrotor >= 0 && cb.quadrotor < sys.n() &&
+                        sys.quadrotors[static_cast<std::size_t>(cb.quadrotor)].placed;
+    if (!placed) {
+      c["azimuth"] = to_degrees(cb.azimuth);
+      c["inclination"] = to_degrees(cb.inclination);
+      c["length"] = cb.length;
+    }
+    c["tension_min"] = cb.tension_min;
     if (std::isfinite(cb.tension_max)) c["tension_max"] = cb.tension_max;
     if (sys.has_winch) c["mount"] = mount_json(cb.mount);
     cables.push_back(std::move(c));

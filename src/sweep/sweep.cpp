@@ -479,6 +479,10 @@ class Sink {
   void start_progress() {
     progress_.emplace(range_.row_end - range_.row_begin, ck_.rows_done, opt_.progress);
   }
+  /// The progress line, or nullptr without a terminal (the workers count rows into it).
+  [[nodiscard]] io::Progress* progress() {
+    return progress_ && opt_.progress != nullptr ? &*progress_ : nullptr;
+  }
 
   /// Appends the rows [begin, end) of one chunk (they follow the rows already written).
   void write(std::string_view text, std::uint64_t end, const io::StatusCounts& counts,
@@ -597,7 +601,10 @@ bool stop_requested(const SweepOptions& opt) {
 
 }  // namespace
 
-SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
+SweepReport run_sweep(const Study& study, const SweepOptions& given) {
+  // The study's `analysis:` section sets the polygon resolution (rows and results.json).
+  SweepOptions opt = given;
+  opt.analysis.polygon_rays = study.analysis.polygon_rays;
   const auto t0 = Clock::now();
   SweepReport report;
   report.study_rows = study.row_count();
@@ -706,7 +713,15 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt) {
       c->text.clear();
       c->counts = {};
       c->best = {};
-      e->rows(c->begin, c->end, c->text, c->counts, c->best);
+      if (io::Progress* p = sink ? sink->progress() : nullptr) {
+        // Row by row, so that the progress line shows the rate from the first rows on.
+        for (std::uint64_t r = c->begin; r < c->end; ++r) {
+          e->rows(r, r + 1, c->text, c->counts, c->best);
+          p->evaluated(1);
+        }
+      } else {
+        e->rows(c->begin, c->end, c->text, c->counts, c->best);
+      }
       if (opt.chunk_delay_s > 0)
         std::this_thread::sleep_for(std::chrono::duration<double>(opt.chunk_delay_s));
       return c;

@@ -76,6 +76,10 @@ struct QuadrotorSlot {
   WinchParams winch;           ///< meaningful only when System::has_winch
   double yaw = 0.0;            ///< psi_j (rad)
   Vec3 attach = Vec3::Zero();  ///< ACTS only: cable attachment x_I in F_j (m)
+  /// Placed by `quadrotors[j].position` (docs/model.md §10b): its cables' directions and lengths
+  /// are derived from `position` (study::place_quadrotor), not given.
+  bool placed = false;
+  Vec3 position = Vec3::Zero();  ///< placed only: x_J - x_p in F_0 (m), at level attitude
 };
 
 /// One cable, from payload attachment B_i to quadrotor `quadrotor` (model.md section 1).

@@ -80,6 +80,17 @@ struct Overrides {
   std::vector<std::set<std::string, std::less<>>> cable;      ///< one set per cable
 };
 
+/// The `analysis:` section of a study (docs/model.md §10): how the wrench analysis of every row
+/// is run. SI, typed, no YAML; callers copy it into wrench::Options. New settings are added as
+/// fields here and keys in src/study/analysis_section.cpp (e.g. a yaw mode).
+struct AnalysisOptions {
+  static constexpr int kMinPolygonRays = 8;
+  static constexpr int kMaxPolygonRays = 4096;
+  /// Boundary rays of each s_j = 2 tension polygon (wrench::Options::polygon_rays), in
+  /// [kMinPolygonRays, kMaxPolygonRays]; 64 reproduces the results before the key existed.
+  int polygon_rays = 64;
+};
+
 struct Study {
   std::string file;         ///< as given on the command line
   std::string name;         ///< names the output folder
@@ -91,10 +102,15 @@ struct Study {
   YAML::Node simulate;   ///< raw `simulate:` section (Null if absent), parsed by the sim area
   Overrides overrides;   ///< fields set per quadrotor / per cable (reach of base paths)
   Location sweep_where;  ///< of the `sweep:` section (of the file when there is none)
+  AnalysisOptions analysis;  ///< the `analysis:` section, defaults filled in
+  /// Some quadrotor is placed by `position`: apply_row re-derives its cables after the axes.
+  bool any_placed = false;
 
   /// Number of rows: the product of the axis counts (1 without a sweep), saturating at UINT64_MAX.
   [[nodiscard]] std::uint64_t row_count() const;
-  /// Writes the axis values of row `index` into `sys`, a copy of `system` (or of a previous row).
+  /// Writes the axis values of row `index` into `sys`, a copy of `system` (or of a previous row),
+  /// then derives the cables of placed quadrotors (docs/model.md §10b); throws
+  /// std::runtime_error with the reason when one cannot be placed (an `error` row).
   void apply_row(std::uint64_t index, model::System& sys) const;
   /// The axis values of row `index` in CSV column order (file units), appended to `out` after
   /// clear.
@@ -135,7 +151,9 @@ std::optional<Violation> validate_system(const model::System& sys);
 /// whole system at the axis' extremes), so a row can only fail a *cross-field* rule whose fields
 /// two different axes set (thrust_min/thrust_max, tension_min/tension_max), or a rule on the cable
 /// topology (cable.quadrotor, cable.attachment, payload.attachments: any axis there, since an
-/// interior index value is not probed at load). False lets a sweep skip
+/// interior index value is not probed at load), or the closure of a quadrotor's two given cables
+/// (docs/model.md §10b: any axis on a direction, length, mount or drum while such a pair exists;
+/// the loader does not probe closure per axis). False lets a sweep skip
 /// validate_system per row (~8 % of a case-study row). Keep in step with validate_system's rules.
 bool rows_need_validation(const Study& study);
 

@@ -1,0 +1,25 @@
+// The `analysis:` section of a study file (docs/model.md §10): settings of the wrench analysis
+// that belong to the study rather than to one run, validated like every other key.
+#include "vacts/study/detail.hpp"
+#include "vacts/study/reader.hpp"
+#include "vacts/study/study.hpp"
+
+namespace vacts::study::detail {
+
+void read_analysis(const Reader& a, AnalysisOptions& out) {
+  out = AnalysisOptions{};
+  if (a.is_null()) return;
+  a.expect_map();
+  // K rays per tension polygon: the polygon's area error falls as 1/K^2, its cost grows as K
+  // (docs/wrench.md); below 8 the polygon is too coarse to mean anything.
+  out.polygon_rays =
+      static_cast<int>(a.integer("polygon_rays", out.polygon_rays, AnalysisOptions::kMinPolygonRays,
+                                 AnalysisOptions::kMaxPolygonRays));
+  a.finish();
+}
+
+nlohmann::json analysis_json(const AnalysisOptions& a) {
+  return {{"polygon_rays", a.polygon_rays}};
+}
+
+}  // namespace vacts::study::detail

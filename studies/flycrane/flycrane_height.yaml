@@ -1,0 +1,33 @@
+# The winch FlyCrane of flycrane.yaml, swept over the height of all three quadrotors above the
+# payload (quadrotors[*].position[2], 0.6 to 1.4 m): every row re-derives the six cables from the
+# positions (docs/model.md §10b). polygon_rays 8 and 3 rows keep it small enough for CI while the
+# coupled wrench set is a CGAL hull of the Minkowski sum (about 10 s of CPU per row at K = 8, a
+# minute at K = 16); the issue's K = 64 needs the facet enumeration of docs/model.md §10.
+vacts: 1
+name: flycrane_height
+system:
+  quadrotor: {mass: 1.05, com: [0, 0, -0.02], arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8,
+              thrust_max: 6.0}
+  winch: {mass: 0.15, drum_radius: 0.02, torque_max: 0.5886, axial_offset: 0.0}
+  payload:
+    type: rigid
+    mass: 1.2
+    inertia: [0.02, 0.02, 0.04]
+    attachments: [[0, 0.3, 0], [-0.2598076211353316, -0.15, 0], [0.2598076211353316, -0.15, 0]]
+  quadrotors:
+    - {yaw: 150, position: [-0.4763139720814412, 0.275, 1.0]}
+    - {yaw: 270, position: [0, -0.55, 1.0]}
+    - {yaw: 30, position: [0.4763139720814412, 0.275, 1.0]}
+  cables:                       # the first cable of a quadrotor goes to its -y_j side
+    - {quadrotor: 0, attachment: 0, mount: {offset: [0, -0.08, -0.04]}}
+    - {quadrotor: 0, attachment: 1, mount: {offset: [0, 0.08, -0.04]}}
+    - {quadrotor: 1, attachment: 1, mount: {offset: [0, -0.08, -0.04]}}
+    - {quadrotor: 1, attachment: 2, mount: {offset: [0, 0.08, -0.04]}}
+    - {quadrotor: 2, attachment: 2, mount: {offset: [0, -0.08, -0.04]}}
+    - {quadrotor: 2, attachment: 0, mount: {offset: [0, 0.08, -0.04]}}
+  required:
+    disturbance: {force: [0.5, 0.5, 0.5], moment: [0.05, 0.05, 0.05]}
+    moment_scale: 0.3
+analysis: {polygon_rays: 8}
+sweep:
+  - {path: "quadrotors[*].position[2]", values: {from: 0.6, to: 1.4, count: 3}}

@@ -1,0 +1,43 @@
+# The FlyCrane studies (studies/flycrane/: three quadrotors holding two cables each, placed by
+# `position`, docs/model.md §10b): check, analyze (ACTS and VACTS) and a small sweep of heights.
+# polygon_rays 8 in the studies keeps them quick even where W_a is a hull of the Minkowski sum.
+set(_fly ${PROJECT_SOURCE_DIR}/studies/flycrane)
+set(_fly_out ${CMAKE_CURRENT_BINARY_DIR}/cli_flycrane)
+foreach(_name flycrane_acts flycrane)
+  add_test(NAME cli.flycrane.check.${_name} COMMAND vacts check ${_fly}/${_name}.yaml)
+  set_tests_properties(cli.flycrane.check.${_name} PROPERTIES PASS_REGULAR_EXPRESSION
+                       "n = 3 quadrotors, m = 6 cables")
+  add_test(NAME cli.flycrane.analyze.${_name}
+    COMMAND sh -c "\"$1\" analyze \"$2\" --json | /usr/bin/python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert d[\"status\"] == \"ok\", d[\"status\"]
+assert d[\"capacity_margin\"] > 0, d[\"capacity_margin\"]
+assert d[\"wrench_set\"][\"dimension\"] == 6
+assert d[\"conventions\"][\"polygon_rays\"] == 8
+assert len(d[\"cables\"]) == 6 and len(d[\"quadrotors\"]) == 3
+print(\"flycrane analyze ok\", d[\"capacity_margin\"])
+'" sh $<TARGET_FILE:vacts> ${_fly}/${_name}.yaml)
+  set_tests_properties(cli.flycrane.analyze.${_name} PROPERTIES
+                       PASS_REGULAR_EXPRESSION "flycrane analyze ok")
+endforeach()
+add_test(NAME cli.flycrane.sweep
+  COMMAND sh -c "rm -rf \"$2\" && \"$1\" sweep \"$3\" --out \"$2\" --threads 2 --no-progress &&
+/usr/bin/python3 -c '
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + \"/results.csv\")))
+assert len(rows) == 3, len(rows)
+assert [r[\"status\"] for r in rows] == [\"ok\"] * 3, [r[\"status\"] for r in rows]
+assert [float(r[\"quadrotors[*].position[2]\"]) for r in rows] == [0.6, 1.0, 1.4]
+j = json.load(open(sys.argv[1] + \"/results.json\"))
+assert j[\"conventions\"][\"polygon_rays\"] == 8
+assert j[\"resolved\"][\"analysis\"][\"polygon_rays\"] == 8
+print(\"flycrane sweep ok\")
+' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/height ${_fly}/flycrane_height.yaml)
+set_tests_properties(cli.flycrane.sweep PROPERTIES PASS_REGULAR_EXPRESSION "flycrane sweep ok")
+# Refused before any work, exit 2 with file:line (the messages: tests/data/bad/expected.tsv).
+foreach(_bad open_pair polygon_rays_small)
+  add_test(NAME cli.flycrane.analyze_refuses.${_bad}
+    COMMAND sh -c "\"$1\" analyze \"$2\"; test $? -eq 2" sh $<TARGET_FILE:vacts>
+            ${PROJECT_SOURCE_DIR}/tests/data/bad/${_bad}.yaml)
+endforeach()
