@@ -41,3 +41,30 @@ foreach(_bad open_pair polygon_rays_small)
     COMMAND sh -c "\"$1\" analyze \"$2\"; test $? -eq 2" sh $<TARGET_FILE:vacts>
             ${PROJECT_SOURCE_DIR}/tests/data/bad/${_bad}.yaml)
 endforeach()
+# A sweep row that opens a given pair is an `error` row naming the pair (not a refused study).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/flycrane_open_row.yaml
+"vacts: 1
+name: open_row
+system:
+  quadrotor: {mass: 1.05, arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8, thrust_max: 6}
+  payload: {mass: 1.0}
+  cables:
+    - {quadrotor: 0, azimuth: 0, inclination: 30}
+    - {quadrotor: 0, azimuth: 0, inclination: 30}
+    - {quadrotor: 1, azimuth: 180, inclination: 40}
+analysis: {polygon_rays: 8}
+sweep:
+  - {path: \"cables[1].length\", values: [1, 1.5]}
+")
+add_test(NAME cli.flycrane.sweep_open_row
+  COMMAND sh -c "rm -rf \"$2\"; \"$1\" sweep \"$3\" --out \"$2\" --threads 1 --no-progress;
+/usr/bin/python3 -c '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1] + \"/results.csv\")))
+assert len(rows) == 2, len(rows)
+assert not rows[0][\"status\"].startswith(\"error\"), rows[0]
+s = rows[1][\"status\"]
+assert s.startswith(\"error\") and \"cables 0 and 1 of quadrotor 0 do not meet\" in s, rows[1]
+print(\"open row ok\")
+' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/open_row ${CMAKE_CURRENT_BINARY_DIR}/flycrane_open_row.yaml)
+set_tests_properties(cli.flycrane.sweep_open_row PROPERTIES PASS_REGULAR_EXPRESSION "open row ok")
