@@ -1,8 +1,9 @@
 #pragma once
 // The three valid base studies the path fuzzer resolves paths against (fuzz/study_path_fuzz.cpp),
 // shared with the regression replay in tests/reliability_test.cpp: VACTS with a point mass, VACTS
-// with a rigid payload, two cables on one quadrotor, fixed exit and per-quadrotor and per-cable
-// overrides, and an ACTS. The first byte of a path input selects one (modulo kPathBaseCount).
+// with a rigid payload, two cables on one quadrotor (meeting at its guide hole, docs/model.md
+// §10b), fixed exit and per-quadrotor and per-cable overrides, and an ACTS. The first byte of a
+// path input selects one (modulo kPathBaseCount).
 
 #include <cstddef>
 
@@ -36,7 +37,8 @@ system:
   quadrotors: [{yaw: 10}, {yaw: 0, quadrotor: {mass: 1.2}}, {yaw: -10}]
   cables:
     - {quadrotor: 0, attachment: 0, azimuth: 0, inclination: 40, length: 1.2}
-    - {quadrotor: 0, attachment: 1, azimuth: 30, inclination: 45, length: 1.1}
+    - {quadrotor: 0, attachment: 1, azimuth: -4.9625213390, inclination: 45.1727028910,
+       length: 1.3039568779}
     - {quadrotor: 1, attachment: 1, azimuth: 120, inclination: 50,
        mount: {offset: [0.02, 0, -0.05], rot_z: 45}}
     - {quadrotor: 2, attachment: 2, azimuth: -120, inclination: 50, tension_min: 0.5}

@@ -231,7 +231,8 @@ TEST(Sweep, NumbersAreThoseOfAnIndependentEvaluation) {
 
 TEST(Sweep, SharedCablesAndRigidPayloadColumns) {
   const fs::path d = fresh_dir("shapes");
-  // s_j = 2: cables 0 and 1 end on quadrotor 0 (two quadrotors, three cables).
+  // s_j = 2: cables 0 and 1 end on quadrotor 0 (two quadrotors, three cables), along one direction
+  // so that they meet there at every swept inclination (docs/model.md §10b).
   const std::string shared = R"(vacts: 1
 name: shared
 system:
@@ -240,7 +241,7 @@ system:
   payload: {type: point, mass: 0.5}
   cables:
     - {quadrotor: 0, azimuth: 0,   inclination: 40}
-    - {quadrotor: 0, azimuth: 90,  inclination: 40}
+    - {quadrotor: 0, azimuth: 0,   inclination: 40}
     - {quadrotor: 1, azimuth: -135, inclination: 40}
 sweep:
   - {path: "cables[*].inclination", values: [30, 45]}

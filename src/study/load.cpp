@@ -1,5 +1,6 @@
-// Loading a study file (model.md section 8): hostile-input pre-scans, YAML parsing, resolution of
-// defaults and per-quadrotor / per-cable overrides into a model::System, and validation.
+// Loading a study file (docs/model.md §8): hostile-input pre-scans, YAML parsing, the top level
+// and the resolved study. The `system:` section is resolved in system_section.cpp, `analysis:` in
+// analysis_section.cpp, `sweep:` in axes.cpp.
 #include <openssl/evp.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
