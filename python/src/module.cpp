@@ -81,6 +81,7 @@ std::string analyze_json(const std::string& study, bool is_path, const std::stri
     const study::Study st = load(s);
     wrench::Options opt;
     opt.want_vertices = true;  // as `vacts analyze`: the report lists W_a's vertices
+    opt.polygon_rays = st.analysis.polygon_rays;  // the study's `analysis:` section
     wrench::Workspace ws(st.system, opt);
     const wrench::Analysis& a = wrench::analyze(st.system, ws);
     const double w_s = dynamics::manipulability(st.system, st.system.has_winch);

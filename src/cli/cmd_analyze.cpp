@@ -27,6 +27,7 @@ int run_analyze(const AnalyzeArgs& args) {
   const study::Study st = study::load(args.study);
   wrench::Options opt;
   opt.want_vertices = true;
+  opt.polygon_rays = st.analysis.polygon_rays;  // the study's `analysis:` section
   wrench::Workspace ws(st.system, opt);
   const wrench::Analysis& a = wrench::analyze(st.system, ws);
   const double w_s = dynamics::manipulability(st.system, st.system.has_winch);

@@ -130,6 +130,7 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
        "min over required vertices and facets of d_j - n_j . w (docs/model.md §5)"},
       {"tension_tolerance_N", 1e-9},
       {"infinity", "\"inf\" / \"-inf\"; NaN is null"}};
+  if (st.resolved.contains("analysis")) j["conventions"]["polygon_rays"] = st.analysis.polygon_rays;
   return j;
 }
 
