@@ -11,7 +11,6 @@
 #include "support/finite_difference.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/optimize/design.hpp"
-#include "vacts/optimize/leg_statics.hpp"
 #include "vacts/optimize/solver.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -389,78 +388,6 @@ TEST(DesignModel, DisturbanceOperatingSetAndActsGradients) {
   std::vector<vo::ConfigEvaluation> ev;
   ASSERT_TRUE(model.evaluate(x, ev));
   expect_lifted_jacobian_matches(model, x, 0.1, ev);
-}
-
-/// The optimiser's leg statics model, built from the flat parameter array (so that AutoDiff can
-/// carry design derivatives through it), is the model wrench::build_statics_model builds from the
-/// System: for an ACTS, a tangent-exit VACTS with every mount parameter, yaw, side and COM away
-/// from zero, and a fixed exit.
-TEST(LegStatics, ModelIsTheWrenchAreasModel) {
-  std::vector<vm::System> systems;
-  systems.push_back(case_study(false));
-  vm::System tangent = case_study(true);
-  for (int i = 0; i < 3; ++i) {
-    vm::Cable& c = tangent.cables[static_cast<std::size_t>(i)];
-    c.mount.offset = vm::Vec3(0.01 * (i + 1), -0.02, -0.04 - 0.005 * i);
-    c.mount.rot_z = 0.3 + 0.2 * i;
-    c.mount.rot_y = -0.15;
-    c.mount.rot_x = 0.1 * i;
-    c.tension_min = 0.2 * i;
-    c.tension_max = i == 1 ? 9.0 : vm::kInf;
-    vm::QuadrotorSlot& q = tangent.quadrotors[static_cast<std::size_t>(i)];
-    q.yaw = 0.4 - 0.3 * i;
-    q.winch.side = i == 2 ? -1 : 1;
-    q.winch.com = vm::Vec3(0.003, -0.002, 0.004);
-    q.body.thrust_min = 0.1;
-  }
-  tangent.payload.orientation = Eigen::AngleAxisd(0.2, vm::Vec3(1, 2, 3).normalized()).matrix();
-  systems.push_back(tangent);
-  vm::System fixed = case_study(true);
-  for (vm::QuadrotorSlot& q : fixed.quadrotors) {
-    q.winch.exit = vm::ExitModel::fixed;
-    q.winch.point = vm::Vec3(0.004, -0.003, -0.064);
-  }
-  systems.push_back(fixed);
-  // Both evaluate the same closed forms in a different order (e.g. R_w as one product or factor
-  // by factor): agreement to a few ulps of O(1) quantities, 1e-14 absolute.
-  constexpr double tol = 1e-14;
-  for (const vm::System& sys : systems) {
-    for (int i = 0; i < sys.m(); ++i) {
-      SCOPED_TRACE("cable " + std::to_string(i));
-      vo::detail::LegParams<double> p;
-      vo::detail::LegShape shape;
-      vo::detail::extract_leg(sys, i, p, shape);
-      const auto a = vo::detail::leg_model(p, shape, sys.payload.orientation);
-      vacts::wrench::QuadStaticsModel b;
-      const int cable = i;
-      ASSERT_TRUE(vacts::wrench::build_statics_model(sys, sys.cables[i].quadrotor, &cable, 1, b));
-      EXPECT_EQ(a.s, b.s);
-      EXPECT_EQ(a.exit, b.exit);
-      for (const auto& [x, y] : {std::pair{a.mass, b.mass},
-                                 {a.g0, b.g0},
-                                 {a.r, b.r},
-                                 {a.kappa, b.kappa},
-                                 {a.f_min, b.f_min},
-                                 {a.f_max, b.f_max},
-                                 {a.cos_yaw, b.cos_yaw},
-                                 {a.sin_yaw, b.sin_yaw},
-                                 {a.drum_radius, b.drum_radius},
-                                 {a.axial_offset, b.axial_offset},
-                                 {a.side, b.side},
-                                 {a.tau_max, b.tau_max},
-                                 {a.cable[0].tension_min, b.cable[0].tension_min}})
-        EXPECT_NEAR(x, y, tol);
-      EXPECT_EQ(a.cable[0].tension_cap, b.cable[0].tension_cap);
-      EXPECT_LE((a.xG - b.xG).cwiseAbs().maxCoeff(), tol);
-      EXPECT_LE((a.cable[0].v - b.cable[0].v).cwiseAbs().maxCoeff(), tol);
-      if (a.exit == vacts::wrench::ExitKind::tangent) {  // R_w and x_w: tangent exit only
-        EXPECT_LE((a.cable[0].Rw - b.cable[0].Rw).cwiseAbs().maxCoeff(), tol);
-        EXPECT_LE((a.cable[0].xw - b.cable[0].xw).cwiseAbs().maxCoeff(), tol);
-      } else {  // x_I: the guide hole or the ACTS attachment
-        EXPECT_LE((a.cable[0].point - b.cable[0].point).cwiseAbs().maxCoeff(), tol);
-      }
-    }
-  }
 }
 
 /// The capacity margin and tension bounds of the design model agree with the wrench area's

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "vacts/model/frames.hpp"
-#include "vacts/wrench/propeller.hpp"
+#include "vacts/model/propeller.hpp"
 
 namespace vacts::dynamics {
 namespace {
@@ -45,8 +45,8 @@ Model make_model(const model::System& sys) {
       }
     }
     const double kappa = slot.body.k_f > 0.0 ? slot.body.k_m / slot.body.k_f : 0.0;
-    q.alloc = wrench::allocation_matrix(slot.body.arm_length, kappa);
-    q.alloc_inv = q.alloc.inverse();
+    q.alloc = model::allocation_matrix(slot.body.arm_length, kappa);
+    q.alloc_inv = model::allocation_inverse(slot.body.arm_length, kappa);
     q.f_min = slot.body.thrust_min;
     q.f_max = slot.body.thrust_max;
     q.yaw = slot.yaw;
@@ -63,10 +63,13 @@ Model make_model(const model::System& sys) {
       w.speed_max = p.speed_max;
       w.lever = p.drum_radius;
       if (p.exit == model::ExitModel::tangent) {
-        // tau = t r_d |d_perp| (model.md section 3), at the model's level attitude.
+        // tau = t r_d |d_perp| (docs/model.md §3), at the model's level attitude (R_j = I).
         const Vec3 v = sys.payload.orientation * model::cable_unit(c.azimuth, c.inclination);
-        const Vec3 d = -(model::mount_rotation(c.mount).transpose() * v);
-        w.lever = p.drum_radius * std::hypot(d.y(), d.z());
+        double dperp = 0.0;
+        model::tangent_exit_point<double>(model::mount_rotation(c.mount), c.mount.offset, v,
+                                          p.axial_offset, p.drum_radius,
+                                          static_cast<double>(p.side), dperp);
+        w.lever = p.drum_radius * dperp;
       }
     }
     model.winches.push_back(w);

@@ -20,15 +20,11 @@ Vec3 coincident_point(const model::System& sys, int i, const Vec3& v, const Mat3
   if (!sys.has_winch) return q.attach;
   const model::WinchParams& w = q.winch;
   if (w.exit == model::ExitModel::fixed) return w.point;
-  // Tangent exit (model.md section 3): d points from I towards the payload, in F_w.
+  // Tangent exit: the core's coincident point (model::tangent_exit_point, docs/model.md §3).
   const Mat3 R_w = model::mount_rotation(c.mount);
-  const Vec3 x = Vec3::UnitX();
-  const Vec3 d = -(R_w.transpose() * (R_j.transpose() * v));
-  const Vec3 d_perp = d - d.dot(x) * x;
-  Vec3 xw = w.axial_offset * x;
-  if (d_perp.norm() > 1e-9)
-    xw += static_cast<double>(w.side) * w.drum_radius * x.cross(d_perp.normalized());
-  return c.mount.offset + R_w * xw;
+  double dperp = 0.0;
+  return model::tangent_exit_point<double>(R_w, c.mount.offset, R_j.transpose() * v, w.axial_offset,
+                                           w.drum_radius, static_cast<double>(w.side), dperp);
 }
 
 Model make_model(const model::System& sys) {

@@ -6,7 +6,8 @@ namespace vacts::model {
 
 int cables_on(const System& sys, int j) {
   int s = 0;
-  for (const Cable& c : sys.cables) s += (c.quadrotor == j) ? 1 : 0;
+  for (const Cable& c : sys.cables)
+    s += (c.quadrotor == j) ? 1 : 0;
   return s;
 }
 
@@ -26,14 +27,17 @@ double quadrotor_mass(const System& sys, int j) {
 Vec3 quadrotor_com(const System& sys, int j) {
   const QuadrotorSlot& q = sys.quadrotors[static_cast<size_t>(j)];
   if (!sys.has_winch) return q.body.com;
-  Vec3 moment = q.body.mass * q.body.com;
-  double mass = q.body.mass;
+  // x_G by the core's formula (model::quadrotor_com_t, docs/model.md §2) over j's cables.
+  std::vector<Vec3> xw;
+  std::vector<Mat3> Rw;
   for (const Cable& c : sys.cables) {
     if (c.quadrotor != j) continue;
-    moment += q.winch.mass * (c.mount.offset + mount_rotation(c.mount) * q.winch.com);
-    mass += q.winch.mass;
+    xw.push_back(c.mount.offset);
+    Rw.push_back(mount_rotation(c.mount));
   }
-  return moment / mass;
+  double mass = 0.0;
+  return quadrotor_com_t(q.body.mass, q.body.com, q.winch.mass, q.winch.com, xw.data(), Rw.data(),
+                         static_cast<int>(xw.size()), mass);
 }
 
 }  // namespace vacts::model

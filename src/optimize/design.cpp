@@ -10,11 +10,15 @@
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "vacts/optimize/leg_statics.hpp"
+#include "vacts/optimize/leg_constraints.hpp"
+#include "vacts/wrench/margin_kernel.hpp"
 
 namespace vacts::optimize {
 
 using namespace detail;
+using wrench::kLength;
+using wrench::kStaticsParamCount;
+using wrench::kTensionMin;
 using wrench::QuadStaticsModel;
 using wrench::QuadStaticsModelT;
 using wrench::QuadStaticsStateT;
@@ -221,12 +225,12 @@ struct DesignModel::Impl {
 
   struct Config {
     model::System sys;
-    std::vector<LegShape> shape;
-    std::vector<Eigen::MatrixXd> dleg;  // kLegCount x nx
+    std::vector<StaticsShape> shape;
+    std::vector<Eigen::MatrixXd> dleg;  // kStaticsParamCount x nx
     Eigen::MatrixXd dpay;               // kPayloadCount x nx
     model::Mat3 Rp = model::Mat3::Identity();
-    std::vector<LegParams<double>> pd;
-    std::vector<LegParams<AD>> pa;
+    std::vector<StaticsParams<double>> pd;
+    std::vector<StaticsParams<AD>> pa;
     std::vector<QuadStaticsModelT<double>> md;  // leg_model(pd): the statics of each leg
     std::vector<QuadStaticsModelT<AD>> ma;      // leg_model(pa), after seed_parameters
     std::array<double, kPayloadCount> qd{};
@@ -257,7 +261,8 @@ struct DesignModel::Impl {
       set_design(K.sys, x, c);
       K.Rp = K.sys.payload.orientation;
       for (int i = 0; i < m; ++i) {
-        extract_leg(K.sys, i, K.pd[i], K.shape[i]);
+        wrench::extract_statics_params(K.sys, K.sys.cables[static_cast<std::size_t>(i)].quadrotor,
+                                       i, K.pd[i], K.shape[i]);
         K.md[i] = leg_model(K.pd[i], K.shape[i], K.Rp);
       }
       extract_payload(K.sys, K.qd);
@@ -288,7 +293,7 @@ struct DesignModel::Impl {
   /// respect to the design variables, and the leg statics models built from them.
   void seed_parameters(Config& K) {
     for (int i = 0; i < m; ++i) {
-      for (int k = 0; k < kLegCount; ++k) {
+      for (int k = 0; k < kStaticsParamCount; ++k) {
         Der d = Der::Zero();
         const double pv = K.pd[i][k];
         if (std::isfinite(pv)) d.head(nx) = K.dleg[i].row(k).transpose();
@@ -336,7 +341,7 @@ struct DesignModel::Impl {
   /// AutoDiff for values and derivatives. p: leg parameters, legs: their statics models
   /// (leg_model(p)). Optionally fills the report of the configuration.
   template <class T>
-  bool rows(const std::vector<LegParams<T>>& p, const std::vector<QuadStaticsModelT<T>>& legs,
+  bool rows(const std::vector<StaticsParams<T>>& p, const std::vector<QuadStaticsModelT<T>>& legs,
             const std::array<T, kPayloadCount>& q, const std::vector<T>& tmin,
             const std::vector<T>& tmax, const T& s, T* out, ConfigEvaluation* ev,
             const std::vector<T>* tlo = nullptr, const std::vector<T>* thi = nullptr) const {
@@ -346,8 +351,7 @@ struct DesignModel::Impl {
       v[i] = legs[i].cable[0].v;
     // Required wrench w_r = -(m_p g + f_e) (model.md section 5) and its disturbance-box vertices.
     const V3<T> fe(q[kForceExt], q[kForceExt + 1], q[kForceExt + 2]);
-    V3<T> wc = -fe;
-    wc[2] += q[kPayloadMass] * q[kPGravity];
+    const V3<T> wc = wrench::required_force_t(q[kPayloadMass], q[kPGravity], fe);
     std::array<V3<T>, 8> w;
     for (int k = 0; k < V; ++k) {
       w[k] = wc;
@@ -548,17 +552,18 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
     K.tmax_d.resize(static_cast<std::size_t>(I.m));
     K.tmin_a.resize(static_cast<std::size_t>(I.m));
     K.tmax_a.resize(static_cast<std::size_t>(I.m));
-    K.dleg.assign(static_cast<std::size_t>(I.m), Eigen::MatrixXd::Zero(kLegCount, I.nx));
+    K.dleg.assign(static_cast<std::size_t>(I.m), Eigen::MatrixXd::Zero(kStaticsParamCount, I.nx));
     K.dpay = Eigen::MatrixXd::Zero(kPayloadCount, I.nx);
     model::System s0 = base;
     I.set_design(s0, x0, c);
     if (s0.payload.type != model::PayloadType::point || s0.m() != I.m || s0.n() != base.n())
       bad("optimize: an operating configuration changes the system's shape");
-    std::vector<LegParams<double>> p0(static_cast<std::size_t>(I.m));
+    std::vector<StaticsParams<double>> p0(static_cast<std::size_t>(I.m));
     std::array<double, kPayloadCount> q0{};
-    LegShape sh;
+    StaticsShape sh;
     for (int i = 0; i < I.m; ++i)
-      extract_leg(s0, i, p0[i], K.shape[i]);
+      wrench::extract_statics_params(s0, s0.cables[static_cast<std::size_t>(i)].quadrotor, i, p0[i],
+                                     K.shape[i]);
     extract_payload(s0, q0);
     if (q0[kDistForce] != 0.0 || q0[kDistForce + 1] != 0.0 || q0[kDistForce + 2] != 0.0)
       any_disturbance = true;
@@ -568,9 +573,10 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
       model::System s1 = base;
       I.set_design(s1, x1, c);
       for (int i = 0; i < I.m; ++i) {
-        LegParams<double> p1;
-        extract_leg(s1, i, p1, sh);
-        for (int e = 0; e < kLegCount; ++e) {
+        StaticsParams<double> p1;
+        wrench::extract_statics_params(s1, s1.cables[static_cast<std::size_t>(i)].quadrotor, i, p1,
+                                       sh);
+        for (int e = 0; e < kStaticsParamCount; ++e) {
           const double d =
               (std::isfinite(p1[e]) && std::isfinite(p0[i][e])) ? p1[e] - p0[i][e] : 0.0;
           K.dleg[i](e, k) = d;

@@ -3,13 +3,16 @@
 
 #include <cmath>
 
+#include "vacts/wrench/margin_kernel.hpp"
+
 namespace vacts::wrench {
 
 void required_wrench(const model::System& sys, int d, Vec6& center, Vec6& half) {
   center.setZero();
   half.setZero();
   const Vec3 weight(0.0, 0.0, -sys.payload.mass * sys.gravity);  // m_p g
-  center.head<3>() = -(weight + sys.required.external_force);
+  center.head<3>() =
+      required_force_t(sys.payload.mass, sys.gravity, Vec3(sys.required.external_force));
   half.head<3>() = sys.required.disturbance_force;
   if (d == 6) {
     const double L = sys.required.moment_scale;

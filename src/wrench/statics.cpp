@@ -1,6 +1,8 @@
-// Statics model of one quadrotor from a System (model.md sections 2-4).
+// Statics model of one quadrotor from a System (docs/model.md §2-§4), geometry from the core
+// (vacts/model/geometry.hpp).
 #include "vacts/wrench/statics.hpp"
 
+#include <array>
 #include <cmath>
 
 #include "vacts/model/frames.hpp"
@@ -19,19 +21,58 @@ bool finite_rot(const model::WinchMount& m) {
 }
 }  // namespace
 
+void extract_statics_params(const model::System& sys, int j, int i, StaticsParams<double>& p,
+                            StaticsShape& shape) {
+  const model::Cable& cab = sys.cables[static_cast<std::size_t>(i)];
+  const model::QuadrotorSlot& q = sys.quadrotors[static_cast<std::size_t>(j)];
+  p[kAzimuth] = cab.azimuth;
+  p[kInclination] = cab.inclination;
+  p[kLength] = cab.length;
+  p[kTensionMin] = cab.tension_min;
+  p[kTensionCap] = cab.tension_max;
+  p[kMassQ] = q.body.mass;
+  p[kMassW] = q.winch.mass;
+  for (int k = 0; k < 3; ++k) {
+    p[kComQ + k] = q.body.com[k];
+    p[kComW + k] = q.winch.com[k];
+    p[kOffset + k] = cab.mount.offset[k];
+    p[kPoint + k] = q.winch.point[k];
+    p[kAttach + k] = q.attach[k];
+  }
+  p[kArm] = q.body.arm_length;
+  p[kKf] = q.body.k_f;
+  p[kKm] = q.body.k_m;
+  p[kThrustMin] = q.body.thrust_min;
+  p[kThrustMax] = q.body.thrust_max;
+  p[kYaw] = q.yaw;
+  p[kRotZ] = cab.mount.rot_z;
+  p[kRotY] = cab.mount.rot_y;
+  p[kRotX] = cab.mount.rot_x;
+  p[kDrumRadius] = q.winch.drum_radius;
+  p[kAxialOffset] = q.winch.axial_offset;
+  p[kTorqueMax] = q.winch.torque_max;
+  p[kGravity] = sys.gravity;
+  shape.has_winch = sys.has_winch;
+  shape.fixed_exit = q.winch.exit == model::ExitModel::fixed;
+  shape.side = q.winch.side >= 0 ? 1 : -1;
+  auto zero3 = [&p](int at) { p[at] = p[at + 1] = p[at + 2] = 0.0; };
+  if (!shape.has_winch) {
+    for (int k : {kMassW, kRotZ, kRotY, kRotX, kDrumRadius, kAxialOffset, kTorqueMax})
+      p[k] = 0.0;
+    for (int at : {kComW, kOffset, kPoint})
+      zero3(at);
+  } else {
+    zero3(kAttach);
+    if (!shape.fixed_exit) zero3(kPoint);
+  }
+}
+
 bool build_statics_model(const model::System& sys, int j, const int* cable_idx, int s,
                          QuadStaticsModel& q) {
+  // Input checks (NaN-safe), then the one templated builder on the flattened parameters.
   if (j < 0 || j >= sys.n() || s < 1 || s > 2) return false;
   const model::QuadrotorSlot& slot = sys.quadrotors[static_cast<size_t>(j)];
   const model::QuadrotorParams& b = slot.body;
-  q.s = s;
-  q.g0 = sys.gravity;
-  q.r = b.arm_length;
-  q.kappa = b.k_m / b.k_f;
-  q.f_min = b.thrust_min;
-  q.f_max = b.thrust_max;
-  q.cos_yaw = std::cos(slot.yaw);
-  q.sin_yaw = std::sin(slot.yaw);
   if (!(std::isfinite(sys.gravity) && sys.gravity > 0)) return false;
   if (!(std::isfinite(b.arm_length) && b.arm_length > 0)) return false;
   if (!(std::isfinite(b.k_f) && b.k_f > 0 && std::isfinite(b.k_m) && b.k_m > 0)) return false;
@@ -40,8 +81,7 @@ bool build_statics_model(const model::System& sys, int j, const int* cable_idx, 
     return false;
   if (!(std::isfinite(b.mass) && b.mass > 0) || !finite3(b.com) || !std::isfinite(slot.yaw))
     return false;
-  const model::Mat3& Rp = sys.payload.orientation;
-  if (!Rp.allFinite()) return false;
+  if (!sys.payload.orientation.allFinite()) return false;
   if (sys.has_winch) {
     const model::WinchParams& w = slot.winch;
     if (!(std::isfinite(w.mass) && w.mass >= 0)) return false;
@@ -49,53 +89,22 @@ bool build_statics_model(const model::System& sys, int j, const int* cable_idx, 
     if (!(std::isfinite(w.torque_max) && w.torque_max > 0)) return false;
     if (!std::isfinite(w.axial_offset) || !finite3(w.com) || !finite3(w.point)) return false;
     if (!(w.side == 1 || w.side == -1)) return false;
-    q.exit = w.exit == model::ExitModel::fixed ? ExitKind::fixed : ExitKind::tangent;
-    q.mass = b.mass + s * w.mass;
-    q.drum_radius = w.drum_radius;
-    q.axial_offset = w.axial_offset;
-    q.side = static_cast<double>(w.side);
-    q.tau_max = w.torque_max;
-    // x_G = (m_q x_Q + m_w sum_k (x_w,k + R_w,k x_A)) / m_j over this quadrotor's cables only.
-    Vec3 moment = b.mass * b.com;
-    for (int k = 0; k < s; ++k) {
-      if (cable_idx[k] < 0 || cable_idx[k] >= sys.m()) return false;
-      const model::Cable& c = sys.cables[static_cast<size_t>(cable_idx[k])];
-      if (!finite_rot(c.mount)) return false;
-      // R_w once per cable (its sines and cosines are a visible share of a sweep row).
-      q.cable[static_cast<size_t>(k)].Rw = model::mount_rotation(c.mount);
-      moment += w.mass * (c.mount.offset + q.cable[static_cast<size_t>(k)].Rw * w.com);
-    }
-    q.xG = moment / q.mass;
-  } else {
-    if (!finite3(slot.attach)) return false;
-    q.exit = ExitKind::attach;
-    q.mass = b.mass;
-    q.xG = b.com;
-    q.drum_radius = 0.0;
-    q.axial_offset = 0.0;
-    q.side = 1.0;
-    q.tau_max = 0.0;
+  } else if (!finite3(slot.attach)) {
+    return false;
   }
+  std::array<StaticsParams<double>, 2> p;
+  StaticsShape shape;
   for (int k = 0; k < s; ++k) {
     const int i = cable_idx[k];
     if (i < 0 || i >= sys.m()) return false;
     const model::Cable& c = sys.cables[static_cast<size_t>(i)];
+    if (sys.has_winch && !finite_rot(c.mount)) return false;
     if (!(std::isfinite(c.azimuth) && std::isfinite(c.inclination))) return false;
     if (!(std::isfinite(c.tension_min) && c.tension_min >= 0)) return false;
     if (std::isnan(c.tension_max)) return false;
-    CableStaticsT<double>& cs = q.cable[static_cast<size_t>(k)];
-    cs.v = Rp * model::cable_unit(c.azimuth, c.inclination);
-    cs.tension_min = c.tension_min;
-    cs.tension_cap = c.tension_max;
-    if (sys.has_winch) {
-      cs.xw = c.mount.offset;  // cs.Rw set with x_G above
-      cs.point = slot.winch.point;
-    } else {
-      cs.Rw.setIdentity();
-      cs.xw.setZero();
-      cs.point = slot.attach;
-    }
+    extract_statics_params(sys, j, i, p[static_cast<size_t>(k)], shape);
   }
+  statics_model_t(p.data(), s, shape, sys.payload.orientation, q);
   return true;
 }
 

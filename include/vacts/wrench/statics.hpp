@@ -13,21 +13,20 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
+#include "vacts/model/geometry.hpp"
+#include "vacts/model/propeller.hpp"
 #include "vacts/model/system.hpp"
-#include "vacts/wrench/propeller.hpp"
 
 namespace vacts::wrench {
 
 /// How the cable leaves the quadrotor: ACTS attachment point, tangent drum exit, or guide hole.
 enum class ExitKind : std::uint8_t { attach, tangent, fixed };
 
-template <class S>
-using Vec3T = Eigen::Matrix<S, 3, 1>;
-template <class S>
-using Vec4T = Eigen::Matrix<S, 4, 1>;
-template <class S>
-using Mat3T = Eigen::Matrix<S, 3, 3>;
+using model::Mat3T;
+using model::Vec3T;
+using model::Vec4T;
 
 /// One cable as seen by its quadrotor.
 template <class S>
@@ -75,24 +74,7 @@ struct QuadStaticsStateT {
 using QuadStaticsModel = QuadStaticsModelT<double>;
 using QuadStaticsState = QuadStaticsStateT<double>;
 
-/// Attitude R = [b1 b2 b3] from a thrust vector f (N, F_0) and heading (cos psi, sin psi), as
-/// model::attitude_from_thrust but templated. Returns false when |f| or |b3 x b1d| <= 1e-12.
-template <class S>
-bool attitude_from_thrust_t(const Vec3T<S>& f, const S& cos_yaw, const S& sin_yaw, Mat3T<S>& R) {
-  using std::sqrt;
-  const S n2 = f.squaredNorm();
-  if (!(n2 > S(1e-24))) return false;
-  const Vec3T<S> b3 = f / sqrt(n2);
-  const Vec3T<S> b1d(cos_yaw, sin_yaw, S(0));
-  const Vec3T<S> c = b3.cross(b1d);
-  const S c2 = c.squaredNorm();
-  if (!(c2 > S(1e-24))) return false;
-  const Vec3T<S> b2 = c / sqrt(c2);
-  R.col(0) = b2.cross(b3);
-  R.col(1) = b2;
-  R.col(2) = b3;
-  return true;
-}
+using model::attitude_from_thrust_t;
 
 /// Equilibrium of quadrotor j at tensions t[0..s-1] (N) of its cables (model.md section 4):
 /// f = sum t_k v_k + m_j g0 e3, f_z = |f|, R_j = attitude(f, psi_j),
@@ -132,18 +114,9 @@ void quad_statics(const QuadStaticsModelT<S>& q, const S* t, QuadStaticsStateT<S
         tau = t[k] * q.drum_radius;
         break;
       case ExitKind::tangent: {
-        const Vec3T<S> d = -(c.Rw.transpose() * vb);  // towards the payload, in F_w
-        const S dp2 = d.y() * d.y() + d.z() * d.z();  // |d_perp|^2, d_perp = (0, d_y, d_z)
-        Vec3T<S> xIw(q.axial_offset, S(0), S(0));
-        if (dp2 > S(1e-18)) {
-          const S dp = sqrt(dp2);
-          // x cross e with e = (0, d_y, d_z)/|d_perp| is (0, -e_z, e_y).
-          const S k_side = q.side * q.drum_radius / dp;
-          xIw.y() = -k_side * d.z();
-          xIw.z() = k_side * d.y();
-          tau = t[k] * q.drum_radius * dp;
-        }
-        xI = c.xw + c.Rw * xIw;
+        S dp;  // |d_perp|, 0 when the cable runs along the drum axis (docs/model.md §3)
+        xI = model::tangent_exit_point(c.Rw, c.xw, vb, q.axial_offset, q.drum_radius, q.side, dp);
+        if (dp > S(0)) tau = t[k] * q.drum_radius * dp;
         break;
       }
     }
@@ -152,7 +125,7 @@ void quad_statics(const QuadStaticsModelT<S>& q, const S* t, QuadStaticsStateT<S
     mb += t[k] * xI.cross(vb);
   }
   st.mb = mb;
-  st.fp = propeller_forces(st.fz, mb, q.r, q.kappa);
+  st.fp = model::propeller_forces(st.fz, mb, q.r, q.kappa);
 }
 
 /// Number of constraint functions of `constraint_slacks`: 8 propeller bounds + s winch torques
@@ -191,6 +164,128 @@ int constraint_slacks(const QuadStaticsModelT<S>& q, const QuadStaticsStateT<S>&
 /// Index of a constraint of `constraint_slacks` -> what kind of limit it is.
 inline bool is_winch_constraint(int index) {
   return index >= 8;
+}
+
+// ---- the statics model from flat parameters (for derivatives) ---------------------------------
+// Every continuous System parameter the statics of one cable and its quadrotor reads, in one flat
+// array indexed by `StaticsParam` (SI units, angles in rad, vectors in F_j or F_w). Study setters
+// are affine in the file values, so the derivative of these parameters with respect to design
+// variables is a constant matrix: the optimiser seeds AutoDiff directions with it and
+// `statics_model_t` carries them into the derived quantities (cable direction, R_w, x_G, kappa).
+// `build_statics_model` (double) is the same function after its input checks: one code path.
+
+/// Indices into StaticsParams.
+enum StaticsParam : int {
+  kAzimuth,             ///< phi_i (rad), in F_p
+  kInclination,         ///< theta_i (rad)
+  kLength,              ///< l_i (m) (not read by the statics; eq:GM of the optimiser)
+  kTensionMin,          ///< lower tension bound (N)
+  kTensionCap,          ///< optional tension cap (N), may be +inf
+  kMassQ,               ///< m_q (kg)
+  kMassW,               ///< m_w (kg), 0 for an ACTS
+  kComQ,                ///< x_Q (3, m, F_j)
+  kComW = kComQ + 3,    ///< x_A (3, m, F_w)
+  kArm = kComW + 3,     ///< r (m)
+  kKf,                  ///< k_f
+  kKm,                  ///< k_m
+  kThrustMin,           ///< f_min (N)
+  kThrustMax,           ///< f_max (N)
+  kYaw,                 ///< psi_j (rad)
+  kOffset,              ///< x_w (3, m, F_j)
+  kRotZ = kOffset + 3,  ///< winch mount rotations (rad)
+  kRotY,
+  kRotX,
+  kDrumRadius,             ///< r_d (m)
+  kAxialOffset,            ///< a (m)
+  kTorqueMax,              ///< tau_max (N m)
+  kPoint,                  ///< fixed exit x_I (3, m, F_j)
+  kAttach = kPoint + 3,    ///< ACTS attachment x_I (3, m, F_j)
+  kGravity = kAttach + 3,  ///< g0 (m/s^2)
+  kStaticsParamCount
+};
+
+template <class S>
+using StaticsParams = std::array<S, kStaticsParamCount>;
+
+/// The discrete, non-differentiable data of a quadrotor's statics.
+struct StaticsShape {
+  bool has_winch = false;
+  bool fixed_exit = false;
+  int side = 1;
+};
+
+/// Flattens cable `i` of `sys` and quadrotor `j` (the one it ends on) into `p` (no checks:
+/// build_statics_model checks).
+/// Parameters the statics does not read for this shape are zeroed, so that a design variable
+/// acting only on them is seen to have no effect.
+void extract_statics_params(const model::System& sys, int j, int i, StaticsParams<double>& p,
+                            StaticsShape& shape);
+
+/// The 3-vector stored at p[at], p[at + 1], p[at + 2].
+template <class S>
+Vec3T<S> param3(const StaticsParams<S>& p, int at) {
+  return Vec3T<S>(p[at], p[at + 1], p[at + 2]);
+}
+
+/// The statics model of a quadrotor with s = 1 or 2 cables from their parameters p[0..s) (the
+/// quadrotor's own parameters are read from p[0]); Rp: payload orientation R_p (F_p in F_0).
+/// v_k = R_p u(phi_k, theta_k) (docs/model.md §1), R_w = RotZ RotY RotX of each mount (§3),
+/// m_j and x_G by model::quadrotor_com_t (§2), kappa = k_m / k_f.
+template <class S>
+void statics_model_t(const StaticsParams<S>* p, int s, const StaticsShape& shape,
+                     const model::Mat3& Rp, QuadStaticsModelT<S>& q) {
+  using std::cos;
+  using std::sin;
+  const StaticsParams<S>& b = p[0];
+  q.s = s;
+  q.g0 = b[kGravity];
+  q.r = b[kArm];
+  q.kappa = b[kKm] / b[kKf];
+  q.f_min = b[kThrustMin];
+  q.f_max = b[kThrustMax];
+  q.cos_yaw = cos(b[kYaw]);
+  q.sin_yaw = sin(b[kYaw]);
+  std::array<Vec3T<S>, 2> xw;
+  std::array<Mat3T<S>, 2> Rw;
+  for (int k = 0; k < s; ++k) {
+    CableStaticsT<S>& c = q.cable[static_cast<size_t>(k)];
+    const StaticsParams<S>& pk = p[k];
+    if constexpr (std::is_same_v<S, double>) {
+      c.v = Rp * model::cable_unit_t(pk[kAzimuth], pk[kInclination]);
+    } else {
+      c.v = Rp.cast<S>() * model::cable_unit_t(pk[kAzimuth], pk[kInclination]);
+    }
+    c.tension_min = pk[kTensionMin];
+    c.tension_cap = pk[kTensionCap];
+    if (shape.has_winch) {
+      Rw[static_cast<size_t>(k)] = model::mount_rotation_t(pk[kRotZ], pk[kRotY], pk[kRotX]);
+      xw[static_cast<size_t>(k)] = param3(pk, kOffset);
+      c.Rw = Rw[static_cast<size_t>(k)];
+      c.xw = xw[static_cast<size_t>(k)];
+      c.point = param3(pk, kPoint);
+    } else {
+      c.Rw.setIdentity();
+      c.xw.setZero();
+      c.point = param3(pk, kAttach);
+    }
+  }
+  if (!shape.has_winch) {  // ACTS: the cable ends at the attachment point, no winch
+    q.exit = ExitKind::attach;
+    q.mass = b[kMassQ];
+    q.xG = param3(b, kComQ);
+    q.drum_radius = S(0);
+    q.axial_offset = S(0);
+    q.side = S(1);
+    q.tau_max = S(0);
+    return;
+  }
+  q.exit = shape.fixed_exit ? ExitKind::fixed : ExitKind::tangent;
+  q.drum_radius = b[kDrumRadius];
+  q.axial_offset = b[kAxialOffset];
+  q.side = S(static_cast<double>(shape.side));
+  q.tau_max = b[kTorqueMax];
+  q.xG = model::quadrotor_com_t(b[kMassQ], param3(b, kComQ), b[kMassW], param3(b, kComW), xw.data(),
+                                Rw.data(), s, q.mass);
 }
 
 /// Builds the statics model of quadrotor j of `sys` whose cables are cable_idx[0..s) (s = 1 or 2).
