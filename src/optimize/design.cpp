@@ -12,6 +12,7 @@
 
 #include "vacts/optimize/leg_constraints.hpp"
 #include "vacts/wrench/margin_kernel.hpp"
+#include "vacts/wrench/tension_space.hpp"
 
 namespace vacts::optimize {
 
@@ -61,10 +62,11 @@ AD make_ad(double v, const Der& d) {
   return AD(v, d);
 }
 
-/// The tension interval of one leg (model.md section 5, T_i): the longest feasible piece of
-/// [tension_min, t_upper] on a 48-point scan, with both ends refined by bisection to machine
-/// precision. `lo_active` / `hi_active` name the leg constraint (leg_statics.hpp) active at each
-/// end; lo_active = -1 when the lower end is tension_min itself.
+/// The tension interval of one leg (docs/model.md §5, T_i): the wrench area's interval
+/// (wrench::tension_interval: scan and secant refinement, the one used by `analyze` and `sweep`),
+/// with the leg constraint (leg_constraints.hpp) active at each end, which the implicit
+/// derivative dt/dp = -(dc/dp)/(dc/dt) differentiates. `lo_active` = -1 when the lower end is
+/// tension_min itself.
 struct Interval {
   bool ok = false;
   double lo = 0.0, hi = 0.0;
@@ -72,7 +74,9 @@ struct Interval {
   int pieces = 0;
 };
 
-constexpr int kScan = 48;
+/// Tolerance of the interval ends (N): far below what gamma is reported to, so that the margin
+/// the optimiser reports and differentiates is the interval's to rounding.
+constexpr double kIntervalTolerance = 1e-12;
 
 /// max_k c_k(t) at tension t (N): <= 0 iff t is feasible; +inf where no attitude exists. `arg`
 /// gets the argmax.
@@ -93,73 +97,28 @@ double leg_violation(const QuadStaticsModel& q, double t, int* arg) {
   return worst;
 }
 
-/// Bisection between a feasible `a` and an infeasible `b` (either order) down to adjacent
-/// doubles; returns the feasible end and the constraint violated just beyond it.
-double refine(const QuadStaticsModel& q, double a, double b, int& active) {
-  for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (a + b);
-    if (mid == a || mid == b) break;
-    if (leg_violation(q, mid, nullptr) <= 0.0) {
-      a = mid;
-    } else {
-      b = mid;
-    }
-  }
-  leg_violation(q, b, &active);
-  return a;
+/// The leg constraint that ends the interval at `t` (N) on side `dir` (+1 above, -1 below): the
+/// largest constraint just beyond the end (1e-7 N relative: well past the end's tolerance, well
+/// below the distance at which two constraints' zeros could be told apart in gamma).
+int active_beyond(const QuadStaticsModel& q, double t, double dir) {
+  int arg = -1;
+  leg_violation(q, t + dir * 1e-7 * std::max(1.0, std::abs(t)), &arg);
+  return arg;
 }
 
 /// T_i of a leg (s = 1) from its statics model q (tensions in N).
 Interval tension_interval(const QuadStaticsModel& q) {
   Interval out;
-  // |f_j| >= t - m_j g0 and f_z <= 4 f_max: no tension above 4 f_max + m_j g0 is feasible.
-  const double physical = 1.1 * (4.0 * q.f_max + q.mass * q.g0) + 1.0;
-  const double t0 = q.cable[0].tension_min;
-  const double cap = q.cable[0].tension_cap;
-  const double t1 = std::min(physical, cap);
-  if (!(t1 >= t0)) return out;
-  double best_len = -1.0;
-  int i = 0;
-  std::array<double, kScan + 1> ts{};
-  std::array<bool, kScan + 1> feas{};
-  for (int k = 0; k <= kScan; ++k) {
-    ts[k] = t0 + (t1 - t0) * k / kScan;
-    feas[k] = leg_violation(q, ts[k], nullptr) <= 0.0;
-  }
-  while (i <= kScan) {
-    if (!feas[i]) {
-      ++i;
-      continue;
-    }
-    int j = i;
-    while (j + 1 <= kScan && feas[j + 1])
-      ++j;
-    ++out.pieces;
-    Interval piece;
-    piece.ok = true;
-    if (i == 0) {
-      piece.lo = t0;
-      piece.lo_active = -1;
-    } else {
-      // Refined from the feasible side downwards (feasible ts[i], infeasible ts[i - 1]).
-      piece.lo = refine(q, ts[i], ts[i - 1], piece.lo_active);
-    }
-    if (j == kScan) {
-      piece.hi = t1;
-      // At the end of the scan: the cap (value exactly 0) or, if ever, the nearest constraint.
-      leg_violation(q, t1, &piece.hi_active);
-      if (t1 == cap) piece.hi_active = 9;
-    } else {
-      piece.hi = refine(q, ts[j], ts[j + 1], piece.hi_active);
-    }
-    if (piece.hi - piece.lo > best_len) {
-      best_len = piece.hi - piece.lo;
-      const int pieces = out.pieces;
-      out = piece;
-      out.pieces = pieces;
-    }
-    i = j + 1;
-  }
+  wrench::Options options;
+  options.tension_tolerance = kIntervalTolerance;
+  const wrench::TensionInterval ti = wrench::tension_interval(q, options);
+  if (ti.pieces == 0) return out;
+  out.ok = true;
+  out.pieces = ti.pieces;
+  out.lo = ti.lo;
+  out.hi = ti.hi;
+  out.lo_active = ti.lo == q.cable[0].tension_min ? -1 : active_beyond(q, ti.lo, -1.0);
+  out.hi_active = ti.hi == q.cable[0].tension_cap ? 9 : active_beyond(q, ti.hi, 1.0);
   return out;
 }
 
