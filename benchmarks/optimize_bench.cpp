@@ -2,7 +2,9 @@
 // studies/paper/winch_placement.yaml at one operating point and over the 10-configuration
 // operating set of studies/paper/winch_placement_operating.yaml; Ipopt alone from the initial
 // point, and the whole pipeline (DIRECT-L then Ipopt from the best points); plus one evaluation of
-// the constraint rows with their exact Jacobian.
+// the constraint rows with their exact Jacobian; and the rigid payload held by six quadrotors of
+// studies/rigid/six_quadrotors_optimize_2d.yaml (6-D smooth formulation, 2 variables; target
+// <= 2 s, the paper's winch placement < 0.5 s).
 #include <benchmark/benchmark.h>
 
 #include "vacts/optimize/design.hpp"
@@ -12,8 +14,10 @@
 namespace {
 
 vacts::optimize::DesignSpec load_spec(const char* file, bool global) {
-  const vacts::study::Study st =
-      vacts::study::load(std::string(VACTS_SOURCE_DIR) + "/studies/paper/" + file);
+  const std::string path = std::string(file).find('/') == std::string::npos
+                               ? std::string(VACTS_SOURCE_DIR) + "/studies/paper/" + file
+                               : std::string(VACTS_SOURCE_DIR) + "/studies/" + file;
+  const vacts::study::Study st = vacts::study::load(path);
   vacts::optimize::DesignSpec spec = vacts::optimize::read_spec(st);
   if (!global) spec.global.algorithm = vacts::optimize::GlobalAlgorithm::none;
   return spec;
@@ -49,6 +53,10 @@ void BM_WinchPlacement_Operating10_Full(benchmark::State& s) {
   run(s, "winch_placement_operating.yaml", true);
 }
 
+void BM_RigidSixQuadrotors_TwoVariables_Full(benchmark::State& s) {
+  run(s, "rigid/six_quadrotors_optimize_2d.yaml", true);
+}
+
 void BM_ConstraintJacobian(benchmark::State& state) {
   vacts::optimize::DesignModel model(load_spec(
       state.range(0) == 1 ? "winch_placement.yaml" : "winch_placement_operating.yaml", false));
@@ -69,6 +77,7 @@ BENCHMARK(BM_WinchPlacement_OnePoint_Ipopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WinchPlacement_OnePoint_Full)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WinchPlacement_Operating10_Ipopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WinchPlacement_Operating10_Full)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RigidSixQuadrotors_TwoVariables_Full)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ConstraintJacobian)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

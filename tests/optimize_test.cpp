@@ -412,10 +412,9 @@ TEST(DesignModel, AgreesWithWrenchAnalysis) {
       SCOPED_TRACE(std::string(winch ? "VACTS" : "ACTS") + " inclination " + std::to_string(inc));
       ASSERT_EQ(ok, a.status == vacts::wrench::Status::ok);
       if (!ok) continue;
-      // 1e-7 N: both evaluate the same statics (wrench/statics.hpp), but find the tension ends
-      // independently (bisection to adjacent doubles here, the wrench area's root solver to its
-      // 1e-9 N tolerance) and the facets independently (epigraph rows here, HSM there), plus the
-      // facet arithmetic; gamma is O(10 N).
+      // 1e-7 N: both evaluate the same statics (wrench/statics.hpp) and tension search (to 1e-12 N
+      // here, 1e-9 N there), and the facets independently (epigraph rows here, HSM there), plus
+      // the facet arithmetic; gamma is O(10 N).
       EXPECT_NEAR(ev[0].capacity_margin, a.capacity_margin, 1e-7);
       for (int i = 0; i < 3; ++i) {
         EXPECT_NEAR(ev[0].tension_max[i], a.cables[i].tension_max, 1e-7);
@@ -557,6 +556,76 @@ TEST(Optimize, FootprintConstraintIsActiveWhenItBinds) {
   EXPECT_TRUE(listed);
 }
 
+/// A rigid payload held by six quadrotors, one cable each (studies/rigid/six_quadrotors_optimize):
+/// attachments on a hexagon of radius 0.2 m, azimuths alternately 30 deg either side of radial.
+vm::System six_rigid() {
+  vm::System sys = case_study(false);
+  const vm::QuadrotorSlot q = sys.quadrotors[0];
+  sys.quadrotors.assign(6, q);
+  sys.cables.clear();
+  sys.payload.type = vm::PayloadType::rigid;
+  sys.payload.mass = 2.0;
+  sys.payload.inertia = vm::Vec3(0.05, 0.05, 0.08);
+  sys.payload.attachments.clear();
+  const double az[6] = {30, 30, 150, 150, -90, -90};
+  for (int i = 0; i < 6; ++i) {
+    const double a = M_PI / 3.0 * i;
+    sys.payload.attachments.emplace_back(0.2 * std::cos(a), 0.2 * std::sin(a), 0.0);
+    vm::Cable c;
+    c.quadrotor = i;
+    c.attachment = i;
+    c.azimuth = az[i] * M_PI / 180.0;
+    c.inclination = 40.0 * M_PI / 180.0;
+    sys.cables.push_back(c);
+  }
+  return sys;
+}
+
+TEST(DesignModel, RigidSixQuadrotorsGradientsAndAnalysis) {
+  // The 6-D rows (facets of 5-subsets by the generalised cross product, docs/model.md §12a):
+  // their Jacobians against central differences at seeded random designs (inclination and the
+  // ACTS attachment height), and the margin against wrench::analyze (CGAL-free HSM, unit normals)
+  // to 1e-7 N (two independent facet computations of an O(1 N) margin, tension ends to 1e-9 N).
+  const unsigned seed = vacts::testing::test_seed(612u);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  vo::DesignSpec spec;
+  spec.base = six_rigid();
+  spec.variables = {common_inclination(10, 70, 40)};
+  vo::DesignVariable h;
+  h.path = "attach[2]";
+  h.set = [](vm::System& s, double x) {
+    for (vm::QuadrotorSlot& q : s.quadrotors)
+      q.attach[2] = x;
+  };
+  h.get = [](const vm::System& s) { return s.quadrotors[0].attach[2]; };
+  h.lower = -0.1;
+  h.upper = 0.0;
+  h.initial = -0.05;
+  spec.variables.push_back(h);
+  vo::DesignModel model(spec);
+  EXPECT_EQ(model.constraint_count(), 2 * 6);  // C(6, 5) facets, two sides each
+  std::uniform_real_distribution<double> u(0.1, 0.9);
+  int checked = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    VectorXd x(2);
+    x << 10 + 60 * u(rng), -0.1 + 0.1 * u(rng);
+    std::vector<vo::ConfigEvaluation> ev;
+    const bool ok = model.evaluate(x, ev);
+    const vm::System sys = model.system_at(x, 0);
+    vacts::wrench::Workspace ws(sys);
+    const vacts::wrench::Analysis& a = vacts::wrench::analyze(sys, ws);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    ASSERT_EQ(ok, a.status == vacts::wrench::Status::ok);
+    if (!ok) continue;
+    EXPECT_NEAR(ev[0].capacity_margin, a.capacity_margin, 1e-7);
+    expect_jacobian_matches(model, x, 0.3);
+    expect_lifted_jacobian_matches(model, x, 0.3, ev);
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
 TEST(DesignModel, RejectsWhatTheFormulationDoesNotCover) {
   vo::DesignSpec spec;
   spec.base = case_study(false);
@@ -570,6 +639,16 @@ TEST(DesignModel, RejectsWhatTheFormulationDoesNotCover) {
   noop.initial = 0.015;
   spec.variables = {noop};
   EXPECT_THROW(vo::DesignModel{spec}, std::invalid_argument);  // no effect on the margin
+  // A rigid payload needs six cables at least (6-D), and no moment disturbance box.
+  vo::DesignSpec rigid;
+  rigid.base = six_rigid();
+  rigid.base.cables.pop_back();
+  rigid.base.quadrotors.pop_back();
+  rigid.variables = {common_inclination(10, 70, 40)};
+  EXPECT_THROW(vo::DesignModel{rigid}, std::invalid_argument);
+  rigid.base = six_rigid();
+  rigid.base.required.disturbance_moment = vm::Vec3(0.1, 0.0, 0.0);
+  EXPECT_THROW(vo::DesignModel{rigid}, std::invalid_argument);
 }
 
 }  // namespace

@@ -36,9 +36,20 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
   if (I.nx < 1) bad("optimize: at least one design variable is needed");
   if (I.nx > kMaxDesignVariables)
     bad("optimize: at most " + std::to_string(kMaxDesignVariables) + " design variables");
-  if (base.payload.type != model::PayloadType::point)
-    bad("optimize: the smooth formulation covers a point-mass payload only");
-  if (I.m < 3 || I.m > 64) bad("optimize: needs 3 to 64 cables (3-D wrench space)");
+  I.d = base.payload.type == model::PayloadType::rigid ? 6 : 3;
+  if (I.d == 3 && (I.m < 3 || I.m > 64)) bad("optimize: needs 3 to 64 cables (3-D wrench space)");
+  if (I.d == 6 && (I.m < 6 || I.m > 12))
+    bad("optimize: a rigid payload needs 6 to 12 cables (6-D wrench space)");
+  if (I.d == 6) {
+    for (const model::Cable& c : base.cables) {
+      if (c.attachment < 0 || c.attachment >= static_cast<int>(base.payload.attachments.size()))
+        bad("optimize: a cable names a payload attachment that does not exist");
+    }
+    if (!(std::isfinite(base.required.moment_scale) && base.required.moment_scale > 0))
+      bad("optimize: required.moment_scale must be positive");
+  }
+  if (I.d == 6 && !(base.required.disturbance_moment.array() == 0.0).all())
+    bad("optimize: a disturbance moment box is not in the smooth formulation");
   if (base.n() != I.m) bad("optimize: needs one cable per quadrotor (s_j = 1)");
   I.cable_of_quad.assign(static_cast<std::size_t>(base.n()), -1);
   for (int i = 0; i < I.m; ++i) {
@@ -61,6 +72,20 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
       I.qpair_index.emplace_back(a, b);
   }
   I.pairs = static_cast<int>(I.pair_index.size());
+  if (I.d == 6) {
+    std::array<int, 5> c{0, 1, 2, 3, 4};
+    while (true) {
+      I.subset_index.push_back(c);
+      int k = 4;
+      while (k >= 0 && c[static_cast<std::size_t>(k)] == I.m - 5 + k)
+        --k;
+      if (k < 0) break;
+      ++c[static_cast<std::size_t>(k)];
+      for (int e = k + 1; e < 5; ++e)
+        c[static_cast<std::size_t>(e)] = c[static_cast<std::size_t>(e - 1)] + 1;
+    }
+  }
+  I.facets = I.d == 3 ? I.pairs : static_cast<int>(I.subset_index.size());
   I.qpairs = static_cast<int>(I.qpair_index.size());
 
   Eigen::VectorXd x0(I.nx);
@@ -89,7 +114,7 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
     K.dpay = Eigen::MatrixXd::Zero(kPayloadCount, I.nx);
     model::System s0 = base;
     I.set_design(s0, x0, c);
-    if (s0.payload.type != model::PayloadType::point || s0.m() != I.m || s0.n() != base.n())
+    if (s0.payload.type != base.payload.type || s0.m() != I.m || s0.n() != base.n())
       bad("optimize: an operating configuration changes the system's shape");
     std::vector<StaticsParams<double>> p0(static_cast<std::size_t>(I.m));
     std::array<double, kPayloadCount> q0{};
@@ -134,7 +159,7 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
   I.V = any_disturbance ? 8 : 1;
 
   // Row layout per configuration: epigraph, footprint, distance, bounds.
-  I.epi_rows = I.pairs * 2 * I.V;
+  I.epi_rows = I.facets * 2 * I.V;
   I.foot_rows = std::isfinite(I.spec.constraints.footprint_radius) ? base.n() : 0;
   I.dist_rows = I.spec.constraints.min_distance > 0.0 ? I.qpairs : 0;
   for (int b = 0; b < static_cast<int>(I.spec.constraints.bounds.size()); ++b) {
@@ -164,12 +189,19 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
     K.tlo_a.resize(static_cast<std::size_t>(I.m));
     K.thi_a.resize(static_cast<std::size_t>(I.m));
     const std::string cs = "c" + std::to_string(c) + " ";
-    for (const auto& [a, b] : I.pair_index) {
+    for (int fi = 0; fi < I.facets; ++fi) {
+      std::string set;
+      if (I.d == 3) {
+        set = std::to_string(I.pair_index[static_cast<std::size_t>(fi)].first) + "," +
+              std::to_string(I.pair_index[static_cast<std::size_t>(fi)].second);
+      } else {
+        for (int e : I.subset_index[static_cast<std::size_t>(fi)])
+          set += (set.empty() ? "" : ",") + std::to_string(e);
+      }
       for (const char* sg : {"+", "-"}) {
-        for (int k = 0; k < I.V; ++k) {
-          I.names.push_back(cs + "margin facet(" + std::to_string(a) + "," + std::to_string(b) +
-                            "," + sg + ") vertex " + std::to_string(k));
-        }
+        for (int k = 0; k < I.V; ++k)
+          I.names.push_back(cs + "margin facet(" + set + "," + sg + ") vertex " +
+                            std::to_string(k));
       }
     }
     const std::size_t epi_end = I.names.size();
@@ -230,6 +262,9 @@ const DesignSpec& DesignModel::spec() const {
 int DesignModel::variable_count() const {
   return impl_->nx;
 }
+const char* DesignModel::formulation() const {
+  return impl_->d == 6 ? "smooth_6d" : "smooth_3d";
+}
 int DesignModel::config_count() const {
   return impl_->C;
 }
@@ -267,7 +302,7 @@ bool DesignModel::evaluate(const Eigen::VectorXd& x, std::vector<ConfigEvaluatio
       ev.tension_max = K.tmax_d;
       continue;
     }
-    ev.feasible = I.rows(K.pd, K.md, K.qd, K.tmin_d, K.tmax_d, 0.0, K.rows_d.data(), &ev);
+    ev.feasible = I.rows(K, K.pd, K.md, K.qd, K.tmin_d, K.tmax_d, 0.0, K.rows_d.data(), &ev);
     // keep limit names (rows() does not touch them)
     if (!ev.feasible) all = false;
   }
@@ -285,7 +320,8 @@ bool DesignModel::constraints(const Eigen::VectorXd& x, double s, Eigen::VectorX
     Impl::Config& K = I.cfg[static_cast<std::size_t>(c)];
     if (!I.intervals(K, x)) return false;
     if (!jac) {
-      if (!I.rows(K.pd, K.md, K.qd, K.tmin_d, K.tmax_d, s, K.rows_d.data(), nullptr)) return false;
+      if (!I.rows(K, K.pd, K.md, K.qd, K.tmin_d, K.tmax_d, s, K.rows_d.data(), nullptr))
+        return false;
       for (int r = 0; r < R; ++r)
         g[c * R + r] = K.rows_d[r];
       continue;
@@ -294,7 +330,8 @@ bool DesignModel::constraints(const Eigen::VectorXd& x, double s, Eigen::VectorX
     Der ds = Der::Zero();
     ds[I.nx] = 1.0;
     const AD sa = make_ad(s, ds);
-    if (!I.rows(K.pa, K.ma, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr)) return false;
+    if (!I.rows(K, K.pa, K.ma, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr))
+      return false;
     for (int r = 0; r < R; ++r) {
       g[c * R + r] = K.rows_a[r].value();
       jac->row(c * R + r) = K.rows_a[r].derivatives().head(I.nx + 1).transpose();
@@ -348,7 +385,7 @@ bool DesignModel::lifted_constraints(const Eigen::VectorXd& x, double s, const E
     Der ds = Der::Zero();
     ds[nx] = 1.0;
     const AD sa = make_ad(s, ds);
-    if (!I.rows(K.pa, K.ma, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr, &K.tlo_a,
+    if (!I.rows(K, K.pa, K.ma, K.qa, K.tmin_a, K.tmax_a, sa, K.rows_a.data(), nullptr, &K.tlo_a,
                 &K.thi_a))
       return false;
     for (int r = 0; r < R; ++r) {

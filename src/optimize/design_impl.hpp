@@ -148,6 +148,66 @@ bool solve3(const M3<T>& A, const V3<T>& b, V3<T>& y) {
   return true;
 }
 
+/// Gaussian elimination with partial pivoting (on the values) of the N x N system A y = b,
+/// templated for AutoDiff; returns false when a pivot is below 1e-12 of the largest entry.
+/// `det` receives det(A).
+template <class T, int N>
+bool solve_pivot(Eigen::Matrix<T, N, N> A, Eigen::Matrix<T, N, 1> b, Eigen::Matrix<T, N, 1>& y,
+                 T& det) {
+  double scale = 0.0;
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < N; ++c)
+      scale = std::max(scale, std::abs(val(A(r, c))));
+  det = T(1.0);
+  for (int k = 0; k < N; ++k) {
+    int piv = k;
+    for (int r = k + 1; r < N; ++r)
+      if (std::abs(val(A(r, k))) > std::abs(val(A(piv, k)))) piv = r;
+    if (!(std::abs(val(A(piv, k))) > 1e-12 * scale)) {
+      det = T(0.0);
+      return false;
+    }
+    if (piv != k) {
+      A.row(k).swap(A.row(piv));
+      std::swap(b[k], b[piv]);
+      det = -det;
+    }
+    det *= A(k, k);
+    for (int r = k + 1; r < N; ++r) {
+      const T f = A(r, k) / A(k, k);
+      for (int c = k; c < N; ++c)
+        A(r, c) -= f * A(k, c);
+      b[r] -= f * b[k];
+    }
+  }
+  for (int k = N - 1; k >= 0; --k) {
+    T acc = b[k];
+    for (int c = k + 1; c < N; ++c)
+      acc -= A(k, c) * y[c];
+    y[k] = acc / A(k, k);
+  }
+  return true;
+}
+
+/// Generalised cross product of the five 6-vectors G.col(0..4): N_k = (-1)^k det(G without row
+/// k), orthogonal to every column, zero iff they are dependent (docs/model.md §12a).
+template <class T>
+Eigen::Matrix<T, 6, 1> cross5(const Eigen::Matrix<T, 6, 5>& G) {
+  Eigen::Matrix<T, 6, 1> n;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<T, 5, 5> M;
+    for (int r = 0, rr = 0; r < 6; ++r) {
+      if (r == k) continue;
+      M.row(rr++) = G.row(r);
+    }
+    Eigen::Matrix<T, 5, 1> b = Eigen::Matrix<T, 5, 1>::Zero(), y;
+    T det;
+    solve_pivot<T, 5>(M, b, y, det);
+    n[k] = (k % 2 == 0) ? det : T(-det);
+  }
+  return n;
+}
+
 }  // namespace design_detail
 
 using namespace design_detail;
@@ -168,7 +228,10 @@ struct DesignModel::Impl {
   };
   std::vector<BoundRow> bound_rows;  // per config
   std::vector<std::string> names;
-  std::vector<std::pair<int, int>> pair_index;   // cable pairs (a < b)
+  std::vector<std::pair<int, int>> pair_index;   // cable pairs (a < b), 3-D facets
+  int d = 3;                                     // wrench dimension: 3 point mass, 6 rigid
+  std::vector<std::array<int, 5>> subset_index;  // 5-subsets of cables, 6-D facets
+  int facets = 0;                                // pairs (3-D) or 5-subsets (6-D)
   std::vector<std::pair<int, int>> qpair_index;  // quadrotor pairs
 
   struct Config {
@@ -191,6 +254,11 @@ struct DesignModel::Impl {
     std::vector<AD> tlo_a, thi_a;  // lifted tension variables
     std::vector<double> rows_d;
     std::vector<AD> rows_a;
+    // Rigid payload (d = 6), constants of the design: R_p x_B,i (m, F_0), R_p x_C (m, F_0), the
+    // external moment m_e (N m, F_0) and the moment scale L (m) of docs/model.md §5.
+    std::vector<model::Vec3> xB;
+    model::Vec3 xC = model::Vec3::Zero(), me = model::Vec3::Zero();
+    double L = 1.0;
   };
   std::vector<Config> cfg;
   std::vector<int> cable_of_quad;  // s_j = 1: quadrotor j -> its cable
@@ -208,6 +276,17 @@ struct DesignModel::Impl {
       Config& K = cfg[static_cast<std::size_t>(c)];
       set_design(K.sys, x, c);
       K.Rp = K.sys.payload.orientation;
+      if (d == 6) {
+        K.xB.resize(static_cast<std::size_t>(m));
+        for (int i = 0; i < m; ++i) {
+          const int a = K.sys.cables[static_cast<std::size_t>(i)].attachment;
+          K.xB[static_cast<std::size_t>(i)] =
+              K.Rp * K.sys.payload.attachments[static_cast<std::size_t>(a)];
+        }
+        K.xC = K.Rp * K.sys.payload.com;
+        K.me = K.sys.required.external_moment;
+        K.L = K.sys.required.moment_scale;
+      }
       for (int i = 0; i < m; ++i) {
         wrench::extract_statics_params(K.sys, K.sys.cables[static_cast<std::size_t>(i)].quadrotor,
                                        i, K.pd[i], K.shape[i]);
@@ -289,10 +368,11 @@ struct DesignModel::Impl {
   /// AutoDiff for values and derivatives. p: leg parameters, legs: their statics models
   /// (leg_model(p)). Optionally fills the report of the configuration.
   template <class T>
-  bool rows(const std::vector<StaticsParams<T>>& p, const std::vector<QuadStaticsModelT<T>>& legs,
-            const std::array<T, kPayloadCount>& q, const std::vector<T>& tmin,
-            const std::vector<T>& tmax, const T& s, T* out, ConfigEvaluation* ev,
-            const std::vector<T>* tlo = nullptr, const std::vector<T>* thi = nullptr) const {
+  bool rows(const Config& K, const std::vector<StaticsParams<T>>& p,
+            const std::vector<QuadStaticsModelT<T>>& legs, const std::array<T, kPayloadCount>& q,
+            const std::vector<T>& tmin, const std::vector<T>& tmax, const T& s, T* out,
+            ConfigEvaluation* ev, const std::vector<T>* tlo = nullptr,
+            const std::vector<T>* thi = nullptr) const {
     using std::sqrt;
     std::array<V3<T>, 64> v;  // m <= 64 checked at construction
     for (int i = 0; i < m; ++i)
@@ -311,7 +391,7 @@ struct DesignModel::Impl {
     int r = 0;
     double gamma = model::kInf;
     int gamma_row = -1;
-    for (int pi = 0; pi < pairs; ++pi) {
+    for (int pi = 0; pi < (d == 3 ? pairs : 0); ++pi) {
       const auto [a, b] = pair_index[static_cast<std::size_t>(pi)];
       const V3<T> n0 = v[a].cross(v[b]);
       const T nn2 = n0.dot(n0);
@@ -342,6 +422,59 @@ struct DesignModel::Impl {
         }
       }
     }
+    if (d == 6) {
+      // Rigid payload: generators g_l = [v_l; (R_p x_B,l x v_l) / L] (docs/model.md §5), the
+      // facet normal of each 5-subset by the generalised cross product (unnormalised, as N above),
+      // and the 6-D required wrench w_r = [force; -(R_p x_C x m_p g + m_e) / L].
+      using V6 = Eigen::Matrix<T, 6, 1>;
+      std::array<V6, 64> g;
+      for (int i = 0; i < m; ++i) {
+        g[i].template head<3>() = v[i];
+        const V3<T> xb = K.xB[static_cast<std::size_t>(i)].template cast<T>();
+        g[i].template tail<3>() = xb.cross(v[i]) / K.L;
+      }
+      const V3<T> weight(T(0.0), T(0.0), T(-q[kPayloadMass] * q[kPGravity]));
+      const V3<T> xc = K.xC.template cast<T>();
+      const V3<T> mom = -(xc.cross(weight) + K.me.template cast<T>()) / K.L;
+      std::array<V6, 8> w6;
+      for (int k = 0; k < V; ++k) {
+        w6[k].template head<3>() = w[k];
+        w6[k].template tail<3>() = mom;
+      }
+      for (int fi = 0; fi < facets; ++fi) {
+        const std::array<int, 5>& S = subset_index[static_cast<std::size_t>(fi)];
+        Eigen::Matrix<T, 6, 5> G;
+        for (int c = 0; c < 5; ++c)
+          G.col(c) = g[S[c]];
+        const V6 n0 = cross5(G);
+        const T nn2 = n0.dot(n0);
+        const bool degenerate = !(val(nn2) > 1e-20);
+        const T nn = degenerate ? T(0.0) : T(sqrt(nn2));
+        for (int sg = 0; sg < 2; ++sg) {
+          const V6 N = sg == 0 ? V6(n0) : V6(-n0);
+          T D = T(0.0);
+          for (int l = 0; l < m; ++l) {
+            if (l == S[0] || l == S[1] || l == S[2] || l == S[3] || l == S[4]) continue;
+            const T sigma = N.dot(g[l]);
+            D += val(sigma) > 0.0 ? T((thi ? (*thi)[l] : tmax[l]) * sigma)
+                                  : T((tlo ? (*tlo)[l] : tmin[l]) * sigma);
+          }
+          for (int k = 0; k < V; ++k, ++r) {
+            if (degenerate) {
+              out[r] = T(0.0);
+              continue;
+            }
+            const T slack = D - N.dot(w6[k]);
+            out[r] = s * nn - slack;
+            const double gj = val(slack) / val(nn);
+            if (gj < gamma) {
+              gamma = gj;
+              gamma_row = fi * 2 + sg;
+            }
+          }
+        }
+      }
+    }
     if (thi) {
       // Lifted rows: both ends of every tension box must be feasible tensions of their leg
       // (model.md section 4), tlo <= thi, and tlo >= tension_min.
@@ -358,19 +491,44 @@ struct DesignModel::Impl {
       for (int i = 0; i < m; ++i)
         out[r++] = legs[i].cable[0].tension_min - (*tlo)[i];
     }
-    // Equilibrium tensions (minimum norm, exact for m = 3): V t = w_r, t = V^T (V V^T)^{-1} w_r.
-    M3<T> VVt = M3<T>::Zero();
-    for (int i = 0; i < m; ++i)
-      VVt += v[i] * v[i].transpose();
-    V3<T> y;
-    const bool full_rank = solve3(VVt, wc, y);
+    // Equilibrium tensions (minimum norm, exact for m = d): W t = w_r, t = W^T (W W^T)^{-1} w_r.
     std::array<V3<T>, 64> rel;  // x_j - x_p of every quadrotor (m, F_0), eq:GM
     std::array<T, 64> teq;
+    bool full_rank = false;
+    if (d == 3) {
+      M3<T> VVt = M3<T>::Zero();
+      for (int i = 0; i < m; ++i)
+        VVt += v[i] * v[i].transpose();
+      V3<T> y;
+      full_rank = solve3(VVt, wc, y);
+      for (int i = 0; i < m; ++i)
+        teq[i] = full_rank ? T(v[i].dot(y)) : T(0.0);
+    } else {
+      using V6 = Eigen::Matrix<T, 6, 1>;
+      std::array<V6, 64> g;
+      Eigen::Matrix<T, 6, 6> WWt = Eigen::Matrix<T, 6, 6>::Zero();
+      for (int i = 0; i < m; ++i) {
+        g[i].template head<3>() = v[i];
+        g[i].template tail<3>() =
+            K.xB[static_cast<std::size_t>(i)].template cast<T>().cross(v[i]) / K.L;
+        WWt += g[i] * g[i].transpose();
+      }
+      const V3<T> weight(T(0.0), T(0.0), T(-q[kPayloadMass] * q[kPGravity]));
+      V6 wr;
+      wr.template head<3>() = wc;
+      wr.template tail<3>() =
+          -(K.xC.template cast<T>().cross(weight) + K.me.template cast<T>()) / K.L;
+      V6 y;
+      T det;
+      full_rank = solve_pivot<T, 6>(WWt, wr, y, det);
+      for (int i = 0; i < m; ++i)
+        teq[i] = full_rank ? T(g[i].dot(y)) : T(0.0);
+    }
     for (int i = 0; i < m; ++i) {
-      teq[i] = full_rank ? T(v[i].dot(y)) : T(0.0);
       const QuadStaticsStateT<T> st = leg_state(legs[i], teq[i]);
       if (!st.attitude_ok) return false;
       rel[i] = p[i][kLength] * v[i] - st.R * st.xI[0];
+      if (d == 6) rel[i] += K.xB[static_cast<std::size_t>(i)].template cast<T>();
     }
     const int n = m;  // s_j = 1
     if (foot_rows > 0) {

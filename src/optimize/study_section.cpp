@@ -407,10 +407,16 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
   j["evaluations"] = {{"global", res.global.evaluations}, {"ipopt_f", fe}, {"ipopt_g", ge}};
   j["seconds"] = res.seconds;
   j["constraint_rows"] = model.constraint_count();
+  const bool six = std::string(model.formulation()) == "smooth_6d";
+  j["formulation_name"] = model.formulation();
   j["formulation"] =
-      "maximise s subject to s |N_j| <= D_j(tau) - N_j . w_r,k for every facet j of W_a "
-      "(unnormalised normals of generator pairs), required vertex k and operating configuration, "
-      "with the tension box tau of every cable a variable whose ends must be feasible tensions "
+      std::string(
+          "Ipopt, exact gradients: maximise s subject to s |N_j| <= D_j(tau) - N_j . w_r,k "
+          "for every facet j of W_a ") +
+      (six ? "(6-D: unnormalised normals of generator 5-subsets by the generalised cross product)"
+           : "(unnormalised normals of generator pairs)") +
+      ", required vertex k and operating configuration, with the tension box tau of every cable a "
+      "variable whose ends must be feasible tensions "
       "(lifted form); reported tension bounds differentiated implicitly; limited-memory Hessian "
       "(docs/optimize.md)";
   if (res.design.size() == model.variable_count()) {
@@ -476,6 +482,7 @@ std::string summary_text(const DesignModel& model, const OptimizeResult& res) {
       o << "\n  " << a;
     o << '\n';
   }
+  o << "formulation: " << model.formulation() << " (Ipopt, exact gradients)\n";
   o << "global " << to_string(spec.global.algorithm) << ": " << res.global.status << ", "
     << res.global.evaluations << " evaluations\n";
   for (std::size_t s = 0; s < res.starts.size(); ++s) {

@@ -100,7 +100,8 @@ struct ConfigEvaluation {
 class DesignModel {
  public:
   /// Throws std::invalid_argument when the spec is outside what the smooth formulation covers
-  /// (rigid payload, s_j = 2, fewer than 3 cables, too many variables, a variable with no effect).
+  /// (s_j = 2, fewer than 3 cables (6 for a rigid payload), a moment disturbance box on a rigid
+  /// payload, too many variables, a variable with no effect).
   explicit DesignModel(DesignSpec spec);
   ~DesignModel();
   DesignModel(DesignModel&&) noexcept;
@@ -109,6 +110,10 @@ class DesignModel {
   [[nodiscard]] const DesignSpec& spec() const;
   [[nodiscard]] int variable_count() const;
   [[nodiscard]] int config_count() const;
+  /// Which formulation the model uses: "smooth_3d" (point mass, facets of generator pairs) or
+  /// "smooth_6d" (rigid payload, facets of generator 5-subsets), both solved by Ipopt with exact
+  /// gradients (docs/model.md §12a).
+  [[nodiscard]] const char* formulation() const;
   /// Number of smooth constraints (epigraph rows, then footprint, distance and bound rows).
   [[nodiscard]] int constraint_count() const;
 
