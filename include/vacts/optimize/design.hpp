@@ -5,7 +5,7 @@
 //
 // The smooth problem (epigraph form of max_x min_{c,j,k} gamma): variables z = [u; s] with u the
 // design variables scaled to [0, 1] and s the margin (N); minimise -s subject to, for every
-// operating configuration c, every facet j of the zonotope W_a(c) (model.md section 5) and every
+// operating configuration c, every facet j of the zonotope W_a(c) (docs/model.md §5) and every
 // required vertex k,
 //   s |N_j| - (D_j - N_j . w_r,k) <= 0,
 // where N_j = +-(v_a x v_b) is the unnormalised normal of the facet spanned by generators a, b and
@@ -15,7 +15,9 @@
 // W_a. The tension bounds t_max,l, t_min,l are differentiated implicitly (t solves c*(t, p) = 0 for
 // the active leg constraint c*, dt/dp = -(dc/dp)/(dc/dt)) with Eigen's AutoDiffScalar through the
 // templated quadrotor statics; the facet normals and offsets are differentiated through the
-// generators. Everything applies to a point-mass payload with one cable per quadrotor (s_j = 1).
+// generators. Everything applies to one cable per quadrotor (s_j = 1): a point-mass payload (3-D,
+// pairs of generators) or a rigid payload (6-D: 5-subsets of the generators [v; R_p x_B x v / L],
+// N_j by the generalised cross product; docs/model.md §12a).
 
 #include <Eigen/Core>
 #include <functional>
