@@ -558,8 +558,8 @@ TEST(Optimize, FootprintConstraintIsActiveWhenItBinds) {
 
 /// A rigid payload held by six quadrotors, one cable each (studies/rigid/six_quadrotors_optimize):
 /// attachments on a hexagon of radius 0.2 m, azimuths alternately 30 deg either side of radial.
-vm::System six_rigid() {
-  vm::System sys = case_study(false);
+vm::System six_rigid(bool winch = false) {
+  vm::System sys = case_study(winch);
   const vm::QuadrotorSlot q = sys.quadrotors[0];
   sys.quadrotors.assign(6, q);
   sys.cables.clear();
@@ -572,6 +572,7 @@ vm::System six_rigid() {
     const double a = M_PI / 3.0 * i;
     sys.payload.attachments.emplace_back(0.2 * std::cos(a), 0.2 * std::sin(a), 0.0);
     vm::Cable c;
+    if (winch) c.mount.offset = vm::Vec3(0, 0, -0.05);
     c.quadrotor = i;
     c.attachment = i;
     c.azimuth = az[i] * M_PI / 180.0;
@@ -624,6 +625,33 @@ TEST(DesignModel, RigidSixQuadrotorsGradientsAndAnalysis) {
     ++checked;
   }
   EXPECT_GE(checked, 3);
+}
+
+TEST(DesignModel, RigidSixQuadrotorsVactsGradientsAndAnalysis) {
+  // The same 6-D rows with a winch on every quadrotor (tangent exit), the inclination as the
+  // variable: Jacobians against central differences, gamma against wrench::analyze (1e-7 N).
+  vo::DesignSpec spec;
+  spec.base = six_rigid(true);
+  spec.variables = {common_inclination(5, 40, 10)};
+  vo::DesignModel model(spec);
+  int checked = 0;
+  for (double inc : {6.0, 10.5, 17.0, 25.0}) {
+    VectorXd x(1);
+    x << inc;
+    std::vector<vo::ConfigEvaluation> ev;
+    const bool ok = model.evaluate(x, ev);
+    const vm::System sys = model.system_at(x, 0);
+    vacts::wrench::Workspace ws(sys);
+    const vacts::wrench::Analysis& a = vacts::wrench::analyze(sys, ws);
+    SCOPED_TRACE("inclination " + std::to_string(inc));
+    ASSERT_EQ(ok, a.status == vacts::wrench::Status::ok);
+    if (!ok) continue;
+    EXPECT_NEAR(ev[0].capacity_margin, a.capacity_margin, 1e-7);
+    expect_jacobian_matches(model, x, 0.05);
+    expect_lifted_jacobian_matches(model, x, 0.05, ev);
+    ++checked;
+  }
+  EXPECT_GE(checked, 2);
 }
 
 TEST(DesignModel, RejectsWhatTheFormulationDoesNotCover) {
