@@ -11,7 +11,6 @@
 #include "support/finite_difference.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/optimize/design.hpp"
-#include "vacts/optimize/leg_statics.hpp"
 #include "vacts/optimize/solver.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -391,78 +390,6 @@ TEST(DesignModel, DisturbanceOperatingSetAndActsGradients) {
   expect_lifted_jacobian_matches(model, x, 0.1, ev);
 }
 
-/// The optimiser's leg statics model, built from the flat parameter array (so that AutoDiff can
-/// carry design derivatives through it), is the model wrench::build_statics_model builds from the
-/// System: for an ACTS, a tangent-exit VACTS with every mount parameter, yaw, side and COM away
-/// from zero, and a fixed exit.
-TEST(LegStatics, ModelIsTheWrenchAreasModel) {
-  std::vector<vm::System> systems;
-  systems.push_back(case_study(false));
-  vm::System tangent = case_study(true);
-  for (int i = 0; i < 3; ++i) {
-    vm::Cable& c = tangent.cables[static_cast<std::size_t>(i)];
-    c.mount.offset = vm::Vec3(0.01 * (i + 1), -0.02, -0.04 - 0.005 * i);
-    c.mount.rot_z = 0.3 + 0.2 * i;
-    c.mount.rot_y = -0.15;
-    c.mount.rot_x = 0.1 * i;
-    c.tension_min = 0.2 * i;
-    c.tension_max = i == 1 ? 9.0 : vm::kInf;
-    vm::QuadrotorSlot& q = tangent.quadrotors[static_cast<std::size_t>(i)];
-    q.yaw = 0.4 - 0.3 * i;
-    q.winch.side = i == 2 ? -1 : 1;
-    q.winch.com = vm::Vec3(0.003, -0.002, 0.004);
-    q.body.thrust_min = 0.1;
-  }
-  tangent.payload.orientation = Eigen::AngleAxisd(0.2, vm::Vec3(1, 2, 3).normalized()).matrix();
-  systems.push_back(tangent);
-  vm::System fixed = case_study(true);
-  for (vm::QuadrotorSlot& q : fixed.quadrotors) {
-    q.winch.exit = vm::ExitModel::fixed;
-    q.winch.point = vm::Vec3(0.004, -0.003, -0.064);
-  }
-  systems.push_back(fixed);
-  // Both evaluate the same closed forms in a different order (e.g. R_w as one product or factor
-  // by factor): agreement to a few ulps of O(1) quantities, 1e-14 absolute.
-  constexpr double tol = 1e-14;
-  for (const vm::System& sys : systems) {
-    for (int i = 0; i < sys.m(); ++i) {
-      SCOPED_TRACE("cable " + std::to_string(i));
-      vo::detail::LegParams<double> p;
-      vo::detail::LegShape shape;
-      vo::detail::extract_leg(sys, i, p, shape);
-      const auto a = vo::detail::leg_model(p, shape, sys.payload.orientation);
-      vacts::wrench::QuadStaticsModel b;
-      const int cable = i;
-      ASSERT_TRUE(vacts::wrench::build_statics_model(sys, sys.cables[i].quadrotor, &cable, 1, b));
-      EXPECT_EQ(a.s, b.s);
-      EXPECT_EQ(a.exit, b.exit);
-      for (const auto& [x, y] : {std::pair{a.mass, b.mass},
-                                 {a.g0, b.g0},
-                                 {a.r, b.r},
-                                 {a.kappa, b.kappa},
-                                 {a.f_min, b.f_min},
-                                 {a.f_max, b.f_max},
-                                 {a.cos_yaw, b.cos_yaw},
-                                 {a.sin_yaw, b.sin_yaw},
-                                 {a.drum_radius, b.drum_radius},
-                                 {a.axial_offset, b.axial_offset},
-                                 {a.side, b.side},
-                                 {a.tau_max, b.tau_max},
-                                 {a.cable[0].tension_min, b.cable[0].tension_min}})
-        EXPECT_NEAR(x, y, tol);
-      EXPECT_EQ(a.cable[0].tension_cap, b.cable[0].tension_cap);
-      EXPECT_LE((a.xG - b.xG).cwiseAbs().maxCoeff(), tol);
-      EXPECT_LE((a.cable[0].v - b.cable[0].v).cwiseAbs().maxCoeff(), tol);
-      if (a.exit == vacts::wrench::ExitKind::tangent) {  // R_w and x_w: tangent exit only
-        EXPECT_LE((a.cable[0].Rw - b.cable[0].Rw).cwiseAbs().maxCoeff(), tol);
-        EXPECT_LE((a.cable[0].xw - b.cable[0].xw).cwiseAbs().maxCoeff(), tol);
-      } else {  // x_I: the guide hole or the ACTS attachment
-        EXPECT_LE((a.cable[0].point - b.cable[0].point).cwiseAbs().maxCoeff(), tol);
-      }
-    }
-  }
-}
-
 /// The capacity margin and tension bounds of the design model agree with the wrench area's
 /// analysis (an independent implementation of docs/model.md §4-§5).
 TEST(DesignModel, AgreesWithWrenchAnalysis) {
@@ -485,10 +412,9 @@ TEST(DesignModel, AgreesWithWrenchAnalysis) {
       SCOPED_TRACE(std::string(winch ? "VACTS" : "ACTS") + " inclination " + std::to_string(inc));
       ASSERT_EQ(ok, a.status == vacts::wrench::Status::ok);
       if (!ok) continue;
-      // 1e-7 N: both evaluate the same statics (wrench/statics.hpp), but find the tension ends
-      // independently (bisection to adjacent doubles here, the wrench area's root solver to its
-      // 1e-9 N tolerance) and the facets independently (epigraph rows here, HSM there), plus the
-      // facet arithmetic; gamma is O(10 N).
+      // 1e-7 N: both evaluate the same statics (wrench/statics.hpp) and tension search (to 1e-12 N
+      // here, 1e-9 N there), and the facets independently (epigraph rows here, HSM there), plus
+      // the facet arithmetic; gamma is O(10 N).
       EXPECT_NEAR(ev[0].capacity_margin, a.capacity_margin, 1e-7);
       for (int i = 0; i < 3; ++i) {
         EXPECT_NEAR(ev[0].tension_max[i], a.cables[i].tension_max, 1e-7);
@@ -630,6 +556,104 @@ TEST(Optimize, FootprintConstraintIsActiveWhenItBinds) {
   EXPECT_TRUE(listed);
 }
 
+/// A rigid payload held by six quadrotors, one cable each (studies/rigid/six_quadrotors_optimize):
+/// attachments on a hexagon of radius 0.2 m, azimuths alternately 30 deg either side of radial.
+vm::System six_rigid(bool winch = false) {
+  vm::System sys = case_study(winch);
+  const vm::QuadrotorSlot q = sys.quadrotors[0];
+  sys.quadrotors.assign(6, q);
+  sys.cables.clear();
+  sys.payload.type = vm::PayloadType::rigid;
+  sys.payload.mass = 2.0;
+  sys.payload.inertia = vm::Vec3(0.05, 0.05, 0.08);
+  sys.payload.attachments.clear();
+  const double az[6] = {30, 30, 150, 150, -90, -90};
+  for (int i = 0; i < 6; ++i) {
+    const double a = M_PI / 3.0 * i;
+    sys.payload.attachments.emplace_back(0.2 * std::cos(a), 0.2 * std::sin(a), 0.0);
+    vm::Cable c;
+    if (winch) c.mount.offset = vm::Vec3(0, 0, -0.05);
+    c.quadrotor = i;
+    c.attachment = i;
+    c.azimuth = az[i] * M_PI / 180.0;
+    c.inclination = 40.0 * M_PI / 180.0;
+    sys.cables.push_back(c);
+  }
+  return sys;
+}
+
+TEST(DesignModel, RigidSixQuadrotorsGradientsAndAnalysis) {
+  // The 6-D rows (facets of 5-subsets by the generalised cross product, docs/model.md §12a):
+  // their Jacobians against central differences at seeded random designs (inclination and the
+  // ACTS attachment height), and the margin against wrench::analyze (CGAL-free HSM, unit normals)
+  // to 1e-7 N (two independent facet computations of an O(1 N) margin, tension ends to 1e-9 N).
+  const unsigned seed = vacts::testing::test_seed(612u);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  vo::DesignSpec spec;
+  spec.base = six_rigid();
+  spec.variables = {common_inclination(10, 70, 40)};
+  vo::DesignVariable h;
+  h.path = "attach[2]";
+  h.set = [](vm::System& s, double x) {
+    for (vm::QuadrotorSlot& q : s.quadrotors)
+      q.attach[2] = x;
+  };
+  h.get = [](const vm::System& s) { return s.quadrotors[0].attach[2]; };
+  h.lower = -0.1;
+  h.upper = 0.0;
+  h.initial = -0.05;
+  spec.variables.push_back(h);
+  vo::DesignModel model(spec);
+  EXPECT_EQ(model.constraint_count(), 2 * 6);  // C(6, 5) facets, two sides each
+  std::uniform_real_distribution<double> u(0.1, 0.9);
+  int checked = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    VectorXd x(2);
+    x << 10 + 60 * u(rng), -0.1 + 0.1 * u(rng);
+    std::vector<vo::ConfigEvaluation> ev;
+    const bool ok = model.evaluate(x, ev);
+    const vm::System sys = model.system_at(x, 0);
+    vacts::wrench::Workspace ws(sys);
+    const vacts::wrench::Analysis& a = vacts::wrench::analyze(sys, ws);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    ASSERT_EQ(ok, a.status == vacts::wrench::Status::ok);
+    if (!ok) continue;
+    EXPECT_NEAR(ev[0].capacity_margin, a.capacity_margin, 1e-7);
+    expect_jacobian_matches(model, x, 0.3);
+    expect_lifted_jacobian_matches(model, x, 0.3, ev);
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
+TEST(DesignModel, RigidSixQuadrotorsVactsGradientsAndAnalysis) {
+  // The same 6-D rows with a winch on every quadrotor (tangent exit), the inclination as the
+  // variable: Jacobians against central differences, gamma against wrench::analyze (1e-7 N).
+  vo::DesignSpec spec;
+  spec.base = six_rigid(true);
+  spec.variables = {common_inclination(5, 40, 10)};
+  vo::DesignModel model(spec);
+  int checked = 0;
+  for (double inc : {6.0, 10.5, 17.0, 25.0}) {
+    VectorXd x(1);
+    x << inc;
+    std::vector<vo::ConfigEvaluation> ev;
+    const bool ok = model.evaluate(x, ev);
+    const vm::System sys = model.system_at(x, 0);
+    vacts::wrench::Workspace ws(sys);
+    const vacts::wrench::Analysis& a = vacts::wrench::analyze(sys, ws);
+    SCOPED_TRACE("inclination " + std::to_string(inc));
+    ASSERT_EQ(ok, a.status == vacts::wrench::Status::ok);
+    if (!ok) continue;
+    EXPECT_NEAR(ev[0].capacity_margin, a.capacity_margin, 1e-7);
+    expect_jacobian_matches(model, x, 0.05);
+    expect_lifted_jacobian_matches(model, x, 0.05, ev);
+    ++checked;
+  }
+  EXPECT_GE(checked, 2);
+}
+
 TEST(DesignModel, RejectsWhatTheFormulationDoesNotCover) {
   vo::DesignSpec spec;
   spec.base = case_study(false);
@@ -643,6 +667,16 @@ TEST(DesignModel, RejectsWhatTheFormulationDoesNotCover) {
   noop.initial = 0.015;
   spec.variables = {noop};
   EXPECT_THROW(vo::DesignModel{spec}, std::invalid_argument);  // no effect on the margin
+  // A rigid payload needs six cables at least (6-D), and no moment disturbance box.
+  vo::DesignSpec rigid;
+  rigid.base = six_rigid();
+  rigid.base.cables.pop_back();
+  rigid.base.quadrotors.pop_back();
+  rigid.variables = {common_inclination(10, 70, 40)};
+  EXPECT_THROW(vo::DesignModel{rigid}, std::invalid_argument);
+  rigid.base = six_rigid();
+  rigid.base.required.disturbance_moment = vm::Vec3(0.1, 0.0, 0.0);
+  EXPECT_THROW(vo::DesignModel{rigid}, std::invalid_argument);
 }
 
 }  // namespace

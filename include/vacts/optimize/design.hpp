@@ -15,7 +15,9 @@
 // W_a. The tension bounds t_max,l, t_min,l are differentiated implicitly (t solves c*(t, p) = 0 for
 // the active leg constraint c*, dt/dp = -(dc/dp)/(dc/dt)) with Eigen's AutoDiffScalar through the
 // templated quadrotor statics; the facet normals and offsets are differentiated through the
-// generators. Everything applies to a point-mass payload with one cable per quadrotor (s_j = 1).
+// generators. Everything applies to one cable per quadrotor (s_j = 1): a point-mass payload (3-D,
+// pairs of generators) or a rigid payload (6-D: 5-subsets of the generators [v; R_p x_B x v / L],
+// N_j by the generalised cross product; docs/model.md §12a).
 
 #include <Eigen/Core>
 #include <functional>
@@ -100,7 +102,8 @@ struct ConfigEvaluation {
 class DesignModel {
  public:
   /// Throws std::invalid_argument when the spec is outside what the smooth formulation covers
-  /// (rigid payload, s_j = 2, fewer than 3 cables, too many variables, a variable with no effect).
+  /// (s_j = 2, fewer than 3 cables (6 for a rigid payload), a moment disturbance box on a rigid
+  /// payload, too many variables, a variable with no effect).
   explicit DesignModel(DesignSpec spec);
   ~DesignModel();
   DesignModel(DesignModel&&) noexcept;
@@ -109,6 +112,10 @@ class DesignModel {
   [[nodiscard]] const DesignSpec& spec() const;
   [[nodiscard]] int variable_count() const;
   [[nodiscard]] int config_count() const;
+  /// Which formulation the model uses: "smooth_3d" (point mass, facets of generator pairs) or
+  /// "smooth_6d" (rigid payload, facets of generator 5-subsets), both solved by Ipopt with exact
+  /// gradients (docs/model.md §12a).
+  [[nodiscard]] const char* formulation() const;
   /// Number of smooth constraints (epigraph rows, then footprint, distance and bound rows).
   [[nodiscard]] int constraint_count() const;
 
