@@ -92,7 +92,7 @@ target_link_libraries(vacts_core
           $<IF:$<TARGET_EXISTS:vacts_suitesparse>,vacts_suitesparse,SuiteSparse::SPQR>)
 set_target_properties(vacts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(VACTS_MPI)
-  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/sweep/sweep.cpp and
+  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/sweep/run.cpp, transport.cpp and
   # src/cli/cmd_sweep.cpp call MPI, through its C API (so the C++ bindings are skipped).
   set(MPI_CXX_SKIP_MPICXX ON)
   find_package(MPI REQUIRED COMPONENTS CXX)

@@ -13,9 +13,9 @@
 #include <string>
 
 #include "support/case_study.hpp"
+#include "vacts/io/text.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/sweep.hpp"
-#include "vacts/io/text.hpp"
 
 namespace {
 
@@ -31,7 +31,7 @@ const study::Study& bench_study() {
 
 void BM_ComputeOnly(benchmark::State& state) {
   const study::Study& s = bench_study();
-  study::RowEngine e(s, {});
+  sweep::RowEngine e(s, {});
   std::uint64_t r = 0;
   const std::uint64_t rows = s.row_count();
   for (auto _ : state) {
@@ -46,7 +46,7 @@ BENCHMARK(BM_ComputeOnly);
 
 void BM_ComputeAndFormat(benchmark::State& state) {
   const study::Study& s = bench_study();
-  study::RowEngine e(s, {});
+  sweep::RowEngine e(s, {});
   io::TextBuffer b;
   std::uint64_t r = 0;
   const std::uint64_t rows = s.row_count();
@@ -83,10 +83,10 @@ void BM_EndToEnd(benchmark::State& state) {
       fs::temp_directory_path() / ("vacts_sweep_bench_" + std::to_string(::getpid()));
   for (auto _ : state) {
     fs::remove_all(out);
-    study::SweepOptions o;
+    sweep::SweepOptions o;
     o.out_dir = out;
     o.threads = static_cast<unsigned>(state.range(0));
-    const study::SweepReport r = study::run_sweep(s, o);
+    const sweep::SweepReport r = sweep::run_sweep(s, o);
     benchmark::DoNotOptimize(r.counts.total());
   }
   fs::remove_all(out);

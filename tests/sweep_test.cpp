@@ -20,10 +20,10 @@
 #include "support/case_study.hpp"
 #include "support/process.hpp"
 #include "vacts/dynamics/manipulability.hpp"
-#include "vacts/study/study.hpp"
 #include "vacts/io/files.hpp"
 #include "vacts/io/merge.hpp"
 #include "vacts/io/text.hpp"
+#include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace fs = std::filesystem;
@@ -94,14 +94,14 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-study::SweepReport sweep(const study::Study& s, const fs::path& out, unsigned threads,
-                         std::uint64_t chunk = 0, study::Shard shard = {}) {
-  study::SweepOptions o;
+sweep::SweepReport sweep_into(const study::Study& s, const fs::path& out, unsigned threads,
+                         std::uint64_t chunk = 0, sweep::Shard shard = {}) {
+  sweep::SweepOptions o;
   o.out_dir = out;
   o.threads = threads;
   o.chunk_rows = chunk;
   o.shard = shard;
-  return study::run_sweep(s, o);
+  return sweep::run_sweep(s, o);
 }
 
 // Exact equality, NaN equal to NaN (an empty field reads back as NaN).
@@ -116,7 +116,7 @@ TEST(Sweep, ShardRowsTileTheTable) {
     for (std::uint64_t n : {1ull, 2ull, 3ull, 16ull}) {
       std::uint64_t at = 0;
       for (std::uint64_t i = 0; i < n; ++i) {
-        const io::ShardInfo s = study::shard_rows(rows, {i, n});
+        const io::ShardInfo s = sweep::shard_rows(rows, {i, n});
         EXPECT_EQ(s.row_begin, at);
         EXPECT_LE(s.row_end - s.row_begin, rows / n + 1);
         at = s.row_end;
@@ -125,20 +125,20 @@ TEST(Sweep, ShardRowsTileTheTable) {
     }
   }
   // No overflow near UINT64_MAX.
-  const auto big = study::shard_rows(UINT64_MAX, {3, 4});
+  const auto big = sweep::shard_rows(UINT64_MAX, {3, 4});
   EXPECT_EQ(big.row_end, UINT64_MAX);
-  EXPECT_EQ(study::parse_shard("2/5").index, 2u);
-  EXPECT_THROW(study::parse_shard("5/5"), study::SweepError);
-  EXPECT_THROW(study::parse_shard("1/0"), study::SweepError);
-  EXPECT_THROW(study::parse_shard("a/3"), study::SweepError);
-  EXPECT_THROW(study::parse_shard("1/3x"), study::SweepError);
+  EXPECT_EQ(sweep::parse_shard("2/5").index, 2u);
+  EXPECT_THROW(sweep::parse_shard("5/5"), sweep::SweepError);
+  EXPECT_THROW(sweep::parse_shard("1/0"), sweep::SweepError);
+  EXPECT_THROW(sweep::parse_shard("a/3"), sweep::SweepError);
+  EXPECT_THROW(sweep::parse_shard("1/3x"), sweep::SweepError);
 }
 
 TEST(Sweep, SchemaPointMassVectorAxis) {
   const fs::path d = fresh_dir("schema");
   const study::Study s = study::load(write_study(d, case_study("schema", kSmallSweep)).string());
-  const study::SweepReport r = sweep(s, d / "out", 2);
-  ASSERT_EQ(r.outcome, study::SweepOutcome::complete);
+  const sweep::SweepReport r = sweep_into(s, d / "out", 2);
+  ASSERT_EQ(r.outcome, sweep::SweepOutcome::complete);
   const auto lines = lines_of(slurp(d / "out" / "results.csv"));
   ASSERT_EQ(lines.size(), 1 + 7 * 2 * 17u);
   EXPECT_EQ(lines[0],
@@ -199,7 +199,7 @@ TEST(Sweep, NumbersAreThoseOfAnIndependentEvaluation) {
   // System, built here from the base with apply_row (one fresh copy per row, no reuse).
   const fs::path d = fresh_dir("numbers");
   const study::Study s = study::load(write_study(d, case_study("numbers", kSmallSweep)).string());
-  sweep(s, d / "out", 2, 16);
+  sweep_into(s, d / "out", 2, 16);
   const auto lines = lines_of(slurp(d / "out" / "results.csv"));
   wrench::Workspace ws(s.system);
   for (std::uint64_t r = 0; r < s.row_count(); r += 13) {
@@ -246,7 +246,7 @@ sweep:
   - {path: "cables[*].inclination", values: [30, 45]}
 )";
   const study::Study a = study::load(write_study(d, shared).string());
-  sweep(a, d / "shared", 1);
+  sweep_into(a, d / "shared", 1);
   auto lines = lines_of(slurp(d / "shared" / "results.csv"));
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0],
@@ -275,7 +275,7 @@ sweep:
   - {path: "payload.mass", values: [0.3, 0.6, 0.9]}
 )";
   const study::Study b = study::load(write_study(d, rigid).string());
-  sweep(b, d / "rigid", 2);
+  sweep_into(b, d / "rigid", 2);
   lines = lines_of(slurp(d / "rigid" / "results.csv"));
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(split(lines[0]).size(), 1 + 1 + 2 + 9 + 3 + 1u);
@@ -291,9 +291,9 @@ sweep:
 TEST(Sweep, SameBytesForAnyThreadCountAndChunkSize) {
   const fs::path d = fresh_dir("threads");
   const study::Study s = study::load(write_study(d, case_study("threads", kSmallSweep)).string());
-  sweep(s, d / "t1", 1);
-  sweep(s, d / "t2", 2, 7);  // many small chunks, out of order completion
-  sweep(s, d / "t3", 3, 100);
+  sweep_into(s, d / "t1", 1);
+  sweep_into(s, d / "t2", 2, 7);  // many small chunks, out of order completion
+  sweep_into(s, d / "t3", 3, 100);
   const std::string one = slurp(d / "t1" / "results.csv");
   EXPECT_EQ(one, slurp(d / "t2" / "results.csv"));
   EXPECT_EQ(one, slurp(d / "t3" / "results.csv"));
@@ -303,11 +303,11 @@ TEST(Sweep, SameBytesForAnyThreadCountAndChunkSize) {
 TEST(Sweep, ThreeShardsMergedEqualOneRun) {
   const fs::path d = fresh_dir("shards");
   const study::Study s = study::load(write_study(d, case_study("shards", kSmallSweep)).string());
-  sweep(s, d / "whole", 2);
+  sweep_into(s, d / "whole", 2);
   std::vector<fs::path> dirs;
   for (std::uint64_t i = 0; i < 3; ++i) {
     dirs.push_back(d / ("s" + std::to_string(i)));
-    const auto r = sweep(s, dirs.back(), 1, 0, {i, 3});
+    const auto r = sweep_into(s, dirs.back(), 1, 0, {i, 3});
     EXPECT_EQ(r.shard.row_end - r.shard.row_begin, r.counts.total());
   }
   io::merge_tables({dirs[2], dirs[0], dirs[1]}, d / "merged");
@@ -335,13 +335,13 @@ TEST(Sweep, ThreeShardsMergedEqualOneRun) {
 TEST(Sweep, RowLimitNeedsForce) {
   const fs::path d = fresh_dir("limit");
   const study::Study s = study::load(write_study(d, case_study("limit", kSmallSweep)).string());
-  study::SweepOptions o;
+  sweep::SweepOptions o;
   o.out_dir = d / "out";
   o.row_limit = 100;  // the study has 238 rows
-  EXPECT_THROW(study::run_sweep(s, o), study::Error);
+  EXPECT_THROW(sweep::run_sweep(s, o), study::Error);
   EXPECT_FALSE(fs::exists(d / "out" / "results.csv.partial"));  // refused before any row
   o.force = true;
-  EXPECT_EQ(study::run_sweep(s, o).counts.total(), 238u);
+  EXPECT_EQ(sweep::run_sweep(s, o).counts.total(), 238u);
   // The program's limit is 10^9: 2 x 10^5 x 10^5 rows are refused without --force (status 2).
   const std::string huge = case_study("huge",
                                       "  - {path: winch.drum_radius, values: {from: 0.01, to: "
@@ -419,7 +419,7 @@ TEST(Sweep, ResumeAfterSigkillGivesTheSameBytes) {
   EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume", "--threads", "2"}, d), 0)
       << slurp(d / "stderr.txt");
   const study::Study s = study::load(p.string());
-  sweep(s, d / "ref", 2);
+  sweep_into(s, d / "ref", 2);
   EXPECT_EQ(slurp(d / "out" / "results.csv"), slurp(d / "ref" / "results.csv"));
   const auto a = nlohmann::json::parse(slurp(d / "out" / "results.json"));
   const auto b = nlohmann::json::parse(slurp(d / "ref" / "results.json"));
@@ -451,7 +451,7 @@ TEST(Sweep, SigintKeepsAResumablePartial) {
   EXPECT_NE(slurp(d / "stderr.txt").find("--resume"), std::string::npos);
   EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume"}, d), 0);
   const study::Study s = study::load(p.string());
-  sweep(s, d / "ref", 2);
+  sweep_into(s, d / "ref", 2);
   EXPECT_EQ(slurp(d / "out" / "results.csv"), slurp(d / "ref" / "results.csv"));
   fs::remove_all(d);
 }
@@ -553,7 +553,7 @@ TEST(Sweep, WriteFailureMidRunKeepsNoFinalTableAndResumes) {
   EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", out, "--resume"}, d), 0)
       << slurp(d / "stderr.txt");
   const study::Study s = study::load(p.string());
-  sweep(s, d / "ref", 2);
+  sweep_into(s, d / "ref", 2);
   EXPECT_EQ(slurp(d / "out" / "results.csv"), slurp(d / "ref" / "results.csv"));
   fs::remove_all(d);
 }
@@ -563,7 +563,7 @@ TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
   const fs::path d = fresh_dir("mpi");
   const fs::path p = write_study(d, case_study("mpi", kSmallSweep));
   const study::Study s = study::load(p.string());
-  sweep(s, d / "single", 2);
+  sweep_into(s, d / "single", 2);
   const pid_t pid = spawn_program(
       {"mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", VACTS_EXECUTABLE, "sweep",
        p.string(), "--out", (d / "mpi").string(), "--chunk-rows", "16"},

@@ -1,5 +1,5 @@
 // `vacts sweep STUDY`: the batch engine (docs/sweep.md). Parses options, wires signals and MPI,
-// runs study::run_sweep and maps its outcome to the exit status: 0 every row ok or infeasible,
+// runs sweep::run_sweep and maps its outcome to the exit status: 0 every row ok or infeasible,
 // 1 some row has status error (or writing failed mid-run), 2 bad input, 130 interrupted.
 #include <unistd.h>
 
@@ -127,20 +127,20 @@ struct Ranks {
 // failure is everybody's), so that a bad input ends every rank with status 2 and one message.
 struct Prepared {
   std::optional<study::Study> study;
-  study::SweepOptions opt;
+  sweep::SweepOptions opt;
   int code = 0;  // 0 ready, else the exit status
   std::string message;
 };
 
 // VACTS_TEST_CHUNK_DELAY_MS (milliseconds, in [0, 10000]): the tests' fault-injection hook
-// (study::SweepOptions::chunk_delay_s). Unset or empty: 0. Anything else is bad input.
+// (sweep::SweepOptions::chunk_delay_s). Unset or empty: 0. Anything else is bad input.
 double chunk_delay_from_environment() {
   const char* v = std::getenv("VACTS_TEST_CHUNK_DELAY_MS");
   if (v == nullptr || *v == '\0') return 0.0;
   char* end = nullptr;
   const double ms = std::strtod(v, &end);
   if (*end != '\0' || !(std::isfinite(ms) && ms >= 0 && ms <= 10000)) {
-    throw study::SweepError(study::SweepError::Kind::bad_input,
+    throw sweep::SweepError(sweep::SweepError::Kind::bad_input,
                             std::string("VACTS_TEST_CHUNK_DELAY_MS: expected milliseconds in "
                                         "[0, 10000] (a test hook), got '") +
                                 v + "'");
@@ -153,8 +153,8 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
   try {
     p.study.emplace(study::load(a.study));
     const study::Study& s = *p.study;
-    study::SweepOptions& opt = p.opt;
-    if (!a.shard.empty()) opt.shard = study::parse_shard(a.shard);
+    sweep::SweepOptions& opt = p.opt;
+    if (!a.shard.empty()) opt.shard = sweep::parse_shard(a.shard);
     if (!a.out.empty()) {
       opt.out_dir = a.out;
     } else if (opt.shard.count > 1) {
@@ -177,8 +177,8 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
   } catch (const study::Error& e) {
     p.code = 2;
     p.message = e.what();
-  } catch (const study::SweepError& e) {
-    p.code = e.kind() == study::SweepError::Kind::bad_input ? 2 : 1;
+  } catch (const sweep::SweepError& e) {
+    p.code = e.kind() == sweep::SweepError::Kind::bad_input ? 2 : 1;
     p.message = std::string("vacts sweep: ") + e.what();
   } catch (const std::exception& e) {
     p.code = 1;
@@ -215,11 +215,11 @@ int run_sweep_command(const Args& a) {
     if (!p.message.empty()) std::cerr << p.message << '\n';
     return ranks.fail(p.code, true);
   }
-  const study::SweepOptions& opt = p.opt;
+  const sweep::SweepOptions& opt = p.opt;
   try {
     SignalGuard signals;
-    const study::SweepReport r = study::run_sweep(*p.study, opt);
-    if (r.outcome == study::SweepOutcome::interrupted) {
+    const sweep::SweepReport r = sweep::run_sweep(*p.study, opt);
+    if (r.outcome == sweep::SweepOutcome::interrupted) {
       if (speak) {
         std::cerr << "vacts sweep: interrupted after " << r.rows_done << " of "
                   << (r.shard.row_end - r.shard.row_begin) << " rows; the partial table is in "
@@ -242,10 +242,10 @@ int run_sweep_command(const Args& a) {
     // The row limit: checked the same way on every rank before any work.
     if (speak) std::cerr << e.what() << '\n';
     return ranks.fail(2, true);
-  } catch (const study::SweepError& e) {
+  } catch (const sweep::SweepError& e) {
     // bad_input: found before the first row, on every rank or broadcast by rank 0 (run_sweep);
     // io: a failure mid-run that only this rank knows of.
-    const bool collective = e.kind() == study::SweepError::Kind::bad_input;
+    const bool collective = e.kind() == sweep::SweepError::Kind::bad_input;
     if (speak || !collective) std::cerr << "vacts sweep: " << e.what() << '\n';
     return ranks.fail(collective ? 2 : 1, collective);
   } catch (const std::exception& e) {

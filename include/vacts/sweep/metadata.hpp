@@ -1,0 +1,23 @@
+#pragma once
+// A sweep's metadata (model.md section 9; docs/sweep.md): its columns, the conventions its
+// numbers depend on, and results.json.
+#include <nlohmann/json.hpp>
+
+#include "vacts/io/results.hpp"
+#include "vacts/study/study.hpp"
+#include "vacts/sweep/run.hpp"
+#include "vacts/wrench/analysis.hpp"
+
+namespace vacts::sweep {
+
+/// The columns of a study's table.
+io::Columns columns_of(const Study& study);
+
+/// The conventions of model.md and docs/model.md that a study's results depend on.
+nlohmann::json conventions(const Study& study, const wrench::Options& analysis);
+
+/// results.json of a (complete or partial) sweep.
+nlohmann::json results_json(const Study& study, const SweepReport& report,
+                            const wrench::Options& analysis);
+
+}  // namespace vacts::sweep

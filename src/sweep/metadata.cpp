@@ -1,0 +1,100 @@
+// A sweep's metadata (docs/sweep.md): columns, conventions, results.json.
+#include "vacts/sweep/metadata.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace vacts::sweep {
+
+// ---------------------------------------------------------------------------------------------
+// Columns, conventions, metadata
+
+io::Columns columns_of(const Study& study) {
+  return {study.axis_columns(), study.system.m(), study.system.n()};
+}
+
+nlohmann::json conventions(const Study& study, const wrench::Options& analysis) {
+  const model::System& s = study.system;
+  std::string exit = "none (ACTS: no winch)";
+  if (s.has_winch && !s.quadrotors.empty()) {
+    bool tangent = false, fixed = false;
+    for (const auto& q : s.quadrotors)
+      (q.winch.exit == model::ExitModel::tangent ? tangent : fixed) = true;
+    exit = tangent && fixed ? "mixed (per quadrotor)" : (tangent ? "tangent" : "fixed");
+  }
+  return {
+      {"model_md",
+       "shared/design/model.md sections 1 (frames: z up, gravity -g0 e3, cable unit u_i), 2 "
+       "(propeller space P), 3 (winch, exit model), 4 (quasi-static equilibrium), 5 (four spaces, "
+       "capacity margin), 6 (manipulability), 9 (result table)"},
+      {"gravity_m_s2", s.gravity},
+      {"angles", "degrees in study files and in the axis columns; radians inside"},
+      {"winch_exit_model", exit},
+      {"tension_tolerance_N", analysis.tension_tolerance},
+      {"scan_points", analysis.scan_points},
+      {"polygon_rays", analysis.polygon_rays},
+      {"capacity_margin",
+       "gamma = min_k min_j (d_j - n_j . w_r,k) over the facets of W_a and the required vertices; "
+       "-inf with status infeasible for an empty tension space or a flat W_a"},
+      {"manipulability", s.has_winch ? "VACTS: J = A^-1 [I, -U] (eq:manipulability, eq:normJ)"
+                                     : "ACTS: J = A^-1 (eq:manipulability, eq:normJ)"},
+      {"best_row", "largest capacity_margin among ok rows; ties go to the lowest index"},
+      {"numbers",
+       "shortest round-trip decimal (std::to_chars); -inf as -inf; NaN as an empty field"},
+  };
+}
+
+nlohmann::json results_json(const Study& study, const SweepReport& r,
+                            const wrench::Options& analysis) {
+  const io::Columns cols = columns_of(study);
+  nlohmann::json best = nullptr;
+  if (r.best.found) {
+    std::vector<double> v;
+    study.row_values(r.best.index, v);
+    nlohmann::json axes = nlohmann::json::object();
+    for (std::size_t k = 0; k < cols.axes.size() && k < v.size(); ++k)
+      axes[cols.axes[k]] = io::json_number(v[k]);
+    best = {{"index", r.best.index},
+            {"capacity_margin", io::json_number(r.best.capacity_margin)},
+            {"axes", axes}};
+  }
+  nlohmann::json columns = nlohmann::json::array();
+  {
+    const std::string h = io::csv_header(cols);
+    std::string_view rest(h.data(), h.size() - 1);
+    // Header names hold no commas except quoted axis paths (not produced by the study grammar).
+    std::size_t p = 0;
+    while (p <= rest.size()) {
+      const std::size_t q = std::min(rest.find(',', p), rest.size());
+      columns.push_back(std::string(rest.substr(p, q - p)));
+      p = q + 1;
+    }
+  }
+  return {{"vacts_results", 1},
+          {"program", {{"name", "vacts"}, {"version", VACTS_VERSION}}},
+          {"study",
+           {{"file", study.file},
+            {"name", study.name},
+            {"sha256", study.sha256},
+            {"rows", r.study_rows}}},
+          {"resolved", study.resolved},
+          {"conventions", conventions(study, analysis)},
+          {"columns", columns},
+          {"shard",
+           {{"index", r.shard.index},
+            {"count", r.shard.count},
+            {"row_begin", r.shard.row_begin},
+            {"row_end", r.shard.row_end}}},
+          {"rows",
+           {{"total", r.counts.total()},
+            {"ok", r.counts.ok},
+            {"infeasible", r.counts.infeasible},
+            {"error", r.counts.error}}},
+          {"best", best},
+          {"wall_time_s", r.wall_time_s},
+          {"threads", r.threads},
+          {"ranks", r.ranks},
+          {"resumed", r.resumed_from > 0}};
+}
+
+}  // namespace vacts::sweep

@@ -1,0 +1,144 @@
+// The row engine (docs/sweep.md). Determinism: a row's text depends only on its index (each
+// thread evaluates from its own copy of the base System, and apply_row sets every axis).
+#include "vacts/sweep/row_engine.hpp"
+
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vacts/dynamics/manipulability.hpp"
+#include "vacts/sweep/metadata.hpp"
+
+namespace vacts::sweep {
+
+using io::RowStatus;
+using study::rows_need_validation;
+using study::validate_system;
+
+// ---------------------------------------------------------------------------------------------
+// Row evaluation
+
+struct RowEngine::Impl {
+  const Study& study;
+  io::Columns columns;
+  model::System sys;  // this thread's copy of the base, rows written into it by apply_row
+  wrench::Workspace ws;
+  std::vector<double> values;
+  std::vector<io::RepeatedDouble> axis_text;  // the axes' last text, one per axis
+  std::string message;
+  bool variable_lengths;
+  bool validate_rows;  // rows_need_validation: only when two axes meet in a cross-field rule
+  const wrench::Analysis* analysis = nullptr;
+  double manipulability = std::numeric_limits<double>::quiet_NaN();
+
+  Impl(const Study& s, const wrench::Options& o)
+      : study(s),
+        columns(columns_of(s)),
+        sys(s.system),
+        ws(s.system, o),
+        variable_lengths(s.system.has_winch),
+        validate_rows(rows_need_validation(s)) {
+    values.reserve(columns.axes.size());
+    axis_text.resize(columns.axes.size());
+  }
+
+  // A non-finite number where a finite one is expected makes the row an error (it would
+  // otherwise be an empty field that reads as "not applicable").
+  bool finite_or_error(double v, const char* what, int k) {
+    if (std::isfinite(v)) return true;
+    message = std::string("non-finite ") + what + (k >= 0 ? "_" + std::to_string(k) : "");
+    return false;
+  }
+
+  RowStatus evaluate(std::uint64_t index) {
+    analysis = nullptr;
+    manipulability = std::numeric_limits<double>::quiet_NaN();
+    try {
+      study.apply_row(index, sys);
+      // Axis values are validated one by one when the study is loaded; a combination can still
+      // break a cross-field rule (e.g. thrust_min > thrust_max) when two axes set its fields:
+      // such a row is an error row.
+      if (validate_rows) {
+        if (auto v = validate_system(sys)) {
+          message = v->path + ": " + v->message;
+          return RowStatus::error;
+        }
+      }
+      const wrench::Analysis& a = wrench::analyze(sys, ws);
+      analysis = &a;
+      if (a.status == wrench::Status::error) {
+        message = wrench::message(a.error);
+        return RowStatus::error;
+      }
+      if (a.status == wrench::Status::infeasible) {
+        if (!(a.capacity_margin == -std::numeric_limits<double>::infinity())) {
+          message = "infeasible analysis with a capacity margin other than -inf";
+          return RowStatus::error;
+        }
+      } else if (!finite_or_error(a.capacity_margin, "capacity_margin", -1)) {
+        return RowStatus::error;
+      } else {
+        for (std::size_t i = 0; i < a.cables.size(); ++i) {
+          if (!finite_or_error(a.cables[i].tension_min, "tension_min", static_cast<int>(i)) ||
+              !finite_or_error(a.cables[i].tension_max, "tension_max", static_cast<int>(i)))
+            return RowStatus::error;
+        }
+        for (std::size_t j = 0; j < a.quadrotors.size(); ++j) {
+          if (!finite_or_error(a.quadrotors[j].thrust_max, "thrust_max", static_cast<int>(j)))
+            return RowStatus::error;
+        }
+      }
+      manipulability = dynamics::manipulability(sys, variable_lengths);
+      if (std::isinf(manipulability)) {  // NaN means "not applicable", infinity is a failure
+        message = "non-finite manipulability";
+        return RowStatus::error;
+      }
+      return a.status == wrench::Status::ok ? RowStatus::ok : RowStatus::infeasible;
+    } catch (const std::exception& e) {
+      message = e.what();
+    } catch (...) {
+      message = "unknown exception";
+    }
+    // The copy may be half-written: start the next row from the base again.
+    sys = study.system;
+    analysis = nullptr;
+    return RowStatus::error;
+  }
+
+  RowStatus row(std::uint64_t index, io::TextBuffer& out) {
+    const RowStatus st = evaluate(index);
+    study.row_values(index, values);
+    io::append_row(out, columns, index, values.data(), st,
+                   st == RowStatus::error ? std::string_view(message) : std::string_view(),
+                   st == RowStatus::error ? nullptr : analysis, manipulability, axis_text.data());
+    return st;
+  }
+};
+
+RowEngine::RowEngine(const Study& study, const wrench::Options& analysis)
+    : impl_(std::make_unique<Impl>(study, analysis)) {}
+RowEngine::~RowEngine() = default;
+
+io::RowStatus RowEngine::row(std::uint64_t index, io::TextBuffer& out) {
+  return impl_->row(index, out);
+}
+
+io::RowStatus RowEngine::evaluate(std::uint64_t index, double& margin) {
+  const RowStatus st = impl_->evaluate(index);
+  margin = impl_->analysis != nullptr ? impl_->analysis->capacity_margin
+                                      : -std::numeric_limits<double>::infinity();
+  return st;
+}
+
+void RowEngine::rows(std::uint64_t begin, std::uint64_t end, io::TextBuffer& out,
+                     io::StatusCounts& counts, io::BestRow& best) {
+  for (std::uint64_t r = begin; r < end; ++r) {
+    const RowStatus st = impl_->row(r, out);
+    counts.add(st);
+    if (st == RowStatus::ok) best.offer(r, impl_->analysis->capacity_margin);
+  }
+}
+
+}  // namespace vacts::sweep

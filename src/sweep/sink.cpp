@@ -1,0 +1,188 @@
+// The output side of a sweep (docs/sweep.md): partial table, checkpoints, resume.
+#include "vacts/sweep/sink.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <system_error>
+#include <thread>
+
+#include "vacts/sweep/metadata.hpp"
+
+namespace vacts::sweep::detail {
+
+SweepError bad(const std::string& what) {
+  return SweepError(SweepError::Kind::bad_input, what);
+}
+
+std::string shard_text(const io::ShardInfo& s) {
+  return std::to_string(s.index) + "/" + std::to_string(s.count) + " (rows " +
+         std::to_string(s.row_begin) + ".." + std::to_string(s.row_end) + ")";
+}
+
+Sink::Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& range)
+    : study_(study), opt_(opt), paths_(opt.out_dir), range_(range) {
+  header_ = io::csv_header(columns_of(study));
+  ck_.study_sha256 = study.sha256;
+  ck_.version = VACTS_VERSION;
+  ck_.header_sha256 = io::sha256_hex(header_);
+  ck_.shard = range;
+}
+
+bool Sink::open() {
+  try {
+    io::ensure_writable_directory(opt_.out_dir);
+  } catch (const io::IoError& e) {
+    throw bad(std::string("cannot write results: ") + e.what());
+  }
+  lock_folder();
+  bool has_partial = fs::exists(paths_.partial);
+  const bool has_ck = fs::exists(paths_.checkpoint);
+  if (opt_.resume && has_partial && !has_ck) {
+    // Killed between creating the partial table and its first checkpoint (written right after
+    // the header, before any row): at most the header is there, nothing is lost by starting
+    // again. A partial holding more than that without its checkpoint is still refused below.
+    std::error_code ec;
+    const auto size = fs::file_size(paths_.partial, ec);
+    if (!ec && size <= header_.size()) {
+      fs::remove(paths_.partial, ec);
+      has_partial = fs::exists(paths_.partial);
+    }
+  }
+  if ((has_partial || has_ck) && !opt_.resume) {
+    throw bad(paths_.partial.string() +
+              ": an unfinished sweep is there: continue it with --resume, or delete " +
+              paths_.partial.string() + " and " + paths_.checkpoint.string() + " to start again");
+  }
+  if (opt_.resume && (has_partial || has_ck)) {
+    if (!has_ck) {
+      throw bad(paths_.checkpoint.string() + ": missing, so " + paths_.partial.string() +
+                " cannot be resumed safely; delete it to start again");
+    }
+    io::Checkpoint old;
+    try {
+      old = io::checkpoint_from_json(nlohmann::json::parse(io::read_file(paths_.checkpoint)));
+    } catch (const std::exception& e) {
+      throw bad(paths_.checkpoint.string() + ": not a valid checkpoint: " + e.what());
+    }
+    check_matches(old);
+    if (!has_partial) {
+      // Killed after the final rename, before results.json: the table is complete.
+      std::error_code ec;
+      if (old.rows_done == range_.row_end - range_.row_begin && fs::exists(paths_.final_csv) &&
+          fs::file_size(paths_.final_csv, ec) == old.bytes) {
+        ck_ = old;
+        prior_elapsed_ = old.elapsed_s;
+        return false;
+      }
+      throw bad(paths_.partial.string() + ": missing although " + paths_.checkpoint.string() +
+                " exists; delete the checkpoint to start again");
+    }
+    try {
+      const std::string head = read_prefix(paths_.partial, header_.size());
+      if (head != header_)
+        throw bad(paths_.partial.string() + ": its header differs from this study's columns");
+      file_.emplace(io::AppendFile::reopen_at(paths_.partial, old.bytes));
+    } catch (const io::IoError& e) {
+      throw bad(std::string("cannot resume: ") + e.what());
+    }
+    ck_ = old;
+    prior_elapsed_ = old.elapsed_s;
+    return true;
+  }
+  try {
+    file_.emplace(io::AppendFile::create(paths_.partial));
+    file_->write(header_);
+    ck_.bytes = file_->size();
+    checkpoint();
+  } catch (const io::IoError& e) {
+    throw bad(std::string("cannot write results: ") + e.what());
+  }
+  return true;
+}
+
+Sink::~Sink() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the folder's lock
+}
+
+double Sink::elapsed() const {
+  return prior_elapsed_ + std::chrono::duration<double>(Clock::now() - start_).count();
+}
+
+void Sink::start_progress() {
+  progress_.emplace(range_.row_end - range_.row_begin, ck_.rows_done, opt_.progress);
+}
+
+void Sink::checkpoint() {
+  file_->sync();
+  ck_.bytes = file_->size();
+  ck_.elapsed_s = elapsed();
+  io::write_file_atomic(paths_.checkpoint, to_json(ck_).dump(1) + "\n");
+  last_checkpoint_ = Clock::now();
+}
+
+void Sink::interrupted() {
+  checkpoint();
+  file_->close();
+  if (progress_) progress_->finish(ck_.rows_done);
+}
+
+void Sink::complete(const SweepReport& report) {
+  if (file_) {
+    checkpoint();
+    file_->close();
+    io::rename_durable(paths_.partial, paths_.final_csv);
+  }
+  if (progress_) progress_->finish(ck_.rows_done);
+  io::write_file_atomic(paths_.json, results_json(study_, report, opt_.analysis).dump(2) + "\n");
+  std::error_code ec;
+  fs::remove(paths_.checkpoint, ec);
+  io::sync_directory(opt_.out_dir);
+}
+
+void Sink::lock_folder() {
+  lock_fd_ = ::open(opt_.out_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (lock_fd_ < 0) return;  // a folder that cannot be opened for reading: no lock to take
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    if (errno == EINTR) continue;
+    if (errno != EWOULDBLOCK) return;  // a file system without locks (ENOLCK, EOPNOTSUPP)
+    if (Clock::now() >= deadline) {
+      throw bad(opt_.out_dir.string() +
+                ": another vacts sweep is writing into this folder (still after 10 s); wait "
+                "for it to end, or use another --out");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+void Sink::check_matches(const io::Checkpoint& old) const {
+  const std::string where = paths_.checkpoint.string() + ": cannot resume: ";
+  if (old.study_sha256 != ck_.study_sha256) {
+    throw bad(where + "the study file changed since the unfinished sweep started (sha256 " +
+              ck_.study_sha256 + ", the checkpoint has " + old.study_sha256 +
+              "); restore it, or delete " + paths_.partial.string() + " to start again");
+  }
+  if (old.shard.index != ck_.shard.index || old.shard.count != ck_.shard.count ||
+      old.shard.row_begin != ck_.shard.row_begin || old.shard.row_end != ck_.shard.row_end) {
+    throw bad(where + "the options differ: the unfinished sweep is --shard " +
+              shard_text(old.shard) + ", this one is --shard " + shard_text(ck_.shard));
+  }
+  if (old.version != ck_.version) {
+    throw bad(where + "it was written by vacts " + old.version + ", this is vacts " + ck_.version);
+  }
+  if (old.header_sha256 != ck_.header_sha256)
+    throw bad(where + "its columns differ from this study's");
+  if (old.rows_done > ck_.shard.row_end - ck_.shard.row_begin)
+    throw bad(where + "it records more rows than the sweep has");
+}
+
+std::string Sink::read_prefix(const fs::path& p, std::size_t n) {
+  return io::read_file(p, n);  // the partial table can be gigabytes: read its header only
+}
+
+}  // namespace vacts::sweep::detail
