@@ -1,0 +1,99 @@
+#pragma once
+// Bracketing of the feasibility boundaries of a tension space (docs/model.md §5, §11): the root
+// searches that refine a sampled or certified sign change to the tension tolerance. Internal to
+// the tension-space code (tension_interval.cpp, tension_space.cpp).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "vacts/wrench/tension_space.hpp"
+
+namespace vacts::wrench::detail {
+
+/// The slacks of point i of a kernel's output (constraint-major, kBatch points per constraint).
+inline void copy_point(const double* all, int i, int count, double* out) {
+  for (int k = 0; k < count; ++k)
+    out[k] = all[k * SingleCableFeasibility::kBatch + i];
+}
+
+/// Safeguarded Illinois iteration on a bracket [a feasible (fa >= 0), b infeasible (fb < 0)] of a
+/// scalar function h; returns the feasible end once |b - a| <= tol. Regula falsi alone can keep one
+/// end fixed for ever, so (i) the Illinois rule halves the stale end's value, (ii) every step keeps
+/// at least tol/2 from both ends (so the far end moves once the root is found), and (iii) a
+/// bisection is forced when three steps did not halve the bracket.
+template <class H>
+double refine_boundary(H&& h, double a, double fa, double b, double fb, double tol, int& evals) {
+  int side = 0, since = 0;
+  double width_ref = std::abs(b - a);
+  for (int iter = 0; iter < 200 && std::abs(b - a) > tol; ++iter) {
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    double c;
+    if (since >= 3) {
+      c = 0.5 * (a + b);
+      since = 0;
+      width_ref = std::abs(b - a);
+    } else {
+      c = (a * fb - b * fa) / (fb - fa);
+      if (!(c > lo && c < hi)) c = 0.5 * (a + b);
+    }
+    c = std::clamp(c, lo + 0.5 * tol, hi - 0.5 * tol);
+    const double fc = h(c);
+    ++evals;
+    if (fc >= 0.0) {
+      a = c;
+      fa = fc;
+      if (side == 1) fb *= 0.5;
+      side = 1;
+    } else {
+      b = c;
+      fb = fc;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    }
+    if (std::abs(b - a) <= 0.5 * width_ref) {
+      since = 0;
+      width_ref = std::abs(b - a);
+    } else {
+      ++since;
+    }
+  }
+  return a;
+}
+
+/// A point of the scan with every slack: the refinement needs the slack of the constraint that
+/// turns out active at both ends of a bracket.
+struct Sample {
+  double t = 0.0;
+  double h = 0.0;
+  int arg = 0;
+  double s[9] = {};
+};
+
+/// The feasibility boundary between a feasible sample `a` (h >= 0) and an infeasible one `b`
+/// (h < 0), to |b - a| <= tol; returns the feasible end, and in b_arg the constraint violated at
+/// the infeasible end.
+///
+/// h = min_k g_k has kinks where the minimising constraint changes, and regula falsi on h itself
+/// ends in bisection-like steps (13 evaluations per boundary on the case study). Here secant steps
+/// run on the single constraint g_k violated at b, a smooth function, so the root estimate
+/// converges superlinearly (the first estimate may come from the caller's interpolation of the
+/// scan); once the estimated error is below tol/10, the pair of points a quarter tolerance either
+/// side of the estimate, evaluated as one vector, closes the bracket (4 evaluations, 3 of them
+/// sequential, per boundary on the case study). Every point is still classified by h: if another
+/// constraint j is violated first (g_k(c) >= 0 but h(c) < 0) the bracket shrinks to [a, c] and the
+/// iteration continues on g_j. So the returned point is always h-feasible and within tol of an
+/// h-infeasible point, the guarantee of refine_boundary. Safeguard: a bisection whenever the secant
+/// leaves the bracket or three steps did not halve it.
+double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const Sample& b0,
+                     double tol, int& evals, int* b_arg,
+                     double guess = std::numeric_limits<double>::quiet_NaN());
+
+/// First estimate of where constraint c crosses zero between samples k-1 and k of a batch: the
+/// inverse cubic (Lagrange in g) through samples k-2..k+1 (as many as the batch has, at least 3),
+/// when g_c is strictly monotone over them; NaN otherwise. g_c is smooth, so this is ~100 times
+/// closer than the secant through the two bracketing samples and saves one of the refinement's
+/// sequential evaluations.
+double interpolated_root(const double* ts, const double* all, int nb, int k, int c);
+
+}  // namespace vacts::wrench::detail

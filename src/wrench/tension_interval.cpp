@@ -1,0 +1,205 @@
+// Tension interval T of a quadrotor with one cable (docs/model.md §5, §11).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "vacts/wrench/tension_bracketing.hpp"
+#include "vacts/wrench/tension_space.hpp"
+
+namespace vacts::wrench {
+
+using detail::copy_point;
+using detail::interpolated_root;
+using detail::refine_active;
+using detail::Sample;
+
+double thrust_tension_bound(const QuadStaticsModel& q) {
+  const double W = q.mass * q.g0, F = 4.0 * q.f_max, vz = q.cable[0].v.z();
+  const double disc = F * F - W * W * (1.0 - vz * vz);
+  if (!(disc >= 0.0)) return -model::kInf;
+  return -W * vz + std::sqrt(disc);
+}
+
+Limit limit_beyond(const QuadStaticsModel& q, const double* t_outside) {
+  int arg = 0;
+  feasibility(q, t_outside, &arg);
+  return is_winch_constraint(arg) ? Limit::winch_torque : Limit::propeller;
+}
+
+TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {
+  TensionInterval out;
+  const CableStaticsT<double>& c = q.cable[0];
+  const double t_thrust = thrust_tension_bound(q);
+  const bool capped = c.tension_cap < t_thrust;
+  const double lo = c.tension_min, hi = capped ? c.tension_cap : t_thrust;
+  if (!(hi >= lo)) return out;  // empty (also when t_thrust is -inf)
+  const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
+  const SingleCableFeasibility hc(q);
+  const int N = std::max(2, options.scan_points);
+
+  // Scan, tracking the runs of feasible samples; only the longest run is kept, and each run's ends
+  // are refined (they decide which run is the longest). The samples are evaluated kBatch at a
+  // time (slacks_batch), then walked in order.
+  constexpr int B = SingleCableFeasibility::kBatch;
+  double best_lo = 0.0, best_hi = -1.0;
+  int best_arg = -1;  // constraint violated just beyond best_hi; -1: feasible to the end
+  double run_lo = 0.0;
+  bool in_run = false;
+  Sample last;  // the previous batch's last sample (the left neighbour of this batch's first)
+  const double step = (hi - lo) / (N - 1);
+  double ts[B], hs[B], all[9 * B];
+  int args[B];
+  const int nc = hc.count();
+  // The two highest local maxima of the sampled h, each with its neighbours (for the search of a
+  // piece that falls between samples when none is feasible).
+  struct Peak {
+    double h = -model::kInf, left = 0.0, right = 0.0;
+  };
+  Peak peaks[2];
+  double win_t[2] = {lo, lo}, win_h[2] = {-model::kInf, -model::kInf};  // samples i-2, i-1
+  const auto offer_peak = [&](double left, double h_mid, double right) {
+    if (h_mid > peaks[0].h) {
+      peaks[1] = peaks[0];
+      peaks[0] = {h_mid, left, right};
+    } else if (h_mid > peaks[1].h) {
+      peaks[1] = {h_mid, left, right};
+    }
+  };
+  const auto close_run = [&](double run_hi, int arg) {
+    in_run = false;
+    if (run_hi - run_lo > best_hi - best_lo) {
+      best_lo = run_lo;
+      best_hi = run_hi;
+      best_arg = arg;
+    }
+  };
+  for (int i0 = 0; i0 < N; i0 += B) {
+    const int nb = std::min(B, N - i0);
+    for (int k = 0; k < nb; ++k) {
+      const int i = i0 + k;
+      ts[k] = (i == N - 1) ? hi : lo + step * i;
+    }
+    hc.slacks_batch(ts, nb, all, hs, args);
+    out.evaluations += nb;
+    // Samples with their slacks are made only where a boundary is refined.
+    const auto sample = [&](int k) {
+      if (k < 0) return last;
+      Sample smp;
+      smp.t = ts[k];
+      smp.h = hs[k];
+      smp.arg = args[k];
+      copy_point(all, k, nc, smp.s);
+      return smp;
+    };
+    static_assert(B < 32, "one bit per sample of a batch");
+    std::uint32_t feasible = 0;  // bit k: sample k has h >= 0 (NaN counts as infeasible)
+    for (int k = 0; k < nb; ++k)
+      feasible |= static_cast<std::uint32_t>(hs[k] >= 0.0) << k;
+    if (feasible == 0 && out.pieces == 0) {
+      // Nothing feasible so far: track the local maxima of h, for the search below. (Once a
+      // sample is feasible they are never used, so a scan with a feasible sample skips this.)
+      for (int k = 0; k < nb; ++k) {
+        const int i = i0 + k;
+        // Sample i-1 is a local maximum if h(i-1) >= both neighbours (a missing one is -inf).
+        if (i >= 1 && win_h[1] >= win_h[0] && win_h[1] >= hs[k])
+          offer_peak(i >= 2 ? win_t[0] : win_t[1], win_h[1], ts[k]);
+        if (i == N - 1 && hs[k] >= win_h[1]) offer_peak(win_t[1], hs[k], ts[k]);
+        win_t[0] = win_t[1];
+        win_h[0] = win_h[1];
+        win_t[1] = ts[k];
+        win_h[1] = hs[k];
+      }
+    }
+    // Walk only the samples where feasibility changes: a run starts at a feasible sample after an
+    // infeasible one (refined against it unless it is the first sample of the scan) and ends at
+    // an infeasible sample after a feasible one (refined, with the interpolated first estimate).
+    const std::uint32_t before = (feasible << 1) | (in_run ? 1u : 0u);
+    std::uint32_t change = (feasible ^ before) & ((std::uint32_t{1} << nb) - 1);
+    while (change != 0) {
+      const int k = __builtin_ctz(change);
+      change &= change - 1;
+      if ((feasible >> k) & 1u) {
+        in_run = true;
+        ++out.pieces;
+        run_lo = (i0 + k == 0)
+                     ? ts[k]
+                     : refine_active(hc, sample(k), sample(k - 1), tol, out.evaluations, nullptr);
+      } else {
+        int arg = -1;
+        const double run_hi = refine_active(hc, sample(k - 1), sample(k), tol, out.evaluations,
+                                            &arg, interpolated_root(ts, all, nb, k, args[k]));
+        close_run(run_hi, arg);
+      }
+    }
+    if (i0 + nb == N && in_run) close_run(ts[nb - 1], -1);  // feasible up to the end of the scan
+    if (i0 + B < N) last = sample(nb - 1);
+  }
+  if (out.pieces == 0) {
+    // No sample is feasible, yet a piece narrower than the spacing may lie between two samples
+    // (seen with f_min close to f_max: a piece 0.6 N wide in a 10 N range). Search the highest
+    // local maxima of the sampled h for a feasible point: h is a minimum of smooth constraints,
+    // unimodal between the neighbours of a sampled peak, so a golden-section search converges to
+    // its maximum. Stop at the first feasible point (then refine the piece's two ends against the
+    // neighbours, infeasible samples), or when the bracket is below 1e-7 of the range: a piece
+    // narrower than that (1e-6 N on the case study) is reported missed (docs/wrench.md).
+    const double resolution = std::max(tol, 1e-7 * (hi - lo));
+    for (const Peak& pk : peaks) {
+      if (!(pk.h > -model::kInf) || !(pk.right > pk.left)) continue;
+      constexpr double g = 0.6180339887498949;  // (sqrt(5) - 1) / 2
+      double a = pk.left, b = pk.right;
+      Sample x1, x2, found;
+      bool feasible = false;
+      const auto eval = [&](Sample& smp, double t) {
+        smp.t = t;
+        smp.h = hc.slacks(t, smp.s, smp.arg);
+        ++out.evaluations;
+        if (smp.h >= 0.0 && !feasible) {
+          feasible = true;
+          found = smp;
+        }
+      };
+      eval(x1, b - g * (b - a));
+      eval(x2, a + g * (b - a));
+      while (!feasible && b - a > resolution) {
+        if (x1.h >= x2.h) {
+          b = x2.t;
+          x2 = x1;
+          eval(x1, b - g * (b - a));
+        } else {
+          a = x1.t;
+          x1 = x2;
+          eval(x2, a + g * (b - a));
+        }
+      }
+      if (!feasible) continue;
+      Sample left, right;
+      left.t = pk.left;
+      left.h = hc.slacks(left.t, left.s, left.arg);
+      right.t = pk.right;
+      right.h = hc.slacks(right.t, right.s, right.arg);
+      out.evaluations += 2;
+      // The neighbours are samples, infeasible; except at the ends of the range, where the peak's
+      // own sample (also infeasible) is its neighbour.
+      int arg = -1;
+      out.lo = refine_active(hc, found, left, tol, out.evaluations, nullptr);
+      out.hi = refine_active(hc, found, right, tol, out.evaluations, &arg);
+      out.pieces = 1;
+      out.limit = is_winch_constraint(arg) ? Limit::winch_torque : Limit::propeller;
+      return out;
+    }
+    return out;
+  }
+  out.lo = best_lo;
+  out.hi = best_hi;
+  if (best_arg < 0) {
+    // Feasible up to the end of the scan: the cable rating, or the total thrust with every
+    // propeller at f_max (m_b = 0).
+    out.limit = capped ? Limit::cap : Limit::propeller;
+  } else {
+    out.limit = is_winch_constraint(best_arg) ? Limit::winch_torque : Limit::propeller;
+  }
+  return out;
+}
+
+}  // namespace vacts::wrench
