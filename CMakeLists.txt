@@ -67,6 +67,10 @@ set_target_properties(vacts_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(vacts_core STATIC ${VACTS_CORE_SOURCES})
 add_library(vacts::core ALIAS vacts_core)
+# The interval enclosures of certified tension intervals (docs/model.md §11) run with the rounding
+# mode set upward: that one file must not be compiled under the round-to-nearest assumption.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/tension_certify.cpp
+                            PROPERTIES COMPILE_OPTIONS -frounding-math)
 target_include_directories(vacts_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(vacts_core PUBLIC VACTS_VERSION="${PROJECT_VERSION}")
 # -fno-math-errno: nothing in vacts reads errno after a math call, and without it GCC may not

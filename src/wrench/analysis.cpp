@@ -240,6 +240,7 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
       const TensionInterval T = tension_interval(q, w.options);
       CableResult& cr = a.cables[static_cast<size_t>(i)];
       cr.pieces = T.pieces;
+      cr.certified = T.certified;
       if (T.pieces == 0) {
         empty = true;
         continue;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "vacts/wrench/tension_bracketing.hpp"
+#include "vacts/wrench/tension_certify.hpp"
 #include "vacts/wrench/tension_space.hpp"
 
 namespace vacts::wrench {
@@ -27,7 +28,11 @@ Limit limit_beyond(const QuadStaticsModel& q, const double* t_outside) {
   return is_winch_constraint(arg) ? Limit::winch_torque : Limit::propeller;
 }
 
-TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {
+namespace {
+
+/// The scan of docs/wrench.md: samples, refined boundaries, and the search between samples when
+/// none is feasible.
+TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& options) {
   TensionInterval out;
   const CableStaticsT<double>& c = q.cable[0];
   const double t_thrust = thrust_tension_bound(q);
@@ -199,6 +204,26 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
   } else {
     out.limit = is_winch_constraint(best_arg) ? Limit::winch_torque : Limit::propeller;
   }
+  return out;
+}
+
+}  // namespace
+
+TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {
+  TensionInterval out = scan_tension_interval(q, options);
+  if (!options.certify) return out;
+  // The same range as the scan (docs/model.md §11): above t_thrust no tension is feasible.
+  const double t_thrust = thrust_tension_bound(q);
+  const bool capped = q.cable[0].tension_cap < t_thrust;
+  const double lo = q.cable[0].tension_min, hi = capped ? q.cable[0].tension_cap : t_thrust;
+  if (!(hi >= lo)) {
+    out.certified = true;  // empty by the thrust bound or the rating, in closed form
+    return out;
+  }
+  const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
+  const SingleCableFeasibility hc(q);
+  CertifyScratch scratch;
+  certify_tension_interval(hc, lo, hi, capped, tol, certified_end_accuracy(tol), out, scratch);
   return out;
 }
 

@@ -45,6 +45,9 @@ struct CableResult {
   double tension_max = 0.0;   ///< upper end t_max (N)
   Limit limit = Limit::none;  ///< what bounds t_max
   int pieces = 0;             ///< number of disjoint feasible pieces found (s_j = 1); 0 = empty
+  /// s_j = 1: the interval, its piece count and limit are certified (docs/model.md §11); false
+  /// where certification could not close (reported, never silent), or was switched off.
+  bool certified = false;
 };
 
 struct QuadrotorResult {
@@ -89,6 +92,9 @@ struct Options {
   double tension_tolerance = 1e-9;  ///< absolute tolerance of tension-interval ends (N)
   int scan_points = 16;   ///< bracketing grid of each tension interval (s_j = 1), docs/wrench.md
   int polygon_rays = 64;  ///< boundary rays of each s_j = 2 tension polygon
+  /// Certify every tension interval by interval enclosures of its slacks (docs/model.md §11);
+  /// off only to measure what certification costs.
+  bool certify = true;
 };
 
 /// Scratch memory for `analyze`, sized once from a System's shape and reused for every row.

@@ -56,6 +56,14 @@ class SingleCableFeasibility {
   /// Number of constraints: 8 propeller bounds, plus the winch torque for a VACTS.
   [[nodiscard]] int count() const { return exit_ == ExitKind::attach ? 8 : 9; }
 
+  /// The same slacks as `slacks`, in any arithmetic T that has +, -, *, /, sqrt and a
+  /// construction from double (tension_certify.cpp instantiates it for interval values with
+  /// their derivatives, docs/model.md §11): out[0..count()) at tension t (N). Returns false where
+  /// the evaluation cannot be enclosed (a zero-length thrust or b2, or a tangent exit whose
+  /// direction degenerates, anywhere in t): the caller treats every slack as unknown there.
+  template <class T>
+  bool slacks_of(const T& t, T* out) const;
+
  private:
   template <int n>
   [[gnu::always_inline]] inline void kernel(const double* t, double* out, double* h,
@@ -81,6 +89,13 @@ struct TensionInterval {
   Limit limit = Limit::none;  ///< what bounds t_max
   int pieces = 0;             ///< feasible pieces found by the scan; 0 = empty
   int evaluations = 0;        ///< calls of the statics (cost measure)
+  /// docs/model.md §11: true when interval enclosures of the slacks proved the piece count, the
+  /// piece kept and its limit (every end within the certified bracket); false where they could
+  /// not (a tangency, or a degenerate attitude, narrower than the end accuracy). Certification
+  /// off (Options::certify): false.
+  bool certified = false;
+  bool corrected = false;  ///< certification found what the scan missed and replaced it
+  int enclosures = 0;      ///< interval evaluations of the certification (cost measure)
 };
 
 /// T_i for a quadrotor with one cable (q.s == 1). Empty -> pieces = 0. Scan points below 2 are

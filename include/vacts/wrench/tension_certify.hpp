@@ -1,0 +1,51 @@
+#pragma once
+// Certified tension intervals (docs/model.md §11): enclosures of every leg constraint's slack over
+// an interval of tension, by interval arithmetic with outward rounding (Boost.Interval) on the
+// slacks and on their derivatives, so that the pieces of T are proven, not sampled.
+
+#include <array>
+
+#include "vacts/wrench/tension_space.hpp"
+
+namespace vacts::wrench {
+
+/// What the enclosures prove about a piece of [lo, hi]: every t in it feasible (h >= 0),
+/// infeasible (some slack < 0), one boundary of one constraint (its slack monotone and changing
+/// sign; `constraint` says which and `rising` whether feasibility starts there), or nothing
+/// (narrower than the end accuracy: a tangency, or a degenerate attitude).
+struct CertifiedSegment {
+  enum class Kind { feasible, infeasible, boundary, unknown };
+  Kind kind = Kind::unknown;
+  double a = 0.0, b = 0.0;  ///< the segment (N)
+  int constraint = -1;      ///< boundary: index of the slack that crosses zero (constraint_slacks)
+  bool rising = false;      ///< boundary: infeasible at a, feasible at b
+};
+
+/// Scratch for `certify_tension_interval`: the segments, left to right (fixed size, so that a
+/// row allocates nothing; more segments than kMax: not certified).
+struct CertifyScratch {
+  static constexpr int kMax = 256;
+  std::array<CertifiedSegment, kMax> segments;
+  int count = 0;
+};
+
+/// The end accuracy of certification (N): segments narrower than this that stay undecided are
+/// reported uncertified (docs/model.md §11). 4 tension tolerances: wide enough that a bracket of
+/// the scan (tol) fits inside, narrow enough that pieces of 1e-6 N are resolved.
+inline double certified_end_accuracy(double tol) {
+  return 4.0 * tol;
+}
+
+/// Certifies, or corrects, the scan's `found` = tension_interval's result over [lo, hi] (N, the
+/// scan's range) of the quadrotor `hc` describes: bisects [lo, hi] until every segment is
+/// feasible, infeasible or one boundary (or narrower than `min_width`, N: unknown), then compares
+/// the feasible pieces with `found`. Sets found.certified when they agree (piece count, each end
+/// of the piece kept within its boundary segment, the limit); when they do not and no segment is
+/// unknown, replaces lo, hi, pieces and limit by the certified ones (each end refined in its
+/// segment to `tol`) and sets corrected. `capped`: the range ends at the cable rating.
+/// Restores the floating-point rounding mode before returning (and on an exception).
+void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
+                              double tol, double min_width, TensionInterval& found,
+                              CertifyScratch& scratch);
+
+}  // namespace vacts::wrench

@@ -1,0 +1,446 @@
+// Certified tension intervals (docs/model.md §11). This file is compiled with -frounding-math:
+// the interval operations run with the rounding mode set upward (Boost.Interval's
+// rounded_arith_opp: a lower bound is the negated upward rounding of the negated operation), and
+// the compiler must neither fold nor reorder them under the assumption of round-to-nearest.
+#include "vacts/wrench/tension_certify.hpp"
+
+#include <algorithm>
+#include <boost/numeric/interval.hpp>
+#include <cmath>
+
+#include "vacts/wrench/tension_bracketing.hpp"
+
+namespace vacts::wrench {
+
+namespace {
+
+namespace bi = boost::numeric::interval_lib;
+/// Outward-rounded interval of doubles; the rounding mode is set once per certification by
+/// RoundingGuard (save_state_nothing: no mode switch per operation).
+using I = boost::numeric::interval<
+    double,
+    bi::policies<bi::save_state_nothing<bi::rounded_arith_opp<double>>, bi::checking_base<double>>>;
+/// Saves the caller's rounding mode, sets it upward, restores it on destruction.
+using RoundingGuard = bi::save_state<bi::rounded_arith_opp<double>>;
+
+/// A value and its derivative with respect to the tension, both as enclosures (forward-mode
+/// automatic differentiation over intervals): v encloses g(X), d encloses g'(X).
+struct D {
+  I v, d;
+  D() : v(0.0), d(0.0) {}
+  D(double c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor): constants of the kernel
+  D(I v_, I d_) : v(v_), d(d_) {}
+};
+D operator+(const D& a, const D& b) {
+  return {a.v + b.v, a.d + b.d};
+}
+D operator-(const D& a, const D& b) {
+  return {a.v - b.v, a.d - b.d};
+}
+D operator-(const D& a) {
+  return {-a.v, -a.d};
+}
+D operator*(const D& a, const D& b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d};
+}
+D operator/(const D& a, const D& b) {
+  const I q = a.v / b.v;
+  return {q, (a.d - q * b.d) / b.v};
+}
+// With a point constant: one interval product, not three (the kernel's constants are doubles).
+D operator*(const D& a, double c) {
+  return {a.v * c, a.d * c};
+}
+D operator*(double c, const D& a) {
+  return {a.v * c, a.d * c};
+}
+D operator+(const D& a, double c) {
+  return {a.v + c, a.d};
+}
+D operator-(const D& a, double c) {
+  return {a.v - c, a.d};
+}
+D operator+(double c, const D& a) {
+  return {c + a.v, a.d};
+}
+D operator-(double c, const D& a) {
+  return {c - a.v, -a.d};
+}
+D operator/(double c, const D& a) {
+  const I q = c / a.v;
+  return {q, -(q * a.d) / a.v};
+}
+D sqrt(const D& a) {
+  const I r = boost::numeric::sqrt(a.v);
+  return {r, a.d / (2.0 * r)};
+}
+
+// Three-way tests of the kernel's selects: 1 true for every t, 0 false for every t, -1 both occur.
+int above(double x, double threshold) {
+  return x > threshold ? 1 : 0;
+}
+int above(const I& x, double threshold) {
+  if (x.lower() > threshold) return 1;
+  if (x.upper() <= threshold) return 0;
+  return -1;
+}
+int above(const D& x, double threshold) {
+  if (x.v.lower() > threshold) return 1;
+  if (x.v.upper() <= threshold) return 0;
+  return -1;
+}
+
+}  // namespace
+
+template <class T>
+bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
+  // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit as
+  // §3) in the same order, on T. A select the kernel makes per point is made here only where it
+  // holds over the whole interval; where it does not, the enclosure is refused (returns false).
+  using std::sqrt;
+  const double vx = v_.x(), vy = v_.y(), vz = v_.z();
+  const T fx = t * vx, fy = t * vy, fzc = t * vz + W_;
+  const T n2 = fx * fx + fy * fy + fzc * fzc;
+  if (above(n2, 1e-24) != 1) return false;
+  const T fz = sqrt(n2);
+  const T inv_fz = 1.0 / fz;
+  const T b3[3] = {fx * inv_fz, fy * inv_fz, fzc * inv_fz};
+  const double cyaw = cy_, syaw = sy_;
+  const T cx = -(b3[2] * syaw), cy = b3[2] * cyaw, cz = b3[0] * syaw - b3[1] * cyaw;
+  const T c2 = cx * cx + cy * cy + cz * cz;
+  if (above(c2, 1e-24) != 1) return false;
+  const T inv_nc = 1.0 / sqrt(c2);
+  const T b2[3] = {cx * inv_nc, cy * inv_nc, cz * inv_nc};
+  const T b1[3] = {b2[1] * b3[2] - b2[2] * b3[1], b2[2] * b3[0] - b2[0] * b3[2],
+                   b2[0] * b3[1] - b2[1] * b3[0]};
+  const T vb[3] = {b1[0] * vx + b1[1] * vy + b1[2] * vz, b2[0] * vx + b2[1] * vy + b2[2] * vz,
+                   b3[0] * vx + b3[1] * vy + b3[2] * vz};
+  const T& ex = b1[2];
+  const T& ey = b2[2];
+  const T& ez = b3[2];
+  const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
+  const T mb[3] = {gy * ez - gz * ey, gz * ex - gx * ez, gx * ey - gy * ex};
+  T xI[3], tau;
+  if (exit_ == ExitKind::tangent) {
+    const T dy = -(Rw_(0, 1) * vb[0] + Rw_(1, 1) * vb[1] + Rw_(2, 1) * vb[2]);
+    const T dz = -(Rw_(0, 2) * vb[0] + Rw_(1, 2) * vb[1] + Rw_(2, 2) * vb[2]);
+    const T dp2 = dy * dy + dz * dz;
+    const int exits = above(dp2, 1e-18);
+    if (exits < 0) return false;
+    T wy(0.0), wz(0.0);
+    tau = T(0.0);
+    if (exits == 1) {
+      const T dp = sqrt(dp2);
+      const T k = side_rd_ / dp;
+      wy = -(k * dz);
+      wz = k * dy;
+      tau = t * rd_ * dp;
+    }
+    for (int r = 0; r < 3; ++r)
+      xI[r] = xw_[r] + (T(Rw_(r, 0)) * a_ + Rw_(r, 1) * wy + Rw_(r, 2) * wz);
+  } else {
+    tau = t * (exit_ == ExitKind::fixed ? rd_ : 0.0);
+    for (int r = 0; r < 3; ++r)
+      xI[r] = T(point_[r]);
+  }
+  const T mx = mb[0] + t * (xI[1] * vb[2] - xI[2] * vb[1]);
+  const T my = mb[1] + t * (xI[2] * vb[0] - xI[0] * vb[2]);
+  const T mz = mb[2] + t * (xI[0] * vb[1] - xI[1] * vb[0]);
+  const T yaw = mz * inv4k_, roll = mx * inv2r_, pitch = my * inv2r_;
+  const T q = 0.25 * fz;
+  const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
+  const double inv_f = inv_f_, f_min = f_min_, f_max = f_max_;
+  for (int k = 0; k < 4; ++k) {
+    out[k] = (fp[k] - f_min) * inv_f;
+    out[4 + k] = (f_max - fp[k]) * inv_f;
+  }
+  if (count() == 9) out[8] = (tau_max_ - tau) * inv_tau_;
+  return true;
+}
+
+template bool SingleCableFeasibility::slacks_of<double>(const double&, double*) const;
+
+namespace {
+
+/// A segment waiting to be classified, with the enclosures of the slacks at its two ends.
+struct Pending {
+  double a, b;
+  bool ok_a, ok_b;
+  I ga[9], gb[9];
+};
+
+/// The slacks at one tension, enclosed (no derivative: plain intervals).
+bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
+  return hc.slacks_of(I(t), g);
+}
+
+/// Appends a segment, merged with the previous one when both are feasible or both infeasible;
+/// false when the scratch is full (then nothing is certified).
+bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
+  using K = CertifiedSegment::Kind;
+  if (sc.count > 0 && sc.segments[sc.count - 1].kind == s.kind &&
+      (s.kind == K::feasible || s.kind == K::infeasible)) {
+    sc.segments[sc.count - 1].b = s.b;
+    return true;
+  }
+  if (sc.count == CertifyScratch::kMax) return false;
+  sc.segments[sc.count++] = s;
+  return true;
+}
+
+/// Phase 1, under the upward rounding mode: the segments of [lo, hi], left to right.
+int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_width,
+             CertifyScratch& segs, bool& full) {
+  using K = CertifiedSegment::Kind;
+  const int nc = hc.count();
+  int enclosures = 0;
+  // Depth-first, left half on top: at most one pending segment per bisection level.
+  Pending stack[80];
+  int top = 0;
+  Pending& first = stack[top++];
+  first.a = lo;
+  first.b = hi;
+  first.ok_a = point_enclosure(hc, lo, first.ga);
+  first.ok_b = point_enclosure(hc, hi, first.gb);
+  enclosures += 2;
+  while (top > 0) {
+    const Pending p = stack[--top];
+    CertifiedSegment seg;
+    seg.a = p.a;
+    seg.b = p.b;
+    D g[9];
+    const bool ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), g);
+    ++enclosures;
+    if (ok) {
+      const I w(0.0, p.b - p.a);  // x - a and b - x over the segment (upward: encloses b - a)
+      int negative = -1, unsure = 0, crossing = -1, falling = 0, rising = 0;
+      bool winch = false, propeller = false;
+      bool all_positive = true;
+      for (int k = 0; k < nc; ++k) {
+        const I& d = g[k].d;
+        const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
+        I range;
+        if (monotone) {
+          range = boost::numeric::hull(p.ga[k], p.gb[k]);  // a monotone slack's range
+        } else {
+          // Natural enclosure intersected with the mean-value forms from both ends.
+          range = g[k].v;
+          bool nonempty = true;
+          range = boost::numeric::intersect(range, p.ga[k] + d * w);
+          nonempty = nonempty && !boost::numeric::empty(range);
+          range = boost::numeric::intersect(range, p.gb[k] - d * w);
+          nonempty = nonempty && !boost::numeric::empty(range);
+          if (!nonempty) range = g[k].v;  // cannot happen in exact arithmetic
+        }
+        if (range.upper() < 0.0) {
+          negative = k;
+          break;
+        }
+        if (range.lower() >= 0.0) continue;
+        all_positive = false;
+        ++unsure;
+        const bool falls = p.ga[k].lower() >= 0.0 && p.gb[k].upper() < 0.0;
+        const bool rises = p.ga[k].upper() < 0.0 && p.gb[k].lower() >= 0.0;
+        if (monotone && (falls || rises)) {
+          crossing = k;
+          falling += falls ? 1 : 0;
+          rising += rises ? 1 : 0;
+          (is_winch_constraint(k) ? winch : propeller) = true;
+        }
+      }
+      if (negative >= 0) {
+        seg.kind = K::infeasible;
+        full = !emit(segs, seg) || full;
+        continue;
+      }
+      if (all_positive) {
+        seg.kind = K::feasible;
+        full = !emit(segs, seg) || full;
+        continue;
+      }
+      // Every unsure slack monotone and crossing zero the same way (several at once: a symmetric
+      // configuration whose propellers reach a bound together): the feasible part of the segment
+      // is one half of it, so the segment holds exactly one boundary. Its limit must be one kind.
+      if (crossing >= 0 && (falling == unsure || rising == unsure) && !(winch && propeller)) {
+        seg.kind = K::boundary;
+        seg.constraint = crossing;
+        seg.rising = p.ga[crossing].upper() < 0.0;
+        full = !emit(segs, seg) || full;
+        continue;
+      }
+    }
+    const double m = 0.5 * p.a + 0.5 * p.b;
+    if (!(p.b - p.a > min_width && m > p.a && m < p.b) || top + 2 > 80) {
+      seg.kind = K::unknown;
+      full = !emit(segs, seg) || full;
+      continue;
+    }
+    Pending right = p, left = p;
+    I gm[9];
+    const bool ok_m = point_enclosure(hc, m, gm);
+    ++enclosures;
+    right.a = m;
+    right.ok_a = ok_m;
+    left.b = m;
+    left.ok_b = ok_m;
+    for (int k = 0; k < nc; ++k) {
+      right.ga[k] = gm[k];
+      left.gb[k] = gm[k];
+    }
+    stack[top++] = right;
+    stack[top++] = left;
+  }
+  return enclosures;
+}
+
+Limit limit_of(int constraint) {
+  return is_winch_constraint(constraint) ? Limit::winch_torque : Limit::propeller;
+}
+
+struct Piece {
+  int start = -1, end = -1;  // boundary segments; -1: the range's end
+};
+
+}  // namespace
+
+void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
+                              double tol, double min_width, TensionInterval& found,
+                              CertifyScratch& scratch) {
+  using K = CertifiedSegment::Kind;
+  scratch.count = 0;
+  bool full = false;
+  found.certified = false;
+  found.corrected = false;
+  {
+    const RoundingGuard guard;  // upward for the enclosures; the caller's mode back after
+    found.enclosures += classify(hc, lo, hi, min_width, scratch, full);
+  }
+  // Phase 2, in the caller's rounding mode: the feasible pieces the segments prove.
+  if (full) return;
+  const auto& segs = scratch.segments;
+  Piece pieces[64];
+  int np = 0;
+  bool feasible = false, overflow = false;
+  for (int i = 0; i < scratch.count; ++i) {
+    const CertifiedSegment& s = segs[static_cast<size_t>(i)];
+    if (s.kind == K::unknown) return;  // a tangency or a degenerate attitude: not certified
+    const bool starts = (s.kind == K::feasible && !feasible) || (s.kind == K::boundary && s.rising);
+    const bool ends = (s.kind == K::infeasible && feasible) || (s.kind == K::boundary && !s.rising);
+    if (starts) {
+      if (np == 64) {
+        overflow = true;
+        break;
+      }
+      pieces[np++] = {i == 0 && s.kind == K::feasible ? -1 : i, -1};
+      feasible = true;
+    }
+    if (ends) {
+      if (i == 0) {  // feasible at lo, ending in the first segment
+        if (np == 64) {
+          overflow = true;
+          break;
+        }
+        pieces[np++] = {-1, -1};
+      }
+      pieces[np - 1].end = i;
+      feasible = false;
+    }
+  }
+  if (overflow) return;
+  // The bracket of each end: [a, b] of its boundary segment (a feasible/infeasible segment that
+  // follows the other kind directly: its shared end, exactly), or the range's end.
+  const auto start_bracket = [&](const Piece& p, double& a, double& b) {
+    if (p.start < 0) {
+      a = b = lo;
+      return;
+    }
+    const CertifiedSegment& s = segs[static_cast<size_t>(p.start)];
+    a = s.a;
+    b = s.kind == K::boundary ? s.b : s.a;
+  };
+  const auto end_bracket = [&](const Piece& p, double& a, double& b, Limit& limit) {
+    if (p.end < 0) {
+      a = b = hi;
+      limit = capped ? Limit::cap : Limit::propeller;
+      return;
+    }
+    const CertifiedSegment& s = segs[static_cast<size_t>(p.end)];
+    a = s.a;
+    b = s.kind == K::boundary ? s.b : s.a;
+    limit = s.kind == K::boundary ? limit_of(s.constraint) : Limit::none;
+  };
+  if (np == 0 && found.pieces == 0) {
+    found.certified = true;
+    return;
+  }
+  // The certified piece the scan kept, if any: both of its ends inside their brackets (to tol)
+  // and the same limit.
+  int match = -1;
+  for (int i = 0; i < np && match < 0 && found.pieces > 0; ++i) {
+    double sa, sb, ea, eb;
+    Limit limit;
+    start_bracket(pieces[i], sa, sb);
+    end_bracket(pieces[i], ea, eb, limit);
+    if (found.lo >= sa - tol && found.lo <= sb + tol && found.hi >= ea - tol &&
+        found.hi <= eb + tol && limit == found.limit)
+      match = i;
+  }
+  // Every other certified piece's ends refined in their brackets (the scan's piece keeps its
+  // ends), the longest kept, the first on ties as in the scan. The scan's result is certified
+  // when it is that piece and the counts agree; otherwise the certified piece replaces it (a
+  // piece the scan missed).
+  const auto sample = [&](double t) {
+    detail::Sample s;
+    s.t = t;
+    s.h = hc.slacks(t, s.s, s.arg);
+    return s;
+  };
+  double best_lo = 0.0, best_hi = -1.0;
+  Limit best_limit = Limit::none;
+  int best = -1;
+  for (int i = 0; i < np; ++i) {
+    double sa, sb, ea, eb;
+    Limit limit;
+    start_bracket(pieces[i], sa, sb);
+    end_bracket(pieces[i], ea, eb, limit);
+    // A piece that cannot be longer than the scan's (nor as long, before it) needs no ends.
+    if (match >= 0 && i != match &&
+        (i < match ? eb - sa < found.hi - found.lo : eb - sa <= found.hi - found.lo))
+      continue;
+    double t_lo = sa, t_hi = ea;
+    if (i == match) {
+      t_lo = found.lo;
+      t_hi = found.hi;
+      limit = found.limit;
+    } else if (sb > sa) {
+      const detail::Sample in = sample(sb), out = sample(sa);
+      found.evaluations += 2;
+      if (!(in.h >= 0.0 && out.h < 0.0)) return;  // rounding disagrees with the enclosure
+      t_lo = detail::refine_active(hc, in, out, tol, found.evaluations, nullptr);
+    }
+    if (i != match && eb > ea) {
+      const detail::Sample in = sample(ea), out = sample(eb);
+      found.evaluations += 2;
+      if (!(in.h >= 0.0 && out.h < 0.0)) return;
+      t_hi = detail::refine_active(hc, in, out, tol, found.evaluations, nullptr);
+    }
+    if (t_hi - t_lo > best_hi - best_lo) {
+      best = i;
+      best_lo = t_lo;
+      best_hi = t_hi;
+      best_limit = limit;
+    }
+  }
+  if (best == match && np == found.pieces) {
+    found.certified = true;
+    return;
+  }
+  found.pieces = np;
+  found.lo = np > 0 ? best_lo : 0.0;
+  found.hi = np > 0 ? best_hi : 0.0;
+  found.limit = np > 0 ? best_limit : Limit::none;
+  found.certified = true;
+  found.corrected = true;
+}
+
+}  // namespace vacts::wrench

@@ -1,0 +1,244 @@
+// Certified tension intervals (docs/model.md §11): the interval kernel against the scalar one,
+// the rounding mode, random systems against a dense scan, constructed narrow pieces.
+#include <gtest/gtest.h>
+
+#include <cfenv>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "support/case_study.hpp"
+#include "vacts/model/frames.hpp"
+#include "vacts/wrench/analysis.hpp"
+#include "vacts/wrench/statics.hpp"
+#include "vacts/wrench/tension_certify.hpp"
+#include "vacts/wrench/tension_space.hpp"
+
+namespace {
+
+using namespace vacts;
+using namespace vacts::wrench;
+using model::System;
+
+QuadStaticsModel model_of(const System& s, int j) {
+  const std::vector<int> idx = model::cable_indices_on(s, j);
+  QuadStaticsModel q;
+  EXPECT_TRUE(build_statics_model(s, j, idx.data(), static_cast<int>(idx.size()), q));
+  return q;
+}
+
+/// The range the scan and the certification share: [tension_min, min(cap, t_thrust)].
+double range_hi(const QuadStaticsModel& q) {
+  return std::min(q.cable[0].tension_cap, thrust_tension_bound(q));
+}
+
+/// A random single-cable system near the case study: COM, yaw, f_min, mount, exit kind, point,
+/// inclination and azimuth drawn from `rng` (the kinds of configuration the sweeps meet).
+System random_system(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto in = [&](double a, double b) { return a + (b - a) * u(rng); };
+  System s = vacts::testing::case_study_system(true, in(0.0, 85.0));
+  for (auto& qd : s.quadrotors) {
+    qd.body.com = Vec3(in(-0.03, 0.03), in(-0.03, 0.03), in(-0.04, 0.03));
+    qd.yaw = in(-0.5, 0.5);
+    qd.body.thrust_min = in(0.0, 3.0);
+    model::WinchParams& w = qd.winch;
+    w.drum_radius = in(0.003, 0.05);
+    w.torque_max = in(0.05, 0.6);
+    if (u(rng) < 0.3) {
+      w.exit = model::ExitModel::fixed;
+      w.point = Vec3(in(-0.04, 0.04), in(-0.04, 0.04), in(-0.06, 0.02));
+    }
+  }
+  for (auto& c : s.cables) {
+    c.azimuth += in(-0.3, 0.3);
+    c.mount.offset = Vec3(in(-0.03, 0.03), in(-0.03, 0.03), in(-0.03, 0.03));
+    c.mount.rot_z = in(-3.1, 3.1);
+  }
+  return s;
+}
+
+TEST(CertifiedTension, DoubleInstanceOfTheGenericKernelIsTheScalarKernel) {
+  // slacks_of<double> is the interval kernel's code on doubles: a second implementation of the
+  // slacks, held to the vectorised kernel (rounding only: 1e-13 in normalised slack).
+  std::mt19937_64 rng(11);
+  std::printf("seed 11\n");
+  for (int trial = 0; trial < 50; ++trial) {
+    const System s = random_system(rng);
+    const QuadStaticsModel q = model_of(s, 1);
+    const SingleCableFeasibility hc(q);
+    for (int i = 0; i <= 20; ++i) {
+      const double t = range_hi(q) * i / 20.0;
+      double a[9], b[9];
+      int arg = 0;
+      hc.slacks(t, a, arg);
+      ASSERT_TRUE(hc.slacks_of(t, b));
+      for (int k = 0; k < hc.count(); ++k)
+        EXPECT_NEAR(a[k], b[k], 1e-13) << "trial " << trial << " t " << t << " slack " << k;
+    }
+  }
+}
+
+TEST(CertifiedTension, RoundingModeIsRestored) {
+  // The enclosures run with the rounding mode upward; afterwards it must be the caller's again,
+  // checked by a value that depends on it (1/3 rounds differently up and to nearest), for the
+  // default mode and for a caller that set another one.
+  const QuadStaticsModel q = model_of(vacts::testing::case_study_system(true, 50.0), 1);
+  volatile double one = 1.0, three = 3.0;
+  const double nearest = one / three;
+  for (const int mode : {FE_TONEAREST, FE_DOWNWARD}) {
+    ASSERT_EQ(std::fesetround(mode), 0);
+    const double before = one / three;
+    const TensionInterval T = tension_interval(q, Options{});
+    EXPECT_TRUE(T.certified);
+    EXPECT_EQ(std::fegetround(), mode);
+    EXPECT_EQ(one / three, before);
+  }
+  std::fesetround(FE_TONEAREST);
+  EXPECT_EQ(one / three, nearest);
+  // And a value-sensitive computation after the certification: the sum that round-to-nearest
+  // makes exactly 1 but upward rounding does not.
+  tension_interval(q, Options{});
+  volatile double tiny = 1e-17;
+  EXPECT_EQ(one + tiny, 1.0);
+}
+
+TEST(CertifiedTension, RandomSystemsAgainstADenseScan) {
+  // Seeded random systems: every certified interval against a 10^5-point scan of h. No sample of
+  // the scan is feasible outside the reported piece's piece structure: the count of feasible runs
+  // of the scan never exceeds the certified piece count (no missed piece), and the reported ends
+  // are within one scan spacing of the scan's ends of the same run.
+  const unsigned seed = 20261217;
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  constexpr int N = 100000;
+  int certified = 0, total = 0, multi = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const System s = random_system(rng);
+    for (int j = 0; j < 3; ++j) {
+      const QuadStaticsModel q = model_of(s, j);
+      const double lo = q.cable[0].tension_min, hi = range_hi(q);
+      if (!(hi > lo)) continue;
+      const TensionInterval T = tension_interval(q, Options{});
+      ++total;
+      if (!T.certified) continue;  // flagged, never silent (counted below)
+      ++certified;
+      const SingleCableFeasibility hc(q);
+      int runs = 0;
+      bool in = false;
+      double best_lo = 0, best_hi = -1, run_lo = 0, prev = lo;
+      for (int i = 0; i < N; ++i) {
+        const double t = i == N - 1 ? hi : lo + (hi - lo) * i / (N - 1);
+        const bool f = hc(t) >= 0.0;
+        if (f && !in) {
+          ++runs;
+          run_lo = t;
+        }
+        if (!f && in && prev - run_lo > best_hi - best_lo) {
+          best_lo = run_lo;
+          best_hi = prev;
+        }
+        in = f;
+        prev = t;
+      }
+      if (in && hi - run_lo > best_hi - best_lo) {
+        best_lo = run_lo;
+        best_hi = hi;
+      }
+      EXPECT_LE(runs, T.pieces) << "trial " << trial << " quadrotor " << j;
+      if (runs > 1) ++multi;
+      if (runs == T.pieces && runs > 0) {
+        const double spacing = (hi - lo) / (N - 1);
+        EXPECT_LE(std::abs(T.lo - best_lo), spacing + 1e-9) << "trial " << trial << " q " << j;
+        EXPECT_LE(std::abs(T.hi - best_hi), spacing + 1e-9) << "trial " << trial << " q " << j;
+      }
+      if (T.pieces > 0) {
+        EXPECT_GE(hc(T.lo), 0.0);
+        EXPECT_GE(hc(T.hi), 0.0);
+      }
+    }
+  }
+  std::printf("%d of %d tension intervals certified, %d with several pieces\n", certified, total,
+              multi);
+  EXPECT_GE(certified, total * 9 / 10) << "certification should close on almost every system";
+}
+
+TEST(CertifiedTension, ConstructedNarrowPiecesAreFoundAndCertified) {
+  // f_min raised towards the value where the narrow piece of tests/data/reference/narrow_T.yaml
+  // vanishes: bisection on f_min (against the certified piece count) gives pieces of decreasing
+  // width, down to 1e-6 N; each must be found, certified, and its ends feasible with infeasible
+  // tensions 2 tolerances beyond them.
+  System s = vacts::testing::case_study_system(true, 74.0);
+  for (auto& qd : s.quadrotors) {
+    qd.body.mass = 1.098;
+    qd.body.com = Vec3(-0.008, 0.0057, -0.0226);
+    qd.body.thrust_min = 2.8;
+    qd.winch.drum_radius = 0.0052;
+    qd.winch.torque_max = 0.109;
+    qd.winch.exit = model::ExitModel::fixed;
+    qd.winch.point = Vec3(0.009, 0.0088, -0.0501);
+  }
+  for (auto& c : s.cables) {
+    c.mount.offset = Vec3(0.0304, 0.0028, 0.0182);
+    c.mount.rot_z = -130.8 * M_PI / 180.0;
+  }
+  s.payload.mass = 0.5;
+  s.cables[0].azimuth = -10.28 * M_PI / 180.0;
+  const auto piece = [&](double f_min) {
+    System t = s;
+    for (auto& qd : t.quadrotors)
+      qd.body.thrust_min = f_min;
+    return tension_interval(model_of(t, 1), Options{});
+  };
+  const TensionInterval base = piece(2.8);
+  ASSERT_EQ(base.pieces, 1);
+  ASSERT_TRUE(base.certified);
+  double lo = 2.8, hi = 4.5;  // feasible at lo, empty at hi
+  ASSERT_EQ(piece(hi).pieces, 0);
+  for (const double width : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+    // Bisect f_min until the piece is at most `width` wide (and still there).
+    TensionInterval T = piece(lo);
+    for (int it = 0; it < 80 && T.hi - T.lo > width; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const TensionInterval M = piece(mid);
+      ASSERT_TRUE(M.certified) << "f_min " << mid;
+      if (M.pieces > 0) {
+        lo = mid;
+        T = M;
+      } else {
+        hi = mid;
+      }
+    }
+    ASSERT_EQ(T.pieces, 1);
+    EXPECT_TRUE(T.certified) << "width " << T.hi - T.lo;
+    EXPECT_LE(T.hi - T.lo, width);
+    EXPECT_GT(T.hi - T.lo, 0.0);
+    System t = s;
+    for (auto& qd : t.quadrotors)
+      qd.body.thrust_min = lo;
+    const SingleCableFeasibility hc(model_of(t, 1));
+    EXPECT_GE(hc(T.lo), 0.0);
+    EXPECT_GE(hc(T.hi), 0.0);
+    EXPECT_LT(hc(T.lo - 2e-9), 0.0);
+    EXPECT_LT(hc(T.hi + 2e-9), 0.0);
+    std::printf("piece of %.3g N at f_min = %.12g: [%.12g, %.12g], %d enclosures\n", T.hi - T.lo,
+                lo, T.lo, T.hi, T.enclosures);
+  }
+}
+
+TEST(CertifiedTension, CaseStudyCostIsReported) {
+  // Not a speed test (benchmarks/ measure that): the enclosures per certified interval of the
+  // case study, printed so that a change in the bisection shows in the log.
+  int total = 0, n = 0;
+  for (double incl = 0.0; incl <= 80.0; incl += 10.0) {
+    const QuadStaticsModel q = model_of(vacts::testing::case_study_system(true, incl), 1);
+    const TensionInterval T = tension_interval(q, Options{});
+    EXPECT_TRUE(T.certified) << incl;
+    total += T.enclosures;
+    ++n;
+  }
+  std::printf("%.1f enclosures per interval\n", static_cast<double>(total) / n);
+}
+
+}  // namespace
