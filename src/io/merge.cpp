@@ -206,9 +206,9 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
       for (const Part& p : parts) {
         copy_rows(p, header, f);
         const fs::path j = p.dir / "results.json";
-        report.counts.add(StatusCounts{u64_at(p.meta, P("/rows/ok"), j),
-                                       u64_at(p.meta, P("/rows/infeasible"), j),
-                                       u64_at(p.meta, P("/rows/error"), j)});
+        report.counts.add(StatusCounts{
+            u64_at(p.meta, P("/rows/ok"), j), u64_at(p.meta, P("/rows/infeasible"), j),
+            u64_at(p.meta, P("/rows/error"), j), u64_at(p.meta, P("/rows/uncertified"), j)});
         const nlohmann::json& b = p.meta.value("best", nlohmann::json());
         if (b.is_object()) {
           const BestRow before = report.best;
@@ -235,7 +235,8 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   meta["rows"] = {{"total", report.counts.total()},
                   {"ok", report.counts.ok},
                   {"infeasible", report.counts.infeasible},
-                  {"error", report.counts.error}};
+                  {"error", report.counts.error},
+                  {"uncertified", report.counts.uncertified}};
   meta["best"] = best_meta;
   meta["wall_time_s"] = wall;  // the sum of the shards' wall times (their total compute time)
   meta["resumed"] = false;

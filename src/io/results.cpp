@@ -180,7 +180,10 @@ nlohmann::json to_json(const Checkpoint& c) {
           {"rows_done", c.rows_done},
           {"bytes", c.bytes},
           {"counts",
-           {{"ok", c.counts.ok}, {"infeasible", c.counts.infeasible}, {"error", c.counts.error}}},
+           {{"ok", c.counts.ok},
+            {"infeasible", c.counts.infeasible},
+            {"error", c.counts.error},
+            {"uncertified", c.counts.uncertified}}},
           {"best", best},
           {"elapsed_s", c.elapsed_s}};
 }
@@ -217,7 +220,8 @@ Checkpoint checkpoint_from_json(const nlohmann::json& j) {
   c.rows_done = get_u64(j, "rows_done");
   c.bytes = get_u64(j, "bytes");
   const nlohmann::json& k = field(j, "counts");
-  c.counts = {get_u64(k, "ok"), get_u64(k, "infeasible"), get_u64(k, "error")};
+  c.counts = {get_u64(k, "ok"), get_u64(k, "infeasible"), get_u64(k, "error"),
+              get_u64(k, "uncertified")};
   const nlohmann::json& b = field(j, "best");
   if (!b.is_null()) {
     c.best.found = true;

@@ -107,6 +107,17 @@ struct RowEngine::Impl {
     return RowStatus::error;
   }
 
+  /// Every tension interval of the last row's quadrotors with one cable certified (docs/model.md
+  /// §11; the polygons of two-cable quadrotors are not part of the certification).
+  [[nodiscard]] bool certified() const {
+    if (analysis == nullptr) return true;
+    for (std::size_t i = 0; i < analysis->cables.size(); ++i) {
+      const auto j = static_cast<std::size_t>(sys.cables[i].quadrotor);
+      if (analysis->quadrotors[j].cables == 1 && !analysis->cables[i].certified) return false;
+    }
+    return true;
+  }
+
   RowStatus row(std::uint64_t index, io::TextBuffer& out) {
     const RowStatus st = evaluate(index);
     study.row_values(index, values);
@@ -137,6 +148,7 @@ void RowEngine::rows(std::uint64_t begin, std::uint64_t end, io::TextBuffer& out
   for (std::uint64_t r = begin; r < end; ++r) {
     const RowStatus st = impl_->row(r, out);
     counts.add(st);
+    if (st != RowStatus::error && !impl_->certified()) ++counts.uncertified;
     if (st == RowStatus::ok) best.offer(r, impl_->analysis->capacity_margin);
   }
 }

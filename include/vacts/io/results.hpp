@@ -53,6 +53,9 @@ struct StatusCounts {
   std::uint64_t ok = 0;
   std::uint64_t infeasible = 0;
   std::uint64_t error = 0;
+  /// Rows (ok or infeasible) with at least one tension interval that certification could not
+  /// close (docs/model.md §11); not a status of its own, so not part of total().
+  std::uint64_t uncertified = 0;
   void add(RowStatus s) {
     if (s == RowStatus::ok) {
       ++ok;
@@ -66,6 +69,7 @@ struct StatusCounts {
     ok += o.ok;
     infeasible += o.infeasible;
     error += o.error;
+    uncertified += o.uncertified;
   }
   [[nodiscard]] std::uint64_t total() const { return ok + infeasible + error; }
   bool operator==(const StatusCounts&) const = default;
