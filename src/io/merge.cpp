@@ -208,7 +208,10 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
         const fs::path j = p.dir / "results.json";
         report.counts.add(StatusCounts{
             u64_at(p.meta, P("/rows/ok"), j), u64_at(p.meta, P("/rows/infeasible"), j),
-            u64_at(p.meta, P("/rows/error"), j), u64_at(p.meta, P("/rows/uncertified"), j)});
+            u64_at(p.meta, P("/rows/error"), j),
+            // absent in the results.json of tables from before certification
+            p.meta.contains(P("/rows/uncertified")) ? u64_at(p.meta, P("/rows/uncertified"), j)
+                                                    : 0});
         const nlohmann::json& b = p.meta.value("best", nlohmann::json());
         if (b.is_object()) {
           const BestRow before = report.best;

@@ -221,7 +221,7 @@ Checkpoint checkpoint_from_json(const nlohmann::json& j) {
   c.bytes = get_u64(j, "bytes");
   const nlohmann::json& k = field(j, "counts");
   c.counts = {get_u64(k, "ok"), get_u64(k, "infeasible"), get_u64(k, "error"),
-              get_u64(k, "uncertified")};
+              k.contains("uncertified") ? get_u64(k, "uncertified") : 0};  // absent before §11
   const nlohmann::json& b = field(j, "best");
   if (!b.is_null()) {
     c.best.found = true;
