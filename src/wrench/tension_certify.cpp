@@ -190,7 +190,7 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
 
 /// Phase 1, under the upward rounding mode: the segments of [lo, hi], left to right.
 int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_width,
-             CertifyScratch& segs, bool& full) {
+             bool top_of_range, CertifyScratch& segs, bool& full) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
   int enclosures = 0;
@@ -215,6 +215,7 @@ int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_
       const I w(0.0, p.b - p.a);  // x - a and b - x over the segment (upward: encloses b - a)
       int negative = -1, unsure = 0, crossing = -1, falling = 0, rising = 0;
       bool winch = false, propeller = false;
+      int end_falling = -1, end_unsure = 0;  // at the top of the range: see below
       bool all_positive = true;
       for (int k = 0; k < nc; ++k) {
         const I& d = g[k].d;
@@ -241,8 +242,12 @@ int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_
         ++unsure;
         const bool falls = p.ga[k].lower() >= 0.0 && p.gb[k].upper() < 0.0;
         const bool rises = p.ga[k].upper() < 0.0 && p.gb[k].lower() >= 0.0;
-        if (monotone && (falls || rises)) {
-          crossing = k;
+        if (monotone && d.upper() < 0.0 && p.ga[k].lower() >= 0.0) {
+          end_falling = k;
+          ++end_unsure;
+        }
+        if (monotone && (falls || rises || top_of_range)) {
+          if (falls || rises) crossing = k;
           falling += falls ? 1 : 0;
           rising += rises ? 1 : 0;
           (is_winch_constraint(k) ? winch : propeller) = true;
@@ -265,6 +270,18 @@ int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_
         seg.kind = K::boundary;
         seg.constraint = crossing;
         seg.rising = p.ga[crossing].upper() < 0.0;
+        full = !emit(segs, seg) || full;
+        continue;
+      }
+      // The last segment of the range, below the end accuracy, every undecided slack falling
+      // from >= 0 to ~0 at the top (attach = COM: all four propellers reach f_max exactly at the
+      // thrust bound t_thrust, beyond which nothing is feasible): the piece ends in it, to the end
+      // accuracy. Only at the top: elsewhere a feasible segment could follow.
+      if (top_of_range && p.b == hi && p.b - p.a <= min_width && end_unsure == unsure &&
+          !(winch && propeller)) {
+        seg.kind = K::boundary;
+        seg.constraint = end_falling;
+        seg.rising = false;
         full = !emit(segs, seg) || full;
         continue;
       }
@@ -313,7 +330,7 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
   found.corrected = false;
   {
     const RoundingGuard guard;  // upward for the enclosures; the caller's mode back after
-    found.enclosures += classify(hc, lo, hi, min_width, scratch, full);
+    found.enclosures += classify(hc, lo, hi, min_width, !capped, scratch, full);
   }
   // Phase 2, in the caller's rounding mode: the feasible pieces the segments prove.
   if (full) return;
