@@ -95,7 +95,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 sweep::SweepReport sweep_into(const study::Study& s, const fs::path& out, unsigned threads,
-                         std::uint64_t chunk = 0, sweep::Shard shard = {}) {
+                              std::uint64_t chunk = 0, sweep::Shard shard = {}) {
   sweep::SweepOptions o;
   o.out_dir = out;
   o.threads = threads;
@@ -576,3 +576,24 @@ TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
   fs::remove_all(d);
 }
 #endif
+
+TEST(Sweep, CertificationCountsAndNoCertifyKeepTheTable) {
+  // docs/model.md §11: every tension interval of the case study is certified (rows.uncertified 0);
+  // --no-certify gives the same bytes (no row of it needs a correction) with every row counted as
+  // uncertified and the setting in the conventions.
+  const fs::path d = fresh_dir("certify");
+  const fs::path st = write_study(d, case_study("certify", kSmallSweep));
+  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "on").string(), "--no-progress"}, d), 0);
+  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "off").string(), "--no-progress",
+                       "--no-certify"},
+                      d),
+            0);
+  EXPECT_EQ(slurp(d / "on" / "results.csv"), slurp(d / "off" / "results.csv"));
+  const auto on = nlohmann::json::parse(slurp(d / "on" / "results.json"));
+  const auto off = nlohmann::json::parse(slurp(d / "off" / "results.json"));
+  EXPECT_EQ(on["rows"]["uncertified"], 0);
+  EXPECT_EQ(off["rows"]["uncertified"], off["rows"]["total"]);
+  EXPECT_EQ(on["conventions"]["certified_tension_intervals"], true);
+  EXPECT_EQ(off["conventions"]["certified_tension_intervals"], false);
+  fs::remove_all(d);
+}

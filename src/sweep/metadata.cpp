@@ -32,6 +32,7 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
       {"winch_exit_model", exit},
       {"tension_tolerance_N", analysis.tension_tolerance},
       {"scan_points", analysis.scan_points},
+      {"certified_tension_intervals", analysis.certify},
       {"polygon_rays", analysis.polygon_rays},
       {"capacity_margin",
        "gamma = min_k min_j (d_j - n_j . w_r,k) over the facets of W_a and the required vertices; "
