@@ -52,7 +52,7 @@ else()
 endif()
 set(VACTS_MPI_TARGET)
 if(VACTS_MPI)
-  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/sweep/sweep.cpp and
+  # `mpirun -np K vacts sweep` (docs/sweep.md, MPI): only src/sweep/run.cpp, transport.cpp and
   # src/cli/cmd_sweep.cpp call MPI, through its C API (so the C++ bindings are skipped).
   set(MPI_CXX_SKIP_MPICXX ON)
   find_package(MPI REQUIRED COMPONENTS CXX)
@@ -82,7 +82,7 @@ function(vacts_area name)
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_definitions(${lib} PUBLIC VACTS_VERSION="${PROJECT_VERSION}")
   # -fno-math-errno: nothing in vacts reads errno after a math call, and without it GCC may not
-  # vectorise sqrt (the batched statics kernel of the tension scan, src/wrench/tension_space.cpp).
+  # vectorise sqrt (the batched statics kernel of the tension scan, src/wrench/tension_kernel.cpp).
   target_compile_options(${lib} PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
   foreach(scope PUBLIC PRIVATE)
     foreach(dep IN LISTS A_${scope})
@@ -160,8 +160,14 @@ set_target_properties(vacts_text PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # cable that leaves the drum axially) into vector blends, so two of its four passes stayed scalar.
 # The flag permits no value-changing transformation (no reassociation, no contraction): the
 # tables are bitwise the same.
-set_source_files_properties(src/wrench/tension_space.cpp PROPERTIES COMPILE_OPTIONS
-                            -fno-trapping-math)
+# (src/wrench/tension_space.cpp was split into the files below: each keeps the flag it had.)
+set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kernel.cpp
+                            src/wrench/tension_bracketing.cpp src/wrench/tension_interval.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# The interval enclosures of certified tension intervals (docs/model.md §11) run with the rounding
+# mode set upward: that one file must not be compiled under the round-to-nearest assumption.
+set_source_files_properties(src/wrench/tension_certify.cpp PROPERTIES COMPILE_OPTIONS
+                            -frounding-math)
 # {fmt} in the one file that formats numbers, header-only (its Dragonbox inlines there).
 get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
 # Debian's is /usr/include, which must not become an -I (it would break libstdc++'s include_next).
