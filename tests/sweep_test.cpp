@@ -578,16 +578,17 @@ TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
 }
 #endif
 
-TEST(Sweep, CertificationCountsAndNoCertifyKeepTheTable) {
-  // docs/model.md §11: every tension interval of the case study is certified (rows.uncertified 0);
-  // --no-certify gives the same bytes (no row of it needs a correction) with every row counted as
-  // uncertified and the setting in the conventions.
+TEST(Sweep, CertificationCountsAndTheDefaultKeepsTheTable) {
+  // docs/model.md §11: with --certify every tension interval of the case study is certified
+  // (rows.uncertified 0); the default (no certification) gives the same bytes (no row needs a
+  // correction) with every row counted as uncertified and the setting in the conventions.
   const fs::path d = fresh_dir("certify");
   const fs::path st = write_study(d, case_study("certify", kSmallSweep));
-  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "on").string(), "--no-progress"}, d), 0);
-  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "off").string(), "--no-progress",
-                       "--no-certify"},
+  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "on").string(), "--no-progress",
+                       "--certify"},
                       d),
+            0);
+  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "off").string(), "--no-progress"}, d),
             0);
   EXPECT_EQ(slurp(d / "on" / "results.csv"), slurp(d / "off" / "results.csv"));
   const auto on = nlohmann::json::parse(slurp(d / "on" / "results.json"));

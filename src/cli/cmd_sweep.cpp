@@ -63,7 +63,7 @@ struct Args {
   std::uint64_t chunk_rows = 0;
   double checkpoint_interval = 2.0;
   bool no_progress = false;
-  bool no_certify = false;
+  bool certify = false;
 };
 
 #ifdef VACTS_HAVE_MPI
@@ -170,7 +170,7 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
     opt.force = a.force;
     opt.chunk_rows = a.chunk_rows;
     opt.checkpoint_interval_s = a.checkpoint_interval;
-    opt.analysis.certify = !a.no_certify;
+    opt.analysis.certify = a.certify;
     opt.progress =
         (!a.no_progress && ranks.rank == 0 && ::isatty(STDERR_FILENO)) ? stderr : nullptr;
     opt.stop = &g_stop;
@@ -283,9 +283,9 @@ void add_sweep(CLI::App& app, Run& run) {
                   "Seconds between checkpoints (fsync of the partial table; default 2)")
       ->check(CLI::Range(0.0, 86400.0));
   cmd->add_flag("--no-progress", args->no_progress, "No progress line even on a terminal");
-  cmd->add_flag("--no-certify", args->no_certify,
-                "Skip the certification of tension intervals (docs/model.md §11): about 10x "
-                "faster rows, the scan's results unproven (every row counts as uncertified)");
+  cmd->add_flag("--certify", args->certify,
+                "Certify every tension interval by interval enclosures (docs/model.md §11): no "
+                "feasible piece missed, whatever its width; about 10x the CPU time per row");
   cmd->callback([&run, args] { run = [args] { return run_sweep_command(*args); }; });
 }
 

@@ -29,9 +29,10 @@ Sink::Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& ran
   header_ = io::csv_header(columns_of(study));
   ck_.study_sha256 = study.sha256;
   ck_.version = VACTS_VERSION;
-  // A table certified and one that is not (--no-certify) must not be resumed into each other:
-  // the setting is part of what the checkpoint's header hash covers (default: the header alone).
-  ck_.header_sha256 = io::sha256_hex(opt.analysis.certify ? header_ : header_ + "no-certify");
+  // A table certified (--certify) and one that is not must not be resumed into each other: the
+  // setting is part of what the checkpoint's header hash covers (default: the header alone, so
+  // that partial tables of earlier versions still resume).
+  ck_.header_sha256 = io::sha256_hex(opt.analysis.certify ? header_ + "certify" : header_);
   ck_.shard = range;
 }
 

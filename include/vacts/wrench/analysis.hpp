@@ -92,9 +92,10 @@ struct Options {
   double tension_tolerance = 1e-9;  ///< absolute tolerance of tension-interval ends (N)
   int scan_points = 16;   ///< bracketing grid of each tension interval (s_j = 1), docs/wrench.md
   int polygon_rays = 64;  ///< boundary rays of each s_j = 2 tension polygon
-  /// Certify every tension interval by interval enclosures of its slacks (docs/model.md §11);
-  /// off only to measure what certification costs.
-  bool certify = true;
+  /// Certify every tension interval by interval enclosures of its slacks (docs/model.md §11).
+  /// Opt-in (`vacts sweep --certify`): it multiplies a row's CPU time by about 10 today, and the
+  /// default tables must keep their speed; uncertified rows are counted in results.json.
+  bool certify = false;
 };
 
 /// Scratch memory for `analyze`, sized once from a System's shape and reused for every row.
