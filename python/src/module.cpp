@@ -65,8 +65,8 @@ auto without_gil(const Source& s, F&& body) {
   } catch (const study::Error& e) {
     if (s.is_path) throw StudyError(e.what());
     throw StudyError(e.path().empty() ? e.message() : e.path() + ": " + e.message());
-  } catch (const study::SweepError& e) {
-    if (e.kind() == study::SweepError::Kind::bad_input) throw StudyError(e.what());
+  } catch (const sweep::SweepError& e) {
+    if (e.kind() == sweep::SweepError::Kind::bad_input) throw StudyError(e.what());
     throw;
   }
 }
@@ -144,15 +144,15 @@ void draw_progress(std::uint64_t done, std::uint64_t total) {
 /// engine (run_sweep: results.csv and results.json written to `out`, as `vacts sweep --out`)
 /// and returns ("", "") for Python to read the files back. Ctrl-C (SIGINT: Python's handler sets
 /// a flag that PyErr_CheckSignals reports) stops the sweep and raises KeyboardInterrupt.
-py::tuple sweep(const std::string& study, bool is_path, const std::string& name, unsigned threads,
+py::tuple sweep_table(const std::string& study, bool is_path, const std::string& name, unsigned threads,
                 bool progress, const std::string& out) {
   const Source s = source(study, is_path, name);
   std::atomic<bool> stop{false};
   bool interrupted = false;
   if (out.empty()) {
-    study::MemorySweep res = without_gil(s, [&] {
+    sweep::MemorySweep res = without_gil(s, [&] {
       const study::Study st = load(s);
-      study::MemorySweepOptions opt;
+      sweep::MemorySweepOptions opt;
       opt.threads = threads;
       opt.progress = [&](std::uint64_t done, std::uint64_t total) {
         py::gil_scoped_acquire acquire;
@@ -163,7 +163,7 @@ py::tuple sweep(const std::string& study, bool is_path, const std::string& name,
         if (progress) draw_progress(done, total);
         return true;
       };
-      return study::run_sweep_in_memory(st, opt);
+      return sweep::run_sweep_in_memory(st, opt);
     });
     if (interrupted) throw py::error_already_set();
     return py::make_tuple(py::bytes(res.csv), res.metadata.dump());
@@ -171,13 +171,13 @@ py::tuple sweep(const std::string& study, bool is_path, const std::string& name,
   // run_sweep has no callback: it runs in a worker thread while this one polls for signals.
   without_gil(s, [&] {
     const study::Study st = load(s);
-    study::SweepOptions opt;
+    sweep::SweepOptions opt;
     opt.out_dir = out;
     opt.threads = threads;
     opt.stop = &stop;
     opt.progress = progress ? stderr : nullptr;
-    std::future<study::SweepReport> f =
-        std::async(std::launch::async, [&] { return study::run_sweep(st, opt); });
+    std::future<sweep::SweepReport> f =
+        std::async(std::launch::async, [&] { return sweep::run_sweep(st, opt); });
     while (f.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
       py::gil_scoped_acquire acquire;
       if (!interrupted && PyErr_CheckSignals() != 0) {
@@ -201,6 +201,6 @@ PYBIND11_MODULE(_vacts, m) {
   m.def("check_json", &check_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
   m.def("optimize_json", &optimize_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
   m.def("simulate", &simulate, py::arg("study"), py::arg("is_path"), py::arg("name"));
-  m.def("sweep", &sweep, py::arg("study"), py::arg("is_path"), py::arg("name"), py::arg("threads"),
+  m.def("sweep", &sweep_table, py::arg("study"), py::arg("is_path"), py::arg("name"), py::arg("threads"),
         py::arg("progress"), py::arg("out"));
 }

@@ -14,19 +14,6 @@ namespace vacts::kinematics {
 
 using model::Vec3;
 
-Vec3 coincident_point(const model::System& sys, int i, const Vec3& v, const Mat3& R_j) {
-  const model::Cable& c = sys.cables[static_cast<size_t>(i)];
-  const model::QuadrotorSlot& q = sys.quadrotors[static_cast<size_t>(c.quadrotor)];
-  if (!sys.has_winch) return q.attach;
-  const model::WinchParams& w = q.winch;
-  if (w.exit == model::ExitModel::fixed) return w.point;
-  // Tangent exit: the core's coincident point (model::tangent_exit_point, docs/model.md §3).
-  const Mat3 R_w = model::mount_rotation(c.mount);
-  double dperp = 0.0;
-  return model::tangent_exit_point<double>(R_w, c.mount.offset, R_j.transpose() * v, w.axial_offset,
-                                           w.drum_radius, static_cast<double>(w.side), dperp);
-}
-
 Model make_model(const model::System& sys) {
   Model model;
   model.n = sys.n();

@@ -40,4 +40,17 @@ Vec3 quadrotor_com(const System& sys, int j) {
                          static_cast<int>(xw.size()), mass);
 }
 
+Vec3 coincident_point(const System& sys, int i, const Vec3& v, const Mat3& R_j) {
+  const Cable& c = sys.cables[static_cast<size_t>(i)];
+  const QuadrotorSlot& q = sys.quadrotors[static_cast<size_t>(c.quadrotor)];
+  if (!sys.has_winch) return q.attach;
+  const WinchParams& w = q.winch;
+  if (w.exit == ExitModel::fixed) return w.point;
+  // Tangent exit: the core's coincident point (tangent_exit_point, docs/model.md §3).
+  const Mat3 R_w = mount_rotation(c.mount);
+  double dperp = 0.0;
+  return tangent_exit_point<double>(R_w, c.mount.offset, R_j.transpose() * v, w.axial_offset,
+                                           w.drum_radius, static_cast<double>(w.side), dperp);
+}
+
 }  // namespace vacts::model

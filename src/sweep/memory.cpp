@@ -17,10 +17,10 @@
 #include "vacts/io/results.hpp"
 #include "vacts/io/text.hpp"
 
-namespace vacts::study {
+namespace vacts::sweep {
 
 MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& opt) {
-  check_row_limit(study, opt.force, opt.row_limit);
+  study::check_row_limit(study, opt.force, opt.row_limit);
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t rows = study.row_count();
   const unsigned threads =
@@ -79,4 +79,4 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   return out;
 }
 
-}  // namespace vacts::study
+}  // namespace vacts::sweep

@@ -49,10 +49,9 @@ struct Model {
 /// a quadrotor or attachment that does not exist.
 Model make_model(const model::System& sys);
 
-/// Coincident point x_I of cable i in F_j (m), docs/model.md §3, for a cable whose world
-/// direction (from B_i towards the quadrotor) is `v` and a quadrotor attitude R_j. Fixed exit: the
-/// guide hole; tangent exit: tangent to the drum; ACTS: the attachment.
-Vec3 coincident_point(const model::System& sys, int i, const Vec3& v, const Mat3& R_j);
+/// Coincident point x_I of cable i in F_j (m), docs/model.md §3: model::coincident_point (the
+/// geometry is the model area's, so that the study loader can place quadrotors with it too).
+using model::coincident_point;
 
 /// Task-space configuration: payload pose and cable parameters (each of size m).
 struct Configuration {

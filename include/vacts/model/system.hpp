@@ -125,6 +125,12 @@ std::vector<int> cable_indices_on(const System& sys, int j);
 /// Mass m_j = m_q + s_j m_w of quadrotor j (kg); ACTS: m_q.
 double quadrotor_mass(const System& sys, int j);
 
+/// Coincident point x_I of cable i in F_j (m), docs/model.md §3, for a cable whose world
+/// direction (from B_i towards the quadrotor) is `v` and a quadrotor attitude R_j (F_j in F_0).
+/// Fixed exit: the guide hole; tangent exit: tangent to the drum (model::tangent_exit_point);
+/// ACTS: the attachment.
+Vec3 coincident_point(const System& sys, int i, const Vec3& v, const Mat3& R_j);
+
 /// COM x_G of quadrotor j with its winches, in F_j (m) (docs/model.md §2).
 Vec3 quadrotor_com(const System& sys, int j);
 

@@ -14,7 +14,7 @@
 #include "vacts/sweep/sweep.hpp"
 #include "vacts/wrench/analysis.hpp"
 
-namespace vacts::study {
+namespace vacts::sweep {
 
 struct MemorySweepOptions {
   unsigned threads = 0;                     ///< worker threads; 0 = every core
@@ -41,4 +41,4 @@ struct MemorySweep {
 /// count. When stopped, `csv` holds the rows [0, report.rows_done) and the outcome is interrupted.
 MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& options);
 
-}  // namespace vacts::study
+}  // namespace vacts::sweep
