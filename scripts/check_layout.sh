@@ -26,11 +26,6 @@ fi
 KNOWN=(
   "include src/optimize/study_section.cpp"
   "include include/vacts/optimize/study_section.hpp"
-  "include src/sim/options.cpp"
-  "lines src/optimize/design.cpp"
-  "lines src/sweep/sweep.cpp"
-  "lines src/study/load.cpp"
-  "lines src/wrench/tension_space.cpp"
 )
 
 found=()
@@ -48,7 +43,7 @@ for f in $(git ls-files src include python | grep -E '\.(cpp|hpp|h|cc)$'); do
   if [ "$n" -gt 700 ]; then found+=("lines $f"); fi
 done
 # outside: paths that leave the repository (one git grep over the tracked text files).
-skip='^(tests/data/bad/|fuzz/|scripts/check_layout\.sh(:|$))'
+skip='^(tests/data/bad/|fuzz/|scripts/check_layout\.sh(:|$)|scripts/check_deb\.sh(:|$))'
 while IFS= read -r f; do
   found+=("outside $f")
 done < <(git grep -lIE 'shared/design|shared/paper|/work/|/home/' | grep -vE "$skip")

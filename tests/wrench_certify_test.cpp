@@ -21,6 +21,13 @@ using namespace vacts;
 using namespace vacts::wrench;
 using model::System;
 
+/// Analysis options with the certification on (it is opt-in: `vacts sweep --certify`).
+Options certifying() {
+  Options o;
+  o.certify = true;
+  return o;
+}
+
 QuadStaticsModel model_of(const System& s, int j) {
   const std::vector<int> idx = model::cable_indices_on(s, j);
   QuadStaticsModel q;
@@ -90,7 +97,7 @@ TEST(CertifiedTension, RoundingModeIsRestored) {
   for (const int mode : {FE_TONEAREST, FE_DOWNWARD}) {
     ASSERT_EQ(std::fesetround(mode), 0);
     const double before = one / three;
-    const TensionInterval T = tension_interval(q, Options{});
+    const TensionInterval T = tension_interval(q, certifying());
     EXPECT_TRUE(T.certified);
     EXPECT_EQ(std::fegetround(), mode);
     EXPECT_EQ(one / three, before);
@@ -99,7 +106,7 @@ TEST(CertifiedTension, RoundingModeIsRestored) {
   EXPECT_EQ(one / three, nearest);
   // And a value-sensitive computation after the certification: the sum that round-to-nearest
   // makes exactly 1 but upward rounding does not.
-  tension_interval(q, Options{});
+  tension_interval(q, certifying());
   volatile double tiny = 1e-17;
   EXPECT_EQ(one + tiny, 1.0);
 }
@@ -120,7 +127,7 @@ TEST(CertifiedTension, RandomSystemsAgainstADenseScan) {
       const QuadStaticsModel q = model_of(s, j);
       const double lo = q.cable[0].tension_min, hi = range_hi(q);
       if (!(hi > lo)) continue;
-      const TensionInterval T = tension_interval(q, Options{});
+      const TensionInterval T = tension_interval(q, certifying());
       ++total;
       if (!T.certified) continue;  // flagged, never silent (counted below)
       ++certified;
@@ -189,7 +196,7 @@ TEST(CertifiedTension, ConstructedNarrowPiecesAreFoundAndCertified) {
     System t = s;
     for (auto& qd : t.quadrotors)
       qd.body.thrust_min = f_min;
-    return tension_interval(model_of(t, 1), Options{});
+    return tension_interval(model_of(t, 1), certifying());
   };
   const TensionInterval base = piece(2.8);
   ASSERT_EQ(base.pieces, 1);
@@ -233,7 +240,7 @@ TEST(CertifiedTension, CaseStudyCostIsReported) {
   int total = 0, n = 0;
   for (double incl = 0.0; incl <= 80.0; incl += 10.0) {
     const QuadStaticsModel q = model_of(vacts::testing::case_study_system(true, incl), 1);
-    const TensionInterval T = tension_interval(q, Options{});
+    const TensionInterval T = tension_interval(q, certifying());
     EXPECT_TRUE(T.certified) << incl;
     total += T.enclosures;
     ++n;

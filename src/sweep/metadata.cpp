@@ -24,9 +24,9 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
   }
   return {
       {"model_md",
-       "shared/design/model.md sections 1 (frames: z up, gravity -g0 e3, cable unit u_i), 2 "
-       "(propeller space P), 3 (winch, exit model), 4 (quasi-static equilibrium), 5 (four spaces, "
-       "capacity margin), 6 (manipulability), 9 (result table)"},
+       "docs/model.md §1 (frames: z up, gravity -g0 e3, cable unit u_i), §2 (propeller space P), "
+       "§3 (winch, exit model), §4 (quasi-static equilibrium), §5 (four spaces, capacity margin), "
+       "§6 (manipulability), §9 (result tables)"},
       {"gravity_m_s2", s.gravity},
       {"angles", "degrees in study files and in the axis columns; radians inside"},
       {"winch_exit_model", exit},
