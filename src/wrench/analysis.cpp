@@ -7,6 +7,7 @@
 
 #include "vacts/wrench/capacity_margin.hpp"
 #include "vacts/wrench/hull.hpp"
+#include "vacts/wrench/minkowski.hpp"
 #include "vacts/wrench/statics.hpp"
 #include "vacts/wrench/tension_space.hpp"
 #include "vacts/wrench/thrust_space.hpp"
@@ -36,6 +37,18 @@ const char* to_string(Limit l) {
       return "winch_torque";
     case Limit::cap:
       return "cap";
+  }
+  return "none";
+}
+
+const char* to_string(InfeasibleReason r) {
+  switch (r) {
+    case InfeasibleReason::none:
+      return "none";
+    case InfeasibleReason::empty_tension_space:
+      return "empty tension space";
+    case InfeasibleReason::flat_wrench_set:
+      return "flat available wrench set (the cable wrenches do not span the wrench space)";
   }
   return "none";
 }
@@ -72,6 +85,7 @@ struct Workspace::Impl {
   PolygonScratch ps;
   std::vector<std::vector<Vec6>> sets;
   std::vector<Vec6> vertex_scratch;
+  MinkowskiScratch mink;  // s_j = 2: the sum's summands (docs/model.md §10a)
 };
 
 Workspace::Workspace(const model::System& shape, const Options& options) : impl_(new Impl) {
@@ -121,6 +135,14 @@ Workspace::Workspace(const model::System& shape, const Options& options) : impl_
   w.tmax.resize(static_cast<size_t>(w.m));
   w.zs.reserve(w.m);
   w.sets.resize(static_cast<size_t>(w.n));
+  if (!w.all_single && w.shape_ok) {
+    const int K = std::max(8, options.polygon_rays);
+    w.mink.reserve(w.n, K);
+    // The facet count of the sum (docs/wrench.md): reserved once from the work estimate, capped
+    // so that a huge estimate does not reserve memory that the sum may never need.
+    const WorkEstimate est = estimate_work(shape, options);
+    a.wrench_set.facets.reserve(static_cast<size_t>(std::min(est.candidate_faces, 1e6)) + 16);
+  }
 }
 
 Workspace::~Workspace() {
@@ -183,6 +205,7 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
   Analysis& a = w.result;
   a.status = Status::error;
   a.error = ErrorCode::none;
+  a.reason = InfeasibleReason::none;
   a.capacity_margin = -model::kInf;
   a.wrench_set.facets.clear();
   a.wrench_set.vertices.clear();
@@ -287,6 +310,7 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
   }
   if (empty) {
     a.status = Status::infeasible;
+    a.reason = InfeasibleReason::empty_tension_space;
     return a;
   }
 
@@ -319,6 +343,7 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
                                                   ws_out.facets, ws_out.candidate_count, w.zs);
     if (zs == ZonotopeStatus::flat) {
       a.status = Status::infeasible;
+      a.reason = InfeasibleReason::flat_wrench_set;
       return a;
     }
     if (w.options.want_vertices) {
@@ -332,34 +357,47 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
       }
     }
   } else {
+    // Some s_j = 2: W_a = sum of segments and planar polygons, facets by the normal fans
+    // (minkowski.hpp, docs/model.md §10a).
+    MinkowskiScratch& ms = w.mink;
+    ms.clear(d);
     for (int j = 0; j < w.n; ++j) {
       const auto ju = static_cast<size_t>(j);
-      std::vector<Vec6>& set = w.sets[ju];
-      set.clear();
       if (w.s[ju] == 1) {
         const auto iu = static_cast<size_t>(w.on_quad[ju][0]);
-        set.push_back(w.tmin[iu] * w.gens[iu]);
-        set.push_back(w.tmax[iu] * w.gens[iu]);
+        add_segment(ms, w.gens[iu], w.tmin[iu], w.tmax[iu], j);
       } else {
         const Vec6& ga = w.gens[static_cast<size_t>(w.on_quad[ju][0])];
         const Vec6& gb = w.gens[static_cast<size_t>(w.on_quad[ju][1])];
-        for (const Vec2& t : a.quadrotors[ju].polygon)
-          set.push_back(t.x() * ga + t.y() * gb);
+        const std::vector<Vec2>& poly = a.quadrotors[ju].polygon;
+        add_polygon(ms, ga, gb, poly.data(), static_cast<int>(poly.size()), j);
       }
     }
-    HullStatus hs = minkowski_sum_vertices(d, w.sets, w.vertex_scratch);
-    if (hs == HullStatus::ok) {
-      hs = convex_hull(d, w.vertex_scratch, ws_out.facets,
-                       w.options.want_vertices ? &ws_out.vertices : nullptr);
-    }
-    ws_out.candidate_count = w.vertex_scratch.size();
-    if (hs == HullStatus::failed) {
-      a.error = ErrorCode::hull_failed;
-      return a;
-    }
-    if (hs == HullStatus::flat) {
+    const MinkowskiStatus st = minkowski_facets(ms, ws_out.facets, ws_out.candidate_count);
+    if (st == MinkowskiStatus::flat) {
       a.status = Status::infeasible;
+      a.reason = InfeasibleReason::flat_wrench_set;
       return a;
+    }
+    if (w.options.want_vertices) {
+      // Vertices for reports only (analyze --json), not on the sweep path: CGAL's pruned sum.
+      for (int j = 0; j < w.n; ++j) {
+        const auto ju = static_cast<size_t>(j);
+        std::vector<Vec6>& set = w.sets[ju];
+        set.clear();
+        if (w.s[ju] == 1) {
+          const auto iu = static_cast<size_t>(w.on_quad[ju][0]);
+          set.push_back(w.tmin[iu] * w.gens[iu]);
+          set.push_back(w.tmax[iu] * w.gens[iu]);
+        } else {
+          const Vec6& ga = w.gens[static_cast<size_t>(w.on_quad[ju][0])];
+          const Vec6& gb = w.gens[static_cast<size_t>(w.on_quad[ju][1])];
+          for (const Vec2& t : a.quadrotors[ju].polygon)
+            set.push_back(t.x() * ga + t.y() * gb);
+        }
+      }
+      if (minkowski_sum_vertices(d, w.sets, ws_out.vertices) != HullStatus::ok)
+        ws_out.vertices.clear();
     }
   }
 

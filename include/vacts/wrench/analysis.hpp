@@ -25,6 +25,13 @@ enum class Status : std::uint8_t {
   error,       ///< the configuration cannot be analysed (see Analysis::error)
 };
 
+/// Why an analysis ended with Status::infeasible.
+enum class InfeasibleReason : std::uint8_t {
+  none,
+  empty_tension_space,  ///< some quadrotor's tension interval or polygon is empty
+  flat_wrench_set,      ///< the cable wrenches do not span R^d: W_a has no interior
+};
+
 /// What bounds a cable's upper tension t_max.
 enum class Limit : std::uint8_t { none, propeller, winch_torque, cap };
 
@@ -38,6 +45,7 @@ enum class ErrorCode : std::uint8_t {
 
 const char* to_string(Status s);
 const char* to_string(Limit l);
+const char* to_string(InfeasibleReason r);
 const char* message(ErrorCode e);
 
 struct CableResult {
@@ -73,6 +81,7 @@ struct WrenchSet {
 struct Analysis {
   Status status = Status::error;
   ErrorCode error = ErrorCode::none;
+  InfeasibleReason reason = InfeasibleReason::none;  ///< set when status is infeasible
   double capacity_margin =
       -model::kInf;  ///< gamma (N, or N and N m/L mixed in 6-D); -inf if infeasible
   std::vector<CableResult> cables;
