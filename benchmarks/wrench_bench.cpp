@@ -1,13 +1,18 @@
 // Speed of the wrench analysis (the hot path of sweeps): one analysis of the paper's case study,
-// one tension interval, and hyperplane shifting in 6-D for m = 12 and m = 24.
+// one tension interval, and hyperplane shifting in 6-D for m = 12 and m = 24; systems whose
+// quadrotors hold two cables (docs/model.md §10a): FlyCrane (6-D, 3 polygons), six two-cable
+// quadrotors on a rigid payload (6-D, 6 polygons), a point mass under four (3-D, 4 polygons), each
+// as a whole analysis and as the facet enumeration alone, with its facet count.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <random>
 
 #include "support/case_study.hpp"
+#include "support/coupled_systems.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/wrench/analysis.hpp"
+#include "vacts/wrench/minkowski.hpp"
 #include "vacts/wrench/statics.hpp"
 #include "vacts/wrench/tension_space.hpp"
 #include "vacts/wrench/zonotope.hpp"
@@ -94,6 +99,121 @@ void BM_HyperplaneShifting6D(benchmark::State& state) {
   state.counters["subsets"] = static_cast<double>(cand);
 }
 BENCHMARK(BM_HyperplaneShifting6D)->Arg(12)->Arg(24)->Unit(benchmark::kMicrosecond);
+
+/// One whole analysis of a two-cable system with K = state.range(0) polygon rays; counters:
+/// facets of W_a, candidate normals, vertices per polygon.
+void analyze_coupled(benchmark::State& state, model::System s) {
+  Options o;
+  o.polygon_rays = static_cast<int>(state.range(0));
+  Workspace ws(s, o);
+  const Analysis* a = &analyze(s, ws);
+  for (auto _ : state) {
+    a = &analyze(s, ws);
+    benchmark::DoNotOptimize(a->capacity_margin);
+  }
+  state.counters["facets"] = static_cast<double>(a->wrench_set.facets.size());
+  state.counters["candidates"] = static_cast<double>(a->wrench_set.candidate_count);
+  state.counters["K0"] = static_cast<double>(a->quadrotors[0].polygon.size());
+  state.counters["gamma"] = a->capacity_margin;
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_AnalyzeFlyCrane(benchmark::State& state) {
+  analyze_coupled(state, vacts::testing::flycrane(3));
+}
+BENCHMARK(BM_AnalyzeFlyCrane)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+
+void BM_AnalyzeSixTwoCable(benchmark::State& state) {
+  analyze_coupled(state, vacts::testing::flycrane(6));
+}
+BENCHMARK(BM_AnalyzeSixTwoCable)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
+
+void BM_AnalyzePointMassFour(benchmark::State& state) {
+  analyze_coupled(state, vacts::testing::point_mass_four());
+}
+BENCHMARK(BM_AnalyzePointMassFour)->Arg(64)->Unit(benchmark::kMicrosecond);
+
+/// The facet enumeration alone on the polygons of one analysis (K = state.range(0)).
+void facets_coupled(benchmark::State& state, model::System s) {
+  Options o;
+  o.polygon_rays = static_cast<int>(state.range(0));
+  Workspace ws(s, o);
+  const Analysis& a = analyze(s, ws);
+  MinkowskiScratch ms;
+  const int d = a.wrench_set.dimension;
+  ms.reserve(s.n(), o.polygon_rays);
+  std::vector<Facet> facets(a.wrench_set.facets.size() + 16);
+  std::uint64_t cand = 0;
+  // The summands again, from the analysis's polygons and the statics model's cable directions.
+  std::vector<Vec6> g(static_cast<size_t>(s.m()));
+  for (int j = 0; j < s.n(); ++j) {
+    std::vector<int> idx;
+    for (int i = 0; i < s.m(); ++i)
+      if (s.cables[static_cast<size_t>(i)].quadrotor == j) idx.push_back(i);
+    QuadStaticsModel q;
+    build_statics_model(s, j, idx.data(), static_cast<int>(idx.size()), q);
+    for (size_t k = 0; k < idx.size(); ++k) {
+      Vec6 c = Vec6::Zero();
+      c.head<3>() = q.cable[k].v;
+      if (d == 6) {
+        const model::Vec3 xb =
+            s.payload.orientation *
+            s.payload
+                .attachments[static_cast<size_t>(s.cables[static_cast<size_t>(idx[k])].attachment)];
+        c.tail<3>() = xb.cross(q.cable[k].v) / s.required.moment_scale;
+      }
+      g[static_cast<size_t>(idx[k])] = c;
+    }
+  }
+  auto fill = [&] {
+    ms.clear(d);
+    for (int j = 0; j < s.n(); ++j) {
+      std::vector<int> idx;
+      for (int i = 0; i < s.m(); ++i)
+        if (s.cables[static_cast<size_t>(i)].quadrotor == j) idx.push_back(i);
+      const auto& poly = a.quadrotors[static_cast<size_t>(j)].polygon;
+      add_polygon(ms, g[static_cast<size_t>(idx[0])], g[static_cast<size_t>(idx[1])], poly.data(),
+                  static_cast<int>(poly.size()));
+    }
+  };
+  for (auto _ : state) {
+    fill();
+    benchmark::DoNotOptimize(minkowski_facets(ms, facets, cand));
+  }
+  state.counters["facets"] = static_cast<double>(facets.size());
+  state.counters["candidates"] = static_cast<double>(cand);
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_FacetsFlyCrane(benchmark::State& state) {
+  facets_coupled(state, vacts::testing::flycrane(3));
+}
+BENCHMARK(BM_FacetsFlyCrane)->Arg(64)->Unit(benchmark::kMicrosecond);
+
+void BM_FacetsPointMassFour(benchmark::State& state) {
+  facets_coupled(state, vacts::testing::point_mass_four());
+}
+BENCHMARK(BM_FacetsPointMassFour)->Arg(64)->Unit(benchmark::kMicrosecond);
+
+void BM_TensionPolygon(benchmark::State& state) {
+  const model::System s = vacts::testing::flycrane(3);
+  const int idx[2] = {0, 1};
+  QuadStaticsModel q;
+  build_statics_model(s, 0, idx, 2, q);
+  Options o;
+  o.polygon_rays = static_cast<int>(state.range(0));
+  std::vector<Vec2> poly;
+  PolygonScratch scratch;
+  int evals = 0;
+  for (auto _ : state) {
+    const TensionPolygon P = tension_polygon(q, o, poly, scratch);
+    evals = P.evaluations;
+    benchmark::DoNotOptimize(poly.data());
+  }
+  state.counters["statics_evaluations"] = evals;
+  state.counters["vertices"] = static_cast<double>(poly.size());
+}
+BENCHMARK(BM_TensionPolygon)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "support/case_study.hpp"
+#include "support/coupled_systems.hpp"
 #include "support/finite_difference.hpp"
 #include "vacts/wrench/analysis.hpp"
 #include "vacts/wrench/capacity_margin.hpp"
@@ -19,77 +20,12 @@
 using namespace vacts;
 using namespace vacts::wrench;
 using model::System;
+using vacts::testing::flycrane;
+using vacts::testing::point_mass_four;
 
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-/// Cable from payload point b (F_p, m) to quadrotor point p (F_p, m): azimuth, inclination and
-/// length of the vector p - b, so the two cables of a quadrotor end at the same point (geometry
-/// that closes).
-model::Cable cable_to(int quad, int attachment, const model::Vec3& b, const model::Vec3& p) {
-  const model::Vec3 v = p - b;
-  model::Cable c;
-  c.quadrotor = quad;
-  c.attachment = attachment;
-  c.length = v.norm();
-  c.azimuth = std::atan2(v.y(), v.x());
-  c.inclination = std::acos(v.z() / c.length);
-  return c;
-}
-
-/// FlyCrane-like system: a 1.2 kg rigid payload, attachments B_0..B_2 on a 0.3 m circle (90, 210,
-/// 330 deg), quadrotor j above the middle of B_j B_{j+1} at 0.45 m from the axis and 0.85 m up,
-/// holding the cables to B_j and B_{j+1}. Propellers of 8 N (two cables per quadrotor).
-System flycrane(int quads = 3, double radius = 0.3) {
-  System s = vacts::testing::case_study_system(true, 45.0);
-  s.payload.type = model::PayloadType::rigid;
-  s.payload.mass = 1.2;
-  s.payload.com = model::Vec3(0.0, 0.0, -0.03);
-  s.required.moment_scale = 0.3;
-  s.quadrotors.assign(static_cast<size_t>(quads), s.quadrotors[0]);
-  for (auto& q : s.quadrotors)
-    q.body.thrust_max = 8.0;
-  s.cables.clear();
-  s.payload.attachments.clear();
-  const int nb = quads;
-  for (int i = 0; i < nb; ++i) {
-    const double a = (90.0 + 360.0 * i / nb) * kDeg;
-    s.payload.attachments.emplace_back(radius * std::cos(a), radius * std::sin(a), 0.0);
-  }
-  for (int j = 0; j < quads; ++j) {
-    const double a = (90.0 + 360.0 * (j + 0.5) / nb) * kDeg;
-    const model::Vec3 p(0.45 * std::cos(a), 0.45 * std::sin(a), 0.85);
-    const int b0 = j, b1 = (j + 1) % nb;
-    s.cables.push_back(cable_to(j, b0, s.payload.attachments[static_cast<size_t>(b0)], p));
-    s.cables.push_back(cable_to(j, b1, s.payload.attachments[static_cast<size_t>(b1)], p));
-    s.quadrotors[static_cast<size_t>(j)].yaw = a;
-  }
-  return s;
-}
-
-/// A 1 kg point mass under four quadrotors (azimuths 0, 90, 180, 270 deg), each holding two
-/// cables whose directions differ by +-6 deg of azimuth (winch exits apart on the quadrotor).
-System point_mass_four() {
-  System s = vacts::testing::case_study_system(true, 40.0);
-  s.quadrotors.assign(4, s.quadrotors[0]);
-  for (auto& q : s.quadrotors)
-    q.body.thrust_max = 8.0;
-  s.cables.clear();
-  for (int j = 0; j < 4; ++j) {
-    for (int k = 0; k < 2; ++k) {
-      model::Cable c;
-      c.quadrotor = j;
-      c.attachment = 0;
-      c.azimuth = (90.0 * j + (k ? 6.0 : -6.0)) * kDeg;
-      c.inclination = (40.0 + (k ? 3.0 : -3.0)) * kDeg;
-      c.length = 1.0;
-      s.cables.push_back(c);
-    }
-    s.quadrotors[static_cast<size_t>(j)].yaw = 90.0 * j * kDeg;
-  }
-  return s;
-}
 
 /// A random convex polygon with K vertices (counter-clockwise) around c: points on a random
 /// ellipse at sorted random angles (N).

@@ -1,12 +1,14 @@
 // `vacts check STUDY [--json]`: loads and validates a study file, prints a summary (or, with
 // --json, the resolved study with every default filled in). Exit 0 when the study is valid,
 // 2 (one line on stderr: FILE:LINE:COLUMN: PATH: MESSAGE) when it is not.
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
 #include "vacts/study/study.hpp"
+#include "vacts/wrench/minkowski.hpp"
 
 namespace vacts::cli {
 
@@ -40,6 +42,15 @@ int run_check(const CheckArgs& args) {
       std::cout << "  " << a.target.path << (a.target.width == 3 ? " (3-vector)" : "")
                 << (a.target.angle ? " (deg)" : "") << ": " << a.count() << " values\n";
     }
+  }
+  {
+    // The size of one analysis (wrench/minkowski.hpp): what the facet enumeration will examine.
+    // Options are the analysis defaults (the study's analysis section, once it exists, sets K).
+    const wrench::WorkEstimate w = wrench::estimate_work(sys, wrench::Options{});
+    std::cout << "work:     " << w.dimension << "-D, " << w.polygons << " polygons";
+    if (w.polygons > 0) std::cout << " (K = " << w.polygon_vertices << ")";
+    std::cout << ", " << w.segments << " segments, " << std::llround(w.candidate_faces)
+              << " candidate faces\n";
   }
   const std::uint64_t rows = st.row_count();
   std::cout << "rows:     "

@@ -76,9 +76,9 @@ double wrap(double a) {
 /// The face of a summand in direction n: kind -1 whole (segment or polygon), -2 vertex, k >= 0
 /// edge k of a polygon; `vertex` the index (local) of a maximising vertex, `value` the support.
 struct Face {
-  int kind = -2;
-  int vertex = 0;
-  double value = 0.0;
+  int kind;
+  int vertex;
+  double value;
 };
 
 /// Index in the sorted angle array of the first angle >= phi (cyclic: count when phi is above all).
@@ -88,10 +88,10 @@ int lower_angle(const MinkowskiScratch& s, const Summand& p, double phi) {
 }
 
 Face polygon_face(const MinkowskiScratch& s, const Summand& p, const Vec6& n, int d) {
-  Face f;
+  Face f{-2, 0, 0.0};
   const double x = p.e1.head(d).dot(n.head(d)), y = p.e2.head(d).dot(n.head(d));
   const double base = p.origin.head(d).dot(n.head(d));
-  const double len = std::hypot(x, y);
+  const double len = std::sqrt(x * x + y * y);
   const Vec2* v = s.local.data() + p.first;
   if (!(len > kMinkowskiRankTol)) {
     // The plane is orthogonal to n: every vertex is a maximiser (to len times the polygon's size).
@@ -127,7 +127,7 @@ Face polygon_face(const MinkowskiScratch& s, const Summand& p, const Vec6& n, in
 }
 
 Face segment_face(const Summand& g, const Vec6& n, int d) {
-  Face f;
+  Face f{-2, 0, 0.0};
   const double base = g.origin.head(d).dot(n.head(d));
   const double along = g.u.head(d).dot(n.head(d));
   f.value = base + std::max(0.0, along);
@@ -139,7 +139,7 @@ Face segment_face(const Summand& g, const Vec6& n, int d) {
 Face face_of(const MinkowskiScratch& s, const Summand& g, const Vec6& n) {
   if (g.dim == 2) return polygon_face(s, g, n, s.d);
   if (g.dim == 1) return segment_face(g, n, s.d);
-  Face f;
+  Face f{-2, 0, 0.0};
   f.value = g.origin.head(s.d).dot(n.head(s.d));
   return f;
 }
@@ -160,7 +160,7 @@ struct Enumerator {
   /// summand order and kept when it adds a dimension. Then the offset is the sum of the supports.
   void emit(const Vec6& n) {
     ++candidates;
-    std::array<Face, 64> small;
+    Face small[64];  // NOLINT: filled before use, j < 64
     Span g;
     g.d = d;
     double offset = 0.0;
@@ -168,7 +168,7 @@ struct Enumerator {
     for (int j = 0; j < N; ++j) {
       const Summand& sm = s.summands[static_cast<size_t>(j)];
       const Face f = face_of(s, sm, n);
-      if (j < 64) small[static_cast<size_t>(j)] = f;
+      if (j < 64) small[j] = f;
       offset += f.value;
       const int c = s.choice[static_cast<size_t>(j)];
       if (f.kind == -1 && sm.dim >= 1) {
@@ -190,7 +190,7 @@ struct Enumerator {
       const Summand& sm = s.summands[static_cast<size_t>(j)];
       const int c = s.choice[static_cast<size_t>(j)];
       if (c == -1) continue;
-      const Face f = j < 64 ? small[static_cast<size_t>(j)] : face_of(s, sm, n);
+      const Face f = j < 64 ? small[j] : face_of(s, sm, n);
       if (sm.dim == 2 && f.kind >= 0) {
         const bool added = g.add(s.edge[static_cast<size_t>(sm.first + f.kind)]);
         if (added ? c != f.kind : c >= 0) return;
@@ -242,7 +242,7 @@ struct Enumerator {
       const Vec2& nu = s.normal2[static_cast<size_t>(q.first + k)];
       const Vec6 w = nu.x() * q.e1 + nu.y() * q.e2;  // n . w > 0
       const double b1 = w.head(d).dot(c1.head(d)), b2 = w.head(d).dot(c2.head(d));
-      if (!(std::hypot(b1, b2) > kMinkowskiRankTol)) return;  // w orthogonal to the 2-D space
+      if (!(b1 * b1 + b2 * b2 > kMinkowskiRankTol * kMinkowskiRankTol)) return;  // w orthogonal to the 2-D space
       const double psi = std::atan2(b2, b1);
       if (full) {
         lo = psi - M_PI_2;
@@ -301,9 +301,17 @@ struct Enumerator {
 
   /// Chooses `left` more edge polygons (index >= from), each adding one dimension.
   void edges(const Span& sp, int from, int left) {
+    // Free polygons at index >= j (suffix counts): a branch that cannot find `left` of them is
+    // not explored (without this, FlyCrane's 3 polygons would enumerate K^3 edge triples for the
+    // 5 edges that no choice can supply).
+    int avail = 0;
+    for (int j = from; j < N; ++j)
+      if (s.summands[static_cast<size_t>(j)].dim == 2 && s.choice[static_cast<size_t>(j)] == -2)
+        ++avail;
     for (int j = from; j < N; ++j) {
       const Summand& p = s.summands[static_cast<size_t>(j)];
       if (p.dim != 2 || s.choice[static_cast<size_t>(j)] != -2) continue;
+      if (avail-- < left) break;
       if (left == 1) {
         solve_last(sp, j);
         continue;

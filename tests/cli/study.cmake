@@ -101,6 +101,14 @@ endforeach()
 add_test(NAME cli.check.summary COMMAND vacts check ${_study_data}/good/vacts.yaml)
 set_tests_properties(cli.check.summary PROPERTIES PASS_REGULAR_EXPRESSION
                      "VACTS.*n = 3 quadrotors, m = 3 cables.*winch.drum_radius: 5 values.*rows: +55")
+# The work estimate of one analysis (wrench/minkowski.hpp): the case study's three segments in 3-D
+# (hyperplane shifting, C(3, 2) subsets), and a quadrotor with two cables (one polygon, K = 64).
+add_test(NAME cli.check.work.segments COMMAND vacts check ${_study_data}/good/vacts.yaml)
+set_tests_properties(cli.check.work.segments PROPERTIES PASS_REGULAR_EXPRESSION
+  "work: +3-D, 0 polygons, 3 segments, 3 candidate faces")
+add_test(NAME cli.check.work.polygons COMMAND vacts check ${_study_data}/good/two_cables.yaml)
+set_tests_properties(cli.check.work.polygons PROPERTIES PASS_REGULAR_EXPRESSION
+  "work: +3-D, 1 polygons \\(K = 64\\), 1 segments, 66 candidate faces")
 add_test(NAME cli.check.missing_argument COMMAND vacts check)
 set_tests_properties(cli.check.missing_argument PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.check.help_text COMMAND vacts check --help)
