@@ -126,7 +126,7 @@ BENCHMARK(BM_AnalyzeFlyCrane)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
 void BM_AnalyzeSixTwoCable(benchmark::State& state) {
   analyze_coupled(state, vacts::testing::flycrane(6));
 }
-BENCHMARK(BM_AnalyzeSixTwoCable)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeSixTwoCable)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
 
 void BM_AnalyzePointMassFour(benchmark::State& state) {
   analyze_coupled(state, vacts::testing::point_mass_four());

@@ -3,6 +3,7 @@
 // support values over every vertex of every summand, and on random directions. Seeds printed.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -288,7 +289,7 @@ TEST(Minkowski, FlatWrenchSetIsInfeasibleWithReason) {
 
 namespace {
 /// gamma of CGAL's hull of the sum of the analysis's tension polygons and intervals.
-double cgal_gamma(const System& s, const Analysis& a) {
+double cgal_gamma(const System& s, const Analysis& a, size_t* facet_count = nullptr) {
   const int d = a.wrench_set.dimension;
   std::vector<std::vector<Vec6>> sets(static_cast<size_t>(s.n()));
   const model::Mat3& Rp = s.payload.orientation;
@@ -330,13 +331,14 @@ double cgal_gamma(const System& s, const Analysis& a) {
   EXPECT_EQ(minkowski_sum_vertices(d, sets, verts), HullStatus::ok);
   std::vector<Facet> ref;
   EXPECT_EQ(convex_hull(d, verts, ref, nullptr), HullStatus::ok);
+  if (facet_count) *facet_count = ref.size();
   Vec6 c, half;
   required_wrench(s, d, c, half);
   return capacity_margin(d, ref, c, half).gamma;
 }
 }  // namespace
 
-TEST(Minkowski, FlyCraneAnalysisMatchesCgalAndDirections) {
+TEST(Minkowski, FlyCraneFacetsSupportAndDirections) {
   const unsigned seed = vacts::testing::test_seed(1104);
   std::printf("seed %u\n", seed);
   std::mt19937 rng(seed);
@@ -344,15 +346,15 @@ TEST(Minkowski, FlyCraneAnalysisMatchesCgalAndDirections) {
   s.required.disturbance_force = model::Vec3(0.2, 0.2, 0.3);
   s.required.disturbance_moment = model::Vec3(0.01, 0.01, 0.02);
   Options o;
-  o.polygon_rays = 12;  // CGAL's 6-D hull of the sum stays a few seconds at most
+  o.polygon_rays = 64;
   Workspace ws(s, o);
   const Analysis& a = analyze(s, ws);
   ASSERT_EQ(a.status, Status::ok) << message(a.error) << " " << to_string(a.reason);
   for (int j = 0; j < 3; ++j)
     EXPECT_EQ(a.quadrotors[static_cast<size_t>(j)].cables, 2);
-  std::printf("FlyCrane K = 12: %zu facets, gamma %.12g\n", a.wrench_set.facets.size(),
+  std::printf("FlyCrane K = 64: %zu facets, gamma %.12g\n", a.wrench_set.facets.size(),
               a.capacity_margin);
-  EXPECT_NEAR(a.capacity_margin, cgal_gamma(s, a), 1e-9 * (1 + 100));
+  // (CGAL's 6-D hull of this sum takes minutes: the random 6-D sums above are the CGAL check.)
   // 1e5 random directions: h(n) - h_B(n) >= gamma for a box inside W_a (gamma > 0): the margin
   // is the distance from the box's vertices to the boundary, the minimum of h - h_B over unit n.
   // The support h(n) of the same sum, rebuilt from the analysis's polygons.
@@ -390,21 +392,51 @@ TEST(Minkowski, FlyCraneAnalysisMatchesCgalAndDirections) {
   }
   std::printf("min over 1e5 directions of h - h_B: %.9g (gamma %.9g)\n", worst, a.capacity_margin);
   if (a.capacity_margin > 0) EXPECT_GE(worst, a.capacity_margin - 1e-9);
+  // Every facet is a facet: offset = brute-force support, and the maximising vertices of the
+  // summands (within 1e-9 (1 + scale) of each one's maximum) span d-1 dimensions.
+  const auto sets = vertex_sets(ms);
+  const double scale = scale_of(ms);
+  for (const Facet& f : a.wrench_set.facets) {
+    EXPECT_NEAR(f.offset, support_brute_force(ms, f.normal), 1e-9 * (1 + scale));
+    Eigen::MatrixXd D(6, 0);
+    for (const auto& set : sets) {
+      double best = -model::kInf;
+      for (const Vec6& v : set)
+        best = std::max(best, f.normal.dot(v));
+      const Vec6* first = nullptr;
+      for (const Vec6& v : set) {
+        if (f.normal.dot(v) < best - 1e-9 * (1 + scale)) continue;
+        if (!first) {
+          first = &v;
+          continue;
+        }
+        D.conservativeResize(6, D.cols() + 1);
+        D.col(D.cols() - 1) = v - *first;
+      }
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(D);
+    lu.setThreshold(1e-9);
+    EXPECT_EQ(lu.rank(), 5);
+  }
   // And the limiting facet attains it.
   const Facet& lf = a.wrench_set.facets[static_cast<size_t>(a.limiting_facet)];
   EXPECT_NEAR(lf.offset, support_brute_force(ms, lf.normal), 1e-9 * 100);
 }
 
 TEST(Minkowski, PointMassFourQuadrotorsMatchesCgal) {
+  // The tension polygons have vertices collinear to rounding (rays ending on one straight
+  // constraint): add_polygon drops them, else their edges would double facets that CGAL merges.
   System s = point_mass_four();
   Options o;
-  o.polygon_rays = 64;
+  o.polygon_rays = 24;  // CGAL's incremental sum of four 3-D polygons stays about a second
   Workspace ws(s, o);
   const Analysis& a = analyze(s, ws);
   ASSERT_EQ(a.status, Status::ok) << message(a.error) << " " << to_string(a.reason);
-  std::printf("point mass, 4 x 2 cables, K = 64: %zu facets, gamma %.12g\n",
+  std::printf("point mass, 4 x 2 cables, K = 24: %zu facets, gamma %.12g\n",
               a.wrench_set.facets.size(), a.capacity_margin);
-  EXPECT_NEAR(a.capacity_margin, cgal_gamma(s, a), 1e-9 * (1 + 100));
+  size_t ref_count = 0;
+  EXPECT_NEAR(a.capacity_margin, cgal_gamma(s, a, &ref_count), 1e-9 * (1 + 100));
+  EXPECT_EQ(a.wrench_set.facets.size(), ref_count);
 }
 
 TEST(Minkowski, WorkEstimate) {

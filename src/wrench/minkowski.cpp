@@ -155,6 +155,25 @@ struct Enumerator {
   Enumerator(MinkowskiScratch& sc, std::vector<Facet>& o)
       : s(sc), out(o), d(sc.d), N(static_cast<int>(sc.summands.size())) {}
 
+  /// The face of summand j at n. A polygon whose edge k the enumeration chose was solved for that
+  /// edge, so its projection is checked against edge k's normal by a cross product (the angle
+  /// test to first order) before the general binary search (which costs an atan2).
+  Face chosen_face(int j, const Summand& sm, const Vec6& n) {
+    const int k = s.choice[static_cast<size_t>(j)];
+    if (sm.dim == 2 && k >= 0) {
+      const double x = sm.e1.head(d).dot(n.head(d)), y = sm.e2.head(d).dot(n.head(d));
+      const double len = std::sqrt(x * x + y * y);
+      const Vec2& nu = s.normal2[static_cast<size_t>(sm.first + k)];
+      if (len > kMinkowskiRankTol &&
+          std::abs(x * nu.y() - y * nu.x()) <= 0.5 * kMinkowskiAngleTol * len &&
+          x * nu.x() + y * nu.y() > 0) {
+        const Vec2& v = s.local[static_cast<size_t>(sm.first + k)];
+        return Face{k, k, sm.origin.head(d).dot(n.head(d)) + v.x() * x + v.y() * y};
+      }
+    }
+    return face_of(s, sm, n);
+  }
+
   /// Keeps the normal n (unit) if the enumeration's current choice is its canonical choice: the
   /// greedy basis of its faces, first the whole segments and planes, then the edges, each in
   /// summand order and kept when it adds a dimension. Then the offset is the sum of the supports.
@@ -167,7 +186,7 @@ struct Enumerator {
     // Pass 1: faces and wholes.
     for (int j = 0; j < N; ++j) {
       const Summand& sm = s.summands[static_cast<size_t>(j)];
-      const Face f = face_of(s, sm, n);
+      const Face f = chosen_face(j, sm, n);
       if (j < 64) small[j] = f;
       offset += f.value;
       const int c = s.choice[static_cast<size_t>(j)];
@@ -190,7 +209,7 @@ struct Enumerator {
       const Summand& sm = s.summands[static_cast<size_t>(j)];
       const int c = s.choice[static_cast<size_t>(j)];
       if (c == -1) continue;
-      const Face f = j < 64 ? small[j] : face_of(s, sm, n);
+      const Face f = j < 64 ? small[j] : chosen_face(j, sm, n);
       if (sm.dim == 2 && f.kind >= 0) {
         const bool added = g.add(s.edge[static_cast<size_t>(sm.first + f.kind)]);
         if (added ? c != f.kind : c >= 0) return;
@@ -242,7 +261,8 @@ struct Enumerator {
       const Vec2& nu = s.normal2[static_cast<size_t>(q.first + k)];
       const Vec6 w = nu.x() * q.e1 + nu.y() * q.e2;  // n . w > 0
       const double b1 = w.head(d).dot(c1.head(d)), b2 = w.head(d).dot(c2.head(d));
-      if (!(b1 * b1 + b2 * b2 > kMinkowskiRankTol * kMinkowskiRankTol)) return;  // w orthogonal to the 2-D space
+      if (!(b1 * b1 + b2 * b2 > kMinkowskiRankTol * kMinkowskiRankTol))
+        return;  // w orthogonal to the 2-D space
       const double psi = std::atan2(b2, b1);
       if (full) {
         lo = psi - M_PI_2;
@@ -432,7 +452,29 @@ void add_polygon(MinkowskiScratch& s, const Vec6& ga, const Vec6& gb, const Vec2
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);
   }
-  if (plane) convex_hull_2d(s.hull_in, s.hull_out);
+  if (plane) {
+    convex_hull_2d(s.hull_in, s.hull_out);
+    // Vertices where the boundary turns by less than kMinkowskiAngleTol (rad) are dropped: the
+    // hull keeps points that are collinear only up to rounding (a tension polygon's rays that end
+    // on one straight constraint), and their edges would give facets whose normals differ by
+    // less than the tolerance that identifies normals (hull.hpp's kFacetMergeTol).
+    bool removed = true;
+    while (removed && s.hull_out.size() > 3) {
+      removed = false;
+      const size_t m = s.hull_out.size();
+      for (size_t k = 0; k < m; ++k) {
+        const Vec2& a = s.hull_out[(k + m - 1) % m];
+        const Vec2& b = s.hull_out[k];
+        const Vec2& c = s.hull_out[(k + 1) % m];
+        const Vec2 u = (b - a).normalized(), v = (c - b).normalized();
+        if (u.x() * v.y() - u.y() * v.x() <= kMinkowskiAngleTol) {
+          s.hull_out.erase(s.hull_out.begin() + static_cast<std::ptrdiff_t>(k));
+          removed = true;
+          break;
+        }
+      }
+    }
+  }
   if (plane && s.hull_out.size() >= 3) {
     sm.dim = 2;
     sm.e1 = e1;

@@ -677,7 +677,9 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
     if (std::isfinite(cb.tension_cap)) v = std::min(v, (cb.tension_cap - t.y()) / F);
     return v;
   };
-  constexpr int G = 17;
+  // Interior point: the best of a 9 x 9 grid of the box, then a compass search around it (step
+  // halved when no neighbour improves) to the most interior point within 1/128 of the box.
+  constexpr int G = 9;
   Vec2 p0 = lo;
   double best = -model::kInf;
   for (int i = 0; i < G; ++i) {
@@ -693,10 +695,30 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
     }
   }
   if (!(best >= 0.0)) return out;
+  {
+    Vec2 step = (hi - lo) / (2.0 * (G - 1));
+    const Vec2 stop = (hi - lo) / 128.0;
+    while (step.x() > stop.x() || step.y() > stop.y()) {
+      bool moved = false;
+      const Vec2 dirs[4] = {{step.x(), 0}, {-step.x(), 0}, {0, step.y()}, {0, -step.y()}};
+      for (const Vec2& dv : dirs) {
+        const Vec2 t = (p0 + dv).cwiseMax(lo).cwiseMin(hi);
+        const double v = h2(t);
+        ++out.evaluations;
+        if (v > best) {
+          best = v;
+          p0 = t;
+          moved = true;
+        }
+      }
+      if (!moved) step *= 0.5;
+    }
+  }
   const int K = std::max(8, options.polygon_rays);
   scratch.points.clear();
   scratch.points.reserve(static_cast<size_t>(K));
   constexpr int marching = 16;
+  double r_prev = -1.0;  // boundary distance of the previous ray (m); < 0: none yet
   for (int r = 0; r < K; ++r) {
     const double ang = 2.0 * M_PI * r / K;
     const Vec2 dir(std::cos(ang), std::sin(ang));
@@ -707,18 +729,41 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
     }
     smax = std::max(0.0, smax);
     auto hs = [&](double s) { return h2(p0 + s * dir); };
-    double s_prev = 0.0, h_prev = best, s_hit = smax;
-    for (int i = 1; i <= marching; ++i) {
-      const double s = (i == marching) ? smax : smax * i / marching;
-      const double v = hs(s);
-      ++out.evaluations;
-      if (v < 0.0) {
-        s_hit = refine_boundary(hs, s_prev, h_prev, s, v, tol, out.evaluations);
-        break;
+    double s_hit = smax;
+    bool done = false;
+    if (r_prev > 0.0) {
+      // Neighbouring rays end at similar distances: feasible at 0.5 and 0.9 of the previous
+      // distance and infeasible at 1.1 of it brackets the boundary tightly (about 6 refinement
+      // steps instead of a 16-point march); otherwise the march below decides.
+      const double s1 = std::min(0.5 * r_prev, smax), s2 = std::min(0.9 * r_prev, smax);
+      const double s3 = std::min(1.1 * r_prev, smax);
+      const double h1 = hs(s1), hv2 = hs(s2), h3 = hs(s3);
+      out.evaluations += 3;
+      if (h1 >= 0.0 && hv2 >= 0.0) {
+        if (h3 < 0.0) {
+          s_hit = refine_boundary(hs, s2, hv2, s3, h3, tol, out.evaluations);
+          done = true;
+        } else if (s3 >= smax) {
+          s_hit = smax;
+          done = true;
+        }
       }
-      s_prev = s;
-      h_prev = v;
     }
+    if (!done) {
+      double s_prev = 0.0, h_prev = best;
+      for (int i = 1; i <= marching; ++i) {
+        const double s = (i == marching) ? smax : smax * i / marching;
+        const double v = hs(s);
+        ++out.evaluations;
+        if (v < 0.0) {
+          s_hit = refine_boundary(hs, s_prev, h_prev, s, v, tol, out.evaluations);
+          break;
+        }
+        s_prev = s;
+        h_prev = v;
+      }
+    }
+    r_prev = s_hit;
     scratch.points.push_back(p0 + s_hit * dir);
   }
   convex_hull_2d(scratch.points, poly);

@@ -98,9 +98,10 @@ struct TensionPolygon {
 };
 
 /// T_j for a quadrotor with two cables (q.s == 2): counter-clockwise convex polygon `poly` (N) of
-/// boundary points of the feasible (t_a, t_b) set, Options::polygon_rays rays from the most
-/// interior point of a 17 x 17 grid, each boundary located to Options::tension_tolerance along its
-/// ray.
+/// boundary points of the feasible (t_a, t_b) set, Options::polygon_rays rays from an interior
+/// point (the best of a 9 x 9 grid, improved by a compass search), each boundary located to
+/// Options::tension_tolerance along its ray: bracketed around the previous ray's distance when
+/// that brackets it, else by a 16-point march (docs/wrench.md).
 TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options,
                                std::vector<Vec2>& poly, PolygonScratch& scratch);
 
