@@ -40,7 +40,8 @@ enum class ErrorCode : std::uint8_t {
   none,
   bad_shape,          ///< the System does not match the Workspace it was sized for
   invalid_parameter,  ///< a parameter is non-finite or out of range (defence in depth)
-  hull_failed,        ///< the convex hull backend threw
+  hull_failed,        ///< the convex hull backend threw (no longer produced by analyze: kept
+                      ///< for the table's error strings)
 };
 
 const char* to_string(Status s);

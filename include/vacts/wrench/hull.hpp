@@ -1,7 +1,8 @@
 #pragma once
-// Convex hulls in the wrench space (d = 3 or 6) for the general case of model.md section 5 (some
-// quadrotor carries two cables, so W_a is not a zonotope), and as the independent oracle of the
-// hyperplane shifting in the tests. Backed by CGAL (convex_hull_3 and the dD Triangulation with
+// Convex hulls in the wrench space (d = 3 or 6): the independent oracle of the hyperplane shifting
+// (zonotope.hpp) and of the Minkowski-sum facets (minkowski.hpp, docs/model.md §10a) in the tests,
+// and the vertices of W_a for `analyze --json` when some quadrotor carries two cables. Facets and
+// gamma of the analysis never come from here. Backed by CGAL (convex_hull_3 and the dD Triangulation with
 // Epick_d<Dimension_tag<6>>); all CGAL code lives in src/wrench/hull.cpp so that its heavy headers
 // are never included from a public header.
 
