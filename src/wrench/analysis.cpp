@@ -141,7 +141,7 @@ Workspace::Workspace(const model::System& shape, const Options& options) : impl_
     // The facet count of the sum (docs/wrench.md): reserved once from the work estimate, capped
     // so that a huge estimate does not reserve memory that the sum may never need.
     const WorkEstimate est = estimate_work(shape, options);
-    a.wrench_set.facets.reserve(static_cast<size_t>(std::min(est.candidate_faces, 1e6)) + 16);
+    a.wrench_set.facets.reserve(static_cast<size_t>(std::min(est.candidate_faces, 131072.0)) + 16);
   }
 }
 
