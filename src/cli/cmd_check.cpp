@@ -62,8 +62,10 @@ int run_check(const CheckArgs& args) {
   }
   {
     // The size of one analysis (wrench/minkowski.hpp): what the facet enumeration will examine.
-    // Options are the analysis defaults (the study's analysis section, once it exists, sets K).
-    const wrench::WorkEstimate w = wrench::estimate_work(sys, wrench::Options{});
+    // The study's `analysis:` section sets K (polygon_rays).
+    wrench::Options opt;
+    opt.polygon_rays = st.analysis.polygon_rays;
+    const wrench::WorkEstimate w = wrench::estimate_work(sys, opt);
     std::cout << "work:     " << w.dimension << "-D, " << w.polygons << " polygons";
     if (w.polygons > 0) std::cout << " (K = " << w.polygon_vertices << ")";
     std::cout << ", " << w.segments << " segments, " << std::llround(w.candidate_faces)
