@@ -85,10 +85,67 @@ void check_value(const study::PathRef& ref, double v, const Reader& at, const st
   if (!why.empty()) at.fail(key, ref.path + " = " + num(v) + ": " + why);
 }
 
+/// `quadrotors[j].position[k]` / `quadrotors[*].position[k]` (F_0, m): a design variable that
+/// moves quadrotor J and rewrites its cables' azimuth, inclination and length (place_quadrotor,
+/// docs/model.md §12b), so two cables of one quadrotor stay closed. Returns an empty PathRef for
+/// any other path. The value read back is J from the quadrotor's first cable (eq:GM, level
+/// attitude).
+study::PathRef position_path(const study::Study& st, const std::string& path, const Reader& at) {
+  static const std::regex re(R"(^quadrotors\[(\*|[0-9]+)\]\.position(\[([0-9]+)\])?$)");
+  std::smatch mt;
+  study::PathRef ref;
+  if (!std::regex_match(path, mt, re)) return ref;
+  const int n = st.system.n();
+  std::vector<int> targets;
+  if (mt[1] == "*") {
+    for (int j = 0; j < n; ++j)
+      targets.push_back(j);
+  } else {
+    const long j = std::stol(mt[1].str());
+    if (j >= n) {
+      at.fail("path", "quadrotor index " + std::to_string(j) + " out of range; the system has " +
+                          std::to_string(n) + " quadrotors");
+    }
+    targets.push_back(static_cast<int>(j));
+  }
+  for (int j : targets) {
+    if (model::cables_on(st.system, j) < 1)
+      at.fail("path", "quadrotor " + std::to_string(j) + " holds no cable: it has no position");
+  }
+  if (!mt[2].matched) {
+    ref.path = path;
+    ref.width = 3;
+    ref.set = [](model::System&, const double*) {};
+    return ref;  // rejected as a 3-vector by the caller
+  }
+  const long k = std::stol(mt[3].str());
+  if (k > 2) at.fail("path", "expected a component index 0, 1 or 2, found " + mt[3].str());
+  ref.path = path;
+  ref.width = 1;
+  ref.set = [targets, k](model::System& s, const double* x) {
+    for (int j : targets) {
+      const std::vector<int> on = model::cable_indices_on(s, j);
+      model::Vec3 p = quadrotor_position_from_cable(s, on.front());
+      p[k] = *x;
+      place_quadrotor(s, j, p);
+    }
+  };
+  ref.get = [j0 = targets.front(), k](const model::System& s, double* x) {
+    const std::vector<int> on = model::cable_indices_on(s, j0);
+    *x = quadrotor_position_from_cable(s, on.front())[k];
+  };
+  return ref;
+}
+
 }  // namespace
 
 DesignSpec read_spec(const study::Study& st) {
-  DesignSpec spec;
+  return read_problem(st).spec;
+}
+
+Problem read_problem(const study::Study& st) {
+  Problem problem;
+  DesignSpec& spec = problem.spec;
   spec.name = st.name;
   spec.base = st.system;
   Reader r(st.optimize, "optimize", st.file);
@@ -104,7 +161,8 @@ DesignSpec read_spec(const study::Study& st) {
   for (const Reader& v : vars) {
     v.expect_map();
     const std::string path = v.string("path");
-    study::PathRef ref = study::compile_path(st, path, v.where("path"));
+    study::PathRef ref = position_path(st, path, v);
+    if (!ref.set) ref = study::compile_path(st, path, v.where("path"));
     if (ref.width != 1) {
       std::string msg = "'" + path + "' is a 3-vector; a design variable is one number: use '";
       msg.append(path)
@@ -291,8 +349,21 @@ DesignSpec read_spec(const study::Study& st) {
   spec.ipopt.max_iter = static_cast<int>(ip.integer("max_iter", 200, 0, 100000));
   spec.ipopt.max_cpu_time = ip.number("max_cpu_time", 60.0, Range::positive());
   ip.finish();
+  const std::string method = r.choice("method", {"auto", "smooth", "derivative_free"}, "auto");
+  const Reader df = r.map("derivative_free");
+  const std::string local = df.choice("algorithm", {"sbplx", "bobyqa", "cobyla"}, "sbplx");
+  parse_local_algorithm(local, problem.free.algorithm);
+  problem.free.evaluations = static_cast<int>(df.integer("evaluations", 300, 1, 1000000));
+  problem.free.xtol = df.number("xtol", 1e-6, Range::positive());
+  problem.free.ftol = df.number("ftol", 1e-7, Range::positive());
+  problem.free.polygon_rays = static_cast<int>(df.integer("polygon_rays", 64, 3, 4096));
+  df.finish();
+  problem.formulation = choose_formulation(spec, problem.free, method == "derivative_free");
+  if (method == "smooth" && !problem.formulation.smooth)
+    r.fail("method", "the smooth formulation does not cover this system: " +
+                         problem.formulation.reason + "; use method: auto or derivative_free");
   r.finish();
-  return spec;
+  return problem;
 }
 
 DesignModel make_model(const study::Study& st, DesignSpec spec) {
@@ -306,188 +377,16 @@ DesignModel make_model(const study::Study& st, DesignSpec spec) {
   }
 }
 
-nlohmann::json result_json(const study::Study& st, DesignModel& model, const OptimizeResult& res) {
-  using nlohmann::json;
-  const DesignSpec& spec = model.spec();
-  auto vec = [](const Eigen::VectorXd& v) {
-    json a = json::array();
-    for (int k = 0; k < v.size(); ++k)
-      a.push_back(v[k]);
-    return a;
-  };
-  auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-  json j;
-  j["vacts_version"] = VACTS_VERSION;
-  j["study"] = {{"file", st.file}, {"name", st.name}, {"sha256", st.sha256}};
-  j["status"] = res.status;
-  j["capacity_margin"] = finite_or_null(res.margin);
-  j["required_set_inside"] = std::isfinite(res.margin) && res.margin >= 0.0;
-  json design = json::array();
-  for (int k = 0; k < model.variable_count(); ++k) {
-    const DesignVariable& v = spec.variables[static_cast<std::size_t>(k)];
-    design.push_back({{"path", v.path},
-                      {"value", res.design.size() > k ? res.design[k] : v.initial},
-                      {"lower", v.lower},
-                      {"upper", v.upper},
-                      {"initial", v.initial}});
+FreeModel make_free_model(const study::Study& st, DesignSpec spec,
+                          const DerivativeFreeSettings& settings) {
+  try {
+    return FreeModel(std::move(spec), settings);
+  } catch (const std::invalid_argument& e) {
+    Reader r(st.optimize, "optimize", st.file);
+    std::string what = e.what();
+    if (what.rfind("optimize: ", 0) == 0) what = what.substr(10);
+    r.fail(what);
   }
-  j["design"] = design;
-  // Every operating configuration: our evaluation and the wrench area's analysis of the same
-  // System.
-  json configs = json::array();
-  for (int c = 0; c < model.config_count(); ++c) {
-    const ConfigEvaluation& e = res.configs[static_cast<std::size_t>(c)];
-    json cj;
-    json vals = json::object();
-    if (!spec.operating.empty()) {
-      for (const auto& [p, v] : spec.operating[static_cast<std::size_t>(c)].values)
-        vals[p] = v.size() == 1 ? json(v[0]) : json(v);
-    }
-    cj["operating"] = vals;
-    cj["status"] = e.feasible ? "ok" : "infeasible";
-    cj["capacity_margin"] = finite_or_null(e.capacity_margin);
-    const model::System sys = model.system_at(res.design, c);
-    wrench::Workspace ws(sys);
-    const wrench::Analysis& a = wrench::analyze(sys, ws);
-    cj["analysis"] = {{"status", wrench::to_string(a.status)},
-                      {"capacity_margin", finite_or_null(a.capacity_margin)}};
-    json cables = json::array();
-    for (std::size_t i = 0; i < e.tension_max.size(); ++i) {
-      cables.push_back({{"tension_min", e.tension_min[i]},
-                        {"tension_max", e.tension_max[i]},
-                        {"limit", e.limit[i]},
-                        {"limit_min", e.limit_min[i]},
-                        {"equilibrium_tension", i < e.equilibrium_tension.size()
-                                                    ? finite_or_null(e.equilibrium_tension[i])
-                                                    : json(nullptr)}});
-    }
-    cj["cables"] = cables;
-    json quads = json::array();
-    for (std::size_t q = 0; q < e.thrust_max.size(); ++q)
-      quads.push_back({{"thrust_max", e.thrust_max[q]}, {"footprint", e.footprint[q]}});
-    cj["quadrotors"] = quads;
-    cj["min_distance"] = finite_or_null(e.min_distance);
-    configs.push_back(cj);
-  }
-  j["operating"] = configs;
-  j["active_constraints"] = res.active;
-  json starts = json::array();
-  for (const StartOutcome& s : res.starts) {
-    starts.push_back({{"origin", s.origin},
-                      {"start", vec(s.start)},
-                      {"start_capacity_margin", finite_or_null(s.start_margin)},
-                      {"status", s.ipopt.status},
-                      {"converged", s.ipopt.converged},
-                      {"iterations", s.ipopt.iterations},
-                      {"f_evaluations", s.ipopt.f_evaluations},
-                      {"g_evaluations", s.ipopt.g_evaluations},
-                      {"seconds", s.ipopt.seconds},
-                      {"design", vec(s.design)},
-                      {"capacity_margin", finite_or_null(s.margin)},
-                      {"max_violation", finite_or_null(s.max_violation)},
-                      {"feasible", s.feasible}});
-  }
-  j["starts"] = starts;
-  j["best_start"] = res.best;
-  j["global"] = {{"algorithm", to_string(spec.global.algorithm)},
-                 {"status", res.global.status},
-                 {"evaluations", res.global.evaluations},
-                 {"seconds", res.global.seconds},
-                 {"starts", spec.global.starts}};
-  j["ipopt"] = {{"tol", spec.ipopt.tol},
-                {"max_iter", spec.ipopt.max_iter},
-                {"hessian_approximation", "limited-memory"}};
-  int iters = 0, fe = 0, ge = 0;
-  for (const StartOutcome& s : res.starts) {
-    iters += s.ipopt.iterations;
-    fe += s.ipopt.f_evaluations;
-    ge += s.ipopt.g_evaluations;
-  }
-  j["iterations"] = iters;
-  j["evaluations"] = {{"global", res.global.evaluations}, {"ipopt_f", fe}, {"ipopt_g", ge}};
-  j["seconds"] = res.seconds;
-  j["constraint_rows"] = model.constraint_count();
-  j["formulation"] =
-      "maximise s subject to s |N_j| <= D_j(tau) - N_j . w_r,k for every facet j of W_a "
-      "(unnormalised normals of generator pairs), required vertex k and operating configuration, "
-      "with the tension box tau of every cable a variable whose ends must be feasible tensions "
-      "(lifted form); reported tension bounds differentiated implicitly; limited-memory Hessian "
-      "(docs/optimize.md)";
-  if (res.design.size() == model.variable_count()) {
-    model::System best = spec.base;
-    for (int k = 0; k < model.variable_count(); ++k)
-      spec.variables[static_cast<std::size_t>(k)].set(best, res.design[k]);
-    j["system"] = study::system_json(best);
-  }
-  return j;
-}
-
-std::string history_csv(const DesignModel& model, const OptimizeResult& res) {
-  std::ostringstream o;
-  o << "start,iteration,restoration,objective,inf_pr,inf_du,mu,alpha_pr";
-  for (const DesignVariable& v : model.spec().variables)
-    o << ",\"" << v.path << '"';
-  o << ",margin\n";
-  for (std::size_t s = 0; s < res.starts.size(); ++s) {
-    for (const IterationRecord& r : res.starts[s].ipopt.history) {
-      o << s << ',' << r.iteration << ',' << (r.restoration ? 1 : 0) << ',' << num(r.objective)
-        << ',' << num(r.inf_pr) << ',' << num(r.inf_du) << ',' << num(r.mu) << ','
-        << num(r.alpha_pr);
-      for (int k = 0; k < r.x.size(); ++k)
-        o << ',' << num(r.x[k]);
-      o << '\n';
-    }
-  }
-  return o.str();
-}
-
-std::string summary_text(const DesignModel& model, const OptimizeResult& res) {
-  std::ostringstream o;
-  const DesignSpec& spec = model.spec();
-  o << "optimize " << spec.name << ": " << res.status << ", worst capacity margin "
-    << num(res.margin) << " N over " << model.config_count() << " operating configuration"
-    << (model.config_count() == 1 ? "" : "s") << '\n';
-  if (std::isfinite(res.margin) && res.margin < 0)
-    o << "  warning: the margin is negative: the required wrench set is not inside W_a\n";
-  o << "design:\n";
-  for (int k = 0; k < model.variable_count(); ++k) {
-    const DesignVariable& v = spec.variables[static_cast<std::size_t>(k)];
-    o << "  " << v.path << " = " << num(res.design[k]) << "   [" << num(v.lower) << ", "
-      << num(v.upper) << "]\n";
-  }
-  for (int c = 0; c < model.config_count(); ++c) {
-    const ConfigEvaluation& e = res.configs[static_cast<std::size_t>(c)];
-    o << "configuration " << c;
-    if (!spec.operating.empty()) {
-      for (const auto& [p, v] : spec.operating[static_cast<std::size_t>(c)].values) {
-        o << ' ' << p << '=';
-        for (std::size_t i = 0; i < v.size(); ++i)
-          o << (i ? "," : "") << num(v[i]);
-      }
-    }
-    o << ": gamma " << num(e.capacity_margin) << " N, limits";
-    for (const std::string& l : e.limit)
-      o << ' ' << l;
-    o << '\n';
-  }
-  if (!res.active.empty()) {
-    o << "active:";
-    for (const std::string& a : res.active)
-      o << "\n  " << a;
-    o << '\n';
-  }
-  o << "global " << to_string(spec.global.algorithm) << ": " << res.global.status << ", "
-    << res.global.evaluations << " evaluations\n";
-  for (std::size_t s = 0; s < res.starts.size(); ++s) {
-    const StartOutcome& so = res.starts[s];
-    o << (static_cast<int>(s) == res.best ? " *" : "  ") << " start " << s << " (" << so.origin
-      << "): " << so.ipopt.status << ", " << so.ipopt.iterations << " iterations, gamma "
-      << num(so.margin) << (so.feasible ? "" : " (infeasible)") << '\n';
-  }
-  char t[64];
-  std::snprintf(t, sizeof t, "%.3f", res.seconds);
-  o << "time " << t << " s\n";
-  return o.str();
 }
 
 }  // namespace vacts::optimize
