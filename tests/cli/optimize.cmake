@@ -39,3 +39,32 @@ foreach(_case IN LISTS _opt_cases)
   set_tests_properties(cli.optimize.bad.${_name} PROPERTIES
     PASS_REGULAR_EXPRESSION "${_name}.yaml:[0-9]+:[0-9]+: ${_expect}.*exit status 2")
 endforeach()
+
+# Systems the smooth formulation does not cover go to the derivative-free path (docs/model.md
+# §12b): the rigid six-quadrotor study converges (exit 0), says which method ran, and its optimum
+# is at least the best row of a dense sweep of the same variable (0.5 deg steps), within 1e-6 N.
+set(_opt_rigid ${PROJECT_SOURCE_DIR}/studies/optimize/rigid_six.yaml)
+add_test(NAME cli.optimize.rigid_six
+         COMMAND sh -c "rm -rf '${_opt_out}/r6' '${_opt_out}/r6s' && \"$0\" optimize '${_opt_rigid}' --out '${_opt_out}/r6' && \"$0\" sweep '${_opt_rigid}' --out '${_opt_out}/r6s' >/dev/null && /usr/bin/python3 -c \"import csv, json, sys; o = json.load(open(sys.argv[1])); g = max(float(r['capacity_margin']) for r in csv.DictReader(open(sys.argv[2])) if r['status'] == 'ok'); print('optimum', o['capacity_margin'], 'grid', g, 'method', o['method']); sys.exit(0 if o['capacity_margin'] >= g - 1e-6 else 1)\" '${_opt_out}/r6/optimum.json' '${_opt_out}/r6s/results.csv'; echo \"exit status $?\""
+                 $<TARGET_FILE:vacts>)
+set_tests_properties(cli.optimize.rigid_six PROPERTIES
+  PASS_REGULAR_EXPRESSION "optimize rigid_six: optimal.*method: nlopt direct_l \\+ sbplx.*optimum [0-9.]+ grid [0-9.]+ method nlopt.*exit status 0")
+
+# FlyCrane-like height (quadrotors[*].position[2], s_j = 2, 6-D). Disabled on this branch: the
+# CGAL hull of the 6-D Minkowski sum takes about 17 s per analysis here (exact arithmetic on its
+# degenerate points, measured at 4 and 8 polygon rays alike), so the 29 analyses would take
+# minutes; enable it once the Minkowski-facet path of issue #11 replaces the hull.
+add_test(NAME cli.optimize.flycrane_height
+         COMMAND sh -c "rm -rf '${_opt_out}/fc' && \"$0\" optimize '${PROJECT_SOURCE_DIR}/studies/optimize/flycrane_height.yaml' --out '${_opt_out}/fc'; echo \"exit status $?\""
+                 $<TARGET_FILE:vacts>)
+set_tests_properties(cli.optimize.flycrane_height PROPERTIES DISABLED TRUE
+  PASS_REGULAR_EXPRESSION "optimize flycrane_height: optimal.*method: nlopt.*exit status 0")
+
+# method: smooth asked of a rigid payload: a one-line error naming the key.
+file(WRITE ${_opt_bad_dir}/smooth_rigid.yaml
+     "vacts: 1\nname: smooth_rigid\nsystem:\n  quadrotor: {mass: 1.05, arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8, thrust_max: 4.5}\n  attach: [0, 0, -0.05]\n  payload: {type: rigid, mass: 1.0, inertia: [0.01, 0.01, 0.02], attachments: [[0.1, 0, 0], [-0.05, 0.0866, 0], [-0.05, -0.0866, 0]]}\n  cables:\n    - {quadrotor: 0, attachment: 0, azimuth: 20, inclination: 45}\n    - {quadrotor: 1, attachment: 1, azimuth: 140, inclination: 45}\n    - {quadrotor: 2, attachment: 2, azimuth: -100, inclination: 45}\noptimize:\n  variables: [{path: \"cables[*].inclination\", lower: 10, upper: 60}]\n  method: smooth\n")
+add_test(NAME cli.optimize.bad.smooth_rigid
+         COMMAND sh -c "\"$0\" optimize '${_opt_bad_dir}/smooth_rigid.yaml' --out '${_opt_out}/bad' 2>&1; echo \"exit status $?\""
+                 $<TARGET_FILE:vacts>)
+set_tests_properties(cli.optimize.bad.smooth_rigid PROPERTIES
+  PASS_REGULAR_EXPRESSION "smooth_rigid.yaml:[0-9]+:[0-9]+: optimize.method: the smooth formulation does not cover this system: rigid payload.*exit status 2")
