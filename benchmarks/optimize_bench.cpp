@@ -5,6 +5,11 @@
 // the constraint rows with their exact Jacobian.
 #include <benchmark/benchmark.h>
 
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "vacts/optimize/derivative_free.hpp"
 #include "vacts/optimize/design.hpp"
 #include "vacts/optimize/study_section.hpp"
 #include "vacts/study/study.hpp"
@@ -65,11 +70,59 @@ void BM_ConstraintJacobian(benchmark::State& state) {
   state.counters["rows"] = model.constraint_count();
 }
 
+// The derivative-free path (docs/model.md §12b) on the studies of studies/optimize/: the whole
+// `vacts optimize` solve (global stage and local SBPLX) without the output files.
+void run_free(benchmark::State& state, const char* file, bool two_variables) {
+  std::ifstream in(std::string(VACTS_SOURCE_DIR) + "/studies/optimize/" + file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  if (two_variables) {
+    // The 2-variable case: the quadrotors' common yaw (degrees) added to the study's one.
+    const std::string one = "    - {path: \"cables[*].inclination\", lower: 5, upper: 70}\n";
+    const std::size_t at = t.find(one);
+    if (at == std::string::npos) {
+      state.SkipWithError("the study's variable line changed");
+      return;
+    }
+    t.insert(at + one.size(), "    - {path: \"quadrotors[*].yaw\", lower: -90, upper: 90}\n");
+  }
+  const vacts::study::Study st = vacts::study::load_text(t, file);
+  vacts::optimize::Problem p = vacts::optimize::read_problem(st);
+  double margin = 0.0;
+  int evals = 0;
+  for (auto _ : state) {
+    vacts::optimize::FreeModel model = vacts::optimize::make_free_model(st, p.spec, p.free);
+    const vacts::optimize::FreeResult r = vacts::optimize::optimize_free(model, p.formulation);
+    margin = r.margin;
+    evals = r.global.evaluations;
+    for (const auto& so : r.starts)
+      evals += so.evaluations;
+    benchmark::DoNotOptimize(margin);
+  }
+  state.counters["margin_N"] = margin;
+  state.counters["analyses"] = evals;
+}
+void BM_RigidSix_TwoVariables_Free(benchmark::State& s) {
+  run_free(s, "rigid_six.yaml", true);
+}
+void BM_RigidSix_OneVariable_Free(benchmark::State& s) {
+  run_free(s, "rigid_six.yaml", false);
+}
+// FlyCrane-like height, 1 variable (s_j = 2): on the CGAL hull path one analysis takes ~17 s, so
+// run it on purpose only: --benchmark_filter=FlyCrane.
+void BM_FlyCraneHeight_OneVariable_Free(benchmark::State& s) {
+  run_free(s, "flycrane_height.yaml", false);
+}
+
 BENCHMARK(BM_WinchPlacement_OnePoint_Ipopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WinchPlacement_OnePoint_Full)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WinchPlacement_Operating10_Ipopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WinchPlacement_Operating10_Full)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ConstraintJacobian)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RigidSix_OneVariable_Free)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RigidSix_TwoVariables_Free)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlyCraneHeight_OneVariable_Free)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
