@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <string>
 
+#include "support/case_study.hpp"
+#include "vacts/optimize/best_yaw.hpp"
 #include "vacts/optimize/derivative_free.hpp"
 #include "vacts/optimize/study_section.hpp"
 #include "vacts/study/study.hpp"
@@ -299,6 +303,57 @@ TEST(OptimizeFree, GeometryThatCannotCloseIsInfeasibleNotACrash) {
   EXPECT_GT(ev[0].closure_gap, 1e-3);
   EXPECT_GE(model.merit(x), 1e6);
   EXPECT_GT(model.violation(ev), 1e-3);
+}
+
+}  // namespace
+
+// ---- best yaw per configuration ---------------------------------------------------------------
+
+namespace {
+
+// The case study (VACTS, winch 3 cm off J so that yaw matters, and its ACTS twin) at several
+// inclinations: the best yaw is at least the System's own yaw 0 and at least every point of a
+// dense joint grid (24 values per yaw, 15 deg; 13824 analyses) up to the grid's own resolution,
+// and the reported yaws reproduce the reported margin through wrench::analyze.
+TEST(BestYaw, BeatsYawZeroAndADenseJointGrid) {
+  for (const bool winch : {true, false}) {
+    for (const double inc : {20.0, 50.0, 70.0}) {
+      vacts::model::System sys = vacts::testing::case_study_system(winch, inc);
+      if (winch) {
+        for (auto& c : sys.cables)
+          c.mount.offset = vacts::model::Vec3(0.03, 0.0, -0.05);
+      }
+      vacts::wrench::Workspace ws(sys);
+      vacts::model::System scratch;
+      const vacts::optimize::BestYaw b = vacts::optimize::best_yaw(sys, scratch, ws);
+      SCOPED_TRACE(std::string(winch ? "VACTS" : "ACTS") + " inclination " + std::to_string(inc));
+      ASSERT_EQ(b.status, vacts::wrench::Status::ok);
+      EXPECT_GE(b.capacity_margin, b.margin_at_start);
+      vacts::model::System check = sys;
+      for (int j = 0; j < sys.n(); ++j)
+        check.quadrotors[static_cast<std::size_t>(j)].yaw = b.yaw[static_cast<std::size_t>(j)];
+      EXPECT_EQ(vacts::wrench::analyze(check, ws).capacity_margin, b.capacity_margin);
+      double grid = -vacts::model::kInf;
+      const int G = 24;
+      for (int a = 0; a < G; ++a) {
+        for (int c = 0; c < G; ++c) {
+          for (int d = 0; d < G; ++d) {
+            check.quadrotors[0].yaw = -std::numbers::pi + 2 * std::numbers::pi * a / G;
+            check.quadrotors[1].yaw = -std::numbers::pi + 2 * std::numbers::pi * c / G;
+            check.quadrotors[2].yaw = -std::numbers::pi + 2 * std::numbers::pi * d / G;
+            const auto& r = vacts::wrench::analyze(check, ws);
+            if (r.status == vacts::wrench::Status::ok) grid = std::max(grid, r.capacity_margin);
+          }
+        }
+      }
+      EXPECT_GE(b.capacity_margin, grid - 1e-9) << "yaw 0: " << b.margin_at_start;
+      std::printf(
+          "%s %.0f deg: yaw 0 %.6f N, best %.6f N (grid 15 deg %.6f N), %d analyses, "
+          "gap bound %.2e N\n",
+          winch ? "VACTS" : "ACTS", inc, b.margin_at_start, b.capacity_margin, grid, b.analyses,
+          b.gap_bound);
+    }
+  }
 }
 
 }  // namespace
