@@ -50,7 +50,7 @@ sweep() {  # sweep STUDY_NAME: runs studies/paper/NAME.yaml into $runs/NAME and 
 }
 
 for s in inclination inclination_acts manipulability manipulability_acts corridor corridor_acts \
-  drum_radius servo; do
+  drum_radius servo yaw yaw_acts yaw_mount yaw_mount_fixed; do
   sweep "$s"
 done
 "$VACTS" analyze studies/paper/four_spaces.yaml --json >"$out/data/four_spaces.json"
@@ -63,6 +63,7 @@ $py plot_corridor.py "../$runs/corridor" "../$runs/corridor_acts" "../$out"
 $py plot_drum_radius.py "../$runs/drum_radius" "../$out"
 $py plot_servo.py "../$runs/servo" "../$out"
 $py plot_four_spaces.py "../$out/data/four_spaces.json" "../$out"
+$py plot_yaw.py "../$runs" "../$out"
 cd ..
 
 # The other parts' paper studies, when they exist: the experiment (Figs. realtracking and

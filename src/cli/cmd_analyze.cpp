@@ -8,10 +8,12 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 
 #include "commands.hpp"
 #include "vacts/dynamics/manipulability.hpp"
+#include "vacts/optimize/best_yaw.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -208,11 +210,32 @@ int run_analyze(const AnalyzeArgs& args) {
   wrench::Options opt;
   opt.want_vertices = true;
   wrench::Workspace ws(st.system, opt);
-  const wrench::Analysis& a = wrench::analyze(st.system, ws);
-  const double w_s = dynamics::manipulability(st.system, st.system.has_winch);
+  // analysis: {yaw: optimal} (docs/model.md §12b): analyse at the yaws that maximise gamma.
+  model::System best = st.system;
+  optimize::BestYaw by;
+  if (st.analysis.optimal_yaw) by = optimize::best_yaw(st.system, best, ws);
+  const wrench::Analysis& a = wrench::analyze(best, ws);
+  const double w_s = dynamics::manipulability(best, best.has_winch);
   if (args.json) {
-    std::cout << to_json(st, a, w_s).dump(2) << '\n';
+    nlohmann::json j = to_json(st, a, w_s);
+    if (st.analysis.optimal_yaw) {
+      nlohmann::json y = nlohmann::json::array();
+      for (double v : by.yaw)
+        y.push_back(v * 180.0 / std::numbers::pi);
+      j["best_yaw"] = {{"yaw_deg", y},
+                       {"capacity_margin_at_study_yaw", num(by.margin_at_start)},
+                       {"analyses", by.analyses},
+                       {"gap_bound", by.gap_bound}};
+    }
+    std::cout << j.dump(2) << '\n';
   } else {
+    if (st.analysis.optimal_yaw) {
+      std::cout << "best yaw (analysis: {yaw: optimal}):";
+      for (double v : by.yaw)
+        std::cout << ' ' << fmt(v * 180.0 / std::numbers::pi);
+      std::cout << " deg; capacity margin at the study's yaws " << fmt(by.margin_at_start) << ", "
+                << by.analyses << " analyses\n";
+    }
     print_report(st, a, w_s);
   }
   return a.status == wrench::Status::error ? 1 : 0;

@@ -33,13 +33,16 @@ std::string csv_header(const Columns& columns) {
   }
   for (int j = 0; j < columns.quadrotors; ++j)
     h += ",thrust_max_" + std::to_string(j);
-  h += ",manipulability\n";
+  h += ",manipulability";
+  for (int j = 0; j < columns.yaw; ++j)
+    h += ",yaw_" + std::to_string(j);
+  h += '\n';
   return h;
 }
 
 std::size_t field_count(const Columns& columns) {
   return 1 + columns.axes.size() + 2 + 3 * static_cast<std::size_t>(columns.cables) +
-         static_cast<std::size_t>(columns.quadrotors) + 1;
+         static_cast<std::size_t>(columns.quadrotors) + 1 + static_cast<std::size_t>(columns.yaw);
 }
 
 const char* to_string(RowStatus s) {
@@ -92,8 +95,8 @@ char* put_error_status(char* p, std::string_view message) {
 
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
-                const wrench::Analysis* analysis, double manipulability,
-                RepeatedDouble* axis_text) {
+                const wrench::Analysis* analysis, double manipulability, RepeatedDouble* axis_text,
+                const double* yaw_deg) {
   const std::size_t nf = field_count(columns);
   // Every field is at most kMaxDoubleChars (limit words are shorter), plus separators.
   const std::size_t bound = nf * (kMaxDoubleChars + 1) + 2 * message.size() + 16;
@@ -105,7 +108,8 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
   }
   *p++ = ',';
   const std::size_t rest = 1 + 3 * static_cast<std::size_t>(columns.cables) +
-                           static_cast<std::size_t>(columns.quadrotors) + 1;
+                           static_cast<std::size_t>(columns.quadrotors) + 1 +
+                           static_cast<std::size_t>(columns.yaw);
   if (status == RowStatus::error || analysis == nullptr) {
     p = put_error_status(p, message);
     for (std::size_t k = 0; k < rest; ++k)
@@ -143,6 +147,10 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
   }
   *p++ = ',';
   p = put_double(p, manipulability);
+  for (int j = 0; j < columns.yaw; ++j) {
+    *p++ = ',';
+    if (yaw_deg != nullptr) p = put_double(p, yaw_deg[j]);
+  }
   *p++ = '\n';
   out.commit(p);
 }

@@ -686,6 +686,11 @@ Study load_text(std::string_view text, const std::string& file) {
   st.simulate = root.field("simulate").node();
   if (!st.optimize.IsDefined()) st.optimize = YAML::Node();
   if (!st.simulate.IsDefined()) st.simulate = YAML::Node();
+  {  // `analysis:` (docs/model.md §12b)
+    const Reader an = root.map("analysis");
+    st.analysis.optimal_yaw = an.choice("yaw", {"fixed", "optimal"}, "fixed") == "optimal";
+    an.finish();
+  }
   const Reader sweep = root.field("sweep");
   st.sweep_where = sweep.is_null() ? Location{file, 1, 1} : sweep.where();
   root.finish();
@@ -716,6 +721,7 @@ Study load_text(std::string_view text, const std::string& file) {
   std::size_t budget = 100000;
   if (!st.optimize.IsNull()) j["optimize"] = yaml_to_json(st.optimize, budget, file, "optimize");
   if (!st.simulate.IsNull()) j["simulate"] = yaml_to_json(st.simulate, budget, file, "simulate");
+  if (st.analysis.optimal_yaw) j["analysis"] = {{"yaw", "optimal"}};
   return st;
 }
 

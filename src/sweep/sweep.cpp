@@ -21,6 +21,7 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <system_error>
 #include <thread>
@@ -28,6 +29,7 @@
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/io/files.hpp"
 #include "vacts/io/progress.hpp"
+#include "vacts/optimize/best_yaw.hpp"
 
 #ifdef VACTS_HAVE_MPI
 #include <mpi.h>
@@ -74,7 +76,8 @@ io::ShardInfo shard_rows(std::uint64_t rows, Shard s) {
 // Columns, conventions, metadata
 
 io::Columns columns_of(const Study& study) {
-  return {study.axis_columns(), study.system.m(), study.system.n()};
+  return {study.axis_columns(), study.system.m(), study.system.n(),
+          study.analysis.optimal_yaw ? study.system.n() : 0};
 }
 
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis) {
@@ -176,6 +179,8 @@ struct RowEngine::Impl {
   bool validate_rows;  // rows_need_validation: only when two axes meet in a cross-field rule
   const wrench::Analysis* analysis = nullptr;
   double manipulability = std::numeric_limits<double>::quiet_NaN();
+  model::System yaw_sys;        // analysis: {yaw: optimal}: the row with its best yaws
+  std::vector<double> yaw_deg;  // and those yaws (degrees), the yaw_<j> columns
 
   Impl(const Study& s, const wrench::Options& o)
       : study(s),
@@ -186,6 +191,7 @@ struct RowEngine::Impl {
         validate_rows(rows_need_validation(s)) {
     values.reserve(columns.axes.size());
     axis_text.resize(columns.axes.size());
+    yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
   }
 
   // A non-finite number where a finite one is expected makes the row an error (it would
@@ -210,7 +216,14 @@ struct RowEngine::Impl {
           return RowStatus::error;
         }
       }
-      const wrench::Analysis& a = wrench::analyze(sys, ws);
+      const bool best_yaw = columns.yaw > 0;
+      if (best_yaw) {  // docs/model.md §12b: maximise gamma over the yaws, analyse there
+        const optimize::BestYaw b = optimize::best_yaw(sys, yaw_sys, ws);
+        for (std::size_t j = 0; j < yaw_deg.size(); ++j)
+          yaw_deg[j] = b.yaw[j] * 180.0 / std::numbers::pi;
+      }
+      const model::System& row_sys = best_yaw ? yaw_sys : sys;
+      const wrench::Analysis& a = wrench::analyze(row_sys, ws);
       analysis = &a;
       if (a.status == wrench::Status::error) {
         message = wrench::message(a.error);
@@ -234,7 +247,7 @@ struct RowEngine::Impl {
             return RowStatus::error;
         }
       }
-      manipulability = dynamics::manipulability(sys, variable_lengths);
+      manipulability = dynamics::manipulability(row_sys, variable_lengths);
       if (std::isinf(manipulability)) {  // NaN means "not applicable", infinity is a failure
         message = "non-finite manipulability";
         return RowStatus::error;
@@ -255,9 +268,9 @@ struct RowEngine::Impl {
     const RowStatus st = evaluate(index);
     study.row_values(index, values);
     io::append_row(out, columns, index, values.data(), st,
-                      st == RowStatus::error ? std::string_view(message) : std::string_view(),
-                      st == RowStatus::error ? nullptr : analysis, manipulability,
-                      axis_text.data());
+                   st == RowStatus::error ? std::string_view(message) : std::string_view(),
+                   st == RowStatus::error ? nullptr : analysis, manipulability, axis_text.data(),
+                   columns.yaw > 0 ? yaw_deg.data() : nullptr);
     return st;
   }
 };
@@ -423,8 +436,7 @@ class Sink {
       }
       io::Checkpoint old;
       try {
-        old =
-            io::checkpoint_from_json(nlohmann::json::parse(io::read_file(paths_.checkpoint)));
+        old = io::checkpoint_from_json(nlohmann::json::parse(io::read_file(paths_.checkpoint)));
       } catch (const std::exception& e) {
         throw bad(paths_.checkpoint.string() + ": not a valid checkpoint: " + e.what());
       }
@@ -516,8 +528,7 @@ class Sink {
       io::rename_durable(paths_.partial, paths_.final_csv);
     }
     if (progress_) progress_->finish(ck_.rows_done);
-    io::write_file_atomic(paths_.json,
-                             results_json(study_, report, opt_.analysis).dump(2) + "\n");
+    io::write_file_atomic(paths_.json, results_json(study_, report, opt_.analysis).dump(2) + "\n");
     std::error_code ec;
     fs::remove(paths_.checkpoint, ec);
     io::sync_directory(opt_.out_dir);

@@ -68,3 +68,21 @@ add_test(NAME cli.optimize.bad.smooth_rigid
                  $<TARGET_FILE:vacts>)
 set_tests_properties(cli.optimize.bad.smooth_rigid PROPERTIES
   PASS_REGULAR_EXPRESSION "smooth_rigid.yaml:[0-9]+:[0-9]+: optimize.method: the smooth formulation does not cover this system: rigid payload.*exit status 2")
+
+# analysis: {yaw: optimal} (docs/model.md §12b): the sweep adds yaw_0..yaw_2 after the default
+# columns, and every row's margin is at least the same row at yaw 0 (inclination.yaml's rows at
+# the same inclination), at most 1e-9 N below.
+set(_yaw_py "import csv, sys; best = {r['cables[*].inclination']: r for r in csv.DictReader(open(sys.argv[1]))}; zero = {r['cables[*].inclination']: r for r in csv.DictReader(open(sys.argv[2]))}; f = lambda r: float(r['capacity_margin']); bad = [k for k in best if f(best[k]) < f(zero[k]) - 1e-9]; gain = max(f(best[k]) - f(zero[k]) for k in best if best[k]['status'] == 'ok'); print('rows', len(best), 'worse', len(bad), 'largest gain', gain); sys.exit(1 if bad or not len(best) == 41 else 0)")
+add_test(NAME cli.sweep.yaw_optimal
+         COMMAND sh -c "rm -rf '${_opt_out}/yaw' '${_opt_out}/yaw0' && \"$0\" sweep '${PROJECT_SOURCE_DIR}/studies/paper/yaw.yaml' --out '${_opt_out}/yaw' >/dev/null && \"$0\" sweep '${PROJECT_SOURCE_DIR}/studies/paper/inclination.yaml' --out '${_opt_out}/yaw0' >/dev/null && head -1 '${_opt_out}/yaw/results.csv' && /usr/bin/python3 -c \"${_yaw_py}\" '${_opt_out}/yaw/results.csv' '${_opt_out}/yaw0/results.csv'; echo \"exit status $?\""
+                 $<TARGET_FILE:vacts>)
+set_tests_properties(cli.sweep.yaw_optimal PROPERTIES
+  PASS_REGULAR_EXPRESSION ",thrust_max_2,manipulability,yaw_0,yaw_1,yaw_2\nrows 41 worse 0 largest gain [0-9.e-]+\nexit status 0")
+
+# A bad value of analysis.yaw is one line naming the key.
+file(WRITE ${_opt_bad_dir}/bad_yaw.yaml "${_opt_system}analysis: {yaw: best}\n")
+add_test(NAME cli.analyze.bad_yaw
+         COMMAND sh -c "\"$0\" analyze '${_opt_bad_dir}/bad_yaw.yaml' 2>&1; echo \"exit status $?\""
+                 $<TARGET_FILE:vacts>)
+set_tests_properties(cli.analyze.bad_yaw PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_yaw.yaml:[0-9]+:[0-9]+: analysis.yaw: .*exit status 2")

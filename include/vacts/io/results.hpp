@@ -21,10 +21,12 @@ struct Columns {
   std::vector<std::string> axes;
   int cables = 0;
   int quadrotors = 0;
+  int yaw = 0;  ///< yaw_<j> columns after manipulability (analysis: {yaw: optimal}), else 0
 };
 
 /// The header line (with its '\n'): index, axes..., status, capacity_margin, per cable i
-/// tension_min_i, tension_max_i, limit_i, per quadrotor j thrust_max_j, manipulability.
+/// tension_min_i, tension_max_i, limit_i, per quadrotor j thrust_max_j, manipulability, then
+/// yaw_<j> (degrees) when columns.yaw > 0.
 std::string csv_header(const Columns& columns);
 
 /// Number of fields in a row.
@@ -43,10 +45,11 @@ std::string_view limit_word(wrench::Limit l);
 /// empty); otherwise the numbers of `analysis` (NaN -> empty) and `manipulability`. Line breaks in
 /// `message` become spaces so that one row is always one line (merge and resume count lines).
 /// `axis_text` (optional): one RepeatedDouble per axis, kept by the caller from row to row.
+/// `yaw_deg` (columns.yaw values, degrees; optional): the best yaws of `analysis: {yaw: optimal}`.
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
                 const wrench::Analysis* analysis, double manipulability,
-                RepeatedDouble* axis_text = nullptr);
+                RepeatedDouble* axis_text = nullptr, const double* yaw_deg = nullptr);
 
 /// Rows per status.
 struct StatusCounts {

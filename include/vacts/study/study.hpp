@@ -80,6 +80,13 @@ struct Overrides {
   std::vector<std::set<std::string, std::less<>>> cable;      ///< one set per cable
 };
 
+/// The study's `analysis:` section (docs/model.md §12b): how each configuration is analysed.
+struct AnalysisOptions {
+  /// `yaw: fixed` (default) analyses the System's own yaws; `yaw: optimal` maximises the capacity
+  /// margin over every quadrotor's yaw first (optimize::best_yaw) and adds yaw_<j> columns.
+  bool optimal_yaw = false;
+};
+
 struct Study {
   std::string file;         ///< as given on the command line
   std::string name;         ///< names the output folder
@@ -91,6 +98,7 @@ struct Study {
   YAML::Node simulate;   ///< raw `simulate:` section (Null if absent), parsed by the sim area
   Overrides overrides;   ///< fields set per quadrotor / per cable (reach of base paths)
   Location sweep_where;  ///< of the `sweep:` section (of the file when there is none)
+  AnalysisOptions analysis;  ///< the `analysis:` section (docs/model.md §12b)
 
   /// Number of rows: the product of the axis counts (1 without a sweep), saturating at UINT64_MAX.
   [[nodiscard]] std::uint64_t row_count() const;
