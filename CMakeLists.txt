@@ -129,7 +129,7 @@ vacts_area(control     PUBLIC model kinematics dynamics)
 vacts_area(study       PUBLIC model yaml-cpp nlohmann_json::nlohmann_json vacts_text)
 vacts_area(sim         PUBLIC model kinematics dynamics control         PRIVATE ${VACTS_SUITESPARSE})
 vacts_area(io          PUBLIC wrench study sim nlohmann_json::nlohmann_json vacts_text)
-vacts_area(sweep       PUBLIC study io wrench dynamics                 PRIVATE TBB::tbb Threads::Threads ${VACTS_MPI_TARGET})
+vacts_area(sweep       PUBLIC study io wrench dynamics optimize        PRIVATE TBB::tbb Threads::Threads ${VACTS_MPI_TARGET})
 vacts_area(optimize    PUBLIC model study wrench                       PRIVATE NLopt::nlopt PkgConfig::IPOPT)
 vacts_check_areas()
 

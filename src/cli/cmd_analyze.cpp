@@ -5,10 +5,14 @@
 // (vacts/io/analysis_report.hpp). Exit 0 when analysed (feasible or not), 1 when the analysis
 // itself failed, 2 on a bad study.
 #include <iostream>
+#include <numbers>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
+#include "vacts/io/results.hpp"
+#include "vacts/io/text.hpp"
+#include "vacts/optimize/best_yaw.hpp"
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/io/analysis_report.hpp"
 #include "vacts/study/study.hpp"
@@ -29,11 +33,32 @@ int run_analyze(const AnalyzeArgs& args) {
   opt.want_vertices = true;
   opt.polygon_rays = st.analysis.polygon_rays;  // the study's `analysis:` section
   wrench::Workspace ws(st.system, opt);
-  const wrench::Analysis& a = wrench::analyze(st.system, ws);
-  const double w_s = dynamics::manipulability(st.system, st.system.has_winch);
+  // analysis: {yaw: optimal} (docs/model.md §12b): analyse at the yaws that maximise gamma.
+  model::System best = st.system;
+  optimize::BestYaw by;
+  if (st.analysis.optimal_yaw) by = optimize::best_yaw(st.system, best, ws);
+  const wrench::Analysis& a = wrench::analyze(best, ws);
+  const double w_s = dynamics::manipulability(best, best.has_winch);
   if (args.json) {
-    io::write_analysis_json(std::cout, st, a, w_s);
+    nlohmann::json j = io::analysis_json(st, a, w_s);
+    if (st.analysis.optimal_yaw) {
+      nlohmann::json y = nlohmann::json::array();
+      for (double v : by.yaw)
+        y.push_back(v * 180.0 / std::numbers::pi);
+      j["best_yaw"] = {{"yaw_deg", y},
+                       {"capacity_margin_at_study_yaw", io::json_number(by.margin_at_start)},
+                       {"analyses", by.analyses},
+                       {"gap_bound", by.gap_bound}};
+    }
+    std::cout << j.dump(2) << '\n';
   } else {
+    if (st.analysis.optimal_yaw) {
+      std::cout << "best yaw (analysis: {yaw: optimal}):";
+      for (double v : by.yaw)
+        std::cout << ' ' << io::shortest_text(v * 180.0 / std::numbers::pi);
+      std::cout << " deg; capacity margin at the study's yaws "
+                << io::shortest_text(by.margin_at_start) << ", " << by.analyses << " analyses\n";
+    }
     io::write_analysis_text(std::cout, st, a, w_s);
   }
   return a.status == wrench::Status::error ? 1 : 0;

@@ -15,11 +15,15 @@ void read_analysis(const Reader& a, AnalysisOptions& out) {
   out.polygon_rays =
       static_cast<int>(a.integer("polygon_rays", out.polygon_rays, AnalysisOptions::kMinPolygonRays,
                                  AnalysisOptions::kMaxPolygonRays));
+  // The quadrotors' yaws: the System's own, or the best per configuration (docs/model.md §12b).
+  out.optimal_yaw = a.choice("yaw", {"fixed", "optimal"}, "fixed") == "optimal";
   a.finish();
 }
 
 nlohmann::json analysis_json(const AnalysisOptions& a) {
-  return {{"polygon_rays", a.polygon_rays}};
+  nlohmann::json j = {{"polygon_rays", a.polygon_rays}};
+  if (a.optimal_yaw) j["yaw"] = "optimal";
+  return j;
 }
 
 }  // namespace vacts::study::detail

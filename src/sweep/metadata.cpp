@@ -10,7 +10,8 @@ namespace vacts::sweep {
 // Columns, conventions, metadata
 
 io::Columns columns_of(const Study& study) {
-  return {study.axis_columns(), study.system.m(), study.system.n()};
+  return {study.axis_columns(), study.system.m(), study.system.n(),
+          study.analysis.optimal_yaw ? study.system.n() : 0};
 }
 
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis) {

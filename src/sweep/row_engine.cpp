@@ -5,10 +5,12 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "vacts/dynamics/manipulability.hpp"
+#include "vacts/optimize/best_yaw.hpp"
 #include "vacts/sweep/metadata.hpp"
 
 namespace vacts::sweep {
@@ -31,6 +33,8 @@ struct RowEngine::Impl {
   bool variable_lengths;
   bool validate_rows;  // rows_need_validation: only when two axes meet in a cross-field rule
   const wrench::Analysis* analysis = nullptr;
+  model::System yaw_sys;        // analysis: {yaw: optimal}: the row with its best yaws
+  std::vector<double> yaw_deg;  // and those yaws (degrees), the yaw_<j> columns
   double manipulability = std::numeric_limits<double>::quiet_NaN();
 
   Impl(const Study& s, const wrench::Options& o)
@@ -42,6 +46,7 @@ struct RowEngine::Impl {
         validate_rows(rows_need_validation(s)) {
     values.reserve(columns.axes.size());
     axis_text.resize(columns.axes.size());
+    yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
   }
 
   // A non-finite number where a finite one is expected makes the row an error (it would
@@ -66,7 +71,14 @@ struct RowEngine::Impl {
           return RowStatus::error;
         }
       }
-      const wrench::Analysis& a = wrench::analyze(sys, ws);
+      const bool best_yaw = columns.yaw > 0;
+      if (best_yaw) {  // docs/model.md §12b: maximise gamma over the yaws, analyse there
+        const optimize::BestYaw b = optimize::best_yaw(sys, yaw_sys, ws);
+        for (std::size_t j = 0; j < yaw_deg.size(); ++j)
+          yaw_deg[j] = b.yaw[j] * 180.0 / std::numbers::pi;
+      }
+      const model::System& row_sys = best_yaw ? yaw_sys : sys;
+      const wrench::Analysis& a = wrench::analyze(row_sys, ws);
       analysis = &a;
       if (a.status == wrench::Status::error) {
         message = wrench::message(a.error);
@@ -90,7 +102,7 @@ struct RowEngine::Impl {
             return RowStatus::error;
         }
       }
-      manipulability = dynamics::manipulability(sys, variable_lengths);
+      manipulability = dynamics::manipulability(row_sys, variable_lengths);
       if (std::isinf(manipulability)) {  // NaN means "not applicable", infinity is a failure
         message = "non-finite manipulability";
         return RowStatus::error;
@@ -123,7 +135,8 @@ struct RowEngine::Impl {
     study.row_values(index, values);
     io::append_row(out, columns, index, values.data(), st,
                    st == RowStatus::error ? std::string_view(message) : std::string_view(),
-                   st == RowStatus::error ? nullptr : analysis, manipulability, axis_text.data());
+                   st == RowStatus::error ? nullptr : analysis, manipulability, axis_text.data(),
+                   columns.yaw > 0 ? yaw_deg.data() : nullptr);
     return st;
   }
 };

@@ -89,6 +89,10 @@ struct AnalysisOptions {
   /// Boundary rays of each s_j = 2 tension polygon (wrench::Options::polygon_rays), in
   /// [kMinPolygonRays, kMaxPolygonRays]; 64 reproduces the results before the key existed.
   int polygon_rays = 64;
+  /// `yaw: fixed` (default) analyses the System's own yaws; `yaw: optimal` maximises the capacity
+  /// margin over every quadrotor's yaw first (optimize::best_yaw, docs/model.md §12b) and adds
+  /// yaw_<j> columns.
+  bool optimal_yaw = false;
 };
 
 struct Study {
