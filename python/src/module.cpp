@@ -21,6 +21,7 @@
 #include "vacts/io/analysis_report.hpp"
 #include "vacts/io/simulate_spec.hpp"
 #include "vacts/io/simulation_output.hpp"
+#include "vacts/io/optimize_output.hpp"
 #include "vacts/optimize/study_section.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
@@ -104,11 +105,16 @@ py::tuple optimize_json(const std::string& study, bool is_path, const std::strin
   const Source s = source(study, is_path, name);
   auto [j, history] = without_gil(s, [&] {
     const study::Study st = load(s);
-    optimize::DesignSpec spec = optimize::read_spec(st);
-    optimize::DesignModel model = optimize::make_model(st, std::move(spec));
+    optimize::Problem problem = optimize::read_problem(st);
+    if (!problem.formulation.smooth) {  // as `vacts optimize`: the derivative-free path
+      optimize::FreeModel model =
+          optimize::make_free_model(st, std::move(problem.spec), problem.free);
+      const optimize::FreeResult res = optimize::optimize_free(model, problem.formulation);
+      return std::pair{io::result_json(st, model, res).dump(), io::history_csv(model, res)};
+    }
+    optimize::DesignModel model = optimize::make_model(st, std::move(problem.spec));
     const optimize::OptimizeResult res = optimize::optimize(model);
-    return std::pair{optimize::result_json(st, model, res).dump(),
-                     optimize::history_csv(model, res)};
+    return std::pair{io::result_json(st, model, res).dump(), io::history_csv(model, res)};
   });
   return py::make_tuple(j, history);
 }
