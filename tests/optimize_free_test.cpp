@@ -87,7 +87,7 @@ system:
   payload: {mass: 1.0}
   cables:
     - {quadrotor: 0, azimuth: 0, inclination: 50, mount: {offset: [0.05, 0, -0.05]}}
-    - {quadrotor: 0, azimuth: 60, inclination: 50, mount: {offset: [-0.05, 0, -0.05], rot_z: 180}}
+    - {quadrotor: 0, azimuth: 7.48, inclination: 50, mount: {offset: [-0.05, 0, -0.05], rot_z: 180}}
     - {quadrotor: 1, azimuth: 180, inclination: 50}
     - {quadrotor: 2, azimuth: 270, inclination: 50}
 optimize:
@@ -103,6 +103,12 @@ struct Solved {
 Solved solve(const std::string& text) {
   Solved s{vacts::study::load_text(text, "test.yaml"), {}, {}};
   s.problem = vacts::optimize::read_problem(s.st);
+  // These tests hold the derivative-free path to dense grids: a system the smooth (Ipopt) path
+  // covers as well (a rigid payload with one cable per quadrotor, docs/model.md §12a) is run on
+  // the derivative-free path all the same, as `optimize.method: derivative_free` would.
+  if (s.problem.formulation.smooth)
+    s.problem.formulation =
+        vacts::optimize::choose_formulation(s.problem.spec, s.problem.free, true);
   EXPECT_FALSE(s.problem.formulation.smooth);
   FreeModel model = vacts::optimize::make_free_model(s.st, s.problem.spec, s.problem.free);
   s.res = vacts::optimize::optimize_free(model, s.problem.formulation);
@@ -147,7 +153,8 @@ constexpr double kGridTol = 1e-5;
 TEST(OptimizeFree, RoutesBySystem) {
   const std::string v = "  variables: [{path: \"cables[*].inclination\", lower: 5, upper: 70}]\n";
   const auto rigid = vacts::optimize::read_problem(vacts::study::load_text(rigid_six(v), "r.yaml"));
-  EXPECT_FALSE(rigid.formulation.smooth);
+  // A rigid payload with one cable per quadrotor (6 cables) takes the smooth 6-D formulation.
+  EXPECT_TRUE(rigid.formulation.smooth);
   EXPECT_NE(rigid.formulation.reason.find("rigid payload"), std::string::npos);
   const auto two =
       vacts::optimize::read_problem(vacts::study::load_text(point_two_cables(v), "t.yaml"));
@@ -171,9 +178,10 @@ optimize:
   EXPECT_FALSE(vacts::optimize::read_problem(
                    vacts::study::load_text(point + v + "  method: derivative_free\n", "p.yaml"))
                    .formulation.smooth);
-  // method: smooth on a rigid payload is a one-line error, not the old refusal.
+  // method: smooth on a system the smooth path does not cover (two cables on a quadrotor) is a
+  // one-line error, not the old refusal.
   EXPECT_THROW(vacts::optimize::read_problem(
-                   vacts::study::load_text(rigid_six(v + "  method: smooth\n"), "r.yaml")),
+                   vacts::study::load_text(point_two_cables(v + "  method: smooth\n"), "t.yaml")),
                vacts::study::Error);
 }
 

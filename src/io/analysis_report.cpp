@@ -114,6 +114,8 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
                      {"vertices", verts},
                      {"candidates", a.wrench_set.candidate_count},
                      {"limiting_facet", a.limiting_facet}};
+  // A 6-D coupled sum too large for CGAL's hull: the facets alone (docs/wrench.md).
+  if (a.wrench_set.vertices_omitted) j["wrench_set"]["vertices_omitted"] = true;
   nlohmann::json rv = nlohmann::json::array();
   for (const wrench::Vec6& v : a.required_vertices)
     rv.push_back(vec(v.data(), d));

@@ -205,7 +205,7 @@ Problem read_problem(const study::Study& st) {
                               b != a ? spec.variables[b].initial
                                      : (upper ? spec.variables[a].upper : spec.variables[a].lower));
       }
-      if (auto bad = study::validate_system(probe)) {
+      if (auto bad = study::validate_system_open(probe)) {
         vars[a].fail(upper ? "upper" : "lower",
                      spec.variables[a].path + " = " +
                          num(upper ? spec.variables[a].upper : spec.variables[a].lower) +
@@ -270,7 +270,7 @@ Problem read_problem(const study::Study& st) {
       for (const auto& dv : spec.variables)
         dv.set(probe, dv.initial);
       op.apply(probe);
-      if (auto bad = study::validate_system(probe)) {
+      if (auto bad = study::validate_system_open(probe)) {
         r.fail("operating",
                "configuration " + std::to_string(idx) + ": " + bad->path + ": " + bad->message);
       }

@@ -240,6 +240,10 @@ std::optional<Violation> detail::validate_fields(const model::System& sys) {
   return c.v;
 }
 
+std::optional<Violation> validate_system_open(const model::System& sys) {
+  return detail::validate_fields(sys);
+}
+
 std::optional<Violation> validate_system(const model::System& sys) {
   if (auto v = detail::validate_fields(sys)) return v;
   // Geometry that closes (docs/model.md §10b), once the indices it follows are known valid.

@@ -29,4 +29,4 @@ system:
   required:
     disturbance: {force: [0.5, 0.5, 0.5], moment: [0.05, 0.05, 0.05]}
     moment_scale: 0.3
-analysis: {polygon_rays: 8}   # CI-sized while W_a is a hull; the issue's example uses 64
+analysis: {polygon_rays: 64}

@@ -1,8 +1,7 @@
 # The winch FlyCrane of flycrane.yaml, swept over the height of all three quadrotors above the
 # payload (quadrotors[*].position[2], 0.6 to 1.4 m): every row re-derives the six cables from the
-# positions (docs/model.md §10b). polygon_rays 8 and 3 rows keep it small enough for CI while the
-# coupled wrench set is a CGAL hull of the Minkowski sum (about 10 s of CPU per row at K = 8, a
-# minute at K = 16); the issue's K = 64 needs the facet enumeration of docs/model.md §10.
+# positions (docs/model.md §10b), at polygon_rays 64: W_a's facets come from the Minkowski-sum
+# enumeration of docs/model.md §10a (a fraction of a millisecond per row).
 vacts: 1
 name: flycrane_height
 system:
@@ -28,6 +27,6 @@ system:
   required:
     disturbance: {force: [0.5, 0.5, 0.5], moment: [0.05, 0.05, 0.05]}
     moment_scale: 0.3
-analysis: {polygon_rays: 8}
+analysis: {polygon_rays: 64}
 sweep:
   - {path: "quadrotors[*].position[2]", values: {from: 0.6, to: 1.4, count: 3}}

@@ -4,7 +4,7 @@
 # 300 deg; the one design variable is their common height J_z above the payload,
 # `quadrotors[*].position[2]`, which rewrites every cable's azimuth, inclination and length so that
 # the two cables of each quadrotor stay closed. The margin is not smooth (polygon tension sets):
-# derivative-free path, polygon_rays 8 to keep the 6-D hull of the Minkowski sum small.
+# derivative-free path at polygon_rays 64 (the Minkowski-facet path of docs/model.md §10a: ~0.2 ms an analysis).
 vacts: 1
 name: flycrane_height
 system:
@@ -27,5 +27,5 @@ system:
 optimize:
   variables:
     - {path: "quadrotors[*].position[2]", lower: 0.4, upper: 1.4}
-  global: {algorithm: direct_l, evaluations: 9, starts: 1}
-  derivative_free: {algorithm: sbplx, evaluations: 20, xtol: 1.0e-3, polygon_rays: 8}
+  global: {algorithm: direct_l, evaluations: 60, starts: 2}
+  derivative_free: {algorithm: sbplx, evaluations: 300, xtol: 1.0e-6, polygon_rays: 64}

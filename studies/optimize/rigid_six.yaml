@@ -29,4 +29,7 @@ optimize:
   variables:
     - {path: "cables[*].inclination", lower: 5, upper: 70}
   global: {algorithm: direct_l, evaluations: 40, starts: 2}
+  # The derivative-free path on purpose (studies/rigid/ holds the smooth 6-D formulation of the
+  # same kind of system): the two are checked against the same kind of dense sweep.
+  method: derivative_free
   derivative_free: {algorithm: sbplx}

@@ -50,14 +50,11 @@ add_test(NAME cli.optimize.rigid_six
 set_tests_properties(cli.optimize.rigid_six PROPERTIES
   PASS_REGULAR_EXPRESSION "optimize rigid_six: optimal.*method: nlopt direct_l \\+ sbplx.*optimum [0-9.]+ grid [0-9.]+ method nlopt.*exit status 0")
 
-# FlyCrane-like height (quadrotors[*].position[2], s_j = 2, 6-D). Disabled on this branch: the
-# CGAL hull of the 6-D Minkowski sum takes about 17 s per analysis here (exact arithmetic on its
-# degenerate points, measured at 4 and 8 polygon rays alike), so the 29 analyses would take
-# minutes; enable it once the Minkowski-facet path of issue #11 replaces the hull.
+# FlyCrane-like height (quadrotors[*].position[2], s_j = 2, 6-D), on the Minkowski-facet path
 add_test(NAME cli.optimize.flycrane_height
          COMMAND sh -c "rm -rf '${_opt_out}/fc' && \"$0\" optimize '${PROJECT_SOURCE_DIR}/studies/optimize/flycrane_height.yaml' --out '${_opt_out}/fc'; echo \"exit status $?\""
                  $<TARGET_FILE:vacts>)
-set_tests_properties(cli.optimize.flycrane_height PROPERTIES DISABLED TRUE
+set_tests_properties(cli.optimize.flycrane_height PROPERTIES
   PASS_REGULAR_EXPRESSION "optimize flycrane_height: optimal.*method: nlopt.*exit status 0")
 
 # method: smooth asked of a rigid payload: a one-line error naming the key.

@@ -150,6 +150,11 @@ struct Violation {
 /// areas may run it on a System they modified (e.g. the optimiser's design variables).
 std::optional<Violation> validate_system(const model::System& sys);
 
+/// validate_system without the rule that the two cables of a quadrotor meet (docs/model.md §10b):
+/// for the optimiser's bounds, where a design whose geometry does not close is an infeasible
+/// point (a constraint), not an invalid study.
+std::optional<Violation> validate_system_open(const model::System& sys);
+
 /// Whether a row of `study`'s sweep can break a rule that no single axis value breaks, so that each
 /// row must be validated again. The loader checks every axis value on its own (ranges, and the
 /// whole system at the axis' extremes), so a row can only fail a *cross-field* rule whose fields

@@ -79,6 +79,9 @@ struct WrenchSet {
   int dimension = 3;  ///< 3 (point mass) or 6 (rigid payload, moments / L)
   std::vector<Facet> facets;
   std::vector<Vec6> vertices;         ///< filled only when Options::want_vertices
+  /// want_vertices was asked but the vertices were not computed: a 6-D coupled sum of more than
+  /// 1000 points (its CGAL hull is too slow); the facets are exact all the same.
+  bool vertices_omitted = false;
   std::uint64_t candidate_count = 0;  ///< generator subsets examined (HSM) or hull points (CGAL)
 };
 
