@@ -221,7 +221,7 @@ TEST(StudyAnalysis, PolygonRaysDefaultsTo64AndIsRecorded) {
       study::load_text(pair_study(30, 1, "analysis: {polygon_rays: 4096}\n"), "pair.yaml");
   EXPECT_EQ(k.analysis.polygon_rays, 4096);
   EXPECT_EQ(k.resolved["analysis"]["polygon_rays"], 4096);
-  EXPECT_EQ(study::load(kStudies + "flycrane.yaml").analysis.polygon_rays, 8);
+  EXPECT_EQ(study::load(kStudies + "flycrane.yaml").analysis.polygon_rays, 64);
   // Without a pair and without the section, the resolved study is as before the key existed.
   const study::Study single = study::load_text(
       "vacts: 1\nsystem:\n  quadrotor: {mass: 1.05, arm_length: 0.125, k_f: 3.55e-6, k_m: 5.4e-8, "

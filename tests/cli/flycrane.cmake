@@ -14,7 +14,7 @@ d = json.load(sys.stdin)
 assert d[\"status\"] == \"ok\", d[\"status\"]
 assert d[\"capacity_margin\"] > 0, d[\"capacity_margin\"]
 assert d[\"wrench_set\"][\"dimension\"] == 6
-assert d[\"conventions\"][\"polygon_rays\"] == 8
+assert d[\"conventions\"][\"polygon_rays\"] == 64
 assert len(d[\"cables\"]) == 6 and len(d[\"quadrotors\"]) == 3
 print(\"flycrane analyze ok\", d[\"capacity_margin\"])
 '" sh $<TARGET_FILE:vacts> ${_fly}/${_name}.yaml)
@@ -30,8 +30,8 @@ assert len(rows) == 3, len(rows)
 assert [r[\"status\"] for r in rows] == [\"ok\"] * 3, [r[\"status\"] for r in rows]
 assert [float(r[\"quadrotors[*].position[2]\"]) for r in rows] == [0.6, 1.0, 1.4]
 j = json.load(open(sys.argv[1] + \"/results.json\"))
-assert j[\"conventions\"][\"polygon_rays\"] == 8
-assert j[\"resolved\"][\"analysis\"][\"polygon_rays\"] == 8
+assert j[\"conventions\"][\"polygon_rays\"] == 64
+assert j[\"resolved\"][\"analysis\"][\"polygon_rays\"] == 64
 print(\"flycrane sweep ok\")
 ' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/height ${_fly}/flycrane_height.yaml)
 set_tests_properties(cli.flycrane.sweep PROPERTIES PASS_REGULAR_EXPRESSION "flycrane sweep ok")
