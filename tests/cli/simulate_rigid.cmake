@@ -32,6 +32,9 @@ set_tests_properties(cli.simulate.rigid_turn PROPERTIES FIXTURES_SETUP sim_rigid
 add_test(NAME cli.simulate.rigid_summary
          COMMAND ${CMAKE_COMMAND} -DSUMMARY=${_simr_dir}/out/summary.json
                  -DTRAJECTORY=${_simr_dir}/out/trajectory.csv
+                 # The speed is a property of the optimised build: under ASan and UBSan (about 4x
+                 # slower) the run is checked for everything but its real-time factor.
+                 -DMIN_SPEED=$<IF:$<BOOL:${VACTS_SANITIZE}>,0,10>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/check_rigid_summary.cmake)
 set_tests_properties(cli.simulate.rigid_summary PROPERTIES FIXTURES_REQUIRED sim_rigid_out)
 foreach(_bad bad_pitch bad_point)
