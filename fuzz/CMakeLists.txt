@@ -10,14 +10,15 @@ endif()
 
 # The areas `vacts::study::load_text` and `compile_path` depend on (architecture.md: study -> model).
 set(VACTS_FUZZ_AREAS model study)
-# A source of these areas that includes a header of another area (sweep, wrench, io, ...)
+# A source of these areas that includes a header of another area (sweep, wrench, ...; io only
+# gives them its text and sha256 primitives, compiled below)
 # is left out: load_text never calls it.
 set(VACTS_FUZZ_CORE_SOURCES)
 foreach(area IN LISTS VACTS_FUZZ_AREAS)
   file(GLOB _srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${area}/*.cpp)
   foreach(_src IN LISTS _srcs)
     file(STRINGS ${_src} _foreign
-         REGEX "#include \"vacts/(wrench|kinematics|dynamics|control|sim|io|sweep|optimize)/")
+         REGEX "#include \"vacts/(wrench|kinematics|dynamics|control|sim|sweep|optimize)/")
     if(NOT _foreign)
       list(APPEND VACTS_FUZZ_CORE_SOURCES ${_src})
     endif()

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "vacts/kinematics/kinematics.hpp"
+#include "vacts/model/system.hpp"
 #include "vacts/model/frames.hpp"
 
 namespace vacts::study {
@@ -109,7 +109,7 @@ std::string place_quadrotor(model::System& sys, int j) {
       w = d / length;
       if (converged) break;
       // Tangent exit: x_I follows the direction (docs/model.md §3); iterate to the fixed point.
-      const model::Vec3 next = kinematics::coincident_point(sys, i, w, level);
+      const model::Vec3 next = model::coincident_point(sys, i, w, level);
       converged = (next - x_I).norm() <= 1e-13;
       x_I = next;
     }
