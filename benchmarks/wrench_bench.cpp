@@ -63,6 +63,44 @@ void BM_TensionInterval(benchmark::State& state) {
 }
 BENCHMARK(BM_TensionInterval)->Arg(48)->Arg(16);
 
+/// One certified tension interval of the case study (docs/model.md §11), the default 16-point
+/// scan; counters: statics evaluations and interval enclosures.
+void BM_TensionIntervalCertified(benchmark::State& state) {
+  const model::System s = case_study();
+  const int idx = 0;
+  QuadStaticsModel q;
+  build_statics_model(s, 0, &idx, 1, q);
+  Options o;
+  o.certify = true;
+  TensionInterval T;
+  for (auto _ : state) {
+    T = tension_interval(q, o);
+    benchmark::DoNotOptimize(T.hi);
+  }
+  state.counters["statics_evaluations"] = T.evaluations;
+  state.counters["enclosures"] = T.enclosures;
+  state.counters["certified"] = T.certified ? 1 : 0;
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_TensionIntervalCertified);
+
+/// One certified analysis of the case study (the target: <= 2 us).
+void BM_AnalyzeCaseStudyCertified(benchmark::State& state) {
+  model::System s = case_study();
+  Options o;
+  o.certify = true;
+  Workspace ws(s, o);
+  int k = 0;
+  for (auto _ : state) {
+    for (auto& c : s.cables)
+      c.inclination = (45.0 + (k % 11)) * kDeg;
+    ++k;
+    benchmark::DoNotOptimize(analyze(s, ws).capacity_margin);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AnalyzeCaseStudyCertified);
+
 void BM_Statics(benchmark::State& state) {
   const model::System s = case_study();
   const int idx = 0;

@@ -87,6 +87,56 @@ TEST(CertifiedTension, DoubleInstanceOfTheGenericKernelIsTheScalarKernel) {
   }
 }
 
+TEST(CertifiedTension, EnclosuresContainTheSlacksAndTheirSlopes) {
+  // The interval arithmetic itself (outward rounding, products without sign cases, sqrt's lower
+  // bound): over random sub-intervals [a, b] of random systems' ranges, every slack the double
+  // kernel computes at 41 points of [a, b] lies in its enclosure (to its rounding, 1e-12), and
+  // every chord slope between consecutive points in the derivative's (mean value theorem; the
+  // slopes' rounding is below 1e-12 / spacing, covered by 1e-6 1/N). Intervals of widths from
+  // 1e-9 N to the whole range, so that both the tight and the loose regime are met.
+  std::mt19937_64 rng(23);
+  std::printf("seed 23\n");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int enclosed = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const System s = random_system(rng);
+    const QuadStaticsModel q = model_of(s, 1);
+    const SingleCableFeasibility hc(q);
+    const double lo = q.cable[0].tension_min, hi = range_hi(q);
+    if (!(hi > lo)) continue;
+    for (int rep = 0; rep < 5; ++rep) {
+      const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
+      const double a = lo + (hi - lo - width) * u(rng), b = a + width;
+      SlackEnclosure e[9];
+      if (!enclose_slacks(hc, a, b, e)) continue;
+      ++enclosed;
+      double prev[9] = {};
+      double t_prev = a;
+      for (int i = 0; i <= 40; ++i) {
+        const double t = i == 40 ? b : a + (b - a) * i / 40.0;
+        double g[9];
+        int arg = 0;
+        hc.slacks(t, g, arg);
+        for (int k = 0; k < hc.count(); ++k) {
+          ASSERT_LE(e[k].lower, e[k].upper);
+          EXPECT_GE(g[k], e[k].lower - 1e-12) << "trial " << trial << " slack " << k;
+          EXPECT_LE(g[k], e[k].upper + 1e-12) << "trial " << trial << " slack " << k;
+          if (i > 0 && t - t_prev > 1e-4) {
+            const double slope = (g[k] - prev[k]) / (t - t_prev);
+            EXPECT_GE(slope, e[k].dlower - 1e-6) << "trial " << trial << " slack " << k;
+            EXPECT_LE(slope, e[k].dupper + 1e-6) << "trial " << trial << " slack " << k;
+          }
+          prev[k] = g[k];
+        }
+        t_prev = t;
+      }
+    }
+  }
+  EXPECT_GT(enclosed, 200);
+  // The rounding mode is the caller's again after them.
+  EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+}
+
 TEST(CertifiedTension, RoundingModeIsRestored) {
   // The enclosures run with the rounding mode upward; afterwards it must be the caller's again,
   // checked by a value that depends on it (1/3 rounds differently up and to nearest), for the

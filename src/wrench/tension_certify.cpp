@@ -1,11 +1,10 @@
 // Certified tension intervals (docs/model.md §11). This file is compiled with -frounding-math:
-// the interval operations run with the rounding mode set upward (Boost.Interval's
-// rounded_arith_opp: a lower bound is the negated upward rounding of the negated operation), and
-// the compiler must neither fold nor reorder them under the assumption of round-to-nearest.
+// the interval operations run with the rounding mode set upward once per certification, and the
+// compiler must neither fold nor reorder them under the assumption of round-to-nearest.
 #include "vacts/wrench/tension_certify.hpp"
 
 #include <algorithm>
-#include <boost/numeric/interval.hpp>
+#include <cfenv>
 #include <cmath>
 
 #include "vacts/wrench/tension_bracketing.hpp"
@@ -14,14 +13,103 @@ namespace vacts::wrench {
 
 namespace {
 
-namespace bi = boost::numeric::interval_lib;
-/// Outward-rounded interval of doubles; the rounding mode is set once per certification by
-/// RoundingGuard (save_state_nothing: no mode switch per operation).
-using I = boost::numeric::interval<
-    double,
-    bi::policies<bi::save_state_nothing<bi::rounded_arith_opp<double>>, bi::checking_base<double>>>;
-/// Saves the caller's rounding mode, sets it upward, restores it on destruction.
-using RoundingGuard = bi::save_state<bi::rounded_arith_opp<double>>;
+/// Outward-rounded interval of doubles, stored as (-lower, upper), for use while the rounding mode
+/// is upward (RoundingGuard). Every bound is then one upward-rounded operation: an upper bound is
+/// the upward rounding of the exact value, a lower bound the negation of the upward rounding of
+/// the negated value (negation is exact). A product is the largest of the four end products for
+/// each bound (8 products, no case analysis on signs), and sqrt needs no other rounding mode.
+/// This replaced Boost.Interval (rounded_arith_opp), whose sign-case branches in every product
+/// and two rounding-mode switches per sqrt made an enclosure ~650 ns; same enclosures up to the
+/// last few bits (both round outward; a quotient here is a product with the reciprocal, and the
+/// lower bound of a sqrt may be one ulp lower), docs/model.md §11.
+struct I {
+  double nlo, hi;  // -lower, upper; left uninitialised by default: the bisection's stack of
+  I() = default;   // pending segments (80 x 18 intervals) must cost nothing to declare
+  I(double c) : nlo(-c), hi(c) {}  // NOLINT(google-explicit-constructor): a point
+  I(double lower, double upper) : nlo(-lower), hi(upper) {}
+  static I raw(double nlo, double hi) {
+    I r;
+    r.nlo = nlo;
+    r.hi = hi;
+    return r;
+  }
+  [[nodiscard]] double lower() const { return -nlo; }
+  [[nodiscard]] double upper() const { return hi; }
+};
+[[gnu::always_inline]] inline I operator+(const I& a, const I& b) {
+  return I::raw(a.nlo + b.nlo, a.hi + b.hi);
+}
+[[gnu::always_inline]] inline I operator-(const I& a, const I& b) {
+  return I::raw(a.nlo + b.hi, a.hi + b.nlo);
+}
+[[gnu::always_inline]] inline I operator-(const I& a) {
+  return I::raw(a.hi, a.nlo);
+}
+[[gnu::always_inline]] inline I operator+(const I& a, double c) {
+  return I::raw(a.nlo - c, a.hi + c);
+}
+[[gnu::always_inline]] inline I operator+(double c, const I& a) {
+  return a + c;
+}
+[[gnu::always_inline]] inline I operator-(const I& a, double c) {
+  return I::raw(a.nlo + c, a.hi - c);
+}
+[[gnu::always_inline]] inline I operator-(double c, const I& a) {
+  return I::raw(a.hi - c, c + a.nlo);
+}
+[[gnu::always_inline]] inline I operator*(const I& a, double c) {
+  return c >= 0.0 ? I::raw(a.nlo * c, a.hi * c) : I::raw(a.hi * -c, a.nlo * -c);
+}
+[[gnu::always_inline]] inline I operator*(double c, const I& a) {
+  return a * c;
+}
+[[gnu::always_inline]] inline I operator*(const I& a, const I& b) {
+  const double la = -a.nlo, lb = -b.nlo, nha = -a.hi;
+  const double hi = std::max(std::max(la * lb, la * b.hi), std::max(a.hi * lb, a.hi * b.hi));
+  const double nlo = std::max(std::max(a.nlo * lb, a.nlo * b.hi), std::max(nha * lb, nha * b.hi));
+  return I::raw(nlo, hi);
+}
+/// 1 / b for b > 0 (every divisor of the kernel is a norm whose enclosure the kernel checked to be
+/// above its threshold, or a positive constant).
+[[gnu::always_inline]] inline I reciprocal(const I& b) {
+  return I::raw(-1.0 / b.hi, 1.0 / -b.nlo);
+}
+[[gnu::always_inline]] inline I operator/(const I& a, const I& b) {
+  return a * reciprocal(b);
+}
+[[gnu::always_inline]] inline I operator/(double c, const I& b) {
+  return reciprocal(b) * c;
+}
+/// sqrt of a non-negative interval: the upper bound is sqrt rounded upward; for the lower bound,
+/// sqrt rounded upward is the least double >= the exact root, and its product with 1 - 2^-51,
+/// rounded upward, is below it (the product is at least one ulp lower before rounding), hence
+/// below the exact root.
+[[gnu::always_inline]] inline I sqrt(const I& a) {
+  const double lo = std::sqrt(std::max(-a.nlo, 0.0)) * (1.0 - 0x1p-51);
+  return I::raw(-lo, std::sqrt(a.hi));
+}
+[[gnu::always_inline]] inline I hull(const I& a, const I& b) {
+  return I::raw(std::max(a.nlo, b.nlo), std::max(a.hi, b.hi));
+}
+[[gnu::always_inline]] inline I intersect(const I& a, const I& b) {
+  return I::raw(std::min(a.nlo, b.nlo), std::min(a.hi, b.hi));
+}
+[[gnu::always_inline]] inline bool empty(const I& a) {
+  return a.lower() > a.upper();
+}
+
+/// Saves the caller's rounding mode, sets it upward, restores it on destruction (also when an
+/// exception leaves the scope).
+class RoundingGuard {
+ public:
+  RoundingGuard() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
+  ~RoundingGuard() { std::fesetround(saved_); }
+  RoundingGuard(const RoundingGuard&) = delete;
+  RoundingGuard& operator=(const RoundingGuard&) = delete;
+
+ private:
+  int saved_;
+};
 
 /// A value and its derivative with respect to the tension, both as enclosures (forward-mode
 /// automatic differentiation over intervals): v encloses g(X), d encloses g'(X).
@@ -31,47 +119,47 @@ struct D {
   D(double c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor): constants of the kernel
   D(I v_, I d_) : v(v_), d(d_) {}
 };
-D operator+(const D& a, const D& b) {
+[[gnu::always_inline]] inline D operator+(const D& a, const D& b) {
   return {a.v + b.v, a.d + b.d};
 }
-D operator-(const D& a, const D& b) {
+[[gnu::always_inline]] inline D operator-(const D& a, const D& b) {
   return {a.v - b.v, a.d - b.d};
 }
-D operator-(const D& a) {
+[[gnu::always_inline]] inline D operator-(const D& a) {
   return {-a.v, -a.d};
 }
-D operator*(const D& a, const D& b) {
+[[gnu::always_inline]] inline D operator*(const D& a, const D& b) {
   return {a.v * b.v, a.d * b.v + a.v * b.d};
 }
-D operator/(const D& a, const D& b) {
+[[gnu::always_inline]] inline D operator/(const D& a, const D& b) {
   const I q = a.v / b.v;
   return {q, (a.d - q * b.d) / b.v};
 }
 // With a point constant: one interval product, not three (the kernel's constants are doubles).
-D operator*(const D& a, double c) {
+[[gnu::always_inline]] inline D operator*(const D& a, double c) {
   return {a.v * c, a.d * c};
 }
-D operator*(double c, const D& a) {
+[[gnu::always_inline]] inline D operator*(double c, const D& a) {
   return {a.v * c, a.d * c};
 }
-D operator+(const D& a, double c) {
+[[gnu::always_inline]] inline D operator+(const D& a, double c) {
   return {a.v + c, a.d};
 }
-D operator-(const D& a, double c) {
+[[gnu::always_inline]] inline D operator-(const D& a, double c) {
   return {a.v - c, a.d};
 }
-D operator+(double c, const D& a) {
+[[gnu::always_inline]] inline D operator+(double c, const D& a) {
   return {c + a.v, a.d};
 }
-D operator-(double c, const D& a) {
+[[gnu::always_inline]] inline D operator-(double c, const D& a) {
   return {c - a.v, -a.d};
 }
-D operator/(double c, const D& a) {
+[[gnu::always_inline]] inline D operator/(double c, const D& a) {
   const I q = c / a.v;
   return {q, -(q * a.d) / a.v};
 }
-D sqrt(const D& a) {
-  const I r = boost::numeric::sqrt(a.v);
+[[gnu::always_inline]] inline D sqrt(const D& a) {
+  const I r = sqrt(a.v);
   return {r, a.d / (2.0 * r)};
 }
 
@@ -160,6 +248,15 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
 
 template bool SingleCableFeasibility::slacks_of<double>(const double&, double*) const;
 
+bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out) {
+  const RoundingGuard guard;
+  D g[9];
+  if (!hc.slacks_of(D(I(a, b), I(1.0)), g)) return false;
+  for (int k = 0; k < hc.count(); ++k)
+    out[k] = {g[k].v.lower(), g[k].v.upper(), g[k].d.lower(), g[k].d.upper()};
+  return true;
+}
+
 namespace {
 
 /// A segment waiting to be classified, with the enclosures of the slacks at its two ends.
@@ -222,15 +319,15 @@ int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_
         const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
         I range;
         if (monotone) {
-          range = boost::numeric::hull(p.ga[k], p.gb[k]);  // a monotone slack's range
+          range = hull(p.ga[k], p.gb[k]);  // a monotone slack's range
         } else {
           // Natural enclosure intersected with the mean-value forms from both ends.
           range = g[k].v;
           bool nonempty = true;
-          range = boost::numeric::intersect(range, p.ga[k] + d * w);
-          nonempty = nonempty && !boost::numeric::empty(range);
-          range = boost::numeric::intersect(range, p.gb[k] - d * w);
-          nonempty = nonempty && !boost::numeric::empty(range);
+          range = intersect(range, p.ga[k] + d * w);
+          nonempty = nonempty && !empty(range);
+          range = intersect(range, p.gb[k] - d * w);
+          nonempty = nonempty && !empty(range);
           if (!nonempty) range = g[k].v;  // cannot happen in exact arithmetic
         }
         if (range.upper() < 0.0) {

@@ -222,7 +222,9 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
   }
   const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
   const SingleCableFeasibility hc(q);
-  CertifyScratch scratch;
+  // Per thread: tension_interval has no workspace argument, and the 256 segments (8 kB) would
+  // otherwise be constructed for every cable of every row.
+  thread_local CertifyScratch scratch;
   certify_tension_interval(hc, lo, hi, capped, tol, certified_end_accuracy(tol), out, scratch);
   return out;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Certified tension intervals (docs/model.md §11): enclosures of every leg constraint's slack over
-// an interval of tension, by interval arithmetic with outward rounding (Boost.Interval) on the
-// slacks and on their derivatives, so that the pieces of T are proven, not sampled.
+// an interval of tension, by interval arithmetic with outward rounding on the slacks and on their
+// derivatives, so that the pieces of T are proven, not sampled.
 
 #include <array>
 
@@ -35,6 +35,19 @@ struct CertifyScratch {
 inline double certified_end_accuracy(double tol) {
   return 4.0 * tol;
 }
+
+/// Enclosures of one slack and of its derivative over an interval of tension (normalised slack,
+/// and per N).
+struct SlackEnclosure {
+  double lower, upper;    ///< g_k(t) for every t in [a, b]
+  double dlower, dupper;  ///< g_k'(t) for every t in [a, b] (1/N)
+};
+
+/// Every slack of the quadrotor `hc` describes over [a, b] (N, a <= b), in the order of
+/// constraint_slacks, into out[0..hc.count()), by the interval arithmetic of the certification
+/// (outward rounding, the rounding mode set upward and restored). False where the evaluation cannot
+/// be enclosed (SingleCableFeasibility::slacks_of). For tests and diagnostics.
+bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out);
 
 /// Certifies, or corrects, the scan's `found` = tension_interval's result over [lo, hi] (N, the
 /// scan's range) of the quadrotor `hc` describes: bisects [lo, hi] until every segment is
