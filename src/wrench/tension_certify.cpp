@@ -285,8 +285,9 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
   return true;
 }
 
-/// Phase 1, under the upward rounding mode: the segments of [lo, hi], left to right.
-int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_width,
+/// Phase 1, under the upward rounding mode: the segments of `first` = [a, b] (with the
+/// enclosures of the slacks at its ends), left to right; `hi`: the top of the whole range.
+int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, double min_width,
              bool top_of_range, CertifyScratch& segs, bool& full) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
@@ -294,12 +295,7 @@ int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_
   // Depth-first, left half on top: at most one pending segment per bisection level.
   Pending stack[80];
   int top = 0;
-  Pending& first = stack[top++];
-  first.a = lo;
-  first.b = hi;
-  first.ok_a = point_enclosure(hc, lo, first.ga);
-  first.ok_b = point_enclosure(hc, hi, first.gb);
-  enclosures += 2;
+  stack[top++] = first;
   while (top > 0) {
     const Pending p = stack[--top];
     CertifiedSegment seg;
@@ -407,6 +403,29 @@ int classify(const SingleCableFeasibility& hc, double lo, double hi, double min_
   return enclosures;
 }
 
+/// Phase 1 over [lo, hi]: cut at the points `cuts` (increasing, inside (lo, hi)), each piece
+/// classified (and bisected where undecided); the slacks at every cut enclosed once, shared by the
+/// two pieces it ends.
+int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
+                 int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
+  const int nc = hc.count();
+  Pending p;
+  p.a = lo;
+  p.ok_a = point_enclosure(hc, lo, p.ga);
+  int enclosures = 1;
+  for (int i = 0; i <= ncuts && !full; ++i) {
+    p.b = i < ncuts ? cuts[i] : hi;
+    p.ok_b = point_enclosure(hc, p.b, p.gb);
+    ++enclosures;
+    enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full);
+    p.a = p.b;
+    p.ok_a = p.ok_b;
+    for (int k = 0; k < nc; ++k)
+      p.ga[k] = p.gb[k];
+  }
+  return enclosures;
+}
+
 Limit limit_of(int constraint) {
   return is_winch_constraint(constraint) ? Limit::winch_torque : Limit::propeller;
 }
@@ -419,7 +438,7 @@ struct Piece {
 
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
-                              CertifyScratch& scratch) {
+                              CertifyScratch& scratch, const ScanBoundaries* guide) {
   using K = CertifiedSegment::Kind;
   scratch.count = 0;
   bool full = false;
@@ -427,7 +446,21 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
   found.corrected = false;
   {
     const RoundingGuard guard;  // upward for the enclosures; the caller's mode back after
-    found.enclosures += classify(hc, lo, hi, min_width, !capped, scratch, full);
+    // Cuts at b -+ delta and b -+ 8 delta around each boundary b of the guide (increasing, inside
+    // (lo, hi), at least delta / 2 apart): the segment [b - delta, b + delta] is then usually one
+    // boundary by its first enclosure, and the segments beyond b -+ 8 delta, whose slacks stay
+    // away from 0, feasible or infeasible by theirs.
+    double cuts[4 * ScanBoundaries::kMax];
+    int ncuts = 0;
+    const double delta = (hi - lo) / 64.0;
+    for (int i = 0; guide != nullptr && i < guide->n; ++i) {
+      const double b = guide->t[i];
+      for (const double c : {b - 8.0 * delta, b - delta, b + delta, b + 8.0 * delta}) {
+        const double prev = ncuts > 0 ? cuts[ncuts - 1] : lo;
+        if (c > prev + 0.5 * delta && c < hi - 0.5 * delta) cuts[ncuts++] = c;
+      }
+    }
+    found.enclosures += classify_cut(hc, lo, hi, cuts, ncuts, min_width, !capped, scratch, full);
   }
   // Phase 2, in the caller's rounding mode: the feasible pieces the segments prove.
   if (full) return;

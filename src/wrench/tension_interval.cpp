@@ -32,7 +32,14 @@ namespace {
 
 /// The scan of docs/wrench.md: samples, refined boundaries, and the search between samples when
 /// none is feasible.
-TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& options) {
+/// `found` (optional): receives every boundary the scan refined, in increasing order, for the
+/// certification to split its range there (ScanBoundaries).
+TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& options,
+                                      ScanBoundaries* found) {
+  if (found != nullptr) found->n = 0;
+  const auto record = [found](double t) {
+    if (found != nullptr && found->n < ScanBoundaries::kMax) found->t[found->n++] = t;
+  };
   TensionInterval out;
   const CableStaticsT<double>& c = q.cable[0];
   const double t_thrust = thrust_tension_bound(q);
@@ -127,13 +134,17 @@ TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& 
       if ((feasible >> k) & 1u) {
         in_run = true;
         ++out.pieces;
-        run_lo = (i0 + k == 0)
-                     ? ts[k]
-                     : refine_active(hc, sample(k), sample(k - 1), tol, out.evaluations, nullptr);
+        if (i0 + k == 0) {
+          run_lo = ts[k];
+        } else {
+          run_lo = refine_active(hc, sample(k), sample(k - 1), tol, out.evaluations, nullptr);
+          record(run_lo);
+        }
       } else {
         int arg = -1;
         const double run_hi = refine_active(hc, sample(k - 1), sample(k), tol, out.evaluations,
                                             &arg, interpolated_root(ts, all, nb, k, args[k]));
+        record(run_hi);
         close_run(run_hi, arg);
       }
     }
@@ -189,6 +200,8 @@ TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& 
       int arg = -1;
       out.lo = refine_active(hc, found, left, tol, out.evaluations, nullptr);
       out.hi = refine_active(hc, found, right, tol, out.evaluations, &arg);
+      record(out.lo);
+      record(out.hi);
       out.pieces = 1;
       out.limit = is_winch_constraint(arg) ? Limit::winch_torque : Limit::propeller;
       return out;
@@ -210,8 +223,9 @@ TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& 
 }  // namespace
 
 TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {
-  TensionInterval out = scan_tension_interval(q, options);
-  if (!options.certify) return out;
+  if (!options.certify) return scan_tension_interval(q, options, nullptr);
+  thread_local ScanBoundaries boundaries;  // per thread, as the scratch below
+  TensionInterval out = scan_tension_interval(q, options, &boundaries);
   // The same range as the scan (docs/model.md §11): above t_thrust no tension is feasible.
   const double t_thrust = thrust_tension_bound(q);
   const bool capped = q.cable[0].tension_cap < t_thrust;
@@ -225,7 +239,8 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
   // Per thread: tension_interval has no workspace argument, and the 256 segments (8 kB) would
   // otherwise be constructed for every cable of every row.
   thread_local CertifyScratch scratch;
-  certify_tension_interval(hc, lo, hi, capped, tol, certified_end_accuracy(tol), out, scratch);
+  certify_tension_interval(hc, lo, hi, capped, tol, certified_end_accuracy(tol), out, scratch,
+                           &boundaries);
   return out;
 }
 

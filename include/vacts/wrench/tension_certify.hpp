@@ -36,6 +36,15 @@ inline double certified_end_accuracy(double tol) {
   return 4.0 * tol;
 }
 
+/// The boundaries the scan refined (N, increasing): where the certification expects the sign of
+/// h to change. They only choose where the range is split first (docs/model.md §11); what is
+/// certified does not depend on them. More than kMax: the first kMax.
+struct ScanBoundaries {
+  static constexpr int kMax = 16;
+  int n = 0;
+  double t[kMax];
+};
+
 /// Enclosures of one slack and of its derivative over an interval of tension (normalised slack,
 /// and per N).
 struct SlackEnclosure {
@@ -57,8 +66,14 @@ bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackE
 /// unknown, replaces lo, hi, pieces and limit by the certified ones (each end refined in its
 /// segment to `tol`) and sets corrected. `capped`: the range ends at the cable rating.
 /// Restores the floating-point rounding mode before returning (and on an exception).
+///
+/// `guide` (optional): the scan's boundaries b. The range is then first cut at b -+ delta and
+/// b -+ 8 delta (delta = (hi - lo) / 64) into segments expected to be feasible, one boundary, or
+/// infeasible, each bisected only if its enclosures do not decide it. A boundary the scan missed,
+/// or a wrong one, only costs the bisection of the segments around it: the guide chooses where
+/// to cut, never what is proven.
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
-                              CertifyScratch& scratch);
+                              CertifyScratch& scratch, const ScanBoundaries* guide = nullptr);
 
 }  // namespace vacts::wrench
