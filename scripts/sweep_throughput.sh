@@ -1,43 +1,101 @@
 #!/usr/bin/env bash
-# End-to-end throughput of `vacts sweep` (docs/sweep.md "Figures"): the paper's case study
-# (docs/model.md §7) with the drum radius and the common inclination swept
-# (studies/bench/throughput.yaml: 1000 x 3000 = 3 million rows by default), run by the real
-# program with 1 thread and with every core; reports rows/s (wall clock, results.csv written and
-# renamed, results.json written), the CPU time per row, and the share of the machine's CPU time
-# the hypervisor stole meanwhile (/proc/stat "steal": on a shared virtual machine the wall-clock
-# rate falls with it while the CPU time per row does not).
-# Usage: scripts/sweep_throughput.sh [path/to/vacts] [radii] [inclinations]
+# End-to-end throughput of `vacts sweep` (docs/sweep.md "Figures"), one or several builds side by
+# side in one run: by default the 1,000,200-row workload of issue #16 (studies/bench/million.yaml:
+# the paper's case study, 10 drum radii x 4 RotZ x 5 mount offsets x 5001 inclinations), run by
+# each program with 1 thread and with every core, the programs alternating run by run so that
+# they meet the same load. Reports per run: wall time, rows/s (results.csv written and renamed,
+# results.json written), MB/s of CSV, CPU time per row (user + system), maximum resident memory,
+# and the share of the machine's CPU time the hypervisor stole meanwhile (/proc/stat "steal": on a
+# shared virtual machine the wall-clock rate falls with it while the CPU time per row does not),
+# with the load average at the start. The tables of the programs are compared with cmp.
+# --callgrind: instead, instructions per row (valgrind --tool=callgrind, whole program, 1 thread)
+# on the study with its last axis cut to 101 values (20,200 rows for the default study).
+# Usage: scripts/sweep_throughput.sh [--study FILE] [--threads "1 2"] [--repeat N]
+#                                    [--args "sweep options"] [--callgrind] [VACTS ...]
+#   (VACTS defaults to build/vacts; e.g. scripts/sweep_throughput.sh /work/ref/build/vacts build/vacts)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-vacts=${1:-$here/build/vacts}
-radii=${2:-1000}
-inclinations=${3:-3000}
-[ -x "$vacts" ] || { echo "sweep_throughput: $vacts is not built (scripts/build.sh)" >&2; exit 2; }
+study=$here/studies/bench/million.yaml
+threads="1 $(nproc)"
+repeat=1
+extra=""
+callgrind=0
+programs=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --study) study=$2; shift 2 ;;
+    --threads) threads=$2; shift 2 ;;
+    --repeat) repeat=$2; shift 2 ;;
+    --args) extra=$2; shift 2 ;;
+    --callgrind) callgrind=1; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    *) programs+=("$1"); shift ;;
+  esac
+done
+[ ${#programs[@]} -gt 0 ] || programs=("$here/build/vacts")
+for p in "${programs[@]}"; do
+  [ -x "$p" ] || { echo "sweep_throughput: $p is not built (scripts/build.sh)" >&2; exit 2; }
+done
+[ -f "$study" ] || { echo "sweep_throughput: no study $study" >&2; exit 2; }
 work=$(mktemp -d "${TMPDIR:-/tmp}/vacts-throughput.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-# The committed workload, with the two `count:` of its sweep set to RADII and INCLINATIONS.
-awk -v radii="$radii" -v inclinations="$inclinations" '
-  /^sweep:/ { in_sweep = 1 }
-  in_sweep && /count: [0-9]+/ { k++; sub(/count: [0-9]+/, "count: " (k == 1 ? radii : inclinations)) }
-  { print }' "$here/studies/bench/throughput.yaml" > "$work/study.yaml"
-rows=$((radii * inclinations))
-cores=$(nproc)
-echo "sweep_throughput: $rows rows, $(uname -m), $cores cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+cp "$study" "$work/study.yaml"
+echo "sweep_throughput: $(basename "$study"), $(uname -m), $(nproc) cores," \
+     "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 steal_now() { awk '/^cpu /{print $9, $2+$3+$4+$5+$6+$7+$8+$9}' /proc/stat; }
-for threads in 1 "$cores"; do
-  rm -rf "$work/out"
-  s0=$(steal_now)
-  start=$(date +%s.%N)
-  /usr/bin/time -f "%U %S" -o "$work/cpu" \
-    "$vacts" sweep "$work/study.yaml" --out "$work/out" --threads "$threads" --no-progress >/dev/null
-  end=$(date +%s.%N)
-  s1=$(steal_now)
-  bytes=$(stat -c %s "$work/out/results.csv")
-  read -r user sys < "$work/cpu"
-  awk -v r="$rows" -v s="$start" -v e="$end" -v t="$threads" -v b="$bytes" -v u="$user" \
-      -v y="$sys" -v st="$s0 $s1" 'BEGIN {
-    split(st, x, " ");
-    printf "threads %d: %.2f s, %.0f rows/s, %.1f MB/s of CSV (%d bytes), %.2f us CPU per row, steal %.0f%%\n",
-           t, e - s, r / (e - s), b / (e - s) / 1e6, b, (u + y) / r * 1e6,
-           100 * (x[3] - x[1]) / (x[4] - x[2]) }'
+
+if [ "$callgrind" = 1 ]; then
+  command -v valgrind >/dev/null || { echo "sweep_throughput: valgrind is not installed" >&2; exit 2; }
+  # The last axis with `count: N` cut to 101 values (or a list axis left as it is).
+  awk '/count: [0-9]+/ { last = NR } { line[NR] = $0 } END {
+         for (i = 1; i <= NR; i++) { if (i == last) sub(/count: [0-9]+/, "count: 101", line[i]); print line[i] } }' \
+      "$study" > "$work/small.yaml"
+  for i in "${!programs[@]}"; do
+    p=${programs[$i]}
+    rm -rf "$work/out"
+    # shellcheck disable=SC2086
+    valgrind --tool=callgrind --callgrind-out-file="$work/cg.$i" "$p" sweep "$work/small.yaml" \
+      --out "$work/out" --threads 1 --no-progress $extra >/dev/null 2>"$work/vg.$i"
+    rows=$(($(wc -l < "$work/out/results.csv") - 1))
+    ir=$(awk '/^summary:/ {print $2}' "$work/cg.$i")
+    awk -v p="$p" -v r="$rows" -v ir="$ir" 'BEGIN {
+      printf "%s: %d rows, %.0f instructions, %.1fk instructions per row (whole program, 1 thread)\n",
+             p, r, ir, ir / r / 1000 }'
+  done
+  exit 0
+fi
+
+for rep in $(seq "$repeat"); do
+  for t in $threads; do
+    for i in "${!programs[@]}"; do
+      p=${programs[$i]}
+      out=$work/out.$i
+      rm -rf "$out"
+      load=$(cut -d' ' -f1 /proc/loadavg)
+      s0=$(steal_now)
+      start=$(date +%s.%N)
+      # shellcheck disable=SC2086
+      /usr/bin/time -f "%U %S %M" -o "$work/cpu" \
+        "$p" sweep "$work/study.yaml" --out "$out" --threads "$t" --no-progress $extra >/dev/null
+      end=$(date +%s.%N)
+      s1=$(steal_now)
+      rows=$(($(wc -l < "$out/results.csv") - 1))
+      bytes=$(stat -c %s "$out/results.csv")
+      read -r user sys rss < "$work/cpu"
+      awk -v p="$p" -v r="$rows" -v s="$start" -v e="$end" -v t="$t" -v b="$bytes" -v u="$user" \
+          -v y="$sys" -v m="$rss" -v l="$load" -v st="$s0 $s1" 'BEGIN {
+        split(st, x, " ");
+        printf "%s, threads %d: %d rows in %.2f s, %.0f rows/s, %.1f MB/s of CSV, %.2f us CPU per row, %.1f MB resident, steal %.0f%%, load %s\n",
+               p, t, r, e - s, r / (e - s), b / (e - s) / 1e6, (u + y) / r * 1e6, m / 1024,
+               100 * (x[3] - x[1]) / (x[4] - x[2] + 1e-9), l }'
+    done
+    for i in "${!programs[@]}"; do
+      [ "$i" = 0 ] && continue
+      if cmp -s "$work/out.0/results.csv" "$work/out.$i/results.csv"; then
+        echo "  results.csv of ${programs[$i]} and ${programs[0]}: identical"
+      else
+        echo "  results.csv of ${programs[$i]} and ${programs[0]}: DIFFERENT"
+      fi
+    done
+  done
 done

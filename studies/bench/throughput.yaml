@@ -1,7 +1,7 @@
 # Throughput workload of the batch engine: the paper's case study (docs/model.md §7: three
 # quadrotors with one winch each, tangent exit, a 1 kg point mass, azimuths 0, 120, -120 deg) with
 # the drum radius and the common inclination swept, 1000 x 3000 = 3 million rows.
-#   scripts/sweep_throughput.sh [VACTS] [RADII] [INCLINATIONS]  runs it (counts overridable)
+#   scripts/sweep_throughput.sh --study studies/bench/throughput.yaml [VACTS ...]  runs it
 #   benchmarks/sweep_bench.cpp                                   reads it with 100 x 2000 rows
 # tests/support/case_study.hpp reads its system (everything above `sweep:`) as the case study
 # that tests/sweep_test.cpp and tests/reliability_test.cpp sweep in their own ways: keep the
