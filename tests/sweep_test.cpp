@@ -95,12 +95,14 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 sweep::SweepReport sweep_into(const study::Study& s, const fs::path& out, unsigned threads,
-                              std::uint64_t chunk = 0, sweep::Shard shard = {}) {
+                              std::uint64_t chunk = 0, sweep::Shard shard = {},
+                              bool certify = false) {
   sweep::SweepOptions o;
   o.out_dir = out;
   o.threads = threads;
   o.chunk_rows = chunk;
   o.shard = shard;
+  o.analysis.certify = certify;
   return sweep::run_sweep(s, o);
 }
 
@@ -298,6 +300,35 @@ TEST(Sweep, SameBytesForAnyThreadCountAndChunkSize) {
   const std::string one = slurp(d / "t1" / "results.csv");
   EXPECT_EQ(one, slurp(d / "t2" / "results.csv"));
   EXPECT_EQ(one, slurp(d / "t3" / "results.csv"));
+  fs::remove_all(d);
+}
+
+TEST(Sweep, CertifiedTableSameForAnyThreadCountChunkAndShard) {
+  // docs/model.md §11, docs/sweep.md: the certification keeps per-thread scratch (segments, the
+  // scan's boundaries) that every tension interval resets, so a row's result cannot depend on
+  // which thread computed it or what that thread computed before: 1, 2 and 3 threads, small
+  // chunks completing out of order, and three shards merged give the same bytes and counts.
+  const fs::path d = fresh_dir("certified_threads");
+  const study::Study s =
+      study::load(write_study(d, case_study("certified_threads", kSmallSweep)).string());
+  const auto r1 = sweep_into(s, d / "t1", 1, 0, {}, true);
+  const auto r2 = sweep_into(s, d / "t2", 2, 7, {}, true);
+  const auto r3 = sweep_into(s, d / "t3", 3, 100, {}, true);
+  const std::string one = slurp(d / "t1" / "results.csv");
+  EXPECT_EQ(one, slurp(d / "t2" / "results.csv"));
+  EXPECT_EQ(one, slurp(d / "t3" / "results.csv"));
+  EXPECT_EQ(r1.counts.uncertified, r2.counts.uncertified);
+  EXPECT_EQ(r1.counts.uncertified, r3.counts.uncertified);
+  std::vector<fs::path> dirs;
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    dirs.push_back(d / ("s" + std::to_string(i)));
+    sweep_into(s, dirs.back(), 2, 5, {i, 3}, true);
+  }
+  io::merge_tables(dirs, d / "merged");
+  EXPECT_EQ(slurp(d / "merged" / "results.csv"), one);
+  const auto a = nlohmann::json::parse(slurp(d / "t1" / "results.json"));
+  const auto b = nlohmann::json::parse(slurp(d / "merged" / "results.json"));
+  EXPECT_EQ(a["rows"], b["rows"]);
   fs::remove_all(d);
 }
 
@@ -584,10 +615,10 @@ TEST(Sweep, CertificationCountsAndTheDefaultKeepsTheTable) {
   // correction) with every row counted as uncertified and the setting in the conventions.
   const fs::path d = fresh_dir("certify");
   const fs::path st = write_study(d, case_study("certify", kSmallSweep));
-  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "on").string(), "--no-progress",
-                       "--certify"},
-                      d),
-            0);
+  ASSERT_EQ(
+      run_vacts({"sweep", st.string(), "--out", (d / "on").string(), "--no-progress", "--certify"},
+                d),
+      0);
   ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "off").string(), "--no-progress"}, d),
             0);
   EXPECT_EQ(slurp(d / "on" / "results.csv"), slurp(d / "off" / "results.csv"));
