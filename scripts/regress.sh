@@ -17,8 +17,9 @@
 # Each run keeps its stdout, stderr, exit status and every file it writes. Sweeps run with
 # `--threads 1 --no-progress` (the two programs run side by side, one core each).
 #
-# Sampled (documented subset): studies/bench/throughput.yaml has 3,000,000 rows; it is swept as the
-# three shards 0/1000, 500/1000 and 999/1000 (3,000 rows each: its start, middle and end).
+# Sampled (documented subset): the workloads of studies/bench/ (throughput.yaml has 3,000,000 rows,
+# million.yaml 1,000,200) are each swept as the three shards 0/1000, 500/1000 and 999/1000 (about
+# 1,000 to 3,000 rows each: its start, middle and end).
 #
 # Ignored, because they differ from one run to the next (replaced by <ignored> in both files
 # before `cmp`; nothing else is ignored):
@@ -123,7 +124,7 @@ all() {
     run "$out" "$key/analyze" analyze "$s"
     run "$out" "$key/analyze_json" analyze "$s" --json
     if has_section sweep "$s"; then
-      if [ "$f" = studies/bench/throughput.yaml ]; then
+      if [[ "$f" == studies/bench/* ]]; then
         for i in 0 500 999; do
           run "$out" "$key/sweep_shard_$i" sweep "$s" --shard "$i/1000" --out out --threads 1 \
             --no-progress
