@@ -446,16 +446,18 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
   found.corrected = false;
   {
     const RoundingGuard guard;  // upward for the enclosures; the caller's mode back after
-    // Cuts at b -+ delta and b -+ 8 delta around each boundary b of the guide (increasing, inside
-    // (lo, hi), at least delta / 2 apart): the segment [b - delta, b + delta] is then usually one
-    // boundary by its first enclosure, and the segments beyond b -+ 8 delta, whose slacks stay
-    // away from 0, feasible or infeasible by theirs.
-    double cuts[4 * ScanBoundaries::kMax];
+    // Cuts at b -+ delta, b -+ 8 delta and b -+ 24 delta around each boundary b of the guide
+    // (increasing, inside (lo, hi), at least delta / 2 apart): the segment [b - delta, b + delta]
+    // is then usually one boundary by its first enclosure, and the segments further out, whose
+    // slacks stay away from 0 by more the wider they are, feasible or infeasible by theirs
+    // (16.1 enclosures per case-study interval with -+ 1, 4, 16 delta, 15.0 with -+ 1, 8; 14.9).
+    double cuts[6 * ScanBoundaries::kMax];
     int ncuts = 0;
     const double delta = (hi - lo) / 64.0;
     for (int i = 0; guide != nullptr && i < guide->n; ++i) {
       const double b = guide->t[i];
-      for (const double c : {b - 8.0 * delta, b - delta, b + delta, b + 8.0 * delta}) {
+      for (const double c : {b - 24.0 * delta, b - 8.0 * delta, b - delta, b + delta,
+                             b + 8.0 * delta, b + 24.0 * delta}) {
         const double prev = ncuts > 0 ? cuts[ncuts - 1] : lo;
         if (c > prev + 0.5 * delta && c < hi - 0.5 * delta) cuts[ncuts++] = c;
       }

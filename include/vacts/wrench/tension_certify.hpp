@@ -67,11 +67,11 @@ bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackE
 /// segment to `tol`) and sets corrected. `capped`: the range ends at the cable rating.
 /// Restores the floating-point rounding mode before returning (and on an exception).
 ///
-/// `guide` (optional): the scan's boundaries b. The range is then first cut at b -+ delta and
-/// b -+ 8 delta (delta = (hi - lo) / 64) into segments expected to be feasible, one boundary, or
-/// infeasible, each bisected only if its enclosures do not decide it. A boundary the scan missed,
-/// or a wrong one, only costs the bisection of the segments around it: the guide chooses where
-/// to cut, never what is proven.
+/// `guide` (optional): the scan's boundaries b. The range is then first cut at b -+ delta,
+/// b -+ 8 delta and b -+ 24 delta (delta = (hi - lo) / 64) into segments expected to be feasible,
+/// one boundary, or infeasible, each bisected only if its enclosures do not decide it. A boundary
+/// the scan missed, or a wrong one, only costs the bisection of the segments around it: the guide
+/// chooses where to cut, never what is proven.
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
                               CertifyScratch& scratch, const ScanBoundaries* guide = nullptr);
