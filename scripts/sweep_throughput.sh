@@ -12,7 +12,7 @@
 # on the study with its last axis cut to 101 values (20,200 rows for the default study).
 # Usage: scripts/sweep_throughput.sh [--study FILE] [--threads "1 2"] [--repeat N]
 #                                    [--args "sweep options"] [--callgrind] [VACTS ...]
-#   (VACTS defaults to build/vacts; e.g. scripts/sweep_throughput.sh /work/ref/build/vacts build/vacts)
+#   (VACTS defaults to build/vacts; e.g. scripts/sweep_throughput.sh ../old/build/vacts build/vacts)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 study=$here/studies/bench/million.yaml

@@ -285,7 +285,7 @@ void add_sweep(CLI::App& app, Run& run) {
   cmd->add_flag("--no-progress", args->no_progress, "No progress line even on a terminal");
   cmd->add_flag("--certify", args->certify,
                 "Certify every tension interval by interval enclosures (docs/model.md §11): no "
-                "feasible piece missed, whatever its width; about 10x the CPU time per row");
+                "feasible piece missed, whatever its width; about 6x the CPU time per row");
   cmd->callback([&run, args] { run = [args] { return run_sweep_command(*args); }; });
 }
 
