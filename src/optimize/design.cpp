@@ -63,9 +63,13 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
       bad("optimize: variable " + v.path + ": bounds must be finite with lower <= upper");
   }
   I.C = I.spec.operating.empty() ? 1 : static_cast<int>(I.spec.operating.size());
-  for (int a = 0; a < I.m; ++a) {
-    for (int b = a + 1; b < I.m; ++b)
-      I.pair_index.emplace_back(a, b);
+  // Facets: generator pairs (3-D) or 5-subsets (6-D) in the lexicographic order of the wrench
+  // area's hyperplane shifting (wrench::next_combination), so facet j names the same subset.
+  if (I.m >= 2) {
+    int c[2] = {0, 1};
+    do {
+      I.pair_index.emplace_back(c[0], c[1]);
+    } while (wrench::next_combination(c, 2, I.m));
   }
   for (int a = 0; a < base.n(); ++a) {
     for (int b = a + 1; b < base.n(); ++b)
@@ -74,16 +78,9 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
   I.pairs = static_cast<int>(I.pair_index.size());
   if (I.d == 6) {
     std::array<int, 5> c{0, 1, 2, 3, 4};
-    while (true) {
+    do {
       I.subset_index.push_back(c);
-      int k = 4;
-      while (k >= 0 && c[static_cast<std::size_t>(k)] == I.m - 5 + k)
-        --k;
-      if (k < 0) break;
-      ++c[static_cast<std::size_t>(k)];
-      for (int e = k + 1; e < 5; ++e)
-        c[static_cast<std::size_t>(e)] = c[static_cast<std::size_t>(e - 1)] + 1;
-    }
+    } while (wrench::next_combination(c.data(), 5, I.m));
   }
   I.facets = I.d == 3 ? I.pairs : static_cast<int>(I.subset_index.size());
   I.qpairs = static_cast<int>(I.qpair_index.size());

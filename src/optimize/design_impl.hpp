@@ -16,6 +16,7 @@
 #include "vacts/optimize/leg_constraints.hpp"
 #include "vacts/wrench/margin_kernel.hpp"
 #include "vacts/wrench/tension_space.hpp"
+#include "vacts/wrench/zonotope.hpp"
 
 namespace vacts::optimize {
 
@@ -189,25 +190,6 @@ bool solve_pivot(Eigen::Matrix<T, N, N> A, Eigen::Matrix<T, N, 1> b, Eigen::Matr
   return true;
 }
 
-/// Generalised cross product of the five 6-vectors G.col(0..4): N_k = (-1)^k det(G without row
-/// k), orthogonal to every column, zero iff they are dependent (docs/model.md §12a).
-template <class T>
-Eigen::Matrix<T, 6, 1> cross5(const Eigen::Matrix<T, 6, 5>& G) {
-  Eigen::Matrix<T, 6, 1> n;
-  for (int k = 0; k < 6; ++k) {
-    Eigen::Matrix<T, 5, 5> M;
-    for (int r = 0, rr = 0; r < 6; ++r) {
-      if (r == k) continue;
-      M.row(rr++) = G.row(r);
-    }
-    Eigen::Matrix<T, 5, 1> b = Eigen::Matrix<T, 5, 1>::Zero(), y;
-    T det;
-    solve_pivot<T, 5>(M, b, y, det);
-    n[k] = (k % 2 == 0) ? det : T(-det);
-  }
-  return n;
-}
-
 }  // namespace design_detail
 
 using namespace design_detail;
@@ -364,6 +346,71 @@ struct DesignModel::Impl {
     return true;
   }
 
+  /// The epigraph rows s |N| - (offset - N . w_k) of every facet (both orientations) and
+  /// required-wrench vertex w_k (docs/model.md §12a), by the wrench area's kernels: the facet
+  /// normal N of each generator pair (3-D, wrench::pair_normal_t) or 5-subset (6-D,
+  /// wrench::subset_normal_t), unnormalised so that the rows stay smooth where |N| -> 0, its
+  /// offset by hyperplane shifting over the tension box [lo, hi] (wrench::segment_zonotope_t,
+  /// wrench::facet_support_t) and the margin at w_k (wrench::vertex_margin_t). `gamma` receives
+  /// the smallest margin (offset - N . w_k)/|N| (N) and `gamma_row` its facet row. g: the m
+  /// generators (3-D: the cable directions v_l); lo, hi: tensions (N).
+  template <int D, class T>
+  void margin_rows(const Eigen::Matrix<T, D, 1>* g, const T* lo, const T* hi,
+                   const Eigen::Matrix<T, D, 1>* w, const T& s, T* out, int& r, double& gamma,
+                   int& gamma_row) const {
+    using std::sqrt;
+    using VD = Eigen::Matrix<T, D, 1>;
+    std::array<VD, 64> unit;
+    std::array<T, 64> half, weight;
+    VD c;
+    wrench::segment_zonotope_t(g, lo, hi, m, c, half.data());
+    for (int l = 0; l < m; ++l) {
+      unit[l].setZero();
+      wrench::unit_generator_t<D>(g[l], half[l], unit[l], weight[l]);
+    }
+    for (int fi = 0; fi < facets; ++fi) {
+      VD n0;
+      if constexpr (D == 3) {
+        const auto [a, b] = pair_index[static_cast<std::size_t>(fi)];
+        n0 = wrench::pair_normal_t(g[a], g[b]);
+      } else {
+        const std::array<int, 5>& S = subset_index[static_cast<std::size_t>(fi)];
+        Eigen::Matrix<T, 6, 5> G;
+        for (int k = 0; k < 5; ++k)
+          G.col(k) = g[S[static_cast<std::size_t>(k)]];
+        n0 = wrench::subset_normal_t(G);
+      }
+      const T nn2 = n0.dot(n0);
+      const bool degenerate = !(val(nn2) > 1e-20);
+      const T nn = degenerate ? T(0.0) : T(sqrt(nn2));
+      // Generators in the plane (the subset itself) add nothing: the kernel's tolerance on
+      // |N . u_l| is kRankTol |N|, the double path's kRankTol on a unit normal.
+      int plane = 0;
+      const T support = degenerate ? T(0.0)
+                                   : wrench::facet_support_t<D>(n0, unit.data(), weight.data(), m,
+                                                                wrench::kRankTol * val(nn),
+                                                                static_cast<T*>(nullptr), plane);
+      const T nc = n0.dot(c);
+      for (int sg = 0; sg < 2; ++sg) {
+        const VD N = sg == 0 ? VD(n0) : VD(-n0);
+        const T offset = (sg == 0 ? nc : T(-nc)) + support;
+        for (int k = 0; k < V; ++k, ++r) {
+          if (degenerate) {
+            out[r] = T(0.0);
+            continue;
+          }
+          const T slack = wrench::vertex_margin_t(N, offset, w[k]);
+          out[r] = s * nn - slack;
+          const double gj = val(slack) / val(nn);
+          if (gj < gamma) {
+            gamma = gj;
+            gamma_row = fi * 2 + sg;
+          }
+        }
+      }
+    }
+  }
+
   /// Every smooth row of one configuration (<= 0 when satisfied), templated: doubles for values,
   /// AutoDiff for values and derivatives. p: leg parameters, legs: their statics models
   /// (leg_model(p)). Optionally fills the report of the configuration.
@@ -377,7 +424,8 @@ struct DesignModel::Impl {
     std::array<V3<T>, 64> v;  // m <= 64 checked at construction
     for (int i = 0; i < m; ++i)
       v[i] = legs[i].cable[0].v;
-    // Required wrench w_r = -(m_p g + f_e) (model.md section 5) and its disturbance-box vertices.
+    // Required wrench (docs/model.md §5, wrench::required_wrench_t) and the vertices of its
+    // disturbance box (force components only: a moment box is refused at construction).
     const V3<T> fe(q[kForceExt], q[kForceExt + 1], q[kForceExt + 2]);
     const V3<T> wc = wrench::required_force_t(q[kPayloadMass], q[kPGravity], fe);
     std::array<V3<T>, 8> w;
@@ -388,92 +436,34 @@ struct DesignModel::Impl {
           w[k][a] += ((k >> a) & 1 ? 1.0 : -1.0) * q[kDistForce + a];
       }
     }
+    // The tension box of the zonotope: the interval ends, or the lifted tension variables.
+    std::array<T, 64> lo, hi;
+    for (int l = 0; l < m; ++l) {
+      lo[l] = tlo ? (*tlo)[l] : tmin[l];
+      hi[l] = thi ? (*thi)[l] : tmax[l];
+    }
     int r = 0;
     double gamma = model::kInf;
     int gamma_row = -1;
-    for (int pi = 0; pi < (d == 3 ? pairs : 0); ++pi) {
-      const auto [a, b] = pair_index[static_cast<std::size_t>(pi)];
-      const V3<T> n0 = v[a].cross(v[b]);
-      const T nn2 = n0.dot(n0);
-      const bool degenerate = !(val(nn2) > 1e-20);
-      const T nn = degenerate ? T(0.0) : T(sqrt(nn2));
-      for (int sg = 0; sg < 2; ++sg) {
-        const V3<T> N = sg == 0 ? V3<T>(n0) : V3<T>(-n0);
-        // Hyperplane shifting: D = sum_l max over the tension box of t_l N.v_l.
-        T D = T(0.0);
-        for (int l = 0; l < m; ++l) {
-          if (l == a || l == b) continue;  // N.v_a = N.v_b = 0 identically
-          const T sigma = N.dot(v[l]);
-          D += val(sigma) > 0.0 ? T((thi ? (*thi)[l] : tmax[l]) * sigma)
-                                : T((tlo ? (*tlo)[l] : tmin[l]) * sigma);
-        }
-        for (int k = 0; k < V; ++k, ++r) {
-          if (degenerate) {
-            out[r] = T(0.0);
-            continue;
-          }
-          const T slack = D - N.dot(w[k]);
-          out[r] = s * nn - slack;
-          const double gj = val(slack) / val(nn);
-          if (gj < gamma) {
-            gamma = gj;
-            gamma_row = pi * 2 + sg;
-          }
-        }
-      }
-    }
-    if (d == 6) {
-      // Rigid payload: generators g_l = [v_l; (R_p x_B,l x v_l) / L] (docs/model.md §5), the
-      // facet normal of each 5-subset by the generalised cross product (unnormalised, as N above),
-      // and the 6-D required wrench w_r = [force; -(R_p x_C x m_p g + m_e) / L].
-      using V6 = Eigen::Matrix<T, 6, 1>;
-      std::array<V6, 64> g;
-      for (int i = 0; i < m; ++i) {
-        g[i].template head<3>() = v[i];
-        const V3<T> xb = K.xB[static_cast<std::size_t>(i)].template cast<T>();
-        g[i].template tail<3>() = xb.cross(v[i]) / K.L;
-      }
-      const V3<T> weight(T(0.0), T(0.0), T(-q[kPayloadMass] * q[kPGravity]));
-      const V3<T> xc = K.xC.template cast<T>();
-      const V3<T> mom = -(xc.cross(weight) + K.me.template cast<T>()) / K.L;
+    using V6 = wrench::Vec6T<T>;
+    std::array<V6, 64> g;  // 6-D generators [v_l; (R_p x_B,l x v_l)/L] (d = 6 only)
+    V6 wr = V6::Zero();    // 6-D required wrench
+    if (d == 3) {
+      margin_rows<3, T>(v.data(), lo.data(), hi.data(), w.data(), s, out, r, gamma, gamma_row);
+    } else {
+      const T L = T(K.L);
+      for (int i = 0; i < m; ++i)
+        g[i] = wrench::wrench_generator_t(
+            6, v[i], V3<T>(K.xB[static_cast<std::size_t>(i)].template cast<T>()), L);
+      wr = wrench::required_wrench_t(q[kPayloadMass], q[kPGravity], fe,
+                                     V3<T>(K.xC.template cast<T>()), V3<T>(K.me.template cast<T>()),
+                                     L);
       std::array<V6, 8> w6;
       for (int k = 0; k < V; ++k) {
         w6[k].template head<3>() = w[k];
-        w6[k].template tail<3>() = mom;
+        w6[k].template tail<3>() = wr.template tail<3>();
       }
-      for (int fi = 0; fi < facets; ++fi) {
-        const std::array<int, 5>& S = subset_index[static_cast<std::size_t>(fi)];
-        Eigen::Matrix<T, 6, 5> G;
-        for (int c = 0; c < 5; ++c)
-          G.col(c) = g[S[c]];
-        const V6 n0 = cross5(G);
-        const T nn2 = n0.dot(n0);
-        const bool degenerate = !(val(nn2) > 1e-20);
-        const T nn = degenerate ? T(0.0) : T(sqrt(nn2));
-        for (int sg = 0; sg < 2; ++sg) {
-          const V6 N = sg == 0 ? V6(n0) : V6(-n0);
-          T D = T(0.0);
-          for (int l = 0; l < m; ++l) {
-            if (l == S[0] || l == S[1] || l == S[2] || l == S[3] || l == S[4]) continue;
-            const T sigma = N.dot(g[l]);
-            D += val(sigma) > 0.0 ? T((thi ? (*thi)[l] : tmax[l]) * sigma)
-                                  : T((tlo ? (*tlo)[l] : tmin[l]) * sigma);
-          }
-          for (int k = 0; k < V; ++k, ++r) {
-            if (degenerate) {
-              out[r] = T(0.0);
-              continue;
-            }
-            const T slack = D - N.dot(w6[k]);
-            out[r] = s * nn - slack;
-            const double gj = val(slack) / val(nn);
-            if (gj < gamma) {
-              gamma = gj;
-              gamma_row = fi * 2 + sg;
-            }
-          }
-        }
-      }
+      margin_rows<6, T>(g.data(), lo.data(), hi.data(), w6.data(), s, out, r, gamma, gamma_row);
     }
     if (thi) {
       // Lifted rows: both ends of every tension box must be feasible tensions of their leg
@@ -504,20 +494,9 @@ struct DesignModel::Impl {
       for (int i = 0; i < m; ++i)
         teq[i] = full_rank ? T(v[i].dot(y)) : T(0.0);
     } else {
-      using V6 = Eigen::Matrix<T, 6, 1>;
-      std::array<V6, 64> g;
       Eigen::Matrix<T, 6, 6> WWt = Eigen::Matrix<T, 6, 6>::Zero();
-      for (int i = 0; i < m; ++i) {
-        g[i].template head<3>() = v[i];
-        g[i].template tail<3>() =
-            K.xB[static_cast<std::size_t>(i)].template cast<T>().cross(v[i]) / K.L;
+      for (int i = 0; i < m; ++i)
         WWt += g[i] * g[i].transpose();
-      }
-      const V3<T> weight(T(0.0), T(0.0), T(-q[kPayloadMass] * q[kPGravity]));
-      V6 wr;
-      wr.template head<3>() = wc;
-      wr.template tail<3>() =
-          -(K.xC.template cast<T>().cross(weight) + K.me.template cast<T>()) / K.L;
       V6 y;
       T det;
       full_rank = solve_pivot<T, 6>(WWt, wr, y, det);
@@ -527,8 +506,9 @@ struct DesignModel::Impl {
     for (int i = 0; i < m; ++i) {
       const QuadStaticsStateT<T> st = leg_state(legs[i], teq[i]);
       if (!st.attitude_ok) return false;
-      rel[i] = p[i][kLength] * v[i] - st.R * st.xI[0];
-      if (d == 6) rel[i] += K.xB[static_cast<std::size_t>(i)].template cast<T>();
+      const V3<T> xb =
+          d == 6 ? V3<T>(K.xB[static_cast<std::size_t>(i)].template cast<T>()) : V3<T>::Zero();
+      rel[i] = model::quadrotor_offset_t(xb, p[i][kLength], v[i], st.R, st.xI[0]);
     }
     const int n = m;  // s_j = 1
     if (foot_rows > 0) {

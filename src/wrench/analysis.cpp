@@ -324,22 +324,14 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
     const Vec3 v = w.models[static_cast<size_t>(c.quadrotor)]
                        .cable[w.on_quad[static_cast<size_t>(c.quadrotor)][0] == i ? 0 : 1]
                        .v;
-    Vec6 g = Vec6::Zero();
-    g.head<3>() = v;
-    if (d == 6) {
-      const Vec3 xb = Rp * sys.payload.attachments[static_cast<size_t>(c.attachment)];
-      g.tail<3>() = xb.cross(v) / L;
-    }
-    w.gens[iu] = g;
+    const Vec3 xb = d == 6 ? Vec3(Rp * sys.payload.attachments[static_cast<size_t>(c.attachment)])
+                           : Vec3::Zero();
+    w.gens[iu] = wrench_generator_t<double>(d, v, xb, L);
   }
   WrenchSet& ws_out = a.wrench_set;
   if (w.all_single) {
-    Vec6 c = Vec6::Zero();
-    for (int i = 0; i < w.m; ++i) {
-      const auto iu = static_cast<size_t>(i);
-      c += 0.5 * (w.tmin[iu] + w.tmax[iu]) * w.gens[iu];
-      w.half[iu] = 0.5 * (w.tmax[iu] - w.tmin[iu]);
-    }
+    Vec6 c;
+    segment_zonotope_t(w.gens.data(), w.tmin.data(), w.tmax.data(), w.m, c, w.half.data());
     const ZonotopeStatus zs = hyperplane_shifting(d, w.gens.data(), w.half.data(), w.m, c,
                                                   ws_out.facets, ws_out.candidate_count, w.zs);
     if (zs == ZonotopeStatus::flat) {
@@ -386,7 +378,8 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
     constexpr double kMaxHullPoints6 = 1000;
     double points = 1;
     for (int j = 0; j < w.n; ++j)
-      points *= w.s[static_cast<size_t>(j)] == 1 ? 2.0 : static_cast<double>(w.options.polygon_rays);
+      points *=
+          w.s[static_cast<size_t>(j)] == 1 ? 2.0 : static_cast<double>(w.options.polygon_rays);
     ws_out.vertices_omitted = w.options.want_vertices && d == 6 && points > kMaxHullPoints6;
     if (w.options.want_vertices && !ws_out.vertices_omitted) {
       for (int j = 0; j < w.n; ++j) {

@@ -10,14 +10,14 @@ namespace vacts::wrench {
 void required_wrench(const model::System& sys, int d, Vec6& center, Vec6& half) {
   center.setZero();
   half.setZero();
-  const Vec3 weight(0.0, 0.0, -sys.payload.mass * sys.gravity);  // m_p g
   center.head<3>() =
       required_force_t(sys.payload.mass, sys.gravity, Vec3(sys.required.external_force));
   half.head<3>() = sys.required.disturbance_force;
   if (d == 6) {
     const double L = sys.required.moment_scale;
     const Vec3 xc = sys.payload.orientation * sys.payload.com;
-    center.tail<3>() = -(xc.cross(weight) + sys.required.external_moment) / L;
+    center.tail<3>() =
+        required_moment_t(sys.payload.mass, sys.gravity, xc, Vec3(sys.required.external_moment), L);
     half.tail<3>() = sys.required.disturbance_moment / L;
   }
   // -(0 + 0) is -0: adding +0 turns negative zeros into +0 so reports and tables print "0".
@@ -43,9 +43,7 @@ Margin capacity_margin(int d, const std::vector<Facet>& facets, const Vec6& cent
   Margin m;
   for (size_t j = 0; j < facets.size(); ++j) {
     const Facet& f = facets[j];
-    double g = f.offset;
-    for (int c = 0; c < d; ++c)
-      g -= f.normal[c] * center[c] + std::abs(f.normal[c]) * half[c];
+    const double g = facet_margin_t(d, f.normal, f.offset, center, half);
     if (g < m.gamma || m.facet < 0) {
       m.gamma = g;
       m.facet = static_cast<int>(j);

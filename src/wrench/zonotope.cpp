@@ -67,11 +67,10 @@ ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::ve
     wmax = std::max(wmax, std::abs(h[i]) * g[i].template head<D>().norm());
   // Generators with a negligible extent (h_i = 0, or g_i = 0) do not change Z: drop them.
   for (int i = 0; i < m; ++i) {
-    const double gn = g[i].template head<D>().norm();
-    const double w = std::abs(h[i]) * gn;
-    if (!(w > 1e-14 * wmax) || !(gn > 0)) continue;
     Vec6 u = Vec6::Zero();
-    u.template head<D>() = g[i].template head<D>() / gn;
+    double w = 0.0;
+    const double gn = unit_generator_t<D>(g[i], h[i], u, w);
+    if (!(w > 1e-14 * wmax) || !(gn > 0)) continue;
     s.unit.push_back(u);
     s.weight.push_back(w);
     s.index.push_back(i);
@@ -121,7 +120,7 @@ ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::ve
         const VecD<D> gk = s.unit[static_cast<size_t>(k)].template head<D>();
         VecD<D> nrm;
         if constexpr (D == 3) {
-          const VecD<3> cr = A.col(0).cross(gk);
+          const VecD<3> cr = pair_normal_t<double>(A.col(0), gk);
           const double pn = cr.norm();
           if (!(pn > kRankTol)) continue;
           nrm = cr / pn;
@@ -131,17 +130,12 @@ ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::ve
           if (!(pn > kRankTol)) continue;
           nrm = (p2 * e1 - p1 * e2) / pn;
         }
-        double support = 0.0;
+        // The per-facet arithmetic is the shared kernel's (the optimiser's too); this loop only
+        // enumerates: one QR per (d-2)-subset serves all its later generators, and degenerate
+        // hyperplanes are kept once (is_canonical), which the optimiser's fixed rows do not need.
         int plane = 0;
-        for (int i = 0; i < n; ++i) {
-          const double di = nrm.dot(s.unit[static_cast<size_t>(i)].template head<D>());
-          s.dots[static_cast<size_t>(i)] = di;
-          if (std::abs(di) <= kRankTol) {
-            ++plane;
-          } else {
-            support += s.weight[static_cast<size_t>(i)] * std::abs(di);
-          }
-        }
+        const double support = facet_support_t<D>(nrm, s.unit.data(), s.weight.data(), n, kRankTol,
+                                                  s.dots.data(), plane);
         if (plane > D - 1) {
           // Degenerate: several subsets span this hyperplane; keep only the canonical one.
           s.in_plane.clear();
@@ -161,13 +155,7 @@ ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::ve
       }
     }
     // Next (d-2)-subset of 0..n-2 (the last generator index must stay below n).
-    int i = Q - 1;
-    while (i >= 0 && comb[i] == n - 1 - (Q - 1 - i) - 1)
-      --i;
-    if (i < 0) break;
-    ++comb[i];
-    for (int k = i + 1; k < Q; ++k)
-      comb[k] = comb[k - 1] + 1;
+    if (!next_combination(comb, Q, n - 1)) break;
   }
   return facets.empty() ? ZonotopeStatus::flat : ZonotopeStatus::ok;
 }

@@ -3,10 +3,11 @@
 // Eigen's AutoDiffScalar in the optimiser), as Pinocchio's ModelTpl<Scalar> does: elementary and
 // winch-mount rotations (docs/model.md §1, §3), the cable unit u_i and its Jacobian C_i (eq:C), the
 // attitude of a quadrotor from its thrust (Lee et al. 2010; docs/model.md §4), the tangent-exit
-// coincident point (docs/model.md §3) and the centre of mass x_G of a quadrotor with its winches
-// (docs/model.md §2). Every other area (wrench/statics.hpp, kinematics, dynamics, the simulator,
-// the optimiser) calls these; the hand-vectorised tension kernel of wrench/tension_space.cpp
-// repeats the same operations in the same order and tests/model_test.cpp holds it equal to them.
+// coincident point (docs/model.md §3), the quadrotor position of eq:GM and the centre of mass x_G
+// of a quadrotor with its winches (docs/model.md §2). Every other area (wrench/statics.hpp,
+// kinematics, dynamics, the simulator, the optimiser) calls these; the hand-vectorised tension
+// kernel of wrench/tension_space.cpp repeats the same operations in the same order and
+// tests/model_test.cpp holds it equal to them.
 //
 // The operations and their order are part of the contract: the result tables are compared byte for
 // byte across versions, so a rewrite of a formula here (e.g. hypot for sqrt) is a visible change.
@@ -141,6 +142,17 @@ Vec3T<S> tangent_exit_point(const Mat3T<S>& Rw, const Vec3T<S>& xw, const Vec3T<
     dperp = dp;
   }
   return xw + Rw * xIw;
+}
+
+/// x_j - x_p by the geometric model eq:GM, x_j = x_p + R_p (x_B + l u_i) - R_j x_I (docs/model.md
+/// §1, §3), with its vectors already in F_0 (m): xb = R_p x_B (zero for a point mass), l (m) and
+/// v = R_p u_i (unit, payload -> quadrotor), R the attitude R_j and xI the coincident point x_I
+/// in F_j. Used by the optimiser's footprint and distance rows.
+template <class S>
+Vec3T<S> quadrotor_offset_t(const Vec3T<S>& xb, const S& l, const Vec3T<S>& v, const Mat3T<S>& R,
+                            const Vec3T<S>& xI) {
+  const Vec3T<S> rxI = R * xI;
+  return xb + l * v - rxI;
 }
 
 /// Centre of mass x_G of quadrotor j with its s winches, in F_j (m) (docs/model.md §2):
