@@ -10,6 +10,7 @@
 
 #include "support/finite_difference.hpp"
 #include "vacts/model/frames.hpp"
+#include "vacts/model/geometry.hpp"
 
 namespace {
 
@@ -109,6 +110,30 @@ class Kinematics : public ::testing::Test {
   }
   unsigned seed_ = 0;
 };
+
+TEST_F(Kinematics, GeometricModelMatchesTemplatedPosition) {
+  // The optimiser's quadrotor position (model::quadrotor_offset_t, eq:GM with every vector in
+  // F_0) against quadrotor_positions (the same model, arithmetic in F_p): 1e-12 m, round-off of
+  // O(1) m positions.
+  Random r(seed_);
+  for (bool rigid : {false, true}) {
+    const Model k = random_model(r, 4, rigid ? 2 : 0, rigid);
+    Configuration c = random_configuration(r, k);
+    Quadrotors q = random_quadrotors(r, k.n);
+    vacts::kinematics::quadrotor_positions(k, c, q);
+    std::vector<bool> seen(static_cast<size_t>(k.n), false);
+    for (int i = 0; i < k.m; ++i) {
+      const auto j = static_cast<size_t>(k.quad_of[static_cast<size_t>(i)]);
+      if (seen[j]) continue;  // quadrotor_positions closes the loop on the first cable
+      seen[j] = true;
+      const Vec3 xb = c.R_p * k.x_B[static_cast<size_t>(i)];
+      const Vec3 v = c.R_p * vacts::model::cable_unit(c.phi[i], c.theta[i]);
+      const Vec3 off =
+          vacts::model::quadrotor_offset_t(xb, c.l[i], v, q.R[j], k.x_I[static_cast<size_t>(i)]);
+      EXPECT_LT((c.x_p + off - q.x[j]).norm(), 1e-12) << "cable " << i;
+    }
+  }
+}
 
 TEST_F(Kinematics, GeometricModelBothWays) {
   Random r(seed_);
