@@ -13,7 +13,7 @@
 
 #include "vacts/optimize/derivative_free.hpp"
 #include "vacts/optimize/design.hpp"
-#include "vacts/optimize/study_section.hpp"
+#include "vacts/study/optimize_problem.hpp"
 #include "vacts/study/study.hpp"
 
 namespace {
@@ -23,7 +23,7 @@ vacts::optimize::DesignSpec load_spec(const char* file, bool global) {
                                ? std::string(VACTS_SOURCE_DIR) + "/studies/paper/" + file
                                : std::string(VACTS_SOURCE_DIR) + "/studies/" + file;
   const vacts::study::Study st = vacts::study::load(path);
-  vacts::optimize::DesignSpec spec = vacts::optimize::read_spec(st);
+  vacts::optimize::DesignSpec spec = vacts::study::optimize_spec(st).design;
   if (!global) spec.global.algorithm = vacts::optimize::GlobalAlgorithm::none;
   return spec;
 }
@@ -96,11 +96,11 @@ void run_free(benchmark::State& state, const char* file, bool two_variables) {
     t.insert(at + one.size(), "    - {path: \"quadrotors[*].yaw\", lower: -90, upper: 90}\n");
   }
   const vacts::study::Study st = vacts::study::load_text(t, file);
-  vacts::optimize::Problem p = vacts::optimize::read_problem(st);
+  vacts::study::OptimizeProblem p = vacts::study::optimize_problem(st);
   double margin = 0.0;
   int evals = 0;
   for (auto _ : state) {
-    vacts::optimize::FreeModel model = vacts::optimize::make_free_model(st, p.spec, p.free);
+    vacts::optimize::FreeModel model = vacts::study::make_free_model(st, p.spec, p.free);
     const vacts::optimize::FreeResult r = vacts::optimize::optimize_free(model, p.formulation);
     margin = r.margin;
     evals = r.global.evaluations;

@@ -10,7 +10,6 @@
 #include <random>
 #include <string>
 
-#include "vacts/io/simulate_spec.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
 
@@ -29,7 +28,7 @@ const vacts::study::Study& platform() {
 }
 
 void closed_loop(benchmark::State& state, const vacts::study::Study& st) {
-  vacts::sim::Options o = vacts::io::parse_simulate_spec(st);
+  vacts::sim::Options o = vacts::study::simulate_spec(st);
   double simulated = 0.0;
   for (auto _ : state) {
     vacts::sim::Simulation s(st.system, o);
@@ -53,7 +52,7 @@ BENCHMARK(BM_RigidPlatformClosedLoop)->Unit(benchmark::kMillisecond)->UseRealTim
 
 void BM_RigidPlantDerivative(benchmark::State& state) {
   const auto& st = platform();
-  vacts::sim::Simulation s(st.system, vacts::io::parse_simulate_spec(st));
+  vacts::sim::Simulation s(st.system, vacts::study::simulate_spec(st));
   Eigen::VectorXd dx(s.state().size()), t(st.system.m());
   for (auto _ : state) {
     s.derivative(s.state(), dx, &t);
@@ -81,7 +80,7 @@ BENCHMARK(BM_TensionDistribution);
 
 void BM_PlantDerivative(benchmark::State& state) {
   const auto& st = experiment();
-  vacts::sim::Simulation s(st.system, vacts::io::parse_simulate_spec(st));
+  vacts::sim::Simulation s(st.system, vacts::study::simulate_spec(st));
   Eigen::VectorXd dx(s.state().size()), t(st.system.m());
   for (auto _ : state) {
     s.derivative(s.state(), dx, &t);
@@ -138,7 +137,7 @@ vacts::model::System fleet12() {
 }
 
 vacts::sim::Options fleet12_options(vacts::sim::Integrator integ, double h, double k) {
-  vacts::sim::Options o = vacts::io::parse_simulate_spec(platform());
+  vacts::sim::Options o = vacts::study::simulate_spec(platform());
   o.integrator = integ;
   o.step = h;
   o.cable_stiffness = k;

@@ -118,7 +118,7 @@ inline std::string check_study(const study::Study& st, const std::string& file) 
   const std::uint64_t rows = st.row_count();
   if (rows < 1) return "row_count() is 0";
   std::size_t ncols = 0;
-  for (const study::Axis& a : st.axes) {
+  for (const study::Axis& a : st.sweep.axes) {
     if (a.target.width != 1 && a.target.width != 3) return "axis width not 1 or 3";
     if (a.count() < 1) return "axis without values: " + a.target.path;
     if (a.values.size() != a.count() * static_cast<std::size_t>(a.target.width))
@@ -149,7 +149,7 @@ inline std::string check_study(const study::Study& st, const std::string& file) 
     // cables[0].length); only the last axis touching a leaf is guaranteed to read back, so each
     // axis is checked on a fresh copy with only its own value applied.
     std::size_t col = 0;
-    for (const study::Axis& a : st.axes) {
+    for (const study::Axis& a : st.sweep.axes) {
       model::System one = st.system;
       a.target.set(one, values.data() + col);
       double back[3] = {0, 0, 0};

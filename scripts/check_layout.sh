@@ -23,10 +23,7 @@ if ! git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
   exit 77
 fi
 
-KNOWN=(
-  "include src/optimize/study_section.cpp"
-  "include include/vacts/optimize/study_section.hpp"
-)
+KNOWN=()
 
 found=()
 # include: the algorithm areas see neither file formats nor the study reader.

@@ -9,9 +9,10 @@
 #include <string>
 
 #include "support/case_study.hpp"
+#include "vacts/model/placement.hpp"
 #include "vacts/optimize/best_yaw.hpp"
 #include "vacts/optimize/derivative_free.hpp"
-#include "vacts/optimize/study_section.hpp"
+#include "vacts/study/optimize_problem.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -96,13 +97,13 @@ optimize:
 
 struct Solved {
   vacts::study::Study st;
-  vacts::optimize::Problem problem;
+  vacts::study::OptimizeProblem problem;
   FreeResult res;
 };
 
 Solved solve(const std::string& text) {
   Solved s{vacts::study::load_text(text, "test.yaml"), {}, {}};
-  s.problem = vacts::optimize::read_problem(s.st);
+  s.problem = vacts::study::optimize_problem(s.st);
   // These tests hold the derivative-free path to dense grids: a system the smooth (Ipopt) path
   // covers as well (a rigid payload with one cable per quadrotor, docs/model.md §12a) is run on
   // the derivative-free path all the same, as `optimize.method: derivative_free` would.
@@ -110,7 +111,7 @@ Solved solve(const std::string& text) {
     s.problem.formulation =
         vacts::optimize::choose_formulation(s.problem.spec, s.problem.free, true);
   EXPECT_FALSE(s.problem.formulation.smooth);
-  FreeModel model = vacts::optimize::make_free_model(s.st, s.problem.spec, s.problem.free);
+  FreeModel model = vacts::study::make_free_model(s.st, s.problem.spec, s.problem.free);
   s.res = vacts::optimize::optimize_free(model, s.problem.formulation);
   return s;
 }
@@ -152,12 +153,13 @@ constexpr double kGridTol = 1e-5;
 
 TEST(OptimizeFree, RoutesBySystem) {
   const std::string v = "  variables: [{path: \"cables[*].inclination\", lower: 5, upper: 70}]\n";
-  const auto rigid = vacts::optimize::read_problem(vacts::study::load_text(rigid_six(v), "r.yaml"));
+  const auto rigid =
+      vacts::study::optimize_problem(vacts::study::load_text(rigid_six(v), "r.yaml"));
   // A rigid payload with one cable per quadrotor (6 cables) takes the smooth 6-D formulation.
   EXPECT_TRUE(rigid.formulation.smooth);
   EXPECT_NE(rigid.formulation.reason.find("rigid payload"), std::string::npos);
   const auto two =
-      vacts::optimize::read_problem(vacts::study::load_text(point_two_cables(v), "t.yaml"));
+      vacts::study::optimize_problem(vacts::study::load_text(point_two_cables(v), "t.yaml"));
   EXPECT_FALSE(two.formulation.smooth);
   EXPECT_NE(two.formulation.reason.find("s_j = 2"), std::string::npos);
   // A point mass with s_j = 1 stays on the smooth (Ipopt) path unless asked otherwise.
@@ -173,14 +175,14 @@ system:
     - {quadrotor: 2, azimuth: -120, inclination: 50}
 optimize:
 )";
-  EXPECT_TRUE(vacts::optimize::read_problem(vacts::study::load_text(point + v, "p.yaml"))
+  EXPECT_TRUE(vacts::study::optimize_problem(vacts::study::load_text(point + v, "p.yaml"))
                   .formulation.smooth);
-  EXPECT_FALSE(vacts::optimize::read_problem(
+  EXPECT_FALSE(vacts::study::optimize_problem(
                    vacts::study::load_text(point + v + "  method: derivative_free\n", "p.yaml"))
                    .formulation.smooth);
   // method: smooth on a system the smooth path does not cover (two cables on a quadrotor) is a
   // one-line error, not the old refusal.
-  EXPECT_THROW(vacts::optimize::read_problem(
+  EXPECT_THROW(vacts::study::optimize_problem(
                    vacts::study::load_text(point_two_cables(v + "  method: smooth\n"), "t.yaml")),
                vacts::study::Error);
 }
@@ -243,8 +245,7 @@ TEST(OptimizeFree, QuadrotorHeightBeatsGridAndMovesCables) {
   vacts::model::System best = s.st.system;
   s.problem.spec.variables[0].set(best, s.res.design[0]);
   for (int i = 0; i < best.m(); ++i)
-    EXPECT_NEAR(vacts::optimize::quadrotor_position_from_cable(best, i).z(), s.res.design[0],
-                1e-12);
+    EXPECT_NEAR(vacts::model::quadrotor_position_from_cable(best, i).z(), s.res.design[0], 1e-12);
 }
 
 TEST(OptimizeFree, PointMassTwoCablesBeatsGrid) {
@@ -274,7 +275,7 @@ TEST(OptimizeFree, RobustOverMassAndAttitudeReportsWorst) {
   // Each configuration's margin is wrench::analyze's of that System at the optimum.
   vacts::wrench::Workspace ws(s.st.system);
   for (int c = 0; c < 12; ++c) {
-    FreeModel m = vacts::optimize::make_free_model(s.st, s.problem.spec, s.problem.free);
+    FreeModel m = vacts::study::make_free_model(s.st, s.problem.spec, s.problem.free);
     const vacts::model::System sys = m.system_at(s.res.design, c);
     EXPECT_EQ(vacts::wrench::analyze(sys, ws).capacity_margin,
               s.res.configs[static_cast<std::size_t>(c)].capacity_margin);
@@ -282,14 +283,18 @@ TEST(OptimizeFree, RobustOverMassAndAttitudeReportsWorst) {
 }
 
 TEST(OptimizeFree, PlaceQuadrotorClosesTwoCables) {
-  vacts::study::Study st = vacts::study::load_text(flycrane("  variables: []\n"), "f.yaml");
+  vacts::study::Study st = vacts::study::load_text(
+      flycrane("  variables: [{path: \"quadrotors[*].position[2]\", lower: 0.3, upper: 1.5}]\n"),
+      "f.yaml");
   vacts::model::System sys = st.system;
   EXPECT_LT(vacts::optimize::closure_gap(sys), 1e-9);
-  const vacts::model::Vec3 j0 = vacts::optimize::quadrotor_position_from_cable(sys, 0);
+  const vacts::model::Vec3 j0 = vacts::model::quadrotor_position_from_cable(sys, 0);
   EXPECT_NEAR(j0.z(), 0.9, 1e-9);
-  ASSERT_TRUE(vacts::optimize::place_quadrotor(sys, 0, j0 + vacts::model::Vec3(0.1, -0.2, 0.3)));
+  ASSERT_EQ(vacts::model::place_quadrotor(
+                sys, 0, j0 + vacts::model::Vec3(0.1, -0.2, 0.3) - sys.payload.position),
+            "");
   EXPECT_LT(vacts::optimize::closure_gap(sys), 1e-10);
-  EXPECT_LT((vacts::optimize::quadrotor_position_from_cable(sys, 1) -
+  EXPECT_LT((vacts::model::quadrotor_position_from_cable(sys, 1) -
              (j0 + vacts::model::Vec3(0.1, -0.2, 0.3)))
                 .norm(),
             1e-10);
@@ -301,8 +306,8 @@ TEST(OptimizeFree, GeometryThatCannotCloseIsInfeasibleNotACrash) {
       flycrane("  variables: [{path: \"cables[0].inclination\", lower: 20, upper: 40}]\n"
                "  derivative_free: {polygon_rays: 8}\n"),
       "f.yaml");
-  auto p = vacts::optimize::read_problem(st);
-  FreeModel model = vacts::optimize::make_free_model(st, p.spec, p.free);
+  auto p = vacts::study::optimize_problem(st);
+  FreeModel model = vacts::study::make_free_model(st, p.spec, p.free);
   ASSERT_TRUE(model.closure_enforced());
   std::vector<vacts::optimize::FreeConfig> ev;
   Eigen::VectorXd x(1);

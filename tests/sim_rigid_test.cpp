@@ -13,7 +13,6 @@
 #include <random>
 
 #include "support/finite_difference.hpp"
-#include "vacts/io/simulate_spec.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/sim/reference.hpp"
 #include "vacts/sim/simulation.hpp"
@@ -89,7 +88,7 @@ sim::Simulation spinning_platform(unsigned seed, sim::Integrator integrator, dou
   model::System sys = st.system;
   sys.has_winch = false;
   // (the hover start is built from the study's cables; the spinning state then replaces it)
-  sim::Options o = io::parse_simulate_spec(st);
+  sim::Options o = study::simulate_spec(st);
   o.integrator = integrator;
   o.step = step;
   o.cable_damping = 0.0;
@@ -187,7 +186,7 @@ TEST(RigidSimulation, ImplicitMidpointClosedLoopMatchesRk4) {
   text.replace(text.find("integrator: rk4"), 15, "integrator: implicit_midpoint");
   text.replace(text.find("step: 0.001"), 11, "step: 0.0025");
   const study::Study st = study::load_text(text, "implicit.yaml");
-  sim::Options implicit = io::parse_simulate_spec(st);
+  sim::Options implicit = study::simulate_spec(st);
   ASSERT_EQ(implicit.integrator, sim::Integrator::implicit_midpoint);
   implicit.waypoints.assign(1, sim::Waypoint{2.0});
   implicit.waypoints[0].payload = Vec3(0.0, 0.0, 0.3);
@@ -232,7 +231,7 @@ TEST(RigidReference, AttitudeRatesMatchFiniteDifferences) {
 
 TEST(RigidSimulation, HoverEquilibriumHolds) {
   const study::Study st = platform_study();
-  sim::Options o = io::parse_simulate_spec(st);
+  sim::Options o = study::simulate_spec(st);
   o.waypoints.clear();
   o.duration = 2.0;
   sim::Simulation s(st.system, o);
@@ -283,12 +282,12 @@ void take_off_and_turn(const model::System& sys, const sim::Options& base, const
 
 TEST(RigidSimulation, SixQuadrotorPlatformTakesOffAndTurns) {
   const study::Study st = platform_study();
-  take_off_and_turn(st.system, io::parse_simulate_spec(st), "2 kg VACTS platform");
+  take_off_and_turn(st.system, study::simulate_spec(st), "2 kg VACTS platform");
 }
 
 TEST(RigidSimulation, SecondPlatformTakesOffAndTurns) {
   const study::Study st = platform_study();
-  take_off_and_turn(second_platform(), io::parse_simulate_spec(st),
+  take_off_and_turn(second_platform(), study::simulate_spec(st),
                     "1.2 kg ACTS platform, COM offset");
 }
 
@@ -316,7 +315,7 @@ TEST(RigidSimulation, RedundantCablesStayAboveTheFloor) {
   }
   double lowest[2] = {0.0, 0.0};
   for (int with_floor = 0; with_floor < 2; ++with_floor) {
-    sim::Options o = io::parse_simulate_spec(st);
+    sim::Options o = study::simulate_spec(st);
     o.tension_min = with_floor ? 2.5 : 0.0;
     o.waypoints.resize(2);
     o.waypoints[0] = sim::Waypoint{5.0};
@@ -368,7 +367,7 @@ TEST(RigidSimulation, TwoCablesPerQuadrotorTakeOffAndTurn) {
     s.cables[static_cast<size_t>(i)].inclination = cfg.theta[i];
     s.cables[static_cast<size_t>(i)].length = cfg.l[i];
   }
-  sim::Options o = io::parse_simulate_spec(st);
+  sim::Options o = study::simulate_spec(st);
   o.waypoints.clear();
   o.duration = 1.0;
   {
@@ -391,7 +390,7 @@ TEST(RigidSimulation, RejectsAPayloadTheCablesCannotHold) {
 
 TEST(SimulateSection, AttitudeWaypoints) {
   const study::Study st = platform_study();
-  const sim::Options o = io::parse_simulate_spec(st);
+  const sim::Options o = study::simulate_spec(st);
   ASSERT_EQ(o.waypoints.size(), 6u);
   ASSERT_TRUE(o.waypoints[2].attitude.has_value());
   EXPECT_NEAR((*o.waypoints[2].attitude)[2], 15.0 * kDeg, 1e-15);
@@ -407,7 +406,7 @@ TEST(SimulateSection, AttitudeWaypoints) {
     ASSERT_NE(at, std::string::npos) << from;
     t.replace(at, from.size(), to);
     try {
-      (void)io::parse_simulate_spec(study::load_text(t, "bad.yaml"));
+      (void)study::simulate_spec(study::load_text(t, "bad.yaml"));
       ADD_FAILURE() << "accepted " << to;
     } catch (const study::Error& e) {
       const std::string w = e.what();

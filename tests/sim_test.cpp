@@ -8,7 +8,6 @@
 
 #include "support/case_study.hpp"
 #include "support/finite_difference.hpp"
-#include "vacts/io/simulate_spec.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
 
@@ -169,7 +168,7 @@ TEST(Simulation, WinchSaturatesOnlyWhenAskedTooMuch) {
 TEST(SimulateSection, ExperimentStudyParses) {
   const study::Study st =
       study::load(std::string(VACTS_SOURCE_DIR) + "/studies/paper/experiment.yaml");
-  const sim::Options o = io::parse_simulate_spec(st);
+  const sim::Options o = study::simulate_spec(st);
   EXPECT_EQ(o.waypoints.size(), 6u);
   EXPECT_DOUBLE_EQ(o.main_rate, 50.0);
   EXPECT_DOUBLE_EQ(o.attitude_rate, 200.0);
@@ -185,7 +184,7 @@ TEST(SimulateSection, BadInputNamesFileLineColumnAndPath) {
       "    - {quadrotor: 0, azimuth: 0, inclination: 45}\nsimulate:\n  rates: {main: 33}\n";
   try {
     const study::Study st = study::load_text(text, "bad.yaml");
-    (void)io::parse_simulate_spec(st);
+    (void)study::simulate_spec(st);
     FAIL() << "accepted a main rate that does not divide 1 kHz";
   } catch (const study::Error& e) {
     const std::string w = e.what();
@@ -196,7 +195,7 @@ TEST(SimulateSection, BadInputNamesFileLineColumnAndPath) {
       text.substr(0, text.find("  rates")) + "  waypoints:\n    - {time: 2, lengths: [1.0, 1.2]}\n";
   try {
     const study::Study st = study::load_text(text2, "bad.yaml");
-    (void)io::parse_simulate_spec(st);
+    (void)study::simulate_spec(st);
     FAIL() << "accepted 2 lengths for 1 cable";
   } catch (const study::Error& e) {
     EXPECT_NE(std::string(e.what()).find("simulate.waypoints[0].lengths"), std::string::npos)

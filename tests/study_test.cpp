@@ -85,9 +85,9 @@ TEST(StudyLoad, DefaultsFollowModelMdSection8) {
   EXPECT_EQ(s.required.moment_scale, 1.0);
   EXPECT_TRUE(s.required.disturbance_force.isZero(0.0));
   EXPECT_EQ(st.row_count(), 1u);
-  EXPECT_TRUE(st.axes.empty());
-  EXPECT_TRUE(st.optimize.IsNull());
-  EXPECT_TRUE(st.simulate.IsNull());
+  EXPECT_TRUE(st.sweep.axes.empty());
+  EXPECT_FALSE(st.optimize.has_value());
+  EXPECT_FALSE(st.simulate.has_value());
 }
 
 TEST(StudyLoad, AnglesAreDegreesInFilesAndRadiansInTheSystem) {
@@ -164,13 +164,14 @@ TEST(StudyLoad, ActsRigidTwoCablesFixedExitAndJson) {
   const study::Study js = study::load(kData + "good/json_form.json");
   EXPECT_EQ(js.name, "json_form");
   EXPECT_EQ(js.row_count(), 2u);
-  EXPECT_EQ(js.axes[0].target.width, 3);
+  EXPECT_EQ(js.sweep.axes[0].target.width, 3);
 
   const study::Study sec = study::load(kData + "good/sections.yaml");
   EXPECT_FALSE(sec.system.has_winch);  // winch: null
-  ASSERT_TRUE(sec.optimize.IsMap());
-  EXPECT_EQ(sec.optimize["variables"][0]["upper"].as<double>(), 80.0);
-  EXPECT_EQ(sec.simulate["duration"].as<double>(), 2.0);
+  ASSERT_TRUE(sec.optimize.has_value());
+  EXPECT_EQ(sec.optimize->design.variables.at(0).upper, 80.0);
+  ASSERT_TRUE(sec.simulate.has_value());
+  EXPECT_EQ(sec.simulate->duration, 2.0);
   EXPECT_EQ(sec.resolved["simulate"]["duration"].get<double>(), 2.0);
 }
 
@@ -411,8 +412,8 @@ TEST(StudyPath, BadPathsNameThePathAndTheReason) {
 
 TEST(StudySweep, CountStepAndListExpansion) {
   const study::Study st = study::load(kData + "good/vacts.yaml");
-  ASSERT_EQ(st.axes.size(), 2u);
-  const study::Axis& r = st.axes[0];
+  ASSERT_EQ(st.sweep.axes.size(), 2u);
+  const study::Axis& r = st.sweep.axes[0];
   ASSERT_EQ(r.count(), 5u);
   // {from 0.01, to 0.05, count 5}: from + i (to - from)/4, the last exactly `to`.
   for (std::size_t i = 0; i < 5; ++i)
@@ -420,7 +421,7 @@ TEST(StudySweep, CountStepAndListExpansion) {
   EXPECT_EQ(r.values[4], 0.05);
   // {from 0, to 1, step 0.1}: 1/0.1 = 10.000000000000002 is within 1e-9 of 10 -> 11 values, the
   // last exactly 1 (not a 10-value axis, not 0.9999999999999999).
-  const study::Axis& inc = st.axes[1];
+  const study::Axis& inc = st.sweep.axes[1];
   ASSERT_EQ(inc.count(), 11u);
   EXPECT_EQ(inc.values.back(), 1.0);
   EXPECT_TRUE(inc.target.angle);
@@ -435,11 +436,11 @@ TEST(StudySweep, CountStepAndListExpansion) {
       "  - {path: \"cables[0].azimuth\", values: {from: 90, to: 0, step: -45}}\n"
       "  - {path: winch.mount.offset, values: [[0, 0, 0], [0.03, 0, -0.05]]}\n";
   const study::Study b = study::load_text(text, "steps.yaml");
-  ASSERT_EQ(b.axes[0].count(), 4u);
-  EXPECT_NEAR(b.axes[0].values[3], 9.9, 1e-12);
-  EXPECT_EQ(b.axes[1].values, (std::vector<double>{90, 45, 0}));
-  EXPECT_EQ(b.axes[2].count(), 2u);
-  EXPECT_EQ(b.axes[2].target.width, 3);
+  ASSERT_EQ(b.sweep.axes[0].count(), 4u);
+  EXPECT_NEAR(b.sweep.axes[0].values[3], 9.9, 1e-12);
+  EXPECT_EQ(b.sweep.axes[1].values, (std::vector<double>{90, 45, 0}));
+  EXPECT_EQ(b.sweep.axes[2].count(), 2u);
+  EXPECT_EQ(b.sweep.axes[2].target.width, 3);
   EXPECT_EQ(b.axis_columns(),
             (std::vector<std::string>{"gravity", "cables[0].azimuth", "winch.mount.offset[0]",
                                       "winch.mount.offset[1]", "winch.mount.offset[2]"}));
@@ -585,7 +586,7 @@ TEST(StudyValidate, PaperSweepsThatSkipRowValidationHaveOnlyValidRows) {
        std::filesystem::directory_iterator(std::string(VACTS_SOURCE_DIR) + "/studies/paper")) {
     if (e.path().extension() != ".yaml") continue;
     const study::Study st = study::load(e.path().string());
-    if (st.axes.empty() || study::rows_need_validation(st) || st.row_count() > 20000) continue;
+    if (st.sweep.axes.empty() || study::rows_need_validation(st) || st.row_count() > 20000) continue;
     model::System s = st.system;
     for (std::uint64_t r = 0; r < st.row_count(); ++r) {
       st.apply_row(r, s);

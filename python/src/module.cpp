@@ -19,10 +19,8 @@
 
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/io/analysis_report.hpp"
-#include "vacts/io/simulate_spec.hpp"
 #include "vacts/io/simulation_output.hpp"
 #include "vacts/io/optimize_output.hpp"
-#include "vacts/optimize/study_section.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/memory.hpp"
@@ -105,16 +103,8 @@ py::tuple optimize_json(const std::string& study, bool is_path, const std::strin
   const Source s = source(study, is_path, name);
   auto [j, history] = without_gil(s, [&] {
     const study::Study st = load(s);
-    optimize::Problem problem = optimize::read_problem(st);
-    if (!problem.formulation.smooth) {  // as `vacts optimize`: the derivative-free path
-      optimize::FreeModel model =
-          optimize::make_free_model(st, std::move(problem.spec), problem.free);
-      const optimize::FreeResult res = optimize::optimize_free(model, problem.formulation);
-      return std::pair{io::result_json(st, model, res).dump(), io::history_csv(model, res)};
-    }
-    optimize::DesignModel model = optimize::make_model(st, std::move(problem.spec));
-    const optimize::OptimizeResult res = optimize::optimize(model);
-    return std::pair{io::result_json(st, model, res).dump(), io::history_csv(model, res)};
+    io::OptimizeOutcome out = io::optimize_study(st);  // as `vacts optimize`
+    return std::pair{out.optimum.dump(), std::move(out.history)};
   });
   return py::make_tuple(j, history);
 }
@@ -123,7 +113,7 @@ py::tuple simulate(const std::string& study, bool is_path, const std::string& na
   const Source s = source(study, is_path, name);
   auto [j, csv] = without_gil(s, [&] {
     const study::Study st = load(s);
-    const sim::Options opt = io::parse_simulate_spec(st);
+    const sim::Options opt = study::simulate_spec(st);
     std::unique_ptr<sim::Simulation> simulation;
     try {
       simulation = std::make_unique<sim::Simulation>(st.system, opt);

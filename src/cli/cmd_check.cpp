@@ -51,11 +51,11 @@ int run_check(const CheckArgs& args) {
     std::cout << "placed:   " << placed << " quadrotor" << (placed > 1 ? "s" : "")
               << " by position (their cables derived, docs/model.md §10b)\n";
   }
-  if (st.axes.empty()) {
+  if (st.sweep.axes.empty()) {
     std::cout << "sweep:    none (one configuration)\n";
   } else {
-    std::cout << "sweep:    " << st.axes.size() << " axes, first slowest\n";
-    for (const study::Axis& a : st.axes) {
+    std::cout << "sweep:    " << st.sweep.axes.size() << " axes, first slowest\n";
+    for (const study::Axis& a : st.sweep.axes) {
       std::cout << "  " << a.target.path << (a.target.width == 3 ? " (3-vector)" : "")
                 << (a.target.angle ? " (deg)" : "") << ": " << a.count() << " values\n";
     }
@@ -75,8 +75,8 @@ int run_check(const CheckArgs& args) {
   std::cout << "rows:     "
             << (rows == UINT64_MAX ? std::string(">= 18446744073709551615") : std::to_string(rows))
             << '\n';
-  if (!st.optimize.IsNull()) std::cout << "optimize: section present\n";
-  if (!st.simulate.IsNull()) std::cout << "simulate: section present\n";
+  if (st.optimize) std::cout << "optimize: section present\n";
+  if (st.simulate) std::cout << "simulate: section present\n";
   std::cout << "sha256:   " << st.sha256 << '\n';
   return 0;
 }

@@ -11,7 +11,6 @@
 #include "commands.hpp"
 #include "vacts/io/files.hpp"
 #include "vacts/io/optimize_output.hpp"
-#include "vacts/optimize/study_section.hpp"
 #include "vacts/study/study.hpp"
 
 namespace vacts::cli {
@@ -26,35 +25,19 @@ struct OptimizeArgs {
 
 int run_optimize(const OptimizeArgs& args) {
   const study::Study st = study::load(args.study);
-  optimize::Problem problem = optimize::read_problem(st);
   const std::filesystem::path dir = args.out.empty() ? std::filesystem::path("results") / st.name
                                                      : std::filesystem::path(args.out);
-  if (!problem.formulation.smooth) {
-    optimize::FreeModel model =
-        optimize::make_free_model(st, std::move(problem.spec), problem.free);
-    io::ensure_writable_directory(dir);  // fail before the solve, not after it
-    const optimize::FreeResult res = optimize::optimize_free(model, problem.formulation);
-    io::write_file_atomic(dir / "optimum.json", io::result_json(st, model, res).dump(2) + "\n");
-    io::write_file_atomic(dir / "history.csv", io::history_csv(model, res));
-    if (!args.quiet) {
-      std::cout << io::summary_text(model, res);
-      std::cout << "wrote " << (dir / "optimum.json").string() << " and "
-                << (dir / "history.csv").string() << '\n';
-    }
-    return res.status == "optimal" ? 0 : 1;
-  }
-  optimize::DesignModel model = optimize::make_model(st, std::move(problem.spec));
-  io::ensure_writable_directory(dir);  // fail before the solve, not after it
-  const optimize::OptimizeResult res = optimize::optimize(model);
-  const nlohmann::json j = io::result_json(st, model, res);
-  io::write_file_atomic(dir / "optimum.json", j.dump(2) + "\n");
-  io::write_file_atomic(dir / "history.csv", io::history_csv(model, res));
+  // The folder is checked once the model is built: a bad study fails first, a bad folder before
+  // the solve rather than after it.
+  const io::OptimizeOutcome out =
+      io::optimize_study(st, [&dir] { io::ensure_writable_directory(dir); });
+  io::write_optimize_outputs(dir, out);
   if (!args.quiet) {
-    std::cout << io::summary_text(model, res);
+    std::cout << out.summary;
     std::cout << "wrote " << (dir / "optimum.json").string() << " and "
               << (dir / "history.csv").string() << '\n';
   }
-  return res.status == "optimal" ? 0 : 1;
+  return out.status == "optimal" ? 0 : 1;
 }
 
 }  // namespace

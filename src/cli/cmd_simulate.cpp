@@ -9,7 +9,6 @@
 #include <string>
 
 #include "commands.hpp"
-#include "vacts/io/simulate_spec.hpp"
 #include "vacts/io/simulation_output.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
@@ -25,7 +24,7 @@ struct SimulateArgs {
 
 int run_simulate(const SimulateArgs& a) {
   const study::Study st = study::load(a.study);
-  const sim::Options opt = io::parse_simulate_spec(st);
+  const sim::Options opt = study::simulate_spec(st);
   std::unique_ptr<sim::Simulation> simulation;
   try {
     simulation = std::make_unique<sim::Simulation>(st.system, opt);

@@ -1,5 +1,6 @@
-// optimum.json, history.csv and the summary of `vacts optimize` (docs/optimize.md), moved here
-// from the optimize area so that the CLI only parses and wires (the smooth path's bytes unchanged).
+// `vacts optimize` as one library call (docs/optimize.md): the study's design problem solved by the
+// formulation chosen for it, and its outputs, optimum.json (one writer for both paths),
+// history.csv and the stdout summary.
 #include "vacts/io/optimize_output.hpp"
 
 #include <charconv>
@@ -7,6 +8,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "vacts/io/files.hpp"
+#include "vacts/study/optimize_problem.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace vacts::io {
@@ -29,46 +32,101 @@ std::string num(double x) {
   return std::string(buf, r.ptr);
 }
 
-}  // namespace
+using nlohmann::json;
 
-nlohmann::json result_json(const study::Study& st, DesignModel& model, const OptimizeResult& res) {
-  using nlohmann::json;
-  const DesignSpec& spec = model.spec();
-  auto vec = [](const Eigen::VectorXd& v) {
-    json a = json::array();
-    for (int k = 0; k < v.size(); ++k)
-      a.push_back(v[k]);
-    return a;
-  };
-  auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-  json j;
+json finite_or_null(double x) {
+  return std::isfinite(x) ? json(x) : json(nullptr);
+}
+
+json vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (int k = 0; k < v.size(); ++k)
+    a.push_back(v[k]);
+  return a;
+}
+
+/// What both paths report under the same keys; each path fills `configs` (one object per operating
+/// configuration with its own keys: status, capacity_margin, cables, ...), `starts` and `extra`
+/// (its own top-level keys).
+struct Optimum {
+  const std::string& status;
+  double margin;
+  const Eigen::VectorXd& design;
+  const optimize::GlobalResult& global;
+  const std::vector<std::string>& active;
+  int best;
+  double seconds;
+  json configs = json::array();
+  json starts = json::array();
+  json extra = json::object();
+};
+
+/// The per-configuration side quantities both paths evaluate alike (per quadrotor, m and N).
+template <class Evaluation>
+void side_quantities(const Evaluation& e, json& cj) {
+  json quads = json::array();
+  for (std::size_t q = 0; q < e.thrust_max.size(); ++q)
+    quads.push_back({{"thrust_max", e.thrust_max[q]}, {"footprint", e.footprint[q]}});
+  cj["quadrotors"] = quads;
+  cj["min_distance"] = finite_or_null(e.min_distance);
+}
+
+/// optimum.json (docs/optimize.md), written once for both paths: the study, the outcome, the
+/// design against its bounds, every operating configuration, the starts, the global stage and the
+/// best System, plus the path's own keys.
+json optimum_json(const study::Study& st, const DesignSpec& spec, Optimum o) {
+  json j = std::move(o.extra);
   j["vacts_version"] = VACTS_VERSION;
   j["study"] = {{"file", st.file}, {"name", st.name}, {"sha256", st.sha256}};
-  j["status"] = res.status;
-  j["capacity_margin"] = finite_or_null(res.margin);
-  j["required_set_inside"] = std::isfinite(res.margin) && res.margin >= 0.0;
+  j["status"] = o.status;
+  j["capacity_margin"] = finite_or_null(o.margin);
+  j["required_set_inside"] = std::isfinite(o.margin) && o.margin >= 0.0;
+  const auto nx = static_cast<Eigen::Index>(spec.variables.size());
   json design = json::array();
-  for (int k = 0; k < model.variable_count(); ++k) {
+  for (Eigen::Index k = 0; k < nx; ++k) {
     const DesignVariable& v = spec.variables[static_cast<std::size_t>(k)];
     design.push_back({{"path", v.path},
-                      {"value", res.design.size() > k ? res.design[k] : v.initial},
+                      {"value", o.design.size() > k ? o.design[k] : v.initial},
                       {"lower", v.lower},
                       {"upper", v.upper},
                       {"initial", v.initial}});
   }
   j["design"] = design;
+  for (std::size_t c = 0; c < o.configs.size(); ++c) {
+    json vals = json::object();
+    if (!spec.operating.empty()) {
+      for (const auto& [p, v] : spec.operating[c].values)
+        vals[p] = v.size() == 1 ? json(v[0]) : json(v);
+    }
+    o.configs[c]["operating"] = vals;
+  }
+  j["operating"] = std::move(o.configs);
+  j["active_constraints"] = o.active;
+  j["starts"] = std::move(o.starts);
+  j["best_start"] = o.best;
+  j["global"] = {{"algorithm", optimize::to_string(spec.global.algorithm)},
+                 {"status", o.global.status},
+                 {"evaluations", o.global.evaluations},
+                 {"seconds", o.global.seconds},
+                 {"starts", spec.global.starts}};
+  j["seconds"] = o.seconds;
+  if (o.design.size() == nx) {
+    model::System best = spec.base;
+    for (Eigen::Index k = 0; k < nx; ++k)
+      spec.variables[static_cast<std::size_t>(k)].set(best, o.design[k]);
+    j["system"] = study::system_json(best);
+  }
+  return j;
+}
+
+json result_json(const study::Study& st, DesignModel& model, const OptimizeResult& res) {
+  const DesignSpec& spec = model.spec();
+  Optimum o{res.status, res.margin, res.design, res.global, res.active, res.best, res.seconds};
   // Every operating configuration: our evaluation and the wrench area's analysis of the same
   // System.
-  json configs = json::array();
   for (int c = 0; c < model.config_count(); ++c) {
     const ConfigEvaluation& e = res.configs[static_cast<std::size_t>(c)];
     json cj;
-    json vals = json::object();
-    if (!spec.operating.empty()) {
-      for (const auto& [p, v] : spec.operating[static_cast<std::size_t>(c)].values)
-        vals[p] = v.size() == 1 ? json(v[0]) : json(v);
-    }
-    cj["operating"] = vals;
     cj["status"] = e.feasible ? "ok" : "infeasible";
     cj["capacity_margin"] = finite_or_null(e.capacity_margin);
     const model::System sys = model.system_at(res.design, c);
@@ -87,50 +145,34 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
                                                     : json(nullptr)}});
     }
     cj["cables"] = cables;
-    json quads = json::array();
-    for (std::size_t q = 0; q < e.thrust_max.size(); ++q)
-      quads.push_back({{"thrust_max", e.thrust_max[q]}, {"footprint", e.footprint[q]}});
-    cj["quadrotors"] = quads;
-    cj["min_distance"] = finite_or_null(e.min_distance);
-    configs.push_back(cj);
+    side_quantities(e, cj);
+    o.configs.push_back(cj);
   }
-  j["operating"] = configs;
-  j["active_constraints"] = res.active;
-  json starts = json::array();
-  for (const StartOutcome& s : res.starts) {
-    starts.push_back({{"origin", s.origin},
-                      {"start", vec(s.start)},
-                      {"start_capacity_margin", finite_or_null(s.start_margin)},
-                      {"status", s.ipopt.status},
-                      {"converged", s.ipopt.converged},
-                      {"iterations", s.ipopt.iterations},
-                      {"f_evaluations", s.ipopt.f_evaluations},
-                      {"g_evaluations", s.ipopt.g_evaluations},
-                      {"seconds", s.ipopt.seconds},
-                      {"design", vec(s.design)},
-                      {"capacity_margin", finite_or_null(s.margin)},
-                      {"max_violation", finite_or_null(s.max_violation)},
-                      {"feasible", s.feasible}});
-  }
-  j["starts"] = starts;
-  j["best_start"] = res.best;
-  j["global"] = {{"algorithm", optimize::to_string(spec.global.algorithm)},
-                 {"status", res.global.status},
-                 {"evaluations", res.global.evaluations},
-                 {"seconds", res.global.seconds},
-                 {"starts", spec.global.starts}};
-  j["ipopt"] = {{"tol", spec.ipopt.tol},
-                {"max_iter", spec.ipopt.max_iter},
-                {"hessian_approximation", "limited-memory"}};
   int iters = 0, fe = 0, ge = 0;
   for (const StartOutcome& s : res.starts) {
+    o.starts.push_back({{"origin", s.origin},
+                        {"start", vec(s.start)},
+                        {"start_capacity_margin", finite_or_null(s.start_margin)},
+                        {"status", s.ipopt.status},
+                        {"converged", s.ipopt.converged},
+                        {"iterations", s.ipopt.iterations},
+                        {"f_evaluations", s.ipopt.f_evaluations},
+                        {"g_evaluations", s.ipopt.g_evaluations},
+                        {"seconds", s.ipopt.seconds},
+                        {"design", vec(s.design)},
+                        {"capacity_margin", finite_or_null(s.margin)},
+                        {"max_violation", finite_or_null(s.max_violation)},
+                        {"feasible", s.feasible}});
     iters += s.ipopt.iterations;
     fe += s.ipopt.f_evaluations;
     ge += s.ipopt.g_evaluations;
   }
+  json& j = o.extra;
+  j["ipopt"] = {{"tol", spec.ipopt.tol},
+                {"max_iter", spec.ipopt.max_iter},
+                {"hessian_approximation", "limited-memory"}};
   j["iterations"] = iters;
   j["evaluations"] = {{"global", res.global.evaluations}, {"ipopt_f", fe}, {"ipopt_g", ge}};
-  j["seconds"] = res.seconds;
   j["constraint_rows"] = model.constraint_count();
   const bool six = std::string(model.formulation()) == "smooth_6d";
   j["formulation_name"] = model.formulation();
@@ -144,13 +186,7 @@ nlohmann::json result_json(const study::Study& st, DesignModel& model, const Opt
       "variable whose ends must be feasible tensions "
       "(lifted form); reported tension bounds differentiated implicitly; limited-memory Hessian "
       "(docs/optimize.md)";
-  if (res.design.size() == model.variable_count()) {
-    model::System best = spec.base;
-    for (int k = 0; k < model.variable_count(); ++k)
-      spec.variables[static_cast<std::size_t>(k)].set(best, res.design[k]);
-    j["system"] = study::system_json(best);
-  }
-  return j;
+  return optimum_json(st, spec, std::move(o));
 }
 
 std::string history_csv(const DesignModel& model, const OptimizeResult& res) {
@@ -224,45 +260,12 @@ std::string summary_text(const DesignModel& model, const OptimizeResult& res) {
 
 // ---- the derivative-free path --------------------------------------------------------------
 
-nlohmann::json result_json(const study::Study& st, const optimize::FreeModel& model,
-                           const optimize::FreeResult& res) {
-  using nlohmann::json;
+json result_json(const study::Study& st, const optimize::FreeModel& model,
+                 const optimize::FreeResult& res) {
   const DesignSpec& spec = model.spec();
-  auto vec = [](const Eigen::VectorXd& v) {
-    json a = json::array();
-    for (int k = 0; k < v.size(); ++k)
-      a.push_back(v[k]);
-    return a;
-  };
-  auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-  json j;
-  j["vacts_version"] = VACTS_VERSION;
-  j["study"] = {{"file", st.file}, {"name", st.name}, {"sha256", st.sha256}};
-  j["status"] = res.status;
-  j["method"] = res.formulation.method;
-  j["method_reason"] = res.formulation.reason;
-  j["capacity_margin"] = finite_or_null(res.margin);
-  j["required_set_inside"] = std::isfinite(res.margin) && res.margin >= 0.0;
-  json design = json::array();
-  for (int k = 0; k < model.variable_count(); ++k) {
-    const DesignVariable& v = spec.variables[static_cast<std::size_t>(k)];
-    design.push_back({{"path", v.path},
-                      {"value", res.design.size() > k ? res.design[k] : v.initial},
-                      {"lower", v.lower},
-                      {"upper", v.upper},
-                      {"initial", v.initial}});
-  }
-  j["design"] = design;
-  json configs = json::array();
-  for (std::size_t c = 0; c < res.configs.size(); ++c) {
-    const optimize::FreeConfig& e = res.configs[c];
+  Optimum o{res.status, res.margin, res.design, res.global, res.active, res.best, res.seconds};
+  for (const optimize::FreeConfig& e : res.configs) {
     json cj;
-    json vals = json::object();
-    if (!spec.operating.empty()) {
-      for (const auto& [p, v] : spec.operating[c].values)
-        vals[p] = v.size() == 1 ? json(v[0]) : json(v);
-    }
-    cj["operating"] = vals;
     cj["status"] = model.closure_enforced() && e.closure_gap > optimize::kClosureTolerance
                        ? "not_closed"
                        : wrench::to_string(e.status);
@@ -275,38 +278,27 @@ nlohmann::json result_json(const study::Study& st, const optimize::FreeModel& mo
                         {"limit", e.limit[i]}});
     }
     cj["cables"] = cables;
-    json quads = json::array();
-    for (std::size_t q = 0; q < e.thrust_max.size(); ++q)
-      quads.push_back({{"thrust_max", e.thrust_max[q]}, {"footprint", e.footprint[q]}});
-    cj["quadrotors"] = quads;
-    cj["min_distance"] = finite_or_null(e.min_distance);
-    configs.push_back(cj);
+    side_quantities(e, cj);
+    o.configs.push_back(cj);
   }
-  j["operating"] = configs;
-  j["worst_configuration"] = res.worst_config;
-  j["active_constraints"] = res.active;
-  json starts = json::array();
   int evals = 0;
   for (const optimize::FreeStart& s : res.starts) {
     evals += s.evaluations;
-    starts.push_back({{"origin", s.origin},
-                      {"start", vec(s.start)},
-                      {"start_capacity_margin", finite_or_null(s.start_margin)},
-                      {"status", s.status},
-                      {"evaluations", s.evaluations},
-                      {"seconds", s.seconds},
-                      {"design", vec(s.design)},
-                      {"capacity_margin", finite_or_null(s.margin)},
-                      {"max_violation", finite_or_null(s.max_violation)},
-                      {"feasible", s.feasible}});
+    o.starts.push_back({{"origin", s.origin},
+                        {"start", vec(s.start)},
+                        {"start_capacity_margin", finite_or_null(s.start_margin)},
+                        {"status", s.status},
+                        {"evaluations", s.evaluations},
+                        {"seconds", s.seconds},
+                        {"design", vec(s.design)},
+                        {"capacity_margin", finite_or_null(s.margin)},
+                        {"max_violation", finite_or_null(s.max_violation)},
+                        {"feasible", s.feasible}});
   }
-  j["starts"] = starts;
-  j["best_start"] = res.best;
-  j["global"] = {{"algorithm", optimize::to_string(spec.global.algorithm)},
-                 {"status", res.global.status},
-                 {"evaluations", res.global.evaluations},
-                 {"seconds", res.global.seconds},
-                 {"starts", spec.global.starts}};
+  json& j = o.extra;
+  j["method"] = res.formulation.method;
+  j["method_reason"] = res.formulation.reason;
+  j["worst_configuration"] = res.worst_config;
   const optimize::DerivativeFreeSettings& df = model.settings();
   j["derivative_free"] = {{"algorithm", optimize::to_string(df.algorithm)},
                           {"evaluations", df.evaluations},
@@ -317,19 +309,12 @@ nlohmann::json result_json(const study::Study& st, const optimize::FreeModel& mo
                           {"closure_enforced", model.closure_enforced()},
                           {"initial_closure_gap_m", model.initial_closure_gap()}};
   j["evaluations"] = {{"global", res.global.evaluations}, {"local", evals}};
-  j["seconds"] = res.seconds;
   j["formulation"] =
       "maximise min over operating configurations of gamma = wrench::analyze's capacity margin "
       "(docs/model.md §5), side constraints as the exact penalty 1e3 x violation, infeasible or "
       "unclosed geometry scored 1e6; NLopt global search, then a derivative-free local method "
       "in the unit box (docs/optimize.md, docs/model.md §12b)";
-  if (res.design.size() == model.variable_count()) {
-    model::System best = spec.base;
-    for (int k = 0; k < model.variable_count(); ++k)
-      spec.variables[static_cast<std::size_t>(k)].set(best, res.design[k]);
-    j["system"] = study::system_json(best);
-  }
-  return j;
+  return optimum_json(st, spec, std::move(o));
 }
 
 std::string history_csv(const optimize::FreeModel& model, const optimize::FreeResult& res) {
@@ -403,6 +388,36 @@ std::string summary_text(const optimize::FreeModel& model, const optimize::FreeR
   std::snprintf(t, sizeof t, "%.3f", res.seconds);
   o << "time " << t << " s\n";
   return o.str();
+}
+
+}  // namespace
+
+OptimizeOutcome optimize_study(const study::Study& st, const std::function<void()>& before_solve) {
+  study::OptimizeProblem problem = study::optimize_problem(st);
+  OptimizeOutcome out;
+  // One path for both formulations: build the model, let the caller check its output folder, solve,
+  // format (docs/model.md §12 smooth, §12b derivative-free).
+  auto run = [&](auto& model, const auto& res) {
+    out.status = res.status;
+    out.optimum = result_json(st, model, res);
+    out.history = history_csv(model, res);
+    out.summary = summary_text(model, res);
+  };
+  if (problem.formulation.smooth) {
+    optimize::DesignModel model = study::make_design_model(st, std::move(problem.spec));
+    if (before_solve) before_solve();
+    run(model, optimize::optimize(model));
+  } else {
+    optimize::FreeModel model = study::make_free_model(st, std::move(problem.spec), problem.free);
+    if (before_solve) before_solve();
+    run(model, optimize::optimize_free(model, problem.formulation));
+  }
+  return out;
+}
+
+void write_optimize_outputs(const std::filesystem::path& dir, const OptimizeOutcome& outcome) {
+  write_file_atomic(dir / "optimum.json", outcome.optimum.dump(2) + "\n");
+  write_file_atomic(dir / "history.csv", outcome.history);
 }
 
 }  // namespace vacts::io

@@ -10,6 +10,7 @@
 
 #include "vacts/kinematics/kinematics.hpp"
 #include "vacts/model/frames.hpp"
+#include "vacts/model/placement.hpp"
 
 namespace vacts::optimize {
 
@@ -75,11 +76,11 @@ Formulation choose_formulation(const DesignSpec& spec, const DerivativeFreeSetti
   return f;
 }
 
-namespace {
-
-model::Mat3 level_attitude(const model::System& sys, int j) {
-  return model::rot_z(sys.quadrotors[static_cast<std::size_t>(j)].yaw);
+Formulation choose_formulation(const OptimizeSpec& spec) {
+  return choose_formulation(spec.design, spec.free, spec.method == Method::derivative_free);
 }
+
+namespace {
 
 const char* nlopt_name(nlopt::result r) {
   switch (r) {
@@ -122,16 +123,6 @@ nlopt::algorithm nlopt_algorithm(LocalAlgorithm a) {
 
 }  // namespace
 
-model::Vec3 quadrotor_position_from_cable(const model::System& sys, int i) {
-  const model::Cable& c = sys.cables[static_cast<std::size_t>(i)];
-  const model::Mat3& Rp = sys.payload.orientation;
-  const model::Vec3 xB = sys.payload.attachments[static_cast<std::size_t>(c.attachment)];
-  const model::Vec3 v = Rp * model::cable_unit(c.azimuth, c.inclination);
-  const model::Mat3 Rj = level_attitude(sys, c.quadrotor);
-  return sys.payload.position + Rp * xB + c.length * v -
-         Rj * kinematics::coincident_point(sys, i, v, Rj);
-}
-
 double closure_gap(const model::System& sys) {
   double gap = 0.0;
   for (int j = 0; j < sys.n(); ++j) {
@@ -139,7 +130,7 @@ double closure_gap(const model::System& sys) {
     model::Vec3 x0 = model::Vec3::Zero();
     for (int i = 0; i < sys.m(); ++i) {
       if (sys.cables[static_cast<std::size_t>(i)].quadrotor != j) continue;
-      const model::Vec3 x = quadrotor_position_from_cable(sys, i);
+      const model::Vec3 x = model::quadrotor_position_from_cable(sys, i);
       if (first < 0) {
         first = i;
         x0 = x;
@@ -149,33 +140,6 @@ double closure_gap(const model::System& sys) {
     }
   }
   return gap;
-}
-
-bool place_quadrotor(model::System& sys, int j, const model::Vec3& position) {
-  const model::Mat3& Rp = sys.payload.orientation;
-  const model::Mat3 Rj = level_attitude(sys, j);
-  for (int i = 0; i < sys.m(); ++i) {
-    model::Cable& c = sys.cables[static_cast<std::size_t>(i)];
-    if (c.quadrotor != j) continue;
-    const model::Vec3 xB =
-        sys.payload.position + Rp * sys.payload.attachments[static_cast<std::size_t>(c.attachment)];
-    // x_I may depend on the cable direction (tangent exit, docs/model.md §3): a few fixed-point
-    // passes from the current direction; the fixed and ACTS exits converge in one.
-    model::Vec3 v = Rp * model::cable_unit(c.azimuth, c.inclination);
-    model::Vec3 d = model::Vec3::Zero();
-    for (int pass = 0; pass < 4; ++pass) {
-      d = position + Rj * kinematics::coincident_point(sys, i, v, Rj) - xB;
-      const double l = d.norm();
-      if (!(l > 1e-12)) return false;
-      v = d / l;
-    }
-    const model::Vec3 dp = Rp.transpose() * d;  // in F_p
-    const double l = dp.norm();
-    c.length = l;
-    c.inclination = std::acos(std::clamp(dp.z() / l, -1.0, 1.0));
-    c.azimuth = std::hypot(dp.x(), dp.y()) > 1e-15 ? std::atan2(dp.y(), dp.x()) : c.azimuth;
-  }
-  return true;
 }
 
 FreeModel::FreeModel(DesignSpec spec, const DerivativeFreeSettings& settings)
@@ -263,7 +227,8 @@ double FreeModel::evaluate(const Eigen::VectorXd& x, std::vector<FreeConfig>& ou
     for (std::size_t j = 0; j < n; ++j) {
       e.thrust_max[j] = j < a.quadrotors.size() ? a.quadrotors[j].thrust_max : 0.0;
       const std::vector<int> on = model::cable_indices_on(s, static_cast<int>(j));
-      pos[j] = on.empty() ? s.payload.position : quadrotor_position_from_cable(s, on.front());
+      pos[j] =
+          on.empty() ? s.payload.position : model::quadrotor_position_from_cable(s, on.front());
       e.footprint[j] = (pos[j] - s.payload.position).head<2>().norm();
     }
     e.min_distance = model::kInf;

@@ -88,7 +88,7 @@ void read_sweep(const Reader& sweep, Study& st) {
             axis.target.path + " = " + value_text(k) + " breaks " + v->path + ": " + v->message);
       }
     }
-    for (const Axis& other : st.axes) {
+    for (const Axis& other : st.sweep.axes) {
       if (other.target.path == axis.target.path)
         item.fail("path", "the path '" + axis.target.path + "' is already swept by another axis");
     }
@@ -98,13 +98,13 @@ void read_sweep(const Reader& sweep, Study& st) {
       for (std::size_t c = 0; c < w; ++c)
         axis.columns.push_back(axis.target.path + "[" + std::to_string(c) + "]");
     }
-    st.axes.push_back(std::move(axis));
+    st.sweep.axes.push_back(std::move(axis));
   }
 }
 
 std::uint64_t Study::row_count() const {
   std::uint64_t rows = 1;
-  for (const Axis& a : axes) {
+  for (const Axis& a : sweep.axes) {
     const std::uint64_t c = a.count();
     if (c == 0) return 0;
     if (rows > UINT64_MAX / c) return UINT64_MAX;
@@ -120,17 +120,17 @@ void Study::apply_row(std::uint64_t index, model::System& sys) const {
   std::array<std::uint64_t, 64> small{};
   std::vector<std::uint64_t> large;
   std::uint64_t* digit = small.data();
-  if (axes.size() > small.size()) {
-    large.resize(axes.size());
+  if (sweep.axes.size() > small.size()) {
+    large.resize(sweep.axes.size());
     digit = large.data();
   }
-  for (std::size_t a = axes.size(); a-- > 0;) {
-    const std::uint64_t c = axes[a].count();
+  for (std::size_t a = sweep.axes.size(); a-- > 0;) {
+    const std::uint64_t c = sweep.axes[a].count();
     digit[a] = index % c;
     index /= c;
   }
-  for (std::size_t a = 0; a < axes.size(); ++a) {
-    const Axis& ax = axes[a];
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    const Axis& ax = sweep.axes[a];
     ax.target.set(
         sys,
         &ax.values[static_cast<std::size_t>(digit[a]) * static_cast<std::size_t>(ax.target.width)]);
@@ -146,12 +146,12 @@ void Study::apply_row(std::uint64_t index, model::System& sys) const {
 void Study::row_values(std::uint64_t index, std::vector<double>& out) const {
   out.clear();
   std::size_t width = 0;
-  for (const Axis& a : axes)
+  for (const Axis& a : sweep.axes)
     width += static_cast<std::size_t>(a.target.width);
   out.resize(width);
   std::size_t end = width;
-  for (std::size_t a = axes.size(); a-- > 0;) {
-    const Axis& ax = axes[a];
+  for (std::size_t a = sweep.axes.size(); a-- > 0;) {
+    const Axis& ax = sweep.axes[a];
     const std::uint64_t c = ax.count();
     const auto k = static_cast<std::size_t>(index % c);
     index /= c;
@@ -164,7 +164,7 @@ void Study::row_values(std::uint64_t index, std::vector<double>& out) const {
 
 std::vector<std::string> Study::axis_columns() const {
   std::vector<std::string> cols;
-  for (const Axis& a : axes)
+  for (const Axis& a : sweep.axes)
     cols.insert(cols.end(), a.columns.begin(), a.columns.end());
   return cols;
 }
@@ -173,7 +173,7 @@ void check_row_limit(const Study& study, bool force, std::uint64_t limit) {
   const std::uint64_t rows = study.row_count();
   if (force || rows <= limit) return;
   throw Error(
-      study.sweep_where, "sweep",
+      study.sweep.where, "sweep",
       (rows == UINT64_MAX ? std::string("more than 18446744073709551614") : std::to_string(rows)) +
           " rows exceed the limit of " + std::to_string(limit) +
           "; expected fewer rows, or --force to run them anyway");

@@ -301,6 +301,9 @@ struct DocumentCounter : YAML::EventHandler {
 
 // Parses the sweep section into axes (axes.cpp).
 void read_sweep(const Reader& sweep, Study& study);
+// The typed optimize: and simulate: settings (optimize_section.cpp, simulate_section.cpp).
+void read_optimize(const YAML::Node& section, Study& study);
+void read_simulate(const YAML::Node& section, Study& study);
 
 Study load_text(std::string_view text, const std::string& file) {
   if (text.size() > kMaxFileBytes) {
@@ -372,16 +375,16 @@ Study load_text(std::string_view text, const std::string& file) {
   detail::ResolvedSystem r = detail::read_system(root.required("system"));
   st.system = std::move(r.sys);
   st.overrides = std::move(r.over);
-  st.optimize = root.field("optimize").node();
-  st.simulate = root.field("simulate").node();
-  if (!st.optimize.IsDefined()) st.optimize = YAML::Node();
-  if (!st.simulate.IsDefined()) st.simulate = YAML::Node();
+  YAML::Node optimize = root.field("optimize").node();
+  YAML::Node simulate = root.field("simulate").node();
+  if (!optimize.IsDefined()) optimize = YAML::Node();
+  if (!simulate.IsDefined()) simulate = YAML::Node();
   for (const model::QuadrotorSlot& q : st.system.quadrotors)
     st.any_placed = st.any_placed || q.placed;
   const Reader analysis = root.field("analysis");
   detail::read_analysis(analysis, st.analysis);
   const Reader sweep = root.field("sweep");
-  st.sweep_where = sweep.is_null() ? Location{file, 1, 1} : sweep.where();
+  st.sweep.where = sweep.is_null() ? Location{file, 1, 1} : sweep.where();
   root.finish();
   read_sweep(sweep, st);
 
@@ -397,7 +400,7 @@ Study load_text(std::string_view text, const std::string& file) {
     pairs = pairs || model::cables_on(st.system, q) == 2;
   if (!analysis.is_null() || pairs) j["analysis"] = detail::analysis_json(st.analysis);
   nlohmann::json axes = nlohmann::json::array();
-  for (const Axis& a : st.axes) {
+  for (const Axis& a : st.sweep.axes) {
     nlohmann::json vals = nlohmann::json::array();
     const auto w = static_cast<std::size_t>(a.target.width);
     for (std::size_t k = 0; k < a.count(); ++k) {
@@ -412,10 +415,14 @@ Study load_text(std::string_view text, const std::string& file) {
     }
     axes.push_back({{"path", a.target.path}, {"values", std::move(vals)}});
   }
-  if (!st.axes.empty()) j["sweep"] = std::move(axes);
+  if (!st.sweep.axes.empty()) j["sweep"] = std::move(axes);
   std::size_t budget = 100000;
-  if (!st.optimize.IsNull()) j["optimize"] = yaml_to_json(st.optimize, budget, file, "optimize");
-  if (!st.simulate.IsNull()) j["simulate"] = yaml_to_json(st.simulate, budget, file, "simulate");
+  if (!optimize.IsNull()) j["optimize"] = yaml_to_json(optimize, budget, file, "optimize");
+  if (!simulate.IsNull()) j["simulate"] = yaml_to_json(simulate, budget, file, "simulate");
+  // The typed settings last, on the complete Study (their paths compile against it), so that
+  // every error found before the sections existed is still the first one reported.
+  read_optimize(optimize, st);
+  read_simulate(simulate, st);
   return st;
 }
 

@@ -285,7 +285,7 @@ bool has_given_pair(const model::System& sys) {
 
 bool rows_need_validation(const Study& study) {
   int axes_in_group[5] = {0, 0, 0, 0, 0};
-  for (const Axis& a : study.axes)
+  for (const Axis& a : study.sweep.axes)
     ++axes_in_group[cross_field_group(a.target.path)];
   // Topology: the loader probes a scalar axis at its extremes only, and an interior cable index can
   // still give a quadrotor three cables, so any topology axis validates every row. Closure: the

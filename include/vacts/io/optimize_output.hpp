@@ -1,44 +1,42 @@
 #pragma once
-// The outputs of `vacts optimize` (docs/optimize.md): optimum.json, history.csv and the stdout
-// summary, for the smooth (Ipopt) path and the derivative-free path (docs/model.md §12, §12b).
-// Writers only: the CLI parses and wires, the optimize area solves.
+// `vacts optimize` as one library call (docs/optimize.md): solve a study's design problem with the
+// formulation chosen for it (Ipopt on the smooth lifted epigraph, docs/model.md §12, or the
+// derivative-free path, §12b) and format its outputs: optimum.json, history.csv and the stdout
+// summary. The CLI and the Python module parse arguments and call this.
 
+#include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "vacts/optimize/derivative_free.hpp"
-#include "vacts/optimize/design.hpp"
 #include "vacts/study/study.hpp"
 
 namespace vacts::io {
 
-/// optimum.json of the smooth path: the design, gamma at every operating configuration (ours and
-/// the wrench area's analysis of the same System), active constraints and cable limits, solver
-/// outcomes.
-nlohmann::json result_json(const study::Study& study, optimize::DesignModel& model,
-                           const optimize::OptimizeResult& result);
+/// The outputs of one optimisation, whichever formulation ran.
+struct OptimizeOutcome {
+  /// "optimal", or "not_converged" / "infeasible" (the best point found is still reported).
+  std::string status;
+  /// optimum.json: the design, the worst capacity margin and every operating configuration, the
+  /// starts and the global stage, the best System; the smooth path adds the wrench area's analysis
+  /// of each configuration and Ipopt's counts, the derivative-free path "method", "method_reason",
+  /// "derivative_free" and "worst_configuration".
+  nlohmann::json optimum;
+  /// history.csv: one row per Ipopt iteration (smooth) or per margin evaluation (derivative-free)
+  /// of every start, one column per design variable in file units.
+  std::string history;
+  std::string summary;  ///< the readable summary `vacts optimize` prints
+};
 
-/// history.csv of the smooth path: one row per Ipopt iteration of every start (start, iteration,
-/// restoration, objective, inf_pr, inf_du, mu, alpha_pr, one column per design variable, margin).
-std::string history_csv(const optimize::DesignModel& model, const optimize::OptimizeResult& result);
+/// Solves the study's `optimize:` settings (study::optimize_problem). `before_solve`, when given,
+/// runs once the model is built and before the solve: the CLI checks its output folder there, so
+/// that a bad study fails before the folder and a bad folder before minutes of solving. Throws
+/// study::Error on a missing or unsupported `optimize:` section.
+OptimizeOutcome optimize_study(const study::Study& study,
+                               const std::function<void()>& before_solve = {});
 
-/// The readable summary of the smooth path printed by `vacts optimize`.
-std::string summary_text(const optimize::DesignModel& model,
-                         const optimize::OptimizeResult& result);
-
-/// optimum.json of the derivative-free path: the same top-level keys as the smooth path where
-/// they mean the same (status, capacity_margin, design, operating, active_constraints, starts,
-/// global, seconds, system), plus "method" and "method_reason" (which formulation ran and why),
-/// "derivative_free" (the local method's settings) and "worst_configuration".
-nlohmann::json result_json(const study::Study& study, const optimize::FreeModel& model,
-                           const optimize::FreeResult& result);
-
-/// history.csv of the derivative-free path: one row per margin evaluation of every local solve
-/// (start, evaluation, merit, one column per design variable in file units, margin = -merit
-/// where the point is feasible, else empty).
-std::string history_csv(const optimize::FreeModel& model, const optimize::FreeResult& result);
-
-/// The readable summary of the derivative-free path.
-std::string summary_text(const optimize::FreeModel& model, const optimize::FreeResult& result);
+/// Writes DIR/optimum.json (indented by 2, newline-terminated) and DIR/history.csv, each
+/// atomically (temporary file + rename).
+void write_optimize_outputs(const std::filesystem::path& dir, const OptimizeOutcome& outcome);
 
 }  // namespace vacts::io

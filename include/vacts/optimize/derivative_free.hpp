@@ -18,27 +18,14 @@
 #include <vector>
 
 #include "vacts/optimize/design.hpp"
+#include "vacts/optimize/spec.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace vacts::optimize {
 
-/// The derivative-free local method run after the global stage (NLopt's LN_* algorithms).
-enum class LocalAlgorithm {
-  sbplx,   ///< NLopt LN_SBPLX (Rowan's Subplex: Nelder-Mead on subspaces; robust at kinks)
-  bobyqa,  ///< NLopt LN_BOBYQA (Powell: bound-constrained quadratic models)
-  cobyla,  ///< NLopt LN_COBYLA (Powell: linear models in a trust region)
-};
 const char* to_string(LocalAlgorithm a);
 /// Parses "sbplx", "bobyqa", "cobyla"; returns false on anything else.
 bool parse_local_algorithm(const std::string& text, LocalAlgorithm& out);
-
-struct DerivativeFreeSettings {
-  LocalAlgorithm algorithm = LocalAlgorithm::sbplx;
-  int evaluations = 300;  ///< budget of each local solve (margin evaluations)
-  double xtol = 1e-6;     ///< stop when a step moves every scaled variable less than this
-  double ftol = 1e-7;     ///< stop when the merit changes by less than this (N)
-  int polygon_rays = 64;  ///< wrench::Options::polygon_rays of every analysis (s_j = 2)
-};
 
 /// Which formulation solves a design problem, and why (reported in optimum.json and the summary).
 struct Formulation {
@@ -53,6 +40,9 @@ struct Formulation {
 /// `optimize: {method: derivative_free}`) sends a smooth system there too.
 Formulation choose_formulation(const DesignSpec& spec, const DerivativeFreeSettings& settings,
                                bool forced_derivative_free);
+/// The same for the typed `optimize:` settings: forced when spec.method is derivative_free (the
+/// caller refuses Method::smooth when the result is not smooth).
+Formulation choose_formulation(const OptimizeSpec& spec);
 
 /// Per operating configuration, at one design: wrench::analyze's outcome and the side quantities.
 struct FreeConfig {
@@ -69,18 +59,9 @@ struct FreeConfig {
 /// Closure tolerance: two cables of one quadrotor must end at the same J within this (m).
 inline constexpr double kClosureTolerance = 1e-6;
 
-/// Quadrotor position J_j (F_0, m) from cable i alone by eq:GM with a level attitude
-/// R_j = Rz(psi_j) (docs/model.md §12b): x_p + R_p x_B,i + l_i R_p u_i - R_j x_I,i.
-model::Vec3 quadrotor_position_from_cable(const model::System& sys, int i);
-
-/// Largest |J_j(cable a) - J_j(cable b)| over the quadrotors with two or more cables (m).
+/// Largest |J_j(cable a) - J_j(cable b)| over the quadrotors with two or more cables (m), J_j
+/// from each cable by model::quadrotor_position_from_cable (eq:GM, level attitude).
 double closure_gap(const model::System& sys);
-
-/// Moves quadrotor j to `position` (F_0, m) by rewriting the azimuth, inclination and length of
-/// every cable on it (inverse eq:GM, level attitude Rz(psi_j), x_I of the exit model refined by a
-/// fixed-point pass). The geometry then closes by construction. Returns false if a cable would
-/// have zero length (the System is left with the cable unchanged).
-bool place_quadrotor(model::System& sys, int j, const model::Vec3& position);
 
 /// The derivative-free design model: one wrench::Workspace per operating configuration, sized
 /// once from the base System's shape (design variables never change the shape).

@@ -50,8 +50,8 @@ struct Waypoint {
 };
 
 /// Everything `simulate:` sets, typed and in SI units (defaults are docs/simulation.md's); parsed
-/// from a study by io::parse_simulate_spec (vacts/io/simulate_spec.hpp), so that the simulation
-/// itself depends on no file format.
+/// from a study by the loader (src/study/simulate_section.cpp; Study::simulate), so that the
+/// simulation itself depends on no file format.
 struct SimulateSpec {
   Integrator integrator = Integrator::rk4;
   double step = 1e-3;       ///< integrator step h (s)

@@ -3,8 +3,6 @@
 // axes into setters so that expanding a row is a few stores into a System copy (no string
 // look-ups).
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -16,6 +14,8 @@
 #include <vector>
 
 #include "vacts/model/system.hpp"
+#include "vacts/optimize/spec.hpp"
+#include "vacts/sim/simulation.hpp"
 
 namespace vacts::study {
 
@@ -95,18 +95,38 @@ struct AnalysisOptions {
   bool optimal_yaw = false;
 };
 
+/// The `sweep:` section (docs/model.md §8): the axes of the Cartesian product of rows, typed
+/// (compiled paths and their values in file units).
+struct SweepSpec {
+  std::vector<Axis> axes;  ///< Cartesian product, first axis slowest
+  Location where;          ///< of the `sweep:` section (of the file when there is none)
+};
+
+/// Where the typed sections were in the file, for the errors their users raise later (a
+/// DesignModel that cannot cover the system, `method: smooth` refused, a section absent): the
+/// location of the section itself (file:0:0 when absent) and of `optimize.method`.
+struct SectionLocations {
+  Location optimize;
+  Location optimize_method;
+  Location simulate;
+};
+
 struct Study {
   std::string file;         ///< as given on the command line
   std::string name;         ///< names the output folder
   std::string sha256;       ///< of the file's bytes, hex: traces a table to its input
   model::System system;     ///< the base configuration, resolved and validated
-  std::vector<Axis> axes;   ///< Cartesian product, first axis slowest
   nlohmann::json resolved;  ///< the whole study with defaults filled in (results.json)
-  YAML::Node optimize;   ///< raw `optimize:` section (Null if absent), parsed by the optimize area
-  YAML::Node simulate;   ///< raw `simulate:` section (Null if absent), parsed by the sim area
-  Overrides overrides;   ///< fields set per quadrotor / per cable (reach of base paths)
-  Location sweep_where;  ///< of the `sweep:` section (of the file when there is none)
+  Overrides overrides;      ///< fields set per quadrotor / per cable (reach of base paths)
+  // ---- the typed settings of the sections (SI units; no YAML past the loader) ----
+  SweepSpec sweep;           ///< the `sweep:` section (no axes: one row, the base system)
   AnalysisOptions analysis;  ///< the `analysis:` section, defaults filled in
+  /// The `optimize:` section (src/study/optimize_section.cpp); nullopt when absent or null
+  /// (study::optimize_spec refuses that with the message of a missing section).
+  std::optional<optimize::OptimizeSpec> optimize;
+  /// The `simulate:` section (src/study/simulate_section.cpp); nullopt when absent or null.
+  std::optional<sim::SimulateSpec> simulate;
+  SectionLocations where;  ///< of the optimize and simulate sections, for later errors
   /// Some quadrotor is placed by `position`: apply_row re-derives its cables after the axes.
   bool any_placed = false;
 
@@ -173,5 +193,13 @@ nlohmann::json system_json(const model::System& sys);
 /// Compiles a numeric path of `study.system` (for sweeps and design variables). Throws Error at
 /// `where` with the path when it names nothing numeric.
 PathRef compile_path(const Study& study, const std::string& path, const Location& where);
+
+/// The typed `optimize:` settings of `study`; throws Error at the section (path "optimize") when
+/// the study has none.
+const optimize::OptimizeSpec& optimize_spec(const Study& study);
+
+/// The typed `simulate:` settings of `study`; throws the same Error as an empty section (no
+/// duration and no waypoint) when the study has none.
+sim::SimulateSpec simulate_spec(const Study& study);
 
 }  // namespace vacts::study

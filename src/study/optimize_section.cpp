@@ -1,6 +1,6 @@
-// The `optimize:` section of a study (docs/optimize.md) and the optimiser's outputs:
-// optimum.json, history.csv and the stdout summary.
-#include "vacts/optimize/study_section.hpp"
+// The `optimize:` section of a study (docs/optimize.md) read into the typed optimize::OptimizeSpec
+// (Study::optimize) with the validating Reader, so that every bad input is one line
+// "FILE:LINE:COLUMN: PATH: MESSAGE". Read by the loader, after the rest of the study.
 
 #include <algorithm>
 #include <charconv>
@@ -9,10 +9,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "vacts/model/placement.hpp"
 #include "vacts/study/reader.hpp"
-#include "vacts/wrench/analysis.hpp"
+#include "vacts/study/study.hpp"
 
-namespace vacts::optimize {
+namespace vacts::study {
+
+using optimize::DesignSpec;
+using optimize::DesignVariable;
+using optimize::OperatingPoint;
+using optimize::Quantity;
+using optimize::QuantityBound;
 
 namespace {
 
@@ -44,7 +51,7 @@ std::vector<double> read_values(const Reader& vals, int width) {
   }
   if (!vals.is_map() || vals.is_null()) {
     vals.fail("expected a list of values, {from, to, count} or {from, to, step}; found " +
-              study::describe_node(vals.node()));
+              describe_node(vals.node()));
   }
   if (width != 1) vals.fail("a 3-vector path takes a list of [x, y, z] values");
   const double from = vals.number("from");
@@ -80,20 +87,20 @@ std::vector<double> read_values(const Reader& vals, int width) {
   return out;
 }
 
-void check_value(const study::PathRef& ref, double v, const Reader& at, const std::string& key) {
+void check_value(const PathRef& ref, double v, const Reader& at, const std::string& key) {
   const std::string why = ref.check ? ref.check(v) : std::string();
   if (!why.empty()) at.fail(key, ref.path + " = " + num(v) + ": " + why);
 }
 
 /// `quadrotors[j].position[k]` / `quadrotors[*].position[k]` (F_0, m): a design variable that
-/// moves quadrotor J and rewrites its cables' azimuth, inclination and length (place_quadrotor,
-/// docs/model.md §12b), so two cables of one quadrotor stay closed. Returns an empty PathRef for
-/// any other path. The value read back is J from the quadrotor's first cable (eq:GM, level
-/// attitude).
-study::PathRef position_path(const study::Study& st, const std::string& path, const Reader& at) {
+/// moves quadrotor J and rewrites its cables' azimuth, inclination and length
+/// (model::place_quadrotor, docs/model.md §12b), so two cables of one quadrotor stay closed.
+/// Returns an empty PathRef for any other path. The value read back is J from the quadrotor's first
+/// cable (eq:GM, level attitude).
+PathRef position_path(const Study& st, const std::string& path, const Reader& at) {
   static const std::regex re(R"(^quadrotors\[(\*|[0-9]+)\]\.position(\[([0-9]+)\])?$)");
   std::smatch mt;
-  study::PathRef ref;
+  PathRef ref;
   if (!std::regex_match(path, mt, re)) return ref;
   const int n = st.system.n();
   std::vector<int> targets;
@@ -125,44 +132,36 @@ study::PathRef position_path(const study::Study& st, const std::string& path, co
   ref.set = [targets, k](model::System& s, const double* x) {
     for (int j : targets) {
       const std::vector<int> on = model::cable_indices_on(s, j);
-      model::Vec3 p = quadrotor_position_from_cable(s, on.front());
+      model::Vec3 p = model::quadrotor_position_from_cable(s, on.front());
       p[k] = *x;
-      place_quadrotor(s, j, p);
+      // A cable that cannot be placed keeps its values: the design is scored as it then is.
+      (void)model::place_quadrotor(s, j, p - s.payload.position);
     }
   };
   ref.get = [j0 = targets.front(), k](const model::System& s, double* x) {
     const std::vector<int> on = model::cable_indices_on(s, j0);
-    *x = quadrotor_position_from_cable(s, on.front())[k];
+    *x = model::quadrotor_position_from_cable(s, on.front())[k];
   };
   return ref;
 }
 
-}  // namespace
+/// Upper limit of the operating set's size (product of its axes).
+constexpr std::size_t kMaxOperatingPoints = 1000;
 
-DesignSpec read_spec(const study::Study& st) {
-  return read_problem(st).spec;
-}
-
-Problem read_problem(const study::Study& st) {
-  Problem problem;
-  DesignSpec& spec = problem.spec;
+optimize::OptimizeSpec read_section(const Reader& r, const Study& st) {
+  optimize::OptimizeSpec problem;
+  DesignSpec& spec = problem.design;
   spec.name = st.name;
   spec.base = st.system;
-  Reader r(st.optimize, "optimize", st.file);
-  if (r.is_null()) {
-    r.fail(
-        "the study has no 'optimize:' section; expected one with at least 'variables' "
-        "(see docs/optimize.md)");
-  }
   r.expect_map();
 
   // Design variables.
-  const std::vector<Reader> vars = r.list("variables", 1, kMaxDesignVariables);
+  const std::vector<Reader> vars = r.list("variables", 1, optimize::kMaxDesignVariables);
   for (const Reader& v : vars) {
     v.expect_map();
     const std::string path = v.string("path");
-    study::PathRef ref = position_path(st, path, v);
-    if (!ref.set) ref = study::compile_path(st, path, v.where("path"));
+    PathRef ref = position_path(st, path, v);
+    if (!ref.set) ref = compile_path(st, path, v.where("path"));
     if (ref.width != 1) {
       std::string msg = "'" + path + "' is a 3-vector; a design variable is one number: use '";
       msg.append(path)
@@ -205,7 +204,7 @@ Problem read_problem(const study::Study& st) {
                               b != a ? spec.variables[b].initial
                                      : (upper ? spec.variables[a].upper : spec.variables[a].lower));
       }
-      if (auto bad = study::validate_system_open(probe)) {
+      if (auto bad = validate_system_open(probe)) {
         vars[a].fail(upper ? "upper" : "lower",
                      spec.variables[a].path + " = " +
                          num(upper ? spec.variables[a].upper : spec.variables[a].lower) +
@@ -224,7 +223,7 @@ Problem read_problem(const study::Study& st) {
 
   // Operating set: Cartesian product of sweep-syntax axes, first axis slowest.
   struct OpAxis {
-    study::PathRef ref;
+    PathRef ref;
     std::vector<double> values;
   };
   std::vector<OpAxis> axes;
@@ -233,7 +232,7 @@ Problem read_problem(const study::Study& st) {
   for (const Reader& o : ops) {
     o.expect_map();
     const std::string path = o.string("path");
-    OpAxis ax{study::compile_path(st, path, o.where("path")), {}};
+    OpAxis ax{compile_path(st, path, o.where("path")), {}};
     const Reader vals = o.required("values");
     ax.values = read_values(vals, ax.ref.width);
     for (double x : ax.values)
@@ -249,7 +248,7 @@ Problem read_problem(const study::Study& st) {
   if (!axes.empty()) {
     for (std::size_t idx = 0; idx < total; ++idx) {
       OperatingPoint op;
-      std::vector<std::pair<study::Setter, std::vector<double>>> sets;
+      std::vector<std::pair<Setter, std::vector<double>>> sets;
       std::size_t rem = idx;
       for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
         const auto w = static_cast<std::size_t>(axes[a].ref.width);
@@ -270,7 +269,7 @@ Problem read_problem(const study::Study& st) {
       for (const auto& dv : spec.variables)
         dv.set(probe, dv.initial);
       op.apply(probe);
-      if (auto bad = study::validate_system_open(probe)) {
+      if (auto bad = validate_system_open(probe)) {
         r.fail("operating",
                "configuration " + std::to_string(idx) + ": " + bad->path + ": " + bad->message);
       }
@@ -338,7 +337,10 @@ Problem read_problem(const study::Study& st) {
   const Reader g = r.map("global");
   const std::string algo =
       g.choice("algorithm", {"none", "direct_l", "crs2", "halton"}, "direct_l");
-  parse_global_algorithm(algo, spec.global.algorithm);
+  spec.global.algorithm = algo == "none"     ? optimize::GlobalAlgorithm::none
+                          : algo == "crs2"   ? optimize::GlobalAlgorithm::crs2
+                          : algo == "halton" ? optimize::GlobalAlgorithm::halton
+                                             : optimize::GlobalAlgorithm::direct_l;
   spec.global.evaluations = static_cast<int>(g.integer("evaluations", 200, 1, 1000000));
   spec.global.starts = static_cast<int>(g.integer("starts", 4, 1, 100));
   spec.global.seed = static_cast<unsigned>(g.integer("seed", 1, 0, 4294967295LL));
@@ -350,43 +352,40 @@ Problem read_problem(const study::Study& st) {
   spec.ipopt.max_cpu_time = ip.number("max_cpu_time", 60.0, Range::positive());
   ip.finish();
   const std::string method = r.choice("method", {"auto", "smooth", "derivative_free"}, "auto");
+  problem.method = method == "smooth"            ? optimize::Method::smooth
+                   : method == "derivative_free" ? optimize::Method::derivative_free
+                                                 : optimize::Method::automatic;
   const Reader df = r.map("derivative_free");
   const std::string local = df.choice("algorithm", {"sbplx", "bobyqa", "cobyla"}, "sbplx");
-  parse_local_algorithm(local, problem.free.algorithm);
+  problem.free.algorithm = local == "bobyqa"   ? optimize::LocalAlgorithm::bobyqa
+                           : local == "cobyla" ? optimize::LocalAlgorithm::cobyla
+                                               : optimize::LocalAlgorithm::sbplx;
   problem.free.evaluations = static_cast<int>(df.integer("evaluations", 300, 1, 1000000));
   problem.free.xtol = df.number("xtol", 1e-6, Range::positive());
   problem.free.ftol = df.number("ftol", 1e-7, Range::positive());
   problem.free.polygon_rays = static_cast<int>(df.integer("polygon_rays", 64, 3, 4096));
   df.finish();
-  problem.formulation = choose_formulation(spec, problem.free, method == "derivative_free");
-  if (method == "smooth" && !problem.formulation.smooth)
-    r.fail("method", "the smooth formulation does not cover this system: " +
-                         problem.formulation.reason + "; use method: auto or derivative_free");
   r.finish();
   return problem;
 }
 
-DesignModel make_model(const study::Study& st, DesignSpec spec) {
-  try {
-    return DesignModel(std::move(spec));
-  } catch (const std::invalid_argument& e) {
-    Reader r(st.optimize, "optimize", st.file);
-    std::string what = e.what();
-    if (what.rfind("optimize: ", 0) == 0) what = what.substr(10);
-    r.fail(what);
-  }
+}  // namespace
+
+void read_optimize(const YAML::Node& section, Study& st) {
+  const Reader r(section, "optimize", st.file);
+  st.where.optimize = r.where();
+  st.where.optimize_method = r.where("method");
+  if (r.is_null()) return;  // absent: optimize_spec() refuses it when asked
+  st.optimize = read_section(r, st);
 }
 
-FreeModel make_free_model(const study::Study& st, DesignSpec spec,
-                          const DerivativeFreeSettings& settings) {
-  try {
-    return FreeModel(std::move(spec), settings);
-  } catch (const std::invalid_argument& e) {
-    Reader r(st.optimize, "optimize", st.file);
-    std::string what = e.what();
-    if (what.rfind("optimize: ", 0) == 0) what = what.substr(10);
-    r.fail(what);
+const optimize::OptimizeSpec& optimize_spec(const Study& st) {
+  if (!st.optimize) {
+    throw Error(st.where.optimize, "optimize",
+                "the study has no 'optimize:' section; expected one with at least 'variables' "
+                "(see docs/optimize.md)");
   }
+  return *st.optimize;
 }
 
-}  // namespace vacts::optimize
+}  // namespace vacts::study

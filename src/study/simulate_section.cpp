@@ -1,22 +1,20 @@
-// The `simulate:` section of a study file (docs/simulation.md), read with the validating reader
-// into the typed sim::SimulateSpec; see simulate_spec.hpp.
-#include "vacts/io/simulate_spec.hpp"
+// The `simulate:` section of a study file (docs/simulation.md), read by the loader with the
+// validating reader into the typed sim::SimulateSpec (Study::simulate; angles in degrees in the
+// file, radians in the spec).
 
 #include <cmath>
 #include <numbers>
 
 #include "vacts/study/detail.hpp"
 #include "vacts/study/reader.hpp"
+#include "vacts/study/study.hpp"
 
-namespace vacts::io {
+namespace vacts::study {
 
 using sim::Vec3;
 using sim::VectorXd;
 using sim::Waypoint;
 namespace {
-
-using study::Range;
-using study::Reader;
 
 // A loop rate must give a whole number of integrator steps per period.
 void check_rate(const Reader& r, std::string_view key, double rate, double step) {
@@ -27,11 +25,8 @@ void check_rate(const Reader& r, std::string_view key, double rate, double step)
   }
 }
 
-}  // namespace
-
-sim::SimulateSpec parse_simulate_spec(const study::Study& st) {
+sim::SimulateSpec read_section(const Reader& r, const Study& st) {
   sim::SimulateSpec o;
-  const Reader r(st.simulate, "simulate", st.file);
   r.expect_map();
   {
     const std::string integ = r.choice("integrator", {"rk4", "euler", "implicit_midpoint"}, "rk4");
@@ -94,7 +89,7 @@ sim::SimulateSpec parse_simulate_spec(const study::Study& st) {
   o.start = r.vec3("start", st.system.payload.position);
   const bool rigid = st.system.payload.type == model::PayloadType::rigid;
   // A rigid payload starts at the system's attitude (payload.attitude), the reference's origin.
-  if (rigid) o.start_attitude = study::detail::attitude_angles(st.system.payload.orientation);
+  if (rigid) o.start_attitude = detail::attitude_angles(st.system.payload.orientation);
   const int m = st.system.m();
   const double deg = std::numbers::pi / 180.0;
   double prev = 0.0;
@@ -139,4 +134,20 @@ sim::SimulateSpec parse_simulate_spec(const study::Study& st) {
   return o;
 }
 
-}  // namespace vacts::io
+}  // namespace
+
+void read_simulate(const YAML::Node& section, Study& st) {
+  const Reader r(section, "simulate", st.file);
+  st.where.simulate = r.where();
+  if (r.is_null()) return;  // absent: simulate_spec() refuses it when asked
+  st.simulate = read_section(r, st);
+}
+
+sim::SimulateSpec simulate_spec(const Study& st) {
+  if (st.simulate) return *st.simulate;
+  // No section reads as an empty one, which has neither a duration nor a waypoint: the same error,
+  // at the same place, as before the section was typed.
+  return read_section(Reader(YAML::Node(), "simulate", st.file, st.where.simulate), st);
+}
+
+}  // namespace vacts::study
