@@ -21,6 +21,7 @@
 #include "vacts/io/analysis_report.hpp"
 #include "vacts/io/simulation_output.hpp"
 #include "vacts/io/optimize_output.hpp"
+#include "vacts/io/simulate_study.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/memory.hpp"
@@ -113,17 +114,8 @@ py::tuple simulate(const std::string& study, bool is_path, const std::string& na
   const Source s = source(study, is_path, name);
   auto [j, csv] = without_gil(s, [&] {
     const study::Study st = load(s);
-    const sim::Options opt = study::simulate_spec(st);
-    std::unique_ptr<sim::Simulation> simulation;
-    try {
-      simulation = std::make_unique<sim::Simulation>(st.system, opt);
-    } catch (const std::invalid_argument& e) {  // as `vacts simulate`
-      throw study::Error(study::Location{st.file, 0, 0}, "simulate", e.what());
-    }
-    const bool rigid = st.system.payload.type == model::PayloadType::rigid;
-    io::TrajectoryWriter trajectory(st.system.n(), st.system.m(), rigid);
-    const sim::Summary S = simulation->run([&](const sim::Row& r) { trajectory.add(r); });
-    return std::pair{io::summary_json({st.file, st.sha256, rigid}, opt, S), trajectory.text()};
+    io::SimulateOutcome out = io::simulate_study(st);  // as `vacts simulate`
+    return std::pair{std::move(out.summary_json), out.trajectory.text()};
   });
   return py::make_tuple(j, csv);
 }

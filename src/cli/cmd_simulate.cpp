@@ -9,7 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "vacts/io/simulation_output.hpp"
+#include "vacts/io/simulate_study.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
 
@@ -24,18 +24,11 @@ struct SimulateArgs {
 
 int run_simulate(const SimulateArgs& a) {
   const study::Study st = study::load(a.study);
-  const sim::Options opt = study::simulate_spec(st);
-  std::unique_ptr<sim::Simulation> simulation;
-  try {
-    simulation = std::make_unique<sim::Simulation>(st.system, opt);
-  } catch (const std::invalid_argument& e) {
-    throw study::Error(study::Location{st.file, 0, 0}, "simulate", e.what());
-  }
-  const bool rigid = st.system.payload.type == model::PayloadType::rigid;
-  io::TrajectoryWriter trajectory(st.system.n(), st.system.m(), rigid);
-  const sim::Summary S = simulation->run([&](const sim::Row& r) { trajectory.add(r); });
+  const io::SimulateOutcome out = io::simulate_study(st);
+  const sim::Summary& S = out.summary;
+  const bool rigid = out.rigid;
   const std::filesystem::path dir(a.out);
-  io::write_simulation(dir, trajectory, io::summary_json({st.file, st.sha256, rigid}, opt, S));
+  io::write_simulation(dir, out.trajectory, out.summary_json);
   if (!a.quiet) {
     std::cout << "simulated " << S.simulated_time << " s in " << S.wall_time << " s wall ("
               << (S.wall_time > 0 ? S.simulated_time / S.wall_time : 0.0) << " x real time)"
