@@ -126,9 +126,12 @@ vacts_area(wrench      PUBLIC model                                    PRIVATE v
 vacts_area(kinematics  PUBLIC model                                    PRIVATE ${VACTS_SUITESPARSE})
 vacts_area(dynamics    PUBLIC model kinematics wrench)
 vacts_area(control     PUBLIC model kinematics dynamics)
-vacts_area(study       PUBLIC model sim optimize yaml-cpp nlohmann_json::nlohmann_json vacts_text)
+# study's headers hold the typed settings of sim and optimize (header-only structs,
+# vacts/optimize/spec.hpp, vacts/sim/simulation.hpp): it links neither area, so a user of study needs
+# neither NLopt nor Ipopt; io, which turns the settings into models and runs them, links both.
+vacts_area(study       PUBLIC model yaml-cpp nlohmann_json::nlohmann_json vacts_text)
 vacts_area(sim         PUBLIC model kinematics dynamics control         PRIVATE ${VACTS_SUITESPARSE})
-vacts_area(io          PUBLIC wrench study sim nlohmann_json::nlohmann_json vacts_text)
+vacts_area(io          PUBLIC wrench study sim optimize nlohmann_json::nlohmann_json vacts_text)
 vacts_area(sweep       PUBLIC study io wrench dynamics optimize        PRIVATE TBB::tbb Threads::Threads ${VACTS_MPI_TARGET})
 vacts_area(optimize    PUBLIC model wrench                             PRIVATE NLopt::nlopt PkgConfig::IPOPT)
 vacts_check_areas()

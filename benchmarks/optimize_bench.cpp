@@ -13,7 +13,7 @@
 
 #include "vacts/optimize/derivative_free.hpp"
 #include "vacts/optimize/design.hpp"
-#include "vacts/study/optimize_problem.hpp"
+#include "vacts/io/optimize_problem.hpp"
 #include "vacts/study/study.hpp"
 
 namespace {
@@ -96,11 +96,11 @@ void run_free(benchmark::State& state, const char* file, bool two_variables) {
     t.insert(at + one.size(), "    - {path: \"quadrotors[*].yaw\", lower: -90, upper: 90}\n");
   }
   const vacts::study::Study st = vacts::study::load_text(t, file);
-  vacts::study::OptimizeProblem p = vacts::study::optimize_problem(st);
+  vacts::io::OptimizeProblem p = vacts::io::optimize_problem(st);
   double margin = 0.0;
   int evals = 0;
   for (auto _ : state) {
-    vacts::optimize::FreeModel model = vacts::study::make_free_model(st, p.spec, p.free);
+    vacts::optimize::FreeModel model = vacts::io::make_free_model(st, p.spec, p.free);
     const vacts::optimize::FreeResult r = vacts::optimize::optimize_free(model, p.formulation);
     margin = r.margin;
     evals = r.global.evaluations;

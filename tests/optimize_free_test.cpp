@@ -9,10 +9,10 @@
 #include <string>
 
 #include "support/case_study.hpp"
+#include "vacts/io/optimize_problem.hpp"
 #include "vacts/model/placement.hpp"
 #include "vacts/optimize/best_yaw.hpp"
 #include "vacts/optimize/derivative_free.hpp"
-#include "vacts/study/optimize_problem.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -97,13 +97,13 @@ optimize:
 
 struct Solved {
   vacts::study::Study st;
-  vacts::study::OptimizeProblem problem;
+  vacts::io::OptimizeProblem problem;
   FreeResult res;
 };
 
 Solved solve(const std::string& text) {
   Solved s{vacts::study::load_text(text, "test.yaml"), {}, {}};
-  s.problem = vacts::study::optimize_problem(s.st);
+  s.problem = vacts::io::optimize_problem(s.st);
   // These tests hold the derivative-free path to dense grids: a system the smooth (Ipopt) path
   // covers as well (a rigid payload with one cable per quadrotor, docs/model.md §12a) is run on
   // the derivative-free path all the same, as `optimize.method: derivative_free` would.
@@ -111,7 +111,7 @@ Solved solve(const std::string& text) {
     s.problem.formulation =
         vacts::optimize::choose_formulation(s.problem.spec, s.problem.free, true);
   EXPECT_FALSE(s.problem.formulation.smooth);
-  FreeModel model = vacts::study::make_free_model(s.st, s.problem.spec, s.problem.free);
+  FreeModel model = vacts::io::make_free_model(s.st, s.problem.spec, s.problem.free);
   s.res = vacts::optimize::optimize_free(model, s.problem.formulation);
   return s;
 }
@@ -153,13 +153,12 @@ constexpr double kGridTol = 1e-5;
 
 TEST(OptimizeFree, RoutesBySystem) {
   const std::string v = "  variables: [{path: \"cables[*].inclination\", lower: 5, upper: 70}]\n";
-  const auto rigid =
-      vacts::study::optimize_problem(vacts::study::load_text(rigid_six(v), "r.yaml"));
+  const auto rigid = vacts::io::optimize_problem(vacts::study::load_text(rigid_six(v), "r.yaml"));
   // A rigid payload with one cable per quadrotor (6 cables) takes the smooth 6-D formulation.
   EXPECT_TRUE(rigid.formulation.smooth);
   EXPECT_NE(rigid.formulation.reason.find("rigid payload"), std::string::npos);
   const auto two =
-      vacts::study::optimize_problem(vacts::study::load_text(point_two_cables(v), "t.yaml"));
+      vacts::io::optimize_problem(vacts::study::load_text(point_two_cables(v), "t.yaml"));
   EXPECT_FALSE(two.formulation.smooth);
   EXPECT_NE(two.formulation.reason.find("s_j = 2"), std::string::npos);
   // A point mass with s_j = 1 stays on the smooth (Ipopt) path unless asked otherwise.
@@ -175,14 +174,14 @@ system:
     - {quadrotor: 2, azimuth: -120, inclination: 50}
 optimize:
 )";
-  EXPECT_TRUE(vacts::study::optimize_problem(vacts::study::load_text(point + v, "p.yaml"))
-                  .formulation.smooth);
-  EXPECT_FALSE(vacts::study::optimize_problem(
+  EXPECT_TRUE(
+      vacts::io::optimize_problem(vacts::study::load_text(point + v, "p.yaml")).formulation.smooth);
+  EXPECT_FALSE(vacts::io::optimize_problem(
                    vacts::study::load_text(point + v + "  method: derivative_free\n", "p.yaml"))
                    .formulation.smooth);
   // method: smooth on a system the smooth path does not cover (two cables on a quadrotor) is a
   // one-line error, not the old refusal.
-  EXPECT_THROW(vacts::study::optimize_problem(
+  EXPECT_THROW(vacts::io::optimize_problem(
                    vacts::study::load_text(point_two_cables(v + "  method: smooth\n"), "t.yaml")),
                vacts::study::Error);
 }
@@ -275,7 +274,7 @@ TEST(OptimizeFree, RobustOverMassAndAttitudeReportsWorst) {
   // Each configuration's margin is wrench::analyze's of that System at the optimum.
   vacts::wrench::Workspace ws(s.st.system);
   for (int c = 0; c < 12; ++c) {
-    FreeModel m = vacts::study::make_free_model(s.st, s.problem.spec, s.problem.free);
+    FreeModel m = vacts::io::make_free_model(s.st, s.problem.spec, s.problem.free);
     const vacts::model::System sys = m.system_at(s.res.design, c);
     EXPECT_EQ(vacts::wrench::analyze(sys, ws).capacity_margin,
               s.res.configs[static_cast<std::size_t>(c)].capacity_margin);
@@ -306,8 +305,8 @@ TEST(OptimizeFree, GeometryThatCannotCloseIsInfeasibleNotACrash) {
       flycrane("  variables: [{path: \"cables[0].inclination\", lower: 20, upper: 40}]\n"
                "  derivative_free: {polygon_rays: 8}\n"),
       "f.yaml");
-  auto p = vacts::study::optimize_problem(st);
-  FreeModel model = vacts::study::make_free_model(st, p.spec, p.free);
+  auto p = vacts::io::optimize_problem(st);
+  FreeModel model = vacts::io::make_free_model(st, p.spec, p.free);
   ASSERT_TRUE(model.closure_enforced());
   std::vector<vacts::optimize::FreeConfig> ev;
   Eigen::VectorXd x(1);

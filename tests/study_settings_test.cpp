@@ -7,7 +7,7 @@
 #include <numbers>
 #include <string>
 
-#include "vacts/study/optimize_problem.hpp"
+#include "vacts/io/optimize_problem.hpp"
 #include "vacts/study/study.hpp"
 
 namespace {
@@ -76,7 +76,7 @@ simulate:
   EXPECT_EQ(study::simulate_spec(st).waypoints.size(), 1u);
 
   // The chosen formulation is the optimiser's decision, made from the typed spec.
-  const study::OptimizeProblem p = study::optimize_problem(st);
+  const io::OptimizeProblem p = io::optimize_problem(st);
   EXPECT_FALSE(p.formulation.smooth);
   EXPECT_EQ(p.formulation.reason, "requested by optimize.method: derivative_free");
 }

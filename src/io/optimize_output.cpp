@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "vacts/io/files.hpp"
-#include "vacts/study/optimize_problem.hpp"
+#include "vacts/io/optimize_problem.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace vacts::io {
@@ -393,7 +393,7 @@ std::string summary_text(const optimize::FreeModel& model, const optimize::FreeR
 }  // namespace
 
 OptimizeOutcome optimize_study(const study::Study& st, const std::function<void()>& before_solve) {
-  study::OptimizeProblem problem = study::optimize_problem(st);
+  io::OptimizeProblem problem = io::optimize_problem(st);
   OptimizeOutcome out;
   // One path for both formulations: build the model, let the caller check its output folder, solve,
   // format (docs/model.md §12 smooth, §12b derivative-free).
@@ -404,11 +404,11 @@ OptimizeOutcome optimize_study(const study::Study& st, const std::function<void(
     out.summary = summary_text(model, res);
   };
   if (problem.formulation.smooth) {
-    optimize::DesignModel model = study::make_design_model(st, std::move(problem.spec));
+    optimize::DesignModel model = io::make_design_model(st, std::move(problem.spec));
     if (before_solve) before_solve();
     run(model, optimize::optimize(model));
   } else {
-    optimize::FreeModel model = study::make_free_model(st, std::move(problem.spec), problem.free);
+    optimize::FreeModel model = io::make_free_model(st, std::move(problem.spec), problem.free);
     if (before_solve) before_solve();
     run(model, optimize::optimize_free(model, problem.formulation));
   }

@@ -28,7 +28,7 @@ struct OptimizeOutcome {
   std::string summary;  ///< the readable summary `vacts optimize` prints
 };
 
-/// Solves the study's `optimize:` settings (study::optimize_problem). `before_solve`, when given,
+/// Solves the study's `optimize:` settings (io::optimize_problem). `before_solve`, when given,
 /// runs once the model is built and before the solve: the CLI checks its output folder there, so
 /// that a bad study fails before the folder and a bad folder before minutes of solving. Throws
 /// study::Error on a missing or unsupported `optimize:` section.

@@ -7,7 +7,7 @@
 #include "vacts/optimize/design.hpp"
 #include "vacts/study/study.hpp"
 
-namespace vacts::study {
+namespace vacts::io {
 
 /// The design problem of a study ready to solve: the spec, the derivative-free settings and the
 /// formulation chosen for it (optimize::choose_formulation; docs/model.md §12, §12b).
@@ -17,18 +17,18 @@ struct OptimizeProblem {
   optimize::Formulation formulation;
 };
 
-/// optimize_spec(study) with its formulation. Throws Error when the study has no `optimize:`
-/// section, and at optimize.method when `method: smooth` is asked of a system the smooth
-/// formulation does not cover.
-OptimizeProblem optimize_problem(const Study& study);
+/// study::optimize_spec(study) with its formulation. Throws study::Error when the study has no
+/// `optimize:` section, and at optimize.method when `method: smooth` is asked of a system the
+/// smooth formulation does not cover.
+OptimizeProblem optimize_problem(const study::Study& study);
 
 /// Builds the DesignModel of `spec` (smooth path), turning what the smooth formulation cannot
-/// cover into an Error at the `optimize` section of `study`.
-optimize::DesignModel make_design_model(const Study& study, optimize::DesignSpec spec);
+/// cover into a study::Error at the `optimize` section of `study`.
+optimize::DesignModel make_design_model(const study::Study& study, optimize::DesignSpec spec);
 
 /// Builds the FreeModel of `spec` (derivative-free path), turning what it cannot evaluate into an
 /// Error at the `optimize` section of `study`.
-optimize::FreeModel make_free_model(const Study& study, optimize::DesignSpec spec,
+optimize::FreeModel make_free_model(const study::Study& study, optimize::DesignSpec spec,
                                     const optimize::DerivativeFreeSettings& settings);
 
-}  // namespace vacts::study
+}  // namespace vacts::io
