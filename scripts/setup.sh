@@ -16,6 +16,7 @@ packages=(
   libcli11-dev                 # command line
   libtbb-dev                   # parallel sweeps
   libssl-dev                   # SHA-256 of study files recorded in results
+  zlib1g-dev                   # gzip result tables (vacts sweep --compress gzip)
   libglpk-dev                  # LP oracle in the tests (thrust space, capacity margin)
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # optional distributed sweeps (-DVACTS_MPI=ON)

@@ -23,8 +23,10 @@ int run_merge(const MergeArgs& a) {
     std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
     const io::MergeReport r = io::merge_tables(dirs, a.out);
     std::cout << r.shards << " tables, " << r.counts.total() << " rows (ok " << r.counts.ok
-              << ", infeasible " << r.counts.infeasible << ", error " << r.counts.error << ") -> "
-              << (std::filesystem::path(a.out) / "results.csv").string() << '\n';
+              << ", infeasible " << r.counts.infeasible << ", error " << r.counts.error << ")"
+              << (r.rows_written != r.rows ? ", " + std::to_string(r.rows_written) + " written"
+                                           : std::string())
+              << " -> " << (std::filesystem::path(a.out) / r.file).string() << '\n';
     return r.counts.error > 0 ? 1 : 0;
   } catch (const io::MergeError& e) {
     std::cerr << "vacts merge: " << e.what() << '\n';

@@ -3,7 +3,9 @@
 // 1 some row has status error (or writing failed mid-run), 2 bad input, 130 interrupted.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -14,7 +16,10 @@
 #include <string>
 
 #include "commands.hpp"
+#include "vacts/io/output_plan.hpp"
+#include "vacts/study/output.hpp"
 #include "vacts/study/study.hpp"
+#include "vacts/sweep/metadata.hpp"
 #include "vacts/sweep/sweep.hpp"
 
 #ifdef VACTS_HAVE_MPI
@@ -64,7 +69,74 @@ struct Args {
   double checkpoint_interval = 2.0;
   bool no_progress = false;
   bool certify = false;
+  // Output options (docs/model.md §14): each overrides the study's `output:` key of that name.
+  std::optional<std::string> columns, filter, top, compress;
 };
+
+// The study's `output:` section with the command line's options over it. A bad option is bad
+// input located in the option itself ("--filter:1:COLUMN: output.filter: ...", exit 2).
+std::shared_ptr<const study::OutputSpec> output_options(const Args& a, const study::Study& s) {
+  auto spec = std::make_shared<study::OutputSpec>();
+  if (s.output) *spec = *s.output;
+  if (a.columns) {
+    spec->columns.clear();
+    spec->columns_where.clear();
+    std::size_t p = 0;
+    const std::string& c = *a.columns;
+    for (;;) {
+      const std::size_t q = std::min(c.find(',', p), c.size());
+      if (q == p) {
+        throw study::Error({"--columns", 1, static_cast<int>(p) + 1}, "output.columns",
+                           "expected a comma-separated list of column names");
+      }
+      spec->columns.push_back(c.substr(p, q - p));
+      spec->columns_where.push_back({"--columns", 1, static_cast<int>(p) + 1});
+      if (q == c.size()) break;
+      p = q + 1;
+    }
+  }
+  if (a.filter) {
+    spec->filter = *a.filter;
+    spec->filter_where = {"--filter", 1, 1};
+    try {
+      spec->conditions = study::parse_filter(*a.filter);
+    } catch (const study::FilterSyntaxError& e) {
+      throw study::Error({"--filter", 1, e.offset + 1}, "output.filter", e.message);
+    }
+  }
+  if (a.top) {
+    // COLUMN:N or COLUMN:N:max|min
+    const std::string& t = *a.top;
+    const study::Location at{"--top", 1, 1};
+    const std::size_t c1 = t.find(':');
+    const std::size_t c2 = c1 == std::string::npos ? c1 : t.find(':', c1 + 1);
+    const std::string by = t.substr(0, c1);
+    const std::string n = c1 == std::string::npos ? "" : t.substr(c1 + 1, c2 - c1 - 1);
+    const std::string order = c2 == std::string::npos ? "max" : t.substr(c2 + 1);
+    std::uint64_t value = 0;
+    const auto [ptr, ec] = std::from_chars(n.data(), n.data() + n.size(), value);
+    if (by.empty() || ec != std::errc() || ptr != n.data() + n.size() || value == 0 ||
+        value > 100'000'000 || (order != "max" && order != "min")) {
+      throw study::Error(at, "output.top",
+                         "expected COLUMN:N or COLUMN:N:max|min with 1 <= N <= 100000000 (e.g. "
+                         "capacity_margin:100), found '" +
+                             t + "'");
+    }
+    spec->top_by = by;
+    spec->top_n = value;
+    spec->top_max = order == "max";
+    spec->top_where = at;
+  }
+  if (a.compress) {
+    if (*a.compress != "none" && *a.compress != "gzip") {
+      throw study::Error({"--compress", 1, 1}, "output.compress",
+                         "expected none or gzip, found '" + *a.compress + "'");
+    }
+    spec->compress = *a.compress;
+    spec->compress_where = {"--compress", 1, 1};
+  }
+  return spec;
+}
 
 #ifdef VACTS_HAVE_MPI
 // Launched by mpirun/srun? (MPI is initialised only then, so a plain run never touches MPI and
@@ -171,6 +243,9 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
     opt.chunk_rows = a.chunk_rows;
     opt.checkpoint_interval_s = a.checkpoint_interval;
     opt.analysis.certify = a.certify;
+    opt.output = output_options(a, s);
+    // Resolved here too, so that a bad column is refused before any rank opens its folder.
+    (void)io::compile_output(io::csv_header(sweep::columns_of(s)), *opt.output);
     opt.progress =
         (!a.no_progress && ranks.rank == 0 && ::isatty(STDERR_FILENO)) ? stderr : nullptr;
     opt.stop = &g_stop;
@@ -237,7 +312,11 @@ int run_sweep_command(const Args& a) {
                 << r.counts.infeasible << ", error " << r.counts.error << ") in " << r.run_time_s
                 << " s with " << r.threads << " threads" << (r.ranks > 1 ? " x " : "")
                 << (r.ranks > 1 ? std::to_string(r.ranks) + " ranks" : "") << " -> "
-                << (opt.out_dir / "results.csv").string() << '\n';
+                << (opt.out_dir /
+                    io::compile_output(io::csv_header(sweep::columns_of(*p.study)), *opt.output)
+                        .file_name())
+                       .string()
+                << '\n';
     }
     return r.counts.error > 0 ? 1 : 0;
   } catch (const study::Error& e) {
@@ -286,6 +365,17 @@ void add_sweep(CLI::App& app, Run& run) {
   cmd->add_flag("--certify", args->certify,
                 "Certify every tension interval by interval enclosures (docs/model.md §11): no "
                 "feasible piece missed, whatever its width; about 10x the CPU time per row");
+  cmd->add_option("--columns", args->columns,
+                  "Write only these columns, comma-separated, in this order (index always; "
+                  "docs/model.md §14)");
+  cmd->add_option("--filter", args->filter,
+                  "Write only the rows where EXPR holds, e.g. 'capacity_margin > 0 and status "
+                  "== ok' (< <= > >= == !=, joined by and)");
+  cmd->add_option("--top", args->top,
+                  "Write only the best N rows by COLUMN, in sweep order: COLUMN:N[:max|min] "
+                  "(default max)");
+  cmd->add_option("--compress", args->compress,
+                  "none (default) or gzip: results.csv.gz, read by pandas as it is");
   cmd->callback([&run, args] { run = [args] { return run_sweep_command(*args); }; });
 }
 

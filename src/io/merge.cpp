@@ -8,9 +8,12 @@
 #include <charconv>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <system_error>
 
 #include "vacts/io/files.hpp"
+#include "vacts/io/gzip.hpp"
+#include "vacts/io/output_plan.hpp"
 
 namespace vacts::io {
 
@@ -39,29 +42,85 @@ std::string str_at(const nlohmann::json& j, const nlohmann::json::json_pointer& 
   return j.at(p).get<std::string>();
 }
 
-// Copies the rows of `part`'s results.csv (after its header) to `out`, checking the header, the
-// first index and the number of lines (one row is one line: error messages carry no line break).
-void copy_rows(const Part& part, const std::string& header, AppendFile& out) {
-  const fs::path csv = part.dir / "results.csv";
-  const int fd = ::open(csv.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw IoError(csv, "cannot open", errno);
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
+// The output options shards share (docs/model.md §14), from their results.json `output`
+// (absent: the full table).
+struct Shape {
+  std::string file = "results.csv";
+  bool gzip = false;
+  bool every_row = true;  // no filter, no top-N: shard k holds exactly its rows
+  std::uint64_t top_n = 0;
+  bool top_max = true;
+  std::size_t top_field = 0;  // among the written columns
+};
+
+// Where the merged rows go: the table (plain or gzip), or the best N rows (top-N).
+struct Out {
+  AppendFile& file;
+  GzipWriter* gzip;
+  TopRows* top;
+  std::size_t top_field;
+  std::string carry;  // top-N: a line cut by a read
+  std::vector<std::string_view> fields;
+  void put(std::string_view b) {
+    if (gzip != nullptr) {
+      gzip->write(b, file);
+    } else {
+      file.write(b);
+    }
+  }
+  void line(std::string_view whole) {
+    split_fields(whole.substr(0, whole.size() - 1), fields);
+    double key = 0.0;
+    std::uint64_t index = 0;
+    if (top_field >= fields.size() || !rank_key(fields[top_field], key)) return;
+    std::from_chars(fields[0].data(), fields[0].data() + fields[0].size(), index);
+    top->offer(key, index, whole);
+  }
+  void rows(std::string_view b) {
+    if (top == nullptr) {
+      put(b);
+      return;
+    }
+    std::size_t p = 0;
+    if (!carry.empty()) {
+      const std::size_t nl = b.find('\n');
+      if (nl == std::string_view::npos) {
+        carry.append(b);
+        return;
+      }
+      carry.append(b.substr(0, nl + 1));
+      line(carry);
+      carry.clear();
+      p = nl + 1;
+    }
+    while (p < b.size()) {
+      const std::size_t nl = b.find('\n', p);
+      if (nl == std::string_view::npos) {
+        carry.assign(b.substr(p));
+        return;
+      }
+      line(b.substr(p, nl + 1 - p));
+      p = nl + 1;
+    }
+  }
+};
+
+// Copies the rows of `part`'s table (after its header) to `out`, checking the header, the first
+// index (a table of every row) and the number of lines (one row is one line: error messages carry
+// no line break): `expected` rows.
+void copy_rows(const Part& part, const Shape& shape, const std::string& header,
+               std::uint64_t expected, Out& out) {
+  const fs::path csv = part.dir / shape.file;
+  TableReader in(csv);
   std::vector<char> buf(1 << 20);
   std::string head;
   bool in_header = true;
-  bool first_checked = false;
+  bool first_checked = !shape.every_row;
   std::string first;
   std::uint64_t lines = 0;
   bool ends_with_newline = true;
   for (;;) {
-    const ssize_t n = ::read(fd, buf.data(), buf.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(csv, "cannot read", errno);
-    }
+    const std::size_t n = in.read(buf.data(), buf.size());
     if (n == 0) break;
     const char* p = buf.data();
     const char* e = p + n;
@@ -94,16 +153,15 @@ void copy_rows(const Part& part, const std::string& header, AppendFile& out) {
     if (p < e) {
       lines += static_cast<std::uint64_t>(std::count(p, e, '\n'));
       ends_with_newline = e[-1] == '\n';
-      out.write(std::string_view(p, static_cast<std::size_t>(e - p)));
+      out.rows(std::string_view(p, static_cast<std::size_t>(e - p)));
     }
   }
   if (in_header) throw MergeError(csv.string() + ": no header line");
   if (!ends_with_newline) throw MergeError(csv.string() + ": its last row is incomplete");
-  if (lines != part.end - part.begin) {
+  if (lines != expected) {
     throw MergeError(csv.string() + ": holds " + std::to_string(lines) +
-                     " rows, results.json says " + std::to_string(part.end - part.begin) +
-                     " (rows " + std::to_string(part.begin) + ".." + std::to_string(part.end) +
-                     ")");
+                     " rows, results.json says " + std::to_string(expected) + " (rows " +
+                     std::to_string(part.begin) + ".." + std::to_string(part.end) + ")");
   }
 }
 
@@ -146,6 +204,16 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   const std::string version = str_at(ref.meta, P("/program/version"), ref_json);
   const std::uint64_t rows = u64_at(ref.meta, P("/study/rows"), ref_json);
   const nlohmann::json columns = ref.meta.value("columns", nlohmann::json());
+  // The output options must be the same in every shard (rows counts aside).
+  const auto options_of = [](const nlohmann::json& meta) {
+    nlohmann::json o = meta.value("output", nlohmann::json());
+    if (o.is_object()) {
+      o.erase("rows_written");
+      o.erase("rows_computed");
+    }
+    return o;
+  };
+  const nlohmann::json output = options_of(ref.meta);
   for (const Part& p : parts) {
     const fs::path j = p.dir / "results.json";
     if (str_at(p.meta, P("/study/sha256"), j) != sha) {
@@ -161,6 +229,35 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
     if (u64_at(p.meta, P("/study/rows"), j) != rows ||
         p.meta.value("columns", nlohmann::json()) != columns)
       throw MergeError(j.string() + ": its rows or columns differ from " + ref_json.string());
+    if (options_of(p.meta) != output) {
+      throw MergeError(j.string() + ": its output options (results.json `output`) differ from " +
+                       ref_json.string() + "'s: " + options_of(p.meta).dump() + " vs " +
+                       output.dump());
+    }
+  }
+  Shape shape;
+  nlohmann::json written = columns;
+  if (output.is_object()) {
+    try {
+      shape.file = output.at("file").get<std::string>();
+      if (shape.file != "results.csv" && shape.file != "results.csv.gz")
+        throw MergeError(ref_json.string() + ": /output/file: expected results.csv(.gz)");
+      shape.gzip = output.at("compress").get<std::string>() == "gzip";
+      written = output.at("columns");
+      const nlohmann::json& top = output.at("top");
+      shape.every_row = output.at("filter").is_null() && top.is_null();
+      if (!top.is_null()) {
+        shape.top_n = top.at("n").get<std::uint64_t>();
+        shape.top_max = top.at("order").get<std::string>() == "max";
+        const std::string by = top.at("by").get<std::string>();
+        const auto it = std::find(written.begin(), written.end(), by);
+        if (it == written.end() || shape.top_n == 0)
+          throw MergeError(ref_json.string() + ": /output/top: '" + by + "' is not a column");
+        shape.top_field = static_cast<std::size_t>(it - written.begin());
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw MergeError(ref_json.string() + ": /output: " + e.what());
+    }
   }
   std::stable_sort(parts.begin(), parts.end(),
                    [](const Part& a, const Part& b) { return a.begin < b.begin; });
@@ -184,7 +281,7 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
 
   // Header: the columns recorded in results.json, as csv_header writes them.
   std::string header;
-  for (const auto& c : columns) {
+  for (const auto& c : written) {
     if (!c.is_string()) throw MergeError(ref_json.string() + ": /columns: expected strings");
     if (!header.empty()) header += ',';
     header += c.get<std::string>();
@@ -192,20 +289,29 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   header += '\n';
 
   ensure_writable_directory(out);
-  const fs::path partial = out / "results.csv.partial";
+  const fs::path partial = out / (shape.file + ".partial");
   MergeReport report;
   report.rows = rows;
   report.shards = parts.size();
   nlohmann::json merged_from = nlohmann::json::array();
   double wall = 0.0;
+  std::uint64_t rows_written = 0;
   nlohmann::json best_meta = nullptr;
   {
     AppendFile f = AppendFile::create(partial);
     try {
-      f.write(header);
+      std::optional<GzipWriter> gz;
+      if (shape.gzip) gz.emplace();
+      std::optional<TopRows> top;
+      if (shape.top_n > 0) top.emplace(shape.top_n, shape.top_max);
+      Out o{f, gz ? &*gz : nullptr, top ? &*top : nullptr, shape.top_field, {}, {}};
+      o.put(header);
       for (const Part& p : parts) {
-        copy_rows(p, header, f);
         const fs::path j = p.dir / "results.json";
+        const std::uint64_t expected =
+            output.is_object() ? u64_at(p.meta, P("/output/rows_written"), j) : p.end - p.begin;
+        copy_rows(p, shape, header, expected, o);
+        rows_written += expected;
         report.counts.add(StatusCounts{
             u64_at(p.meta, P("/rows/ok"), j), u64_at(p.meta, P("/rows/infeasible"), j),
             u64_at(p.meta, P("/rows/error"), j),
@@ -226,6 +332,12 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
                                {"threads", p.meta.value("threads", 0)},
                                {"ranks", p.meta.value("ranks", 1)}});
       }
+      if (top) {  // the best N of the shards' best N: the best N of all rows (TopRows' order)
+        for (const std::string& line : top->lines_in_order())
+          o.put(line);
+        rows_written = top->size();
+      }
+      if (gz) gz->finish(f);
       f.sync();
       f.close();
     } catch (...) {
@@ -244,7 +356,13 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   meta["wall_time_s"] = wall;  // the sum of the shards' wall times (their total compute time)
   meta["resumed"] = false;
   meta["merged_from"] = merged_from;
-  rename_durable(partial, out / "results.csv");
+  if (output.is_object()) {
+    meta["output"]["rows_computed"] = rows;
+    meta["output"]["rows_written"] = rows_written;
+  }
+  rename_durable(partial, out / shape.file);
+  report.file = shape.file;
+  report.rows_written = rows_written;
   write_file_atomic(out / "results.json", meta.dump(2) + "\n");
   return report;
 }

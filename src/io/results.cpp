@@ -174,24 +174,27 @@ nlohmann::json to_json(const Checkpoint& c) {
   nlohmann::json best = nullptr;
   if (c.best.found)
     best = {{"index", c.best.index}, {"capacity_margin", json_number(c.best.capacity_margin)}};
-  return {{"vacts_checkpoint", 1},
-          {"study_sha256", c.study_sha256},
-          {"version", c.version},
-          {"header_sha256", c.header_sha256},
-          {"shard",
-           {{"index", c.shard.index},
-            {"count", c.shard.count},
-            {"row_begin", c.shard.row_begin},
-            {"row_end", c.shard.row_end}}},
-          {"rows_done", c.rows_done},
-          {"bytes", c.bytes},
-          {"counts",
-           {{"ok", c.counts.ok},
-            {"infeasible", c.counts.infeasible},
-            {"error", c.counts.error},
-            {"uncertified", c.counts.uncertified}}},
-          {"best", best},
-          {"elapsed_s", c.elapsed_s}};
+  nlohmann::json j = {{"vacts_checkpoint", 1},
+                      {"study_sha256", c.study_sha256},
+                      {"version", c.version},
+                      {"header_sha256", c.header_sha256},
+                      {"shard",
+                       {{"index", c.shard.index},
+                        {"count", c.shard.count},
+                        {"row_begin", c.shard.row_begin},
+                        {"row_end", c.shard.row_end}}},
+                      {"rows_done", c.rows_done},
+                      {"bytes", c.bytes},
+                      {"counts",
+                       {{"ok", c.counts.ok},
+                        {"infeasible", c.counts.infeasible},
+                        {"error", c.counts.error},
+                        {"uncertified", c.counts.uncertified}}},
+                      {"best", best},
+                      {"elapsed_s", c.elapsed_s}};
+  if (c.selects) j["rows_written"] = c.rows_written;
+  if (c.has_top) j["top"] = c.top;
+  return j;
 }
 
 namespace {
@@ -237,6 +240,19 @@ Checkpoint checkpoint_from_json(const nlohmann::json& j) {
   const nlohmann::json& e = field(j, "elapsed_s");
   if (!e.is_number()) throw std::runtime_error("field 'elapsed_s' is not a number");
   c.elapsed_s = e.get<double>();
+  if (j.contains("rows_written")) {
+    c.selects = true;
+    c.rows_written = get_u64(j, "rows_written");
+  }
+  if (j.contains("top")) {
+    const nlohmann::json& t = j.at("top");
+    if (!t.is_array()) throw std::runtime_error("field 'top' is not a list of rows");
+    c.has_top = true;
+    for (const auto& line : t) {
+      if (!line.is_string()) throw std::runtime_error("field 'top' holds a non-string");
+      c.top.push_back(line.get<std::string>());
+    }
+  }
   return c;
 }
 

@@ -13,6 +13,7 @@
 
 #include "vacts/io/sha256.hpp"
 #include "vacts/study/detail.hpp"
+#include "vacts/study/output.hpp"
 #include "vacts/study/reader.hpp"
 #include "vacts/study/study.hpp"
 
@@ -380,6 +381,9 @@ Study load_text(std::string_view text, const std::string& file) {
     st.any_placed = st.any_placed || q.placed;
   const Reader analysis = root.field("analysis");
   detail::read_analysis(analysis, st.analysis);
+  auto output = std::make_shared<OutputSpec>();  // docs/model.md §14
+  detail::read_output(root.field("output"), *output);
+  st.output = std::move(output);
   const Reader sweep = root.field("sweep");
   st.sweep_where = sweep.is_null() ? Location{file, 1, 1} : sweep.where();
   root.finish();

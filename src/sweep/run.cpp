@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "vacts/io/output_plan.hpp"
+#include "vacts/sweep/metadata.hpp"
 #include "vacts/sweep/row_engine.hpp"
 #include "vacts/sweep/sink.hpp"
 #include "vacts/sweep/transport.hpp"
@@ -64,6 +66,12 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
         "chunk delay (VACTS_TEST_CHUNK_DELAY_MS): expected a finite number of seconds in "
         "[0, 10]");
   }
+  // What is written (docs/model.md §14); an unknown column or a bad filter is bad input, found
+  // the same way by every rank before any work.
+  const study::OutputSpec no_options;
+  const study::OutputSpec& spec =
+      opt.output ? *opt.output : (study.output ? *study.output : no_options);
+  const io::OutputPlan plan = io::compile_output(io::csv_header(columns_of(study)), spec);
   const io::ShardInfo range = shard_rows(report.study_rows, opt.shard);
   report.shard = range;
   const unsigned threads =
@@ -89,7 +97,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
   bool table_complete = false;
   std::exception_ptr refusal;
   if (rank == 0) {
-    sink.emplace(study, opt, range);
+    sink.emplace(study, opt, range, plan);
     try {
       table_complete = !sink->open();
       start_row = range.row_begin + sink->rows_done();
@@ -167,6 +175,10 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
         }
       } else {
         e->rows(c->begin, c->end, c->text, c->counts, c->best);
+      }
+      if (plan.selects()) {  // filter, columns, the chunk's best N: in parallel, before rank 0
+        io::select_rows(plan, c->text.view(), c->spare, c->fields);
+        std::swap(c->text, c->spare);
       }
       if (opt.chunk_delay_s > 0)
         std::this_thread::sleep_for(std::chrono::duration<double>(opt.chunk_delay_s));

@@ -5,7 +5,9 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <exception>
 #include <nlohmann/json.hpp>
 #include <system_error>
@@ -24,16 +26,52 @@ std::string shard_text(const io::ShardInfo& s) {
          std::to_string(s.row_begin) + ".." + std::to_string(s.row_end) + ")";
 }
 
-Sink::Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& range)
-    : study_(study), opt_(opt), paths_(opt.out_dir), range_(range) {
-  header_ = io::csv_header(columns_of(study));
+Sink::Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& range,
+           const io::OutputPlan& plan)
+    : study_(study),
+      opt_(opt),
+      plan_(plan),
+      top_(plan.top_n, plan.top_max),
+      paths_(opt.out_dir, plan.file_name()),
+      range_(range) {
+  header_ = plan.header;
+  if (plan.gzip) gzip_.emplace();
   ck_.study_sha256 = study.sha256;
   ck_.version = VACTS_VERSION;
   // A table certified (--certify) and one that is not must not be resumed into each other: the
   // setting is part of what the checkpoint's header hash covers (default: the header alone, so
-  // that partial tables of earlier versions still resume).
-  ck_.header_sha256 = io::sha256_hex(opt.analysis.certify ? header_ + "certify" : header_);
+  // that partial tables of earlier versions still resume). So are the output options (§14).
+  std::string hashed = opt.analysis.certify ? header_ + "certify" : header_;
+  if (!plan.identity()) hashed += io::output_json(plan).dump();
+  ck_.header_sha256 = io::sha256_hex(hashed);
   ck_.shard = range;
+  ck_.selects = plan.selects();
+  ck_.has_top = plan.top_n > 0;
+}
+
+void Sink::take_selected(std::string_view text) {
+  if (plan_.top_n > 0) {
+    offer_top(text);
+    return;
+  }
+  ck_.rows_written += static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'));
+  put(text);
+}
+
+void Sink::offer_top(std::string_view lines) {
+  std::size_t p = 0;
+  while (p < lines.size()) {
+    std::size_t e = lines.find('\n', p);
+    if (e == std::string_view::npos) e = lines.size() - 1;
+    const std::string_view whole = lines.substr(p, e + 1 - p);
+    p = e + 1;
+    io::split_fields(whole.substr(0, whole.size() - (whole.back() == '\n' ? 1 : 0)), fields_);
+    double key = 0.0;
+    std::uint64_t index = 0;
+    if (plan_.top_field >= fields_.size() || !io::rank_key(fields_[plan_.top_field], key)) continue;
+    std::from_chars(fields_[0].data(), fields_[0].data() + fields_[0].size(), index);
+    top_.offer(key, index, whole);
+  }
 }
 
 bool Sink::open() {
@@ -86,8 +124,9 @@ bool Sink::open() {
                 " exists; delete the checkpoint to start again");
     }
     try {
+      // A gzip table's header is compressed: the checkpoint's header hash covers it.
       const std::string head = read_prefix(paths_.partial, header_.size());
-      if (head != header_)
+      if (!plan_.gzip && head != header_)
         throw bad(paths_.partial.string() + ": its header differs from this study's columns");
       file_.emplace(io::AppendFile::reopen_at(paths_.partial, old.bytes));
     } catch (const io::IoError& e) {
@@ -95,11 +134,14 @@ bool Sink::open() {
     }
     ck_ = old;
     prior_elapsed_ = old.elapsed_s;
+    for (const std::string& line : ck_.top)
+      offer_top(line);
+    ck_.top.clear();
     return true;
   }
   try {
     file_.emplace(io::AppendFile::create(paths_.partial));
-    file_->write(header_);
+    put(header_);
     ck_.bytes = file_->size();
     checkpoint();
   } catch (const io::IoError& e) {
@@ -121,6 +163,9 @@ void Sink::start_progress() {
 }
 
 void Sink::checkpoint() {
+  // A gzip member ends here, so the bytes up to the checkpoint are a complete gzip file.
+  if (gzip_) gzip_->finish(*file_);
+  if (plan_.top_n > 0) ck_.top = top_.lines_in_order();
   file_->sync();
   ck_.bytes = file_->size();
   ck_.elapsed_s = elapsed();
@@ -135,13 +180,37 @@ void Sink::interrupted() {
 }
 
 void Sink::complete(const SweepReport& report) {
+  if (file_ && plan_.top_n > 0) {
+    // The best N rows, in sweep order, with the kept columns (docs/model.md §14).
+    io::TextBuffer text;
+    for (const std::string& line : top_.lines_in_order()) {
+      if (plan_.keep.empty()) {
+        text.append(line);
+      } else {
+        io::split_fields(std::string_view(line).substr(0, line.size() - 1), fields_);
+        io::put_kept(plan_, fields_, text);
+      }
+    }
+    put(text.view());
+    ck_.rows_written = top_.size();
+    ck_.has_top = false;  // the rows are in the table now
+  }
   if (file_) {
     checkpoint();
     file_->close();
     io::rename_durable(paths_.partial, paths_.final_csv);
   }
   if (progress_) progress_->finish(ck_.rows_done);
-  io::write_file_atomic(paths_.json, results_json(study_, report, opt_.analysis).dump(2) + "\n");
+  nlohmann::json meta = results_json(study_, report, opt_.analysis);
+  if (!plan_.identity()) {
+    // What was kept: shown only when an option is given, so that default results.json files stay
+    // as they were.
+    nlohmann::json out = io::output_json(plan_);
+    out["rows_computed"] = ck_.rows_done;
+    out["rows_written"] = plan_.selects() ? ck_.rows_written : ck_.rows_done;
+    meta["output"] = std::move(out);
+  }
+  io::write_file_atomic(paths_.json, meta.dump(2) + "\n");
   std::error_code ec;
   fs::remove(paths_.checkpoint, ec);
   io::sync_directory(opt_.out_dir);

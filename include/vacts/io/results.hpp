@@ -117,6 +117,12 @@ struct Checkpoint {
   StatusCounts counts;
   BestRow best;
   double elapsed_s = 0.0;  ///< wall time spent so far (all runs)
+  /// Output options (docs/model.md §14): rows written (filter, top-N) and, with top-N, the best
+  /// rows so far (whole lines), recorded only when `selects` (a table of every row has neither).
+  bool selects = false;
+  std::uint64_t rows_written = 0;
+  bool has_top = false;
+  std::vector<std::string> top;
 };
 
 nlohmann::json to_json(const Checkpoint& c);

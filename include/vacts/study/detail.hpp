@@ -44,6 +44,9 @@ ResolvedSystem read_system(const Reader& system);
 /// Reads the `analysis:` section (absent or null: the defaults) into `out`; throws Error
 /// (analysis_section.cpp).
 void read_analysis(const Reader& analysis, AnalysisOptions& out);
+/// Reads the `output:` section (absent or null: the full table, plain CSV); throws Error
+/// (output_section.cpp).
+void read_output(const Reader& output, OutputSpec& out);
 /// The section with every default filled in, for the resolved study (results.json).
 nlohmann::json analysis_json(const AnalysisOptions& a);
 

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -95,6 +96,8 @@ struct AnalysisOptions {
   bool optimal_yaw = false;
 };
 
+struct OutputSpec;  // vacts/study/output.hpp
+
 struct Study {
   std::string file;         ///< as given on the command line
   std::string name;         ///< names the output folder
@@ -106,7 +109,8 @@ struct Study {
   YAML::Node simulate;   ///< raw `simulate:` section (Null if absent), parsed by the sim area
   Overrides overrides;   ///< fields set per quadrotor / per cable (reach of base paths)
   Location sweep_where;  ///< of the `sweep:` section (of the file when there is none)
-  AnalysisOptions analysis;  ///< the `analysis:` section, defaults filled in
+  AnalysisOptions analysis;                  ///< the `analysis:` section, defaults filled in
+  std::shared_ptr<const OutputSpec> output;  ///< the `output:` section (never null after load)
   /// Some quadrotor is placed by `position`: apply_row re-derives its cables after the axes.
   bool any_placed = false;
 

@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "vacts/io/results.hpp"
+#include "vacts/study/output.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/shard.hpp"
 #include "vacts/wrench/analysis.hpp"
@@ -31,6 +33,9 @@ struct SweepOptions {
   bool use_mpi = false;  ///< share rows between the ranks of MPI_COMM_WORLD (VACTS_HAVE_MPI only;
                          ///< the caller initialised MPI with at least MPI_THREAD_SERIALIZED)
   wrench::Options analysis;  ///< analysis settings (tolerances, scan points)
+  /// What is written of the table (docs/model.md §14): the command line's options over the
+  /// study's `output:` section; null: the study's own.
+  std::shared_ptr<const study::OutputSpec> output;
   /// Fault-injection hook for the kill/interrupt tests (docs/reliability.md): every worker sleeps
   /// this long (s, finite, in [0, 10]) after each chunk, so that a test's signal lands mid-run on
   /// any machine however fast. Does not change the table. The program sets it from the

@@ -9,8 +9,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "vacts/io/files.hpp"
+#include "vacts/io/gzip.hpp"
+#include "vacts/io/output_plan.hpp"
 #include "vacts/io/progress.hpp"
 #include "vacts/io/results.hpp"
 #include "vacts/sweep/run.hpp"
@@ -22,9 +25,10 @@ using Clock = std::chrono::steady_clock;
 
 struct Paths {
   fs::path partial, final_csv, json, checkpoint;
-  explicit Paths(const fs::path& dir)
-      : partial(dir / "results.csv.partial"),
-        final_csv(dir / "results.csv"),
+  /// `table`: results.csv, or results.csv.gz with --compress gzip (docs/model.md §14).
+  Paths(const fs::path& dir, const std::string& table)
+      : partial(dir / (table + ".partial")),
+        final_csv(dir / table),
         json(dir / "results.json"),
         checkpoint(dir / "results.checkpoint.json") {}
 };
@@ -38,7 +42,9 @@ std::string shard_text(const io::ShardInfo& s);
 // The output side, on the process that writes (rank 0): partial table, checkpoints, progress.
 class Sink {
  public:
-  Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& range);
+  /// `plan`: what is written of the table (docs/model.md §14); outlives the sink.
+  Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& range,
+       const io::OutputPlan& plan);
 
   /// Validates the output folder and any unfinished table; opens the partial table. Returns
   /// false when the table is already complete (only results.json was missing).
@@ -58,10 +64,15 @@ class Sink {
     return progress_ && opt_.progress != nullptr ? &*progress_ : nullptr;
   }
 
-  /// Appends the rows [begin, end) of one chunk (they follow the rows already written).
+  /// Appends the rows [begin, end) of one chunk (they follow the rows already written), as the
+  /// plan selected them (io::select_rows); with top-N they are offered to the best rows instead.
   void write(std::string_view text, std::uint64_t end, const io::StatusCounts& counts,
              const io::BestRow& best) {
-    file_->write(text);
+    if (plan_.selects()) {
+      take_selected(text);
+    } else {
+      put(text);
+    }
     ck_.rows_done = end - range_.row_begin;
     ck_.counts.add(counts);
     ck_.best.offer(best);
@@ -88,10 +99,27 @@ class Sink {
 
   void check_matches(const io::Checkpoint& old) const;
 
+  /// Text to the table: plain, or into the open gzip member.
+  void put(std::string_view text) {
+    if (gzip_) {
+      gzip_->write(text, *file_);
+    } else {
+      file_->write(text);
+    }
+  }
+  /// Rows of a chunk after select_rows: written (filter, columns) or ranked (top-N).
+  void take_selected(std::string_view text);
+  /// Top-N: offers whole lines to the best rows.
+  void offer_top(std::string_view lines);
+
   static std::string read_prefix(const fs::path& p, std::size_t n);
 
   const Study& study_;
   const SweepOptions& opt_;
+  const io::OutputPlan& plan_;
+  std::optional<io::GzipWriter> gzip_;
+  io::TopRows top_;
+  std::vector<std::string_view> fields_;  // scratch of offer_top
   Paths paths_;
   io::ShardInfo range_;
   std::string header_;

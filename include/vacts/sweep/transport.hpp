@@ -4,6 +4,8 @@
 // sweep engine (run.cpp).
 
 #include <cstdint>
+#include <string_view>
+#include <vector>
 
 #include "vacts/io/results.hpp"
 #include "vacts/io/text.hpp"
@@ -17,6 +19,8 @@ struct Chunk {
   io::TextBuffer text;
   io::StatusCounts counts;
   io::BestRow best;
+  io::TextBuffer spare;                  // the rows before io::select_rows (output options)
+  std::vector<std::string_view> fields;  // its scratch
 };
 
 #ifdef VACTS_HAVE_MPI

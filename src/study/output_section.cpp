@@ -1,0 +1,149 @@
+// The `output:` section of a study file (docs/model.md §14): what a sweep writes. Read and checked
+// for form here; the column names are resolved by the sweep (io/output_plan.cpp), which knows the
+// table's columns.
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include "vacts/study/detail.hpp"
+#include "vacts/study/output.hpp"
+#include "vacts/study/reader.hpp"
+
+namespace vacts::study {
+
+namespace {
+
+bool name_char(char c) {
+  return !(c == ' ' || c == '\t' || c == '<' || c == '>' || c == '=' || c == '!' || c == '\n' ||
+           c == '\r');
+}
+
+}  // namespace
+
+std::vector<Condition> parse_filter(std::string_view s) {
+  std::vector<Condition> out;
+  std::size_t p = 0;
+  const auto skip = [&] {
+    while (p < s.size() && (s[p] == ' ' || s[p] == '\t'))
+      ++p;
+  };
+  const auto fail = [&](const std::string& m) { throw FilterSyntaxError{static_cast<int>(p), m}; };
+  skip();
+  if (p == s.size()) fail("expected a comparison such as 'capacity_margin > 0', found nothing");
+  for (;;) {
+    Condition c;
+    c.offset = static_cast<int>(p);
+    const std::size_t n0 = p;
+    while (p < s.size() && name_char(s[p]))
+      ++p;
+    if (p == n0) fail("expected a column name");
+    c.column = std::string(s.substr(n0, p - n0));
+    skip();
+    const std::string_view rest = s.substr(p);
+    static constexpr std::pair<std::string_view, Compare> ops[] = {
+        {"<=", Compare::le}, {">=", Compare::ge}, {"==", Compare::eq},
+        {"!=", Compare::ne}, {"<", Compare::lt},  {">", Compare::gt}};
+    bool found = false;
+    for (const auto& [text, op] : ops) {
+      if (rest.substr(0, text.size()) == text) {
+        c.op = op;
+        p += text.size();
+        found = true;
+        break;
+      }
+    }
+    if (!found) fail("expected one of < <= > >= == != after '" + c.column + "'");
+    skip();
+    const std::size_t v0 = p;
+    while (p < s.size() && s[p] != ' ' && s[p] != '\t')
+      ++p;
+    const std::string_view v = s.substr(v0, p - v0);
+    if (v.empty()) {
+      p = v0;
+      fail("expected a number or a word after the comparison");
+    }
+    double x = 0.0;
+    if (v == "inf" || v == "+inf") {
+      x = std::numeric_limits<double>::infinity();
+    } else if (v == "-inf") {
+      x = -std::numeric_limits<double>::infinity();
+    } else {
+      const char* b = v.data();
+      if (*b == '+') ++b;
+      const auto [ptr, ec] = std::from_chars(b, v.data() + v.size(), x);
+      if (ec != std::errc() || ptr != v.data() + v.size()) {
+        bool word = std::isalpha(static_cast<unsigned char>(v[0])) != 0 || v[0] == '_';
+        for (char ch : v)
+          word = word && (std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_');
+        if (!word) {
+          p = v0;
+          fail("expected a number (e.g. 0, -1.5e3, inf) or a word (e.g. ok), found '" +
+               std::string(v) + "'");
+        }
+        c.is_word = true;
+        c.word = std::string(v);
+      } else if (std::isnan(x)) {
+        p = v0;
+        fail("expected a number other than nan");
+      }
+    }
+    c.number = x;
+    if (c.is_word && c.op != Compare::eq && c.op != Compare::ne) {
+      p = v0;
+      fail("a word compares with == or != only, found '" + std::string(v) + "'");
+    }
+    out.push_back(std::move(c));
+    skip();
+    if (p == s.size()) break;
+    if (s.substr(p, 3) != "and" || (p + 3 < s.size() && s[p + 3] != ' ' && s[p + 3] != '\t'))
+      fail("expected 'and' or the end of the filter");
+    p += 3;
+    skip();
+    if (p == s.size()) fail("expected a comparison after 'and'");
+  }
+  return out;
+}
+
+namespace detail {
+
+void read_output(const Reader& r, OutputSpec& out) {
+  out = OutputSpec{};
+  if (r.is_null()) return;
+  r.expect_map();
+  if (r.has("columns")) {
+    for (const Reader& c : r.field("columns").as_list(1)) {
+      out.columns.push_back(c.as_string());
+      out.columns_where.push_back(c.where());
+    }
+  }
+  if (r.has("filter")) {
+    const Reader f = r.field("filter");
+    out.filter = f.as_string();
+    out.filter_where = f.where();
+    try {
+      out.conditions = parse_filter(out.filter);
+    } catch (const FilterSyntaxError& e) {
+      // A plain or quoted scalar on one line: the mark is its first character (or the quote).
+      Location at = out.filter_where;
+      const bool quoted = f.node().Tag() == "!";
+      at.column += e.offset + (quoted ? 1 : 0);
+      throw Error(at, f.path(), e.message);
+    }
+  }
+  if (r.has("top")) {
+    const Reader t = r.map("top");
+    out.top_where = t.where();
+    out.top_by = t.string("by");
+    out.top_n = static_cast<std::uint64_t>(t.integer("n", 1, 100'000'000));
+    out.top_max = t.choice("order", {"max", "min"}, "max") == "max";
+    t.finish();
+  }
+  out.compress = r.choice("compress", {"none", "gzip"}, "none");
+  out.compress_where = r.where("compress");
+  r.finish();
+}
+
+}  // namespace detail
+
+}  // namespace vacts::study
