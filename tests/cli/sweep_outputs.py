@@ -1,0 +1,278 @@
+#!/usr/bin/python3
+"""Output options of `vacts sweep` (docs/model.md §14) through the real program, each checked
+against the full table computed without options and selected here with pandas (an independent
+implementation of the filter, the columns and the top-N).
+
+Usage: sweep_outputs.py SCENARIO VACTS WORKDIR STUDY [MPIEXEC]
+  options  every option alone and combined: the rows and bytes pandas selects from the full table
+  gzip     results.csv.gz: pandas reads it as it is; same decompressed bytes as the plain table
+  resume   SIGINT mid-run then --resume, per option: the same table (gzip: a valid multi-member
+           file with the same decompressed bytes); other options on resume are refused
+  merge    3 shards merged, per option: the table of one process (top-N: the best N of all rows);
+           with MPIEXEC, `mpirun -np 2` too
+  bad      bad options in a study file and on the command line: exit 2, FILE:LINE:COLUMN
+"""
+import gzip
+import io
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pandas as pd
+
+scenario, vacts, work, study = sys.argv[1:5]
+mpiexec = sys.argv[5] if len(sys.argv) > 5 else ""
+os.environ.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")  # CI runs as root
+work = os.path.join(work, scenario)
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+
+
+def run(*args, env=None, expect=0):
+    p = subprocess.run([vacts, "sweep", study, "--no-progress", *args], capture_output=True,
+                       text=True, env=env, timeout=120)
+    if p.returncode != expect:
+        sys.exit(f"vacts sweep {' '.join(args)}: exit {p.returncode}, expected {expect}\n"
+                 f"{p.stdout}{p.stderr}")
+    return p
+
+
+def table_bytes(folder):
+    for name in ("results.csv", "results.csv.gz"):
+        path = os.path.join(folder, name)
+        if os.path.exists(path):
+            data = open(path, "rb").read()
+            return gzip.decompress(data) if name.endswith(".gz") else data
+    sys.exit(f"{folder}: no table")
+
+
+def check(cond, what):
+    if not cond:
+        sys.exit("FAILED: " + what)
+
+
+FILTER = "capacity_margin > 0.2 and status == ok and cables[*].inclination <= 60"
+OPTIONS = {
+    "filter": ["--filter", FILTER],
+    "columns": ["--columns", "winch.drum_radius,capacity_margin,limit_0"],
+    "top_max": ["--top", "capacity_margin:25"],
+    "top_min": ["--top", "manipulability:7:min"],
+    "gzip": ["--compress", "gzip"],
+    "all": ["--filter", "status != error and manipulability < 1000", "--columns",
+            "capacity_margin,cables[*].inclination", "--top", "capacity_margin:10",
+            "--compress", "gzip"],
+}
+
+
+def expected(full_bytes, name):
+    """The table with the options of OPTIONS[name], selected by pandas from the full table."""
+    text = full_bytes.decode()
+    lines = text.splitlines(keepends=True)
+    header, rows = lines[0], lines[1:]
+    df = pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""])
+    mask = pd.Series(True, index=df.index)
+    if name == "filter":
+        mask = (df.capacity_margin > 0.2) & (df.status == "ok") & (df["cables[*].inclination"] <= 60)
+    if name == "all":
+        mask = (~df.status.str.startswith("error")) & (df.manipulability < 1000)
+    sel = df[mask]
+    top = {"top_max": ("capacity_margin", 25, False), "top_min": ("manipulability", 7, True),
+           "all": ("capacity_margin", 10, False)}.get(name)
+    if top:
+        col, n, ascending = top
+        sel = sel[sel[col].notna()]
+        sel = sel.sort_values([col, "index"], ascending=[ascending, True], kind="stable").head(n)
+        sel = sel.sort_index()
+    cols = header.rstrip("\n").split(",")
+    keep = list(range(len(cols)))
+    if name == "columns":
+        keep = [0] + [cols.index(c) for c in ("winch.drum_radius", "capacity_margin", "limit_0")]
+    if name == "all":
+        keep = [0] + [cols.index(c) for c in ("capacity_margin", "cables[*].inclination")]
+    out = [",".join(cols[k] for k in keep) + "\n"]
+    for i in sel.index:  # the study has no error rows: no quoted fields, split on commas
+        f = rows[i].rstrip("\n").split(",")
+        out.append(",".join(f[k] for k in keep) + "\n")
+    return "".join(out).encode(), len(sel)
+
+
+full_dir = os.path.join(work, "full")
+run("--out", full_dir, "--threads", "2")
+full = open(os.path.join(full_dir, "results.csv"), "rb").read()
+check("output" not in json.load(open(os.path.join(full_dir, "results.json"))),
+      "a default results.json has no output section")
+
+if scenario == "options":
+    for name, args in OPTIONS.items():
+        d = os.path.join(work, name)
+        run("--out", d, *args)
+        want, nrows = expected(full, name)
+        got = table_bytes(d)
+        check(got == want, f"{name}: the table differs from pandas' selection of the full one "
+                           f"({len(got)} vs {len(want)} bytes)")
+        meta = json.load(open(os.path.join(d, "results.json")))
+        o = meta["output"]
+        check(o["rows_written"] == nrows and o["rows_computed"] == meta["study"]["rows"],
+              f"{name}: results.json output {o}")
+        check(meta["rows"]["total"] == meta["study"]["rows"], f"{name}: counts of every row")
+        print(f"{name}: {nrows} rows, {len(got)} bytes: as pandas selects them")
+    check(0 < expected(full, "filter")[1] < full.count(b"\n") - 1, "the filter keeps some rows")
+    # The same options from the study's output: section (top level) give the same table.
+    with open(study) as f:
+        text = f.read()
+    spec = os.path.join(work, "with_output.yaml")
+    with open(spec, "w") as f:
+        f.write(text + "\noutput:\n  filter: \"" + FILTER + "\"\n  columns: [winch.drum_radius]\n"
+                "  top: {by: capacity_margin, n: 5}\n  compress: gzip\n")
+    p = subprocess.run([vacts, "sweep", spec, "--no-progress", "--out", os.path.join(work, "st")],
+                       capture_output=True, text=True)
+    check(p.returncode == 0, "study output section: " + p.stderr)
+    q = subprocess.run([vacts, "sweep", study, "--no-progress", "--out", os.path.join(work, "cl"),
+                        "--filter", FILTER, "--columns", "winch.drum_radius", "--top",
+                        "capacity_margin:5", "--compress", "gzip"], capture_output=True, text=True)
+    check(q.returncode == 0, q.stderr)
+    check(table_bytes(os.path.join(work, "st")) == table_bytes(os.path.join(work, "cl")),
+          "the study's output: section and the same command-line options give the same table")
+    # The command line overrides the study key by key.
+    r = subprocess.run([vacts, "sweep", spec, "--no-progress", "--out", os.path.join(work, "ov"),
+                        "--compress", "none", "--top", "capacity_margin:3"],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, r.stderr)
+    check(os.path.exists(os.path.join(work, "ov", "results.csv")) and
+          table_bytes(os.path.join(work, "ov")).count(b"\n") == 4, "--compress/--top override")
+
+elif scenario == "gzip":
+    d = os.path.join(work, "gz")
+    run("--out", d, "--compress", "gzip")
+    path = os.path.join(d, "results.csv.gz")
+    check(open(path, "rb").read(2) == b"\x1f\x8b", "gzip magic")
+    a = pd.read_csv(path)  # compression inferred from the name, as a user would read it
+    b = pd.read_csv(os.path.join(full_dir, "results.csv"))
+    pd.testing.assert_frame_equal(a, b)
+    check(gzip.decompress(open(path, "rb").read()) == full, "same decompressed bytes")
+    size = os.path.getsize(path)
+    print(f"gzip: {len(full)} -> {size} bytes ({len(full) / size:.1f}x); pandas reads it")
+    check(size * 2.5 < len(full), "gzip at least 2.5x smaller")
+
+elif scenario == "resume":
+    env = dict(os.environ, VACTS_TEST_CHUNK_DELAY_MS="15")
+    for name in ("filter", "top_max", "gzip", "all"):
+        args = OPTIONS[name]
+        ref = os.path.join(work, name + "_ref")
+        run("--out", ref, *args)
+        d = os.path.join(work, name)
+        cmd = [vacts, "sweep", study, "--no-progress", "--out", d, "--threads", "2",
+               "--chunk-rows", "50", "--checkpoint-interval", "0", *args]
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+        ck = os.path.join(d, "results.checkpoint.json")
+        t0 = time.time()
+        while time.time() - t0 < 60:
+            try:
+                if json.load(open(ck))["rows_done"] >= 1000:
+                    break
+            except (OSError, ValueError, KeyError):
+                pass
+            time.sleep(0.01)
+        p.send_signal(signal.SIGINT)
+        p.communicate(timeout=60)
+        check(p.returncode == 130, f"{name}: interrupted run exit {p.returncode}")
+        done = json.load(open(ck))["rows_done"]
+        check(0 < done < 7790, f"{name}: stopped mid-run ({done} rows)")
+        if "gzip" in name or name == "all":
+            part = open(os.path.join(d, "results.csv.gz.partial"), "rb").read()
+            gzip.decompress(part)  # the bytes up to the checkpoint are a complete gzip file
+        # Other options than the unfinished sweep's: refused.
+        bad = run("--out", d, "--resume", "--top", "capacity_margin:3", expect=2)
+        check("differ" in bad.stderr, f"{name}: resume with other options: {bad.stderr}")
+        run("--out", d, "--resume", *args)
+        check(table_bytes(d) == table_bytes(ref), f"{name}: resumed table differs")
+        meta = json.load(open(os.path.join(d, "results.json")))
+        check(meta["resumed"] and meta["output"] == json.load(
+            open(os.path.join(ref, "results.json")))["output"], f"{name}: results.json output")
+        if name in ("gzip", "all"):
+            data = open(os.path.join(d, "results.csv.gz"), "rb").read()
+            members = data.count(b"\x1f\x8b\x08")
+            print(f"{name}: resumed after {done} rows, gzip with ~{members} members")
+        else:
+            print(f"{name}: resumed after {done} rows: same table")
+
+elif scenario == "merge":
+    for name, args in OPTIONS.items():
+        whole = os.path.join(work, name + "_whole")
+        run("--out", whole, *args)
+        dirs = []
+        for i in range(3):
+            s = os.path.join(work, f"{name}_s{i}")
+            run("--out", s, "--shard", f"{i}/3", *args)
+            dirs.append(s)
+        m = os.path.join(work, name + "_merged")
+        p = subprocess.run([vacts, "merge", *dirs, "--out", m], capture_output=True, text=True)
+        check(p.returncode == 0, f"{name}: merge: {p.stderr}")
+        check(table_bytes(m) == table_bytes(whole), f"{name}: merged table differs from one run")
+        mo = json.load(open(os.path.join(m, "results.json")))["output"]
+        wo = json.load(open(os.path.join(whole, "results.json")))["output"]
+        check(mo == wo, f"{name}: merged output {mo} vs {wo}")
+        if mpiexec:
+            r = os.path.join(work, name + "_mpi")
+            q = subprocess.run(["timeout", "-s", "KILL", "60", mpiexec, "-q", "--oversubscribe",
+                                "-np", "2", vacts, "sweep", study, "--no-progress", "--out", r,
+                                "--threads", "1", "--chunk-rows", "97", *args],
+                               capture_output=True, text=True)
+            check(q.returncode == 0, f"{name}: mpirun: {q.stderr}")
+            check(table_bytes(r) == table_bytes(whole), f"{name}: 2 MPI ranks differ")
+        print(f"{name}: 3 shards merged{' and 2 ranks' if mpiexec else ''}: the table of one run")
+    # Shards with different options are refused.
+    p = subprocess.run([vacts, "merge", os.path.join(work, "filter_s0"),
+                        os.path.join(work, "columns_s1"), os.path.join(work, "filter_s2"),
+                        "--out", os.path.join(work, "mixed")], capture_output=True, text=True)
+    check(p.returncode == 2 and "output options" in p.stderr, "mixed options: " + p.stderr)
+
+elif scenario == "bad":
+    with open(study) as f:
+        text = f.read()
+    cases = [
+        ("output:\n  columns: [index, nope]\n", r":\d+:20: output.columns: unknown column 'nope'"),
+        ("output:\n  filter: \"capacity_margin >< 0\"\n", r":\d+:29: output.filter: expected a num"),
+        ("output:\n  filter: capacity_margin > 0 or status == ok\n",
+         r":\d+:31: output.filter: expected 'and'"),
+        ("output:\n  filter: status == fine\n", r":\d+:11: output.filter: expected a status"),
+        ("output:\n  filter: drum > 0\n", r":\d+:11: output.filter: unknown column 'drum'"),
+        ("output:\n  top: {by: capacity_margin, n: 0}\n", r":\d+:\d+: output.top.n: "),
+        ("output:\n  top: {by: status, n: 3}\n", r":\d+:\d+: output.top.by: expected a numeric column"),
+        ("output:\n  top: {by: capacity_margin, n: -2}\n", r":\d+:\d+: output.top.n: "),
+        ("output:\n  compress: zip\n", r":\d+:\d+: output.compress: "),
+        ("output:\n  colums: [index]\n", r":\d+:3: output.colums: unknown key 'colums'"),
+    ]
+    for k, (section, pattern) in enumerate(cases):
+        path = os.path.join(work, f"bad{k}.yaml")
+        with open(path, "w") as f:
+            f.write(text + "\n" + section)
+        p = subprocess.run([vacts, "sweep", path, "--no-progress", "--out",
+                            os.path.join(work, f"o{k}")], capture_output=True, text=True)
+        line = p.stderr.strip()
+        check(p.returncode == 2 and re.search(re.escape(path) + pattern, line),
+              f"{section!r}: exit {p.returncode}, {line!r} !~ {pattern}")
+        check(not os.path.exists(os.path.join(work, f"o{k}")), "no output folder on bad input")
+    flags = [
+        (["--columns", "index,,capacity_margin"], r"^--columns:1:7: output.columns"),
+        (["--columns", "capacity"], r"^--columns:1:1: output.columns: unknown column"),
+        (["--filter", "capacity_margin >"], r"^--filter:1:18: output.filter: expected a number"),
+        (["--filter", "limit_0 == rope"], r"^--filter:1:1: output.filter: expected a limit"),
+        (["--filter", "capacity_margin == ok"], r"^--filter:1:1: output.filter: column "),
+        (["--top", "capacity_margin:0"], r"^--top:1:1: output.top: expected COLUMN:N"),
+        (["--top", "capacity_margin"], r"^--top:1:1: output.top: expected COLUMN:N"),
+        (["--top", "capacity_margin:4:best"], r"^--top:1:1: output.top: expected COLUMN:N"),
+        (["--top", "nope:4"], r"^--top:1:1: output.top.by: unknown column"),
+        (["--compress", "zstd"], r"^--compress:1:1: output.compress: expected none or gzip"),
+    ]
+    for k, (args, pattern) in enumerate(flags):
+        p = run("--out", os.path.join(work, f"f{k}"), *args, expect=2)
+        check(re.search(pattern, p.stderr.strip()), f"{args}: {p.stderr.strip()!r} !~ {pattern}")
+    print(f"{len(cases)} bad study sections and {len(flags)} bad options: exit 2, located")
+else:
+    sys.exit("unknown scenario " + scenario)
