@@ -284,6 +284,19 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
   return p;
 }
 
+// The output options of this run, for the --resume hint (a resume must repeat them).
+std::string resume_options(const Args& a) {
+  std::string s;
+  const auto add = [&s](const char* flag, const std::optional<std::string>& v) {
+    if (v) s += std::string(" ") + flag + " '" + *v + "'";
+  };
+  add("--columns", a.columns);
+  add("--filter", a.filter);
+  add("--top", a.top);
+  add("--compress", a.compress);
+  return s;
+}
+
 int run_sweep_command(const Args& a) {
   const Ranks ranks;
   const bool speak = ranks.rank == 0;
@@ -302,7 +315,7 @@ int run_sweep_command(const Args& a) {
                   << (r.shard.row_end - r.shard.row_begin) << " rows; the partial table is in "
                   << opt.out_dir.string() << ": continue with `vacts sweep " << a.study << " --out "
                   << opt.out_dir.string() << (a.shard.empty() ? "" : " --shard " + a.shard)
-                  << " --resume`\n";
+                  << resume_options(a) << " --resume`\n";
       }
       // With MPI only rank 0 stops (after its checkpoint): it ends the other ranks.
       return ranks.fail(130, false);

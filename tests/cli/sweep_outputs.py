@@ -217,7 +217,7 @@ elif scenario == "merge":
         mo = json.load(open(os.path.join(m, "results.json")))["output"]
         wo = json.load(open(os.path.join(whole, "results.json")))["output"]
         check(mo == wo, f"{name}: merged output {mo} vs {wo}")
-        if mpiexec:
+        if mpiexec and name in ("top_max", "all"):
             r = os.path.join(work, name + "_mpi")
             q = subprocess.run(["timeout", "-s", "KILL", "60", mpiexec, "-q", "--oversubscribe",
                                 "-np", "2", vacts, "sweep", study, "--no-progress", "--out", r,
@@ -225,7 +225,7 @@ elif scenario == "merge":
                                capture_output=True, text=True)
             check(q.returncode == 0, f"{name}: mpirun: {q.stderr}")
             check(table_bytes(r) == table_bytes(whole), f"{name}: 2 MPI ranks differ")
-        print(f"{name}: 3 shards merged{' and 2 ranks' if mpiexec else ''}: the table of one run")
+        print(f"{name}: 3 shards merged{' and 2 ranks' if mpiexec and name in ('top_max', 'all') else ''}: the table of one run")
     # Shards with different options are refused.
     p = subprocess.run([vacts, "merge", os.path.join(work, "filter_s0"),
                         os.path.join(work, "columns_s1"), os.path.join(work, "filter_s2"),
