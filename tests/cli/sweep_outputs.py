@@ -157,7 +157,7 @@ elif scenario == "gzip":
     check(gzip.decompress(open(path, "rb").read()) == full, "same decompressed bytes")
     size = os.path.getsize(path)
     print(f"gzip: {len(full)} -> {size} bytes ({len(full) / size:.1f}x); pandas reads it")
-    check(size * 2.5 < len(full), "gzip at least 2.5x smaller")
+    check(size * 2 < len(full), "gzip at least 2x smaller")
 
 elif scenario == "resume":
     env = dict(os.environ, VACTS_TEST_CHUNK_DELAY_MS="15")

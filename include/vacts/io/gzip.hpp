@@ -16,8 +16,10 @@ namespace vacts::io {
 /// Compresses what it is given into gzip members appended to an AppendFile.
 class GzipWriter {
  public:
-  /// zlib level 6 (its default): about 5x smaller tables at ~40 MB/s of input per core.
-  explicit GzipWriter(int level = 6);
+  /// zlib level 1: the writer is the sweep's one serial stage, and on a case-study table level 1
+  /// deflates 62 MB/s of CSV per core to 1/2.55 of its size, level 6 (zlib's default) 17 MB/s to
+  /// 1/2.8 (measured with gzip -1/-6 on 50 MB of a 10^6-row table): 3.6x the speed for 10 % more.
+  explicit GzipWriter(int level = 1);
   ~GzipWriter();
   GzipWriter(const GzipWriter&) = delete;
   GzipWriter& operator=(const GzipWriter&) = delete;
