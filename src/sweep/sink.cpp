@@ -180,7 +180,9 @@ void Sink::interrupted() {
 }
 
 void Sink::complete(const SweepReport& report) {
-  if (file_ && plan_.top_n > 0) {
+  // (Not again when a resume finds them written: killed after the last checkpoint, before the
+  // rename, whose checkpoint no longer holds the best rows.)
+  if (file_ && plan_.top_n > 0 && ck_.has_top) {
     // The best N rows, in sweep order, with the kept columns (docs/model.md §14).
     io::TextBuffer text;
     for (const std::string& line : top_.lines_in_order()) {
