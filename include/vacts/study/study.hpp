@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -111,6 +112,8 @@ struct SectionLocations {
   Location simulate;
 };
 
+struct OutputSpec;  // vacts/study/output.hpp
+
 struct Study {
   std::string file;         ///< as given on the command line
   std::string name;         ///< names the output folder
@@ -127,6 +130,7 @@ struct Study {
   /// The `simulate:` section (src/study/simulate_section.cpp); nullopt when absent or null.
   std::optional<sim::SimulateSpec> simulate;
   SectionLocations where;  ///< of the optimize and simulate sections, for later errors
+  std::shared_ptr<const OutputSpec> output;  ///< the `output:` section (never null after load)
   /// Some quadrotor is placed by `position`: apply_row re-derives its cables after the axes.
   bool any_placed = false;
 
