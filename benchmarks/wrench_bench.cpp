@@ -102,36 +102,56 @@ BENCHMARK(BM_HyperplaneShifting6D)->Arg(12)->Arg(24)->Unit(benchmark::kMicroseco
 
 /// One whole analysis of a two-cable system with K = state.range(0) polygon rays; counters:
 /// facets of W_a, candidate normals, vertices per polygon.
-void analyze_coupled(benchmark::State& state, model::System s) {
+void analyze_coupled(benchmark::State& state, model::System s, bool list_facets) {
   Options o;
   o.polygon_rays = static_cast<int>(state.range(0));
+  o.list_facets = list_facets;
   Workspace ws(s, o);
   const Analysis* a = &analyze(s, ws);
   for (auto _ : state) {
     a = &analyze(s, ws);
     benchmark::DoNotOptimize(a->capacity_margin);
   }
+  // Margin only: facets = 1 (the limiting one), pruned = branches and candidates skipped.
   state.counters["facets"] = static_cast<double>(a->wrench_set.facets.size());
   state.counters["candidates"] = static_cast<double>(a->wrench_set.candidate_count);
+  if (!list_facets) state.counters["pruned"] = static_cast<double>(a->wrench_set.facets_pruned);
   state.counters["K0"] = static_cast<double>(a->quadrotors[0].polygon.size());
   state.counters["gamma"] = a->capacity_margin;
   state.SetItemsProcessed(state.iterations());
 }
 
+// Margin only (the default of sweeps and optimisation: the limiting facet by branch and bound,
+// docs/model.md §10b) and the full listing (analyze --json), side by side.
 void BM_AnalyzeFlyCrane(benchmark::State& state) {
-  analyze_coupled(state, vacts::testing::flycrane(3));
+  analyze_coupled(state, vacts::testing::flycrane(3), false);
 }
 BENCHMARK(BM_AnalyzeFlyCrane)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
 
+void BM_AnalyzeFlyCraneAllFacets(benchmark::State& state) {
+  analyze_coupled(state, vacts::testing::flycrane(3), true);
+}
+BENCHMARK(BM_AnalyzeFlyCraneAllFacets)->Arg(64)->Unit(benchmark::kMicrosecond);
+
 void BM_AnalyzeSixTwoCable(benchmark::State& state) {
-  analyze_coupled(state, vacts::testing::flycrane(6));
+  analyze_coupled(state, vacts::testing::flycrane(6), false);
 }
 BENCHMARK(BM_AnalyzeSixTwoCable)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
 
+void BM_AnalyzeSixTwoCableAllFacets(benchmark::State& state) {
+  analyze_coupled(state, vacts::testing::flycrane(6), true);
+}
+BENCHMARK(BM_AnalyzeSixTwoCableAllFacets)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+
 void BM_AnalyzePointMassFour(benchmark::State& state) {
-  analyze_coupled(state, vacts::testing::point_mass_four());
+  analyze_coupled(state, vacts::testing::point_mass_four(), false);
 }
 BENCHMARK(BM_AnalyzePointMassFour)->Arg(64)->Unit(benchmark::kMicrosecond);
+
+void BM_AnalyzePointMassFourAllFacets(benchmark::State& state) {
+  analyze_coupled(state, vacts::testing::point_mass_four(), true);
+}
+BENCHMARK(BM_AnalyzePointMassFourAllFacets)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 /// The facet enumeration alone on the polygons of one analysis (K = state.range(0)).
 void facets_coupled(benchmark::State& state, model::System s) {

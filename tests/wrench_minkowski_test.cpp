@@ -347,6 +347,7 @@ TEST(Minkowski, FlyCraneFacetsSupportAndDirections) {
   s.required.disturbance_moment = model::Vec3(0.01, 0.01, 0.02);
   Options o;
   o.polygon_rays = 64;
+  o.list_facets = true;  // every facet (the default finds the limiting one alone)
   Workspace ws(s, o);
   const Analysis& a = analyze(s, ws);
   ASSERT_EQ(a.status, Status::ok) << message(a.error) << " " << to_string(a.reason);
@@ -429,6 +430,7 @@ TEST(Minkowski, PointMassFourQuadrotorsMatchesCgal) {
   System s = point_mass_four();
   Options o;
   o.polygon_rays = 24;  // CGAL's incremental sum of four 3-D polygons stays about a second
+  o.list_facets = true;
   Workspace ws(s, o);
   const Analysis& a = analyze(s, ws);
   ASSERT_EQ(a.status, Status::ok) << message(a.error) << " " << to_string(a.reason);

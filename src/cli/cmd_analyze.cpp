@@ -5,16 +5,16 @@
 // (vacts/io/analysis_report.hpp). Exit 0 when analysed (feasible or not), 1 when the analysis
 // itself failed, 2 on a bad study.
 #include <iostream>
-#include <numbers>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "commands.hpp"
+#include "vacts/dynamics/manipulability.hpp"
+#include "vacts/io/analysis_report.hpp"
 #include "vacts/io/results.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/optimize/best_yaw.hpp"
-#include "vacts/dynamics/manipulability.hpp"
-#include "vacts/io/analysis_report.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -31,6 +31,7 @@ int run_analyze(const AnalyzeArgs& args) {
   const study::Study st = study::load(args.study);
   wrench::Options opt;
   opt.want_vertices = true;
+  opt.list_facets = true;  // the report lists every facet of W_a (docs/wrench.md)
   opt.polygon_rays = st.analysis.polygon_rays;  // the study's `analysis:` section
   wrench::Workspace ws(st.system, opt);
   // analysis: {yaw: optimal} (docs/model.md §12b): analyse at the yaws that maximise gamma.

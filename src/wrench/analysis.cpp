@@ -210,6 +210,8 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
   a.wrench_set.facets.clear();
   a.wrench_set.vertices.clear();
   a.wrench_set.candidate_count = 0;
+  a.wrench_set.facets_listed = true;
+  a.wrench_set.facets_pruned = 0;
   a.required_vertices.clear();
   a.required_center.setZero();
   a.limiting_facet = -1;
@@ -374,7 +376,21 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
         add_polygon(ms, ga, gb, poly.data(), static_cast<int>(poly.size()), j);
       }
     }
-    const MinkowskiStatus st = minkowski_facets(ms, ws_out.facets, ws_out.candidate_count);
+    // Margin only (sweeps): the limiting facet by branch and bound, docs/model.md §10c; its gamma,
+    // facet and vertex are those of the full list below.
+    const bool margin_only = !w.options.list_facets && !w.options.want_vertices;
+    MinkowskiStatus st = MinkowskiStatus::ok;
+    if (margin_only) {
+      const MinkowskiMargin mm = minkowski_margin(ms, center, half);
+      st = mm.status;
+      ws_out.facets.clear();
+      if (mm.found) ws_out.facets.push_back(mm.facet);
+      ws_out.candidate_count = mm.candidates;
+      ws_out.facets_listed = false;
+      ws_out.facets_pruned = mm.pruned_branches + mm.pruned_candidates;
+    } else {
+      st = minkowski_facets(ms, ws_out.facets, ws_out.candidate_count);
+    }
     if (st == MinkowskiStatus::flat) {
       a.status = Status::infeasible;
       a.reason = InfeasibleReason::flat_wrench_set;
@@ -386,7 +402,8 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
     constexpr double kMaxHullPoints6 = 1000;
     double points = 1;
     for (int j = 0; j < w.n; ++j)
-      points *= w.s[static_cast<size_t>(j)] == 1 ? 2.0 : static_cast<double>(w.options.polygon_rays);
+      points *=
+          w.s[static_cast<size_t>(j)] == 1 ? 2.0 : static_cast<double>(w.options.polygon_rays);
     ws_out.vertices_omitted = w.options.want_vertices && d == 6 && points > kMaxHullPoints6;
     if (w.options.want_vertices && !ws_out.vertices_omitted) {
       for (int j = 0; j < w.n; ++j) {

@@ -78,11 +78,15 @@ struct Facet {
 struct WrenchSet {
   int dimension = 3;  ///< 3 (point mass) or 6 (rigid payload, moments / L)
   std::vector<Facet> facets;
-  std::vector<Vec6> vertices;         ///< filled only when Options::want_vertices
+  std::vector<Vec6> vertices;  ///< filled only when Options::want_vertices
   /// want_vertices was asked but the vertices were not computed: a 6-D coupled sum of more than
   /// 1000 points (its CGAL hull is too slow); the facets are exact all the same.
   bool vertices_omitted = false;
-  std::uint64_t candidate_count = 0;  ///< generator subsets examined (HSM) or hull points (CGAL)
+  std::uint64_t candidate_count = 0;  ///< generator subsets (HSM) or candidate normals examined
+  /// false: a coupled W_a searched for its limiting facet alone (Options::list_facets off):
+  /// `facets` holds that facet only, `facets_pruned` counts the branches and candidates skipped.
+  bool facets_listed = true;
+  std::uint64_t facets_pruned = 0;
 };
 
 struct Analysis {
@@ -101,7 +105,12 @@ struct Analysis {
 };
 
 struct Options {
-  bool want_vertices = false;       ///< compute W_a's vertices (analyze --json); off in sweeps
+  bool want_vertices = false;  ///< compute W_a's vertices (analyze --json); off in sweeps
+  /// List every facet of a coupled W_a (some s_j = 2; analyze, tests). Off (sweeps, optimisation,
+  /// best yaw): the limiting facet alone is found by branch and bound (docs/model.md §10c), with
+  /// the same gamma, limiting facet and vertex; WrenchSet::facets then holds that facet only. The
+  /// zonotope path (every s_j = 1) always lists its facets.
+  bool list_facets = false;
   double tension_tolerance = 1e-9;  ///< absolute tolerance of tension-interval ends (N)
   int scan_points = 16;   ///< bracketing grid of each tension interval (s_j = 1), docs/wrench.md
   int polygon_rays = 64;  ///< boundary rays of each s_j = 2 tension polygon

@@ -91,6 +91,24 @@ double support_brute_force(const MinkowskiScratch& s, const Vec6& n);
 MinkowskiStatus minkowski_facets(MinkowskiScratch& s, std::vector<Facet>& facets,
                                  std::uint64_t& candidates);
 
+/// The capacity margin of the sum against a required box, without listing the facets
+/// (docs/model.md §10c): `facet` is the facet that capacity_margin would pick from the full list
+/// of minkowski_facets (the first, in the enumeration's order, with the smallest margin
+/// d - n . w_r - sum_c |n_c| half_c), found by branch and bound over the same choices.
+struct MinkowskiMargin {
+  MinkowskiStatus status = MinkowskiStatus::ok;
+  bool found = false;                 ///< false only if the sum has no facet (flat)
+  Facet facet;                        ///< the limiting facet (unit normal, offset = support value)
+  std::uint64_t candidates = 0;       ///< candidate normals checked in full
+  std::uint64_t pruned_branches = 0;  ///< partial choices cut by the region bound
+  std::uint64_t pruned_candidates = 0;  ///< candidate normals cut by their quick bound
+};
+
+/// The limiting facet of the sum for the required box center +- half (w_r and the disturbance
+/// half-widths, N and N m / L, first d components used, half >= 0). Allocates nothing beyond
+/// the scratch's reserve.
+MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half);
+
 /// The enumeration's size before it runs (vacts check): summands by kind, the largest polygon, and
 /// an estimate of the candidate normals (the sum over the choices of whole summands and edge
 /// polygons of the edges enumerated, each last polygon counted at K_last / 2 admissible edges).

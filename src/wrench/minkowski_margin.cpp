@@ -1,0 +1,256 @@
+// The capacity margin of a Minkowski sum of segments and polygons by branch and bound over the
+// facet enumeration's choices (docs/model.md §10c, docs/wrench.md): the same depth-first walk as
+// minkowski_facets, in the same order, which skips every branch and candidate whose lower bound of
+// the margin exceeds the best margin found so far (or the seed), so the limiting facet is the one
+// the full enumeration followed by capacity_margin finds.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "minkowski_enumerator.hpp"
+#include "vacts/wrench/minkowski.hpp"
+
+namespace vacts::wrench {
+
+namespace detail {
+
+namespace {
+
+/// The point of polygon p with local coordinates v, in R^d.
+Vec6 polygon_point(const Summand& p, const Vec2& v) {
+  return p.origin + v.x() * p.e1 + v.y() * p.e2;
+}
+
+}  // namespace
+
+double Enumerator::quick_margin(const Vec6& n) const {
+  double v = 0.0;
+  for (int j = 0; j < N; ++j) {
+    const Summand& sm = s.summands[static_cast<size_t>(j)];
+    const int c = s.choice[static_cast<size_t>(j)];
+    if (sm.dim == 2 && c != -2) {
+      // The chosen edge's start vertex, or any vertex of a whole plane: a point of the polygon,
+      // whose value is at most the support (equal when n is in the face's normal cone).
+      const Vec2& p = s.local[static_cast<size_t>(sm.first + (c >= 0 ? c : 0))];
+      v += sm.origin.head(d).dot(n.head(d)) + p.x() * sm.e1.head(d).dot(n.head(d)) +
+           p.y() * sm.e2.head(d).dot(n.head(d));
+    } else {
+      v += face_of(s, sm, n).value;
+    }
+  }
+  for (int c = 0; c < d; ++c)
+    v -= n[c] * bnb->center[c] + std::abs(n[c]) * bnb->half[c];
+  return v;
+}
+
+bool Enumerator::region_exceeds(const Span& sp) const {
+  const int D = d - sp.rank;
+  if (D < 2 || D > 3) return false;
+  // The chosen edges' cone conditions n . w_i >= 0 (w_i: the edge's outward normal in R^d).
+  std::array<Vec6, 6> w;
+  int r = 0;
+  for (int i = 0; i < N && r < 6; ++i) {
+    const int k = s.choice[static_cast<size_t>(i)];
+    if (k < 0) continue;
+    const Summand& q = s.summands[static_cast<size_t>(i)];
+    const Vec2& nu = s.normal2[static_cast<size_t>(q.first + k)];
+    w[static_cast<size_t>(r++)] = nu.x() * q.e1 + nu.y() * q.e2;
+  }
+  // Fewer conditions than dimensions: the allowed cone holds a line, on which a linear bound
+  // takes both signs; no bound prunes.
+  if (r < D) return false;
+  std::array<Vec6, 6> basis;
+  int cnt = 0;
+  sp.complement(basis, cnt);
+  std::array<Vec3, 6> a;  // conditions in the coordinates of the complement
+  for (int i = 0; i < r; ++i) {
+    Vec3 x = Vec3::Zero();
+    for (int t = 0; t < D; ++t)
+      x[t] = w[static_cast<size_t>(i)].head(d).dot(basis[static_cast<size_t>(t)].head(d));
+    a[static_cast<size_t>(i)] = x;
+  }
+  // Candidate extreme rays: where D-1 conditions are tight (their normal's perpendiculars in 2-D,
+  // pairwise cross products in 3-D), both orientations, kept if they meet every condition to
+  // 1e-9. Every extreme ray of a pointed cone is among them; a kept ray that is not extreme only
+  // makes the bound smaller.
+  std::array<Vec6, 60> rays;  // at most 2 C(6, 2) candidates
+  int nr = 0;
+  auto consider = [&](const Vec3& x) {
+    const double len = x.norm();
+    if (!(len > 1e-9)) return;
+    const Vec3 y = x / len;
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      bool ok = true;
+      for (int l = 0; l < r && ok; ++l)
+        ok = sgn * a[static_cast<size_t>(l)].dot(y) >= -1e-9 * a[static_cast<size_t>(l)].norm();
+      if (!ok || nr >= 60) continue;
+      Vec6 ray = Vec6::Zero();
+      for (int t = 0; t < D; ++t)
+        ray.head(d) += sgn * y[t] * basis[static_cast<size_t>(t)].head(d);
+      rays[static_cast<size_t>(nr++)] = ray;
+    }
+  };
+  for (int i = 0; i < r; ++i) {
+    const Vec3& ai = a[static_cast<size_t>(i)];
+    if (D == 2) {
+      consider(Vec3(-ai.y(), ai.x(), 0.0));
+    } else {
+      for (int k = i + 1; k < r; ++k)
+        consider(ai.cross(a[static_cast<size_t>(k)]));
+    }
+  }
+  return rays_exceed(rays.data(), nr);
+}
+
+bool Enumerator::rays_exceed(const Vec6* rays_in, int nr) const {
+  const auto rays = [rays_in](int i) -> const Vec6& { return rays_in[i]; };
+  if (nr == 0) return false;
+  Vec6 n0 = Vec6::Zero();
+  for (int i = 0; i < nr; ++i)
+    n0 += rays(i);
+  const double len0 = n0.head(d).norm();
+  if (!(len0 > 1e-6)) return false;
+  n0 /= len0;
+  // u = sum of one point per summand - w_r: the chosen faces' points, the others' support points
+  // at the cone's centre direction n0 (h_j(n) >= n . p_j for every n).
+  Vec6 u = -bnb->center;
+  for (int j = 0; j < N; ++j) {
+    const Summand& sm = s.summands[static_cast<size_t>(j)];
+    const int c = s.choice[static_cast<size_t>(j)];
+    if (sm.dim == 2) {
+      const int v = c >= 0 ? c : (c == -1 ? 0 : face_of(s, sm, n0).vertex);
+      u += polygon_point(sm, s.local[static_cast<size_t>(sm.first + v)]);
+    } else if (sm.dim == 1 && c == -2 && sm.u.head(d).dot(n0.head(d)) > 0) {
+      u += sm.origin + sm.u;
+    } else {
+      u += sm.origin;
+    }
+  }
+  // h_B(n) = n . w_r + sum_c |n_c| half_c: linear on the cone in the components whose sign the
+  // rays fix; the others (mixed) take both signs, one box vertex b per sign pattern.
+  std::array<int, 6> mixed{};
+  int nm = 0;
+  Vec6 fixed = Vec6::Zero();
+  for (int c = 0; c < d; ++c) {
+    if (!(bnb->half[c] > 0)) continue;
+    bool pos = true, neg = true;
+    for (int i = 0; i < nr; ++i) {
+      pos = pos && rays(i)[c] >= -1e-12;
+      neg = neg && rays(i)[c] <= 1e-12;
+    }
+    if (pos) {
+      fixed[c] = bnb->half[c];
+    } else if (neg) {
+      fixed[c] = -bnb->half[c];
+    } else {
+      mixed[static_cast<size_t>(nm++)] = c;
+    }
+  }
+  const double limit = bnb->threshold + bnb->tolerance;
+  for (unsigned mask = 0; mask < (1u << nm); ++mask) {
+    Vec6 b = fixed;
+    for (int m = 0; m < nm; ++m) {
+      const int c = mixed[static_cast<size_t>(m)];
+      b[c] = ((mask >> m) & 1u) ? bnb->half[c] : -bnb->half[c];
+    }
+    const Vec6 ub = u - b;
+    // On the cone, n . ub >= (min over the rays of ray . ub) |n| when that minimum is >= 0
+    // (docs/model.md §10c): the bound for this sign pattern.
+    for (int i = 0; i < nr; ++i) {
+      const double v = rays(i).head(d).dot(ub.head(d));
+      if (!(v > limit) || !(v > 0)) return false;
+    }
+  }
+  return true;
+}
+
+void Enumerator::emit_block(int j, const int* k, const Vec6* n, int count) {
+  // (The ends less than 120 deg apart: the candidates, in order along an arc of at most
+  // pi + 2e-7, then lie on the short arc between them.)
+  if (count >= 3 && n[0].head(d).dot(n[count - 1].head(d)) > -0.5) {
+    // The block's normals lie, in order, on an arc shorter than pi: in the cone of its first and
+    // last. Polygon j's face varies over the block: its support point at the centre bounds it.
+    s.choice[static_cast<size_t>(j)] = -2;
+    const Vec6 ends[2] = {n[0], n[count - 1]};
+    if (rays_exceed(ends, 2)) {
+      bnb->pruned_candidates += static_cast<std::uint64_t>(count);
+      return;
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    s.choice[static_cast<size_t>(j)] = k[i];
+    emit(n[i]);
+  }
+}
+
+void Enumerator::offer(const Facet& fc) {
+  // Exactly capacity_margin's arithmetic, so that the margin and the tie-breaking (the first
+  // facet in the enumeration's order with the smallest margin) are those of the full listing.
+  double g = fc.offset;
+  for (int c = 0; c < d; ++c)
+    g -= fc.normal[c] * bnb->center[c] + std::abs(fc.normal[c]) * bnb->half[c];
+  if (g < bnb->best || !bnb->found) {
+    bnb->best = g;
+    bnb->facet = fc;
+    bnb->found = true;
+    bnb->threshold = std::min(bnb->threshold, g);
+  }
+}
+
+}  // namespace detail
+
+MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half) {
+  MinkowskiMargin out;
+  const int d = s.d;
+  detail::Span all;
+  all.d = d;
+  double size = 1.0;
+  for (const Summand& g : s.summands) {
+    if (g.dim == 1) all.add(g.unit);
+    if (g.dim == 2) {
+      all.add(g.e1);
+      all.add(g.e2);
+    }
+    double big = g.origin.head(d).norm();
+    if (g.dim == 1) big = std::max(big, (g.origin + g.u).head(d).norm());
+    for (int k = 0; g.dim == 2 && k < g.count; ++k)
+      big = std::max(
+          big, detail::polygon_point(g, s.local[static_cast<size_t>(g.first + k)]).head(d).norm());
+    size += big;
+  }
+  if (all.rank < d) {
+    out.status = MinkowskiStatus::flat;
+    return out;
+  }
+  detail::MarginSearch m;
+  m.center.head(d) = center.head(d);
+  m.half.head(d) = half.head(d);
+  m.tolerance = 1e-8 * (size + center.head(d).lpNorm<1>() + half.head(d).lpNorm<1>());
+  // Seed: h_W(n) - h_B(n) >= gamma for every unit n when gamma >= 0, and a negative value means
+  // gamma < 0 (docs/model.md §10c), so max(0, min over the unit axes) bounds gamma from above.
+  double seed = model::kInf;
+  for (int c = 0; c < d; ++c) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      Vec6 n = Vec6::Zero();
+      n[c] = sgn;
+      seed = std::min(seed, support(s, n) - sgn * center[c] - half[c]);
+    }
+  }
+  m.threshold = std::max(0.0, seed);
+  s.choice.assign(s.summands.size(), -2);
+  std::vector<Facet> none;
+  detail::Enumerator e(s, none);
+  e.bnb = &m;
+  detail::Span sp;
+  sp.d = d;
+  e.wholes(sp, 0);
+  out.status = MinkowskiStatus::ok;
+  out.found = m.found;
+  out.facet = m.facet;
+  out.candidates = e.candidates;
+  out.pruned_branches = m.pruned_branches;
+  out.pruned_candidates = m.pruned_candidates;
+  return out;
+}
+
+}  // namespace vacts::wrench
