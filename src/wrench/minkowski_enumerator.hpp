@@ -262,6 +262,10 @@ struct Enumerator {
   bool region_exceeds(const Span& sp) const;
   /// The same for the cone of the unit rays (its extreme rays or a superset of them).
   bool rays_exceed(const Vec6* rays, int nr) const;
+  /// rays_exceed, else the same on the cone's halves (2 rays) or 4 sub-triangles (3 rays), down
+  /// to `depth` levels: true when every piece exceeds.
+  bool cone_exceeds(const Vec6* rays, int nr, int depth) const;
+  static constexpr int kSplitDepth = 4;
   /// Emits the candidates (edge k[i] of polygon j, unit normal n[i], in arc order) unless the
   /// bound over their cone already exceeds the threshold.
   void emit_block(int j, const int* k, const Vec6* n, int count);

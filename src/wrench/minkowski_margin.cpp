@@ -21,6 +21,44 @@ Vec6 polygon_point(const Summand& p, const Vec2& v) {
   return p.origin + v.x() * p.e1 + v.y() * p.e2;
 }
 
+/// An orthonormal basis of the orthogonal complement of sp (d - rank vectors): the columns of the
+/// projector I - Q Q^T taken greedily by largest norm and orthonormalised (one projector instead
+/// of Span::complement's Gram-Schmidt of every axis; the bound needs any accurate basis).
+int fast_complement(const Span& sp, std::array<Vec6, 6>& out) {
+  const int d = sp.d;
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Identity();
+  for (int i = 0; i < sp.rank; ++i) {
+    const Vec6& q = sp.q[static_cast<size_t>(i)];
+    M.topLeftCorner(d, d).noalias() -= q.head(d) * q.head(d).transpose();
+  }
+  const int D = d - sp.rank;
+  for (int t = 0; t < D; ++t) {
+    int best = 0;
+    double bn = -1;
+    for (int a = 0; a < d; ++a) {
+      const double nn = M.col(a).head(d).squaredNorm();
+      if (nn > bn) {
+        bn = nn;
+        best = a;
+      }
+    }
+    Vec6 b = M.col(best);
+    // Re-orthogonalise against the span and the basis so far (rounding of the projector).
+    for (int i = 0; i < sp.rank; ++i)
+      b.head(d) -= sp.q[static_cast<size_t>(i)].head(d).dot(b.head(d)) *
+                   sp.q[static_cast<size_t>(i)].head(d);
+    for (int i = 0; i < t; ++i)
+      b.head(d) -=
+          out[static_cast<size_t>(i)].head(d).dot(b.head(d)) * out[static_cast<size_t>(i)].head(d);
+    b.head(d).normalize();
+    out[static_cast<size_t>(t)] = b;
+    // Deflate: M <- (I - b b^T) M.
+    const Eigen::Matrix<double, 1, 6> bm = b.transpose() * M;
+    M.noalias() -= b * bm;
+  }
+  return D;
+}
+
 }  // namespace
 
 double Enumerator::quick_margin(const Vec6& n) const {
@@ -60,8 +98,7 @@ bool Enumerator::region_exceeds(const Span& sp) const {
   // takes both signs; no bound prunes.
   if (r < D) return false;
   std::array<Vec6, 6> basis;
-  int cnt = 0;
-  sp.complement(basis, cnt);
+  fast_complement(sp, basis);
   std::array<Vec3, 6> a;  // conditions in the coordinates of the complement
   for (int i = 0; i < r; ++i) {
     Vec3 x = Vec3::Zero();
@@ -99,7 +136,29 @@ bool Enumerator::region_exceeds(const Span& sp) const {
         consider(ai.cross(a[static_cast<size_t>(k)]));
     }
   }
-  return rays_exceed(rays.data(), nr);
+  return cone_exceeds(rays.data(), nr, kSplitDepth);
+}
+
+bool Enumerator::cone_exceeds(const Vec6* r, int nr, int depth) const {
+  if (rays_exceed(r, nr)) return true;
+  if (depth == 0 || nr < 2 || nr > 3) return false;
+  // The cone of 2 or 3 rays is the union of the cones of its halves (2) or of the 4 triangles
+  // through its edges' midpoints (3): the support points at each piece's centre fit it better.
+  auto mid = [this](const Vec6& a, const Vec6& b) {
+    Vec6 m = a + b;
+    m.head(d).normalize();
+    return m;
+  };
+  if (nr == 2) {
+    const Vec6 m = mid(r[0], r[1]);
+    const Vec6 h0[2] = {r[0], m}, h1[2] = {m, r[1]};
+    return cone_exceeds(h0, 2, depth - 1) && cone_exceeds(h1, 2, depth - 1);
+  }
+  const Vec6 m01 = mid(r[0], r[1]), m12 = mid(r[1], r[2]), m20 = mid(r[2], r[0]);
+  const Vec6 t0[3] = {r[0], m01, m20}, t1[3] = {m01, r[1], m12}, t2[3] = {m20, m12, r[2]},
+             t3[3] = {m01, m12, m20};
+  return cone_exceeds(t0, 3, depth - 1) && cone_exceeds(t1, 3, depth - 1) &&
+         cone_exceeds(t2, 3, depth - 1) && cone_exceeds(t3, 3, depth - 1);
 }
 
 bool Enumerator::rays_exceed(const Vec6* rays_in, int nr) const {
