@@ -286,13 +286,46 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
   m.half.head(d) = half.head(d);
   m.tolerance = 1e-8 * (size + center.head(d).lpNorm<1>() + half.head(d).lpNorm<1>());
   // Seed: h_W(n) - h_B(n) >= gamma for every unit n when gamma >= 0, and a negative value means
-  // gamma < 0 (docs/model.md §10c), so max(0, min over the unit axes) bounds gamma from above.
+  // gamma < 0 (docs/model.md §10c), so max(0, min over the unit directions tried) bounds gamma
+  // from above: the 2d unit axes, then a compass search from the best of them.
+  auto g_at = [&](const Vec6& n) {
+    double v = support(s, n);
+    for (int c = 0; c < d; ++c)
+      v -= n[c] * center[c] + std::abs(n[c]) * half[c];
+    return v;
+  };
   double seed = model::kInf;
+  Vec6 nbest = Vec6::Zero();
   for (int c = 0; c < d; ++c) {
     for (int sgn = -1; sgn <= 1; sgn += 2) {
       Vec6 n = Vec6::Zero();
       n[c] = sgn;
-      seed = std::min(seed, support(s, n) - sgn * center[c] - half[c]);
+      const double v = g_at(n);
+      if (v < seed) {
+        seed = v;
+        nbest = n;
+      }
+    }
+  }
+  // Then a compass search on the sphere from the best axis (at most 24 d evaluations): any unit
+  // direction's value bounds gamma the same way, and one near the limiting normal prunes most.
+  for (double step = 0.5; step > 2e-3 && seed > 0; step *= 0.5) {
+    bool moved = true;
+    for (int round = 0; moved && round < 2; ++round) {
+      moved = false;
+      for (int c = 0; c < d; ++c) {
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+          Vec6 n = nbest;
+          n[c] += sgn * step;
+          n.head(d).normalize();
+          const double v = g_at(n);
+          if (v < seed) {
+            seed = v;
+            nbest = n;
+            moved = true;
+          }
+        }
+      }
     }
   }
   m.threshold = std::max(0.0, seed);
