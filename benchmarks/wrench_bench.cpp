@@ -2,7 +2,9 @@
 // one tension interval, and hyperplane shifting in 6-D for m = 12 and m = 24; systems whose
 // quadrotors hold two cables (docs/model.md §10a): FlyCrane (6-D, 3 polygons), six two-cable
 // quadrotors on a rigid payload (6-D, 6 polygons), a point mass under four (3-D, 4 polygons), each
-// as a whole analysis and as the facet enumeration alone, with its facet count.
+// as a whole analysis and as the facet enumeration alone, with its facet count. The coupled
+// analyses run in both modes: margin only (the default of sweeps, docs/model.md §10c: facets = 1,
+// `pruned` branches and candidates cut) and `...AllFacets` (every facet listed, vacts analyze).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
