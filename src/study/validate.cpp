@@ -5,6 +5,7 @@
 
 #include "vacts/io/text.hpp"
 #include "vacts/model/frames.hpp"
+#include "vacts/model/schema.hpp"
 #include "vacts/study/detail.hpp"
 #include "vacts/study/geometry.hpp"
 #include "vacts/study/reader.hpp"
@@ -21,22 +22,44 @@ std::string fmt(double x) {
 
 // Where a value sits, built into a string only when it is reported: validate_system runs on every
 // sweep row, and building ~100 path strings per row (nearly all never shown) cost more than the
-// analysis itself. head[index]tail[component], with index/component omitted when negative.
+// analysis itself. head[index].tail[component], with index/component omitted when negative and
+// the dot when tail is empty.
 struct Path {
-  const char* head;
+  std::string_view head;
   int index = -1;
-  const char* tail = "";
+  std::string_view tail = {};
   int component = -1;
   [[nodiscard]] Path at(int c) const { return {head, index, tail, c}; }
   [[nodiscard]] std::string str() const {
     // append() rather than operator+: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
     std::string out(head);
     if (index >= 0) out.append("[").append(std::to_string(index)).append("]");
-    out.append(tail);
+    if (!tail.empty()) out.append(".").append(tail);
     if (component >= 0) out.append("[").append(std::to_string(component)).append("]");
     return out;
   }
 };
+
+// The path of element `e` of field `f` in a resolved System ("quadrotors[1].winch.drum_radius").
+Path path_of(const model::Field& f, std::size_t e) {
+  switch (f.element) {
+    case model::Element::quadrotor:
+      return {"quadrotors", static_cast<int>(e), f.name};
+    case model::Element::cable:
+      return {"cables", static_cast<int>(e), f.name};
+    case model::Element::attachment:
+      return {f.name, static_cast<int>(e), ""};
+    case model::Element::system:
+      break;
+  }
+  return {f.name};
+}
+
+// The last dotted component of a field name: "quadrotor.thrust_min" -> "thrust_min".
+std::string_view leaf(std::string_view name) {
+  const std::size_t dot = name.rfind('.');
+  return dot == std::string_view::npos ? name : name.substr(dot + 1);
+}
 
 // Collects the first violation; every check is NaN-safe because Range::contains rejects NaN.
 // Messages are lambdas for the same reason as Path: they are formatted only on failure.
@@ -48,15 +71,6 @@ struct Checker {
     if (!r.contains(x)) [[unlikely]]
       fail_num(path, x, r);
   }
-  /// An angle (rad) that must be finite: the same test as on its degrees, without converting.
-  [[gnu::always_inline]] void finite_angle(const Path& path, double rad) {
-    if (!std::isfinite(rad * (180.0 / std::numbers::pi))) [[unlikely]]
-      fail_num(path, to_degrees(rad), Range::finite());
-  }
-  [[gnu::always_inline]] void vec(const Path& path, const model::Vec3& x, const Range& r) {
-    for (int c = 0; c < 3; ++c)
-      num(path.at(c), x[c], r);
-  }
   template <class Message>
   [[gnu::always_inline]] void rule(bool ok, const Path& path, Message&& message) {
     if (!ok && !v) [[unlikely]]
@@ -65,7 +79,104 @@ struct Checker {
   [[gnu::cold, gnu::noinline]] void fail_num(const Path& path, double x, const Range& r) {
     if (!v) v = Violation{path.str(), "expected " + r.describe() + ", found " + fmt(x)};
   }
+
+  // The range (and the rule lower <= this) of one value of a schema field, in file units.
+  void field(const model::Field& f, const model::System& sys, std::size_t e, const Path& path) {
+    auto& s = const_cast<model::System&>(sys);  // the accessors serve reading and writing
+    const Range r = Range::of(f.range);
+    switch (f.kind) {
+      case model::Kind::number: {
+        const double x = *f.at(s, e);
+        if (f.angle) {
+          // A finite-only angle: the same test as on its degrees, without converting.
+          if (std::isfinite(r.lo) || std::isfinite(r.hi)) {
+            num(path, to_degrees(x), r);
+          } else if (!std::isfinite(x * (180.0 / std::numbers::pi))) [[unlikely]] {
+            fail_num(path, to_degrees(x), r);
+          }
+        } else if (f.infinite_means_none) {
+          rule(x == model::kInf || r.contains(x), path,
+               [&] { return "expected " + r.describe() + ", found " + fmt(x); });
+        } else {
+          num(path, x, r);
+        }
+        break;
+      }
+      case model::Kind::vector: {
+        const double* x = f.at(s, e);
+        for (int c = 0; c < 3; ++c)
+          num(path.at(c), x[c], r);
+        break;
+      }
+      case model::Kind::sign: {
+        const int x = *f.sign_at(s, e);
+        rule(x == 1 || x == -1, path,
+             [&] { return "expected -1 or 1, found " + std::to_string(x); });
+        break;
+      }
+      case model::Kind::attitude: {
+        const model::Mat3& R = sys.payload.orientation;
+        rule(R.allFinite() && (R.transpose() * R - model::Mat3::Identity()).norm() < 1e-9, path,
+             [] { return std::string("expected a rotation matrix"); });
+        break;
+      }
+      case model::Kind::choice:
+      case model::Kind::index:
+        break;  // structural: checked by validate_fields itself
+    }
+    if (!f.not_below.empty() && !v) {
+      const model::Field* lower = model::find_field(f.element, f.not_below);
+      const double lo = *lower->at(s, e);
+      const double hi = *f.at(s, e);
+      rule(!(lo > hi), path_of(*lower, e), [&] {
+        return "expected " + std::string(leaf(lower->name)) + " <= " + std::string(leaf(f.name)) +
+               ", found " + fmt(lo) + " > " + fmt(hi);
+      });
+    }
+  }
 };
+
+// The schema's fields grouped as validate_fields visits them (table order within a group).
+struct Groups {
+  std::vector<const model::Field*> head;         // system fields before the quadrotors
+  std::vector<const model::Field*> quad_body;    // quadrotor fields without a winch
+  std::vector<const model::Field*> quad_winch;   // winch.* (VACTS only)
+  std::vector<const model::Field*> payload;      // payload.* and payload.attachments
+  std::vector<const model::Field*> cable_body;   // cable fields without a winch
+  std::vector<const model::Field*> cable_winch;  // mount.* (VACTS only)
+  std::vector<const model::Field*> required;     // required.*
+};
+
+const Groups& groups() {
+  static const Groups g = [] {
+    Groups out;
+    for (const model::Field& f : model::kFields) {
+      if (f.kind == model::Kind::choice || f.kind == model::Kind::index) continue;
+      switch (f.element) {
+        case model::Element::quadrotor:
+          (f.needs_winch ? out.quad_winch : out.quad_body).push_back(&f);
+          break;
+        case model::Element::cable:
+          (f.needs_winch ? out.cable_winch : out.cable_body).push_back(&f);
+          break;
+        case model::Element::attachment:
+          out.payload.push_back(&f);
+          break;
+        case model::Element::system:
+          if (f.name.starts_with("payload.")) {
+            out.payload.push_back(&f);
+          } else if (f.name.starts_with("required.")) {
+            out.required.push_back(&f);
+          } else {
+            out.head.push_back(&f);
+          }
+          break;
+      }
+    }
+    return out;
+  }();
+  return g;
+}
 
 nlohmann::json vec_json(const model::Vec3& x) {
   return nlohmann::json::array({x[0], x[1], x[2]});
@@ -110,13 +221,11 @@ nlohmann::json winch_json(const model::WinchParams& w) {
 namespace detail {
 
 double to_degrees(double rad) {
-  const double d = rad * (180.0 / std::numbers::pi);
-  const double r = std::round(d * 1e9) / 1e9;
-  return std::abs(d - r) <= 1e-12 * std::max(1.0, std::abs(d)) ? r : d;
+  return model::to_degrees(rad);
 }
 
 double to_radians(double deg) {
-  return deg * (std::numbers::pi / 180.0);
+  return model::to_radians(deg);
 }
 
 model::Vec3 attitude_angles(const model::Mat3& R) {
@@ -139,8 +248,12 @@ std::string format_number(double x) {
 }  // namespace detail
 
 std::optional<Violation> detail::validate_fields(const model::System& sys) {
+  // Ranges and the rules lower <= upper come from the schema (model/schema.hpp); the structural
+  // rules (counts, indices, cables per quadrotor, the point payload's attachment) are here.
+  const Groups& g = groups();
   Checker c;
-  c.num(Path{"gravity"}, sys.gravity, Range::positive());
+  for (const model::Field* f : g.head)
+    c.field(*f, sys, 0, path_of(*f, 0));
   const int n = sys.n();
   const int m = sys.m();
   c.rule(m >= 1 && m <= kMaxCables, Path{"cables"}, [&] {
@@ -148,95 +261,54 @@ std::optional<Violation> detail::validate_fields(const model::System& sys) {
   });
   c.rule(n >= 1, Path{"quadrotors"}, [] { return std::string("expected at least one quadrotor"); });
   for (int j = 0; j < n && !c.v; ++j) {
-    const model::QuadrotorSlot& s = sys.quadrotors[static_cast<std::size_t>(j)];
-    const auto P = [j](const char* tail) { return Path{"quadrotors", j, tail}; };
-    c.finite_angle(P(".yaw"), s.yaw);
-    c.num(P(".quadrotor.mass"), s.body.mass, Range::positive());
-    c.vec(P(".quadrotor.com"), s.body.com, Range::finite());
-    c.num(P(".quadrotor.arm_length"), s.body.arm_length, Range::positive());
-    c.num(P(".quadrotor.k_f"), s.body.k_f, Range::positive());
-    c.num(P(".quadrotor.k_m"), s.body.k_m, Range::non_negative());
-    c.num(P(".quadrotor.thrust_min"), s.body.thrust_min, Range::non_negative());
-    c.num(P(".quadrotor.thrust_max"), s.body.thrust_max, Range::positive());
-    c.rule(!(s.body.thrust_min > s.body.thrust_max), P(".quadrotor.thrust_min"), [&] {
-      return "expected thrust_min <= thrust_max, found " + fmt(s.body.thrust_min) + " > " +
-             fmt(s.body.thrust_max);
-    });
-    c.vec(P(".quadrotor.inertia"), s.body.inertia, Range::non_negative());
-    c.vec(P(".attach"), s.attach, Range::finite());
+    const auto e = static_cast<std::size_t>(j);
+    for (const model::Field* f : g.quad_body)
+      c.field(*f, sys, e, path_of(*f, e));
     const int sj = model::cables_on(sys, j);
-    c.rule(sj == 1 || sj == 2, P(""),
+    c.rule(sj == 1 || sj == 2, Path{"quadrotors", j},
            [&] { return "expected 1 or 2 cables on each quadrotor, found " + std::to_string(sj); });
-    if (sys.has_winch) {
-      const model::WinchParams& w = s.winch;
-      c.num(P(".winch.mass"), w.mass, Range::non_negative());
-      c.num(P(".winch.drum_radius"), w.drum_radius, Range::positive());
-      c.vec(P(".winch.com"), w.com, Range::finite());
-      c.num(P(".winch.torque_max"), w.torque_max, Range::positive());
-      c.num(P(".winch.axial_offset"), w.axial_offset, Range::finite());
-      c.rule(w.side == 1 || w.side == -1, P(".winch.side"),
-             [&] { return "expected -1 or 1, found " + std::to_string(w.side); });
-      c.vec(P(".winch.point"), w.point, Range::finite());
-      c.num(P(".winch.drum_inertia"), w.drum_inertia, Range::non_negative());
-      c.num(P(".winch.speed_max"), w.speed_max, Range::non_negative());
-    }
+    if (sys.has_winch)
+      for (const model::Field* f : g.quad_winch)
+        c.field(*f, sys, e, path_of(*f, e));
   }
   const model::PayloadParams& pl = sys.payload;
-  c.num(Path{"payload.mass"}, pl.mass, Range::positive());
-  c.vec(Path{"payload.com"}, pl.com, Range::finite());
-  c.vec(Path{"payload.inertia"}, pl.inertia, Range::non_negative());
-  c.vec(Path{"payload.position"}, pl.position, Range::finite());
-  c.rule(pl.orientation.allFinite() &&
-             (pl.orientation.transpose() * pl.orientation - model::Mat3::Identity()).norm() < 1e-9,
-         Path{"payload.attitude"}, [] { return std::string("expected a rotation matrix"); });
   const std::size_t na = pl.attachments.size();
-  c.rule(na >= 1 && na <= static_cast<std::size_t>(kMaxCables), Path{"payload.attachments"}, [&] {
-    return "expected 1 to " + std::to_string(kMaxCables) + " attachments, found " +
-           std::to_string(na);
-  });
-  if (pl.type == model::PayloadType::point) {
-    c.rule(na == 1 && pl.attachments[0].isZero(0.0), Path{"payload.attachments"},
-           [] { return std::string("a point payload has one attachment, at its origin"); });
+  for (const model::Field* f : g.payload) {
+    if (f->element != model::Element::attachment) {
+      c.field(*f, sys, 0, path_of(*f, 0));
+      continue;
+    }
+    c.rule(na >= 1 && na <= static_cast<std::size_t>(kMaxCables), Path{f->name}, [&] {
+      return "expected 1 to " + std::to_string(kMaxCables) + " attachments, found " +
+             std::to_string(na);
+    });
+    if (pl.type == model::PayloadType::point) {
+      c.rule(na == 1 && pl.attachments[0].isZero(0.0), Path{f->name},
+             [] { return std::string("a point payload has one attachment, at its origin"); });
+    }
+    for (std::size_t k = 0; k < na; ++k)
+      c.field(*f, sys, k, path_of(*f, k));
   }
-  for (std::size_t k = 0; k < na; ++k)
-    c.vec(Path{"payload.attachments", static_cast<int>(k)}, pl.attachments[k], Range::finite());
   for (int i = 0; i < m && !c.v; ++i) {
     const model::Cable& cb = sys.cables[static_cast<std::size_t>(i)];
-    const auto P = [i](const char* tail) { return Path{"cables", i, tail}; };
-    c.rule(cb.quadrotor >= 0 && cb.quadrotor < n, P(".quadrotor"), [&] {
+    const auto e = static_cast<std::size_t>(i);
+    c.rule(cb.quadrotor >= 0 && cb.quadrotor < n, Path{"cables", i, "quadrotor"}, [&] {
       return "expected an index in [0, " + std::to_string(n - 1) + "], found " +
              std::to_string(cb.quadrotor);
     });
-    c.rule(cb.attachment >= 0 && static_cast<std::size_t>(cb.attachment) < na, P(".attachment"),
-           [&] {
+    c.rule(cb.attachment >= 0 && static_cast<std::size_t>(cb.attachment) < na,
+           Path{"cables", i, "attachment"}, [&] {
              return "expected an index in [0, " + std::to_string(static_cast<long>(na) - 1) +
                     "], found " + std::to_string(cb.attachment);
            });
-    c.finite_angle(P(".azimuth"), cb.azimuth);
-    c.num(P(".inclination"), to_degrees(cb.inclination), Range::closed(0.0, 180.0));
-    c.num(P(".length"), cb.length, Range::positive());
-    c.num(P(".tension_min"), cb.tension_min, Range::non_negative());
-    // tension_max: +inf means "no cap"; any finite cap must be positive and >= tension_min.
-    c.rule(cb.tension_max == model::kInf || Range::positive().contains(cb.tension_max),
-           P(".tension_max"),
-           [&] { return "expected a finite number > 0, found " + fmt(cb.tension_max); });
-    c.rule(!(cb.tension_min > cb.tension_max), P(".tension_min"), [&] {
-      return "expected tension_min <= tension_max, found " + fmt(cb.tension_min) + " > " +
-             fmt(cb.tension_max);
-    });
-    if (sys.has_winch) {
-      c.vec(P(".mount.offset"), cb.mount.offset, Range::finite());
-      c.finite_angle(P(".mount.rot_z"), cb.mount.rot_z);
-      c.finite_angle(P(".mount.rot_y"), cb.mount.rot_y);
-      c.finite_angle(P(".mount.rot_x"), cb.mount.rot_x);
-    }
+    for (const model::Field* f : g.cable_body)
+      c.field(*f, sys, e, path_of(*f, e));
+    if (sys.has_winch)
+      for (const model::Field* f : g.cable_winch)
+        c.field(*f, sys, e, path_of(*f, e));
   }
-  const model::Required& rq = sys.required;
-  c.vec(Path{"required.force"}, rq.external_force, Range::finite());
-  c.vec(Path{"required.moment"}, rq.external_moment, Range::finite());
-  c.vec(Path{"required.disturbance.force"}, rq.disturbance_force, Range::non_negative());
-  c.vec(Path{"required.disturbance.moment"}, rq.disturbance_moment, Range::non_negative());
-  c.num(Path{"required.moment_scale"}, rq.moment_scale, Range::positive());
+  for (const model::Field* f : g.required)
+    c.field(*f, sys, 0, path_of(*f, 0));
   return c.v;
 }
 

@@ -33,6 +33,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vacts/model/schema.hpp"
 #include "vacts/model/system.hpp"
 #include "vacts/study/study.hpp"
 
@@ -51,6 +52,10 @@ struct Range {
   [[nodiscard]] static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
   [[nodiscard]] static Range at_least(double lo) { return {lo, Range{}.hi, false, false}; }
   [[nodiscard]] static Range above(double lo) { return {lo, Range{}.hi, true, false}; }
+  /// The range of a schema field (model/schema.hpp), where every field's range is stated.
+  [[nodiscard]] static Range of(const model::Bounds& b) {
+    return {b.lo, b.hi, b.lo_open, b.hi_open};
+  }
 
   /// True when x is finite and inside the range (false for NaN). Inline: validate_system calls it
   /// ~100 times per sweep row.
