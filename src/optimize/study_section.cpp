@@ -81,7 +81,7 @@ std::vector<double> read_values(const Reader& vals, int width) {
 }
 
 void check_value(const study::PathRef& ref, double v, const Reader& at, const std::string& key) {
-  const std::string why = ref.check ? ref.check(v) : std::string();
+  const std::string why = ref.check(v);
   if (!why.empty()) at.fail(key, ref.path + " = " + num(v) + ": " + why);
 }
 
@@ -115,14 +115,14 @@ study::PathRef position_path(const study::Study& st, const std::string& path, co
   if (!mt[2].matched) {
     ref.path = path;
     ref.width = 3;
-    ref.set = [](model::System&, const double*) {};
+    ref.custom_set = [](model::System&, const double*) {};
     return ref;  // rejected as a 3-vector by the caller
   }
   const long k = std::stol(mt[3].str());
   if (k > 2) at.fail("path", "expected a component index 0, 1 or 2, found " + mt[3].str());
   ref.path = path;
   ref.width = 1;
-  ref.set = [targets, k](model::System& s, const double* x) {
+  ref.custom_set = [targets, k](model::System& s, const double* x) {
     for (int j : targets) {
       const std::vector<int> on = model::cable_indices_on(s, j);
       model::Vec3 p = quadrotor_position_from_cable(s, on.front());
@@ -130,7 +130,7 @@ study::PathRef position_path(const study::Study& st, const std::string& path, co
       place_quadrotor(s, j, p);
     }
   };
-  ref.get = [j0 = targets.front(), k](const model::System& s, double* x) {
+  ref.custom_get = [j0 = targets.front(), k](const model::System& s, double* x) {
     const std::vector<int> on = model::cable_indices_on(s, j0);
     *x = quadrotor_position_from_cable(s, on.front())[k];
   };
@@ -162,7 +162,7 @@ Problem read_problem(const study::Study& st) {
     v.expect_map();
     const std::string path = v.string("path");
     study::PathRef ref = position_path(st, path, v);
-    if (!ref.set) ref = study::compile_path(st, path, v.where("path"));
+    if (!ref) ref = study::compile_path(st, path, v.where("path"));
     if (ref.width != 1) {
       std::string msg = "'" + path + "' is a 3-vector; a design variable is one number: use '";
       msg.append(path)
@@ -187,10 +187,10 @@ Problem read_problem(const study::Study& st) {
     dv.lower = lo;
     dv.upper = hi;
     dv.initial = init;
-    dv.set = [set = ref.set](model::System& s, double x) { set(s, &x); };
-    dv.get = [get = ref.get](const model::System& s) {
+    dv.set = [ref](model::System& s, double x) { ref.set(s, &x); };
+    dv.get = [ref](const model::System& s) {
       double x = 0.0;
-      get(s, &x);
+      ref.get(s, &x);
       return x;
     };
     spec.variables.push_back(std::move(dv));
@@ -249,7 +249,7 @@ Problem read_problem(const study::Study& st) {
   if (!axes.empty()) {
     for (std::size_t idx = 0; idx < total; ++idx) {
       OperatingPoint op;
-      std::vector<std::pair<study::Setter, std::vector<double>>> sets;
+      std::vector<std::pair<study::PathRef, std::vector<double>>> sets;
       std::size_t rem = idx;
       for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
         const auto w = static_cast<std::size_t>(axes[a].ref.width);
@@ -259,11 +259,11 @@ Problem read_problem(const study::Study& st) {
         std::vector<double> v(axes[a].values.begin() + static_cast<std::ptrdiff_t>(k * w),
                               axes[a].values.begin() + static_cast<std::ptrdiff_t>((k + 1) * w));
         op.values.insert(op.values.begin(), {axes[a].ref.path, v});
-        sets.insert(sets.begin(), {axes[a].ref.set, v});
+        sets.insert(sets.begin(), {axes[a].ref, v});
       }
       op.apply = [sets](model::System& s) {
-        for (const auto& [set, v] : sets)
-          set(s, v.data());
+        for (const auto& [ref, v] : sets)
+          ref.set(s, v.data());
       };
       // Each configuration (with the initial design) must be a valid System.
       model::System probe = st.system;

@@ -1,8 +1,12 @@
 // Numeric paths into a System (docs/model.md §8): `a.b.c`, `list[k].field`, `list[*].field`,
-// `vector[k]`, with or without a leading `system.`. A compiled path is a setter/getter pair over
-// fixed indices, so expanding a sweep row does no string work.
+// `vector[k]`, with or without a leading `system.`. A compiled path is a field descriptor of the
+// System schema (model/schema.hpp) and the fixed element indices it reaches, so expanding a sweep
+// row does no string work, and a reader (or a tool) sees which field a path writes.
+#include <algorithm>
 #include <cctype>
+#include <optional>
 
+#include "vacts/model/schema.hpp"
 #include "vacts/study/detail.hpp"
 #include "vacts/study/geometry.hpp"
 #include "vacts/study/reader.hpp"
@@ -19,16 +23,26 @@ struct Seg {
   std::vector<int> idx;  // [k] or [*] suffixes, in order
 };
 
-template <class Obj>
-using ObjAt = std::function<Obj&(model::System&, std::size_t)>;
-
 using Targets = std::vector<std::size_t>;
 
-std::function<std::string(double)> range_check(const Range& r) {
-  return [r](double v) -> std::string {
-    if (r.contains(v)) return "";
-    return "expected " + r.describe() + ", found " + detail::format_number(v);
-  };
+// The names of the numeric fields of `element` whose name starts with `prefix`, as a list for
+// messages: the part after the prefix up to its next dot, each once, in table order, then `extra`.
+// No element: those of every element.
+std::string field_list(std::optional<model::Element> element, std::string_view prefix,
+                       std::string_view extra = "") {
+  std::vector<std::string_view> names;
+  for (const model::Field& f : model::kFields) {
+    if (element && f.element != *element) continue;
+    if (!f.numeric() || !f.name.starts_with(prefix)) continue;
+    std::string_view rest = f.name.substr(prefix.size());
+    rest = rest.substr(0, rest.find('.'));
+    if (std::find(names.begin(), names.end(), rest) == names.end()) names.push_back(rest);
+  }
+  std::string out;
+  for (std::string_view nm : names)
+    out.append(out.empty() ? "" : ", ").append(nm);
+  if (!extra.empty()) out.append(", ").append(extra);
+  return out;
 }
 
 struct Compiler {
@@ -82,60 +96,39 @@ struct Compiler {
     }
   }
 
-  // ---- leaf builders
-  // -----------------------------------------------------------------------------
+  // ---- the leaf
+  // ----------------------------------------------------------------------------------
 
-  template <class Obj>
-  PathRef scalar(const Targets& t, ObjAt<Obj> at, double Obj::*m, const Range& r,
-                 bool angle) const {
+  // Field `f` at segs[k] (its last segment) for the elements `t`: checks the shape of the
+  // segment (a number has no index, a vector at most one component).
+  PathRef leaf(const Targets& t, const model::Field& f, std::size_t k) const {
+    int comp = -1;
+    if (f.width() == 3) {
+      comp = vector_component(k);
+    } else {
+      expect_scalar_end(k);
+    }
     if (t.empty()) no_targets();
     PathRef ref;
     ref.path = path;
-    ref.width = 1;
-    ref.angle = angle;
-    ref.check = range_check(r);
-    ref.set = [t, at, m, angle](model::System& sys, const double* v) {
-      const double x = angle ? detail::to_radians(v[0]) : v[0];
-      for (std::size_t i : t)
-        at(sys, i).*m = x;
-    };
-    ref.get = [t, at, m, angle](const model::System& sys, double* v) {
-      const double x = at(const_cast<model::System&>(sys), t.front()).*m;
-      v[0] = angle ? detail::to_degrees(x) : x;
-    };
+    ref.field = &f;
+    ref.targets = t;
+    ref.component = comp;
+    ref.width = comp < 0 ? f.width() : 1;
+    ref.angle = f.angle;
     return ref;
   }
-
-  // A 3-vector leaf: the whole vector (width 3) or one component `comp`.
-  template <class Obj>
-  PathRef vector(const Targets& t, ObjAt<Obj> at, model::Vec3 Obj::*m, int comp,
-                 const Range& r) const {
-    if (t.empty()) no_targets();
-    PathRef ref;
-    ref.path = path;
-    ref.width = comp < 0 ? 3 : 1;
-    ref.check = range_check(r);
-    if (comp < 0) {
-      ref.set = [t, at, m](model::System& sys, const double* v) {
-        for (std::size_t i : t)
-          at(sys, i).*m = model::Vec3(v[0], v[1], v[2]);
-      };
-      ref.get = [t, at, m](const model::System& sys, double* v) {
-        const model::Vec3& x = at(const_cast<model::System&>(sys), t.front()).*m;
-        v[0] = x[0];
-        v[1] = x[1];
-        v[2] = x[2];
-      };
-    } else {
-      ref.set = [t, at, m, comp](model::System& sys, const double* v) {
-        for (std::size_t i : t)
-          (at(sys, i).*m)[comp] = v[0];
-      };
-      ref.get = [t, at, m, comp](const model::System& sys, double* v) {
-        v[0] = (at(const_cast<model::System&>(sys), t.front()).*m)[comp];
-      };
-    }
-    return ref;
+  // The descriptor of `name` in `element`, or `unknown` with the fields of `section`.
+  const model::Field& lookup(model::Element element, const std::string& name, std::size_t k,
+                             const std::string& section, std::string_view prefix,
+                             std::string_view extra = "") const {
+    const model::Field* f = model::find_field(element, name);
+    if (f == nullptr) unknown(k, section, field_list(element, prefix, extra));
+    if (f->kind == model::Kind::choice)
+      non_numeric(k, "is " + std::string(f->words) + ", not a number");
+    if (f->kind == model::Kind::index)
+      non_numeric(k, "is an index that fixes the structure, not a design number");
+    return *f;
   }
 
   [[noreturn]] void no_targets() const {
@@ -195,10 +188,11 @@ struct Compiler {
     if (k + 1 >= segs.size())
       fail("'" + segs[k].name + "' is " + what + ": expected a field after it");
   }
-  [[noreturn]] void unknown(std::size_t k, const std::string& section, const char* fields) const {
+  [[noreturn]] void unknown(std::size_t k, const std::string& section,
+                            const std::string& fields) const {
     fail("unknown field '" + segs[k].name + "' in " + section + "; expected one of: " + fields);
   }
-  [[noreturn]] void non_numeric(std::size_t k, const char* why) const {
+  [[noreturn]] void non_numeric(std::size_t k, const std::string& why) const {
     fail("'" + segs[k].name + "' " + why + "; a path must name a numeric field");
   }
   void need_winch() const {
@@ -208,54 +202,19 @@ struct Compiler {
   // ---- sections
   // ----------------------------------------------------------------------------------
 
-  // Fields of a quadrotor body at segs[k] for the slots `t`.
+  // Fields of a quadrotor body at segs[k] for the slots `targets` gives per field key.
   PathRef quadrotor(std::size_t k,
                     const std::function<Targets(const std::string&)>& targets) const {
-    const Seg& f = segs[k];
-    const ObjAt<model::QuadrotorParams> at = [](model::System& s,
-                                                std::size_t j) -> model::QuadrotorParams& {
-      return s.quadrotors[j].body;
-    };
-    const auto sc = [&](double model::QuadrotorParams::*m, const Range& r) {
-      expect_scalar_end(k);
-      return scalar(targets("quadrotor." + f.name), at, m, r, false);
-    };
-    if (f.name == "mass") return sc(&model::QuadrotorParams::mass, Range::positive());
-    if (f.name == "arm_length") return sc(&model::QuadrotorParams::arm_length, Range::positive());
-    if (f.name == "k_f") return sc(&model::QuadrotorParams::k_f, Range::positive());
-    if (f.name == "k_m") return sc(&model::QuadrotorParams::k_m, Range::non_negative());
-    if (f.name == "thrust_min")
-      return sc(&model::QuadrotorParams::thrust_min, Range::non_negative());
-    if (f.name == "thrust_max") return sc(&model::QuadrotorParams::thrust_max, Range::positive());
-    if (f.name == "com") {
-      return vector(targets("quadrotor.com"), at, &model::QuadrotorParams::com, vector_component(k),
-                    Range::finite());
-    }
-    if (f.name == "inertia") {
-      return vector(targets("quadrotor.inertia"), at, &model::QuadrotorParams::inertia,
-                    vector_component(k), Range::non_negative());
-    }
-    unknown(k, "quadrotor", "mass, com, arm_length, k_f, k_m, thrust_min, thrust_max, inertia");
+    const std::string key = "quadrotor." + segs[k].name;
+    const model::Field& f = lookup(model::Element::quadrotor, key, k, "quadrotor", "quadrotor.");
+    return leaf(targets(key), f, k);
   }
 
-  // Fields of a winch mount at segs[k] for the cables `t`.
+  // Fields of a winch mount at segs[k] for the cables `targets` gives per mount field.
   PathRef mount(std::size_t k, const std::function<Targets(const std::string&)>& targets) const {
-    const Seg& f = segs[k];
-    const ObjAt<model::WinchMount> at = [](model::System& s, std::size_t i) -> model::WinchMount& {
-      return s.cables[i].mount;
-    };
-    if (f.name == "offset") {
-      return vector(targets("offset"), at, &model::WinchMount::offset, vector_component(k),
-                    Range::finite());
-    }
-    if (f.name == "rot_z" || f.name == "rot_y" || f.name == "rot_x") {
-      expect_scalar_end(k);
-      double model::WinchMount::*m = f.name == "rot_z"   ? &model::WinchMount::rot_z
-                                     : f.name == "rot_y" ? &model::WinchMount::rot_y
-                                                         : &model::WinchMount::rot_x;
-      return scalar(targets(f.name), at, m, Range::finite(), true);
-    }
-    unknown(k, "mount", "offset, rot_z, rot_y, rot_x");
+    const model::Field& f =
+        lookup(model::Element::cable, "mount." + segs[k].name, k, "mount", "mount.");
+    return leaf(targets(segs[k].name), f, k);
   }
 
   // Fields of a winch at segs[k] for the slots given by `targets`; `mount_cables` maps a mount
@@ -264,69 +223,26 @@ struct Compiler {
                 const std::function<Targets(const std::string&)>& mount_cables) const {
     need_winch();
     const Seg& f = segs[k];
-    const ObjAt<model::WinchParams> at = [](model::System& s,
-                                            std::size_t j) -> model::WinchParams& {
-      return s.quadrotors[j].winch;
-    };
-    const auto sc = [&](double model::WinchParams::*m, const Range& r) {
-      expect_scalar_end(k);
-      return scalar(targets("winch." + f.name), at, m, r, false);
-    };
-    if (f.name == "mass") return sc(&model::WinchParams::mass, Range::non_negative());
-    if (f.name == "drum_radius") return sc(&model::WinchParams::drum_radius, Range::positive());
-    if (f.name == "torque_max") return sc(&model::WinchParams::torque_max, Range::positive());
-    if (f.name == "axial_offset") return sc(&model::WinchParams::axial_offset, Range::finite());
-    if (f.name == "drum_inertia")
-      return sc(&model::WinchParams::drum_inertia, Range::non_negative());
-    if (f.name == "speed_max") return sc(&model::WinchParams::speed_max, Range::non_negative());
-    if (f.name == "com") {
-      return vector(targets("winch.com"), at, &model::WinchParams::com, vector_component(k),
-                    Range::finite());
-    }
-    if (f.name == "point") {
-      return vector(targets("winch.point"), at, &model::WinchParams::point, vector_component(k),
-                    Range::finite());
-    }
-    if (f.name == "side") {
-      expect_scalar_end(k);
-      const Targets t = targets("winch.side");
-      if (t.empty()) no_targets();
-      PathRef ref;
-      ref.path = path;
-      ref.check = [](double v) -> std::string {
-        if (v == 1.0 || v == -1.0) return "";
-        return "expected -1 or 1, found " + detail::format_number(v);
-      };
-      ref.set = [t](model::System& s, const double* v) {
-        for (std::size_t j : t)
-          s.quadrotors[j].winch.side = v[0] < 0 ? -1 : 1;
-      };
-      ref.get = [t](const model::System& s, double* v) {
-        v[0] = s.quadrotors[t.front()].winch.side;
-      };
-      return ref;
-    }
-    if (f.name == "exit") non_numeric(k, "is tangent or fixed, not a number");
     if (f.name == "mount") {
       need_field_after(k, "a map (offset, rot_z, rot_y, rot_x)");
       if (!f.idx.empty()) fail("'mount' is a map, not a list: remove the [...]");
       return mount(k + 1, mount_cables);
     }
-    unknown(k, "winch",
-            "mass, drum_radius, com, torque_max, axial_offset, side, point, drum_inertia, "
-            "speed_max, mount");
+    const std::string key = "winch." + f.name;
+    const model::Field& d = lookup(model::Element::quadrotor, key, k, "winch", "winch.", "mount");
+    return leaf(targets(key), d, k);
   }
 
   PathRef cable(std::size_t k, const Targets& cables) const {
     const Seg& f = segs[k];
-    const ObjAt<model::Cable> at = [](model::System& s, std::size_t i) -> model::Cable& {
-      return s.cables[i];
-    };
-    const auto sc = [&](double model::Cable::*m, const Range& r, bool angle) {
-      expect_scalar_end(k);
-      return scalar(cables, at, m, r, angle);
-    };
-    if (f.name == "azimuth" || f.name == "inclination" || f.name == "length") {
+    if (f.name == "mount") {
+      need_winch();
+      need_field_after(k, "a map (offset, rot_z, rot_y, rot_x)");
+      if (!f.idx.empty()) fail("'mount' is a map, not a list: remove the [...]");
+      return mount(k + 1, [&cables](const std::string&) { return cables; });
+    }
+    const model::Field* d = model::find_field(model::Element::cable, f.name);
+    if (d != nullptr && d->derived_when_placed) {
       for (std::size_t i : cables) {
         const int j = st.system.cables[i].quadrotor;
         if (st.system.quadrotors[static_cast<std::size_t>(j)].placed) {
@@ -337,162 +253,56 @@ struct Compiler {
         }
       }
     }
-    if (f.name == "azimuth") return sc(&model::Cable::azimuth, Range::finite(), true);
-    if (f.name == "inclination") return sc(&model::Cable::inclination, Range::closed(0, 180), true);
-    if (f.name == "length") return sc(&model::Cable::length, Range::positive(), false);
-    if (f.name == "tension_min")
-      return sc(&model::Cable::tension_min, Range::non_negative(), false);
-    if (f.name == "tension_max") return sc(&model::Cable::tension_max, Range::positive(), false);
-    if (f.name == "quadrotor" || f.name == "attachment")
-      non_numeric(k, "is an index that fixes the structure, not a design number");
-    if (f.name == "mount") {
-      need_winch();
-      need_field_after(k, "a map (offset, rot_z, rot_y, rot_x)");
-      if (!f.idx.empty()) fail("'mount' is a map, not a list: remove the [...]");
-      return mount(k + 1, [&cables](const std::string&) { return cables; });
-    }
-    unknown(k, "a cable", "azimuth, inclination, length, tension_min, tension_max, mount");
+    return leaf(cables, lookup(model::Element::cable, f.name, k, "a cable", ""), k);
   }
 
   PathRef payload(std::size_t k) const {
     const Seg& f = segs[k];
-    const ObjAt<model::PayloadParams> at =
-        [](model::System& s, std::size_t) -> model::PayloadParams& { return s.payload; };
-    const bool rigid = st.system.payload.type == model::PayloadType::rigid;
-    const auto rigid_only = [&] {
-      if (!rigid) fail("'" + f.name + "' applies to a rigid payload only (payload.type: rigid)");
-    };
-    if (f.name == "mass") {
-      expect_scalar_end(k);
-      return scalar(Targets{0}, at, &model::PayloadParams::mass, Range::positive(), false);
+    const std::string key = "payload." + f.name;
+    const model::Field* d = model::find_field(
+        f.name == "attachments" ? model::Element::attachment : model::Element::system, key);
+    if (d == nullptr) unknown(k, "payload", field_list(std::nullopt, "payload."));
+    if (d->kind == model::Kind::choice) lookup(d->element, key, k, "payload", "payload.");
+    if (d->rigid_only && st.system.payload.type != model::PayloadType::rigid)
+      fail("'" + f.name + "' applies to a rigid payload only (payload.type: rigid)");
+    if (d->element != model::Element::attachment) return leaf(Targets{0}, *d, k);
+    // payload.attachments[k] or [k][c]: a list of 3-vectors.
+    if (k + 1 != segs.size()) fail("'attachments[k]' is a 3-vector and has no fields");
+    const Targets t = list_targets(k, st.system.payload.attachments.size(), "attachments");
+    if (f.idx.size() > 2) fail("'attachments' takes at most two indices: [k] or [k][c]");
+    int comp = -1;
+    if (f.idx.size() == 2) {
+      if (f.idx[1] == kStar || f.idx[1] > 2)
+        fail("'attachments[k][c]': the component c must be 0, 1 or 2");
+      comp = f.idx[1];
     }
-    if (f.name == "position") {
-      return vector(Targets{0}, at, &model::PayloadParams::position, vector_component(k),
-                    Range::finite());
-    }
-    if (f.name == "com") {
-      rigid_only();
-      return vector(Targets{0}, at, &model::PayloadParams::com, vector_component(k),
-                    Range::finite());
-    }
-    if (f.name == "inertia") {
-      rigid_only();
-      return vector(Targets{0}, at, &model::PayloadParams::inertia, vector_component(k),
-                    Range::non_negative());
-    }
-    if (f.name == "attachments") {
-      rigid_only();
-      if (k + 1 != segs.size()) fail("'attachments[k]' is a 3-vector and has no fields");
-      const Targets t = list_targets(k, st.system.payload.attachments.size(), "attachments");
-      if (f.idx.size() > 2) fail("'attachments' takes at most two indices: [k] or [k][c]");
-      int comp = -1;
-      if (f.idx.size() == 2) {
-        if (f.idx[1] == kStar || f.idx[1] > 2)
-          fail("'attachments[k][c]': the component c must be 0, 1 or 2");
-        comp = f.idx[1];
-      }
-      const ObjAt<model::Vec3> att = [](model::System& s, std::size_t i) -> model::Vec3& {
-        return s.payload.attachments[i];
-      };
-      PathRef ref;
-      ref.path = path;
-      ref.width = comp < 0 ? 3 : 1;
-      ref.check = range_check(Range::finite());
-      ref.set = [t, comp](model::System& s, const double* v) {
-        for (std::size_t i : t) {
-          if (comp < 0) {
-            s.payload.attachments[i] = model::Vec3(v[0], v[1], v[2]);
-          } else {
-            s.payload.attachments[i][comp] = v[0];
-          }
-        }
-      };
-      ref.get = [t, comp](const model::System& s, double* v) {
-        const model::Vec3& a = s.payload.attachments[t.front()];
-        if (comp < 0) {
-          v[0] = a[0];
-          v[1] = a[1];
-          v[2] = a[2];
-        } else {
-          v[0] = a[comp];
-        }
-      };
-      (void)att;
-      return ref;
-    }
-    if (f.name == "attitude") {
-      rigid_only();
-      const int comp = vector_component(k);
-      PathRef ref;
-      ref.path = path;
-      ref.width = comp < 0 ? 3 : 1;
-      ref.angle = true;
-      ref.check = range_check(Range::finite());
-      // The System keeps R_p only: a single angle is set by decomposing the current R_p (exact
-      // away from pitch = +-90 deg, where roll and yaw are not separable).
-      ref.set = [comp](model::System& s, const double* v) {
-        model::Vec3 rpy = detail::attitude_angles(s.payload.orientation);
-        if (comp < 0) {
-          rpy = model::Vec3(detail::to_radians(v[0]), detail::to_radians(v[1]),
-                            detail::to_radians(v[2]));
-        } else {
-          rpy[comp] = detail::to_radians(v[0]);
-        }
-        s.payload.orientation = detail::attitude_matrix(rpy);
-      };
-      ref.get = [comp](const model::System& s, double* v) {
-        const model::Vec3 rpy = detail::attitude_angles(s.payload.orientation);
-        if (comp < 0) {
-          for (int c = 0; c < 3; ++c)
-            v[c] = detail::to_degrees(rpy[c]);
-        } else {
-          v[0] = detail::to_degrees(rpy[comp]);
-        }
-      };
-      return ref;
-    }
-    if (f.name == "type") non_numeric(k, "is point or rigid, not a number");
-    unknown(k, "payload", "mass, position, com, inertia, attachments, attitude");
+    PathRef ref;
+    ref.path = path;
+    ref.field = d;
+    ref.targets = t;
+    ref.component = comp;
+    ref.width = comp < 0 ? 3 : 1;
+    return ref;
   }
 
   PathRef required(std::size_t k) const {
     const Seg& f = segs[k];
-    const ObjAt<model::Required> at = [](model::System& s, std::size_t) -> model::Required& {
-      return s.required;
-    };
-    if (f.name == "moment_scale") {
-      expect_scalar_end(k);
-      return scalar(Targets{0}, at, &model::Required::moment_scale, Range::positive(), false);
-    }
-    if (f.name == "force") {
-      return vector(Targets{0}, at, &model::Required::external_force, vector_component(k),
-                    Range::finite());
-    }
-    if (f.name == "moment") {
-      return vector(Targets{0}, at, &model::Required::external_moment, vector_component(k),
-                    Range::finite());
-    }
     if (f.name == "disturbance") {
       need_field_after(k, "a map (force, moment)");
       if (!f.idx.empty()) fail("'disturbance' is a map, not a list: remove the [...]");
-      const Seg& g = segs[k + 1];
-      if (g.name == "force") {
-        return vector(Targets{0}, at, &model::Required::disturbance_force, vector_component(k + 1),
-                      Range::non_negative());
-      }
-      if (g.name == "moment") {
-        return vector(Targets{0}, at, &model::Required::disturbance_moment, vector_component(k + 1),
-                      Range::non_negative());
-      }
-      unknown(k + 1, "required.disturbance", "force, moment");
+      const model::Field& d =
+          lookup(model::Element::system, "required.disturbance." + segs[k + 1].name, k + 1,
+                 "required.disturbance", "required.disturbance.");
+      return leaf(Targets{0}, d, k + 1);
     }
-    unknown(k, "required", "force, moment, disturbance, moment_scale");
+    const model::Field& d =
+        lookup(model::Element::system, "required." + f.name, k, "required", "required.");
+    return leaf(Targets{0}, d, k);
   }
 
-  // quadrotors[t].position (whole or one component, m, F_0): the setter re-derives the cables of
-  // each quadrotor it reaches (docs/model.md §10b), so every user of the path (sweep rows, design
-  // variables) moves the cables with the quadrotor; a position that cannot be placed throws
-  // std::runtime_error with the reason.
+  // quadrotors[t].position (whole or one component, m, F_0): PathRef::set re-derives the cables
+  // of each quadrotor it reaches (docs/model.md §10b), so every user of the path (sweep rows,
+  // design variables) moves the cables with the quadrotor.
   PathRef position(const Targets& t) const {
     for (std::size_t j : t) {
       if (!st.system.quadrotors[j].placed) {
@@ -502,19 +312,7 @@ struct Compiler {
              std::to_string(j) + "].position to sweep where it is");
       }
     }
-    const ObjAt<model::QuadrotorSlot> at =
-        [](model::System& s, std::size_t j) -> model::QuadrotorSlot& { return s.quadrotors[j]; };
-    PathRef ref =
-        vector(t, at, &model::QuadrotorSlot::position, vector_component(1), Range::finite());
-    ref.set = [t, set = ref.set](model::System& s, const double* v) {
-      set(s, v);
-      for (std::size_t j : t) {
-        const std::string why = place_quadrotor(s, static_cast<int>(j));
-        if (!why.empty())
-          throw std::runtime_error("quadrotors[" + std::to_string(j) + "].position: " + why);
-      }
-    };
-    return ref;
+    return leaf(t, model::field(model::Element::quadrotor, "position"), 1);
   }
 
   PathRef compile() {
@@ -550,13 +348,8 @@ struct Compiler {
     const auto no_index = [&] {
       if (!head.idx.empty()) fail("'" + head.name + "' is not a list: remove the [...]");
     };
-    if (head.name == "gravity") {
-      expect_scalar_end(0);
-      const ObjAt<model::System> at = [](model::System& s, std::size_t) -> model::System& {
-        return s;
-      };
-      return scalar(Targets{0}, at, &model::System::gravity, Range::positive(), false);
-    }
+    if (head.name == "gravity")
+      return leaf(Targets{0}, model::field(model::Element::system, "gravity"), 0);
     if (head.name == "quadrotor") {
       no_index();
       need_field_after(0, "a map");
@@ -568,12 +361,8 @@ struct Compiler {
       return winch(1, slots_without,
                    [&](const std::string& field) { return cables_without(all_cables, field); });
     }
-    if (head.name == "attach") {
-      const ObjAt<model::QuadrotorSlot> at =
-          [](model::System& s, std::size_t j) -> model::QuadrotorSlot& { return s.quadrotors[j]; };
-      return vector(slots_without("attach"), at, &model::QuadrotorSlot::attach, vector_component(0),
-                    Range::finite());
-    }
+    if (head.name == "attach")
+      return leaf(slots_without("attach"), model::field(model::Element::quadrotor, "attach"), 0);
     if (head.name == "quadrotors") {
       const Targets t = list_targets(0, n, "quadrotors");
       if (head.idx.size() > 1) fail("'quadrotors' takes one index");
@@ -581,21 +370,8 @@ struct Compiler {
       const Seg& f = segs[1];
       // NOLINTNEXTLINE(performance-no-automatic-move): a capture is never implicitly moved
       const auto fixed = [t](const std::string&) { return t; };
-      if (f.name == "yaw") {
-        expect_scalar_end(1);
-        const ObjAt<model::QuadrotorSlot> at = [](model::System& s,
-                                                  std::size_t j) -> model::QuadrotorSlot& {
-          return s.quadrotors[j];
-        };
-        return scalar(t, at, &model::QuadrotorSlot::yaw, Range::finite(), true);
-      }
-      if (f.name == "attach") {
-        const ObjAt<model::QuadrotorSlot> at = [](model::System& s,
-                                                  std::size_t j) -> model::QuadrotorSlot& {
-          return s.quadrotors[j];
-        };
-        return vector(t, at, &model::QuadrotorSlot::attach, vector_component(1), Range::finite());
-      }
+      if (f.name == "yaw" || f.name == "attach")
+        return leaf(t, *model::find_field(model::Element::quadrotor, f.name), 1);
       if (f.name == "position") return position(t);
       if (f.name == "quadrotor") {
         if (!f.idx.empty()) fail("'quadrotor' is a map, not a list: remove the [...]");
@@ -641,6 +417,66 @@ struct Compiler {
 };
 
 }  // namespace
+
+void PathRef::set(model::System& sys, const double* v) const {
+  if (field == nullptr) {
+    custom_set(sys, v);
+    return;
+  }
+  const model::Field& f = *field;
+  if (f.kind == model::Kind::attitude) {
+    // The System keeps R_p only: a single angle is set by decomposing the current R_p (exact
+    // away from pitch = +-90 deg, where roll and yaw are not separable).
+    model::Vec3 rpy = detail::attitude_angles(sys.payload.orientation);
+    for (int c = 0; c < width; ++c)
+      rpy[component < 0 ? c : component] = detail::to_radians(v[c]);
+    sys.payload.orientation = detail::attitude_matrix(rpy);
+    return;
+  }
+  for (std::size_t e : targets) {
+    if (component >= 0) {
+      model::set_file_value(f, sys, e, component, v[0]);
+    } else {
+      for (int c = 0; c < width; ++c)
+        model::set_file_value(f, sys, e, c, v[c]);
+    }
+  }
+  if (f.element == model::Element::quadrotor && f.name == "position") {
+    // A placed quadrotor's cables follow from its position (docs/model.md §10b).
+    for (std::size_t j : targets) {
+      const std::string why = place_quadrotor(sys, static_cast<int>(j));
+      if (!why.empty())
+        throw std::runtime_error("quadrotors[" + std::to_string(j) + "].position: " + why);
+    }
+  }
+}
+
+void PathRef::get(const model::System& sys, double* v) const {
+  if (field == nullptr) {
+    custom_get(sys, v);
+    return;
+  }
+  const model::Field& f = *field;
+  if (f.kind == model::Kind::attitude) {
+    const model::Vec3 rpy = detail::attitude_angles(sys.payload.orientation);
+    for (int c = 0; c < width; ++c)
+      v[c] = detail::to_degrees(rpy[component < 0 ? c : component]);
+    return;
+  }
+  for (int c = 0; c < width; ++c)
+    v[c] = model::file_value(f, sys, targets.front(), component < 0 ? c : component);
+}
+
+std::string PathRef::check(double v) const {
+  if (field == nullptr) return "";
+  if (field->kind == model::Kind::sign) {
+    if (v == 1.0 || v == -1.0) return "";
+    return "expected -1 or 1, found " + detail::format_number(v);
+  }
+  const Range r = Range::of(field->range);
+  if (r.contains(v)) return "";
+  return "expected " + r.describe() + ", found " + detail::format_number(v);
+}
 
 PathRef compile_path(const Study& study, const std::string& path, const Location& where) {
   Compiler c{study, path, where, {}};

@@ -3,6 +3,7 @@
 // cable pairs (docs/model.md §10b), with every problem located at its key.
 #include <algorithm>
 
+#include "vacts/model/schema.hpp"
 #include "vacts/study/detail.hpp"
 #include "vacts/study/geometry.hpp"
 #include "vacts/study/reader.hpp"
@@ -18,34 +19,62 @@ using detail::to_radians;
 
 using Fields = std::set<std::string, std::less<>>;
 
+// The range of a schema field (model/schema.hpp), where every range is stated.
+Range range_of(const model::Field& f) {
+  return Range::of(f.range);
+}
+
+// Reads the number, vector and sign fields of `element` named `prefix` + KEY from the map `r`
+// into element `e` of `sys`, in table order (model::kFields): the base (every required key) when
+// `partial` is false, else an override map whose keys replace the values there and are recorded
+// in `set` as `set_prefix` + KEY.
+void read_fields(const Reader& r, std::string_view prefix, model::Element element, bool partial,
+                 model::System& sys, std::size_t e, Fields& set, const std::string& set_prefix) {
+  for (const model::Field& f : model::kFields) {
+    if (f.element != element || !f.name.starts_with(prefix)) continue;
+    const std::string_view key = f.name.substr(prefix.size());
+    if (key.find('.') != std::string_view::npos) continue;
+    const bool given = r.has(key);
+    if (!given && (partial || !f.required)) continue;
+    switch (f.kind) {
+      case model::Kind::number:
+        model::set_file_value(f, sys, e, 0, r.number(key, range_of(f)));
+        break;
+      case model::Kind::vector: {
+        const model::Vec3 v = r.vec3(key, range_of(f));
+        for (int c = 0; c < 3; ++c)
+          model::set_file_value(f, sys, e, c, v[c]);
+        break;
+      }
+      case model::Kind::sign: {
+        const std::int64_t side = r.integer(key, -1, 1);
+        if (side == 0) r.fail(key, "expected -1 or 1, found 0");
+        model::set_file_value(f, sys, e, 0, static_cast<double>(side));
+        break;
+      }
+      case model::Kind::choice:
+        if (f.name != "winch.exit") continue;  // the only choice of a quadrotor slot
+        sys.quadrotors[e].winch.exit = r.choice(key, {"tangent", "fixed"}) == "fixed"
+                                           ? model::ExitModel::fixed
+                                           : model::ExitModel::tangent;
+        break;
+      case model::Kind::attitude:
+      case model::Kind::index:
+        continue;
+    }
+    if (given) set.insert(set_prefix + std::string(key));
+  }
+}
+
 // Reads a quadrotor section: the base (every required key) when `partial` is false, else an
 // override map whose keys replace those of `q` and are recorded in `set`.
 void read_quadrotor(const Reader& r, bool partial, model::QuadrotorParams& q, Fields& set) {
   r.expect_map();
-  const auto num = [&](std::string_view key, double& dst, const Range& range, bool required) {
-    if (partial || !required) {
-      if (r.has(key)) {
-        dst = r.number(key, range);
-        set.insert("quadrotor." + std::string(key));
-      }
-    } else {
-      dst = r.number(key, range);
-    }
-  };
-  const auto vec = [&](std::string_view key, model::Vec3& dst, const Range& range) {
-    if (r.has(key)) {
-      dst = r.vec3(key, range);
-      set.insert("quadrotor." + std::string(key));
-    }
-  };
-  num("mass", q.mass, Range::positive(), true);
-  vec("com", q.com, Range::finite());
-  num("arm_length", q.arm_length, Range::positive(), true);
-  num("k_f", q.k_f, Range::positive(), true);
-  num("k_m", q.k_m, Range::non_negative(), true);
-  num("thrust_min", q.thrust_min, Range::non_negative(), false);
-  num("thrust_max", q.thrust_max, Range::positive(), true);
-  vec("inertia", q.inertia, Range::non_negative());
+  model::System tmp;  // the schema's accessors reach a slot of a System
+  tmp.quadrotors.resize(1);
+  tmp.quadrotors[0].body = q;
+  read_fields(r, "quadrotor.", model::Element::quadrotor, partial, tmp, 0, set, "quadrotor.");
+  q = tmp.quadrotors[0].body;
   r.finish();
   if (q.thrust_min > q.thrust_max) {
     const std::string_view key = r.has("thrust_min") ? "thrust_min" : "thrust_max";
@@ -58,63 +87,28 @@ void read_quadrotor(const Reader& r, bool partial, model::QuadrotorParams& q, Fi
 // in `set`.
 void read_mount(const Reader& r, model::WinchMount& m, Fields& set, const std::string& prefix) {
   r.expect_map();
-  if (r.has("offset")) {
-    m.offset = r.vec3("offset");
-    set.insert(prefix + "offset");
-  }
-  const auto angle = [&](std::string_view key, double& dst) {
-    if (r.has(key)) {
-      dst = to_radians(r.number(key, Range::finite()));
-      set.insert(prefix + std::string(key));
-    }
-  };
-  angle("rot_z", m.rot_z);
-  angle("rot_y", m.rot_y);
-  angle("rot_x", m.rot_x);
+  model::System tmp;
+  tmp.cables.resize(1);
+  tmp.cables[0].mount = m;
+  read_fields(r, "mount.", model::Element::cable, true, tmp, 0, set, prefix);
+  m = tmp.cables[0].mount;
   r.finish();
 }
 
 void read_winch(const Reader& r, bool partial, model::WinchParams& w, model::WinchMount& mount,
                 Fields& set) {
   r.expect_map();
-  const auto num = [&](std::string_view key, double& dst, const Range& range, bool required) {
-    if (partial || !required) {
-      if (r.has(key)) {
-        dst = r.number(key, range);
-        set.insert("winch." + std::string(key));
-      }
-    } else {
-      dst = r.number(key, range);
-    }
-  };
-  const auto vec = [&](std::string_view key, model::Vec3& dst) {
-    if (r.has(key)) {
-      dst = r.vec3(key);
-      set.insert("winch." + std::string(key));
-    }
-  };
-  num("mass", w.mass, Range::non_negative(), true);
-  num("drum_radius", w.drum_radius, Range::positive(), true);
-  vec("com", w.com);
-  num("torque_max", w.torque_max, Range::positive(), true);
-  num("axial_offset", w.axial_offset, Range::finite(), false);
-  if (r.has("exit")) {
-    w.exit = r.choice("exit", {"tangent", "fixed"}) == "fixed" ? model::ExitModel::fixed
-                                                               : model::ExitModel::tangent;
-    set.insert("winch.exit");
-  }
-  if (r.has("side")) {
-    const std::int64_t side = r.integer("side", -1, 1);
-    if (side == 0) r.fail("side", "expected -1 or 1, found 0");
-    w.side = static_cast<int>(side);
-    set.insert("winch.side");
-  }
-  vec("point", w.point);
-  num("drum_inertia", w.drum_inertia, Range::non_negative(), false);
-  num("speed_max", w.speed_max, Range::non_negative(), false);
+  model::System tmp;
+  tmp.quadrotors.resize(1);
+  tmp.quadrotors[0].winch = w;
+  read_fields(r, "winch.", model::Element::quadrotor, partial, tmp, 0, set, "winch.");
+  w = tmp.quadrotors[0].winch;
   if (r.has("mount")) read_mount(r.map("mount"), mount, set, "winch.mount.");
   r.finish();
 }
+
+// The range of the field `name` of `element`, checked at compile time against the table.
+#define VACTS_RANGE(element, name) range_of(model::field(model::Element::element, name))
 
 }  // namespace
 
@@ -122,7 +116,7 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
   detail::ResolvedSystem out;
   model::System& sys = out.sys;
   s.expect_map();
-  sys.gravity = s.number("gravity", 9.81, Range::positive());
+  sys.gravity = s.number("gravity", 9.81, VACTS_RANGE(system, "gravity"));
 
   // Base sections.
   model::QuadrotorParams base_q;
@@ -135,15 +129,16 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
   if (sys.has_winch) read_winch(s.map("winch"), false, base_w, base_mount, unused);
   // `attach` is the ACTS attachment point; with a winch it is accepted and ignored (the coincident
   // point follows from the winch), so that a file keeps working when its winch is removed.
-  const model::Vec3 base_attach = s.vec3("attach", model::Vec3::Zero());
+  const model::Vec3 base_attach =
+      s.vec3("attach", model::Vec3::Zero(), VACTS_RANGE(quadrotor, "attach"));
 
   // Payload.
   const Reader p = s.required("payload").expect_map();
   model::PayloadParams& pl = sys.payload;
   pl.type = p.choice("type", {"point", "rigid"}, "point") == "rigid" ? model::PayloadType::rigid
                                                                      : model::PayloadType::point;
-  pl.mass = p.number("mass", Range::positive());
-  pl.position = p.vec3("position", model::Vec3::Zero());
+  pl.mass = p.number("mass", VACTS_RANGE(system, "payload.mass"));
+  pl.position = p.vec3("position", model::Vec3::Zero(), VACTS_RANGE(system, "payload.position"));
   if (pl.type == model::PayloadType::point) {
     for (std::string_view key : {"com", "inertia", "attachments", "attitude"}) {
       if (p.has(key)) {
@@ -154,11 +149,12 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
     }
     pl.attachments = {model::Vec3::Zero()};
   } else {
-    pl.com = p.vec3("com", model::Vec3::Zero());
-    pl.inertia = p.vec3("inertia", model::Vec3::Zero(), Range::non_negative());
+    pl.com = p.vec3("com", model::Vec3::Zero(), VACTS_RANGE(system, "payload.com"));
+    pl.inertia = p.vec3("inertia", model::Vec3::Zero(), VACTS_RANGE(system, "payload.inertia"));
     for (const Reader& a : p.list("attachments", 1, kMaxCables))
-      pl.attachments.push_back(a.as_vec3());
-    const model::Vec3 att = p.vec3("attitude", model::Vec3::Zero());
+      pl.attachments.push_back(a.as_vec3(VACTS_RANGE(attachment, "payload.attachments")));
+    const model::Vec3 att =
+        p.vec3("attitude", model::Vec3::Zero(), VACTS_RANGE(system, "payload.attitude"));
     pl.orientation =
         detail::attitude_matrix({to_radians(att[0]), to_radians(att[1]), to_radians(att[2])});
   }
@@ -207,12 +203,13 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
         }
       }
     } else {
-      cb.azimuth = to_radians(c.number("azimuth", Range::finite()));
-      cb.inclination = to_radians(c.number("inclination", Range::closed(0.0, 180.0)));
-      cb.length = c.number("length", 1.0, Range::positive());
+      cb.azimuth = to_radians(c.number("azimuth", VACTS_RANGE(cable, "azimuth")));
+      cb.inclination = to_radians(c.number("inclination", VACTS_RANGE(cable, "inclination")));
+      cb.length = c.number("length", model::field(model::Element::cable, "length").fallback,
+                           VACTS_RANGE(cable, "length"));
     }
-    cb.tension_min = c.number("tension_min", 0.0, Range::non_negative());
-    cb.tension_max = c.number("tension_max", model::kInf, Range::positive());
+    cb.tension_min = c.number("tension_min", 0.0, VACTS_RANGE(cable, "tension_min"));
+    cb.tension_max = c.number("tension_max", model::kInf, VACTS_RANGE(cable, "tension_max"));
     if (cb.tension_min > cb.tension_max) {
       c.fail("tension_max", "expected tension_max >= tension_min (" +
                                 detail::format_number(cb.tension_min) + "), found " +
@@ -249,7 +246,7 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
     if (quads.empty()) continue;
     const Reader& q = quads[static_cast<std::size_t>(j)];
     q.expect_map();
-    slot.yaw = to_radians(q.number("yaw", 0.0, Range::finite()));
+    slot.yaw = to_radians(q.number("yaw", 0.0, VACTS_RANGE(quadrotor, "yaw")));
     if (q.has("yaw")) set.insert("yaw");
     if (q.has("quadrotor")) read_quadrotor(q.map("quadrotor"), true, slot.body, set);
     if (q.has("winch")) {
@@ -258,12 +255,12 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
       read_winch(q.map("winch"), true, slot.winch, quad_mounts[static_cast<std::size_t>(j)], set);
     }
     if (q.has("attach")) {
-      slot.attach = q.vec3("attach");
+      slot.attach = q.vec3("attach", VACTS_RANGE(quadrotor, "attach"));
       set.insert("attach");
     }
     if (q.has("position")) {
       slot.placed = true;
-      slot.position = q.vec3("position");
+      slot.position = q.vec3("position", VACTS_RANGE(quadrotor, "position"));
       set.insert("position");
     }
     q.finish();
@@ -332,13 +329,16 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
   // Required wrench.
   const Reader rq = s.map("required");
   model::Required& req = sys.required;
-  req.external_force = rq.vec3("force", model::Vec3::Zero());
-  req.external_moment = rq.vec3("moment", model::Vec3::Zero());
+  req.external_force = rq.vec3("force", model::Vec3::Zero(), VACTS_RANGE(system, "required.force"));
+  req.external_moment =
+      rq.vec3("moment", model::Vec3::Zero(), VACTS_RANGE(system, "required.moment"));
   const Reader dist = rq.map("disturbance");
-  req.disturbance_force = dist.vec3("force", model::Vec3::Zero(), Range::non_negative());
-  req.disturbance_moment = dist.vec3("moment", model::Vec3::Zero(), Range::non_negative());
+  req.disturbance_force =
+      dist.vec3("force", model::Vec3::Zero(), VACTS_RANGE(system, "required.disturbance.force"));
+  req.disturbance_moment =
+      dist.vec3("moment", model::Vec3::Zero(), VACTS_RANGE(system, "required.disturbance.moment"));
   dist.finish();
-  req.moment_scale = rq.number("moment_scale", 1.0, Range::positive());
+  req.moment_scale = rq.number("moment_scale", 1.0, VACTS_RANGE(system, "required.moment_scale"));
   rq.finish();
   s.finish();
 
@@ -348,5 +348,7 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
     s.fail("internal check failed after resolution: " + v->path + ": " + v->message);
   return out;
 }
+
+#undef VACTS_RANGE
 
 }  // namespace vacts::study

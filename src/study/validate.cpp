@@ -185,35 +185,53 @@ nlohmann::json deg_json(const model::Vec3& x) {
   return nlohmann::json::array({to_degrees(x[0]), to_degrees(x[1]), to_degrees(x[2])});
 }
 
-nlohmann::json quadrotor_json(const model::QuadrotorParams& q) {
-  return {{"mass", q.mass},
-          {"com", vec_json(q.com)},
-          {"arm_length", q.arm_length},
-          {"k_f", q.k_f},
-          {"k_m", q.k_m},
-          {"thrust_min", q.thrust_min},
-          {"thrust_max", q.thrust_max},
-          {"inertia", vec_json(q.inertia)}};
+// The number, vector, sign and choice fields of `element` named `prefix` + KEY of element `e`, as a
+// JSON map KEY -> value in file units (model/schema.hpp: one list of fields for loader and echo).
+nlohmann::json fields_json(const model::System& sys, model::Element element,
+                           std::string_view prefix, std::size_t e) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const model::Field& f : model::kFields) {
+    if (f.element != element || !f.name.starts_with(prefix)) continue;
+    const std::string key(f.name.substr(prefix.size()));
+    if (key.find('.') != std::string::npos) continue;
+    switch (f.kind) {
+      case model::Kind::number:
+        out[key] = model::file_value(f, sys, e, 0);
+        break;
+      case model::Kind::vector:
+        out[key] =
+            nlohmann::json::array({model::file_value(f, sys, e, 0), model::file_value(f, sys, e, 1),
+                                   model::file_value(f, sys, e, 2)});
+        break;
+      case model::Kind::sign:
+        out[key] = *f.sign_at(const_cast<model::System&>(sys), e);
+        break;
+      case model::Kind::choice:
+        if (f.name == "winch.exit")
+          out[key] =
+              sys.quadrotors[e].winch.exit == model::ExitModel::tangent ? "tangent" : "fixed";
+        break;
+      case model::Kind::attitude:
+      case model::Kind::index:
+        break;
+    }
+  }
+  return out;
+}
+
+nlohmann::json quadrotor_json(const model::System& sys, std::size_t j) {
+  return fields_json(sys, model::Element::quadrotor, "quadrotor.", j);
+}
+
+nlohmann::json winch_json(const model::System& sys, std::size_t j) {
+  return fields_json(sys, model::Element::quadrotor, "winch.", j);
 }
 
 nlohmann::json mount_json(const model::WinchMount& m) {
-  return {{"offset", vec_json(m.offset)},
-          {"rot_z", to_degrees(m.rot_z)},
-          {"rot_y", to_degrees(m.rot_y)},
-          {"rot_x", to_degrees(m.rot_x)}};
-}
-
-nlohmann::json winch_json(const model::WinchParams& w) {
-  return {{"mass", w.mass},
-          {"drum_radius", w.drum_radius},
-          {"com", vec_json(w.com)},
-          {"torque_max", w.torque_max},
-          {"axial_offset", w.axial_offset},
-          {"exit", w.exit == model::ExitModel::tangent ? "tangent" : "fixed"},
-          {"side", w.side},
-          {"point", vec_json(w.point)},
-          {"drum_inertia", w.drum_inertia},
-          {"speed_max", w.speed_max}};
+  model::System tmp;  // the schema's accessors reach a cable of a System
+  tmp.cables.resize(1);
+  tmp.cables[0].mount = m;
+  return fields_json(tmp, model::Element::cable, "mount.", 0);
 }
 
 }  // namespace
@@ -373,9 +391,9 @@ nlohmann::json system_json(const model::System& sys) {
   // The base sections are those of quadrotor 0; every quadrotor then lists its complete values,
   // so the JSON is a loadable study that resolves to the same System.
   if (!sys.quadrotors.empty()) {
-    out["quadrotor"] = quadrotor_json(sys.quadrotors[0].body);
+    out["quadrotor"] = quadrotor_json(sys, 0);
     if (sys.has_winch) {
-      out["winch"] = winch_json(sys.quadrotors[0].winch);
+      out["winch"] = winch_json(sys, 0);
       // The base mount shown is cable 0's (the common one when the study sets only winch.mount);
       // every cable lists its own resolved mount below, so the JSON still resolves to this System.
       out["winch"]["mount"] =
@@ -386,10 +404,11 @@ nlohmann::json system_json(const model::System& sys) {
     }
   }
   nlohmann::json quads = nlohmann::json::array();
-  for (const model::QuadrotorSlot& s : sys.quadrotors) {
-    nlohmann::json q = {{"yaw", to_degrees(s.yaw)}, {"quadrotor", quadrotor_json(s.body)}};
+  for (std::size_t j = 0; j < sys.quadrotors.size(); ++j) {
+    const model::QuadrotorSlot& s = sys.quadrotors[j];
+    nlohmann::json q = {{"yaw", to_degrees(s.yaw)}, {"quadrotor", quadrotor_json(sys, j)}};
     if (sys.has_winch) {
-      q["winch"] = winch_json(s.winch);
+      q["winch"] = winch_json(sys, j);
     } else {
       q["attach"] = vec_json(s.attach);
     }

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vacts/model/schema.hpp"
 #include "vacts/model/system.hpp"
 
 namespace vacts::study {
@@ -47,17 +48,31 @@ using Setter = std::function<void(model::System&, const double* value)>;
 using Getter = std::function<void(const model::System&, double* value)>;
 
 /// A compiled path into the System (docs/model.md §8: a.b.c, list[k].field, list[*].field,
-/// vector[k]). A path into a base section (quadrotor.*, winch.*) also reaches every quadrotor or
-/// cable that did not override that field.
+/// vector[k]): a field of the System schema (model/schema.hpp) and the elements it reaches. A path
+/// into a base section (quadrotor.*, winch.*) also reaches every quadrotor or cable that did not
+/// override that field.
 struct PathRef {
-  std::string path;    ///< as written, without the leading "system."
-  int width = 1;       ///< 1 for a scalar, 3 for a whole vector
-  bool angle = false;  ///< degrees in files, radians in the System
-  Setter set;
-  Getter get;
-  /// Checks one component in file units against the leaf's own range: "" when acceptable, else
+  std::string path;                     ///< as written, without the leading "system."
+  int width = 1;                        ///< 1 for a scalar, 3 for a whole vector
+  bool angle = false;                   ///< degrees in files, radians in the System
+  const model::Field* field = nullptr;  ///< the field written (null: custom_set/custom_get)
+  std::vector<std::size_t> targets;     ///< its elements: slots, cables, attachments ({0}: system)
+  int component = -1;                   ///< the vector component named, -1 for all `width`
+  /// A path the schema does not hold (the optimiser's derived quadrotor position): its own code.
+  Setter custom_set;
+  Getter custom_get;
+
+  /// Writes `width` numbers in study-file units (angles in degrees) into every target; a
+  /// quadrotor position also re-derives that quadrotor's cables (std::runtime_error with the
+  /// reason when it cannot be placed).
+  void set(model::System& sys, const double* value) const;
+  /// Reads the first target back, in study-file units, into `width` numbers.
+  void get(const model::System& sys, double* value) const;
+  /// Checks one component in file units against the field's own range: "" when acceptable, else
   /// "expected ..., found ..." (cross-field rules are validate_system's business).
-  std::function<std::string(double)> check;
+  [[nodiscard]] std::string check(double value) const;
+  /// Whether it names something (a field, or a custom setter).
+  explicit operator bool() const { return field != nullptr || static_cast<bool>(custom_set); }
 };
 
 /// One sweep axis: its path, its values (count x width, file units) and CSV column names.
