@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 #include "vacts/model/schema.hpp"
@@ -195,4 +199,94 @@ TEST(StudySchema, EveryFieldIsASweepPathWithItsRange) {
     }
   }
   EXPECT_GE(walked, 30) << "fields round-tripped through the JSON echo";
+}
+
+namespace {
+
+std::string number_text(double x) {
+  std::ostringstream os;
+  os << std::setprecision(17) << x;
+  // the shortest of the 17-digit text and its 6-digit rounding that reads back the same
+  std::ostringstream shortest;
+  shortest << x;
+  return std::stod(shortest.str()) == x ? shortest.str() : os.str();
+}
+
+// One Markdown table row per field of model::kFields.
+std::string render_schema_table() {
+  std::string out =
+      "| path | base key | kind | unit (file) | range | default | meaning |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const Field& f : model::kFields) {
+    std::string path;
+    switch (f.element) {
+      case Element::quadrotor:
+        path = "quadrotors[j]." + std::string(f.name);
+        break;
+      case Element::cable:
+        path = "cables[i]." + std::string(f.name);
+        break;
+      case Element::attachment:
+        path = std::string(f.name) + "[k]";
+        break;
+      case Element::system:
+        path = std::string(f.name);
+        break;
+    }
+    const char* kinds[] = {"number", "3-vector", "-1 or 1", "3 angles", "word", "index"};
+    std::string range;
+    std::string fallback;
+    if (f.kind == Kind::choice) {
+      range = std::string(f.words);
+      fallback = f.name == "winch.exit" ? "tangent" : "point";
+    } else if (f.kind == Kind::index) {
+      range = "an existing index";
+      fallback = f.name == "attachment" ? "0" : "required";
+    } else if (f.kind == Kind::sign) {
+      range = "-1 or 1";
+      fallback = number_text(f.fallback);
+    } else {
+      range = study::Range::of(f.range).describe();
+      if (f.infinite_means_none) range += "; absent: no cap";
+      fallback = f.required               ? "required"
+                 : std::isinf(f.fallback) ? "none"
+                                          : number_text(f.fallback);
+      if (f.width() == 3 && !f.required)
+        fallback = "[" + fallback + ", " + fallback + ", " + fallback + "]";
+    }
+    std::string notes(f.doc);
+    if (f.needs_winch) notes += " (VACTS)";
+    if (f.rigid_only) notes += " (rigid payload)";
+    if (f.derived_when_placed) notes += " (derived when the quadrotor is placed)";
+    out += "| `" + path + "` | " + (f.base.empty() ? "" : "`" + std::string(f.base) + "`") + " | " +
+           kinds[static_cast<int>(f.kind)] + " | " + std::string(f.unit) +
+           (f.angle ? " (deg)" : "") + " | " + range + " | " + fallback + " | " + notes + " |\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(StudySchema, DocMatchesTable) {
+  const std::string doc_path = std::string(VACTS_SOURCE_DIR) + "/docs/study-format.md";
+  std::ifstream in(doc_path);
+  ASSERT_TRUE(in) << doc_path;
+  std::stringstream buf;
+  buf << in.rdbuf();
+  std::string doc = buf.str();
+  const std::string begin = "<!-- schema:begin -->\n";
+  const std::string end = "<!-- schema:end -->";
+  const std::size_t b = doc.find(begin);
+  const std::size_t e = doc.find(end);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  const std::string have = doc.substr(b + begin.size(), e - b - begin.size());
+  const std::string want = render_schema_table();
+  if (const char* w = std::getenv("VACTS_WRITE_SCHEMA_DOC"); w != nullptr && have != want) {
+    doc.replace(b + begin.size(), e - b - begin.size(), want);
+    std::ofstream(doc_path) << doc;
+    GTEST_SKIP() << "rewrote " << doc_path;
+  }
+  EXPECT_EQ(have, want) << "docs/study-format.md's field table differs from model::kFields; run "
+                           "VACTS_WRITE_SCHEMA_DOC=1 build/tests/study_schema_test";
 }

@@ -109,6 +109,8 @@ void read_winch(const Reader& r, bool partial, model::WinchParams& w, model::Win
 
 // The range of the field `name` of `element`, checked at compile time against the table.
 #define VACTS_RANGE(element, name) range_of(model::field(model::Element::element, name))
+// Its value when absent (file units).
+#define VACTS_DEFAULT(element, name) model::field(model::Element::element, name).fallback
 
 }  // namespace
 
@@ -116,7 +118,8 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
   detail::ResolvedSystem out;
   model::System& sys = out.sys;
   s.expect_map();
-  sys.gravity = s.number("gravity", 9.81, VACTS_RANGE(system, "gravity"));
+  sys.gravity =
+      s.number("gravity", VACTS_DEFAULT(system, "gravity"), VACTS_RANGE(system, "gravity"));
 
   // Base sections.
   model::QuadrotorParams base_q;
@@ -205,11 +208,12 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
     } else {
       cb.azimuth = to_radians(c.number("azimuth", VACTS_RANGE(cable, "azimuth")));
       cb.inclination = to_radians(c.number("inclination", VACTS_RANGE(cable, "inclination")));
-      cb.length = c.number("length", model::field(model::Element::cable, "length").fallback,
-                           VACTS_RANGE(cable, "length"));
+      cb.length = c.number("length", VACTS_DEFAULT(cable, "length"), VACTS_RANGE(cable, "length"));
     }
-    cb.tension_min = c.number("tension_min", 0.0, VACTS_RANGE(cable, "tension_min"));
-    cb.tension_max = c.number("tension_max", model::kInf, VACTS_RANGE(cable, "tension_max"));
+    cb.tension_min = c.number("tension_min", VACTS_DEFAULT(cable, "tension_min"),
+                              VACTS_RANGE(cable, "tension_min"));
+    cb.tension_max = c.number("tension_max", VACTS_DEFAULT(cable, "tension_max"),
+                              VACTS_RANGE(cable, "tension_max"));
     if (cb.tension_min > cb.tension_max) {
       c.fail("tension_max", "expected tension_max >= tension_min (" +
                                 detail::format_number(cb.tension_min) + "), found " +
@@ -338,7 +342,8 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
   req.disturbance_moment =
       dist.vec3("moment", model::Vec3::Zero(), VACTS_RANGE(system, "required.disturbance.moment"));
   dist.finish();
-  req.moment_scale = rq.number("moment_scale", 1.0, VACTS_RANGE(system, "required.moment_scale"));
+  req.moment_scale = rq.number("moment_scale", VACTS_DEFAULT(system, "required.moment_scale"),
+                               VACTS_RANGE(system, "required.moment_scale"));
   rq.finish();
   s.finish();
 
@@ -350,5 +355,6 @@ detail::ResolvedSystem detail::read_system(const Reader& s) {
 }
 
 #undef VACTS_RANGE
+#undef VACTS_DEFAULT
 
 }  // namespace vacts::study
