@@ -127,10 +127,10 @@ inline std::string check_study(const study::Study& st, const std::string& file) 
       return "axis column count differs from its width: " + a.target.path;
     for (double v : a.values) {
       if (!std::isfinite(v)) return "non-finite sweep value on " + a.target.path;
-      if (a.target.check && !a.target.check(v).empty())
+      if (!a.target.check(v).empty())
         return "sweep value on " + a.target.path + " fails its check: " + a.target.check(v);
     }
-    if (!a.target.set || !a.target.get) return "axis without setter/getter: " + a.target.path;
+    if (!a.target) return "axis without a field: " + a.target.path;
     ncols += a.columns.size();
   }
   if (st.axis_columns().size() != ncols) return "axis_columns() size differs from the axes";
@@ -193,7 +193,7 @@ inline std::string check_path(const study::Study& st, const std::string& path) {
     return check_error(e, "fuzz.yaml");
   }
   if (ref.width != 1 && ref.width != 3) return "width not 1 or 3 for " + path;
-  if (!ref.set || !ref.get) return "compiled path without setter/getter: " + path;
+  if (!ref) return "compiled path without a field: " + path;
   double before[3] = {0, 0, 0};
   ref.get(st.system, before);
   for (int k = 0; k < ref.width; ++k)
@@ -203,10 +203,10 @@ inline std::string check_path(const study::Study& st, const std::string& path) {
   model::System sys = st.system;
   double value[3];
   for (int k = 0; k < ref.width; ++k) {
-    if (ref.check && !ref.check(before[k]).empty())
+    if (!ref.check(before[k]).empty())
       return "base value of " + path + " fails its own check: " + ref.check(before[k]);
     value[k] = before[k] * 0.5 + 0.25 + 0.125 * k;
-    if (ref.check && !ref.check(value[k]).empty()) value[k] = before[k];
+    if (!ref.check(value[k]).empty()) value[k] = before[k];
   }
   ref.set(sys, value);
   double after[3] = {0, 0, 0};

@@ -61,6 +61,14 @@ std::string_view leaf(std::string_view name) {
   return dot == std::string_view::npos ? name : name.substr(dot + 1);
 }
 
+// A schema field as validate_fields checks it, with what the check needs looked up once.
+struct Entry {
+  const model::Field* field;
+  Range range;                // Range::of(field->range)
+  bool bounded;               // a bound besides finiteness
+  const model::Field* lower;  // the field that must not exceed this one, or null
+};
+
 // Collects the first violation; every check is NaN-safe because Range::contains rejects NaN.
 // Messages are lambdas for the same reason as Path: they are formatted only on failure.
 struct Checker {
@@ -81,15 +89,16 @@ struct Checker {
   }
 
   // The range (and the rule lower <= this) of one value of a schema field, in file units.
-  void field(const model::Field& f, const model::System& sys, std::size_t e, const Path& path) {
+  void field(const Entry& en, const model::System& sys, std::size_t e, const Path& path) {
+    const model::Field& f = *en.field;
     auto& s = const_cast<model::System&>(sys);  // the accessors serve reading and writing
-    const Range r = Range::of(f.range);
+    const Range& r = en.range;
     switch (f.kind) {
       case model::Kind::number: {
         const double x = *f.at(s, e);
         if (f.angle) {
           // A finite-only angle: the same test as on its degrees, without converting.
-          if (std::isfinite(r.lo) || std::isfinite(r.hi)) {
+          if (en.bounded) {
             num(path, to_degrees(x), r);
           } else if (!std::isfinite(x * (180.0 / std::numbers::pi))) [[unlikely]] {
             fail_num(path, to_degrees(x), r);
@@ -124,8 +133,8 @@ struct Checker {
       case model::Kind::index:
         break;  // structural: checked by validate_fields itself
     }
-    if (!f.not_below.empty() && !v) {
-      const model::Field* lower = model::find_field(f.element, f.not_below);
+    if (en.lower != nullptr && !v) {
+      const model::Field* lower = en.lower;
       const double lo = *lower->at(s, e);
       const double hi = *f.at(s, e);
       rule(!(lo > hi), path_of(*lower, e), [&] {
@@ -138,13 +147,13 @@ struct Checker {
 
 // The schema's fields grouped as validate_fields visits them (table order within a group).
 struct Groups {
-  std::vector<const model::Field*> head;         // system fields before the quadrotors
-  std::vector<const model::Field*> quad_body;    // quadrotor fields without a winch
-  std::vector<const model::Field*> quad_winch;   // winch.* (VACTS only)
-  std::vector<const model::Field*> payload;      // payload.* and payload.attachments
-  std::vector<const model::Field*> cable_body;   // cable fields without a winch
-  std::vector<const model::Field*> cable_winch;  // mount.* (VACTS only)
-  std::vector<const model::Field*> required;     // required.*
+  std::vector<Entry> head;         // system fields before the quadrotors
+  std::vector<Entry> quad_body;    // quadrotor fields without a winch
+  std::vector<Entry> quad_winch;   // winch.* (VACTS only)
+  std::vector<Entry> payload;      // payload.* and payload.attachments
+  std::vector<Entry> cable_body;   // cable fields without a winch
+  std::vector<Entry> cable_winch;  // mount.* (VACTS only)
+  std::vector<Entry> required;     // required.*
 };
 
 const Groups& groups() {
@@ -152,23 +161,26 @@ const Groups& groups() {
     Groups out;
     for (const model::Field& f : model::kFields) {
       if (f.kind == model::Kind::choice || f.kind == model::Kind::index) continue;
+      const Range r = Range::of(f.range);
+      const Entry en{&f, r, std::isfinite(r.lo) || std::isfinite(r.hi),
+                     f.not_below.empty() ? nullptr : model::find_field(f.element, f.not_below)};
       switch (f.element) {
         case model::Element::quadrotor:
-          (f.needs_winch ? out.quad_winch : out.quad_body).push_back(&f);
+          (f.needs_winch ? out.quad_winch : out.quad_body).push_back(en);
           break;
         case model::Element::cable:
-          (f.needs_winch ? out.cable_winch : out.cable_body).push_back(&f);
+          (f.needs_winch ? out.cable_winch : out.cable_body).push_back(en);
           break;
         case model::Element::attachment:
-          out.payload.push_back(&f);
+          out.payload.push_back(en);
           break;
         case model::Element::system:
           if (f.name.starts_with("payload.")) {
-            out.payload.push_back(&f);
+            out.payload.push_back(en);
           } else if (f.name.starts_with("required.")) {
-            out.required.push_back(&f);
+            out.required.push_back(en);
           } else {
-            out.head.push_back(&f);
+            out.head.push_back(en);
           }
           break;
       }
@@ -270,8 +282,8 @@ std::optional<Violation> detail::validate_fields(const model::System& sys) {
   // rules (counts, indices, cables per quadrotor, the point payload's attachment) are here.
   const Groups& g = groups();
   Checker c;
-  for (const model::Field* f : g.head)
-    c.field(*f, sys, 0, path_of(*f, 0));
+  for (const Entry& f : g.head)
+    c.field(f, sys, 0, path_of(*f.field, 0));
   const int n = sys.n();
   const int m = sys.m();
   c.rule(m >= 1 && m <= kMaxCables, Path{"cables"}, [&] {
@@ -280,32 +292,32 @@ std::optional<Violation> detail::validate_fields(const model::System& sys) {
   c.rule(n >= 1, Path{"quadrotors"}, [] { return std::string("expected at least one quadrotor"); });
   for (int j = 0; j < n && !c.v; ++j) {
     const auto e = static_cast<std::size_t>(j);
-    for (const model::Field* f : g.quad_body)
-      c.field(*f, sys, e, path_of(*f, e));
+    for (const Entry& f : g.quad_body)
+      c.field(f, sys, e, path_of(*f.field, e));
     const int sj = model::cables_on(sys, j);
     c.rule(sj == 1 || sj == 2, Path{"quadrotors", j},
            [&] { return "expected 1 or 2 cables on each quadrotor, found " + std::to_string(sj); });
     if (sys.has_winch)
-      for (const model::Field* f : g.quad_winch)
-        c.field(*f, sys, e, path_of(*f, e));
+      for (const Entry& f : g.quad_winch)
+        c.field(f, sys, e, path_of(*f.field, e));
   }
   const model::PayloadParams& pl = sys.payload;
   const std::size_t na = pl.attachments.size();
-  for (const model::Field* f : g.payload) {
-    if (f->element != model::Element::attachment) {
-      c.field(*f, sys, 0, path_of(*f, 0));
+  for (const Entry& f : g.payload) {
+    if (f.field->element != model::Element::attachment) {
+      c.field(f, sys, 0, path_of(*f.field, 0));
       continue;
     }
-    c.rule(na >= 1 && na <= static_cast<std::size_t>(kMaxCables), Path{f->name}, [&] {
+    c.rule(na >= 1 && na <= static_cast<std::size_t>(kMaxCables), Path{f.field->name}, [&] {
       return "expected 1 to " + std::to_string(kMaxCables) + " attachments, found " +
              std::to_string(na);
     });
     if (pl.type == model::PayloadType::point) {
-      c.rule(na == 1 && pl.attachments[0].isZero(0.0), Path{f->name},
+      c.rule(na == 1 && pl.attachments[0].isZero(0.0), Path{f.field->name},
              [] { return std::string("a point payload has one attachment, at its origin"); });
     }
     for (std::size_t k = 0; k < na; ++k)
-      c.field(*f, sys, k, path_of(*f, k));
+      c.field(f, sys, k, path_of(*f.field, k));
   }
   for (int i = 0; i < m && !c.v; ++i) {
     const model::Cable& cb = sys.cables[static_cast<std::size_t>(i)];
@@ -319,14 +331,14 @@ std::optional<Violation> detail::validate_fields(const model::System& sys) {
              return "expected an index in [0, " + std::to_string(static_cast<long>(na) - 1) +
                     "], found " + std::to_string(cb.attachment);
            });
-    for (const model::Field* f : g.cable_body)
-      c.field(*f, sys, e, path_of(*f, e));
+    for (const Entry& f : g.cable_body)
+      c.field(f, sys, e, path_of(*f.field, e));
     if (sys.has_winch)
-      for (const model::Field* f : g.cable_winch)
-        c.field(*f, sys, e, path_of(*f, e));
+      for (const Entry& f : g.cable_winch)
+        c.field(f, sys, e, path_of(*f.field, e));
   }
-  for (const model::Field* f : g.required)
-    c.field(*f, sys, 0, path_of(*f, 0));
+  for (const Entry& f : g.required)
+    c.field(f, sys, 0, path_of(*f.field, 0));
   return c.v;
 }
 

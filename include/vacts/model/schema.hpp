@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <string_view>
 
 #include "vacts/model/system.hpp"
@@ -318,12 +319,27 @@ consteval const Field& field(Element element, std::string_view name) {
 /// so that 50 deg read and written back prints as 50 (not 50.00000000000001).
 double to_degrees(double rad);
 /// Degrees (file units) to radians.
-double to_radians(double deg);
+inline double to_radians(double deg) {
+  return deg * (std::numbers::pi / 180.0);
+}
 
 /// Value of component `c` of field `f` (number, vector or sign) of element `e`, in file units.
-double file_value(const Field& f, const System& sys, std::size_t e, int c);
+inline double file_value(const Field& f, const System& sys, std::size_t e, int c) {
+  // The accessors take a mutable System so that one pointer serves reading and writing.
+  auto& s = const_cast<System&>(sys);
+  if (f.kind == Kind::sign) return static_cast<double>(*f.sign_at(s, e));
+  const double x = f.at(s, e)[c < 0 ? 0 : c];
+  return f.angle ? to_degrees(x) : x;
+}
 /// Sets component `c` of field `f` (number, vector or sign) of element `e` from file units.
-void set_file_value(const Field& f, System& sys, std::size_t e, int c, double file_value);
+/// Inline: a sweep row's axes set their values through it.
+inline void set_file_value(const Field& f, System& sys, std::size_t e, int c, double v) {
+  if (f.kind == Kind::sign) {
+    *f.sign_at(sys, e) = v < 0 ? -1 : 1;
+    return;
+  }
+  f.at(sys, e)[c < 0 ? 0 : c] = f.angle ? to_radians(v) : v;
+}
 
 /// Number of elements of `element` in `sys` (1 for Element::system).
 std::size_t element_count(const System& sys, Element element);
