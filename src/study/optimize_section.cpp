@@ -87,8 +87,8 @@ std::vector<double> read_values(const Reader& vals, int width) {
   return out;
 }
 
-void check_value(const PathRef& ref, double v, const Reader& at, const std::string& key) {
-  const std::string why = ref.check ? ref.check(v) : std::string();
+void check_value(const study::PathRef& ref, double v, const Reader& at, const std::string& key) {
+  const std::string why = ref.check(v);
   if (!why.empty()) at.fail(key, ref.path + " = " + num(v) + ": " + why);
 }
 
@@ -122,14 +122,14 @@ PathRef position_path(const Study& st, const std::string& path, const Reader& at
   if (!mt[2].matched) {
     ref.path = path;
     ref.width = 3;
-    ref.set = [](model::System&, const double*) {};
+    ref.custom_set = [](model::System&, const double*) {};
     return ref;  // rejected as a 3-vector by the caller
   }
   const long k = std::stol(mt[3].str());
   if (k > 2) at.fail("path", "expected a component index 0, 1 or 2, found " + mt[3].str());
   ref.path = path;
   ref.width = 1;
-  ref.set = [targets, k](model::System& s, const double* x) {
+  ref.custom_set = [targets, k](model::System& s, const double* x) {
     for (int j : targets) {
       const std::vector<int> on = model::cable_indices_on(s, j);
       model::Vec3 p = model::quadrotor_position_from_cable(s, on.front());
@@ -138,7 +138,7 @@ PathRef position_path(const Study& st, const std::string& path, const Reader& at
       (void)model::place_quadrotor(s, j, p - s.payload.position);
     }
   };
-  ref.get = [j0 = targets.front(), k](const model::System& s, double* x) {
+  ref.custom_get = [j0 = targets.front(), k](const model::System& s, double* x) {
     const std::vector<int> on = model::cable_indices_on(s, j0);
     *x = model::quadrotor_position_from_cable(s, on.front())[k];
   };
@@ -160,8 +160,8 @@ optimize::OptimizeSpec read_section(const Reader& r, const Study& st) {
   for (const Reader& v : vars) {
     v.expect_map();
     const std::string path = v.string("path");
-    PathRef ref = position_path(st, path, v);
-    if (!ref.set) ref = compile_path(st, path, v.where("path"));
+    study::PathRef ref = position_path(st, path, v);
+    if (!ref) ref = study::compile_path(st, path, v.where("path"));
     if (ref.width != 1) {
       std::string msg = "'" + path + "' is a 3-vector; a design variable is one number: use '";
       msg.append(path)
@@ -186,10 +186,10 @@ optimize::OptimizeSpec read_section(const Reader& r, const Study& st) {
     dv.lower = lo;
     dv.upper = hi;
     dv.initial = init;
-    dv.set = [set = ref.set](model::System& s, double x) { set(s, &x); };
-    dv.get = [get = ref.get](const model::System& s) {
+    dv.set = [ref](model::System& s, double x) { ref.set(s, &x); };
+    dv.get = [ref](const model::System& s) {
       double x = 0.0;
-      get(s, &x);
+      ref.get(s, &x);
       return x;
     };
     spec.variables.push_back(std::move(dv));
@@ -248,7 +248,7 @@ optimize::OptimizeSpec read_section(const Reader& r, const Study& st) {
   if (!axes.empty()) {
     for (std::size_t idx = 0; idx < total; ++idx) {
       OperatingPoint op;
-      std::vector<std::pair<Setter, std::vector<double>>> sets;
+      std::vector<std::pair<study::PathRef, std::vector<double>>> sets;
       std::size_t rem = idx;
       for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
         const auto w = static_cast<std::size_t>(axes[a].ref.width);
@@ -258,11 +258,11 @@ optimize::OptimizeSpec read_section(const Reader& r, const Study& st) {
         std::vector<double> v(axes[a].values.begin() + static_cast<std::ptrdiff_t>(k * w),
                               axes[a].values.begin() + static_cast<std::ptrdiff_t>((k + 1) * w));
         op.values.insert(op.values.begin(), {axes[a].ref.path, v});
-        sets.insert(sets.begin(), {axes[a].ref.set, v});
+        sets.insert(sets.begin(), {axes[a].ref, v});
       }
       op.apply = [sets](model::System& s) {
-        for (const auto& [set, v] : sets)
-          set(s, v.data());
+        for (const auto& [ref, v] : sets)
+          ref.set(s, v.data());
       };
       // Each configuration (with the initial design) must be a valid System.
       model::System probe = st.system;
