@@ -3,15 +3,16 @@
 // "FILE:LINE:COLUMN: PATH: MESSAGE". Read by the loader, after the rest of the study.
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
 
+#include "vacts/io/text.hpp"
 #include "vacts/model/placement.hpp"
 #include "vacts/study/reader.hpp"
 #include "vacts/study/study.hpp"
+#include "vacts/study/values.hpp"
 
 namespace vacts::study {
 
@@ -26,65 +27,9 @@ namespace {
 using study::Range;
 using study::Reader;
 
+/// Numbers in messages: the program's one shortest round-trip formatter.
 std::string num(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest text that reads back exactly
-  return std::string(buf, r.ptr);
-}
-
-/// A value of a sweep-syntax `values:` entry: a list, {from, to, count} or {from, to, step}.
-std::vector<double> read_values(const Reader& vals, int width) {
-  std::vector<double> out;
-  if (vals.is_list()) {
-    const std::vector<Reader> items = vals.as_list(1, 100000);
-    for (const Reader& v : items) {
-      if (width == 1) {
-        out.push_back(v.as_number());
-      } else {
-        const model::Vec3 x = v.as_vec3();
-        out.insert(out.end(), {x[0], x[1], x[2]});
-      }
-    }
-    return out;
-  }
-  if (!vals.is_map() || vals.is_null()) {
-    vals.fail("expected a list of values, {from, to, count} or {from, to, step}; found " +
-              describe_node(vals.node()));
-  }
-  if (width != 1) vals.fail("a 3-vector path takes a list of [x, y, z] values");
-  const double from = vals.number("from");
-  const double to = vals.number("to");
-  const bool has_count = vals.has("count"), has_step = vals.has("step");
-  if (has_count == has_step)
-    vals.fail("expected exactly one of 'count' and 'step' with from and to");
-  if (has_count) {
-    const auto count = vals.integer("count", 1, 100000);
-    if (count == 1 && from != to)
-      vals.fail("count", "count 1 gives one value, but from and to differ; expected from == to");
-    for (std::int64_t i = 0; i < count; ++i) {
-      out.push_back(count == 1 ? from
-                               : (i == count - 1 ? to
-                                                 : from + (to - from) * static_cast<double>(i) /
-                                                              static_cast<double>(count - 1)));
-    }
-  } else {
-    const double step = vals.number("step");
-    if (!(step != 0.0)) vals.fail("step", "expected a non-zero step, found 0");
-    if (to != from && ((to - from > 0) != (step > 0)))
-      vals.fail("step", "expected a step of the sign of to - from");
-    const double q = (to - from) / step;
-    if (!(q < 100000)) vals.fail("step", "expected at most 100000 values");
-    const double nearest = std::round(q);
-    const bool exact = std::abs(q - nearest) <= 1e-9;
-    const auto last = static_cast<std::int64_t>(exact ? nearest : std::floor(q));
-    for (std::int64_t i = 0; i <= last; ++i)
-      out.push_back(from + static_cast<double>(i) * step);
-    if (exact) out.back() = to;
-  }
-  vals.finish();
-  return out;
+  return io::shortest_text(x);
 }
 
 void check_value(const study::PathRef& ref, double v, const Reader& at, const std::string& key) {
@@ -234,7 +179,8 @@ optimize::OptimizeSpec read_section(const Reader& r, const Study& st) {
     const std::string path = o.string("path");
     OpAxis ax{compile_path(st, path, o.where("path")), {}};
     const Reader vals = o.required("values");
-    ax.values = read_values(vals, ax.ref.width);
+    // The sweep axes' `values:` reader (one formula for {from, to, count} everywhere).
+    ax.values = read_values(vals, ax.ref.width, path, 100000);
     for (double x : ax.values)
       check_value(ax.ref, x, o, "values");
     o.finish();
