@@ -13,11 +13,6 @@ namespace vacts::study {
 
 namespace {
 
-// Shortest text that reads back to the same double (messages quote ranges with it).
-std::string fmt(double x) {
-  return io::shortest_text(x);
-}
-
 // A quoted scalar has the non-specific tag "!" in yaml-cpp; a plain one "?" (or an explicit tag).
 bool is_quoted(const YAML::Node& n) {
   return n.Tag() == "!";
@@ -73,15 +68,7 @@ NumberParse parse_number(const std::string& text, double& out) {
 // ---------------------------------------------------------------------------------------
 
 std::string Range::describe() const {
-  const bool has_lo = std::isfinite(lo);
-  const bool has_hi = std::isfinite(hi);
-  if (!has_lo && !has_hi) return "a finite number";
-  if (has_lo && !has_hi)
-    return std::string("a finite number ") + (lo_open ? "> " : ">= ") + fmt(lo);
-  if (!has_lo && has_hi)
-    return std::string("a finite number ") + (hi_open ? "< " : "<= ") + fmt(hi);
-  return std::string("a number in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
-         (hi_open ? ")" : "]");
+  return model::Bounds{lo, hi, lo_open, hi_open}.describe();
 }
 
 // ---- nodes

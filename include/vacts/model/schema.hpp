@@ -6,9 +6,11 @@
 // and reach are stated once, here. Plain data: no file-format library (docs/architecture.md).
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <string_view>
 
 #include "vacts/model/system.hpp"
@@ -31,7 +33,24 @@ struct Bounds {
     return {0.0, std::numeric_limits<double>::infinity(), false, false};
   }
   [[nodiscard]] static constexpr Bounds closed(double a, double b) { return {a, b, false, false}; }
+
+  /// True when x is finite and inside the bounds (false for NaN). Inline: model::validate calls it
+  /// ~100 times per sweep row.
+  [[nodiscard]] bool contains(double x) const {
+    if (!std::isfinite(x)) return false;
+    if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+    if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+    return true;
+  }
+  /// Whether a bound besides finiteness is set.
+  [[nodiscard]] bool bounded() const { return std::isfinite(lo) || std::isfinite(hi); }
+  /// "a finite number > 0", "a number in [0, 180]", ...: the range in messages (file units).
+  [[nodiscard]] std::string describe() const;
 };
+
+/// Shortest decimal text that reads back to the same double (std::to_chars' shortest form;
+/// "nan" for NaN, "inf" / "-inf"): the numbers of validation messages.
+std::string number_text(double x);
 
 /// What one value of a field belongs to, and so how a resolved path names it.
 enum class Element {

@@ -16,6 +16,7 @@
 
 #include "vacts/model/schema.hpp"
 #include "vacts/model/system.hpp"
+#include "vacts/model/validate.hpp"
 #include "vacts/optimize/spec.hpp"
 #include "vacts/sim/simulation.hpp"
 
@@ -170,26 +171,24 @@ Study load_text(std::string_view text, const std::string& file);
 /// Limits on hostile or mistaken input (documented in docs/study-format.md).
 inline constexpr std::size_t kMaxFileBytes = 16u << 20;  ///< 16 MiB
 inline constexpr int kMaxNesting = 64;                   ///< nested lists/maps (pre-scanned)
-inline constexpr int kMaxCables = 24;
+inline constexpr int kMaxCables = model::kMaxCables;
 inline constexpr std::size_t kMaxAxisValues = 10'000'000;  ///< values of one sweep axis
 
 /// Throws Error at the sweep's location when the row count exceeds `limit` and `force` is false
 /// (the sweep engine calls it before starting; `--force` lifts the limit).
 void check_row_limit(const Study& study, bool force, std::uint64_t limit = 1'000'000'000);
 
-/// A rule a System breaks: the resolved path (e.g. "quadrotors[1].winch.drum_radius") and what was
-/// expected and found.
-struct Violation {
-  std::string path;
-  std::string message;
-};
+/// A rule a System breaks (model/validate.hpp): the resolved path and what was expected and found.
+using Violation = model::Violation;
 
 /// Checks every range and cross-field rule of a resolved System (SI units inside, messages in
-/// file units: degrees). The loader runs it on the base system and on every swept value; other
-/// areas may run it on a System they modified (e.g. the optimiser's design variables).
+/// file units: degrees): model::validate, which walks the schema. The loader runs it on the base
+/// system and on every swept value; other areas may run it on a System they modified (e.g. the
+/// optimiser's design variables).
 std::optional<Violation> validate_system(const model::System& sys);
 
-/// validate_system without the rule that the two cables of a quadrotor meet (docs/model.md §10b):
+/// validate_system without the rule that the two cables of a quadrotor meet (docs/model.md §10b),
+/// model::validate_open:
 /// for the optimiser's bounds, where a design whose geometry does not close is an infeasible
 /// point (a constraint), not an invalid study.
 std::optional<Violation> validate_system_open(const model::System& sys);
