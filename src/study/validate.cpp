@@ -26,36 +26,72 @@ nlohmann::json deg_json(const model::Vec3& x) {
   return nlohmann::json::array({to_degrees(x[0]), to_degrees(x[1]), to_degrees(x[2])});
 }
 
-// The number, vector, sign and choice fields of `element` named `prefix` + KEY of element `e`, as a
-// JSON map KEY -> value in file units (model/schema.hpp: one list of fields for loader and echo).
+// Whether field `f` of element `e` appears in the echo: a field the System does not have (a winch
+// field without winches, a rigid-body field of a point payload), a cable's direction and length
+// derived from its placed quadrotor (giving them again would be refused; loading the JSON derives
+// the same values, docs/model.md §10b), and an infinite tension_max ("no limit": absent) are left
+// out.
+bool echoed(const model::Field& f, const model::System& sys, std::size_t e) {
+  if (f.needs_winch && !sys.has_winch) return false;
+  if (f.rigid_only && sys.payload.type != model::PayloadType::rigid) return false;
+  if (f.derived_when_placed && f.element == model::Element::cable) {
+    const int q = sys.cables[e].quadrotor;
+    if (q >= 0 && q < sys.n() && sys.quadrotors[static_cast<std::size_t>(q)].placed) return false;
+  }
+  if (f.infinite_means_none && !std::isfinite(*f.at(const_cast<model::System&>(sys), e)))
+    return false;
+  return true;
+}
+
+// One value of field `f` of element `e` in file units (degrees for angles).
+nlohmann::json value_json(const model::Field& f, const model::System& sys, std::size_t e) {
+  auto& s = const_cast<model::System&>(sys);  // the accessors serve reading and writing
+  switch (f.kind) {
+    case model::Kind::number:
+      return model::file_value(f, sys, e, 0);
+    case model::Kind::vector:
+      return nlohmann::json::array({model::file_value(f, sys, e, 0),
+                                    model::file_value(f, sys, e, 1),
+                                    model::file_value(f, sys, e, 2)});
+    case model::Kind::sign:
+      return *f.sign_at(s, e);
+    case model::Kind::attitude:
+      return deg_json(detail::attitude_angles(sys.payload.orientation));
+    case model::Kind::choice:
+      if (f.name == "winch.exit")
+        return sys.quadrotors[e].winch.exit == model::ExitModel::tangent ? "tangent" : "fixed";
+      return sys.payload.type == model::PayloadType::point ? "point" : "rigid";
+    case model::Kind::index: {
+      const model::Cable& cb = sys.cables[e];
+      return f.name == "quadrotor" ? cb.quadrotor : cb.attachment;
+    }
+  }
+  return nullptr;
+}
+
+// The fields of `element` named `prefix` + KEY of element `e`, as a JSON map KEY -> value in file
+// units, a dotted KEY nested ("disturbance.force" -> {"disturbance": {"force": ...}}); payload
+// attachments (Element::attachment under "payload.") as a list (model/schema.hpp: one list of
+// fields for loader and echo).
 nlohmann::json fields_json(const model::System& sys, model::Element element,
                            std::string_view prefix, std::size_t e) {
   nlohmann::json out = nlohmann::json::object();
   for (const model::Field& f : model::kFields) {
-    if (f.element != element || !f.name.starts_with(prefix)) continue;
+    const bool list = element == model::Element::system && f.element == model::Element::attachment;
+    if ((f.element != element && !list) || !f.name.starts_with(prefix)) continue;
+    if (!echoed(f, sys, e)) continue;
     const std::string key(f.name.substr(prefix.size()));
-    if (key.find('.') != std::string::npos) continue;
-    switch (f.kind) {
-      case model::Kind::number:
-        out[key] = model::file_value(f, sys, e, 0);
-        break;
-      case model::Kind::vector:
-        out[key] =
-            nlohmann::json::array({model::file_value(f, sys, e, 0), model::file_value(f, sys, e, 1),
-                                   model::file_value(f, sys, e, 2)});
-        break;
-      case model::Kind::sign:
-        out[key] = *f.sign_at(const_cast<model::System&>(sys), e);
-        break;
-      case model::Kind::choice:
-        if (f.name == "winch.exit")
-          out[key] =
-              sys.quadrotors[e].winch.exit == model::ExitModel::tangent ? "tangent" : "fixed";
-        break;
-      case model::Kind::attitude:
-      case model::Kind::index:
-        break;
+    nlohmann::json value;
+    if (list) {
+      value = nlohmann::json::array();
+      for (std::size_t k = 0; k < sys.payload.attachments.size(); ++k)
+        value.push_back(value_json(f, sys, k));
+    } else {
+      value = value_json(f, sys, e);
     }
+    std::string pointer = "/" + key;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    out[nlohmann::json::json_pointer(pointer)] = std::move(value);
   }
   return out;
 }
@@ -70,6 +106,7 @@ nlohmann::json winch_json(const model::System& sys, std::size_t j) {
 
 nlohmann::json mount_json(const model::WinchMount& m) {
   model::System tmp;  // the schema's accessors reach a cable of a System
+  tmp.has_winch = true;
   tmp.cables.resize(1);
   tmp.cables[0].mount = m;
   return fields_json(tmp, model::Element::cable, "mount.", 0);
@@ -192,45 +229,12 @@ nlohmann::json system_json(const model::System& sys) {
     quads.push_back(std::move(q));
   }
   out["quadrotors"] = std::move(quads);
-  const model::PayloadParams& pl = sys.payload;
-  nlohmann::json payload = {{"type", pl.type == model::PayloadType::point ? "point" : "rigid"},
-                            {"mass", pl.mass},
-                            {"position", vec_json(pl.position)}};
-  if (pl.type == model::PayloadType::rigid) {
-    payload["com"] = vec_json(pl.com);
-    payload["inertia"] = vec_json(pl.inertia);
-    nlohmann::json att = nlohmann::json::array();
-    for (const model::Vec3& a : pl.attachments)
-      att.push_back(vec_json(a));
-    payload["attachments"] = std::move(att);
-    payload["attitude"] = deg_json(detail::attitude_angles(pl.orientation));
-  }
-  out["payload"] = std::move(payload);
+  out["payload"] = fields_json(sys, model::Element::system, "payload.", 0);
   nlohmann::json cables = nlohmann::json::array();
-  for (const model::Cable& cb : sys.cables) {
-    nlohmann::json c = {{"quadrotor", cb.quadrotor}, {"attachment", cb.attachment}};
-    // A placed quadrotor's cables are derived from its position (docs/model.md §10b): giving them
-    // again would be refused, and loading the JSON derives the same values.
-    const bool placed = cb.quadrotor >= 0 && cb.quadrotor < sys.n() &&
-                        sys.quadrotors[static_cast<std::size_t>(cb.quadrotor)].placed;
-    if (!placed) {
-      c["azimuth"] = to_degrees(cb.azimuth);
-      c["inclination"] = to_degrees(cb.inclination);
-      c["length"] = cb.length;
-    }
-    c["tension_min"] = cb.tension_min;
-    if (std::isfinite(cb.tension_max)) c["tension_max"] = cb.tension_max;
-    if (sys.has_winch) c["mount"] = mount_json(cb.mount);
-    cables.push_back(std::move(c));
-  }
+  for (std::size_t i = 0; i < sys.cables.size(); ++i)
+    cables.push_back(fields_json(sys, model::Element::cable, "", i));
   out["cables"] = std::move(cables);
-  const model::Required& rq = sys.required;
-  out["required"] = {
-      {"force", vec_json(rq.external_force)},
-      {"moment", vec_json(rq.external_moment)},
-      {"disturbance",
-       {{"force", vec_json(rq.disturbance_force)}, {"moment", vec_json(rq.disturbance_moment)}}},
-      {"moment_scale", rq.moment_scale}};
+  out["required"] = fields_json(sys, model::Element::system, "required.", 0);
   return out;
 }
 
