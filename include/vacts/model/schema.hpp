@@ -328,10 +328,12 @@ constexpr const Field* find_field(Element element, std::string_view name) {
 
 /// The descriptor of `name` in `element`; a name missing from the table does not compile when
 /// called in a constant expression (static checks of the sources that use it).
+/// Indexed, with no pointer compared to null: under -fsanitize=undefined GCC 12 instruments such
+/// comparisons, and they are then not constant expressions.
 consteval const Field& field(Element element, std::string_view name) {
-  const Field* f = find_field(element, name);
-  if (f == nullptr) throw "no such field in model::kFields";
-  return *f;
+  for (std::size_t i = 0; i < kFields.size(); ++i)
+    if (kFields[i].element == element && kFields[i].name == name) return kFields[i];
+  throw "no such field in model::kFields";
 }
 
 /// Radians to file units of an angle (degrees), snapped to 9 decimals when within 1e-12 relative
