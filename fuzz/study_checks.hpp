@@ -196,16 +196,21 @@ inline std::string check_path(const study::Study& st, const std::string& path) {
   if (!ref) return "compiled path without a field: " + path;
   double before[3] = {0, 0, 0};
   ref.get(st.system, before);
+  // +inf is a base value only where the schema says it means "no limit" (tension_max).
+  const bool inf_is_none = ref.field != nullptr && ref.field->infinite_means_none;
   for (int k = 0; k < ref.width; ++k)
-    if (!std::isfinite(before[k])) return "base value of " + path + " is not finite";
+    if (!std::isfinite(before[k]) && !(inf_is_none && before[k] > 0))
+      return "base value of " + path + " is not finite";
   // The base value passes the leaf's own range check (the loader validated it with the same
   // rule); a new value is written when the check accepts it, else the base value again.
   model::System sys = st.system;
   double value[3];
   for (int k = 0; k < ref.width; ++k) {
-    if (!ref.check(before[k]).empty())
+    // A "no limit" +inf base passed the loader; a swept value must be finite, so the path's
+    // check (rightly) refuses inf itself.
+    if (std::isfinite(before[k]) && !ref.check(before[k]).empty())
       return "base value of " + path + " fails its own check: " + ref.check(before[k]);
-    value[k] = before[k] * 0.5 + 0.25 + 0.125 * k;
+    value[k] = std::isfinite(before[k]) ? before[k] * 0.5 + 0.25 + 0.125 * k : 10.0 + k;
     if (!ref.check(value[k]).empty()) value[k] = before[k];
   }
   ref.set(sys, value);
