@@ -3,13 +3,13 @@
 // history.csv and the stdout summary.
 #include "vacts/io/optimize_output.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "vacts/io/files.hpp"
 #include "vacts/io/optimize_problem.hpp"
+#include "vacts/io/text.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace vacts::io {
@@ -24,15 +24,40 @@ using optimize::StartOutcome;
 
 namespace {
 
+/// Numbers in reports: the program's one shortest round-trip formatter.
 std::string num(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest text that reads back exactly
-  return std::string(buf, r.ptr);
+  return shortest_text(x);
 }
 
 using nlohmann::json;
+
+/// One configuration's line of a summary, shared by both formulations: its operating values
+/// (none without an operating set), gamma with `gamma_unit` (" N" or ""), its limits; then the
+/// active rows, if any, are written by active_lines.
+void config_line(std::ostringstream& o, const DesignSpec& spec, std::size_t c, double gamma,
+                 const char* gamma_unit, const std::vector<std::string>& limits) {
+  o << "configuration " << c;
+  if (!spec.operating.empty()) {
+    for (const auto& [p, v] : spec.operating[c].values) {
+      o << ' ' << p << '=';
+      for (std::size_t i = 0; i < v.size(); ++i)
+        o << (i ? "," : "") << num(v[i]);
+    }
+  }
+  o << ": gamma " << num(gamma) << gamma_unit << ", limits";
+  for (const std::string& l : limits)
+    o << ' ' << l;
+  o << '\n';
+}
+
+/// The "active:" block of a summary (nothing when no row is active).
+void active_lines(std::ostringstream& o, const std::vector<std::string>& active) {
+  if (active.empty()) return;
+  o << "active:";
+  for (const std::string& a : active)
+    o << "\n  " << a;
+  o << '\n';
+}
 
 json finite_or_null(double x) {
   return std::isfinite(x) ? json(x) : json(nullptr);
@@ -224,25 +249,9 @@ std::string summary_text(const DesignModel& model, const OptimizeResult& res) {
   }
   for (int c = 0; c < model.config_count(); ++c) {
     const ConfigEvaluation& e = res.configs[static_cast<std::size_t>(c)];
-    o << "configuration " << c;
-    if (!spec.operating.empty()) {
-      for (const auto& [p, v] : spec.operating[static_cast<std::size_t>(c)].values) {
-        o << ' ' << p << '=';
-        for (std::size_t i = 0; i < v.size(); ++i)
-          o << (i ? "," : "") << num(v[i]);
-      }
-    }
-    o << ": gamma " << num(e.capacity_margin) << " N, limits";
-    for (const std::string& l : e.limit)
-      o << ' ' << l;
-    o << '\n';
+    config_line(o, spec, static_cast<std::size_t>(c), e.capacity_margin, " N", e.limit);
   }
-  if (!res.active.empty()) {
-    o << "active:";
-    for (const std::string& a : res.active)
-      o << "\n  " << a;
-    o << '\n';
-  }
+  active_lines(o, res.active);
   o << "formulation: " << model.formulation() << " (Ipopt, exact gradients)\n";
   o << "global " << optimize::to_string(spec.global.algorithm) << ": " << res.global.status << ", "
     << res.global.evaluations << " evaluations\n";
@@ -356,25 +365,10 @@ std::string summary_text(const optimize::FreeModel& model, const optimize::FreeR
   }
   for (std::size_t c = 0; c < res.configs.size(); ++c) {
     const optimize::FreeConfig& e = res.configs[c];
-    o << (static_cast<int>(c) == res.worst_config ? "* " : "") << "configuration " << c;
-    if (!spec.operating.empty()) {
-      for (const auto& [p, v] : spec.operating[c].values) {
-        o << ' ' << p << '=';
-        for (std::size_t i = 0; i < v.size(); ++i)
-          o << (i ? "," : "") << num(v[i]);
-      }
-    }
-    o << ": gamma " << num(e.capacity_margin) << ", limits";
-    for (const std::string& l : e.limit)
-      o << ' ' << l;
-    o << '\n';
+    o << (static_cast<int>(c) == res.worst_config ? "* " : "");
+    config_line(o, spec, c, e.capacity_margin, "", e.limit);
   }
-  if (!res.active.empty()) {
-    o << "active:";
-    for (const std::string& a : res.active)
-      o << "\n  " << a;
-    o << '\n';
-  }
+  active_lines(o, res.active);
   o << "global " << optimize::to_string(spec.global.algorithm) << ": " << res.global.status << ", "
     << res.global.evaluations << " evaluations\n";
   for (std::size_t s = 0; s < res.starts.size(); ++s) {
