@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
+#include "nlopt_status.hpp"
 #include "vacts/kinematics/kinematics.hpp"
 #include "vacts/model/frames.hpp"
 #include "vacts/model/placement.hpp"
@@ -81,33 +82,6 @@ Formulation choose_formulation(const OptimizeSpec& spec) {
 }
 
 namespace {
-
-const char* nlopt_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS:
-      return "SUCCESS";
-    case nlopt::STOPVAL_REACHED:
-      return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED:
-      return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED:
-      return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED:
-      return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED:
-      return "MAXTIME_REACHED";
-    case nlopt::ROUNDOFF_LIMITED:
-      return "ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP:
-      return "FORCED_STOP";
-    case nlopt::OUT_OF_MEMORY:
-      return "OUT_OF_MEMORY";
-    case nlopt::INVALID_ARGS:
-      return "INVALID_ARGS";
-    default:
-      return "FAILURE";
-  }
-}
 
 nlopt::algorithm nlopt_algorithm(LocalAlgorithm a) {
   switch (a) {
@@ -395,7 +369,7 @@ FreeResult optimize_free(FreeModel& model, const Formulation& formulation) {
       u[static_cast<std::size_t>(k)] = (xs[k] - lower[k]) / span[k];
     double fopt = 0.0;
     try {
-      so.status = nlopt_name(opt.optimize(u, fopt));
+      so.status = nlopt_status_text(opt.optimize(u, fopt));
     } catch (const nlopt::roundoff_limited&) {
       so.status = "ROUNDOFF_LIMITED";
     } catch (const std::exception&) {

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "nlopt_status.hpp"
 #include "vacts/optimize/solver.hpp"
 
 namespace vacts::optimize {
@@ -53,35 +54,6 @@ void halton_point(std::uint64_t index, int dim, double* out) {
 }
 
 namespace {
-
-const char* nlopt_result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::FAILURE:
-      return "FAILURE";
-    case nlopt::INVALID_ARGS:
-      return "INVALID_ARGS";
-    case nlopt::OUT_OF_MEMORY:
-      return "OUT_OF_MEMORY";
-    case nlopt::ROUNDOFF_LIMITED:
-      return "ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP:
-      return "FORCED_STOP";
-    case nlopt::SUCCESS:
-      return "SUCCESS";
-    case nlopt::STOPVAL_REACHED:
-      return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED:
-      return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED:
-      return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED:
-      return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED:
-      return "MAXTIME_REACHED";
-    default:
-      return "UNKNOWN";
-  }
-}
 
 struct Recorder {
   const std::function<double(const Eigen::VectorXd&)>* f = nullptr;
@@ -161,7 +133,7 @@ GlobalResult global_search(const std::function<double(const Eigen::VectorXd&)>& 
     } catch (const std::runtime_error&) {
       r = nlopt::FAILURE;
     }
-    out.status = nlopt_result_name(r);
+    out.status = nlopt_status_text(r);
   }
   out.evaluations = static_cast<int>(rec.seen.size());
 
