@@ -27,6 +27,7 @@ void MinkowskiScratch::reserve(int n, int max_vertices) {
   hull_in.reserve(static_cast<size_t>(max_vertices + 8));
   hull_out.reserve(2 * static_cast<size_t>(max_vertices + 8));
   choice.reserve(static_cast<size_t>(n));
+  window.reserve(total);
 }
 
 void MinkowskiScratch::clear(int dim) {

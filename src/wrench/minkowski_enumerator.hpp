@@ -172,6 +172,10 @@ struct Enumerator {
   int d;
   int N;
   MarginSearch* bnb = nullptr;  ///< set: margin only (minkowski_margin), nothing is listed
+  /// Set (with bnb): the seed search of §10c, which walks only the edges marked in s.window and
+  /// lowers bnb->threshold to the margin g(n) at every candidate normal n (any unit n bounds
+  /// gamma), without the canonical-choice check and without recording a facet.
+  bool seeding = false;
 
   Enumerator(MinkowskiScratch& sc, std::vector<Facet>& o)
       : s(sc), out(o), d(sc.d), N(static_cast<int>(sc.summands.size())) {}
@@ -199,6 +203,10 @@ struct Enumerator {
   /// greedy basis of its faces, first the whole segments and planes, then the edges, each in
   /// summand order and kept when it adds a dimension. Then the offset is the sum of the supports.
   void emit(const Vec6& n) {
+    if (seeding) {
+      seed_at(n);
+      return;
+    }
     if (bnb != nullptr && quick_margin(n) > bnb->threshold + bnb->tolerance) {
       ++bnb->pruned_candidates;
       return;
@@ -271,6 +279,8 @@ struct Enumerator {
   void emit_block(int j, const int* k, const Vec6* n, int count);
   /// The margin of a facet the enumeration found, kept when it is below the best so far.
   void offer(const Facet& fc);
+  /// Seed search: lowers the threshold to max(0, g(n)) (docs/model.md §10c).
+  void seed_at(const Vec6& n);
 
   /// The rank-(d-1) span is complete: its normal line, both orientations.
   void emit_line(const Span& sp) {
@@ -331,6 +341,7 @@ struct Enumerator {
     std::array<Vec6, kBlock> block_n;
     int nb = 0;
     auto candidate = [&](int k) {
+      if (seeding && s.window[static_cast<size_t>(p.first + k)] == 0) return;
       const Vec2& nu = nrm[k];
       // x = A^{-1} nu.
       const double x1 = inv * (a22 * nu.x() - a12 * nu.y());
@@ -404,6 +415,7 @@ struct Enumerator {
         continue;
       }
       for (int k = 0; k < p.count; ++k) {
+        if (seeding && s.window[static_cast<size_t>(p.first + k)] == 0) continue;
         Span next = sp;
         if (!next.add(s.edge[static_cast<size_t>(p.first + k)])) continue;
         s.choice[static_cast<size_t>(j)] = k;

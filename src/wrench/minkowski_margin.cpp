@@ -242,6 +242,13 @@ void Enumerator::emit_block(int j, const int* k, const Vec6* n, int count) {
   }
 }
 
+void Enumerator::seed_at(const Vec6& n) {
+  double g = support(s, n);
+  for (int c = 0; c < d; ++c)
+    g -= n[c] * bnb->center[c] + std::abs(n[c]) * bnb->half[c];
+  bnb->threshold = std::min(bnb->threshold, std::max(0.0, g));
+}
+
 void Enumerator::offer(const Facet& fc) {
   // Exactly capacity_margin's arithmetic, so that the margin and the tie-breaking (the first
   // facet in the enumeration's order with the smallest margin) are those of the full listing.
@@ -287,7 +294,8 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
   m.tolerance = 1e-8 * (size + center.head(d).lpNorm<1>() + half.head(d).lpNorm<1>());
   // Seed: h_W(n) - h_B(n) >= gamma for every unit n when gamma >= 0, and a negative value means
   // gamma < 0 (docs/model.md §10c), so max(0, min over the unit directions tried) bounds gamma
-  // from above: the 2d unit axes, then a compass search from the best of them.
+  // from above: the 2d unit axes and the 2^d sign diagonals, a compass search from the best of
+  // them, then the candidate normals of a walk restricted to the edges next to that direction.
   auto g_at = [&](const Vec6& n) {
     double v = support(s, n);
     for (int c = 0; c < d; ++c)
@@ -296,18 +304,28 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
   };
   double seed = model::kInf;
   Vec6 nbest = Vec6::Zero();
+  auto try_start = [&](const Vec6& n) {
+    const double v = g_at(n);
+    if (v < seed) {
+      seed = v;
+      nbest = n;
+    }
+  };
   for (int c = 0; c < d; ++c) {
     for (int sgn = -1; sgn <= 1; sgn += 2) {
       Vec6 n = Vec6::Zero();
       n[c] = sgn;
-      const double v = g_at(n);
-      if (v < seed) {
-        seed = v;
-        nbest = n;
-      }
+      try_start(n);
     }
   }
-  // Then a compass search on the sphere from the best axis (at most 24 d evaluations): any unit
+  const double diag = 1.0 / std::sqrt(static_cast<double>(d));
+  for (unsigned mask = 0; mask < (1u << d); ++mask) {
+    Vec6 n = Vec6::Zero();
+    for (int c = 0; c < d; ++c)
+      n[c] = ((mask >> c) & 1u) ? diag : -diag;
+    try_start(n);
+  }
+  // A compass search on the sphere from the best start (at most 24 d evaluations): any unit
   // direction's value bounds gamma the same way, and one near the limiting normal prunes most.
   for (double step = 0.5; step > 2e-3 && seed > 0; step *= 0.5) {
     bool moved = true;
@@ -329,6 +347,32 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
     }
   }
   m.threshold = std::max(0.0, seed);
+  if (seed > 0) {
+    // The facet normals near nbest are found by the same walk restricted, in every polygon, to
+    // the two edges whose outward normals bracket the projection of nbest (their common vertex
+    // is the support point there); each candidate's g (by support, any unit normal will do)
+    // lowers the threshold. The region bound prunes this walk too; nothing is recorded.
+    s.window.assign(s.edge.size(), 0);
+    for (const Summand& g : s.summands) {
+      if (g.dim != 2) continue;
+      const double x = g.e1.head(d).dot(nbest.head(d)), y = g.e2.head(d).dot(nbest.head(d));
+      const int i = detail::lower_angle(s, g, std::atan2(y, x));
+      for (int o = -1; o <= 0; ++o) {
+        const int ii = (i + o + g.count) % g.count;
+        s.window[static_cast<size_t>(g.first + s.sorted_edge[static_cast<size_t>(g.first + ii)])] =
+            1;
+      }
+    }
+    s.choice.assign(s.summands.size(), -2);
+    std::vector<Facet> none;
+    detail::Enumerator pre(s, none);
+    pre.bnb = &m;
+    pre.seeding = true;
+    detail::Span sp;
+    sp.d = d;
+    pre.wholes(sp, 0);
+    m.pruned_branches = m.pruned_candidates = 0;
+  }
   s.choice.assign(s.summands.size(), -2);
   std::vector<Facet> none;
   detail::Enumerator e(s, none);

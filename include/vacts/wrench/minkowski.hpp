@@ -57,6 +57,9 @@ struct MinkowskiScratch {
   std::vector<Vec6> edge;               ///< unit edge directions in R^d
   std::vector<Vec2> hull_in, hull_out;  ///< 2-D hull scratch
   std::vector<int> choice;  ///< per summand during the enumeration: -2 none, -1 whole, k edge
+  /// Per edge, during the margin's seed search (docs/model.md §10c): whether the edge is near the
+  /// best direction found so far (1) or skipped (0).
+  std::vector<std::uint8_t> window;
   /// Sizes the scratch for `summands` summands of at most `max_vertices` vertices each.
   void reserve(int summands, int max_vertices);
   /// Starts a new sum in R^d (d = 3 or 6).
