@@ -266,8 +266,16 @@ struct Enumerator {
   /// whole the choice fixes contribute a point of that face, the others their support value.
   double quick_margin(const Vec6& n) const;
   /// Whether no facet below the current choice can have a margin under bnb->threshold: the lower
-  /// bound of §10c over the extreme rays of the normals the choice allows.
-  bool region_exceeds(const Span& sp) const;
+  /// bound of §10c over the extreme rays of the normals the choice allows. When the cone is
+  /// pointed with d - rank 3 (the last-but-one edge is next), its rays (unit, in R^d, a superset
+  /// of the extreme rays) are returned in `rays` (nr of them; nr = -1: none computed).
+  bool region_exceeds(const Span& sp, Vec6* rays, int& nr) const;
+  /// The cone of the unit rays r (a superset of its extreme rays, all in S-perp) cut by the
+  /// hyperplane n . e = 0 and the half-space n . w >= 0 (one more chosen edge): its rays in out
+  /// (at most kMaxCutRays), returned count; 0: the cut is empty, no facet below; -1: the cut only
+  /// grazes the cone (to 1e-9) or has too many rays, the caller computes the bound afresh.
+  int cut_cone(const Vec6* r, int nr, const Vec6& e, const Vec6& w, Vec6* out) const;
+  static constexpr int kMaxCutRays = 16;
   /// The same for the cone of the unit rays (its extreme rays or a superset of them).
   bool rays_exceed(const Vec6* rays, int nr) const;
   /// rays_exceed, else the same on the cone's halves (2 rays) or 4 sub-triangles (3 rays), down
@@ -394,10 +402,18 @@ struct Enumerator {
   }
 
   /// Chooses `left` more edge polygons (index >= from), each adding one dimension.
-  void edges(const Span& sp, int from, int left) {
-    if (bnb != nullptr && region_exceeds(sp)) {
-      ++bnb->pruned_branches;
-      return;
+  /// `given` (with `ngiven` >= 1): the cone's rays, already cut from the parent's (cut_cone), so
+  /// the bound is taken on them instead of region_exceeds.
+  void edges(const Span& sp, int from, int left, const Vec6* given = nullptr, int ngiven = 0) {
+    std::array<Vec6, 60> rays;
+    int nr = -1;
+    if (bnb != nullptr) {
+      const bool cut = given != nullptr ? cone_exceeds(given, ngiven, kSplitDepth)
+                                        : region_exceeds(sp, rays.data(), nr);
+      if (cut) {
+        ++bnb->pruned_branches;
+        return;
+      }
     }
     // Free polygons at index >= j (suffix counts): a branch that cannot find `left` of them is
     // not explored (without this, FlyCrane's 3 polygons would enumerate K^3 edge triples for the
@@ -416,10 +432,27 @@ struct Enumerator {
       }
       for (int k = 0; k < p.count; ++k) {
         if (seeding && s.window[static_cast<size_t>(p.first + k)] == 0) continue;
+        const Vec6& e = s.edge[static_cast<size_t>(p.first + k)];
+        // The child's cone from this node's rays (docs/model.md §10c): most children of a narrow
+        // cone are empty, and are skipped before the span is even extended.
+        std::array<Vec6, kMaxCutRays> child;
+        int nc = -1;
+        if (nr >= 1 && left == 2) {
+          const Vec2& nu = s.normal2[static_cast<size_t>(p.first + k)];
+          nc = cut_cone(rays.data(), nr, e, nu.x() * p.e1 + nu.y() * p.e2, child.data());
+          if (nc == 0) {
+            ++bnb->pruned_branches;
+            continue;
+          }
+        }
         Span next = sp;
-        if (!next.add(s.edge[static_cast<size_t>(p.first + k)])) continue;
+        if (!next.add(e)) continue;
         s.choice[static_cast<size_t>(j)] = k;
-        edges(next, j + 1, left - 1);
+        if (nc > 0) {
+          edges(next, j + 1, left - 1, child.data(), nc);
+        } else {
+          edges(next, j + 1, left - 1);
+        }
       }
       s.choice[static_cast<size_t>(j)] = -2;
     }

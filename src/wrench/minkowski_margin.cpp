@@ -81,7 +81,8 @@ double Enumerator::quick_margin(const Vec6& n) const {
   return v;
 }
 
-bool Enumerator::region_exceeds(const Span& sp) const {
+bool Enumerator::region_exceeds(const Span& sp, Vec6* rays_out, int& nr_out) const {
+  nr_out = -1;
   const int D = d - sp.rank;
   if (D < 2 || D > 3) return false;
   // The chosen edges' cone conditions n . w_i >= 0 (w_i: the edge's outward normal in R^d).
@@ -136,7 +137,74 @@ bool Enumerator::region_exceeds(const Span& sp) const {
         consider(ai.cross(a[static_cast<size_t>(k)]));
     }
   }
+  if (D == 3) {
+    nr_out = nr;
+    std::copy(rays.begin(), rays.begin() + nr, rays_out);
+  }
   return cone_exceeds(rays.data(), nr, kSplitDepth);
+}
+
+int Enumerator::cut_cone(const Vec6* r, int nr, const Vec6& e, const Vec6& w, Vec6* out) const {
+  // One double-description step twice (all vectors have zero components beyond d): the rays on
+  // the hyperplane and the positive combinations (r_a . e) r_b - (r_b . e) r_a of rays on
+  // opposite sides generate the cone's intersection with it; the same with n . w >= 0 keeps the
+  // rays on the positive side and combines opposite ones. Every extreme ray of the result is
+  // among them (a redundant one lies in the cone and only lowers the bound).
+  constexpr double kGraze = 1e-9;
+  if (nr > 6) return -1;
+  std::array<double, 6> se;
+  bool pos = false, neg = false, graze = false;
+  for (int i = 0; i < nr; ++i) {
+    se[static_cast<size_t>(i)] = r[i].dot(e);
+    pos = pos || se[static_cast<size_t>(i)] > kGraze;
+    neg = neg || se[static_cast<size_t>(i)] < -kGraze;
+    graze = graze || std::abs(se[static_cast<size_t>(i)]) <= kGraze;
+  }
+  if (!(pos && neg)) return graze ? -1 : 0;  // the hyperplane misses the cone, or only touches
+  std::array<Vec6, kMaxCutRays> h;
+  int nh = 0;
+  for (int a = 0; a < nr; ++a) {
+    const double sa = se[static_cast<size_t>(a)];
+    if (sa == 0.0) {
+      h[static_cast<size_t>(nh++)] = r[a];
+      continue;
+    }
+    if (!(sa > 0)) continue;
+    for (int b = 0; b < nr; ++b) {
+      const double sb = se[static_cast<size_t>(b)];
+      if (!(sb < 0)) continue;
+      if (nh >= kMaxCutRays) return -1;
+      Vec6 q = sa * r[b] - sb * r[a];
+      q.normalize();
+      h[static_cast<size_t>(nh++)] = q;
+    }
+  }
+  const double wn = w.norm();
+  std::array<double, kMaxCutRays> sw;
+  bool wpos = false, wgraze = false;
+  for (int i = 0; i < nh; ++i) {
+    sw[static_cast<size_t>(i)] = h[static_cast<size_t>(i)].dot(w);
+    wpos = wpos || sw[static_cast<size_t>(i)] >= 0;
+    wgraze = wgraze || sw[static_cast<size_t>(i)] >= -kGraze * wn;
+  }
+  if (!wpos) return wgraze ? -1 : 0;
+  int no = 0;
+  for (int a = 0; a < nh; ++a) {
+    const double sa = sw[static_cast<size_t>(a)];
+    if (!(sa >= 0)) continue;
+    if (no >= kMaxCutRays) return -1;
+    out[no++] = h[static_cast<size_t>(a)];
+    if (sa == 0.0) continue;
+    for (int b = 0; b < nh; ++b) {
+      const double sb = sw[static_cast<size_t>(b)];
+      if (!(sb < 0)) continue;
+      if (no >= kMaxCutRays) return -1;
+      Vec6 q = sa * h[static_cast<size_t>(b)] - sb * h[static_cast<size_t>(a)];
+      q.normalize();
+      out[no++] = q;
+    }
+  }
+  return no;
 }
 
 bool Enumerator::cone_exceeds(const Vec6* r, int nr, int depth) const {
