@@ -276,11 +276,20 @@ struct Enumerator {
   /// grazes the cone (to 1e-9) or has too many rays, the caller computes the bound afresh.
   int cut_cone(const Vec6* r, int nr, const Vec6& e, const Vec6& w, Vec6* out) const;
   static constexpr int kMaxCutRays = 16;
-  /// The same for the cone of the unit rays (its extreme rays or a superset of them).
-  bool rays_exceed(const Vec6* rays, int nr) const;
+  /// The same for the cone of the unit rays (its extreme rays or a superset of them); ufix is
+  /// fixed_point() (all vectors here have zero components beyond d).
+  bool rays_exceed(const Vec6* rays, int nr, const Vec6& ufix) const;
   /// rays_exceed, else the same on the cone's halves (2 rays) or 4 sub-triangles (3 rays), down
   /// to `depth` levels: true when every piece exceeds.
   bool cone_exceeds(const Vec6* rays, int nr, int depth) const;
+  bool cone_exceeds(const Vec6* rays, int nr, int depth, const Vec6& ufix) const;
+  /// The part of the bound's point u that does not depend on the cone: -w_r plus a point of the
+  /// face of every summand the choice fixes (and of every point summand).
+  Vec6 fixed_point() const;
+  /// A vertex of polygon j (summand sm) maximising n . w (n unit, in R^d).
+  int support_vertex(int j, const Summand& sm, const Vec6& n) const;
+  static constexpr int kHints = 64;
+  mutable std::array<int, kHints> hint{};  ///< support_vertex's last answer per polygon
   static constexpr int kSplitDepth = 4;
   /// Emits the candidates (edge k[i] of polygon j, unit normal n[i], in arc order) unless the
   /// bound over their cone already exceeds the threshold.

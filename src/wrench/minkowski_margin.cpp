@@ -207,8 +207,55 @@ int Enumerator::cut_cone(const Vec6* r, int nr, const Vec6& e, const Vec6& w, Ve
   return no;
 }
 
+Vec6 Enumerator::fixed_point() const {
+  // w_r subtracted, plus a point of every summand that the bound does not look up per cone: the
+  // chosen edges' start vertices, a vertex of every whole polygon, the start of every segment
+  // that is whole and every point summand.
+  Vec6 u = -bnb->center;
+  for (int j = 0; j < N; ++j) {
+    const Summand& sm = s.summands[static_cast<size_t>(j)];
+    const int c = s.choice[static_cast<size_t>(j)];
+    if (sm.dim == 2 && c != -2) {
+      u += polygon_point(sm, s.local[static_cast<size_t>(sm.first + (c >= 0 ? c : 0))]);
+    } else if (sm.dim == 0 || c != -2) {
+      u += sm.origin;
+    }
+  }
+  return u;
+}
+
+int Enumerator::support_vertex(int j, const Summand& sm, const Vec6& n) const {
+  // A linear function's values on a convex polygon's vertices are unimodal around it, so
+  // climbing from the last vertex found for this polygon (the cones bounded in turn are close)
+  // reaches a maximiser, usually in a step or two and without an atan2.
+  const double x = sm.e1.dot(n), y = sm.e2.dot(n);
+  const Vec2* v = s.local.data() + sm.first;
+  const int K = sm.count;
+  int k = j < kHints ? hint[static_cast<size_t>(j)] : 0;
+  if (k >= K) k = 0;
+  auto val = [&](int i) { return v[i].x() * x + v[i].y() * y; };
+  double best = val(k);
+  int step = 1;
+  double next = val((k + 1) % K);
+  if (!(next > best)) {
+    step = K - 1;
+    next = val((k + K - 1) % K);
+  }
+  for (int it = 0; it < K && next > best; ++it) {
+    k = (k + step) % K;
+    best = next;
+    next = val((k + step) % K);
+  }
+  if (j < kHints) hint[static_cast<size_t>(j)] = k;
+  return k;
+}
+
 bool Enumerator::cone_exceeds(const Vec6* r, int nr, int depth) const {
-  if (rays_exceed(r, nr)) return true;
+  return cone_exceeds(r, nr, depth, fixed_point());
+}
+
+bool Enumerator::cone_exceeds(const Vec6* r, int nr, int depth, const Vec6& ufix) const {
+  if (rays_exceed(r, nr, ufix)) return true;
   if (depth == 0 || nr < 2 || nr > 3) return false;
   // The cone of 2 or 3 rays is the union of the cones of its halves (2) or of the 4 triangles
   // through its edges' midpoints (3): the support points at each piece's centre fit it better.
@@ -220,37 +267,34 @@ bool Enumerator::cone_exceeds(const Vec6* r, int nr, int depth) const {
   if (nr == 2) {
     const Vec6 m = mid(r[0], r[1]);
     const Vec6 h0[2] = {r[0], m}, h1[2] = {m, r[1]};
-    return cone_exceeds(h0, 2, depth - 1) && cone_exceeds(h1, 2, depth - 1);
+    return cone_exceeds(h0, 2, depth - 1, ufix) && cone_exceeds(h1, 2, depth - 1, ufix);
   }
   const Vec6 m01 = mid(r[0], r[1]), m12 = mid(r[1], r[2]), m20 = mid(r[2], r[0]);
   const Vec6 t0[3] = {r[0], m01, m20}, t1[3] = {m01, r[1], m12}, t2[3] = {m20, m12, r[2]},
              t3[3] = {m01, m12, m20};
-  return cone_exceeds(t0, 3, depth - 1) && cone_exceeds(t1, 3, depth - 1) &&
-         cone_exceeds(t2, 3, depth - 1) && cone_exceeds(t3, 3, depth - 1);
+  return cone_exceeds(t0, 3, depth - 1, ufix) && cone_exceeds(t1, 3, depth - 1, ufix) &&
+         cone_exceeds(t2, 3, depth - 1, ufix) && cone_exceeds(t3, 3, depth - 1, ufix);
 }
 
-bool Enumerator::rays_exceed(const Vec6* rays_in, int nr) const {
+bool Enumerator::rays_exceed(const Vec6* rays_in, int nr, const Vec6& ufix) const {
   const auto rays = [rays_in](int i) -> const Vec6& { return rays_in[i]; };
   if (nr == 0) return false;
   Vec6 n0 = Vec6::Zero();
   for (int i = 0; i < nr; ++i)
     n0 += rays(i);
-  const double len0 = n0.head(d).norm();
+  const double len0 = n0.norm();
   if (!(len0 > 1e-6)) return false;
   n0 /= len0;
-  // u = sum of one point per summand - w_r: the chosen faces' points, the others' support points
-  // at the cone's centre direction n0 (h_j(n) >= n . p_j for every n).
-  Vec6 u = -bnb->center;
+  // u = sum of one point per summand - w_r: the chosen faces' points (ufix), the free
+  // summands' support points at the cone's centre direction n0 (h_j(n) >= n . p_j for every n).
+  Vec6 u = ufix;
   for (int j = 0; j < N; ++j) {
     const Summand& sm = s.summands[static_cast<size_t>(j)];
-    const int c = s.choice[static_cast<size_t>(j)];
+    if (s.choice[static_cast<size_t>(j)] != -2 || sm.dim == 0) continue;
     if (sm.dim == 2) {
-      const int v = c >= 0 ? c : (c == -1 ? 0 : face_of(s, sm, n0).vertex);
-      u += polygon_point(sm, s.local[static_cast<size_t>(sm.first + v)]);
-    } else if (sm.dim == 1 && c == -2 && sm.u.head(d).dot(n0.head(d)) > 0) {
-      u += sm.origin + sm.u;
+      u += polygon_point(sm, s.local[static_cast<size_t>(sm.first + support_vertex(j, sm, n0))]);
     } else {
-      u += sm.origin;
+      u += sm.u.dot(n0) > 0 ? Vec6(sm.origin + sm.u) : sm.origin;
     }
   }
   // h_B(n) = n . w_r + sum_c |n_c| half_c: linear on the cone in the components whose sign the
@@ -284,7 +328,7 @@ bool Enumerator::rays_exceed(const Vec6* rays_in, int nr) const {
     // On the cone, n . ub >= (min over the rays of ray . ub) |n| when that minimum is >= 0
     // (docs/model.md §10c): the bound for this sign pattern.
     for (int i = 0; i < nr; ++i) {
-      const double v = rays(i).head(d).dot(ub.head(d));
+      const double v = rays(i).dot(ub);
       if (!(v > limit) || !(v > 0)) return false;
     }
   }
@@ -299,7 +343,7 @@ void Enumerator::emit_block(int j, const int* k, const Vec6* n, int count) {
     // last. Polygon j's face varies over the block: its support point at the centre bounds it.
     s.choice[static_cast<size_t>(j)] = -2;
     const Vec6 ends[2] = {n[0], n[count - 1]};
-    if (rays_exceed(ends, 2)) {
+    if (rays_exceed(ends, 2, fixed_point())) {
       bnb->pruned_candidates += static_cast<std::uint64_t>(count);
       return;
     }
