@@ -49,9 +49,20 @@ Vec6 random_unit(std::mt19937& rng, int d) {
   return v;
 }
 
+/// Seeds checked by expect_same_margin since the last reset: those with gamma > 0, and those
+/// equal to gamma (the seed search found the limiting facet's normal). A seed below gamma would
+/// prune the limiting facet; the tight cases show that a seed made too small would be caught.
+struct SeedCount {
+  int positive = 0;
+  int tight = 0;
+};
+SeedCount g_seeds;
+
 /// Branch and bound against the full list for the box center +- half: same facet bit for bit
 /// (normal and offset), same vertex, gamma equal (the same arithmetic: to 1e-12 relative is
-/// what is required, equality is what holds). Returns the fraction of candidates checked.
+/// what is required, equality is what holds), and a seed >= gamma (to the rounding of two
+/// evaluations of the same support value, 1e-12 relative). Returns the fraction of candidates
+/// checked.
 double expect_same_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half,
                           const std::string& what) {
   std::vector<Facet> all;
@@ -70,6 +81,12 @@ double expect_same_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& h
   EXPECT_EQ(mm.facet.offset, ref.offset) << what;
   EXPECT_NEAR(bb.gamma, full.gamma, 1e-12 * std::max(1.0, std::abs(full.gamma))) << what;
   EXPECT_EQ(bb.vertex, full.vertex) << what;
+  if (full.gamma > 0) {
+    const double tol = 1e-12 * std::max(1.0, full.gamma);
+    EXPECT_GE(mm.seed, full.gamma - tol) << what;
+    ++g_seeds.positive;
+    if (std::abs(mm.seed - full.gamma) <= tol) ++g_seeds.tight;
+  }
   return static_cast<double>(mm.candidates) / static_cast<double>(std::max<std::uint64_t>(cand, 1));
 }
 
@@ -105,6 +122,7 @@ TEST(MinkowskiMargin, RandomSums3D) {
   const unsigned seed = vacts::testing::test_seed(1111);
   std::printf("seed %u\n", seed);
   std::mt19937 rng(seed);
+  g_seeds = SeedCount{};
   std::uniform_int_distribution<int> np(0, 5), ns(0, 5), nk(3, 24);
   for (int trial = 0; trial < 40; ++trial) {
     MinkowskiScratch s;
@@ -122,12 +140,15 @@ TEST(MinkowskiMargin, RandomSums3D) {
                 "3-D trial " + std::to_string(trial) + ": " + std::to_string(P) + " polygons, " +
                     std::to_string(S) + " segments");
   }
+  std::printf("seeds: %d with gamma > 0, %d equal to gamma\n", g_seeds.positive, g_seeds.tight);
+  EXPECT_GT(g_seeds.tight, 0);
 }
 
 TEST(MinkowskiMargin, RandomSums6D) {
   const unsigned seed = vacts::testing::test_seed(1112);
   std::printf("seed %u\n", seed);
   std::mt19937 rng(seed);
+  g_seeds = SeedCount{};
   // {polygons, segments, K}: the patterns of the enumeration (wholes, edges, last polygon).
   const int cases[][3] = {{3, 0, 12}, {2, 2, 10}, {1, 4, 16}, {3, 1, 8}, {4, 0, 8},
                           {5, 0, 6},  {6, 0, 5},  {4, 2, 6},  {2, 5, 8}};
@@ -145,6 +166,8 @@ TEST(MinkowskiMargin, RandomSums6D) {
                 "6-D: " + std::to_string(cs[0]) + " polygons (K " + std::to_string(cs[2]) + "), " +
                     std::to_string(cs[1]) + " segments");
   }
+  std::printf("seeds: %d with gamma > 0, %d equal to gamma\n", g_seeds.positive, g_seeds.tight);
+  EXPECT_GT(g_seeds.tight, 0);
 }
 
 TEST(MinkowskiMargin, DegenerateSums) {
@@ -247,4 +270,7 @@ TEST(MinkowskiMargin, CoupledSystemsAsAnalysed) {
   expect_same_analysis(pm, 32, "point mass with a disturbance box");
   expect_same_analysis(vacts::testing::flycrane(6), 8, "six two-cable quadrotors");
   expect_same_analysis(vacts::testing::flycrane(6), 16, "six two-cable quadrotors");
+  // The benchmark's system (about 1 s for its 1,078,734 facets): its seed search finds gamma's
+  // facet, so a seed below gamma would prune it.
+  expect_same_analysis(vacts::testing::flycrane(6), 32, "six two-cable quadrotors");
 }

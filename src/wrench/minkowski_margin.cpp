@@ -485,6 +485,7 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
     pre.wholes(sp, 0);
     m.pruned_branches = m.pruned_candidates = 0;
   }
+  out.seed = m.threshold;
   s.choice.assign(s.summands.size(), -2);
   std::vector<Facet> none;
   detail::Enumerator e(s, none);

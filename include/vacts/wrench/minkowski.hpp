@@ -105,6 +105,9 @@ struct MinkowskiMargin {
   std::uint64_t candidates = 0;       ///< candidate normals checked in full
   std::uint64_t pruned_branches = 0;  ///< partial choices cut by the region bound
   std::uint64_t pruned_candidates = 0;  ///< candidate normals cut by their quick bound
+  /// The threshold tau the walk started from (N): max(0, the smallest g(n) over the seed's unit
+  /// directions, docs/model.md §10c), an upper bound of gamma when gamma >= 0 (tests check it).
+  double seed = model::kInf;
 };
 
 /// The limiting facet of the sum for the required box center +- half (w_r and the disturbance
