@@ -81,11 +81,17 @@ double expect_same_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& h
   EXPECT_EQ(mm.facet.offset, ref.offset) << what;
   EXPECT_NEAR(bb.gamma, full.gamma, 1e-12 * std::max(1.0, std::abs(full.gamma))) << what;
   EXPECT_EQ(bb.vertex, full.vertex) << what;
+  // The same with the seed search widened (as for long walks): the same facet, a seed >= gamma.
+  const MinkowskiMargin wide = minkowski_margin(s, center, half, 0.0);
+  EXPECT_TRUE(wide.found) << what;
+  EXPECT_EQ(wide.facet.normal.head(s.d), ref.normal.head(s.d)) << what << " (wide seed)";
+  EXPECT_EQ(wide.facet.offset, ref.offset) << what << " (wide seed)";
   if (full.gamma > 0) {
     const double tol = 1e-12 * std::max(1.0, full.gamma);
     EXPECT_GE(mm.seed, full.gamma - tol) << what;
+    EXPECT_GE(wide.seed, full.gamma - tol) << what << " (wide seed)";
     ++g_seeds.positive;
-    if (std::abs(mm.seed - full.gamma) <= tol) ++g_seeds.tight;
+    if (std::abs(wide.seed - full.gamma) <= tol) ++g_seeds.tight;
   }
   return static_cast<double>(mm.candidates) / static_cast<double>(std::max<std::uint64_t>(cand, 1));
 }

@@ -269,7 +269,15 @@ struct Enumerator {
   /// bound of §10c over the extreme rays of the normals the choice allows. When the cone is
   /// pointed with d - rank 3 (the last-but-one edge is next), its rays (unit, in R^d, a superset
   /// of the extreme rays) are returned in `rays` (nr of them; nr = -1: none computed).
-  bool region_exceeds(const Span& sp, Vec6* rays, int& nr) const;
+  bool region_exceeds(const Span& sp, Vec6* rays, int& nr,
+                      const std::array<Vec6, 6>* basis = nullptr) const;
+  /// An orthonormal basis of the orthogonal complement of sp (d - rank unit vectors).
+  void complement_basis(const Span& sp, std::array<Vec6, 6>& out) const;
+  /// From the basis B (D vectors) of a complement, that of its part orthogonal to the unit e
+  /// (D - 1 vectors, one Householder reflection in the coordinates of B); false when e is
+  /// (numerically) in the span already.
+  static bool cut_basis(const std::array<Vec6, 6>& B, int D, const Vec6& e,
+                        std::array<Vec6, 6>& out);
   /// The cone of the unit rays r (a superset of its extreme rays, all in S-perp) cut by the
   /// hyperplane n . e = 0 and the half-space n . w >= 0 (one more chosen edge): its rays in out
   /// (at most kMaxCutRays), returned count; 0: the cut is empty, no facet below; -1: the cut only
@@ -413,12 +421,15 @@ struct Enumerator {
   /// Chooses `left` more edge polygons (index >= from), each adding one dimension.
   /// `given` (with `ngiven` >= 1): the cone's rays, already cut from the parent's (cut_cone), so
   /// the bound is taken on them instead of region_exceeds.
-  void edges(const Span& sp, int from, int left, const Vec6* given = nullptr, int ngiven = 0) {
+  /// `basis` (when the cone is pointed from this node on): the complement of sp, cut from the
+  /// parent's (cut_basis).
+  void edges(const Span& sp, int from, int left, const Vec6* given = nullptr, int ngiven = 0,
+             const std::array<Vec6, 6>* basis = nullptr) {
     std::array<Vec6, 60> rays;
     int nr = -1;
     if (bnb != nullptr) {
       const bool cut = given != nullptr ? cone_exceeds(given, ngiven, kSplitDepth)
-                                        : region_exceeds(sp, rays.data(), nr);
+                                        : region_exceeds(sp, rays.data(), nr, basis);
       if (cut) {
         ++bnb->pruned_branches;
         return;
@@ -431,6 +442,16 @@ struct Enumerator {
     for (int j = from; j < N; ++j)
       if (s.summands[static_cast<size_t>(j)].dim == 2 && s.choice[static_cast<size_t>(j)] == -2)
         ++avail;
+    // When the children's cones are the first pointed ones (D - 1 free dimensions, 3 or 2, and
+    // at least as many edge conditions), this node's complement basis is computed once and cut
+    // for every child (cut_basis) instead of region_exceeds computing each child's afresh.
+    const int D = d - sp.rank;
+    int conditions = 0;
+    for (int i = 0; i < N; ++i)
+      conditions += s.choice[static_cast<size_t>(i)] >= 0 ? 1 : 0;
+    const bool cut_bases = bnb != nullptr && (D == 4 || D == 3) && conditions >= D - 2 && nr < 1;
+    std::array<Vec6, 6> here, child_basis;
+    if (cut_bases) complement_basis(sp, here);
     for (int j = from; j < N; ++j) {
       const Summand& p = s.summands[static_cast<size_t>(j)];
       if (p.dim != 2 || s.choice[static_cast<size_t>(j)] != -2) continue;
@@ -459,6 +480,8 @@ struct Enumerator {
         s.choice[static_cast<size_t>(j)] = k;
         if (nc > 0) {
           edges(next, j + 1, left - 1, child.data(), nc);
+        } else if (cut_bases && cut_basis(here, D, e, child_basis)) {
+          edges(next, j + 1, left - 1, nullptr, 0, &child_basis);
         } else {
           edges(next, j + 1, left - 1);
         }

@@ -81,7 +81,39 @@ double Enumerator::quick_margin(const Vec6& n) const {
   return v;
 }
 
-bool Enumerator::region_exceeds(const Span& sp, Vec6* rays_out, int& nr_out) const {
+void Enumerator::complement_basis(const Span& sp, std::array<Vec6, 6>& out) const {
+  fast_complement(sp, out);
+}
+
+bool Enumerator::cut_basis(const std::array<Vec6, 6>& B, int D, const Vec6& e,
+                           std::array<Vec6, 6>& out) {
+  // c = B e; the reflection H = I - 2 v v^T / (v . v), v = c + sign(c_D) |c| e_D, maps c to a
+  // multiple of the last axis, so its first D - 1 columns are orthonormal and orthogonal to c:
+  // out_t = sum_i H_it B_i = B_t - (2 v_t / (v . v)) sum_i v_i B_i.
+  std::array<double, 6> v{};
+  double cc = 0.0;
+  for (int i = 0; i < D; ++i) {
+    v[static_cast<size_t>(i)] = B[static_cast<size_t>(i)].dot(e);
+    cc += v[static_cast<size_t>(i)] * v[static_cast<size_t>(i)];
+  }
+  const double len = std::sqrt(cc);
+  if (!(len > kMinkowskiRankTol)) return false;
+  const auto last = static_cast<size_t>(D - 1);
+  v[last] += v[last] >= 0 ? len : -len;
+  double vv = 0.0;
+  Vec6 z = Vec6::Zero();
+  for (int i = 0; i < D; ++i) {
+    vv += v[static_cast<size_t>(i)] * v[static_cast<size_t>(i)];
+    z += v[static_cast<size_t>(i)] * B[static_cast<size_t>(i)];
+  }
+  for (int t = 0; t + 1 < D; ++t)
+    out[static_cast<size_t>(t)] =
+        B[static_cast<size_t>(t)] - (2.0 * v[static_cast<size_t>(t)] / vv) * z;
+  return true;
+}
+
+bool Enumerator::region_exceeds(const Span& sp, Vec6* rays_out, int& nr_out,
+                                const std::array<Vec6, 6>* given_basis) const {
   nr_out = -1;
   const int D = d - sp.rank;
   if (D < 2 || D > 3) return false;
@@ -99,7 +131,11 @@ bool Enumerator::region_exceeds(const Span& sp, Vec6* rays_out, int& nr_out) con
   // takes both signs; no bound prunes.
   if (r < D) return false;
   std::array<Vec6, 6> basis;
-  fast_complement(sp, basis);
+  if (given_basis != nullptr) {
+    basis = *given_basis;
+  } else {
+    fast_complement(sp, basis);
+  }
   std::array<Vec3, 6> a;  // conditions in the coordinates of the complement
   for (int i = 0; i < r; ++i) {
     Vec3 x = Vec3::Zero();
@@ -377,7 +413,8 @@ void Enumerator::offer(const Facet& fc) {
 
 }  // namespace detail
 
-MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half) {
+MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half,
+                                 double long_walk) {
   MinkowskiMargin out;
   const int d = s.d;
   detail::Span all;
@@ -430,8 +467,18 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
       try_start(n);
     }
   }
+  // The diagonals and the restricted walk below cost a few hundred support values and a small
+  // walk: worth it only when the full walk is long (docs/model.md §10c), judged by the
+  // enumeration's size estimate (vacts check's).
+  int segments = 0, polygons = 0, kmax = 0;
+  for (const Summand& g : s.summands) {
+    segments += g.dim == 1 ? 1 : 0;
+    polygons += g.dim == 2 ? 1 : 0;
+    kmax = std::max(kmax, g.dim == 2 ? g.count : 0);
+  }
+  const bool wide = !(estimate_work(d, segments, polygons, kmax).candidate_faces <= long_walk);
   const double diag = 1.0 / std::sqrt(static_cast<double>(d));
-  for (unsigned mask = 0; mask < (1u << d); ++mask) {
+  for (unsigned mask = 0; wide && mask < (1u << d); ++mask) {
     Vec6 n = Vec6::Zero();
     for (int c = 0; c < d; ++c)
       n[c] = ((mask >> c) & 1u) ? diag : -diag;
@@ -459,7 +506,7 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
     }
   }
   m.threshold = std::max(0.0, seed);
-  if (seed > 0) {
+  if (seed > 0 && wide) {
     // The facet normals near nbest are found by the same walk restricted, in every polygon, to
     // the two edges whose outward normals bracket the projection of nbest (their common vertex
     // is the support point there); each candidate's g (by support, any unit normal will do)

@@ -110,10 +110,16 @@ struct MinkowskiMargin {
   double seed = model::kInf;
 };
 
+/// Estimated candidate normals (estimate_work) of a sum above which minkowski_margin widens its
+/// seed search (docs/model.md §10c): below it, the wider search would cost more than it saves.
+inline constexpr double kMinkowskiLongWalk = 1e5;
+
 /// The limiting facet of the sum for the required box center +- half (w_r and the disturbance
-/// half-widths, N and N m / L, first d components used, half >= 0). Allocates nothing beyond
-/// the scratch's reserve.
-MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half);
+/// half-widths, N and N m / L, first d components used, half >= 0). The seed search is widened
+/// when the full walk's estimated candidate normals exceed `long_walk` (tests pass 0 to widen
+/// it always); the result never depends on it. Allocates nothing beyond the scratch's reserve.
+MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half,
+                                 double long_walk = kMinkowskiLongWalk);
 
 /// The enumeration's size before it runs (vacts check): summands by kind, the largest polygon, and
 /// an estimate of the candidate normals (the sum over the choices of whole summands and edge
