@@ -59,7 +59,7 @@ void add_segment(MinkowskiScratch& s, const Vec6& g, double lo, double hi, int s
 
 void add_polygon(MinkowskiScratch& s, const Vec6& ga, const Vec6& gb, const Vec2* t, int count,
                  int source) {
-  const int d = s.d;
+  const int d = detail::sum_dimension(s.d);
   const double la = ga.head(d).norm(), lb = gb.head(d).norm();
   Summand sm;
   sm.source = source;
@@ -179,7 +179,7 @@ double support(const MinkowskiScratch& s, const Vec6& n) {
 }
 
 double support_brute_force(const MinkowskiScratch& s, const Vec6& n) {
-  const int d = s.d;
+  const int d = detail::sum_dimension(s.d);
   double h = 0.0;
   for (const Summand& g : s.summands) {
     double best = g.origin.head(d).dot(n.head(d));
@@ -201,7 +201,7 @@ MinkowskiStatus minkowski_facets(MinkowskiScratch& s, std::vector<Facet>& facets
                                  std::uint64_t& candidates) {
   facets.clear();
   candidates = 0;
-  const int d = s.d;
+  const int d = detail::sum_dimension(s.d);
   // Flat: the directions of every summand do not span R^d.
   Span all;
   all.d = d;

@@ -16,6 +16,13 @@ namespace vacts::wrench::detail {
 
 inline constexpr double kTwoPi = 2.0 * M_PI;
 
+/// The sum's dimension, 3 or 6 (MinkowskiScratch::clear's contract), written as a choice of the
+/// two so that the compiler sees that head(d) of a Vec6 stays inside it (GCC 12 otherwise
+/// reports -Warray-bounds on the vectorised dot products and norms of head(d)).
+inline int sum_dimension(int d) {
+  return d == 3 ? 3 : 6;
+}
+
 /// Orthonormal basis of a growing subspace of R^d (at most 6 vectors), by Gram-Schmidt applied
 /// twice (the second pass removes the first one's rounding: residuals are then accurate to
 /// ~1e-16, far below kMinkowskiRankTol).
@@ -178,7 +185,7 @@ struct Enumerator {
   bool seeding = false;
 
   Enumerator(MinkowskiScratch& sc, std::vector<Facet>& o)
-      : s(sc), out(o), d(sc.d), N(static_cast<int>(sc.summands.size())) {}
+      : s(sc), out(o), d(sum_dimension(sc.d)), N(static_cast<int>(sc.summands.size())) {}
 
   /// The face of summand j at n. A polygon whose edge k the enumeration chose was solved for that
   /// edge, so its projection is checked against edge k's normal by a cross product (the angle
@@ -320,6 +327,7 @@ struct Enumerator {
   /// those whose outward normals lie in the image, under the projection on its plane, of the arc
   /// of normals allowed by the edge polygons already chosen.
   void solve_last(const Span& sp, int j) {
+    const int d = sum_dimension(this->d);  // the member, with its range visible to the compiler
     std::array<Vec6, 6> c;
     int cnt = 0;
     sp.complement(c, cnt);
@@ -372,7 +380,7 @@ struct Enumerator {
       const double x1 = inv * (a22 * nu.x() - a12 * nu.y());
       const double x2 = inv * (-a21 * nu.x() + a11 * nu.y());
       Vec6 n = x1 * c1 + x2 * c2;
-      n.head(d).normalize();
+      n.head(sum_dimension(d)).normalize();
       if (bnb != nullptr && !full) {
         // Margin only: blocks of consecutive candidates are bounded together (§10c).
         block_k[nb] = k;

@@ -25,7 +25,7 @@ Vec6 polygon_point(const Summand& p, const Vec2& v) {
 /// projector I - Q Q^T taken greedily by largest norm and orthonormalised (one projector instead
 /// of Span::complement's Gram-Schmidt of every axis; the bound needs any accurate basis).
 int fast_complement(const Span& sp, std::array<Vec6, 6>& out) {
-  const int d = sp.d;
+  const int d = sum_dimension(sp.d);
   Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Identity();
   for (int i = 0; i < sp.rank; ++i) {
     const Vec6& q = sp.q[static_cast<size_t>(i)];
@@ -295,9 +295,9 @@ bool Enumerator::cone_exceeds(const Vec6* r, int nr, int depth, const Vec6& ufix
   if (depth == 0 || nr < 2 || nr > 3) return false;
   // The cone of 2 or 3 rays is the union of the cones of its halves (2) or of the 4 triangles
   // through its edges' midpoints (3): the support points at each piece's centre fit it better.
-  auto mid = [this](const Vec6& a, const Vec6& b) {
+  auto mid = [](const Vec6& a, const Vec6& b) {
     Vec6 m = a + b;
-    m.head(d).normalize();
+    m.normalize();  // components beyond d are zero
     return m;
   };
   if (nr == 2) {
@@ -416,7 +416,7 @@ void Enumerator::offer(const Facet& fc) {
 MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half,
                                  double long_walk) {
   MinkowskiMargin out;
-  const int d = s.d;
+  const int d = detail::sum_dimension(s.d);
   detail::Span all;
   all.d = d;
   double size = 1.0;
@@ -494,7 +494,7 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
         for (int sgn = -1; sgn <= 1; sgn += 2) {
           Vec6 n = nbest;
           n[c] += sgn * step;
-          n.head(d).normalize();
+          n.normalize();  // components beyond d are zero
           const double v = g_at(n);
           if (v < seed) {
             seed = v;
@@ -514,7 +514,7 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
     s.window.assign(s.edge.size(), 0);
     for (const Summand& g : s.summands) {
       if (g.dim != 2) continue;
-      const double x = g.e1.head(d).dot(nbest.head(d)), y = g.e2.head(d).dot(nbest.head(d));
+      const double x = g.e1.dot(nbest), y = g.e2.dot(nbest);  // zero beyond d
       const int i = detail::lower_angle(s, g, std::atan2(y, x));
       for (int o = -1; o <= 0; ++o) {
         const int ii = (i + o + g.count) % g.count;
