@@ -24,6 +24,7 @@ void MinkowskiScratch::reserve(int n, int max_vertices) {
   angle.reserve(total);
   sorted_edge.reserve(total);
   edge.reserve(total);
+  point.reserve(total);
   hull_in.reserve(static_cast<size_t>(max_vertices + 8));
   hull_out.reserve(2 * static_cast<size_t>(max_vertices + 8));
   choice.reserve(static_cast<size_t>(n));

@@ -252,7 +252,7 @@ Vec6 Enumerator::fixed_point() const {
     const Summand& sm = s.summands[static_cast<size_t>(j)];
     const int c = s.choice[static_cast<size_t>(j)];
     if (sm.dim == 2 && c != -2) {
-      u += polygon_point(sm, s.local[static_cast<size_t>(sm.first + (c >= 0 ? c : 0))]);
+      u += s.point[static_cast<size_t>(sm.first + (c >= 0 ? c : 0))];
     } else if (sm.dim == 0 || c != -2) {
       u += sm.origin;
     }
@@ -318,9 +318,8 @@ bool Enumerator::rays_exceed(const Vec6* rays_in, int nr, const Vec6& ufix) cons
   Vec6 n0 = Vec6::Zero();
   for (int i = 0; i < nr; ++i)
     n0 += rays(i);
-  const double len0 = n0.norm();
-  if (!(len0 > 1e-6)) return false;
-  n0 /= len0;
+  // (The support points do not depend on n0's length: it is not normalised.)
+  if (!(n0.squaredNorm() > 1e-12)) return false;
   // u = sum of one point per summand - w_r: the chosen faces' points (ufix), the free
   // summands' support points at the cone's centre direction n0 (h_j(n) >= n . p_j for every n).
   Vec6 u = ufix;
@@ -328,7 +327,7 @@ bool Enumerator::rays_exceed(const Vec6* rays_in, int nr, const Vec6& ufix) cons
     const Summand& sm = s.summands[static_cast<size_t>(j)];
     if (s.choice[static_cast<size_t>(j)] != -2 || sm.dim == 0) continue;
     if (sm.dim == 2) {
-      u += polygon_point(sm, s.local[static_cast<size_t>(sm.first + support_vertex(j, sm, n0))]);
+      u += s.point[static_cast<size_t>(sm.first + support_vertex(j, sm, n0))];
     } else {
       u += sm.u.dot(n0) > 0 ? Vec6(sm.origin + sm.u) : sm.origin;
     }
@@ -437,6 +436,12 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
     out.status = MinkowskiStatus::flat;
     return out;
   }
+  // The polygons' vertices in R^d, for the bound's points (within the reserve: no allocation).
+  s.point.resize(s.local.size());
+  for (const Summand& g : s.summands)
+    for (int k = 0; g.dim == 2 && k < g.count; ++k)
+      s.point[static_cast<size_t>(g.first + k)] =
+          detail::polygon_point(g, s.local[static_cast<size_t>(g.first + k)]);
   detail::MarginSearch m;
   m.center.head(d) = center.head(d);
   m.half.head(d) = half.head(d);

@@ -53,8 +53,9 @@ struct MinkowskiScratch {
   std::vector<Vec2> local;    ///< polygon vertices (local coordinates, N)
   std::vector<Vec2> normal2;  ///< outward unit normal of edge k (from vertex k to k+1), local
   std::vector<double> angle;  ///< sorted outward-normal angles of each polygon (rad, in [-pi, pi])
-  std::vector<int> sorted_edge;         ///< edge index of each sorted angle
-  std::vector<Vec6> edge;               ///< unit edge directions in R^d
+  std::vector<int> sorted_edge;  ///< edge index of each sorted angle
+  std::vector<Vec6> edge;        ///< unit edge directions in R^d
+  std::vector<Vec6> point;  ///< polygon vertices in R^d (filled by minkowski_margin, for its bound)
   std::vector<Vec2> hull_in, hull_out;  ///< 2-D hull scratch
   std::vector<int> choice;  ///< per summand during the enumeration: -2 none, -1 whole, k edge
   /// Per edge, during the margin's seed search (docs/model.md §10c): whether the edge is near the
