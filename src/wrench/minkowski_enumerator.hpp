@@ -16,6 +16,13 @@ namespace vacts::wrench::detail {
 
 inline constexpr double kTwoPi = 2.0 * M_PI;
 
+/// The sum's dimension, 3 or 6 (MinkowskiScratch::clear's contract), written as a choice of the
+/// two so that the compiler sees that head(d) of a Vec6 stays inside it (GCC 12 otherwise
+/// reports -Warray-bounds on the vectorised dot products and norms of head(d)).
+inline int sum_dimension(int d) {
+  return d == 3 ? 3 : 6;
+}
+
 /// Orthonormal basis of a growing subspace of R^d (at most 6 vectors), by Gram-Schmidt applied
 /// twice (the second pass removes the first one's rounding: residuals are then accurate to
 /// ~1e-16, far below kMinkowskiRankTol).
@@ -172,9 +179,13 @@ struct Enumerator {
   int d;
   int N;
   MarginSearch* bnb = nullptr;  ///< set: margin only (minkowski_margin), nothing is listed
+  /// Set (with bnb): the seed search of §10c, which walks only the edges marked in s.window and
+  /// lowers bnb->threshold to the margin g(n) at every candidate normal n (any unit n bounds
+  /// gamma), without the canonical-choice check and without recording a facet.
+  bool seeding = false;
 
   Enumerator(MinkowskiScratch& sc, std::vector<Facet>& o)
-      : s(sc), out(o), d(sc.d), N(static_cast<int>(sc.summands.size())) {}
+      : s(sc), out(o), d(sum_dimension(sc.d)), N(static_cast<int>(sc.summands.size())) {}
 
   /// The face of summand j at n. A polygon whose edge k the enumeration chose was solved for that
   /// edge, so its projection is checked against edge k's normal by a cross product (the angle
@@ -199,6 +210,10 @@ struct Enumerator {
   /// greedy basis of its faces, first the whole segments and planes, then the edges, each in
   /// summand order and kept when it adds a dimension. Then the offset is the sum of the supports.
   void emit(const Vec6& n) {
+    if (seeding) {
+      seed_at(n);
+      return;
+    }
     if (bnb != nullptr && quick_margin(n) > bnb->threshold + bnb->tolerance) {
       ++bnb->pruned_candidates;
       return;
@@ -258,19 +273,46 @@ struct Enumerator {
   /// whole the choice fixes contribute a point of that face, the others their support value.
   double quick_margin(const Vec6& n) const;
   /// Whether no facet below the current choice can have a margin under bnb->threshold: the lower
-  /// bound of §10c over the extreme rays of the normals the choice allows.
-  bool region_exceeds(const Span& sp) const;
-  /// The same for the cone of the unit rays (its extreme rays or a superset of them).
-  bool rays_exceed(const Vec6* rays, int nr) const;
+  /// bound of §10c over the extreme rays of the normals the choice allows. When the cone is
+  /// pointed with d - rank 3 (the last-but-one edge is next), its rays (unit, in R^d, a superset
+  /// of the extreme rays) are returned in `rays` (nr of them; nr = -1: none computed).
+  bool region_exceeds(const Span& sp, Vec6* rays, int& nr,
+                      const std::array<Vec6, 6>* basis = nullptr) const;
+  /// An orthonormal basis of the orthogonal complement of sp (d - rank unit vectors).
+  void complement_basis(const Span& sp, std::array<Vec6, 6>& out) const;
+  /// From the basis B (D vectors) of a complement, that of its part orthogonal to the unit e
+  /// (D - 1 vectors, one Householder reflection in the coordinates of B); false when e is
+  /// (numerically) in the span already.
+  static bool cut_basis(const std::array<Vec6, 6>& B, int D, const Vec6& e,
+                        std::array<Vec6, 6>& out);
+  /// The cone of the unit rays r (a superset of its extreme rays, all in S-perp) cut by the
+  /// hyperplane n . e = 0 and the half-space n . w >= 0 (one more chosen edge): its rays in out
+  /// (at most kMaxCutRays), returned count; 0: the cut is empty, no facet below; -1: the cut only
+  /// grazes the cone (to 1e-9) or has too many rays, the caller computes the bound afresh.
+  int cut_cone(const Vec6* r, int nr, const Vec6& e, const Vec6& w, Vec6* out) const;
+  static constexpr int kMaxCutRays = 16;
+  /// The same for the cone of the unit rays (its extreme rays or a superset of them); ufix is
+  /// fixed_point() (all vectors here have zero components beyond d).
+  bool rays_exceed(const Vec6* rays, int nr, const Vec6& ufix) const;
   /// rays_exceed, else the same on the cone's halves (2 rays) or 4 sub-triangles (3 rays), down
   /// to `depth` levels: true when every piece exceeds.
   bool cone_exceeds(const Vec6* rays, int nr, int depth) const;
+  bool cone_exceeds(const Vec6* rays, int nr, int depth, const Vec6& ufix) const;
+  /// The part of the bound's point u that does not depend on the cone: -w_r plus a point of the
+  /// face of every summand the choice fixes (and of every point summand).
+  Vec6 fixed_point() const;
+  /// A vertex of polygon j (summand sm) maximising n . w (n unit, in R^d).
+  int support_vertex(int j, const Summand& sm, const Vec6& n) const;
+  static constexpr int kHints = 64;
+  mutable std::array<int, kHints> hint{};  ///< support_vertex's last answer per polygon
   static constexpr int kSplitDepth = 4;
   /// Emits the candidates (edge k[i] of polygon j, unit normal n[i], in arc order) unless the
   /// bound over their cone already exceeds the threshold.
   void emit_block(int j, const int* k, const Vec6* n, int count);
   /// The margin of a facet the enumeration found, kept when it is below the best so far.
   void offer(const Facet& fc);
+  /// Seed search: lowers the threshold to max(0, g(n)) (docs/model.md §10c).
+  void seed_at(const Vec6& n);
 
   /// The rank-(d-1) span is complete: its normal line, both orientations.
   void emit_line(const Span& sp) {
@@ -285,6 +327,7 @@ struct Enumerator {
   /// those whose outward normals lie in the image, under the projection on its plane, of the arc
   /// of normals allowed by the edge polygons already chosen.
   void solve_last(const Span& sp, int j) {
+    const int d = sum_dimension(this->d);  // the member, with its range visible to the compiler
     std::array<Vec6, 6> c;
     int cnt = 0;
     sp.complement(c, cnt);
@@ -331,12 +374,13 @@ struct Enumerator {
     std::array<Vec6, kBlock> block_n;
     int nb = 0;
     auto candidate = [&](int k) {
+      if (seeding && s.window[static_cast<size_t>(p.first + k)] == 0) return;
       const Vec2& nu = nrm[k];
       // x = A^{-1} nu.
       const double x1 = inv * (a22 * nu.x() - a12 * nu.y());
       const double x2 = inv * (-a21 * nu.x() + a11 * nu.y());
       Vec6 n = x1 * c1 + x2 * c2;
-      n.head(d).normalize();
+      n.head(sum_dimension(d)).normalize();
       if (bnb != nullptr && !full) {
         // Margin only: blocks of consecutive candidates are bounded together (§10c).
         block_k[nb] = k;
@@ -383,10 +427,21 @@ struct Enumerator {
   }
 
   /// Chooses `left` more edge polygons (index >= from), each adding one dimension.
-  void edges(const Span& sp, int from, int left) {
-    if (bnb != nullptr && region_exceeds(sp)) {
-      ++bnb->pruned_branches;
-      return;
+  /// `given` (with `ngiven` >= 1): the cone's rays, already cut from the parent's (cut_cone), so
+  /// the bound is taken on them instead of region_exceeds.
+  /// `basis` (when the cone is pointed from this node on): the complement of sp, cut from the
+  /// parent's (cut_basis).
+  void edges(const Span& sp, int from, int left, const Vec6* given = nullptr, int ngiven = 0,
+             const std::array<Vec6, 6>* basis = nullptr) {
+    std::array<Vec6, 60> rays;
+    int nr = -1;
+    if (bnb != nullptr) {
+      const bool cut = given != nullptr ? cone_exceeds(given, ngiven, kSplitDepth)
+                                        : region_exceeds(sp, rays.data(), nr, basis);
+      if (cut) {
+        ++bnb->pruned_branches;
+        return;
+      }
     }
     // Free polygons at index >= j (suffix counts): a branch that cannot find `left` of them is
     // not explored (without this, FlyCrane's 3 polygons would enumerate K^3 edge triples for the
@@ -395,6 +450,16 @@ struct Enumerator {
     for (int j = from; j < N; ++j)
       if (s.summands[static_cast<size_t>(j)].dim == 2 && s.choice[static_cast<size_t>(j)] == -2)
         ++avail;
+    // When the children's cones are the first pointed ones (D - 1 free dimensions, 3 or 2, and
+    // at least as many edge conditions), this node's complement basis is computed once and cut
+    // for every child (cut_basis) instead of region_exceeds computing each child's afresh.
+    const int D = d - sp.rank;
+    int conditions = 0;
+    for (int i = 0; i < N; ++i)
+      conditions += s.choice[static_cast<size_t>(i)] >= 0 ? 1 : 0;
+    const bool cut_bases = bnb != nullptr && (D == 4 || D == 3) && conditions >= D - 2 && nr < 1;
+    std::array<Vec6, 6> here, child_basis;
+    if (cut_bases) complement_basis(sp, here);
     for (int j = from; j < N; ++j) {
       const Summand& p = s.summands[static_cast<size_t>(j)];
       if (p.dim != 2 || s.choice[static_cast<size_t>(j)] != -2) continue;
@@ -404,10 +469,30 @@ struct Enumerator {
         continue;
       }
       for (int k = 0; k < p.count; ++k) {
+        if (seeding && s.window[static_cast<size_t>(p.first + k)] == 0) continue;
+        const Vec6& e = s.edge[static_cast<size_t>(p.first + k)];
+        // The child's cone from this node's rays (docs/model.md §10c): most children of a narrow
+        // cone are empty, and are skipped before the span is even extended.
+        std::array<Vec6, kMaxCutRays> child;
+        int nc = -1;
+        if (nr >= 1 && left == 2) {
+          const Vec2& nu = s.normal2[static_cast<size_t>(p.first + k)];
+          nc = cut_cone(rays.data(), nr, e, nu.x() * p.e1 + nu.y() * p.e2, child.data());
+          if (nc == 0) {
+            ++bnb->pruned_branches;
+            continue;
+          }
+        }
         Span next = sp;
-        if (!next.add(s.edge[static_cast<size_t>(p.first + k)])) continue;
+        if (!next.add(e)) continue;
         s.choice[static_cast<size_t>(j)] = k;
-        edges(next, j + 1, left - 1);
+        if (nc > 0) {
+          edges(next, j + 1, left - 1, child.data(), nc);
+        } else if (cut_bases && cut_basis(here, D, e, child_basis)) {
+          edges(next, j + 1, left - 1, nullptr, 0, &child_basis);
+        } else {
+          edges(next, j + 1, left - 1);
+        }
       }
       s.choice[static_cast<size_t>(j)] = -2;
     }

@@ -53,10 +53,14 @@ struct MinkowskiScratch {
   std::vector<Vec2> local;    ///< polygon vertices (local coordinates, N)
   std::vector<Vec2> normal2;  ///< outward unit normal of edge k (from vertex k to k+1), local
   std::vector<double> angle;  ///< sorted outward-normal angles of each polygon (rad, in [-pi, pi])
-  std::vector<int> sorted_edge;         ///< edge index of each sorted angle
-  std::vector<Vec6> edge;               ///< unit edge directions in R^d
+  std::vector<int> sorted_edge;  ///< edge index of each sorted angle
+  std::vector<Vec6> edge;        ///< unit edge directions in R^d
+  std::vector<Vec6> point;  ///< polygon vertices in R^d (filled by minkowski_margin, for its bound)
   std::vector<Vec2> hull_in, hull_out;  ///< 2-D hull scratch
   std::vector<int> choice;  ///< per summand during the enumeration: -2 none, -1 whole, k edge
+  /// Per edge, during the margin's seed search (docs/model.md §10c): whether the edge is near the
+  /// best direction found so far (1) or skipped (0).
+  std::vector<std::uint8_t> window;
   /// Sizes the scratch for `summands` summands of at most `max_vertices` vertices each.
   void reserve(int summands, int max_vertices);
   /// Starts a new sum in R^d (d = 3 or 6).
@@ -102,12 +106,21 @@ struct MinkowskiMargin {
   std::uint64_t candidates = 0;       ///< candidate normals checked in full
   std::uint64_t pruned_branches = 0;  ///< partial choices cut by the region bound
   std::uint64_t pruned_candidates = 0;  ///< candidate normals cut by their quick bound
+  /// The threshold tau the walk started from (N): max(0, the smallest g(n) over the seed's unit
+  /// directions, docs/model.md §10c), an upper bound of gamma when gamma >= 0 (tests check it).
+  double seed = model::kInf;
 };
 
+/// Estimated candidate normals (estimate_work) of a sum above which minkowski_margin widens its
+/// seed search (docs/model.md §10c): below it, the wider search would cost more than it saves.
+inline constexpr double kMinkowskiLongWalk = 1e5;
+
 /// The limiting facet of the sum for the required box center +- half (w_r and the disturbance
-/// half-widths, N and N m / L, first d components used, half >= 0). Allocates nothing beyond
-/// the scratch's reserve.
-MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half);
+/// half-widths, N and N m / L, first d components used, half >= 0). The seed search is widened
+/// when the full walk's estimated candidate normals exceed `long_walk` (tests pass 0 to widen
+/// it always); the result never depends on it. Allocates nothing beyond the scratch's reserve.
+MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const Vec6& half,
+                                 double long_walk = kMinkowskiLongWalk);
 
 /// The enumeration's size before it runs (vacts check): summands by kind, the largest polygon, and
 /// an estimate of the candidate normals (the sum over the choices of whole summands and edge
