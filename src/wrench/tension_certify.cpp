@@ -7,178 +7,12 @@
 #include <cfenv>
 #include <cmath>
 
+#include "certify_interval.hpp"
 #include "vacts/wrench/tension_bracketing.hpp"
 
 namespace vacts::wrench {
 
-namespace {
-
-/// Outward-rounded interval of doubles, stored as (-lower, upper), for use while the rounding mode
-/// is upward (RoundingGuard). Every bound is then one upward-rounded operation: an upper bound is
-/// the upward rounding of the exact value, a lower bound the negation of the upward rounding of
-/// the negated value (negation is exact). A product is the largest of the four end products for
-/// each bound (8 products, no case analysis on signs), and sqrt needs no other rounding mode.
-/// This replaced Boost.Interval (rounded_arith_opp), whose sign-case branches in every product
-/// and two rounding-mode switches per sqrt made an enclosure ~650 ns; same enclosures up to the
-/// last few bits (both round outward; a quotient here is a product with the reciprocal, and the
-/// lower bound of a sqrt may be one ulp lower), docs/model.md §11.
-struct I {
-  double nlo, hi;  // -lower, upper; left uninitialised by default: the bisection's stack of
-  I() = default;   // pending segments (80 x 18 intervals) must cost nothing to declare
-  I(double c) : nlo(-c), hi(c) {}  // NOLINT(google-explicit-constructor): a point
-  I(double lower, double upper) : nlo(-lower), hi(upper) {}
-  static I raw(double nlo, double hi) {
-    I r;
-    r.nlo = nlo;
-    r.hi = hi;
-    return r;
-  }
-  [[nodiscard]] double lower() const { return -nlo; }
-  [[nodiscard]] double upper() const { return hi; }
-};
-[[gnu::always_inline]] inline I operator+(const I& a, const I& b) {
-  return I::raw(a.nlo + b.nlo, a.hi + b.hi);
-}
-[[gnu::always_inline]] inline I operator-(const I& a, const I& b) {
-  return I::raw(a.nlo + b.hi, a.hi + b.nlo);
-}
-[[gnu::always_inline]] inline I operator-(const I& a) {
-  return I::raw(a.hi, a.nlo);
-}
-[[gnu::always_inline]] inline I operator+(const I& a, double c) {
-  return I::raw(a.nlo - c, a.hi + c);
-}
-[[gnu::always_inline]] inline I operator+(double c, const I& a) {
-  return a + c;
-}
-[[gnu::always_inline]] inline I operator-(const I& a, double c) {
-  return I::raw(a.nlo + c, a.hi - c);
-}
-[[gnu::always_inline]] inline I operator-(double c, const I& a) {
-  return I::raw(a.hi - c, c + a.nlo);
-}
-[[gnu::always_inline]] inline I operator*(const I& a, double c) {
-  return c >= 0.0 ? I::raw(a.nlo * c, a.hi * c) : I::raw(a.hi * -c, a.nlo * -c);
-}
-[[gnu::always_inline]] inline I operator*(double c, const I& a) {
-  return a * c;
-}
-[[gnu::always_inline]] inline I operator*(const I& a, const I& b) {
-  const double la = -a.nlo, lb = -b.nlo, nha = -a.hi;
-  const double hi = std::max(std::max(la * lb, la * b.hi), std::max(a.hi * lb, a.hi * b.hi));
-  const double nlo = std::max(std::max(a.nlo * lb, a.nlo * b.hi), std::max(nha * lb, nha * b.hi));
-  return I::raw(nlo, hi);
-}
-/// 1 / b for b > 0 (every divisor of the kernel is a norm whose enclosure the kernel checked to be
-/// above its threshold, or a positive constant).
-[[gnu::always_inline]] inline I reciprocal(const I& b) {
-  return I::raw(-1.0 / b.hi, 1.0 / -b.nlo);
-}
-[[gnu::always_inline]] inline I operator/(const I& a, const I& b) {
-  return a * reciprocal(b);
-}
-[[gnu::always_inline]] inline I operator/(double c, const I& b) {
-  return reciprocal(b) * c;
-}
-/// sqrt of a non-negative interval: the upper bound is sqrt rounded upward; for the lower bound,
-/// sqrt rounded upward is the least double >= the exact root, and its product with 1 - 2^-51,
-/// rounded upward, is below it (the product is at least one ulp lower before rounding), hence
-/// below the exact root.
-[[gnu::always_inline]] inline I sqrt(const I& a) {
-  const double lo = std::sqrt(std::max(-a.nlo, 0.0)) * (1.0 - 0x1p-51);
-  return I::raw(-lo, std::sqrt(a.hi));
-}
-[[gnu::always_inline]] inline I hull(const I& a, const I& b) {
-  return I::raw(std::max(a.nlo, b.nlo), std::max(a.hi, b.hi));
-}
-[[gnu::always_inline]] inline I intersect(const I& a, const I& b) {
-  return I::raw(std::min(a.nlo, b.nlo), std::min(a.hi, b.hi));
-}
-[[gnu::always_inline]] inline bool empty(const I& a) {
-  return a.lower() > a.upper();
-}
-
-/// Saves the caller's rounding mode, sets it upward, restores it on destruction (also when an
-/// exception leaves the scope).
-class RoundingGuard {
- public:
-  RoundingGuard() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
-  ~RoundingGuard() { std::fesetround(saved_); }
-  RoundingGuard(const RoundingGuard&) = delete;
-  RoundingGuard& operator=(const RoundingGuard&) = delete;
-
- private:
-  int saved_;
-};
-
-/// A value and its derivative with respect to the tension, both as enclosures (forward-mode
-/// automatic differentiation over intervals): v encloses g(X), d encloses g'(X).
-struct D {
-  I v, d;
-  D() : v(0.0), d(0.0) {}
-  D(double c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor): constants of the kernel
-  D(I v_, I d_) : v(v_), d(d_) {}
-};
-[[gnu::always_inline]] inline D operator+(const D& a, const D& b) {
-  return {a.v + b.v, a.d + b.d};
-}
-[[gnu::always_inline]] inline D operator-(const D& a, const D& b) {
-  return {a.v - b.v, a.d - b.d};
-}
-[[gnu::always_inline]] inline D operator-(const D& a) {
-  return {-a.v, -a.d};
-}
-[[gnu::always_inline]] inline D operator*(const D& a, const D& b) {
-  return {a.v * b.v, a.d * b.v + a.v * b.d};
-}
-[[gnu::always_inline]] inline D operator/(const D& a, const D& b) {
-  const I q = a.v / b.v;
-  return {q, (a.d - q * b.d) / b.v};
-}
-// With a point constant: one interval product, not three (the kernel's constants are doubles).
-[[gnu::always_inline]] inline D operator*(const D& a, double c) {
-  return {a.v * c, a.d * c};
-}
-[[gnu::always_inline]] inline D operator*(double c, const D& a) {
-  return {a.v * c, a.d * c};
-}
-[[gnu::always_inline]] inline D operator+(const D& a, double c) {
-  return {a.v + c, a.d};
-}
-[[gnu::always_inline]] inline D operator-(const D& a, double c) {
-  return {a.v - c, a.d};
-}
-[[gnu::always_inline]] inline D operator+(double c, const D& a) {
-  return {c + a.v, a.d};
-}
-[[gnu::always_inline]] inline D operator-(double c, const D& a) {
-  return {c - a.v, -a.d};
-}
-[[gnu::always_inline]] inline D operator/(double c, const D& a) {
-  const I q = c / a.v;
-  return {q, -(q * a.d) / a.v};
-}
-[[gnu::always_inline]] inline D sqrt(const D& a) {
-  const I r = sqrt(a.v);
-  return {r, a.d / (2.0 * r)};
-}
-
-// Three-way tests of the kernel's selects: 1 true for every t, 0 false for every t, -1 both occur.
-int above(double x, double threshold) {
-  return x > threshold ? 1 : 0;
-}
-int above(const I& x, double threshold) {
-  if (x.lower() > threshold) return 1;
-  if (x.upper() <= threshold) return 0;
-  return -1;
-}
-int above(const D& x, double threshold) {
-  if (x.v.lower() > threshold) return 1;
-  if (x.v.upper() <= threshold) return 0;
-  return -1;
-}
-
-}  // namespace
+using namespace certify;  // the interval types (src/wrench/certify_interval.hpp)
 
 template <class T>
 bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
@@ -287,8 +121,11 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
 
 /// Phase 1, under the upward rounding mode: the segments of `first` = [a, b] (with the
 /// enclosures of the slacks at its ends), left to right; `hi`: the top of the whole range.
+/// `g_first` (optional): the enclosures of `first` over [a, b] already evaluated (`ok_first`:
+/// whether they could be), as `classify_cut` batches them.
 int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, double min_width,
-             bool top_of_range, CertifyScratch& segs, bool& full) {
+             bool top_of_range, CertifyScratch& segs, bool& full, const D* g_first = nullptr,
+             bool ok_first = false) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
   int enclosures = 0;
@@ -296,13 +133,23 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
   Pending stack[80];
   int top = 0;
   stack[top++] = first;
+  bool given = g_first != nullptr;
   while (top > 0) {
     const Pending p = stack[--top];
     CertifiedSegment seg;
     seg.a = p.a;
     seg.b = p.b;
     D g[9];
-    const bool ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), g);
+    bool ok;
+    if (given) {
+      given = false;
+      ok = ok_first;
+      if (ok)
+        for (int k = 0; k < nc; ++k)
+          g[k] = g_first[k];
+    } else {
+      ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), g);
+    }
     ++enclosures;
     if (ok) {
       const I w(0.0, p.b - p.a);  // x - a and b - x over the segment (upward: encloses b - a)
@@ -403,25 +250,86 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
   return enclosures;
 }
 
+/// The slacks of kLanes tensions (points: a == b) or segments [a[l], b[l]] at once, lane by lane
+/// the same bounds as one evaluation each (certify_interval.hpp); lanes whose evaluation is
+/// refused as a batch (the kernel's selects disagree between lanes) are evaluated one by one.
+/// ok[l]: lane l could be enclosed. g: out[l * 9 + k] for slack k of lane l.
+void point_enclosures(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  const int nc = hc.count();
+  V tv;
+  for (int l = 0; l < kLanes; ++l)
+    tv[l] = t[l];
+  IV g[9];
+  if (hc.slacks_of(IV::of(tv, tv), g)) {
+    for (int l = 0; l < kLanes; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = g[k].lane(l);
+    }
+    return;
+  }
+  for (int l = 0; l < kLanes; ++l)
+    ok[l] = point_enclosure(hc, t[l], out + l * 9);
+}
+void segment_enclosures(const SingleCableFeasibility& hc, const double* a, const double* b,
+                        bool* ok, D* out) {
+  const int nc = hc.count();
+  V av, bv;
+  for (int l = 0; l < kLanes; ++l) {
+    av[l] = a[l];
+    bv[l] = b[l];
+  }
+  DV g[9];
+  if (hc.slacks_of(DV(IV::of(av, bv), IV(1.0)), g)) {
+    for (int l = 0; l < kLanes; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
+    }
+    return;
+  }
+  for (int l = 0; l < kLanes; ++l)
+    ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
+}
+
 /// Phase 1 over [lo, hi]: cut at the points `cuts` (increasing, inside (lo, hi)), each piece
 /// classified (and bisected where undecided); the slacks at every cut enclosed once, shared by the
-/// two pieces it ends.
+/// two pieces it ends. The enclosures at the cuts and over the pieces are evaluated kLanes at a
+/// time (the same bounds as one by one), the bisections one by one.
 int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
                  int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
   const int nc = hc.count();
+  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2;
+  const int np = ncuts + 2;
+  double t[kPoints + kLanes];
+  t[0] = lo;
+  for (int i = 0; i < ncuts; ++i)
+    t[i + 1] = cuts[i];
+  t[np - 1] = hi;
+  for (int i = np; i < np + kLanes; ++i)
+    t[i] = hi;  // padding
+  I gp[(kPoints + kLanes) * 9];
+  bool okp[kPoints + kLanes];
+  for (int i = 0; i < np; i += kLanes)
+    point_enclosures(hc, t + i, okp + i, gp + static_cast<std::ptrdiff_t>(i) * 9);
+  int enclosures = 0;
+  D gs[kLanes * 9];
+  bool oks[kLanes];
   Pending p;
-  p.a = lo;
-  p.ok_a = point_enclosure(hc, lo, p.ga);
-  int enclosures = 1;
-  for (int i = 0; i <= ncuts && !full; ++i) {
-    p.b = i < ncuts ? cuts[i] : hi;
-    p.ok_b = point_enclosure(hc, p.b, p.gb);
-    ++enclosures;
-    enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full);
-    p.a = p.b;
-    p.ok_a = p.ok_b;
-    for (int k = 0; k < nc; ++k)
-      p.ga[k] = p.gb[k];
+  for (int i = 0; i < np - 1 && !full; ++i) {
+    const int l = i % kLanes;
+    if (l == 0) segment_enclosures(hc, t + i, t + i + 1, oks, gs);
+    p.a = t[i];
+    p.b = t[i + 1];
+    p.ok_a = okp[i];
+    p.ok_b = okp[i + 1];
+    for (int k = 0; k < nc; ++k) {
+      p.ga[k] = gp[i * 9 + k];
+      p.gb[k] = gp[(i + 1) * 9 + k];
+    }
+    enclosures += (i == 0 ? 2 : 1);  // the points at its ends (lo: the first piece's)
+    enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full, gs + l * 9,
+                           p.ok_a && p.ok_b && oks[l]);
   }
   return enclosures;
 }

@@ -1,0 +1,292 @@
+#pragma once
+// The interval arithmetic of certified tension intervals (docs/model.md §11), internal to
+// src/wrench/tension_certify.cpp (compiled with -frounding-math, the rounding mode upward while
+// these types are used: RoundingGuard).
+//
+// I: one interval of doubles; IV: kLanes independent intervals whose every operation is the
+// operation of I on each lane (the same IEEE operations in the same order, hence bitwise the same
+// bounds), written with GCC's vector extensions so that one instruction serves 2 or 4 lanes; DT:
+// a value and its derivative (forward mode) over either.
+#include <algorithm>
+#include <cfenv>
+#include <cmath>
+#include <type_traits>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace vacts::wrench::certify {
+
+/// Outward-rounded interval of doubles, stored as (-lower, upper), for use while the rounding mode
+/// is upward (RoundingGuard). Every bound is then one upward-rounded operation: an upper bound is
+/// the upward rounding of the exact value, a lower bound the negation of the upward rounding of
+/// the negated value (negation is exact). A product is the largest of the four end products for
+/// each bound (8 products, no case analysis on signs), and sqrt needs no other rounding mode.
+/// This replaced Boost.Interval (rounded_arith_opp), whose sign-case branches in every product
+/// and two rounding-mode switches per sqrt made an enclosure ~650 ns; same enclosures up to the
+/// last few bits (both round outward; a quotient here is a product with the reciprocal, and the
+/// lower bound of a sqrt may be one ulp lower), docs/model.md §11.
+struct I {
+  double nlo, hi;  // -lower, upper; left uninitialised by default: the bisection's stack of
+  I() = default;   // pending segments (80 x 18 intervals) must cost nothing to declare
+  I(double c) : nlo(-c), hi(c) {}  // NOLINT(google-explicit-constructor): a point
+  I(double lower, double upper) : nlo(-lower), hi(upper) {}
+  static I raw(double nlo, double hi) {
+    I r;
+    r.nlo = nlo;
+    r.hi = hi;
+    return r;
+  }
+  [[nodiscard]] double lower() const { return -nlo; }
+  [[nodiscard]] double upper() const { return hi; }
+};
+
+/// Lanes of IV: 2 doubles, one SSE2 instruction per operation on the x86-64 baseline (4 lanes
+/// in pairs of registers were slower: a derivative enclosure then needs more registers than
+/// there are, and spills).
+inline constexpr int kLanes = 2;
+using V = double __attribute__((vector_size(8 * kLanes)));
+
+/// max as std::max writes it ((a < b) ? b : a), lane by lane: the same value as I's, NaN and
+/// signed zeros included (maxpd x, y is x > y ? x : y).
+[[gnu::always_inline]] inline V vmax(V a, V b) {
+#if defined(__x86_64__)
+  return _mm_max_pd(b, a);
+#else
+  return a < b ? b : a;
+#endif
+}
+[[gnu::always_inline]] inline V splat(double c) {
+  return V{c, c};
+}
+[[gnu::always_inline]] inline V vsqrt(V a) {
+#if defined(__x86_64__)
+  return _mm_sqrt_pd(a);  // the correctly rounded root in the current mode, as sqrtsd
+#else
+  V r;
+  for (int l = 0; l < kLanes; ++l)
+    r[l] = std::sqrt(a[l]);
+  return r;
+#endif
+}
+
+/// kLanes intervals, each with the operations of I.
+struct IV {
+  V nlo, hi;
+  IV() = default;
+  IV(double c) : nlo(splat(-c)), hi(splat(c)) {}  // NOLINT(google-explicit-constructor): a point
+  static IV raw(V nlo, V hi) {
+    IV r;
+    r.nlo = nlo;
+    r.hi = hi;
+    return r;
+  }
+  /// Lane l of the result is [lower[l], upper[l]].
+  static IV of(V lower, V upper) { return raw(-lower, upper); }
+  [[nodiscard]] I lane(int l) const { return I::raw(nlo[l], hi[l]); }
+};
+
+// The operations of I and of IV, written once for both: V is double for I.
+template <class J>
+struct Ops;
+template <>
+struct Ops<I> {
+  using S = double;
+  static double max(double a, double b) { return std::max(a, b); }
+  static double sqrt(double a) { return std::sqrt(a); }
+  static double zero() { return 0.0; }
+};
+template <>
+struct Ops<IV> {
+  using S = V;
+  static V max(V a, V b) { return vmax(a, b); }
+  static V sqrt(V a) { return vsqrt(a); }
+  static V zero() { return splat(0.0); }
+};
+template <class J>
+concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV>;
+
+template <Interval J>
+[[gnu::always_inline]] inline J operator+(const J& a, const J& b) {
+  return J::raw(a.nlo + b.nlo, a.hi + b.hi);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator-(const J& a, const J& b) {
+  return J::raw(a.nlo + b.hi, a.hi + b.nlo);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator-(const J& a) {
+  return J::raw(a.hi, a.nlo);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator+(const J& a, double c) {
+  return J::raw(a.nlo - c, a.hi + c);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator+(double c, const J& a) {
+  return a + c;
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator-(const J& a, double c) {
+  return J::raw(a.nlo + c, a.hi - c);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator-(double c, const J& a) {
+  return J::raw(a.hi - c, c + a.nlo);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator*(const J& a, double c) {
+  return c >= 0.0 ? J::raw(a.nlo * c, a.hi * c) : J::raw(a.hi * -c, a.nlo * -c);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator*(double c, const J& a) {
+  return a * c;
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator*(const J& a, const J& b) {
+  using O = Ops<J>;
+  const typename O::S la = -a.nlo, lb = -b.nlo, nha = -a.hi;
+  const auto hi = O::max(O::max(la * lb, la * b.hi), O::max(a.hi * lb, a.hi * b.hi));
+  const auto nlo = O::max(O::max(a.nlo * lb, a.nlo * b.hi), O::max(nha * lb, nha * b.hi));
+  return J::raw(nlo, hi);
+}
+/// 1 / b for b > 0 (every divisor of the kernel is a norm whose enclosure the kernel checked to be
+/// above its threshold, or a positive constant).
+template <Interval J>
+[[gnu::always_inline]] inline J reciprocal(const J& b) {
+  return J::raw(-1.0 / b.hi, 1.0 / -b.nlo);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator/(const J& a, const J& b) {
+  return a * reciprocal(b);
+}
+template <Interval J>
+[[gnu::always_inline]] inline J operator/(double c, const J& b) {
+  return reciprocal(b) * c;
+}
+/// sqrt of a non-negative interval: the upper bound is sqrt rounded upward; for the lower bound,
+/// sqrt rounded upward is the least double >= the exact root, and its product with 1 - 2^-51,
+/// rounded upward, is below it (the product is at least one ulp lower before rounding), hence
+/// below the exact root.
+template <Interval J>
+[[gnu::always_inline]] inline J sqrt(const J& a) {
+  using O = Ops<J>;
+  const auto lo = O::sqrt(O::max(-a.nlo, O::zero())) * (1.0 - 0x1p-51);
+  return J::raw(-lo, O::sqrt(a.hi));
+}
+[[gnu::always_inline]] inline I hull(const I& a, const I& b) {
+  return I::raw(std::max(a.nlo, b.nlo), std::max(a.hi, b.hi));
+}
+[[gnu::always_inline]] inline I intersect(const I& a, const I& b) {
+  return I::raw(std::min(a.nlo, b.nlo), std::min(a.hi, b.hi));
+}
+[[gnu::always_inline]] inline bool empty(const I& a) {
+  return a.lower() > a.upper();
+}
+
+/// Saves the caller's rounding mode, sets it upward, restores it on destruction (also when an
+/// exception leaves the scope).
+class RoundingGuard {
+ public:
+  RoundingGuard() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
+  ~RoundingGuard() { std::fesetround(saved_); }
+  RoundingGuard(const RoundingGuard&) = delete;
+  RoundingGuard& operator=(const RoundingGuard&) = delete;
+
+ private:
+  int saved_;
+};
+
+/// A value and its derivative with respect to the tension, both as enclosures (forward-mode
+/// automatic differentiation over intervals): v encloses g(X), d encloses g'(X).
+template <Interval J>
+struct DT {
+  J v, d;
+  DT() : v(0.0), d(0.0) {}
+  DT(double c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor): constants of the kernel
+  DT(J v_, J d_) : v(v_), d(d_) {}
+};
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator+(const DT<J>& a, const DT<J>& b) {
+  return {a.v + b.v, a.d + b.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator-(const DT<J>& a, const DT<J>& b) {
+  return {a.v - b.v, a.d - b.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator-(const DT<J>& a) {
+  return {-a.v, -a.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator*(const DT<J>& a, const DT<J>& b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator/(const DT<J>& a, const DT<J>& b) {
+  const J q = a.v / b.v;
+  return {q, (a.d - q * b.d) / b.v};
+}
+// With a point constant: one interval product, not three (the kernel's constants are doubles).
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator*(const DT<J>& a, double c) {
+  return {a.v * c, a.d * c};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator*(double c, const DT<J>& a) {
+  return {a.v * c, a.d * c};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator+(const DT<J>& a, double c) {
+  return {a.v + c, a.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator-(const DT<J>& a, double c) {
+  return {a.v - c, a.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator+(double c, const DT<J>& a) {
+  return {c + a.v, a.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator-(double c, const DT<J>& a) {
+  return {c - a.v, -a.d};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> operator/(double c, const DT<J>& a) {
+  const J q = c / a.v;
+  return {q, -(q * a.d) / a.v};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> sqrt(const DT<J>& a) {
+  const J r = sqrt(a.v);
+  return {r, a.d / (2.0 * r)};
+}
+using D = DT<I>;
+using DV = DT<IV>;
+
+// Three-way tests of the kernel's selects: 1 true for every t, 0 false for every t, -1 both occur
+// (for IV: over every lane; lanes that disagree give -1, and the caller evaluates them one by one).
+inline int above(double x, double threshold) {
+  return x > threshold ? 1 : 0;
+}
+inline int above(const I& x, double threshold) {
+  if (x.lower() > threshold) return 1;
+  if (x.upper() <= threshold) return 0;
+  return -1;
+}
+inline int above(const IV& x, double threshold) {
+  int all_above = 1, all_below = 1;
+  for (int l = 0; l < kLanes; ++l) {
+    const int a = above(x.lane(l), threshold);
+    all_above &= a == 1 ? 1 : 0;
+    all_below &= a == 0 ? 1 : 0;
+  }
+  return all_above != 0 ? 1 : (all_below != 0 ? 0 : -1);
+}
+template <Interval J>
+inline int above(const DT<J>& x, double threshold) {
+  return above(x.v, threshold);
+}
+
+}  // namespace vacts::wrench::certify
