@@ -5,6 +5,7 @@
 #include <cfenv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -134,6 +135,60 @@ TEST(CertifiedTension, EnclosuresContainTheSlacksAndTheirSlopes) {
   }
   EXPECT_GT(enclosed, 200);
   // The rounding mode is the caller's again after them.
+  EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+}
+
+TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
+  // docs/model.md §11: the certification evaluates its enclosures 2 (SSE2) or 4 (AVX2) at a time;
+  // every lane must be bitwise the enclosure of one evaluation (the same IEEE operations in the
+  // same order), so that a certified table does not depend on the processor. Random systems,
+  // random segments of widths 1e-9 N to the whole range, and points.
+  std::mt19937_64 rng(41);
+  std::printf("seed 41\n");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const System s = random_system(rng);
+    const QuadStaticsModel q = model_of(s, 1);
+    const SingleCableFeasibility hc(q);
+    const double lo = q.cable[0].tension_min, hi = range_hi(q);
+    if (!(hi > lo)) continue;
+    double a[4], b[4];
+    for (int l = 0; l < 4; ++l) {
+      const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
+      a[l] = lo + (hi - lo - width) * u(rng);
+      b[l] = a[l] + width;
+    }
+    for (const bool derivative : {true, false}) {
+      bool ok1[4], ok2[4], ok4[4];
+      SlackEnclosure e1[36], e2[36], e4[36];
+      enclose_slacks_batch(hc, a, b, 4, 1, derivative, ok1, e1);
+      enclose_slacks_batch(hc, a, b, 4, 2, derivative, ok2, e2);
+      enclose_slacks_batch(hc, a, b, 4, 4, derivative, ok4, e4);
+      for (int l = 0; l < 4; ++l) {
+        ASSERT_EQ(ok1[l], ok2[l]);
+        ASSERT_EQ(ok1[l], ok4[l]);
+        for (int k = 0; ok1[l] && k < hc.count(); ++k) {
+          const SlackEnclosure &x = e1[l * 9 + k], &y = e2[l * 9 + k], &z = e4[l * 9 + k];
+          for (const SlackEnclosure* w : {&y, &z}) {
+            EXPECT_EQ(std::memcmp(&x, w, sizeof x), 0)
+                << "trial " << trial << " lane " << l << " slack " << k << ": [" << x.lower << ", "
+                << x.upper << "] vs [" << w->lower << ", " << w->upper << "]";
+          }
+          ++compared;
+        }
+      }
+      if (derivative) {  // one lane alone is enclose_slacks
+        SlackEnclosure e[9];
+        if (enclose_slacks(hc, a[0], b[0], e)) {
+          ASSERT_TRUE(ok1[0]);
+          for (int k = 0; k < hc.count(); ++k)
+            EXPECT_EQ(std::memcmp(&e[k], &e1[k], sizeof e[k]), 0) << "slack " << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 1500);
   EXPECT_EQ(std::fegetround(), FE_TONEAREST);
 }
 

@@ -41,70 +41,100 @@ struct I {
   [[nodiscard]] double upper() const { return hi; }
 };
 
-/// Lanes of IV: 2 doubles, one SSE2 instruction per operation on the x86-64 baseline (4 lanes
-/// in pairs of registers were slower: a derivative enclosure then needs more registers than
-/// there are, and spills).
-inline constexpr int kLanes = 2;
-using V = double __attribute__((vector_size(8 * kLanes)));
+// 32-byte vectors are passed between functions only inside always_inline code (every function
+// that takes or returns one is inlined into its caller), never across an ABI boundary.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
-/// max as std::max writes it ((a < b) ? b : a), lane by lane: the same value as I's, NaN and
-/// signed zeros included (maxpd x, y is x > y ? x : y).
-[[gnu::always_inline]] inline V vmax(V a, V b) {
+/// W lanes of doubles: W = 2, one SSE2 instruction per operation on the x86-64 baseline; W = 4,
+/// one AVX instruction, used only in functions compiled for AVX2 (tension_certify.cpp chooses at
+/// run time). max is as std::max writes it ((a < b) ? b : a), lane by lane: the same value as
+/// I's, NaN and signed zeros included (maxpd x, y is x > y ? x : y); sqrt the correctly rounded
+/// root in the current rounding mode, as sqrtsd.
+template <int W>
+struct Lanes;
+template <>
+struct Lanes<2> {
+  using V = double __attribute__((vector_size(16)));
+  [[gnu::always_inline]] static V splat(double c) { return V{c, c}; }
 #if defined(__x86_64__)
-  return _mm_max_pd(b, a);
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return _mm_max_pd(b, a);
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    return _mm_sqrt_pd(a);
+  }
 #else
-  return a < b ? b : a;
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return a < b ? b : a;
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    return V{std::sqrt(a[0]), std::sqrt(a[1])};
+  }
 #endif
-}
-[[gnu::always_inline]] inline V splat(double c) {
-  return V{c, c};
-}
-[[gnu::always_inline]] inline V vsqrt(V a) {
+};
+template <>
+struct Lanes<4> {
+  using V = double __attribute__((vector_size(32)));
+  [[gnu::always_inline]] static V splat(double c) { return V{c, c, c, c}; }
 #if defined(__x86_64__)
-  return _mm_sqrt_pd(a);  // the correctly rounded root in the current mode, as sqrtsd
+  // The builtins, not the _mm256 intrinsics: these functions are inlined into AVX2 code only,
+  // and a builtin is checked where it is expanded, an intrinsic where it is inlined.
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return __builtin_ia32_maxpd256(b, a);
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    return __builtin_ia32_sqrtpd256(a);
+  }
 #else
-  V r;
-  for (int l = 0; l < kLanes; ++l)
-    r[l] = std::sqrt(a[l]);
-  return r;
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return a < b ? b : a;
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    return V{std::sqrt(a[0]), std::sqrt(a[1]), std::sqrt(a[2]), std::sqrt(a[3])};
+  }
 #endif
-}
+};
 
-/// kLanes intervals, each with the operations of I.
+/// W intervals, each with the operations of I.
+template <int W>
 struct IV {
+  using L = Lanes<W>;
+  using V = typename L::V;
+  static constexpr int kLanes = W;
   V nlo, hi;
   IV() = default;
-  IV(double c) : nlo(splat(-c)), hi(splat(c)) {}  // NOLINT(google-explicit-constructor): a point
-  static IV raw(V nlo, V hi) {
+  [[gnu::always_inline]] IV(double c)  // NOLINT(google-explicit-constructor): a point
+      : nlo(L::splat(-c)), hi(L::splat(c)) {}
+  [[gnu::always_inline]] static IV raw(V nlo, V hi) {
     IV r;
     r.nlo = nlo;
     r.hi = hi;
     return r;
   }
   /// Lane l of the result is [lower[l], upper[l]].
-  static IV of(V lower, V upper) { return raw(-lower, upper); }
-  [[nodiscard]] I lane(int l) const { return I::raw(nlo[l], hi[l]); }
+  [[gnu::always_inline]] static IV of(V lower, V upper) { return raw(-lower, upper); }
+  [[nodiscard]] [[gnu::always_inline]] I lane(int l) const { return I::raw(nlo[l], hi[l]); }
 };
 
-// The operations of I and of IV, written once for both: V is double for I.
+// The operations of I and of IV, written once for both: S is double for I.
 template <class J>
 struct Ops;
 template <>
 struct Ops<I> {
   using S = double;
-  static double max(double a, double b) { return std::max(a, b); }
-  static double sqrt(double a) { return std::sqrt(a); }
-  static double zero() { return 0.0; }
+  [[gnu::always_inline]] static double max(double a, double b) { return std::max(a, b); }
+  [[gnu::always_inline]] static double sqrt(double a) { return std::sqrt(a); }
+  [[gnu::always_inline]] static double zero() { return 0.0; }
 };
-template <>
-struct Ops<IV> {
-  using S = V;
-  static V max(V a, V b) { return vmax(a, b); }
-  static V sqrt(V a) { return vsqrt(a); }
-  static V zero() { return splat(0.0); }
+template <int W>
+struct Ops<IV<W>> {
+  using S = typename IV<W>::V;
+  [[gnu::always_inline]] static S max(S a, S b) { return Lanes<W>::max(a, b); }
+  [[gnu::always_inline]] static S sqrt(S a) { return Lanes<W>::sqrt(a); }
+  [[gnu::always_inline]] static S zero() { return Lanes<W>::splat(0.0); }
 };
 template <class J>
-concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV>;
+concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV<2>> || std::is_same_v<J, IV<4>>;
 
 template <Interval J>
 [[gnu::always_inline]] inline J operator+(const J& a, const J& b) {
@@ -263,21 +293,23 @@ template <Interval J>
   return {r, a.d / (2.0 * r)};
 }
 using D = DT<I>;
-using DV = DT<IV>;
+template <int W>
+using DV = DT<IV<W>>;
 
 // Three-way tests of the kernel's selects: 1 true for every t, 0 false for every t, -1 both occur
 // (for IV: over every lane; lanes that disagree give -1, and the caller evaluates them one by one).
 inline int above(double x, double threshold) {
   return x > threshold ? 1 : 0;
 }
-inline int above(const I& x, double threshold) {
+[[gnu::always_inline]] inline int above(const I& x, double threshold) {
   if (x.lower() > threshold) return 1;
   if (x.upper() <= threshold) return 0;
   return -1;
 }
-inline int above(const IV& x, double threshold) {
+template <int W>
+[[gnu::always_inline]] inline int above(const IV<W>& x, double threshold) {
   int all_above = 1, all_below = 1;
-  for (int l = 0; l < kLanes; ++l) {
+  for (int l = 0; l < W; ++l) {
     const int a = above(x.lane(l), threshold);
     all_above &= a == 1 ? 1 : 0;
     all_below &= a == 0 ? 1 : 0;
@@ -285,7 +317,7 @@ inline int above(const IV& x, double threshold) {
   return all_above != 0 ? 1 : (all_below != 0 ? 0 : -1);
 }
 template <Interval J>
-inline int above(const DT<J>& x, double threshold) {
+[[gnu::always_inline]] inline int above(const DT<J>& x, double threshold) {
   return above(x.v, threshold);
 }
 

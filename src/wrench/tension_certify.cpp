@@ -250,47 +250,134 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
   return enclosures;
 }
 
-/// The slacks of kLanes tensions (points: a == b) or segments [a[l], b[l]] at once, lane by lane
-/// the same bounds as one evaluation each (certify_interval.hpp); lanes whose evaluation is
-/// refused as a batch (the kernel's selects disagree between lanes) are evaluated one by one.
-/// ok[l]: lane l could be enclosed. g: out[l * 9 + k] for slack k of lane l.
-void point_enclosures(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+/// The slacks of W tensions (points) or W segments [a[l], b[l]] at once, lane by lane the same
+/// bounds as one evaluation each (certify_interval.hpp); when the batch is refused (the kernel's
+/// selects disagree between lanes), every lane is evaluated one by one. ok[l]: lane l could be
+/// enclosed; out[l * 9 + k]: slack k of lane l.
+template <int W>
+[[gnu::always_inline]] inline void point_enclosures(const SingleCableFeasibility& hc,
+                                                    const double* t, bool* ok, I* out) {
   const int nc = hc.count();
-  V tv;
-  for (int l = 0; l < kLanes; ++l)
+  typename IV<W>::V tv;
+  for (int l = 0; l < W; ++l)
     tv[l] = t[l];
-  IV g[9];
-  if (hc.slacks_of(IV::of(tv, tv), g)) {
-    for (int l = 0; l < kLanes; ++l) {
+  IV<W> g[9];
+  if (hc.slacks_of(IV<W>::of(tv, tv), g)) {
+    for (int l = 0; l < W; ++l) {
       ok[l] = true;
       for (int k = 0; k < nc; ++k)
         out[l * 9 + k] = g[k].lane(l);
     }
     return;
   }
-  for (int l = 0; l < kLanes; ++l)
+  for (int l = 0; l < W; ++l)
     ok[l] = point_enclosure(hc, t[l], out + l * 9);
 }
-void segment_enclosures(const SingleCableFeasibility& hc, const double* a, const double* b,
-                        bool* ok, D* out) {
+template <int W>
+[[gnu::always_inline]] inline void segment_enclosures(const SingleCableFeasibility& hc,
+                                                      const double* a, const double* b, bool* ok,
+                                                      D* out) {
   const int nc = hc.count();
-  V av, bv;
-  for (int l = 0; l < kLanes; ++l) {
+  typename IV<W>::V av, bv;
+  for (int l = 0; l < W; ++l) {
     av[l] = a[l];
     bv[l] = b[l];
   }
-  DV g[9];
-  if (hc.slacks_of(DV(IV::of(av, bv), IV(1.0)), g)) {
-    for (int l = 0; l < kLanes; ++l) {
+  DV<W> g[9];
+  if (hc.slacks_of(DV<W>(IV<W>::of(av, bv), IV<W>(1.0)), g)) {
+    for (int l = 0; l < W; ++l) {
       ok[l] = true;
       for (int k = 0; k < nc; ++k)
         out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
     }
     return;
   }
-  for (int l = 0; l < kLanes; ++l)
+  for (int l = 0; l < W; ++l)
     ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
 }
+
+// Four lanes where the processor has AVX2 (one instruction per operation), else two (SSE2, the
+// x86-64 baseline). Neither enables FMA: the bounds are the same either way, and the same as one
+// interval at a time, so a certified table does not depend on the machine.
+void points2(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  point_enclosures<2>(hc, t, ok, out);
+}
+void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out) {
+  segment_enclosures<2>(hc, a, b, ok, out);
+}
+#if defined(__GNUC__) && defined(__x86_64__)
+// flatten: the kernel and every interval operation are inlined here, compiled for AVX2; nothing
+// of it is emitted out of line for AVX2 (no other function could pick such a copy up).
+[[gnu::target("avx2"), gnu::flatten]] void points4(const SingleCableFeasibility& hc,
+                                                   const double* t, bool* ok, I* out) {
+  point_enclosures<4>(hc, t, ok, out);
+}
+[[gnu::target("avx2"), gnu::flatten]] void segments4(const SingleCableFeasibility& hc,
+                                                     const double* a, const double* b, bool* ok,
+                                                     D* out) {
+  segment_enclosures<4>(hc, a, b, ok, out);
+}
+bool has_avx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+#else
+bool has_avx2() {
+  return false;
+}
+void points4(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  points2(hc, t, ok, out);
+  points2(hc, t + 2, ok + 2, out + 18);
+}
+void segments4(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out) {
+  segments2(hc, a, b, ok, out);
+  segments2(hc, a + 2, b + 2, ok + 2, out + 18);
+}
+#endif
+
+}  // namespace
+
+void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
+                          int lanes, bool derivative, bool* ok, SlackEnclosure* out) {
+  const RoundingGuard guard;
+  const int nc = hc.count();
+  double ta[4], tb[4];
+  for (int l = 0; l < 4; ++l) {
+    ta[l] = a[std::min(l, n - 1)];
+    tb[l] = b[std::min(l, n - 1)];
+  }
+  I gp[4 * 9];
+  D gd[4 * 9];
+  bool okl[4];
+  for (int l0 = 0; l0 < n; l0 += lanes) {
+    if (lanes == 1) {
+      okl[l0] = derivative ? hc.slacks_of(D(I(ta[l0], tb[l0]), I(1.0)), gd + l0 * 9)
+                           : point_enclosure(hc, ta[l0], gp + l0 * 9);
+    } else if (lanes == 2) {
+      derivative ? segments2(hc, ta + l0, tb + l0, okl + l0, gd + l0 * 9)
+                 : points2(hc, ta + l0, okl + l0, gp + l0 * 9);
+    } else {
+      derivative ? (has_avx2() ? segments4(hc, ta, tb, okl, gd)
+                               : (segments2(hc, ta, tb, okl, gd),
+                                  segments2(hc, ta + 2, tb + 2, okl + 2, gd + 18)))
+                 : (has_avx2() ? points4(hc, ta, okl, gp)
+                               : (points2(hc, ta, okl, gp), points2(hc, ta + 2, okl + 2, gp + 18)));
+    }
+  }
+  for (int l = 0; l < n; ++l) {
+    ok[l] = okl[l];
+    for (int k = 0; k < nc && okl[l]; ++k) {
+      const int i = l * 9 + k;
+      out[i] = derivative ? SlackEnclosure{gd[i].v.lower(), gd[i].v.upper(), gd[i].d.lower(),
+                                           gd[i].d.upper()}
+                          : SlackEnclosure{gp[i].lower(), gp[i].upper(), 0.0, 0.0};
+    }
+  }
+}
+
+namespace {
 
 /// Phase 1 over [lo, hi]: cut at the points `cuts` (increasing, inside (lo, hi)), each piece
 /// classified (and bisected where undecided); the slacks at every cut enclosed once, shared by the
@@ -299,26 +386,31 @@ void segment_enclosures(const SingleCableFeasibility& hc, const double* a, const
 int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
                  int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
   const int nc = hc.count();
-  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2;
+  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 4;
+  const bool four = has_avx2();
+  const int lanes = four ? 4 : 2;
   const int np = ncuts + 2;
-  double t[kPoints + kLanes];
+  double t[kPoints + kPad];
   t[0] = lo;
   for (int i = 0; i < ncuts; ++i)
     t[i + 1] = cuts[i];
   t[np - 1] = hi;
-  for (int i = np; i < np + kLanes; ++i)
-    t[i] = hi;  // padding
-  I gp[(kPoints + kLanes) * 9];
-  bool okp[kPoints + kLanes];
-  for (int i = 0; i < np; i += kLanes)
-    point_enclosures(hc, t + i, okp + i, gp + static_cast<std::ptrdiff_t>(i) * 9);
+  for (int i = np; i < np + kPad; ++i)
+    t[i] = hi;  // padding: the lanes past the last point or piece
+  I gp[(kPoints + kPad) * 9];
+  bool okp[kPoints + kPad];
+  for (int i = 0; i < np; i += lanes) {
+    I* out = gp + static_cast<std::ptrdiff_t>(i) * 9;
+    four ? points4(hc, t + i, okp + i, out) : points2(hc, t + i, okp + i, out);
+  }
   int enclosures = 0;
-  D gs[kLanes * 9];
-  bool oks[kLanes];
+  D gs[kPad * 9];
+  bool oks[kPad];
   Pending p;
   for (int i = 0; i < np - 1 && !full; ++i) {
-    const int l = i % kLanes;
-    if (l == 0) segment_enclosures(hc, t + i, t + i + 1, oks, gs);
+    const int l = i % lanes;
+    if (l == 0)
+      four ? segments4(hc, t + i, t + i + 1, oks, gs) : segments2(hc, t + i, t + i + 1, oks, gs);
     p.a = t[i];
     p.b = t[i + 1];
     p.ok_a = okp[i];

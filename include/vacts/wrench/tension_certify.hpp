@@ -58,6 +58,14 @@ struct SlackEnclosure {
 /// be enclosed (SingleCableFeasibility::slacks_of). For tests and diagnostics.
 bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out);
 
+/// The enclosures the certification evaluates in batches, for tests: n <= 4 segments
+/// [a[l], b[l]] (N) evaluated together in `lanes` = 1, 2 or 4 lanes (4: AVX2, where the processor
+/// has it, else pairs of 2), with derivatives (`derivative`) or as the plain intervals of the
+/// points a[l] (b ignored). ok[l]: lane l could be enclosed; out[l * 9 + k]: slack k of lane l
+/// (dlower = dupper = 0 without derivatives). The bounds must not depend on `lanes`.
+void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
+                          int lanes, bool derivative, bool* ok, SlackEnclosure* out);
+
 /// Certifies, or corrects, the scan's `found` = tension_interval's result over [lo, hi] (N, the
 /// scan's range) of the quadrotor `hc` describes: bisects [lo, hi] until every segment is
 /// feasible, infeasible or one boundary (or narrower than `min_width`, N: unknown), then compares
