@@ -246,6 +246,39 @@ TEST(Rows, OkInfeasibleAndErrorRows) {
             static_cast<long>(field_count(c)));
 }
 
+TEST(Rows, CertifiedColumnsFollowEachLimit) {
+  // docs/model.md §9, §11: with a certified sweep, certified_<i> after limit_<i>: 1, 0, or empty
+  // (-1: a cable that shares its quadrotor); error rows leave it empty like every result field.
+  Columns c{{"a"}, 3, 2};
+  c.certified = true;
+  EXPECT_EQ(csv_header(c),
+            "index,a,status,capacity_margin,tension_min_0,tension_max_0,limit_0,certified_0,"
+            "tension_min_1,tension_max_1,limit_1,certified_1,tension_min_2,tension_max_2,limit_2,"
+            "certified_2,thrust_max_0,thrust_max_1,manipulability\n");
+  EXPECT_EQ(field_count(c), 19u);
+  vacts::wrench::Analysis an;
+  an.status = vacts::wrench::Status::ok;
+  an.capacity_margin = 1.25;
+  an.cables.resize(3);
+  an.cables[0] = {0.0, 3.5, vacts::wrench::Limit::propeller, 1};
+  an.cables[1] = {0.5, 1.5, vacts::wrench::Limit::winch_torque, 1};
+  an.cables[2] = {0.25, 2.0, vacts::wrench::Limit::propeller, 0};
+  an.quadrotors.resize(2);
+  an.quadrotors[0].thrust_max = 17.0;
+  an.quadrotors[1].thrust_max = 16.0;
+  const double axes[1] = {3};
+  const signed char flags[3] = {1, 0, -1};
+  TextBuffer b;
+  append_row(b, c, 4, axes, RowStatus::ok, {}, &an, 0.5, nullptr, nullptr, flags);
+  EXPECT_EQ(b.view(),
+            "4,3,ok,1.25,0,3.5,propeller,1,0.5,1.5,winch_torque,0,0.25,2,propeller,,17,16,0.5\n");
+  b.clear();
+  append_row(b, c, 5, axes, RowStatus::error, "x", nullptr, 0);
+  EXPECT_EQ(b.view(), "5,3,error: x,,,,,,,,,,,,,,,,\n");
+  EXPECT_EQ(std::count(b.view().begin(), b.view().end(), ',') + 1,
+            static_cast<long>(field_count(c)));
+}
+
 TEST(Rows, BestRowTiesGoToLowestIndexWhateverTheGrouping) {
   BestRow a, b, all;
   const double m[6] = {1.0, 3.0, 2.0, 3.0, -1.0, 3.0};

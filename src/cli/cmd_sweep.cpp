@@ -245,7 +245,7 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
     opt.analysis.certify = a.certify;
     opt.output = output_options(a, s);
     // Resolved here too, so that a bad column is refused before any rank opens its folder.
-    (void)io::compile_output(io::csv_header(sweep::columns_of(s)), *opt.output);
+    (void)io::compile_output(io::csv_header(sweep::columns_of(s, opt.analysis)), *opt.output);
     opt.progress =
         (!a.no_progress && ranks.rank == 0 && ::isatty(STDERR_FILENO)) ? stderr : nullptr;
     opt.stop = &g_stop;
@@ -326,7 +326,8 @@ int run_sweep_command(const Args& a) {
                 << " s with " << r.threads << " threads" << (r.ranks > 1 ? " x " : "")
                 << (r.ranks > 1 ? std::to_string(r.ranks) + " ranks" : "") << " -> "
                 << (opt.out_dir /
-                    io::compile_output(io::csv_header(sweep::columns_of(*p.study)), *opt.output)
+                    io::compile_output(io::csv_header(sweep::columns_of(*p.study, opt.analysis)),
+                                       *opt.output)
                         .file_name())
                        .string()
                 << '\n';

@@ -28,6 +28,7 @@ std::string csv_header(const Columns& columns) {
         .append(s)
         .append(",limit_")
         .append(s);
+    if (columns.certified) h.append(",certified_").append(s);
   }
   for (int j = 0; j < columns.quadrotors; ++j)
     h += ",thrust_max_" + std::to_string(j);
@@ -39,7 +40,8 @@ std::string csv_header(const Columns& columns) {
 }
 
 std::size_t field_count(const Columns& columns) {
-  return 1 + columns.axes.size() + 2 + 3 * static_cast<std::size_t>(columns.cables) +
+  return 1 + columns.axes.size() + 2 +
+         (columns.certified ? 4 : 3) * static_cast<std::size_t>(columns.cables) +
          static_cast<std::size_t>(columns.quadrotors) + 1 + static_cast<std::size_t>(columns.yaw);
 }
 
@@ -94,7 +96,7 @@ char* put_error_status(char* p, std::string_view message) {
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
                 const wrench::Analysis* analysis, double manipulability, RepeatedDouble* axis_text,
-                const double* yaw_deg) {
+                const double* yaw_deg, const signed char* certified) {
   const std::size_t nf = field_count(columns);
   // Every field is at most kMaxDoubleChars (limit words are shorter), plus separators.
   const std::size_t bound = nf * (kMaxDoubleChars + 1) + 2 * message.size() + 16;
@@ -105,9 +107,9 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
     p = axis_text != nullptr ? axis_text[k].put(p, axis_values[k]) : put_double(p, axis_values[k]);
   }
   *p++ = ',';
-  const std::size_t rest = 1 + 3 * static_cast<std::size_t>(columns.cables) +
-                           static_cast<std::size_t>(columns.quadrotors) + 1 +
-                           static_cast<std::size_t>(columns.yaw);
+  const std::size_t rest =
+      1 + (columns.certified ? 4 : 3) * static_cast<std::size_t>(columns.cables) +
+      static_cast<std::size_t>(columns.quadrotors) + 1 + static_cast<std::size_t>(columns.yaw);
   if (status == RowStatus::error || analysis == nullptr) {
     p = put_error_status(p, message);
     for (std::size_t k = 0; k < rest; ++k)
@@ -136,6 +138,10 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
     } else {
       *p++ = ',';
       *p++ = ',';
+    }
+    if (columns.certified) {  // docs/model.md §11: 1, 0, or empty (not a tension interval)
+      *p++ = ',';
+      if (certified != nullptr && certified[i] >= 0) *p++ = certified[i] != 0 ? '1' : '0';
     }
   }
   for (int j = 0; j < columns.quadrotors; ++j) {

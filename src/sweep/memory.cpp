@@ -36,7 +36,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   r.shard = shard_rows(rows, Shard{});
   r.study_rows = rows;
   r.threads = threads;
-  out.csv = io::csv_header(columns_of(study));
+  out.csv = io::csv_header(columns_of(study, opt.analysis));
 
   tbb::task_arena arena(static_cast<int>(threads));
   tbb::enumerable_thread_specific<std::unique_ptr<RowEngine>> engines;

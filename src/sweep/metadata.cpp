@@ -9,9 +9,9 @@ namespace vacts::sweep {
 // ---------------------------------------------------------------------------------------------
 // Columns, conventions, metadata
 
-io::Columns columns_of(const Study& study) {
+io::Columns columns_of(const Study& study, const wrench::Options& analysis) {
   return {study.axis_columns(), study.system.m(), study.system.n(),
-          study.analysis.optimal_yaw ? study.system.n() : 0};
+          study.analysis.optimal_yaw ? study.system.n() : 0, analysis.certify};
 }
 
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis) {
@@ -48,7 +48,7 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
 
 nlohmann::json results_json(const Study& study, const SweepReport& r,
                             const wrench::Options& analysis) {
-  const io::Columns cols = columns_of(study);
+  const io::Columns cols = columns_of(study, analysis);
   nlohmann::json best = nullptr;
   if (r.best.found) {
     std::vector<double> v;

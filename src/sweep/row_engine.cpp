@@ -36,10 +36,11 @@ struct RowEngine::Impl {
   model::System yaw_sys;        // analysis: {yaw: optimal}: the row with its best yaws
   std::vector<double> yaw_deg;  // and those yaws (degrees), the yaw_<j> columns
   double manipulability = std::numeric_limits<double>::quiet_NaN();
+  std::vector<signed char> cert;  // the certified_<i> columns of the last row (append_row)
 
   Impl(const Study& s, const wrench::Options& o)
       : study(s),
-        columns(columns_of(s)),
+        columns(columns_of(s, o)),
         sys(s.system),
         ws(s.system, o),
         variable_lengths(s.system.has_winch),
@@ -47,6 +48,7 @@ struct RowEngine::Impl {
     values.reserve(columns.axes.size());
     axis_text.resize(columns.axes.size());
     yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
+    cert.resize(static_cast<std::size_t>(columns.cables));
   }
 
   // A non-finite number where a finite one is expected makes the row an error (it would
@@ -130,13 +132,27 @@ struct RowEngine::Impl {
     return true;
   }
 
+  /// The certified_<i> columns of the last row: 1 or 0 for a cable alone on its quadrotor (its
+  /// tension interval), -1 (an empty field) for one that shares it (a polygon) or past the
+  /// analysis' cables; the same cables as certified() counts.
+  const signed char* certified_columns() {
+    for (std::size_t i = 0; i < cert.size(); ++i) {
+      cert[i] = -1;
+      if (analysis == nullptr || i >= analysis->cables.size()) continue;
+      const auto j = static_cast<std::size_t>(sys.cables[i].quadrotor);
+      if (analysis->quadrotors[j].cables == 1) cert[i] = analysis->cables[i].certified ? 1 : 0;
+    }
+    return cert.data();
+  }
+
   RowStatus row(std::uint64_t index, io::TextBuffer& out) {
     const RowStatus st = evaluate(index);
     study.row_values(index, values);
     io::append_row(out, columns, index, values.data(), st,
                    st == RowStatus::error ? std::string_view(message) : std::string_view(),
                    st == RowStatus::error ? nullptr : analysis, manipulability, axis_text.data(),
-                   columns.yaw > 0 ? yaw_deg.data() : nullptr);
+                   columns.yaw > 0 ? yaw_deg.data() : nullptr,
+                   columns.certified && st != RowStatus::error ? certified_columns() : nullptr);
     return st;
   }
 };

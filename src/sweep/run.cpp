@@ -71,7 +71,8 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
   const study::OutputSpec no_options;
   const study::OutputSpec& spec =
       opt.output ? *opt.output : (study.output ? *study.output : no_options);
-  const io::OutputPlan plan = io::compile_output(io::csv_header(columns_of(study)), spec);
+  const io::OutputPlan plan =
+      io::compile_output(io::csv_header(columns_of(study, opt.analysis)), spec);
   const io::ShardInfo range = shard_rows(report.study_rows, opt.shard);
   report.shard = range;
   const unsigned threads =

@@ -26,3 +26,28 @@ set_tests_properties(cli.sweep.drum_radius cli.sweep.shard0 cli.sweep.shard1 PRO
                      FIXTURES_SETUP sweep_tables)
 set_tests_properties(cli.sweep.merge cli.sweep.merge_same_bytes PROPERTIES FIXTURES_REQUIRED sweep_tables)
 # The MPI tests are in sweep_mpi.cmake.
+# Certified tables (--certify, docs/model.md §11) with their certified_<i> columns: 1, 2 and 3
+# threads (3 with 7-row chunks completing out of order) and two shards merged give the same bytes.
+add_test(NAME cli.sweep.certify_t1
+         COMMAND vacts sweep ${_sweep_study} --certify --out ${_sweep_out}/c_t1 --threads 1 --no-progress)
+add_test(NAME cli.sweep.certify_t2
+         COMMAND vacts sweep ${_sweep_study} --certify --out ${_sweep_out}/c_t2 --threads 2 --no-progress)
+add_test(NAME cli.sweep.certify_t3
+         COMMAND vacts sweep ${_sweep_study} --certify --out ${_sweep_out}/c_t3 --threads 3
+                 --chunk-rows 7 --no-progress)
+add_test(NAME cli.sweep.certify_shard0
+         COMMAND vacts sweep ${_sweep_study} --certify --shard 0/2 --out ${_sweep_out}/c_s0 --no-progress)
+add_test(NAME cli.sweep.certify_shard1
+         COMMAND vacts sweep ${_sweep_study} --certify --shard 1/2 --out ${_sweep_out}/c_s1 --no-progress)
+set_tests_properties(cli.sweep.certify_t1 cli.sweep.certify_t2 cli.sweep.certify_t3
+                     cli.sweep.certify_shard0 cli.sweep.certify_shard1 PROPERTIES
+                     FIXTURES_SETUP sweep_certified_tables)
+add_test(NAME cli.sweep.certify_merge
+         COMMAND vacts merge ${_sweep_out}/c_s0 ${_sweep_out}/c_s1 --out ${_sweep_out}/c_merged)
+set_tests_properties(cli.sweep.certify_merge PROPERTIES FIXTURES_REQUIRED sweep_certified_tables
+                     FIXTURES_SETUP sweep_certified_merged)
+add_test(NAME cli.sweep.certify_columns
+         COMMAND ${CMAKE_COMMAND} -DDIR=${_sweep_out}
+                 -P ${CMAKE_CURRENT_LIST_DIR}/scripts/certified_tables.cmake)
+set_tests_properties(cli.sweep.certify_columns PROPERTIES
+                     FIXTURES_REQUIRED "sweep_certified_tables;sweep_certified_merged;sweep_tables")

@@ -43,6 +43,8 @@ sweep:
   set(_vacts $<TARGET_FILE:vacts>)
   _vacts_mpi_test(np2 60 identity ${_mpiexec} ${_vacts} ${_mpi_dir}/np2 ${_mpi_dir}/mixed.yaml 2 7)
   _vacts_mpi_test(np3 60 identity ${_mpiexec} ${_vacts} ${_mpi_dir}/np3 ${_mpi_dir}/mixed.yaml 3 13)
+  _vacts_mpi_test(np2_certify 60 identity ${_mpiexec} ${_vacts} ${_mpi_dir}/np2_certify
+                  ${_mpi_dir}/mixed.yaml 2 7 --certify)
   _vacts_mpi_test(shard 60 shard ${_mpiexec} ${_vacts} ${_mpi_dir}/shard ${_mpi_dir}/mixed.yaml 2 1/3)
   _vacts_mpi_test(refusal 60 refusal ${_mpiexec} ${_vacts} ${_mpi_dir}/refusal ${_mpi_dir}/mixed.yaml 2)
   _vacts_mpi_test(long_reference 90 reference ${_mpiexec} ${_vacts} ${_mpi_dir}/long_reference

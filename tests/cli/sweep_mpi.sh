@@ -2,8 +2,10 @@
 # MPI sweeps from the command line (tests/cli/sweep_mpi.cmake; docs/sweep.md, section MPI).
 # Usage: sweep_mpi.sh SCENARIO MPIEXEC VACTS WORKDIR STUDY [ARGS...]
 #
-#   identity NP CHUNK   mpirun -np NP gives the single-process results.csv byte for byte, and
-#                       results.json apart from wall_time_s / threads / ranks; status 1 (error rows)
+#   identity NP CHUNK [--certify]
+#                       mpirun -np NP gives the single-process results.csv byte for byte, and
+#                       results.json apart from wall_time_s / threads / ranks; status 1 (error rows);
+#                       --certify: both certified, with their certified_<i> columns
 #   shard NP SHARD      the same with --shard SHARD
 #   reference           the single-process table of STUDY into WORKDIR (for kill and interrupt)
 #   kill NP NP2 REF     SIGKILL of mpirun after the first checkpoint with rows, then --resume under
@@ -80,12 +82,18 @@ case $scenario in
     ;;
   identity)
     np=$1 chunk=$2
-    reference "np$np"
+    shift 2
+    reference "np$np" "$@"
     rm -rf "np$np"
-    mpi "$np" sweep "$study" --out "np$np" --threads 1 --chunk-rows "$chunk" --no-progress >/dev/null
+    mpi "$np" sweep "$study" --out "np$np" --threads 1 --chunk-rows "$chunk" --no-progress "$@" \
+      >/dev/null
     rc=$?
     [ "$rc" -eq 1 ] || fail "mpirun -np $np exited $rc, expected 1 (error rows)"
     same_tables "np$np" "ref-np$np"
+    if [ "${1:-}" = --certify ]; then  # the certified_<i> columns travel with the rows
+      head -1 "np$np/results.csv" | grep -q ',limit_2,certified_2,' ||
+        fail "np$np/results.csv: no certified_<i> columns with --certify"
+    fi
     [ "$(json_field "np$np/results.json" ranks)" = "$np" ] || fail "results.json: ranks is not $np"
     ;;
   shard)

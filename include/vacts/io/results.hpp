@@ -23,11 +23,14 @@ struct Columns {
   int cables = 0;
   int quadrotors = 0;
   int yaw = 0;  ///< yaw_<j> columns after manipulability (analysis: {yaw: optimal}), else 0
+  /// certified_<i> after limit_<i> (docs/model.md §11): the sweep certifies its tension
+  /// intervals (--certify); without it the columns are not written.
+  bool certified = false;
 };
 
 /// The header line (with its '\n'): index, axes..., status, capacity_margin, per cable i
-/// tension_min_i, tension_max_i, limit_i, per quadrotor j thrust_max_j, manipulability, then
-/// yaw_<j> (degrees) when columns.yaw > 0.
+/// tension_min_i, tension_max_i, limit_i (and certified_i when columns.certified), per quadrotor
+/// j thrust_max_j, manipulability, then yaw_<j> (degrees) when columns.yaw > 0.
 std::string csv_header(const Columns& columns);
 
 /// Number of fields in a row.
@@ -47,10 +50,15 @@ std::string_view limit_word(wrench::Limit l);
 /// `message` become spaces so that one row is always one line (merge and resume count lines).
 /// `axis_text` (optional): one RepeatedDouble per axis, kept by the caller from row to row.
 /// `yaw_deg` (columns.yaw values, degrees; optional): the best yaws of `analysis: {yaw: optimal}`.
+/// `certified` (columns.cables values; read when columns.certified): per cable 1 (its tension
+/// interval certified), 0 (not: a tangency or a degenerate attitude, docs/model.md §11) or -1
+/// (not a tension interval: a cable that shares its quadrotor, whose polygon is not certified),
+/// written as `1`, `0` and an empty field; nullptr: every field empty.
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
                 const wrench::Analysis* analysis, double manipulability,
-                RepeatedDouble* axis_text = nullptr, const double* yaw_deg = nullptr);
+                RepeatedDouble* axis_text = nullptr, const double* yaw_deg = nullptr,
+                const signed char* certified = nullptr);
 
 /// Rows per status.
 struct StatusCounts {

@@ -10,8 +10,9 @@
 
 namespace vacts::sweep {
 
-/// The columns of a study's table.
-io::Columns columns_of(const Study& study);
+/// The columns of a study's table swept with `analysis` (its certify setting adds certified_<i>,
+/// docs/model.md §11).
+io::Columns columns_of(const Study& study, const wrench::Options& analysis);
 
 /// The conventions of model.md and docs/model.md that a study's results depend on.
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis);
