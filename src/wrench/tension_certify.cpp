@@ -100,6 +100,14 @@ struct Pending {
   I ga[9], gb[9];
 };
 
+/// A segment to classify, its end enclosures where they already are (no copy).
+struct Segment {
+  double a, b;
+  bool ok_a, ok_b;
+  const I* ga;
+  const I* gb;
+};
+
 /// The slacks at one tension, enclosed (no derivative: plain intervals).
 bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
   return hc.slacks_of(I(t), g);
@@ -123,32 +131,32 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
 /// enclosures of the slacks at its ends), left to right; `hi`: the top of the whole range.
 /// `g_first` (optional): the enclosures of `first` over [a, b] already evaluated (`ok_first`:
 /// whether they could be), as `classify_cut` batches them.
-int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, double min_width,
+int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, double min_width,
              bool top_of_range, CertifyScratch& segs, bool& full, const D* g_first = nullptr,
              bool ok_first = false) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
   int enclosures = 0;
-  // Depth-first, left half on top: at most one pending segment per bisection level.
+  // Depth-first, left half on top: at most one pending segment per bisection level. The first
+  // segment is read where it is; only the halves of a bisection are copied onto the stack.
   Pending stack[80];
   int top = 0;
-  stack[top++] = first;
-  bool given = g_first != nullptr;
-  while (top > 0) {
-    const Pending p = stack[--top];
+  Segment p = first;
+  const D* given = g_first;
+  for (;; p = {stack[top].a, stack[top].b, stack[top].ok_a, stack[top].ok_b, stack[top].ga,
+               stack[top].gb}) {
     CertifiedSegment seg;
     seg.a = p.a;
     seg.b = p.b;
-    D g[9];
+    D own[9];
+    const D* g = own;
     bool ok;
-    if (given) {
-      given = false;
+    if (given != nullptr) {
+      g = given;
+      given = nullptr;
       ok = ok_first;
-      if (ok)
-        for (int k = 0; k < nc; ++k)
-          g[k] = g_first[k];
     } else {
-      ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), g);
+      ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), own);
     }
     ++enclosures;
     if (ok) {
@@ -196,12 +204,12 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
       if (negative >= 0) {
         seg.kind = K::infeasible;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
       if (all_positive) {
         seg.kind = K::feasible;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
       // Every unsure slack monotone and crossing zero the same way (several at once: a symmetric
       // configuration whose propellers reach a bound together): the feasible part of the segment
@@ -211,7 +219,7 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
         seg.constraint = crossing;
         seg.rising = p.ga[crossing].upper() < 0.0;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
       // The last segment of the range, below the end accuracy, every undecided slack falling
       // from >= 0 to ~0 at the top (attach = COM: all four propellers reach f_max exactly at the
@@ -223,29 +231,48 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
         seg.constraint = end_falling;
         seg.rising = false;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
     }
-    const double m = 0.5 * p.a + 0.5 * p.b;
-    if (!(p.b - p.a > min_width && m > p.a && m < p.b) || top + 2 > 80) {
-      seg.kind = K::unknown;
-      full = !emit(segs, seg) || full;
-      continue;
+    {  // undecided: bisect (a block, so that `goto next` above skips no initialisation)
+      const double m = 0.5 * p.a + 0.5 * p.b;
+      if (!(p.b - p.a > min_width && m > p.a && m < p.b) || top + 2 > 80) {
+        seg.kind = K::unknown;
+        full = !emit(segs, seg) || full;
+      } else {
+        I gm[9];
+        const bool ok_m = point_enclosure(hc, m, gm);
+        ++enclosures;
+        // The halves at stack[top] (right) and stack[top + 1] (left, popped first). p's ends may
+        // be stack[top]'s own arrays (the segment just popped): the left half takes p.ga before
+        // the right half's ga is written, and the right half's gb is p.gb in place.
+        Pending& left = stack[top + 1];
+        Pending& right = stack[top];
+        left.a = p.a;
+        left.b = m;
+        left.ok_a = p.ok_a;
+        left.ok_b = ok_m;
+        for (int k = 0; k < nc; ++k) {
+          left.ga[k] = p.ga[k];
+          left.gb[k] = gm[k];
+        }
+        const double b = p.b;
+        const bool ok_b = p.ok_b;
+        const I* gb = p.gb;
+        right.a = m;
+        right.b = b;
+        right.ok_a = ok_m;
+        right.ok_b = ok_b;
+        for (int k = 0; k < nc; ++k) {
+          right.gb[k] = gb[k];
+          right.ga[k] = gm[k];
+        }
+        top += 2;
+      }
     }
-    Pending right = p, left = p;
-    I gm[9];
-    const bool ok_m = point_enclosure(hc, m, gm);
-    ++enclosures;
-    right.a = m;
-    right.ok_a = ok_m;
-    left.b = m;
-    left.ok_b = ok_m;
-    for (int k = 0; k < nc; ++k) {
-      right.ga[k] = gm[k];
-      left.gb[k] = gm[k];
-    }
-    stack[top++] = right;
-    stack[top++] = left;
+  next:
+    if (top == 0) break;
+    --top;
   }
   return enclosures;
 }
@@ -385,7 +412,6 @@ namespace {
 /// time (the same bounds as one by one), the bisections one by one.
 int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
                  int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
-  const int nc = hc.count();
   constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 4;
   const bool four = has_avx2();
   const int lanes = four ? 4 : 2;
@@ -406,7 +432,7 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
   int enclosures = 0;
   D gs[kPad * 9];
   bool oks[kPad];
-  Pending p;
+  Segment p;
   for (int i = 0; i < np - 1 && !full; ++i) {
     const int l = i % lanes;
     if (l == 0)
@@ -415,10 +441,8 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
     p.b = t[i + 1];
     p.ok_a = okp[i];
     p.ok_b = okp[i + 1];
-    for (int k = 0; k < nc; ++k) {
-      p.ga[k] = gp[i * 9 + k];
-      p.gb[k] = gp[(i + 1) * 9 + k];
-    }
+    p.ga = gp + static_cast<std::ptrdiff_t>(i) * 9;
+    p.gb = gp + static_cast<std::ptrdiff_t>(i + 1) * 9;
     enclosures += (i == 0 ? 2 : 1);  // the points at its ends (lo: the first piece's)
     enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full, gs + l * 9,
                            p.ok_a && p.ok_b && oks[l]);
