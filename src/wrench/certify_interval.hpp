@@ -232,7 +232,7 @@ class RoundingGuard {
 template <Interval J>
 struct DT {
   J v, d;
-  DT() : v(0.0), d(0.0) {}
+  DT() = default;  // uninitialised, as I: the stack of pending segments holds 9 per level
   DT(double c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor): constants of the kernel
   DT(J v_, J d_) : v(v_), d(d_) {}
 };

@@ -98,6 +98,8 @@ struct Pending {
   double a, b;
   bool ok_a, ok_b;
   I ga[9], gb[9];
+  bool ok_g;  ///< g could be enclosed (and both ends)
+  D g[9];     ///< the enclosures over [a, b], evaluated with the other half of its bisection
 };
 
 /// A segment to classify, its end enclosures where they already are (no copy).
@@ -127,6 +129,9 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
   return true;
 }
 
+void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out);
+
 /// Phase 1, under the upward rounding mode: the segments of `first` = [a, b] (with the
 /// enclosures of the slacks at its ends), left to right; `hi`: the top of the whole range.
 /// `g_first` (optional): the enclosures of `first` over [a, b] already evaluated (`ok_first`:
@@ -144,7 +149,8 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
   Segment p = first;
   const D* given = g_first;
   for (;; p = {stack[top].a, stack[top].b, stack[top].ok_a, stack[top].ok_b, stack[top].ga,
-               stack[top].gb}) {
+               stack[top].gb},
+          given = stack[top].g, ok_first = stack[top].ok_g) {
     CertifiedSegment seg;
     seg.a = p.a;
     seg.b = p.b;
@@ -243,6 +249,12 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
         I gm[9];
         const bool ok_m = point_enclosure(hc, m, gm);
         ++enclosures;
+        // Both halves' enclosures at once (two lanes, each the one-by-one enclosure): the left
+        // one is classified next, the right one once the left is done.
+        const double ha[2] = {p.a, m}, hb[2] = {m, p.b};
+        bool okh[2];
+        D gh[2 * 9];
+        segments2(hc, ha, hb, okh, gh);
         // The halves at stack[top] (right) and stack[top + 1] (left, popped first). p's ends may
         // be stack[top]'s own arrays (the segment just popped): the left half takes p.ga before
         // the right half's ga is written, and the right half's gb is p.gb in place.
@@ -252,9 +264,11 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
         left.b = m;
         left.ok_a = p.ok_a;
         left.ok_b = ok_m;
+        left.ok_g = p.ok_a && ok_m && okh[0];
         for (int k = 0; k < nc; ++k) {
           left.ga[k] = p.ga[k];
           left.gb[k] = gm[k];
+          left.g[k] = gh[k];
         }
         const double b = p.b;
         const bool ok_b = p.ok_b;
@@ -263,9 +277,11 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
         right.b = b;
         right.ok_a = ok_m;
         right.ok_b = ok_b;
+        right.ok_g = ok_m && ok_b && okh[1];
         for (int k = 0; k < nc; ++k) {
           right.gb[k] = gb[k];
           right.ga[k] = gm[k];
+          right.g[k] = gh[9 + k];
         }
         top += 2;
       }
