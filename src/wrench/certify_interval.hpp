@@ -3,7 +3,7 @@
 // src/wrench/tension_certify.cpp (compiled with -frounding-math, the rounding mode upward while
 // these types are used: RoundingGuard).
 //
-// I: one interval of doubles; IV: kLanes independent intervals whose every operation is the
+// I: one interval of doubles; IV<W>: W (2 or 4) independent intervals whose every operation is the
 // operation of I on each lane (the same IEEE operations in the same order, hence bitwise the same
 // bounds), written with GCC's vector extensions so that one instruction serves 2 or 4 lanes; DT:
 // a value and its derivative (forward mode) over either.

@@ -424,8 +424,8 @@ namespace {
 
 /// Phase 1 over [lo, hi]: cut at the points `cuts` (increasing, inside (lo, hi)), each piece
 /// classified (and bisected where undecided); the slacks at every cut enclosed once, shared by the
-/// two pieces it ends. The enclosures at the cuts and over the pieces are evaluated kLanes at a
-/// time (the same bounds as one by one), the bisections one by one.
+/// two pieces it ends. The enclosures at the cuts and over the pieces are evaluated 4 (AVX2) or 2
+/// at a time, a bisection's two halves together (the same bounds as one by one).
 int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
                  int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
   constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 4;
