@@ -315,6 +315,7 @@ TEST(Sweep, CertifiedTableSameForAnyThreadCountChunkAndShard) {
   const auto r2 = sweep_into(s, d / "t2", 2, 7, {}, true);
   const auto r3 = sweep_into(s, d / "t3", 3, 100, {}, true);
   const std::string one = slurp(d / "t1" / "results.csv");
+  EXPECT_NE(one.find(",limit_2,certified_2,"), std::string::npos);  // the flags travel too
   EXPECT_EQ(one, slurp(d / "t2" / "results.csv"));
   EXPECT_EQ(one, slurp(d / "t3" / "results.csv"));
   EXPECT_EQ(r1.counts.uncertified, r2.counts.uncertified);
@@ -608,25 +609,3 @@ TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
   fs::remove_all(d);
 }
 #endif
-
-TEST(Sweep, CertificationCountsAndTheDefaultKeepsTheTable) {
-  // docs/model.md §11: with --certify every tension interval of the case study is certified
-  // (rows.uncertified 0); the default (no certification) gives the same bytes (no row needs a
-  // correction) with every row counted as uncertified and the setting in the conventions.
-  const fs::path d = fresh_dir("certify");
-  const fs::path st = write_study(d, case_study("certify", kSmallSweep));
-  ASSERT_EQ(
-      run_vacts({"sweep", st.string(), "--out", (d / "on").string(), "--no-progress", "--certify"},
-                d),
-      0);
-  ASSERT_EQ(run_vacts({"sweep", st.string(), "--out", (d / "off").string(), "--no-progress"}, d),
-            0);
-  EXPECT_EQ(slurp(d / "on" / "results.csv"), slurp(d / "off" / "results.csv"));
-  const auto on = nlohmann::json::parse(slurp(d / "on" / "results.json"));
-  const auto off = nlohmann::json::parse(slurp(d / "off" / "results.json"));
-  EXPECT_EQ(on["rows"]["uncertified"], 0);
-  EXPECT_EQ(off["rows"]["uncertified"], off["rows"]["total"]);
-  EXPECT_EQ(on["conventions"]["certified_tension_intervals"], true);
-  EXPECT_EQ(off["conventions"]["certified_tension_intervals"], false);
-  fs::remove_all(d);
-}

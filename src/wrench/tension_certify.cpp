@@ -7,178 +7,12 @@
 #include <cfenv>
 #include <cmath>
 
+#include "certify_interval.hpp"
 #include "vacts/wrench/tension_bracketing.hpp"
 
 namespace vacts::wrench {
 
-namespace {
-
-/// Outward-rounded interval of doubles, stored as (-lower, upper), for use while the rounding mode
-/// is upward (RoundingGuard). Every bound is then one upward-rounded operation: an upper bound is
-/// the upward rounding of the exact value, a lower bound the negation of the upward rounding of
-/// the negated value (negation is exact). A product is the largest of the four end products for
-/// each bound (8 products, no case analysis on signs), and sqrt needs no other rounding mode.
-/// This replaced Boost.Interval (rounded_arith_opp), whose sign-case branches in every product
-/// and two rounding-mode switches per sqrt made an enclosure ~650 ns; same enclosures up to the
-/// last few bits (both round outward; a quotient here is a product with the reciprocal, and the
-/// lower bound of a sqrt may be one ulp lower), docs/model.md §11.
-struct I {
-  double nlo, hi;  // -lower, upper; left uninitialised by default: the bisection's stack of
-  I() = default;   // pending segments (80 x 18 intervals) must cost nothing to declare
-  I(double c) : nlo(-c), hi(c) {}  // NOLINT(google-explicit-constructor): a point
-  I(double lower, double upper) : nlo(-lower), hi(upper) {}
-  static I raw(double nlo, double hi) {
-    I r;
-    r.nlo = nlo;
-    r.hi = hi;
-    return r;
-  }
-  [[nodiscard]] double lower() const { return -nlo; }
-  [[nodiscard]] double upper() const { return hi; }
-};
-[[gnu::always_inline]] inline I operator+(const I& a, const I& b) {
-  return I::raw(a.nlo + b.nlo, a.hi + b.hi);
-}
-[[gnu::always_inline]] inline I operator-(const I& a, const I& b) {
-  return I::raw(a.nlo + b.hi, a.hi + b.nlo);
-}
-[[gnu::always_inline]] inline I operator-(const I& a) {
-  return I::raw(a.hi, a.nlo);
-}
-[[gnu::always_inline]] inline I operator+(const I& a, double c) {
-  return I::raw(a.nlo - c, a.hi + c);
-}
-[[gnu::always_inline]] inline I operator+(double c, const I& a) {
-  return a + c;
-}
-[[gnu::always_inline]] inline I operator-(const I& a, double c) {
-  return I::raw(a.nlo + c, a.hi - c);
-}
-[[gnu::always_inline]] inline I operator-(double c, const I& a) {
-  return I::raw(a.hi - c, c + a.nlo);
-}
-[[gnu::always_inline]] inline I operator*(const I& a, double c) {
-  return c >= 0.0 ? I::raw(a.nlo * c, a.hi * c) : I::raw(a.hi * -c, a.nlo * -c);
-}
-[[gnu::always_inline]] inline I operator*(double c, const I& a) {
-  return a * c;
-}
-[[gnu::always_inline]] inline I operator*(const I& a, const I& b) {
-  const double la = -a.nlo, lb = -b.nlo, nha = -a.hi;
-  const double hi = std::max(std::max(la * lb, la * b.hi), std::max(a.hi * lb, a.hi * b.hi));
-  const double nlo = std::max(std::max(a.nlo * lb, a.nlo * b.hi), std::max(nha * lb, nha * b.hi));
-  return I::raw(nlo, hi);
-}
-/// 1 / b for b > 0 (every divisor of the kernel is a norm whose enclosure the kernel checked to be
-/// above its threshold, or a positive constant).
-[[gnu::always_inline]] inline I reciprocal(const I& b) {
-  return I::raw(-1.0 / b.hi, 1.0 / -b.nlo);
-}
-[[gnu::always_inline]] inline I operator/(const I& a, const I& b) {
-  return a * reciprocal(b);
-}
-[[gnu::always_inline]] inline I operator/(double c, const I& b) {
-  return reciprocal(b) * c;
-}
-/// sqrt of a non-negative interval: the upper bound is sqrt rounded upward; for the lower bound,
-/// sqrt rounded upward is the least double >= the exact root, and its product with 1 - 2^-51,
-/// rounded upward, is below it (the product is at least one ulp lower before rounding), hence
-/// below the exact root.
-[[gnu::always_inline]] inline I sqrt(const I& a) {
-  const double lo = std::sqrt(std::max(-a.nlo, 0.0)) * (1.0 - 0x1p-51);
-  return I::raw(-lo, std::sqrt(a.hi));
-}
-[[gnu::always_inline]] inline I hull(const I& a, const I& b) {
-  return I::raw(std::max(a.nlo, b.nlo), std::max(a.hi, b.hi));
-}
-[[gnu::always_inline]] inline I intersect(const I& a, const I& b) {
-  return I::raw(std::min(a.nlo, b.nlo), std::min(a.hi, b.hi));
-}
-[[gnu::always_inline]] inline bool empty(const I& a) {
-  return a.lower() > a.upper();
-}
-
-/// Saves the caller's rounding mode, sets it upward, restores it on destruction (also when an
-/// exception leaves the scope).
-class RoundingGuard {
- public:
-  RoundingGuard() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
-  ~RoundingGuard() { std::fesetround(saved_); }
-  RoundingGuard(const RoundingGuard&) = delete;
-  RoundingGuard& operator=(const RoundingGuard&) = delete;
-
- private:
-  int saved_;
-};
-
-/// A value and its derivative with respect to the tension, both as enclosures (forward-mode
-/// automatic differentiation over intervals): v encloses g(X), d encloses g'(X).
-struct D {
-  I v, d;
-  D() : v(0.0), d(0.0) {}
-  D(double c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor): constants of the kernel
-  D(I v_, I d_) : v(v_), d(d_) {}
-};
-[[gnu::always_inline]] inline D operator+(const D& a, const D& b) {
-  return {a.v + b.v, a.d + b.d};
-}
-[[gnu::always_inline]] inline D operator-(const D& a, const D& b) {
-  return {a.v - b.v, a.d - b.d};
-}
-[[gnu::always_inline]] inline D operator-(const D& a) {
-  return {-a.v, -a.d};
-}
-[[gnu::always_inline]] inline D operator*(const D& a, const D& b) {
-  return {a.v * b.v, a.d * b.v + a.v * b.d};
-}
-[[gnu::always_inline]] inline D operator/(const D& a, const D& b) {
-  const I q = a.v / b.v;
-  return {q, (a.d - q * b.d) / b.v};
-}
-// With a point constant: one interval product, not three (the kernel's constants are doubles).
-[[gnu::always_inline]] inline D operator*(const D& a, double c) {
-  return {a.v * c, a.d * c};
-}
-[[gnu::always_inline]] inline D operator*(double c, const D& a) {
-  return {a.v * c, a.d * c};
-}
-[[gnu::always_inline]] inline D operator+(const D& a, double c) {
-  return {a.v + c, a.d};
-}
-[[gnu::always_inline]] inline D operator-(const D& a, double c) {
-  return {a.v - c, a.d};
-}
-[[gnu::always_inline]] inline D operator+(double c, const D& a) {
-  return {c + a.v, a.d};
-}
-[[gnu::always_inline]] inline D operator-(double c, const D& a) {
-  return {c - a.v, -a.d};
-}
-[[gnu::always_inline]] inline D operator/(double c, const D& a) {
-  const I q = c / a.v;
-  return {q, -(q * a.d) / a.v};
-}
-[[gnu::always_inline]] inline D sqrt(const D& a) {
-  const I r = sqrt(a.v);
-  return {r, a.d / (2.0 * r)};
-}
-
-// Three-way tests of the kernel's selects: 1 true for every t, 0 false for every t, -1 both occur.
-int above(double x, double threshold) {
-  return x > threshold ? 1 : 0;
-}
-int above(const I& x, double threshold) {
-  if (x.lower() > threshold) return 1;
-  if (x.upper() <= threshold) return 0;
-  return -1;
-}
-int above(const D& x, double threshold) {
-  if (x.v.lower() > threshold) return 1;
-  if (x.v.upper() <= threshold) return 0;
-  return -1;
-}
-
-}  // namespace
+using namespace certify;  // the interval types (src/wrench/certify_interval.hpp)
 
 template <class T>
 bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
@@ -264,6 +98,16 @@ struct Pending {
   double a, b;
   bool ok_a, ok_b;
   I ga[9], gb[9];
+  bool ok_g;  ///< g could be enclosed (and both ends)
+  D g[9];     ///< the enclosures over [a, b], evaluated with the other half of its bisection
+};
+
+/// A segment to classify, its end enclosures where they already are (no copy).
+struct Segment {
+  double a, b;
+  bool ok_a, ok_b;
+  const I* ga;
+  const I* gb;
 };
 
 /// The slacks at one tension, enclosed (no derivative: plain intervals).
@@ -285,24 +129,41 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
   return true;
 }
 
+void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out);
+
 /// Phase 1, under the upward rounding mode: the segments of `first` = [a, b] (with the
 /// enclosures of the slacks at its ends), left to right; `hi`: the top of the whole range.
-int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, double min_width,
-             bool top_of_range, CertifyScratch& segs, bool& full) {
+/// `g_first` (optional): the enclosures of `first` over [a, b] already evaluated (`ok_first`:
+/// whether they could be), as `classify_cut` batches them.
+int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, double min_width,
+             bool top_of_range, CertifyScratch& segs, bool& full, const D* g_first = nullptr,
+             bool ok_first = false) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
   int enclosures = 0;
-  // Depth-first, left half on top: at most one pending segment per bisection level.
+  // Depth-first, left half on top: at most one pending segment per bisection level. The first
+  // segment is read where it is; only the halves of a bisection are copied onto the stack.
   Pending stack[80];
   int top = 0;
-  stack[top++] = first;
-  while (top > 0) {
-    const Pending p = stack[--top];
+  Segment p = first;
+  const D* given = g_first;
+  for (;; p = {stack[top].a, stack[top].b, stack[top].ok_a, stack[top].ok_b, stack[top].ga,
+               stack[top].gb},
+          given = stack[top].g, ok_first = stack[top].ok_g) {
     CertifiedSegment seg;
     seg.a = p.a;
     seg.b = p.b;
-    D g[9];
-    const bool ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), g);
+    D own[9];
+    const D* g = own;
+    bool ok;
+    if (given != nullptr) {
+      g = given;
+      given = nullptr;
+      ok = ok_first;
+    } else {
+      ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), own);
+    }
     ++enclosures;
     if (ok) {
       const I w(0.0, p.b - p.a);  // x - a and b - x over the segment (upward: encloses b - a)
@@ -349,12 +210,12 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
       if (negative >= 0) {
         seg.kind = K::infeasible;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
       if (all_positive) {
         seg.kind = K::feasible;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
       // Every unsure slack monotone and crossing zero the same way (several at once: a symmetric
       // configuration whose propellers reach a bound together): the feasible part of the segment
@@ -364,7 +225,7 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
         seg.constraint = crossing;
         seg.rising = p.ga[crossing].upper() < 0.0;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
       // The last segment of the range, below the end accuracy, every undecided slack falling
       // from >= 0 to ~0 at the top (attach = COM: all four propellers reach f_max exactly at the
@@ -376,52 +237,231 @@ int classify(const SingleCableFeasibility& hc, const Pending& first, double hi, 
         seg.constraint = end_falling;
         seg.rising = false;
         full = !emit(segs, seg) || full;
-        continue;
+        goto next;
       }
     }
-    const double m = 0.5 * p.a + 0.5 * p.b;
-    if (!(p.b - p.a > min_width && m > p.a && m < p.b) || top + 2 > 80) {
-      seg.kind = K::unknown;
-      full = !emit(segs, seg) || full;
-      continue;
+    {  // undecided: bisect (a block, so that `goto next` above skips no initialisation)
+      const double m = 0.5 * p.a + 0.5 * p.b;
+      if (!(p.b - p.a > min_width && m > p.a && m < p.b) || top + 2 > 80) {
+        seg.kind = K::unknown;
+        full = !emit(segs, seg) || full;
+      } else {
+        I gm[9];
+        const bool ok_m = point_enclosure(hc, m, gm);
+        ++enclosures;
+        // Both halves' enclosures at once (two lanes, each the one-by-one enclosure): the left
+        // one is classified next, the right one once the left is done.
+        const double ha[2] = {p.a, m}, hb[2] = {m, p.b};
+        bool okh[2];
+        D gh[2 * 9];
+        segments2(hc, ha, hb, okh, gh);
+        // The halves at stack[top] (right) and stack[top + 1] (left, popped first). p's ends may
+        // be stack[top]'s own arrays (the segment just popped): the left half takes p.ga before
+        // the right half's ga is written, and the right half's gb is p.gb in place.
+        Pending& left = stack[top + 1];
+        Pending& right = stack[top];
+        left.a = p.a;
+        left.b = m;
+        left.ok_a = p.ok_a;
+        left.ok_b = ok_m;
+        left.ok_g = p.ok_a && ok_m && okh[0];
+        for (int k = 0; k < nc; ++k) {
+          left.ga[k] = p.ga[k];
+          left.gb[k] = gm[k];
+          left.g[k] = gh[k];
+        }
+        const double b = p.b;
+        const bool ok_b = p.ok_b;
+        const I* gb = p.gb;
+        right.a = m;
+        right.b = b;
+        right.ok_a = ok_m;
+        right.ok_b = ok_b;
+        right.ok_g = ok_m && ok_b && okh[1];
+        for (int k = 0; k < nc; ++k) {
+          right.gb[k] = gb[k];
+          right.ga[k] = gm[k];
+          right.g[k] = gh[9 + k];
+        }
+        top += 2;
+      }
     }
-    Pending right = p, left = p;
-    I gm[9];
-    const bool ok_m = point_enclosure(hc, m, gm);
-    ++enclosures;
-    right.a = m;
-    right.ok_a = ok_m;
-    left.b = m;
-    left.ok_b = ok_m;
-    for (int k = 0; k < nc; ++k) {
-      right.ga[k] = gm[k];
-      left.gb[k] = gm[k];
-    }
-    stack[top++] = right;
-    stack[top++] = left;
+  next:
+    if (top == 0) break;
+    --top;
   }
   return enclosures;
 }
 
+/// The slacks of W tensions (points) or W segments [a[l], b[l]] at once, lane by lane the same
+/// bounds as one evaluation each (certify_interval.hpp); when the batch is refused (the kernel's
+/// selects disagree between lanes), every lane is evaluated one by one. ok[l]: lane l could be
+/// enclosed; out[l * 9 + k]: slack k of lane l.
+template <int W>
+[[gnu::always_inline]] inline void point_enclosures(const SingleCableFeasibility& hc,
+                                                    const double* t, bool* ok, I* out) {
+  const int nc = hc.count();
+  typename IV<W>::V tv;
+  for (int l = 0; l < W; ++l)
+    tv[l] = t[l];
+  IV<W> g[9];
+  if (hc.slacks_of(IV<W>::of(tv, tv), g)) {
+    for (int l = 0; l < W; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = g[k].lane(l);
+    }
+    return;
+  }
+  for (int l = 0; l < W; ++l)
+    ok[l] = point_enclosure(hc, t[l], out + l * 9);
+}
+template <int W>
+[[gnu::always_inline]] inline void segment_enclosures(const SingleCableFeasibility& hc,
+                                                      const double* a, const double* b, bool* ok,
+                                                      D* out) {
+  const int nc = hc.count();
+  typename IV<W>::V av, bv;
+  for (int l = 0; l < W; ++l) {
+    av[l] = a[l];
+    bv[l] = b[l];
+  }
+  DV<W> g[9];
+  if (hc.slacks_of(DV<W>(IV<W>::of(av, bv), IV<W>(1.0)), g)) {
+    for (int l = 0; l < W; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
+    }
+    return;
+  }
+  for (int l = 0; l < W; ++l)
+    ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
+}
+
+// Four lanes where the processor has AVX2 (one instruction per operation), else two (SSE2, the
+// x86-64 baseline). Neither enables FMA: the bounds are the same either way, and the same as one
+// interval at a time, so a certified table does not depend on the machine.
+void points2(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  point_enclosures<2>(hc, t, ok, out);
+}
+void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out) {
+  segment_enclosures<2>(hc, a, b, ok, out);
+}
+#if defined(__GNUC__) && defined(__x86_64__)
+// flatten: the kernel and every interval operation are inlined here, compiled for AVX2; nothing
+// of it is emitted out of line for AVX2 (no other function could pick such a copy up).
+[[gnu::target("avx2"), gnu::flatten]] void points4(const SingleCableFeasibility& hc,
+                                                   const double* t, bool* ok, I* out) {
+  point_enclosures<4>(hc, t, ok, out);
+}
+[[gnu::target("avx2"), gnu::flatten]] void segments4(const SingleCableFeasibility& hc,
+                                                     const double* a, const double* b, bool* ok,
+                                                     D* out) {
+  segment_enclosures<4>(hc, a, b, ok, out);
+}
+bool has_avx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+#else
+bool has_avx2() {
+  return false;
+}
+void points4(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  points2(hc, t, ok, out);
+  points2(hc, t + 2, ok + 2, out + 18);
+}
+void segments4(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out) {
+  segments2(hc, a, b, ok, out);
+  segments2(hc, a + 2, b + 2, ok + 2, out + 18);
+}
+#endif
+
+}  // namespace
+
+void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
+                          int lanes, bool derivative, bool* ok, SlackEnclosure* out) {
+  const RoundingGuard guard;
+  const int nc = hc.count();
+  double ta[4], tb[4];
+  for (int l = 0; l < 4; ++l) {
+    ta[l] = a[std::min(l, n - 1)];
+    tb[l] = b[std::min(l, n - 1)];
+  }
+  I gp[4 * 9];
+  D gd[4 * 9];
+  bool okl[4];
+  for (int l0 = 0; l0 < n; l0 += lanes) {
+    if (lanes == 1) {
+      okl[l0] = derivative ? hc.slacks_of(D(I(ta[l0], tb[l0]), I(1.0)), gd + l0 * 9)
+                           : point_enclosure(hc, ta[l0], gp + l0 * 9);
+    } else if (lanes == 2) {
+      derivative ? segments2(hc, ta + l0, tb + l0, okl + l0, gd + l0 * 9)
+                 : points2(hc, ta + l0, okl + l0, gp + l0 * 9);
+    } else {
+      derivative ? (has_avx2() ? segments4(hc, ta, tb, okl, gd)
+                               : (segments2(hc, ta, tb, okl, gd),
+                                  segments2(hc, ta + 2, tb + 2, okl + 2, gd + 18)))
+                 : (has_avx2() ? points4(hc, ta, okl, gp)
+                               : (points2(hc, ta, okl, gp), points2(hc, ta + 2, okl + 2, gp + 18)));
+    }
+  }
+  for (int l = 0; l < n; ++l) {
+    ok[l] = okl[l];
+    for (int k = 0; k < nc && okl[l]; ++k) {
+      const int i = l * 9 + k;
+      out[i] = derivative ? SlackEnclosure{gd[i].v.lower(), gd[i].v.upper(), gd[i].d.lower(),
+                                           gd[i].d.upper()}
+                          : SlackEnclosure{gp[i].lower(), gp[i].upper(), 0.0, 0.0};
+    }
+  }
+}
+
+namespace {
+
 /// Phase 1 over [lo, hi]: cut at the points `cuts` (increasing, inside (lo, hi)), each piece
 /// classified (and bisected where undecided); the slacks at every cut enclosed once, shared by the
-/// two pieces it ends.
+/// two pieces it ends. The enclosures at the cuts and over the pieces are evaluated 4 (AVX2) or 2
+/// at a time, a bisection's two halves together (the same bounds as one by one).
 int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
                  int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
-  const int nc = hc.count();
-  Pending p;
-  p.a = lo;
-  p.ok_a = point_enclosure(hc, lo, p.ga);
-  int enclosures = 1;
-  for (int i = 0; i <= ncuts && !full; ++i) {
-    p.b = i < ncuts ? cuts[i] : hi;
-    p.ok_b = point_enclosure(hc, p.b, p.gb);
-    ++enclosures;
-    enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full);
-    p.a = p.b;
-    p.ok_a = p.ok_b;
-    for (int k = 0; k < nc; ++k)
-      p.ga[k] = p.gb[k];
+  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 4;
+  const bool four = has_avx2();
+  const int lanes = four ? 4 : 2;
+  const int np = ncuts + 2;
+  double t[kPoints + kPad];
+  t[0] = lo;
+  for (int i = 0; i < ncuts; ++i)
+    t[i + 1] = cuts[i];
+  t[np - 1] = hi;
+  for (int i = np; i < np + kPad; ++i)
+    t[i] = hi;  // padding: the lanes past the last point or piece
+  I gp[(kPoints + kPad) * 9];
+  bool okp[kPoints + kPad];
+  for (int i = 0; i < np; i += lanes) {
+    I* out = gp + static_cast<std::ptrdiff_t>(i) * 9;
+    four ? points4(hc, t + i, okp + i, out) : points2(hc, t + i, okp + i, out);
+  }
+  int enclosures = 0;
+  D gs[kPad * 9];
+  bool oks[kPad];
+  Segment p;
+  for (int i = 0; i < np - 1 && !full; ++i) {
+    const int l = i % lanes;
+    if (l == 0)
+      four ? segments4(hc, t + i, t + i + 1, oks, gs) : segments2(hc, t + i, t + i + 1, oks, gs);
+    p.a = t[i];
+    p.b = t[i + 1];
+    p.ok_a = okp[i];
+    p.ok_b = okp[i + 1];
+    p.ga = gp + static_cast<std::ptrdiff_t>(i) * 9;
+    p.gb = gp + static_cast<std::ptrdiff_t>(i + 1) * 9;
+    enclosures += (i == 0 ? 2 : 1);  // the points at its ends (lo: the first piece's)
+    enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full, gs + l * 9,
+                           p.ok_a && p.ok_b && oks[l]);
   }
   return enclosures;
 }
