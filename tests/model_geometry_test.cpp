@@ -6,8 +6,13 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <random>
+#include <thread>
 #include <unsupported/Eigen/AutoDiff>
+#include <vector>
 
 #include "support/finite_difference.hpp"
 #include "vacts/dynamics/dynamics.hpp"
@@ -226,4 +231,63 @@ TEST(Geometry, StaticsKinematicsAndDynamicsAgreeOnTheExitPoint) {
     EXPECT_EQ(dm.winches[static_cast<size_t>(i)].lever, q.drum_radius * dp) << "cable " << i;
     EXPECT_TRUE(model::quadrotor_com(sys, i) == q.xG) << "cable " << i;
   }
+}
+
+// model::sin_cos remembers its values per thread (a sweep row repeats most of its angles): it must
+// return std::sin and std::cos bit for bit, for new angles, remembered ones, evicted ones (the
+// table has 64 entries, so the 4000 angles below collide) and across threads, and must not cache a
+// non-finite angle. The references are computed through volatile so that the compiler cannot fuse
+// them into one sincos call: the separate functions are what the memo's values must equal.
+TEST(ModelGeometry, SinCosMemoIsStdSinAndCosBitForBit) {
+  const auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  const auto check = [&](double x) {
+    volatile double xv = x;
+    const double s_ref = std::sin(xv);
+    volatile double xw = x;
+    const double c_ref = std::cos(xw);
+    double s = 0.0, c = 0.0;
+    model::sin_cos(x, s, c);
+    if (std::isnan(s_ref)) {
+      EXPECT_TRUE(std::isnan(s)) << x;
+      EXPECT_TRUE(std::isnan(c)) << x;
+      return;
+    }
+    ASSERT_EQ(bits(s), bits(s_ref)) << "sin of " << x;
+    ASSERT_EQ(bits(c), bits(c_ref)) << "cos of " << x;
+  };
+  const unsigned seed = 16;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> angle(-10.0, 10.0);
+  std::vector<double> xs = {0.0, -0.0, 1e-300, -1e-17, 0.5, 1.0, M_PI, -M_PI / 2, 1e6, 1e300};
+  for (int k = 0; k < 5001; k += 7)  // the sweep's inclinations: 0..80 degrees in 5001 steps
+    xs.push_back((80.0 * k / 5000.0) * M_PI / 180.0);
+  for (int k = 0; k < 3000; ++k)
+    xs.push_back(angle(rng));
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  for (int round = 0; round < 3; ++round)  // new, remembered, then evicted and new again
+    for (double x : xs)
+      check(x);
+  for (double x :
+       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::quiet_NaN()}) {
+    check(x);
+    check(x);
+  }
+  std::thread other([&] {
+    for (double x : xs)
+      check(x);
+  });
+  other.join();
+  // The templated forms that use it give the same values as before: u_i from four separate calls.
+  const double az = 2.0943951023931953, inc = 0.87266462599716477;
+  const Vec3 u = model::cable_unit_t(az, inc);
+  volatile double a1 = az, i1 = inc, a2 = az, i2 = inc;
+  const double st = std::sin(i1);
+  EXPECT_EQ(bits(u.x()), bits(std::cos(a1) * st));
+  EXPECT_EQ(bits(u.y()), bits(std::sin(a2) * st));
+  EXPECT_EQ(bits(u.z()), bits(std::cos(i2)));
 }

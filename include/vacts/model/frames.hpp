@@ -41,8 +41,9 @@ inline Eigen::Matrix<double, 3, 2> cable_unit_jacobian(double azimuth, double in
 /// both for every cable); the same values as cable_unit and cable_unit_jacobian, bit for bit.
 inline void cable_unit_and_jacobian(double azimuth, double inclination, Vec3& u,
                                     Eigen::Matrix<double, 3, 2>& C) {
-  const double cp = std::cos(azimuth), sp = std::sin(azimuth);
-  const double ct = std::cos(inclination), st = std::sin(inclination);
+  double cp, sp, ct, st;
+  sin_cos(azimuth, sp, cp);
+  sin_cos(inclination, st, ct);
   u = {cp * st, sp * st, ct};
   C << -sp * st, cp * ct, cp * st, sp * ct, 0.0, -st;
 }
@@ -51,7 +52,9 @@ inline void cable_unit_and_jacobian(double azimuth, double inclination, Vec3& u,
 /// 2010 (attitude_from_thrust_t with the heading's cosine and sine). Returns false (and leaves R
 /// untouched) when |f|^2 or |b3 x b1d|^2 is at most 1e-24: no attitude exists.
 inline bool attitude_from_thrust(const Vec3& f, double yaw, Mat3& R) {
-  return attitude_from_thrust_t(f, std::cos(yaw), std::sin(yaw), R);
+  double s, c;
+  sin_cos(yaw, s, c);
+  return attitude_from_thrust_t(f, c, s, R);
 }
 
 /// Skew-symmetric matrix [x]_x with [x]_x y = x cross y.

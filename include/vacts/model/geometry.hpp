@@ -14,9 +14,54 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 namespace vacts::model {
+
+/// sin(x) and cos(x) of an angle x (rad), exactly the values of std::sin and std::cos, remembered
+/// per thread. A sweep row evaluates the same few angles again and again (a cable's azimuth, a
+/// mount rotation, a slow axis's value; docs/sweep.md "Figures"), ~15 sine-cosine pairs per row of
+/// the case study of which ~1 is new. The memo is a pure function of x (a direct-mapped table of
+/// 64 entries keyed by x's bits: a hit returns what std::sin/std::cos returned for those very
+/// bits), so no result depends on what the thread computed before. Non-finite x is not cached.
+inline void sin_cos(double x, double& s, double& c) {
+  struct Entry {
+    std::uint64_t key;  // ~bits of x: the zero-initialised table holds no finite x
+    double s, c;
+  };
+  thread_local Entry table[64];  // zero-initialised: no guard, no constructor
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  if (!std::isfinite(x)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  Entry& e = table[(bits * 0x9E3779B97F4A7C15ull) >> 58];
+  if (e.key != ~bits) {
+    e.s = std::sin(x);
+    e.c = std::cos(x);
+    e.key = ~bits;
+  }
+  s = e.s;
+  c = e.c;
+}
+
+/// sin and cos in the scalar type S: the memo of sin_cos for double, std::sin / std::cos (or the
+/// type's own, found by argument-dependent lookup) otherwise.
+template <class S>
+void sin_cos_t(const S& x, S& s, S& c) {
+  if constexpr (std::is_same_v<S, double>) {
+    sin_cos(x, s, c);
+  } else {
+    using std::cos;
+    using std::sin;
+    s = sin(x);
+    c = cos(x);
+  }
+}
 
 template <class S>
 using Vec3T = Eigen::Matrix<S, 3, 1>;
@@ -28,9 +73,9 @@ using Mat3T = Eigen::Matrix<S, 3, 3>;
 /// Active right-handed rotation by `a` (rad) about x.
 template <class S>
 Mat3T<S> rot_x_t(const S& a) {
-  using std::cos;
-  using std::sin;
-  const S c = cos(a), s = sin(a), z(0.0), one(1.0);
+  S c, s;
+  sin_cos_t(a, s, c);
+  const S z(0.0), one(1.0);
   Mat3T<S> R;
   R << one, z, z, z, c, -s, z, s, c;
   return R;
@@ -39,9 +84,9 @@ Mat3T<S> rot_x_t(const S& a) {
 /// Active right-handed rotation by `a` (rad) about y.
 template <class S>
 Mat3T<S> rot_y_t(const S& a) {
-  using std::cos;
-  using std::sin;
-  const S c = cos(a), s = sin(a), z(0.0), one(1.0);
+  S c, s;
+  sin_cos_t(a, s, c);
+  const S z(0.0), one(1.0);
   Mat3T<S> R;
   R << c, z, s, z, one, z, -s, z, c;
   return R;
@@ -50,9 +95,9 @@ Mat3T<S> rot_y_t(const S& a) {
 /// Active right-handed rotation by `a` (rad) about z.
 template <class S>
 Mat3T<S> rot_z_t(const S& a) {
-  using std::cos;
-  using std::sin;
-  const S c = cos(a), s = sin(a), z(0.0), one(1.0);
+  S c, s;
+  sin_cos_t(a, s, c);
+  const S z(0.0), one(1.0);
   Mat3T<S> R;
   R << c, -s, z, s, c, z, z, z, one;
   return R;
@@ -79,19 +124,18 @@ Mat3T<S> mount_rotation_t(const S& rz, const S& ry, const S& rx) {
 /// u = [cos(phi) sin(theta), sin(phi) sin(theta), cos(theta)], from B_i towards the quadrotor.
 template <class S>
 Vec3T<S> cable_unit_t(const S& azimuth, const S& inclination) {
-  using std::cos;
-  using std::sin;
-  const S st = sin(inclination);
-  return Vec3T<S>(cos(azimuth) * st, sin(azimuth) * st, cos(inclination));
+  S sp, cp, st, ct;
+  sin_cos_t(azimuth, sp, cp);
+  sin_cos_t(inclination, st, ct);
+  return Vec3T<S>(cp * st, sp * st, ct);
 }
 
 /// C_i = du/d(phi, theta) of eq:C (3x2, per rad).
 template <class S>
 Eigen::Matrix<S, 3, 2> cable_unit_jacobian_t(const S& azimuth, const S& inclination) {
-  using std::cos;
-  using std::sin;
-  const S cp = cos(azimuth), sp = sin(azimuth);
-  const S ct = cos(inclination), st = sin(inclination);
+  S sp, cp, st, ct;
+  sin_cos_t(azimuth, sp, cp);
+  sin_cos_t(inclination, st, ct);
   Eigen::Matrix<S, 3, 2> C;
   C << -sp * st, cp * ct, cp * st, sp * ct, S(0.0), -st;
   return C;

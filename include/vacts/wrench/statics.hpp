@@ -234,8 +234,6 @@ Vec3T<S> param3(const StaticsParams<S>& p, int at) {
 template <class S>
 void statics_model_t(const StaticsParams<S>* p, int s, const StaticsShape& shape,
                      const model::Mat3& Rp, QuadStaticsModelT<S>& q) {
-  using std::cos;
-  using std::sin;
   const StaticsParams<S>& b = p[0];
   q.s = s;
   q.g0 = b[kGravity];
@@ -243,8 +241,7 @@ void statics_model_t(const StaticsParams<S>* p, int s, const StaticsShape& shape
   q.kappa = b[kKm] / b[kKf];
   q.f_min = b[kThrustMin];
   q.f_max = b[kThrustMax];
-  q.cos_yaw = cos(b[kYaw]);
-  q.sin_yaw = sin(b[kYaw]);
+  model::sin_cos_t(b[kYaw], q.sin_yaw, q.cos_yaw);
   std::array<Vec3T<S>, 2> xw;
   std::array<Mat3T<S>, 2> Rw;
   for (int k = 0; k < s; ++k) {
