@@ -63,9 +63,15 @@ TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
   int failures = 0;
   const auto check = [&](double v) {
     if (std::isnan(v) || std::isinf(v)) return;
-    char a[kMaxDoubleChars], b[kMaxDoubleChars];
+    // put_double stores its digits 8 bytes at a time and may write past its end, but never past
+    // its kMaxDoubleChars bytes of room: the bytes after them keep a sentinel.
+    char a[kMaxDoubleChars + 8], b[kMaxDoubleChars];
+    std::memset(a + kMaxDoubleChars, 0x5a, 8);
     const std::string mine(a, put_double(a, v));
     const std::string ref(b, std::to_chars(b, b + sizeof b, v).ptr);
+    for (std::size_t k = kMaxDoubleChars; k < sizeof a; ++k) {
+      if (a[k] != 0x5a && failures++ < 10) ADD_FAILURE() << "put_double wrote past its room";
+    }
     if (mine != ref && failures++ < 10) {
       ADD_FAILURE() << "put_double " << mine << " but std::to_chars " << ref << " (bits 0x"
                     << std::hex << std::bit_cast<std::uint64_t>(v) << std::dec << ")";

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -20,43 +21,61 @@ namespace vacts::io {
 
 namespace {
 
-// "00" "01" .. "99": two digits per division (a division by a constant is a multiplication, but
-// 17 of them per number were most of put_double's cost).
-constexpr char kDigitPairs[] =
-    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-    "8081828384858687888990919293949596979899";
+/// The 8 decimal digits of v < 10^8 (leading zeros included) as 8 ASCII bytes, the most
+/// significant in the lowest byte (the order of memory on a little-endian machine), computed in
+/// parallel lanes of one 64-bit word ("SWAR"): v splits into two 4-digit halves (32-bit lanes),
+/// each into two 2-digit quarters (16-bit lanes), each into two digits (bytes). A division of a
+/// lane by 100 is (x * 10486) >> 20, exact for x < 10^4 (the error 10486 / 2^20 - 1/100 < 2e-7
+/// stays below 1/x's granularity), and by 10 is (x * 103) >> 10, exact for x < 100; no lane's
+/// product reaches the next lane, and the masks drop what the shifts bring in from above. A few
+/// multiplications for 8 digits where the pairwise table took 4 divisions and 4 loads.
+std::uint64_t eight_digits(std::uint32_t v) {
+  const std::uint64_t abcd = v / 10000, efgh = v % 10000;
+  const std::uint64_t halves = abcd | (efgh << 32);
+  const std::uint64_t hundreds = ((halves * 10486) >> 20) & 0x0000007F0000007Full;
+  const std::uint64_t quarters = hundreds | ((halves - hundreds * 100) << 16);
+  const std::uint64_t tens = ((quarters * 103) >> 10) & 0x000F000F000F000Full;
+  const std::uint64_t digits = tens | ((quarters - tens * 10) << 8);
+  return digits + 0x3030303030303030ull;
+}
 
-/// Writes the `n` low decimal digits of v (v < 10^n, leading zeros written), right to left from
-/// `end`; 32-bit arithmetic (cheaper multiplications than 64-bit).
-void put_digits32(char* end, std::uint32_t v, int n) {
-  while (n >= 2) {
-    end -= 2;
-    std::memcpy(end, kDigitPairs + 2 * static_cast<std::size_t>(v % 100), 2);
-    v /= 100;
-    n -= 2;
-  }
-  if (n == 1) end[-1] = static_cast<char>('0' + v);
+/// Stores the 8 bytes of w at p, byte 0 first.
+void store8(char* p, std::uint64_t w) {
+  if constexpr (std::endian::native == std::endian::big) w = __builtin_bswap64(w);
+  std::memcpy(p, &w, 8);
+}
+
+/// Writes the n low digits of v (v < 10^n, 1 <= n <= 8) at p, most significant first, as one
+/// 8-byte store: the (8 - n) bytes after them are overwritten with zeros (see put_digits).
+void put_low(char* p, std::uint32_t v, int n) {
+  const std::uint64_t w = eight_digits(v);
+  // In memory order, the last n of the 8 digits: a shift towards the first byte.
+  store8(p, w >> (8 * (8 - n)));
 }
 
 /// Writes the `n` decimal digits of `digits` (exactly n: digits < 10^n, 1 <= n <= 19) at p, most
-/// significant first; returns the end. A significand has up to 17 digits: the low 8 and the rest
-/// are written as two 32-bit numbers.
+/// significant first; returns the end. A significand has up to 17 digits: groups of 8 from the
+/// right, the leftmost group (n mod 8 digits, or 8) first. Each group is one 8-byte store, the
+/// leftmost one's zero bytes spilling right over where the next group (or, after the last digit,
+/// the rest of the number's text) is written after it: put_double has kMaxDoubleChars bytes of
+/// room, and its digits end at most 24 bytes into them, so a spill (at most 7 bytes past the
+/// end) stays within the room, and whatever follows the number overwrites it.
 char* put_digits(char* p, std::uint64_t digits, int n) {
   char* const end = p + n;
-  if (n > 8) {
-    const std::uint64_t high = digits / 100000000;
-    put_digits32(end, static_cast<std::uint32_t>(digits - high * 100000000), 8);
-    if (n > 16) {  // 17..19 digits: high has up to 11, more than 32 bits can hold above 9
-      const std::uint64_t top = high / 100000000;
-      put_digits32(end - 8, static_cast<std::uint32_t>(high - top * 100000000), 8);
-      put_digits32(end - 16, static_cast<std::uint32_t>(top), n - 16);
-    } else {
-      put_digits32(end - 8, static_cast<std::uint32_t>(high), n - 8);
-    }
-  } else {
-    put_digits32(end, static_cast<std::uint32_t>(digits), n);
+  if (n <= 8) {
+    put_low(p, static_cast<std::uint32_t>(digits), n);
+    return end;
   }
+  const std::uint64_t high = digits / 100000000;
+  const auto low = static_cast<std::uint32_t>(digits - high * 100000000);
+  if (n <= 16) {
+    put_low(p, static_cast<std::uint32_t>(high), n - 8);
+  } else {  // 17..19 digits: high has 9 to 11, more than 32 bits can hold above 9
+    const std::uint64_t top = high / 100000000;
+    put_low(p, static_cast<std::uint32_t>(top), n - 16);
+    store8(end - 16, eight_digits(static_cast<std::uint32_t>(high - top * 100000000)));
+  }
+  store8(end - 8, eight_digits(low));
   return end;
 }
 

@@ -20,7 +20,8 @@ inline constexpr std::size_t kMaxUintChars = 20;
 
 /// Writes `v` at `p` in the shortest form that reads back to the same double (std::to_chars),
 /// `-inf` / `inf` for infinities, and nothing for NaN (an empty CSV field). `p` must have
-/// kMaxDoubleChars bytes of room. Returns the end of what was written.
+/// kMaxDoubleChars bytes of room, and the bytes of that room past the returned end may be
+/// overwritten (the digits are stored 8 at a time). Returns the end of what was written.
 char* put_double(char* p, double v);
 
 /// `v` as text: what put_double writes for a finite value or an infinity, and `nan` for NaN (of
