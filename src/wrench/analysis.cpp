@@ -77,6 +77,7 @@ struct Workspace::Impl {
   std::vector<std::array<int, 2>> on_quad;  // cables of each quadrotor
   std::vector<int> s;                       // s_j
   std::vector<QuadStaticsModel> models;
+  std::vector<TensionInterval> intervals;  // all_single: every quadrotor's, from tension_intervals
   Analysis result;
   std::vector<Vec6> gens;
   std::vector<double> half;
@@ -116,6 +117,7 @@ Workspace::Workspace(const model::System& shape, const Options& options) : impl_
   }
   if (w.m < 1) w.shape_ok = false;
   w.models.resize(static_cast<size_t>(w.n));
+  w.intervals.resize(static_cast<size_t>(w.n));
   Analysis& a = w.result;
   a.cables.resize(static_cast<size_t>(w.m));
   a.quadrotors.resize(static_cast<size_t>(w.n));
@@ -249,20 +251,29 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
   a.required_center = center;
   required_box_vertices(d, center, half, a.required_vertices);
 
-  // P -> H -> T, quadrotor by quadrotor.
+  // P -> H -> T, quadrotor by quadrotor. With one cable on every quadrotor the tension intervals
+  // are computed together first (tension_intervals: their boundary refinements share vector
+  // evaluations; the same values as tension_interval one by one). Should a model fail to build,
+  // the loop below builds them again one by one and stops at the first that fails, as before.
+  bool together = w.all_single;
+  for (int j = 0; together && j < w.n; ++j) {
+    const auto ju = static_cast<size_t>(j);
+    together = build_statics_model(sys, j, w.on_quad[ju].data(), 1, w.models[ju]);
+  }
+  if (together) tension_intervals(w.models.data(), w.n, w.options, w.intervals.data());
   bool empty = false;
   for (int j = 0; j < w.n; ++j) {
     const auto ju = static_cast<size_t>(j);
     const int sj = w.s[ju];
     QuadStaticsModel& q = w.models[ju];
-    if (!build_statics_model(sys, j, w.on_quad[ju].data(), sj, q)) {
+    if (!together && !build_statics_model(sys, j, w.on_quad[ju].data(), sj, q)) {
       a.error = ErrorCode::invalid_parameter;
       return a;
     }
     QuadrotorResult& qr = a.quadrotors[ju];
     if (sj == 1) {
       const int i = w.on_quad[ju][0];
-      const TensionInterval T = tension_interval(q, w.options);
+      const TensionInterval T = together ? w.intervals[ju] : tension_interval(q, w.options);
       CableResult& cr = a.cables[static_cast<size_t>(i)];
       cr.pieces = T.pieces;
       cr.certified = T.certified;

@@ -5,81 +5,111 @@
 
 namespace vacts::wrench::detail {
 
+void ActiveRefinement::start(const Sample& a0, const Sample& b0, double tol, double guess) {
+  a_ = a0;
+  b_ = b0.t;
+  k_ = arg_b_ = b0.arg;
+  x0_ = a0.t;  // the secant pair, on g_k
+  g0_ = a0.s[k_];
+  x1_ = b0.t;
+  g1_ = b0.s[k_];
+  tol_ = tol;
+  guess_ = guess;
+  width_ref_ = std::abs(b_ - a_.t);
+  since_ = 0;
+  iter_ = 0;
+  pair_ = false;
+}
+
+void ActiveRefinement::file(const Sample& p) {
+  if (p.h >= 0.0) {
+    a_ = p;
+  } else if (p.s[k_] < 0.0) {
+    b_ = p.t;
+    arg_b_ = p.arg;
+  } else {  // another constraint is violated before g_k's root: continue on it, on [a, p]
+    b_ = p.t;
+    k_ = arg_b_ = p.arg;
+    x0_ = a_.t;
+    g0_ = a_.s[k_];
+    x1_ = p.t;
+    g1_ = p.s[k_];
+    return;
+  }
+  x0_ = x1_;
+  g0_ = g1_;
+  x1_ = p.t;
+  g1_ = p.s[k_];
+}
+
+int ActiveRefinement::plan(double* y) {
+  if (!(iter_ < 200 && std::abs(b_ - a_.t) > tol_)) return 0;
+  const double tol = tol_;
+  const double lo = std::min(a_.t, b_), hi = std::max(a_.t, b_);
+  double x = g1_ != g0_ ? x1_ - g1_ * (x1_ - x0_) / (g1_ - g0_) : lo - 1.0;
+  if (iter_ == 0 && guess_ > lo && guess_ < hi) x = guess_;  // the caller's interpolated root
+  // Once both points of the secant pair are near the root (from the third step on), the steps
+  // shrink superlinearly and |x - x1|^2 / |x1 - x0| estimates the error of x.
+  const double step = std::abs(x - x1_);
+  const bool converged =
+      step <= 0.5 * tol || (iter_ >= 2 && step * step <= 0.1 * tol * std::abs(x1_ - x0_));
+  pair_ = false;
+  if (since_ >= 3 || !(x > lo && x < hi)) {
+    since_ = 0;
+    width_ref_ = hi - lo;
+    y[0] = 0.5 * (lo + hi);
+    return 1;
+  }
+  if (converged) {
+    // Converged: the two points a quarter tolerance either side of the estimate, evaluated
+    // together (one vector evaluation), close the bracket to <= 0.5 tol.
+    const double dir = b_ > a_.t ? 1.0 : -1.0;  // from the feasible end towards the infeasible
+    y[0] = std::clamp(x - dir * 0.25 * tol, lo + 0.125 * tol, hi - 0.125 * tol);
+    y[1] = std::clamp(x + dir * 0.25 * tol, lo + 0.125 * tol, hi - 0.125 * tol);
+    pair_ = true;
+    return 2;
+  }
+  y[0] = x;
+  return 1;
+}
+
+void ActiveRefinement::absorb(const Sample* p) {
+  if (pair_) {
+    // Each point only where it still shrinks the bracket (p[0] may have moved an end past p[1]).
+    for (int i = 0; i < 2; ++i)
+      if (p[i].t > std::min(a_.t, b_) && p[i].t < std::max(a_.t, b_)) file(p[i]);
+  } else {
+    file(p[0]);
+  }
+  if (std::abs(b_ - a_.t) <= 0.5 * width_ref_) {
+    since_ = 0;
+    width_ref_ = std::abs(b_ - a_.t);
+  } else {
+    ++since_;
+  }
+  ++iter_;
+}
+
 double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const Sample& b0,
                      double tol, int& evals, int* b_arg, double guess) {
-  Sample a = a0;
-  double b = b0.t;
-  int k = b0.arg, arg_b = b0.arg;
-  double x0 = a.t, g0 = a.s[k], x1 = b, g1 = b0.s[k];  // the secant pair, on g_k
-  Sample c;
-  // Files an evaluated point into the bracket (a feasible, b infeasible) and the secant pair.
-  const auto file = [&](const Sample& p) {
-    if (p.h >= 0.0) {
-      a = p;
-    } else if (p.s[k] < 0.0) {
-      b = p.t;
-      arg_b = p.arg;
-    } else {  // another constraint is violated before g_k's root: continue on it, on [a, p]
-      b = p.t;
-      k = arg_b = p.arg;
-      x0 = a.t;
-      g0 = a.s[k];
-      x1 = p.t;
-      g1 = p.s[k];
-      return;
-    }
-    x0 = x1;
-    g0 = g1;
-    x1 = p.t;
-    g1 = p.s[k];
-  };
-  const auto classify = [&](double x) {
-    c.t = x;
-    c.h = hc.slacks(x, c.s, c.arg);
-    ++evals;
-    file(c);
-  };
-  double width_ref = std::abs(b - a.t);
-  int since = 0;
-  for (int iter = 0; iter < 200 && std::abs(b - a.t) > tol; ++iter) {
-    const double lo = std::min(a.t, b), hi = std::max(a.t, b);
-    double x = g1 != g0 ? x1 - g1 * (x1 - x0) / (g1 - g0) : lo - 1.0;
-    if (iter == 0 && guess > lo && guess < hi) x = guess;  // the caller's interpolated root
-    // Once both points of the secant pair are near the root (from the third step on), the steps
-    // shrink superlinearly and |x - x1|^2 / |x1 - x0| estimates the error of x.
-    const double step = std::abs(x - x1);
-    const bool converged =
-        step <= 0.5 * tol || (iter >= 2 && step * step <= 0.1 * tol * std::abs(x1 - x0));
-    if (since >= 3 || !(x > lo && x < hi)) {
-      since = 0;
-      width_ref = hi - lo;
-      classify(0.5 * (lo + hi));
-    } else if (converged) {
-      // Converged: the two points a quarter tolerance either side of the estimate, evaluated
-      // together (one vector evaluation), close the bracket to <= 0.5 tol.
-      const double dir = b > a.t ? 1.0 : -1.0;  // from the feasible end towards the infeasible
-      const double y[2] = {std::clamp(x - dir * 0.25 * tol, lo + 0.125 * tol, hi - 0.125 * tol),
-                           std::clamp(x + dir * 0.25 * tol, lo + 0.125 * tol, hi - 0.125 * tol)};
-      Sample p[2];
+  ActiveRefinement r;
+  r.start(a0, b0, tol, guess);
+  double y[2];
+  Sample p[2];
+  for (int n = r.plan(y); n > 0; n = r.plan(y)) {
+    if (n == 1) {
+      p[0].t = y[0];
+      p[0].h = hc.slacks(y[0], p[0].s, p[0].arg);
+    } else {
       hc.slacks2(y, p[0].s, p[1].s, p[0].h, p[1].h, p[0].arg, p[1].arg);
-      evals += 2;
       p[0].t = y[0];
       p[1].t = y[1];
-      // Each point only where it still shrinks the bracket (p[0] may have moved an end past p[1]).
-      for (const Sample& pt : p)
-        if (pt.t > std::min(a.t, b) && pt.t < std::max(a.t, b)) file(pt);
-    } else {
-      classify(x);
     }
-    if (std::abs(b - a.t) <= 0.5 * width_ref) {
-      since = 0;
-      width_ref = std::abs(b - a.t);
-    } else {
-      ++since;
-    }
+    evals += n;
+    r.absorb(p);
   }
-  if (b_arg) *b_arg = arg_b;
-  return a.t;
+  if (b_arg) *b_arg = r.arg_b();
+  return r.result();
 }
 
 double interpolated_root(const double* ts, const double* all, int nb, int k, int c) {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <type_traits>
 
 #include "vacts/wrench/tension_bracketing.hpp"
 #include "vacts/wrench/tension_certify.hpp"
@@ -10,6 +12,7 @@
 
 namespace vacts::wrench {
 
+using detail::ActiveRefinement;
 using detail::copy_point;
 using detail::interpolated_root;
 using detail::refine_active;
@@ -34,8 +37,8 @@ namespace {
 /// none is feasible.
 /// `found` (optional): receives every boundary the scan refined, in increasing order, for the
 /// certification to split its range there (ScanBoundaries).
-TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& options,
-                                      ScanBoundaries* found) {
+TensionInterval scan_tension_interval(const QuadStaticsModel& q, const SingleCableFeasibility& hc,
+                                      const Options& options, ScanBoundaries* found) {
   if (found != nullptr) found->n = 0;
   const auto record = [found](double t) {
     if (found != nullptr && found->n < ScanBoundaries::kMax) found->t[found->n++] = t;
@@ -47,7 +50,6 @@ TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& 
   const double lo = c.tension_min, hi = capped ? c.tension_cap : t_thrust;
   if (!(hi >= lo)) return out;  // empty (also when t_thrust is -inf)
   const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
-  const SingleCableFeasibility hc(q);
   const int N = std::max(2, options.scan_points);
 
   // Scan, tracking the runs of feasible samples; only the longest run is kept, and each run's ends
@@ -220,12 +222,230 @@ TensionInterval scan_tension_interval(const QuadStaticsModel& q, const Options& 
   return out;
 }
 
+// ---- several quadrotors together (tension_intervals) -------------------------------------------
+
+/// A quadrotor's scan in one batch (scan_points <= kBatch, no certification), its boundaries
+/// refined later with the other quadrotors': the samples, and for each boundary, in the order the
+/// scan walks them, its bracketing samples, first estimate and (after refine_together) result.
+struct OneBatch {
+  static constexpr int B = SingleCableFeasibility::kBatch;
+  double ts[B], hs[B], all[9 * B];
+  int args[B];
+  int n = 0, nc = 9;  // samples, constraints
+  bool capped = false;
+  std::uint32_t feasible = 0, change = 0;
+  struct Boundary {
+    int feasible_k, infeasible_k;
+    double guess, result;
+    int arg, evals;
+  };
+  Boundary bd[B];
+  int n_bd = 0;
+
+  [[nodiscard]] Sample sample(int k) const {
+    Sample s;
+    s.t = ts[k];
+    s.h = hs[k];
+    s.arg = args[k];
+    copy_point(all, k, nc, s.s);
+    return s;
+  }
+};
+
+/// The scan of scan_tension_interval for N <= kBatch samples: the batch, and the boundaries it
+/// would refine (the same samples, the same first estimates). Returns false when the range is
+/// empty or no sample is feasible (scan_tension_interval then does the whole search itself).
+bool scan_one_batch(const QuadStaticsModel& q, const SingleCableFeasibility& hc, int N,
+                    OneBatch& s) {
+  const CableStaticsT<double>& c = q.cable[0];
+  const double t_thrust = thrust_tension_bound(q);
+  s.capped = c.tension_cap < t_thrust;
+  const double lo = c.tension_min, hi = s.capped ? c.tension_cap : t_thrust;
+  if (!(hi >= lo)) return false;
+  const double step = (hi - lo) / (N - 1);
+  for (int i = 0; i < N; ++i)
+    s.ts[i] = (i == N - 1) ? hi : lo + step * i;
+  hc.slacks_batch(s.ts, N, s.all, s.hs, s.args);
+  s.n = N;
+  s.nc = hc.count();
+  std::uint32_t feasible = 0;
+  for (int k = 0; k < N; ++k)
+    feasible |= static_cast<std::uint32_t>(s.hs[k] >= 0.0) << k;
+  if (feasible == 0) return false;
+  s.feasible = feasible;
+  s.change = (feasible ^ (feasible << 1)) & ((std::uint32_t{1} << N) - 1);
+  s.n_bd = 0;
+  for (std::uint32_t ch = s.change; ch != 0; ch &= ch - 1) {
+    const int k = __builtin_ctz(ch);
+    OneBatch::Boundary& b = s.bd[s.n_bd];
+    if ((feasible >> k) & 1u) {  // a run starts: refined against the infeasible sample before
+      if (k == 0) continue;
+      b = {k, k - 1, std::numeric_limits<double>::quiet_NaN(), 0.0, 0, 0};
+    } else {  // a run ends: refined from the interpolated first estimate
+      b = {k - 1, k, interpolated_root(s.ts, s.all, N, k, s.args[k]), 0.0, 0, 0};
+    }
+    ++s.n_bd;
+  }
+  return true;
+}
+
+/// The walk of scan_tension_interval over the refined boundaries: pieces, the longest run, its
+/// limit; the same comparisons in the same order.
+TensionInterval finish_one_batch(const OneBatch& s) {
+  TensionInterval out;
+  out.evaluations = s.n;
+  double best_lo = 0.0, best_hi = -1.0, run_lo = 0.0;
+  int best_arg = -1;
+  bool in_run = false;
+  const auto close_run = [&](double run_hi, int arg) {
+    in_run = false;
+    if (run_hi - run_lo > best_hi - best_lo) {
+      best_lo = run_lo;
+      best_hi = run_hi;
+      best_arg = arg;
+    }
+  };
+  int next = 0;
+  for (std::uint32_t ch = s.change; ch != 0; ch &= ch - 1) {
+    const int k = __builtin_ctz(ch);
+    if ((s.feasible >> k) & 1u) {
+      in_run = true;
+      ++out.pieces;
+      if (k == 0) {
+        run_lo = s.ts[0];
+      } else {
+        const OneBatch::Boundary& b = s.bd[next++];
+        out.evaluations += b.evals;
+        run_lo = b.result;
+      }
+    } else {
+      const OneBatch::Boundary& b = s.bd[next++];
+      out.evaluations += b.evals;
+      close_run(b.result, b.arg);
+    }
+  }
+  if (in_run) close_run(s.ts[s.n - 1], -1);  // feasible up to the end of the scan
+  out.lo = best_lo;
+  out.hi = best_hi;
+  if (best_arg < 0) {
+    out.limit = s.capped ? Limit::cap : Limit::propeller;
+  } else {
+    out.limit = is_winch_constraint(best_arg) ? Limit::winch_torque : Limit::propeller;
+  }
+  return out;
+}
+
+/// The boundaries of quadrotors 0..n) (n <= FeasibilityLanes::kConfigs, equal exit kinds),
+/// refined in lockstep: each step evaluates the next point (or the closing pair) of every
+/// quadrotor's current boundary in one FeasibilityLanes evaluation. Each refinement sees the
+/// points and values refine_active would give it (ActiveRefinement), so its result is the same.
+void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility* const* hc,
+                     OneBatch* const* sb, int n, double tol) {
+  constexpr int C = FeasibilityLanes::kConfigs;
+  ActiveRefinement it[C];
+  int cur[C] = {}, np[C] = {};
+  const auto start = [&](int j) {
+    const OneBatch& s = *sb[j];
+    const OneBatch::Boundary& b = s.bd[cur[j]];
+    it[j].start(s.sample(b.feasible_k), s.sample(b.infeasible_k), tol, b.guess);
+  };
+  for (int j = 0; j < n; ++j)
+    if (sb[j]->n_bd > 0) start(j);
+  double t[FeasibilityLanes::kPoints], all[9 * SingleCableFeasibility::kBatch];
+  double h[FeasibilityLanes::kPoints];
+  int arg[FeasibilityLanes::kPoints];
+  for (;;) {
+    bool any = false;
+    for (int j = 0; j < C; ++j) {
+      np[j] = 0;
+      double y[2] = {0.0, 0.0};  // an idle lane evaluates t = 0 (finite); its values are ignored
+      while (j < n && cur[j] < sb[j]->n_bd) {
+        np[j] = it[j].plan(y);
+        if (np[j] > 0) break;
+        OneBatch::Boundary& b = sb[j]->bd[cur[j]];  // converged
+        b.result = it[j].result();
+        b.arg = it[j].arg_b();
+        if (++cur[j] < sb[j]->n_bd) start(j);
+      }
+      t[2 * j] = y[0];
+      t[2 * j + 1] = np[j] == 2 ? y[1] : y[0];
+      any = any || np[j] > 0;
+    }
+    if (!any) return;
+    lanes.evaluate(t, all, h, arg);
+    for (int j = 0; j < n; ++j) {
+      if (np[j] == 0) continue;
+      Sample p[2];
+      for (int k = 0; k < np[j]; ++k) {
+        const int i = 2 * j + k;
+        p[k].t = t[i];
+        p[k].h = h[i];
+        p[k].arg = arg[i];
+        copy_point(all, i, hc[j]->count(), p[k].s);
+      }
+      sb[j]->bd[cur[j]].evals += np[j];
+      it[j].absorb(p);
+    }
+  }
+}
+
 }  // namespace
 
+void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
+                       TensionInterval* out) {
+  constexpr int C = FeasibilityLanes::kConfigs;
+  const int N = std::max(2, options.scan_points);
+  if (options.certify || N > SingleCableFeasibility::kBatch) {
+    for (int j = 0; j < n; ++j)
+      out[j] = tension_interval(q[j], options);
+    return;
+  }
+  const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
+  // Per thread (a few kB each, not constructed per call); every field read is written first.
+  thread_local OneBatch batches[C];
+  thread_local FeasibilityLanes lanes;
+  for (int j0 = 0; j0 < n; j0 += C) {
+    const int m = std::min(C, n - j0);
+    std::optional<SingleCableFeasibility> hc[C];
+    const SingleCableFeasibility* hp[C];
+    OneBatch* sb[C];
+    int together = 0;  // the quadrotors with a feasible sample, first in hp and sb
+    bool scanned[C];
+    for (int j = 0; j < m; ++j) {
+      hc[j].emplace(q[j0 + j]);
+      scanned[j] = scan_one_batch(q[j0 + j], *hc[j], N, batches[j]);
+      if (scanned[j]) {
+        hp[together] = &*hc[j];
+        sb[together++] = &batches[j];
+      }
+    }
+    if (together > 0) {
+      if (lanes.set(hp, together)) {
+        refine_together(lanes, hp, sb, together, tol);
+      } else {  // exit kinds differ: one by one
+        for (int k = 0; k < together; ++k) {
+          for (int b = 0; b < sb[k]->n_bd; ++b) {
+            OneBatch::Boundary& bd = sb[k]->bd[b];
+            bd.evals = 0;
+            bd.result =
+                refine_active(*hp[k], sb[k]->sample(bd.feasible_k), sb[k]->sample(bd.infeasible_k),
+                              tol, bd.evals, &bd.arg, bd.guess);
+          }
+        }
+      }
+    }
+    for (int j = 0; j < m; ++j) {
+      out[j0 + j] = scanned[j] ? finish_one_batch(batches[j])
+                               : scan_tension_interval(q[j0 + j], *hc[j], options, nullptr);
+    }
+  }
+}
+
 TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {
-  if (!options.certify) return scan_tension_interval(q, options, nullptr);
+  if (!options.certify)
+    return scan_tension_interval(q, SingleCableFeasibility(q), options, nullptr);
   thread_local ScanBoundaries boundaries;  // per thread, as the scratch below
-  TensionInterval out = scan_tension_interval(q, options, &boundaries);
+  TensionInterval out = scan_tension_interval(q, SingleCableFeasibility(q), options, &boundaries);
   // The same range as the scan (docs/model.md §11): above t_thrust no tension is feasible.
   const double t_thrust = thrust_tension_bound(q);
   const bool capped = q.cable[0].tension_cap < t_thrust;

@@ -91,30 +91,46 @@ void SingleCableFeasibility::full_batch(const double* t, double* out, double* h,
 }
 #endif
 
-template <int n>
-inline void SingleCableFeasibility::kernel(const double* t, double* out, double* h,
-                                           int* arg) const {
-  // Structure of arrays over the points; each loop is one step of `slacks` of the scalar form
-  // (model.md section 4; attitude as attitude_from_thrust_t; tangent exit as section 3). Output
-  // slack k of point i at out[k * kBatch + i].
-  constexpr int B = kBatch;
-  // Members copied to locals: `out` could alias *this as far as the compiler knows, which would
-  // force a reload of every constant in every iteration and block vectorisation.
-  const double vx = v_.x(), vy = v_.y(), vz = v_.z(), W = W_, cyaw = cy_, syaw = sy_;
-  const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
-  const double inv2r = inv2r_, inv4k = inv4k_, f_min = f_min_, f_max = f_max_, inv_f = inv_f_;
-  const double rd = rd_, tau_max = tau_max_, inv_tau = inv_tau_, a = a_, side_rd = side_rd_;
+namespace {
+
+/// A constant of the kernel: the same value for every point (one configuration), or one per point
+/// (FeasibilityLanes: several configurations evaluated together).
+inline double at(double v, int) {
+  return v;
+}
+inline double at(const double (&v)[FeasibilityLanes::kPoints], int i) {
+  return v[i];
+}
+inline void put(double& dst, int, double v) {
+  dst = v;
+}
+inline void put(double (&dst)[FeasibilityLanes::kPoints], int i, double v) {
+  dst[i] = v;
+}
+
+}  // namespace
+
+/// The slacks of points t[0..n) (model.md section 4; attitude as attitude_from_thrust_t; tangent
+/// exit as section 3), one step of the scalar form per loop over the points (structure of arrays).
+/// Output slack k of point i at out[k * kBatch + i]. `K` holds the constants, per configuration or
+/// per point: the operations and their order are the same either way, hence the same bits.
+template <int n, class K>
+[[gnu::always_inline]] inline void slack_kernel(const K& c, ExitKind exit, int nc, const double* t,
+                                                double* out, double* h, int* arg) {
+  constexpr int B = SingleCableFeasibility::kBatch;
   double fx[B], fy[B], fzc[B], fz[B], ok[B];
   double b1[3][B], b2[3][B], b3[3][B], vb[3][B], mb[3][B], xI[3][B], tau[B];
   for (int i = 0; i < n; ++i) {
+    const double vx = at(c.vx, i), vy = at(c.vy, i), vz = at(c.vz, i);
     fx[i] = t[i] * vx;
     fy[i] = t[i] * vy;
-    fzc[i] = t[i] * vz + W;
+    fzc[i] = t[i] * vz + at(c.W, i);
     const double n2 = fx[i] * fx[i] + fy[i] * fy[i] + fzc[i] * fzc[i];
     ok[i] = n2 > 1e-24 ? 1.0 : 0.0;
     fz[i] = std::sqrt(n2 > 1e-24 ? n2 : 1.0);
   }
   for (int i = 0; i < n; ++i) {
+    const double cyaw = at(c.cyaw, i), syaw = at(c.syaw, i);
     // One division and three products (divisions are the slowest vector operation here).
     const double inv_fz = 1.0 / fz[i];
     b3[0][i] = fx[i] * inv_fz;
@@ -131,6 +147,8 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
     b2[2][i] = cz * inv_nc;
   }
   for (int i = 0; i < n; ++i) {
+    const double vx = at(c.vx, i), vy = at(c.vy, i), vz = at(c.vz, i);
+    const double gx = at(c.gx, i), gy = at(c.gy, i), gz = at(c.gz, i);
     // b1 = b2 x b3; R^T e3 = (b1_z, b2_z, b3_z); v_b = R^T v.
     b1[0][i] = b2[1][i] * b3[2][i] - b2[2][i] * b3[1][i];
     b1[1][i] = b2[2][i] * b3[0][i] - b2[0][i] * b3[2][i];
@@ -143,37 +161,37 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
     mb[1][i] = gz * ex - gx * ez;
     mb[2][i] = gx * ey - gy * ex;
   }
-  if (exit_ == ExitKind::tangent) {
-    const Mat3 Rw = Rw_;
-    const Vec3 xw = xw_;
+  if (exit == ExitKind::tangent) {
     for (int i = 0; i < n; ++i) {
+      const auto Rw = [&](int r, int col) { return at(c.Rw[3 * r + col], i); };
       // d = -(R_w^T v_b) in F_w; d_perp = (0, d_y, d_z); x_I^w = a x + side r_d (x cross e).
       const double dy = -(Rw(0, 1) * vb[0][i] + Rw(1, 1) * vb[1][i] + Rw(2, 1) * vb[2][i]);
       const double dz = -(Rw(0, 2) * vb[0][i] + Rw(1, 2) * vb[1][i] + Rw(2, 2) * vb[2][i]);
       const double dp2 = dy * dy + dz * dz;
       const bool exits = dp2 > 1e-18;
       const double dp = std::sqrt(exits ? dp2 : 1.0);
-      const double k = side_rd / dp;
+      const double k = at(c.side_rd, i) / dp;
       // Every operation runs unconditionally and the results are selected: GCC does not
       // if-convert a floating-point operation that only one branch evaluates (it could trap), and
       // the loop would stay scalar. Same values as the branches.
-      const double kdz = -k * dz, kdy = k * dy, tau_i = t[i] * rd * dp;
+      const double kdz = -k * dz, kdy = k * dy, tau_i = t[i] * at(c.rd, i) * dp;
       const double wy = exits ? kdz : 0.0, wz = exits ? kdy : 0.0;
       tau[i] = exits ? tau_i : 0.0;
+      const double a = at(c.a, i);
       for (int r = 0; r < 3; ++r)
-        xI[r][i] = xw[r] + (Rw(r, 0) * a + Rw(r, 1) * wy + Rw(r, 2) * wz);
+        xI[r][i] = at(c.xw[r], i) + (Rw(r, 0) * a + Rw(r, 1) * wy + Rw(r, 2) * wz);
     }
   } else {
-    const double per_newton = exit_ == ExitKind::fixed ? rd : 0.0;
-    const Vec3 p = point_;
     for (int i = 0; i < n; ++i) {
+      const double per_newton = exit == ExitKind::fixed ? at(c.rd, i) : 0.0;
       tau[i] = t[i] * per_newton;
       for (int r = 0; r < 3; ++r)
-        xI[r][i] = p[r];
+        xI[r][i] = at(c.p[r], i);
     }
   }
-  const int nc = count();
   for (int i = 0; i < n; ++i) {
+    const double inv4k = at(c.inv4k, i), inv2r = at(c.inv2r, i);
+    const double f_min = at(c.f_min, i), f_max = at(c.f_max, i), inv_f = at(c.inv_f, i);
     // m_b += t x_I x v_b; f_p = M^{-1}[f_z; m_b] (propeller.hpp); slacks as constraint_slacks.
     const double mx = mb[0][i] + t[i] * (xI[1][i] * vb[2][i] - xI[2][i] * vb[1][i]);
     const double my = mb[1][i] + t[i] * (xI[2][i] * vb[0][i] - xI[0][i] * vb[2][i]);
@@ -190,7 +208,7 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
   }
   if (nc == 9) {
     for (int i = 0; i < n; ++i) {
-      const double winch = (tau_max - tau[i]) * inv_tau;
+      const double winch = (at(c.tau_max, i) - tau[i]) * at(c.inv_tau, i);
       out[8 * B + i] = ok[i] != 0.0 ? winch : -1.0;
     }
   }
@@ -214,6 +232,79 @@ inline void SingleCableFeasibility::kernel(const double* t, double* out, double*
     arg[i] = static_cast<int>(which[i]);
   }
 }
+
+template <int n>
+inline void SingleCableFeasibility::kernel(const double* t, double* out, double* h,
+                                           int* arg) const {
+  // Members copied to a local: `out` could alias *this as far as the compiler knows, which would
+  // force a reload of every constant in every iteration and block vectorisation.
+  detail::KernelConstants<double> c;
+  constants(c, 0);
+  slack_kernel<n>(c, exit_, count(), t, out, h, arg);
+}
+
+template <class V>
+inline void SingleCableFeasibility::constants(detail::KernelConstants<V>& c, int i) const {
+  put(c.vx, i, v_.x());
+  put(c.vy, i, v_.y());
+  put(c.vz, i, v_.z());
+  put(c.W, i, W_);
+  put(c.cyaw, i, cy_);
+  put(c.syaw, i, sy_);
+  put(c.gx, i, WxG_.x());
+  put(c.gy, i, WxG_.y());
+  put(c.gz, i, WxG_.z());
+  put(c.inv2r, i, inv2r_);
+  put(c.inv4k, i, inv4k_);
+  put(c.f_min, i, f_min_);
+  put(c.f_max, i, f_max_);
+  put(c.inv_f, i, inv_f_);
+  put(c.rd, i, rd_);
+  put(c.tau_max, i, tau_max_);
+  put(c.inv_tau, i, inv_tau_);
+  put(c.a, i, a_);
+  put(c.side_rd, i, side_rd_);
+  for (int r = 0; r < 3; ++r) {
+    for (int col = 0; col < 3; ++col)
+      put(c.Rw[3 * r + col], i, Rw_(r, col));
+    put(c.xw[r], i, xw_[r]);
+    put(c.p[r], i, point_[r]);
+  }
+}
+
+bool FeasibilityLanes::set(const SingleCableFeasibility* const* hc, int n) {
+  if (n < 1 || n > kConfigs) return false;
+  for (int j = 1; j < n; ++j)
+    if (hc[j]->exit_ != hc[0]->exit_) return false;
+  exit_ = hc[0]->exit_;
+  nc_ = hc[0]->count();
+  // Points 2j and 2j + 1 belong to configuration j. The lanes of missing configurations keep
+  // what they held (zeros, or an earlier configuration: finite either way); their values are
+  // computed and ignored.
+  for (int i = 0; i < 2 * n; ++i)
+    hc[i / 2]->constants(c_, i);
+  return true;
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+[[gnu::target("avx2")]] void FeasibilityLanes::evaluate_avx2(const double* t, double* out,
+                                                             double* h, int* arg) const {
+  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+}
+
+void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* arg) const {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
+    evaluate_avx2(t, out, h, arg);
+    return;
+  }
+  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+}
+#else
+void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* arg) const {
+  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+}
+#endif
 
 double SingleCableFeasibility::slacks(double t, double* out, int& argmin) const {
   double all[9 * kBatch], h;

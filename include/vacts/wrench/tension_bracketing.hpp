@@ -89,6 +89,35 @@ double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const S
                      double tol, int& evals, int* b_arg,
                      double guess = std::numeric_limits<double>::quiet_NaN());
 
+/// refine_active as a resumable iteration, so that several boundaries (of different quadrotors)
+/// can advance together, their evaluations in one vector (FeasibilityLanes): `plan` names the
+/// next points (1, or the closing pair), the caller evaluates them with SingleCableFeasibility's
+/// slacks and passes them to `absorb`, until `plan` returns 0. refine_active is this loop with one
+/// scalar (or paired) evaluation per step, so both give the same points and the same result.
+class ActiveRefinement {
+ public:
+  /// The bracket [a0 feasible, b0 infeasible] (N) to `tol` (N); `guess`: the first estimate, or
+  /// NaN.
+  void start(const Sample& a0, const Sample& b0, double tol, double guess);
+  /// The next points to evaluate into y[0..n) (N); returns n = 1 or 2, or 0 when converged.
+  int plan(double* y);
+  /// The points of the last `plan`, evaluated (t, h, arg, every slack), in the same order.
+  void absorb(const Sample* p);
+  /// The feasible end (N), and the constraint violated at the infeasible end.
+  [[nodiscard]] double result() const { return a_.t; }
+  [[nodiscard]] int arg_b() const { return arg_b_; }
+
+ private:
+  void file(const Sample& p);
+  Sample a_;
+  double b_ = 0.0;
+  int k_ = 0, arg_b_ = 0;
+  double x0_ = 0.0, g0_ = 0.0, x1_ = 0.0, g1_ = 0.0;  // the secant pair, on g_k
+  double tol_ = 0.0, guess_ = 0.0, width_ref_ = 0.0;
+  int since_ = 0, iter_ = 0;
+  bool pair_ = false;
+};
+
 /// First estimate of where constraint c crosses zero between samples k-1 and k of a batch: the
 /// inverse cubic (Lagrange in g) through samples k-2..k+1 (as many as the batch has, at least 3),
 /// when g_c is strictly monotone over them; NaN otherwise. g_c is smooth, so this is ~100 times

@@ -33,6 +33,19 @@ double thrust_tension_bound(const QuadStaticsModel& q);
 /// written. The scan and the root refinement call it ~25 times per cable and per sweep row, so it
 /// is the innermost loop of a sweep. Results equal `feasibility` to rounding (tests hold them to
 /// 1e-13 in normalised slack); `argmin` gets the same constraint index.
+class FeasibilityLanes;
+namespace detail {
+/// The constants of the slack kernel (tension_kernel.cpp), one set (V = double) or one per point
+/// (V = double[FeasibilityLanes::kPoints]).
+template <class V>
+struct KernelConstants {
+  V vx, vy, vz, W, cyaw, syaw, gx, gy, gz;
+  V inv2r, inv4k, f_min, f_max, inv_f, rd, tau_max, inv_tau, a, side_rd;
+  V Rw[9];  // F_w in F_j, row-major
+  V xw[3], p[3];
+};
+}  // namespace detail
+
 class SingleCableFeasibility {
  public:
   /// From a model with q.s == 1 (build_statics_model). SI units; frames as in QuadStaticsModel.
@@ -70,6 +83,10 @@ class SingleCableFeasibility {
                                             int* arg) const;
   void full_batch(const double* t, double* out, double* h, int* arg) const;
   void full_batch_avx2(const double* t, double* out, double* h, int* arg) const;
+  /// The kernel's constants into c (point i of a per-point set; ignored for V = double).
+  template <class V>
+  [[gnu::always_inline]] inline void constants(detail::KernelConstants<V>& c, int i) const;
+  friend class FeasibilityLanes;
   ExitKind exit_;
   Vec3 v_;    // cable direction in F_0 (unit)
   double W_;  // m_j g0 (N)
@@ -81,6 +98,30 @@ class SingleCableFeasibility {
   Mat3 Rw_;             // F_w in F_j
   Vec3 xw_;             // winch origin in F_j (m)
   Vec3 point_;          // x_I in F_j for the fixed and attach exits (m)
+};
+
+/// Several quadrotors' h(t) evaluated together, two points each (docs/sweep.md "Figures"): the
+/// refinements of the quadrotors of one configuration are independent chains of sequential
+/// evaluations (each waits for the last), so one evaluation of all of them, the points in vector
+/// lanes with each lane's own constants, costs about the latency of one. Point i belongs to
+/// configuration i / 2; the operations are those of SingleCableFeasibility::slacks in the same
+/// order, hence bitwise the same values.
+class FeasibilityLanes {
+ public:
+  static constexpr int kConfigs = 4;
+  static constexpr int kPoints = 2 * kConfigs;
+  /// The configurations hc[0..n) (1 <= n <= kConfigs; they must outlive nothing: the constants are
+  /// copied). False, and nothing usable, when n is out of range or their exit kinds differ.
+  bool set(const SingleCableFeasibility* const* hc, int n);
+  /// Every slack at t[0..kPoints) (N): out[k * SingleCableFeasibility::kBatch + i], the minima
+  /// h[i] and their first indices arg[i], as SingleCableFeasibility::slacks_batch.
+  void evaluate(const double* t, double* out, double* h, int* arg) const;
+
+ private:
+  void evaluate_avx2(const double* t, double* out, double* h, int* arg) const;
+  alignas(64) detail::KernelConstants<double[kPoints]> c_{};
+  ExitKind exit_ = ExitKind::tangent;
+  int nc_ = 9;
 };
 
 struct TensionInterval {
@@ -101,6 +142,14 @@ struct TensionInterval {
 /// T_i for a quadrotor with one cable (q.s == 1). Empty -> pieces = 0. Scan points below 2 are
 /// treated as 2.
 TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options);
+
+/// tension_interval of the quadrotors q[0..n) (each q.s == 1), out[0..n): the same values, computed
+/// together: the boundary refinements of up to FeasibilityLanes::kConfigs quadrotors advance in
+/// lockstep, one vector evaluation per step for all of them (a sweep row's quadrotors are
+/// independent, and each refinement is a chain of sequential evaluations). With certification,
+/// more than kBatch scan points, or many boundaries, one by one as tension_interval.
+void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
+                       TensionInterval* out);
 
 /// Scratch for `tension_polygon` (sized on first use, reused).
 struct PolygonScratch {

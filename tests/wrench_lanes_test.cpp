@@ -1,0 +1,147 @@
+// Several quadrotors' tension intervals computed together (tension_space.hpp: FeasibilityLanes,
+// tension_intervals; docs/sweep.md "Figures"): the lockstep path must give exactly what the one-by-
+// one path gives, bit for bit, since the sweep tables are compared byte for byte across versions.
+// Random configurations of every exit kind, tolerances and scan sizes (the paths the lockstep
+// takes and the ones it hands back to tension_interval: certification, more than 16 samples, no
+// feasible sample, mixed exit kinds).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "support/case_study.hpp"
+#include "support/finite_difference.hpp"
+#include "vacts/model/system.hpp"
+#include "vacts/wrench/statics.hpp"
+#include "vacts/wrench/tension_space.hpp"
+
+using namespace vacts;
+using namespace vacts::wrench;
+
+namespace {
+
+std::uint64_t bits(double v) {
+  return std::bit_cast<std::uint64_t>(v);
+}
+
+/// The statics model of the case study's quadrotor 0 with its parameters drawn at random: `kind`
+/// 0 tangent exit, 1 fixed exit, 2 ACTS. The thrust range is sometimes narrow (f_min close to
+/// f_max: narrow pieces, or none feasible at any sample), the inclination anywhere in [0, 180).
+QuadStaticsModel random_model(std::mt19937& rng, int kind) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  model::System s = vacts::testing::case_study_system(kind != 2, 90.0 * (1.0 + U(rng)));
+  s.cables[0].azimuth = M_PI * U(rng);
+  model::QuadrotorSlot& q = s.quadrotors[0];
+  q.yaw = M_PI * U(rng);
+  q.body.com = model::Vec3(0.02 * U(rng), 0.02 * U(rng), -0.02 + 0.01 * U(rng));
+  q.body.thrust_min = U(rng) > 0.6 ? 4.0 + 0.45 * U(rng) : 0.3 * (1.0 + U(rng));
+  q.attach = model::Vec3(0.03 * U(rng), 0.03 * U(rng), -0.05 + 0.02 * U(rng));
+  q.winch.side = U(rng) > 0 ? 1 : -1;
+  q.winch.drum_radius = 0.01 + 0.02 * (1.0 + U(rng));
+  q.winch.axial_offset = 0.03 * U(rng);
+  q.winch.torque_max = 0.05 + 0.4 * (1.0 + U(rng));
+  if (kind == 1) {
+    q.winch.exit = model::ExitModel::fixed;
+    q.winch.point = model::Vec3(0.01 * U(rng), 0.01 * U(rng), -0.064);
+  }
+  s.cables[0].mount.offset = model::Vec3(0.04 * U(rng), 0.04 * U(rng), -0.03 + 0.02 * U(rng));
+  s.cables[0].mount.rot_z = M_PI * U(rng);
+  s.cables[0].mount.rot_y = 0.3 * U(rng);
+  s.cables[0].mount.rot_x = 0.3 * U(rng);
+  if (U(rng) > 0.7) s.cables[0].tension_max = 3.0 + 10.0 * (1.0 + U(rng));
+  const int idx[1] = {0};
+  QuadStaticsModel m;
+  EXPECT_TRUE(build_statics_model(s, 0, idx, 1, m));
+  return m;
+}
+
+}  // namespace
+
+TEST(TensionLanes, LanesEqualTheScalarEvaluationBitForBit) {
+  const unsigned seed = vacts::testing::test_seed(1616);
+  std::printf("seed %u (set VACTS_SEED to repeat)\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> T(0.0, 40.0);
+  constexpr int B = SingleCableFeasibility::kBatch;
+  FeasibilityLanes lanes;
+  for (int round = 0; round < 300; ++round) {
+    const int kind = round % 3, n = 1 + round % FeasibilityLanes::kConfigs;
+    std::vector<QuadStaticsModel> models;
+    std::vector<SingleCableFeasibility> hc;
+    for (int j = 0; j < n; ++j)
+      models.push_back(random_model(rng, kind));
+    for (const QuadStaticsModel& m : models)
+      hc.emplace_back(m);
+    const SingleCableFeasibility* hp[FeasibilityLanes::kConfigs];
+    for (int j = 0; j < n; ++j)
+      hp[j] = &hc[static_cast<std::size_t>(j)];
+    ASSERT_TRUE(lanes.set(hp, n));
+    double t[FeasibilityLanes::kPoints], all[9 * B], h[FeasibilityLanes::kPoints];
+    int arg[FeasibilityLanes::kPoints];
+    for (double& x : t)
+      x = round % 7 == 0 ? 0.0 : T(rng);
+    lanes.evaluate(t, all, h, arg);
+    for (int i = 0; i < 2 * n; ++i) {
+      const SingleCableFeasibility& f = hc[static_cast<std::size_t>(i / 2)];
+      double s[9];
+      int a = -1;
+      const double hs = f.slacks(t[i], s, a);
+      ASSERT_EQ(bits(h[i]), bits(hs)) << "round " << round << " point " << i;
+      ASSERT_EQ(arg[i], a) << "round " << round << " point " << i;
+      for (int k = 0; k < f.count(); ++k)
+        ASSERT_EQ(bits(all[k * B + i]), bits(s[k])) << "round " << round << " slack " << k;
+    }
+  }
+  // Refused: no configuration, too many, exit kinds that differ.
+  std::vector<QuadStaticsModel> mixed = {random_model(rng, 0), random_model(rng, 1)};
+  const SingleCableFeasibility a(mixed[0]), b(mixed[1]);
+  const SingleCableFeasibility* two[2] = {&a, &b};
+  EXPECT_FALSE(lanes.set(two, 2));
+  EXPECT_FALSE(lanes.set(two, 0));
+  const SingleCableFeasibility* five[5] = {&a, &a, &a, &a, &a};
+  EXPECT_FALSE(lanes.set(five, 5));
+}
+
+TEST(TensionLanes, IntervalsTogetherEqualIntervalsOneByOne) {
+  const unsigned seed = vacts::testing::test_seed(1617);
+  std::printf("seed %u (set VACTS_SEED to repeat)\n", seed);
+  std::mt19937 rng(seed);
+  int together = 0, empty = 0, several_pieces = 0;
+  for (int round = 0; round < 400; ++round) {
+    Options o;
+    o.scan_points = std::vector<int>{16, 16, 16, 9, 2, 3, 48}[static_cast<std::size_t>(round % 7)];
+    o.tension_tolerance = round % 5 == 0 ? 1e-6 : 1e-9;
+    o.certify = round % 23 == 0;
+    const int n = 1 + round % 6;  // groups of 4 and what remains
+    std::vector<QuadStaticsModel> q;
+    for (int j = 0; j < n; ++j)  // mostly one exit kind per round; every 4th round mixed
+      q.push_back(random_model(rng, round % 4 == 3 ? j % 3 : (round / 4) % 3));
+    std::vector<TensionInterval> got(static_cast<std::size_t>(n));
+    tension_intervals(q.data(), n, o, got.data());
+    for (int j = 0; j < n; ++j) {
+      const TensionInterval ref = tension_interval(q[static_cast<std::size_t>(j)], o);
+      const TensionInterval& g = got[static_cast<std::size_t>(j)];
+      SCOPED_TRACE("round " + std::to_string(round) + " quadrotor " + std::to_string(j));
+      ASSERT_EQ(g.pieces, ref.pieces);
+      ASSERT_EQ(bits(g.lo), bits(ref.lo));
+      ASSERT_EQ(bits(g.hi), bits(ref.hi));
+      ASSERT_EQ(g.limit, ref.limit);
+      ASSERT_EQ(g.evaluations, ref.evaluations);
+      ASSERT_EQ(g.certified, ref.certified);
+      ASSERT_EQ(g.corrected, ref.corrected);
+      if (!o.certify && o.scan_points <= SingleCableFeasibility::kBatch) ++together;
+      if (ref.pieces == 0) ++empty;
+      if (ref.pieces > 1) ++several_pieces;
+    }
+  }
+  // The sample must exercise empty intervals and intervals with several pieces.
+  EXPECT_GT(together, 500);
+  EXPECT_GT(empty, 20);
+  EXPECT_GT(several_pieces, 0);
+  std::printf("%d intervals on the lockstep path, %d empty, %d with several pieces\n", together,
+              empty, several_pieces);
+}
