@@ -165,9 +165,12 @@ set_target_properties(vacts_text PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The flag permits no value-changing transformation (no reassociation, no contraction): the
 # tables are bitwise the same.
 # (src/wrench/tension_space.cpp was split into the files below: each keeps the flag it had.)
+# -ffp-contract=off: the kernel has an AVX-512 variant, and AVX-512F has fused multiply-adds, which
+# GCC would otherwise contract a*b+c into (one rounding instead of two: other bits than the SSE2
+# and AVX2 variants, and a table that would depend on the machine).
 set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kernel.cpp
                             src/wrench/tension_bracketing.cpp src/wrench/tension_interval.cpp
-                            PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 # The interval enclosures of certified tension intervals (docs/model.md §11) run with the rounding
 # mode set upward: that one file must not be compiled under the round-to-nearest assumption.
 set_source_files_properties(src/wrench/tension_certify.cpp PROPERTIES COMPILE_OPTIONS

@@ -9,7 +9,9 @@
 # shared virtual machine the wall-clock rate falls with it while the CPU time per row does not),
 # with the load average at the start. The tables of the programs are compared with cmp.
 # --callgrind: instead, instructions per row (valgrind --tool=callgrind, whole program, 1 thread)
-# on the study with its last axis cut to 101 values (20,200 rows for the default study).
+# on the study with its last axis cut to 101 values (20,200 rows for the default study). Valgrind
+# does not emulate AVX-512, so the statics kernel runs its AVX2 variant there (the same values;
+# natively, on a machine with AVX-512, it runs half as many vector instructions).
 # Usage: scripts/sweep_throughput.sh [--study FILE] [--threads "1 2"] [--repeat N]
 #                                    [--args "sweep options"] [--callgrind] [VACTS ...]
 #   (VACTS defaults to build/vacts; e.g. scripts/sweep_throughput.sh ../old/build/vacts build/vacts)
@@ -28,7 +30,7 @@ while [ $# -gt 0 ]; do
     --repeat) repeat=$2; shift 2 ;;
     --args) extra=$2; shift 2 ;;
     --callgrind) callgrind=1; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) programs+=("$1"); shift ;;
   esac
 done

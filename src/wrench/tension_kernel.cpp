@@ -77,8 +77,20 @@ void SingleCableFeasibility::slacks_batch(const double* t, int n, double* out, d
   kernel<kBatch>(t, out, h, arg);
 }
 
+[[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void
+SingleCableFeasibility::full_batch_avx512(const double* t, double* out, double* h, int* arg) const {
+  kernel<kBatch>(t, out, h, arg);
+}
+
 void SingleCableFeasibility::full_batch(const double* t, double* out, double* h, int* arg) const {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") &&
+                             __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512vl");
   static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx512) {
+    full_batch_avx512(t, out, h, arg);
+    return;
+  }
   if (avx2) {
     full_batch_avx2(t, out, h, arg);
     return;
@@ -292,8 +304,20 @@ bool FeasibilityLanes::set(const SingleCableFeasibility* const* hc, int n) {
   slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
 }
 
+[[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void
+FeasibilityLanes::evaluate_avx512(const double* t, double* out, double* h, int* arg) const {
+  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+}
+
 void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* arg) const {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") &&
+                             __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512vl");
   static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx512) {
+    evaluate_avx512(t, out, h, arg);
+    return;
+  }
   if (avx2) {
     evaluate_avx2(t, out, h, arg);
     return;

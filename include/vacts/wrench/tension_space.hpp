@@ -83,6 +83,7 @@ class SingleCableFeasibility {
                                             int* arg) const;
   void full_batch(const double* t, double* out, double* h, int* arg) const;
   void full_batch_avx2(const double* t, double* out, double* h, int* arg) const;
+  void full_batch_avx512(const double* t, double* out, double* h, int* arg) const;
   /// The kernel's constants into c (point i of a per-point set; ignored for V = double).
   template <class V>
   [[gnu::always_inline]] inline void constants(detail::KernelConstants<V>& c, int i) const;
@@ -119,6 +120,7 @@ class FeasibilityLanes {
 
  private:
   void evaluate_avx2(const double* t, double* out, double* h, int* arg) const;
+  void evaluate_avx512(const double* t, double* out, double* h, int* arg) const;
   alignas(64) detail::KernelConstants<double[kPoints]> c_{};
   ExitKind exit_ = ExitKind::tangent;
   int nc_ = 9;
