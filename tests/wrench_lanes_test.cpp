@@ -145,3 +145,32 @@ TEST(TensionLanes, IntervalsTogetherEqualIntervalsOneByOne) {
   std::printf("%d intervals on the lockstep path, %d empty, %d with several pieces\n", together,
               empty, several_pieces);
 }
+
+TEST(TensionLanes, BatchEqualsTheScalarEvaluationBitForBit) {
+  // The scan's batch (SSE2, AVX2 or AVX-512, whichever the machine runs; full or padded) against
+  // the scalar evaluation, point by point: the same operations in the same order, no contraction.
+  const unsigned seed = vacts::testing::test_seed(1618);
+  std::printf("seed %u (set VACTS_SEED to repeat)\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> T(0.0, 40.0);
+  constexpr int B = SingleCableFeasibility::kBatch;
+  for (int round = 0; round < 300; ++round) {
+    const QuadStaticsModel m = random_model(rng, round % 3);
+    const SingleCableFeasibility f(m);
+    const int n = round % 4 == 0 ? 1 + round % B : B;
+    double t[B], all[9 * B], h[B];
+    int arg[B];
+    for (double& x : t)
+      x = T(rng);
+    f.slacks_batch(t, n, all, h, arg);
+    for (int i = 0; i < n; ++i) {
+      double s[9];
+      int a = -1;
+      const double hs = f.slacks(t[i], s, a);
+      ASSERT_EQ(bits(h[i]), bits(hs)) << "round " << round << " point " << i;
+      ASSERT_EQ(arg[i], a) << "round " << round << " point " << i;
+      for (int k = 0; k < f.count(); ++k)
+        ASSERT_EQ(bits(all[k * B + i]), bits(s[k])) << "round " << round << " slack " << k;
+    }
+  }
+}
