@@ -354,6 +354,7 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
   double t[FeasibilityLanes::kPoints], all[9 * SingleCableFeasibility::kBatch];
   double h[FeasibilityLanes::kPoints];
   int arg[FeasibilityLanes::kPoints];
+  Sample p[C][2];  // the points of a step (constructed once: a Sample zeroes its 12 values)
   for (;;) {
     bool any = false;
     for (int j = 0; j < C; ++j) {
@@ -375,16 +376,15 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
     lanes.evaluate(t, all, h, arg);
     for (int j = 0; j < n; ++j) {
       if (np[j] == 0) continue;
-      Sample p[2];
       for (int k = 0; k < np[j]; ++k) {
         const int i = 2 * j + k;
-        p[k].t = t[i];
-        p[k].h = h[i];
-        p[k].arg = arg[i];
-        copy_point(all, i, hc[j]->count(), p[k].s);
+        p[j][k].t = t[i];
+        p[j][k].h = h[i];
+        p[j][k].arg = arg[i];
+        copy_point(all, i, hc[j]->count(), p[j][k].s);
       }
       sb[j]->bd[cur[j]].evals += np[j];
-      it[j].absorb(p);
+      it[j].absorb(p[j]);
     }
   }
 }
