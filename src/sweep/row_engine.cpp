@@ -55,7 +55,14 @@ struct RowEngine::Impl {
   // otherwise be an empty field that reads as "not applicable").
   bool finite_or_error(double v, const char* what, int k) {
     if (std::isfinite(v)) return true;
-    message = std::string("non-finite ") + what + (k >= 0 ? "_" + std::to_string(k) : "");
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on the chained
+    // operator+ of temporaries once this is inlined.
+    message = "non-finite ";
+    message += what;
+    if (k >= 0) {
+      message += '_';
+      message += std::to_string(k);
+    }
     return false;
   }
 
