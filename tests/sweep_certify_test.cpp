@@ -22,21 +22,19 @@
 
 namespace fs = std::filesystem;
 using namespace vacts;
+using vacts::testing::csv_fields;
+using vacts::testing::lines_of;
 using vacts::testing::run_vacts;
 using vacts::testing::spawn_slow_vacts;
 using vacts::testing::wait_exit;
 using vacts::testing::wait_for_checkpoint;
+using vacts::testing::write_study;
 
 namespace {
 
 std::string case_study(const std::string& name, const std::string& sweep) {
   return vacts::testing::case_study_text(name, sweep);
 }
-
-const std::string kSmallSweep =
-    "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 7}}\n"
-    "  - {path: winch.mount.offset, values: [[0, 0, 0], [0.03, 0, -0.05]]}\n"
-    "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 5}}\n";
 
 // 19,200 rows (about 0.2 s certified): interrupted mid-run below.
 const std::string kLongSweep =
@@ -48,35 +46,8 @@ fs::path fresh_dir(const std::string& name) {
   return vacts::testing::fresh_dir("vacts_sweep_certify_test", name);
 }
 
-fs::path write_study(const fs::path& dir, const std::string& text) {
-  fs::path p = dir / "study.yaml";
-  std::ofstream(p) << text;
-  return p;
-}
-
 std::string slurp(const fs::path& p) {
   return vacts::testing::read_text(p);
-}
-
-/// The fields of one line (these tables hold no quoted field).
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> f(1);
-  for (const char c : line) {
-    if (c == ',') {
-      f.emplace_back();
-    } else {
-      f.back() += c;
-    }
-  }
-  return f;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    out.push_back(l);
-  return out;
 }
 
 }  // namespace
@@ -87,7 +58,7 @@ std::string without_columns(const std::string& table, const std::string& prefix)
   std::string out;
   std::vector<bool> keep;
   for (const std::string& line : lines_of(table)) {
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = csv_fields(line);
     if (keep.empty())
       for (const std::string& name : f)
         keep.push_back(name.rfind(prefix, 0) != 0);
@@ -108,7 +79,7 @@ TEST(SweepCertify, CertificationCountsAndTheDefaultKeepsTheTable) {
   // certified_<i> column and otherwise the same bytes (no row needs a correction), with every
   // row counted as uncertified and the setting in the conventions.
   const fs::path d = fresh_dir("certify");
-  const fs::path st = write_study(d, case_study("certify", kSmallSweep));
+  const fs::path st = write_study(d, case_study("certify", vacts::testing::kSmallSweep));
   ASSERT_EQ(
       run_vacts({"sweep", st.string(), "--out", (d / "on").string(), "--no-progress", "--certify"},
                 d),
@@ -120,7 +91,7 @@ TEST(SweepCertify, CertificationCountsAndTheDefaultKeepsTheTable) {
   EXPECT_EQ(off_csv.find("certified"), std::string::npos);
   EXPECT_EQ(without_columns(on_csv, "certified_"), off_csv);
   const std::vector<std::string> rows = lines_of(on_csv);
-  const std::vector<std::string> header = split(rows[0]);
+  const std::vector<std::string> header = csv_fields(rows[0]);
   std::vector<std::size_t> flags;
   for (std::size_t k = 0; k < header.size(); ++k) {
     if (header[k].rfind("certified_", 0) == 0) {
@@ -131,7 +102,7 @@ TEST(SweepCertify, CertificationCountsAndTheDefaultKeepsTheTable) {
   ASSERT_EQ(flags.size(), 3u);
   for (std::size_t r = 1; r < rows.size(); ++r)
     for (const std::size_t k : flags)
-      EXPECT_EQ(split(rows[r])[k], "1") << rows[r];
+      EXPECT_EQ(csv_fields(rows[r])[k], "1") << rows[r];
   const auto on = nlohmann::json::parse(slurp(d / "on" / "results.json"));
   const auto off = nlohmann::json::parse(slurp(d / "off" / "results.json"));
   EXPECT_EQ(on["rows"]["uncertified"], 0);
@@ -202,11 +173,11 @@ TEST(SweepCertify, TangencyRowIsFlaggedAndCounted) {
             0);
   const std::vector<std::string> rows = lines_of(slurp(d / "on" / "results.csv"));
   ASSERT_EQ(rows.size(), 3u);
-  const std::vector<std::string> h = split(rows[0]);
+  const std::vector<std::string> h = csv_fields(rows[0]);
   const auto col = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
   };
-  const std::vector<std::string> normal = split(rows[1]), tangency = split(rows[2]);
+  const std::vector<std::string> normal = csv_fields(rows[1]), tangency = csv_fields(rows[2]);
   EXPECT_EQ(normal[col("certified_0")], "1");
   EXPECT_EQ(normal[col("certified_1")], "1");
   EXPECT_EQ(normal[col("certified_2")], "1");

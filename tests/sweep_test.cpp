@@ -28,11 +28,14 @@
 
 namespace fs = std::filesystem;
 using namespace vacts;
+using vacts::testing::csv_fields;
+using vacts::testing::lines_of;
 using vacts::testing::run_vacts;
 using vacts::testing::spawn_program;
 using vacts::testing::spawn_slow_vacts;
 using vacts::testing::wait_exit;
 using vacts::testing::wait_for_checkpoint;
+using vacts::testing::write_study;
 
 namespace {
 
@@ -41,57 +44,12 @@ std::string case_study(const std::string& name, const std::string& sweep) {
   return vacts::testing::case_study_text(name, sweep);
 }
 
-const std::string kSmallSweep =
-    "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 7}}\n"
-    "  - {path: winch.mount.offset, values: [[0, 0, 0], [0.03, 0, -0.05]]}\n"
-    "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 5}}\n";
-
 fs::path fresh_dir(const std::string& name) {
   return vacts::testing::fresh_dir("vacts_sweep_test", name);
 }
 
-fs::path write_study(const fs::path& dir, const std::string& text) {
-  fs::path p = dir / "study.yaml";
-  std::ofstream(p) << text;
-  return p;
-}
-
 std::string slurp(const fs::path& p) {
   return vacts::testing::read_text(p);
-}
-
-std::vector<std::string> split(std::string_view line) {
-  // RFC 4180 fields on one line: a quoted field may hold commas and doubled quotes.
-  std::vector<std::string> f(1);
-  bool quoted = false;
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const char c = line[k];
-    if (quoted) {
-      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
-        f.back() += '"';
-        ++k;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        f.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      f.emplace_back();
-    } else {
-      f.back() += c;
-    }
-  }
-  return f;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    out.push_back(l);
-  return out;
 }
 
 sweep::SweepReport sweep_into(const study::Study& s, const fs::path& out, unsigned threads,
@@ -138,7 +96,8 @@ TEST(Sweep, ShardRowsTileTheTable) {
 
 TEST(Sweep, SchemaPointMassVectorAxis) {
   const fs::path d = fresh_dir("schema");
-  const study::Study s = study::load(write_study(d, case_study("schema", kSmallSweep)).string());
+  const study::Study s =
+      study::load(write_study(d, case_study("schema", vacts::testing::kSmallSweep)).string());
   const sweep::SweepReport r = sweep_into(s, d / "out", 2);
   ASSERT_EQ(r.outcome, sweep::SweepOutcome::complete);
   const auto lines = lines_of(slurp(d / "out" / "results.csv"));
@@ -150,7 +109,7 @@ TEST(Sweep, SchemaPointMassVectorAxis) {
             "tension_min_2,tension_max_2,limit_2,thrust_max_0,thrust_max_1,thrust_max_2,"
             "manipulability");
   // Row 1 * 17 + 3: drum radius 0.005, second offset, inclination 15 (last axis fastest).
-  const auto f = split(lines[1 + 20]);
+  const auto f = csv_fields(lines[1 + 20]);
   ASSERT_EQ(f.size(), 21u);
   EXPECT_EQ(f[0], "20");
   EXPECT_EQ(f[1], "0.005");
@@ -158,7 +117,7 @@ TEST(Sweep, SchemaPointMassVectorAxis) {
   EXPECT_EQ(f[4], "-0.05");
   EXPECT_EQ(f[5], "15");
   for (std::size_t k = 1; k < lines.size(); ++k) {
-    const auto g = split(lines[k]);
+    const auto g = csv_fields(lines[k]);
     ASSERT_EQ(g.size(), 21u) << lines[k];
     EXPECT_EQ(g[0], std::to_string(k - 1));
     EXPECT_TRUE(g[6] == "ok" || g[6] == "infeasible") << lines[k];
@@ -180,7 +139,7 @@ TEST(Sweep, SchemaPointMassVectorAxis) {
   double best = -std::numeric_limits<double>::infinity();
   std::uint64_t best_index = 0;
   for (std::size_t k = 1; k < lines.size(); ++k) {
-    const auto g = split(lines[k]);
+    const auto g = csv_fields(lines[k]);
     double m = 0;
     ASSERT_TRUE(io::parse_double(g[7], m));
     if (g[6] == "ok" && m > best) {
@@ -200,7 +159,8 @@ TEST(Sweep, NumbersAreThoseOfAnIndependentEvaluation) {
   // Each CSV row must read back to exactly what analyze + manipulability give for that row's
   // System, built here from the base with apply_row (one fresh copy per row, no reuse).
   const fs::path d = fresh_dir("numbers");
-  const study::Study s = study::load(write_study(d, case_study("numbers", kSmallSweep)).string());
+  const study::Study s =
+      study::load(write_study(d, case_study("numbers", vacts::testing::kSmallSweep)).string());
   sweep_into(s, d / "out", 2, 16);
   const auto lines = lines_of(slurp(d / "out" / "results.csv"));
   wrench::Workspace ws(s.system);
@@ -208,7 +168,7 @@ TEST(Sweep, NumbersAreThoseOfAnIndependentEvaluation) {
     model::System sys = s.system;
     s.apply_row(r, sys);
     const wrench::Analysis& a = wrench::analyze(sys, ws);
-    const auto f = split(lines[1 + r]);
+    const auto f = csv_fields(lines[1 + r]);
     double v = 0;
     ASSERT_TRUE(io::parse_double(f[7], v));
     EXPECT_EQ(f[6], a.status == wrench::Status::ok ? "ok" : "infeasible");
@@ -257,7 +217,7 @@ sweep:
             "limit_0,tension_min_1,tension_max_1,limit_1,tension_min_2,tension_max_2,limit_2,"
             "thrust_max_0,thrust_max_1,manipulability");
   for (std::size_t k = 1; k < lines.size(); ++k) {
-    const auto f = split(lines[k]);
+    const auto f = csv_fields(lines[k]);
     ASSERT_EQ(f.size(), 16u);
     EXPECT_TRUE(f.back().empty()) << "manipulability applies to s_j = 1 only: " << lines[k];
   }
@@ -281,10 +241,10 @@ sweep:
   sweep_into(b, d / "rigid", 2);
   lines = lines_of(slurp(d / "rigid" / "results.csv"));
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(split(lines[0]).size(), 1 + 1 + 2 + 9 + 3 + 1u);
-  EXPECT_EQ(split(lines[0])[1], "payload.mass");
+  EXPECT_EQ(csv_fields(lines[0]).size(), 1 + 1 + 2 + 9 + 3 + 1u);
+  EXPECT_EQ(csv_fields(lines[0])[1], "payload.mass");
   for (std::size_t k = 1; k < lines.size(); ++k) {
-    const auto f = split(lines[k]);
+    const auto f = csv_fields(lines[k]);
     ASSERT_EQ(f.size(), 17u);
     EXPECT_TRUE(f.back().empty()) << "no manipulability for a rigid payload: " << lines[k];
   }
@@ -293,7 +253,8 @@ sweep:
 
 TEST(Sweep, SameBytesForAnyThreadCountAndChunkSize) {
   const fs::path d = fresh_dir("threads");
-  const study::Study s = study::load(write_study(d, case_study("threads", kSmallSweep)).string());
+  const study::Study s =
+      study::load(write_study(d, case_study("threads", vacts::testing::kSmallSweep)).string());
   sweep_into(s, d / "t1", 1);
   sweep_into(s, d / "t2", 2, 7);  // many small chunks, out of order completion
   sweep_into(s, d / "t3", 3, 100);
@@ -309,8 +270,8 @@ TEST(Sweep, CertifiedTableSameForAnyThreadCountChunkAndShard) {
   // which thread computed it or what that thread computed before: 1, 2 and 3 threads, small
   // chunks completing out of order, and three shards merged give the same bytes and counts.
   const fs::path d = fresh_dir("certified_threads");
-  const study::Study s =
-      study::load(write_study(d, case_study("certified_threads", kSmallSweep)).string());
+  const study::Study s = study::load(
+      write_study(d, case_study("certified_threads", vacts::testing::kSmallSweep)).string());
   const auto r1 = sweep_into(s, d / "t1", 1, 0, {}, true);
   const auto r2 = sweep_into(s, d / "t2", 2, 7, {}, true);
   const auto r3 = sweep_into(s, d / "t3", 3, 100, {}, true);
@@ -335,7 +296,8 @@ TEST(Sweep, CertifiedTableSameForAnyThreadCountChunkAndShard) {
 
 TEST(Sweep, ThreeShardsMergedEqualOneRun) {
   const fs::path d = fresh_dir("shards");
-  const study::Study s = study::load(write_study(d, case_study("shards", kSmallSweep)).string());
+  const study::Study s =
+      study::load(write_study(d, case_study("shards", vacts::testing::kSmallSweep)).string());
   sweep_into(s, d / "whole", 2);
   std::vector<fs::path> dirs;
   for (std::uint64_t i = 0; i < 3; ++i) {
@@ -367,7 +329,8 @@ TEST(Sweep, ThreeShardsMergedEqualOneRun) {
 
 TEST(Sweep, RowLimitNeedsForce) {
   const fs::path d = fresh_dir("limit");
-  const study::Study s = study::load(write_study(d, case_study("limit", kSmallSweep)).string());
+  const study::Study s =
+      study::load(write_study(d, case_study("limit", vacts::testing::kSmallSweep)).string());
   sweep::SweepOptions o;
   o.out_dir = d / "out";
   o.row_limit = 100;  // the study has 238 rows
@@ -400,11 +363,11 @@ TEST(Sweep, ErrorRowKeepsTheRunGoingAndExitsOne) {
   EXPECT_EQ(run_vacts({"sweep", p.string(), "--out", (d / "out").string()}, d), 1);
   const auto lines = lines_of(slurp(d / "out" / "results.csv"));
   ASSERT_EQ(lines.size(), 5u);
-  EXPECT_EQ(split(lines[3])[3].rfind("error: ", 0), 0u) << lines[3];  // row 2: (3, 2)
+  EXPECT_EQ(csv_fields(lines[3])[3].rfind("error: ", 0), 0u) << lines[3];  // row 2: (3, 2)
   EXPECT_NE(lines[3].find("thrust_min"), std::string::npos) << lines[3];
-  EXPECT_EQ(split(lines[3]).size(), split(lines[0]).size());
+  EXPECT_EQ(csv_fields(lines[3]).size(), csv_fields(lines[0]).size());
   for (int k : {1, 2, 4}) {
-    const auto f = split(lines[static_cast<std::size_t>(k)]);
+    const auto f = csv_fields(lines[static_cast<std::size_t>(k)]);
     EXPECT_TRUE(f[3] == "ok" || f[3] == "infeasible") << lines[static_cast<std::size_t>(k)];
   }
   const auto j = nlohmann::json::parse(slurp(d / "out" / "results.json"));
@@ -526,7 +489,7 @@ TEST(Sweep, ChunkDelayHookKeepsTheTableAndRefusesBadValues) {
   // byte of the table; a value that is not milliseconds in [0, 10000] is bad input (status 2)
   // naming the variable, before anything is written.
   const fs::path d = fresh_dir("chunk_delay");
-  const fs::path p = write_study(d, case_study("chunk_delay", kSmallSweep));
+  const fs::path p = write_study(d, case_study("chunk_delay", vacts::testing::kSmallSweep));
   const pid_t slow = spawn_slow_vacts(
       {"sweep", p.string(), "--out", (d / "slow").string(), "--chunk-rows", "50"}, d, 1.0);
   ASSERT_EQ(wait_exit(slow), 0) << slurp(d / "stderr.txt");
@@ -547,7 +510,7 @@ TEST(Sweep, ChunkDelayHookKeepsTheTableAndRefusesBadValues) {
 
 TEST(Sweep, UnwritableOutputFolderIsBadInput) {
   const fs::path d = fresh_dir("unwritable");
-  const fs::path p = write_study(d, case_study("unwritable", kSmallSweep));
+  const fs::path p = write_study(d, case_study("unwritable", vacts::testing::kSmallSweep));
   // A folder below a regular file cannot be created, even by root.
   std::ofstream(d / "file") << "x";
   const fs::path out = d / "file" / "out";
@@ -594,7 +557,7 @@ TEST(Sweep, WriteFailureMidRunKeepsNoFinalTableAndResumes) {
 #ifdef VACTS_HAVE_MPI
 TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
   const fs::path d = fresh_dir("mpi");
-  const fs::path p = write_study(d, case_study("mpi", kSmallSweep));
+  const fs::path p = write_study(d, case_study("mpi", vacts::testing::kSmallSweep));
   const study::Study s = study::load(p.string());
   sweep_into(s, d / "single", 2);
   const pid_t pid = spawn_program(

@@ -98,13 +98,7 @@ TensionInterval scan_tension_interval(const QuadStaticsModel& q, const SingleCab
     out.evaluations += nb;
     // Samples with their slacks are made only where a boundary is refined.
     const auto sample = [&](int k) {
-      if (k < 0) return last;
-      Sample smp;
-      smp.t = ts[k];
-      smp.h = hs[k];
-      smp.arg = args[k];
-      copy_point(all, k, nc, smp.s);
-      return smp;
+      return k < 0 ? last : detail::batch_sample(ts, hs, args, all, k, nc);
     };
     static_assert(B < 32, "one bit per sample of a batch");
     std::uint32_t feasible = 0;  // bit k: sample k has h >= 0 (NaN counts as infeasible)
@@ -243,12 +237,7 @@ struct OneBatch {
   int n_bd = 0;
 
   [[nodiscard]] Sample sample(int k) const {
-    Sample s;
-    s.t = ts[k];
-    s.h = hs[k];
-    s.arg = args[k];
-    copy_point(all, k, nc, s.s);
-    return s;
+    return detail::batch_sample(ts, hs, args, all, k, nc);
   }
 };
 

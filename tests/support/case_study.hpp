@@ -103,6 +103,12 @@ inline std::string throughput_study_text() {
   return text;
 }
 
+/// Sweep axes for case_study_text: 7 drum radii x 2 mount offsets x 17 inclinations (238 rows).
+inline const std::string kSmallSweep =
+    "  - {path: winch.drum_radius, values: {from: 0.005, to: 0.05, count: 7}}\n"
+    "  - {path: winch.mount.offset, values: [[0, 0, 0], [0.03, 0, -0.05]]}\n"
+    "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, step: 5}}\n";
+
 /// A study of the case study (the system of studies/bench/throughput.yaml) named `name`, with its
 /// sweep axes replaced by `sweep` (YAML lines of the `sweep:` list, each ending in a newline;
 /// empty: no sweep, one row).

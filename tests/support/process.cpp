@@ -90,6 +90,45 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
+fs::path write_study(const fs::path& dir, const std::string& text) {
+  fs::path p = dir / "study.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::vector<std::string> csv_fields(std::string_view line) {
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char c = line[k];
+    if (quoted) {
+      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
+        f.back() += '"';
+        ++k;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        f.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      f.emplace_back();
+    } else {
+      f.back() += c;
+    }
+  }
+  return f;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    out.push_back(l);
+  return out;
+}
+
 fs::path fresh_dir(const std::string& prefix, const std::string& name) {
   fs::path d = fs::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);

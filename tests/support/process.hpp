@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace vacts::testing {
@@ -50,6 +51,15 @@ std::uint64_t wait_for_checkpoint(const std::filesystem::path& out, std::uint64_
 
 /// The bytes of file `p` ("" when it cannot be read).
 std::string read_text(const std::filesystem::path& p);
+
+/// Writes `text` to dir/study.yaml and returns that path.
+std::filesystem::path write_study(const std::filesystem::path& dir, const std::string& text);
+
+/// The RFC 4180 fields of one CSV line (a quoted field may hold commas and doubled quotes).
+std::vector<std::string> csv_fields(std::string_view line);
+
+/// The lines of `text`, without their newlines.
+std::vector<std::string> lines_of(const std::string& text);
 
 /// An empty folder <temp>/<prefix>_<pid>_<name>, removed first if it exists (unique per test
 /// process, so parallel CTest runs do not collide).

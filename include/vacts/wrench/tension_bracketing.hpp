@@ -70,6 +70,18 @@ struct Sample {
   double s[9] = {};
 };
 
+/// Sample k of a scan batch: its tension ts[k] (N), feasibility h = hs[k], violated constraint
+/// args[k], and its `count` slacks from the kernel's constraint-major output `all`.
+inline Sample batch_sample(const double* ts, const double* hs, const int* args, const double* all,
+                           int k, int count) {
+  Sample smp;
+  smp.t = ts[k];
+  smp.h = hs[k];
+  smp.arg = args[k];
+  copy_point(all, k, count, smp.s);
+  return smp;
+}
+
 /// The feasibility boundary between a feasible sample `a` (h >= 0) and an infeasible one `b`
 /// (h < 0), to |b - a| <= tol; returns the feasible end, and in b_arg the constraint violated at
 /// the infeasible end.
