@@ -2,7 +2,6 @@
 #include "vacts/model/closure.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 #include "vacts/model/frames.hpp"
 #include "vacts/model/placement.hpp"
@@ -11,12 +10,6 @@
 namespace vacts::model {
 
 namespace {
-
-std::string metres(double x) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.6g m", x);
-  return buf;
-}
 
 model::Vec3 attachment_of(const model::System& sys, const model::Cable& c) {
   return sys.payload.attachments[static_cast<std::size_t>(c.attachment)];
@@ -31,9 +24,9 @@ double ClosureGap::gap() const {
 std::string ClosureGap::message() const {
   return "cables " + std::to_string(a) + " and " + std::to_string(b) + " of quadrotor " +
          std::to_string(quadrotor) +
-         " do not meet: their ends (attachment + length x direction) are " + metres(ends) +
-         " apart, their exit points on the quadrotor " + metres(points) + " (gap " + metres(gap()) +
-         ", tolerance " + metres(tolerance) + ")";
+         " do not meet: their ends (attachment + length x direction) are " + metres_text(ends) +
+         " apart, their exit points on the quadrotor " + metres_text(points) + " (gap " +
+         metres_text(gap()) + ", tolerance " + metres_text(tolerance) + ")";
 }
 
 ClosureGap closure_gap(const model::System& sys, int a, int b) {

@@ -8,15 +8,11 @@
 
 namespace vacts::model {
 
-namespace {
-
-std::string metres(double x) {
+std::string metres_text(double x) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.6g m", x);
   return buf;
 }
-
-}  // namespace
 
 Vec3 attitude_free_exit(const System& sys, int i) {
   const Cable& c = sys.cables[static_cast<std::size_t>(i)];
@@ -53,7 +49,7 @@ std::string place_quadrotor(System& sys, int j, const Vec3& offset) {
       const Vec3 d = offset + level * x_I - start;
       length = d.norm();
       if (!(length > 1e-6)) {
-        return "cable " + std::to_string(i) + " would have length " + metres(length) +
+        return "cable " + std::to_string(i) + " would have length " + metres_text(length) +
                " (the position puts the quadrotor's exit point on payload attachment " +
                std::to_string(c.attachment) + "); expected a cable longer than 1 um";
       }

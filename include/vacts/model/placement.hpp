@@ -31,4 +31,8 @@ Vec3 quadrotor_position_from_cable(const System& sys, int i);
 /// handled before the failing one keep their new values.
 std::string place_quadrotor(System& sys, int j, const Vec3& offset);
 
+/// A length x (m) as the messages of placement and closure write it: 6 significant digits and
+/// " m" ("0.0125 m").
+std::string metres_text(double x);
+
 }  // namespace vacts::model
