@@ -34,29 +34,25 @@ std::uint64_t bits(double v) {
 QuadStaticsModel random_model(std::mt19937& rng, int kind) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   model::System s = vacts::testing::case_study_system(kind != 2, 90.0 * (1.0 + U(rng)));
-  s.cables[0].azimuth = M_PI * U(rng);
-  model::QuadrotorSlot& q = s.quadrotors[0];
-  q.yaw = M_PI * U(rng);
-  q.body.com = model::Vec3(0.02 * U(rng), 0.02 * U(rng), -0.02 + 0.01 * U(rng));
-  q.body.thrust_min = U(rng) > 0.6 ? 4.0 + 0.45 * U(rng) : 0.3 * (1.0 + U(rng));
-  q.attach = model::Vec3(0.03 * U(rng), 0.03 * U(rng), -0.05 + 0.02 * U(rng));
-  q.winch.side = U(rng) > 0 ? 1 : -1;
-  q.winch.drum_radius = 0.01 + 0.02 * (1.0 + U(rng));
-  q.winch.axial_offset = 0.03 * U(rng);
-  q.winch.torque_max = 0.05 + 0.4 * (1.0 + U(rng));
-  if (kind == 1) {
-    q.winch.exit = model::ExitModel::fixed;
-    q.winch.point = model::Vec3(0.01 * U(rng), 0.01 * U(rng), -0.064);
-  }
-  s.cables[0].mount.offset = model::Vec3(0.04 * U(rng), 0.04 * U(rng), -0.03 + 0.02 * U(rng));
-  s.cables[0].mount.rot_z = M_PI * U(rng);
-  s.cables[0].mount.rot_y = 0.3 * U(rng);
-  s.cables[0].mount.rot_x = 0.3 * U(rng);
-  if (U(rng) > 0.7) s.cables[0].tension_max = 3.0 + 10.0 * (1.0 + U(rng));
+  vacts::testing::randomize_quadrotor0(s, rng, kind, true);
   const int idx[1] = {0};
   QuadStaticsModel m;
   EXPECT_TRUE(build_statics_model(s, 0, idx, 1, m));
   return m;
+}
+
+/// Point i of a batch (slacks all[k * kBatch + i], minimum h, its index arg) against the scalar
+/// evaluation of f at t, bit for bit; `round` names the failing draw.
+void expect_point_equals_scalar(const SingleCableFeasibility& f, double t, const double* all, int i,
+                                double h, int arg, int round) {
+  constexpr int B = SingleCableFeasibility::kBatch;
+  double s[9];
+  int a = -1;
+  const double hs = f.slacks(t, s, a);
+  ASSERT_EQ(bits(h), bits(hs)) << "round " << round << " point " << i;
+  ASSERT_EQ(arg, a) << "round " << round << " point " << i;
+  for (int k = 0; k < f.count(); ++k)
+    ASSERT_EQ(bits(all[k * B + i]), bits(s[k])) << "round " << round << " slack " << k;
 }
 
 }  // namespace
@@ -86,14 +82,8 @@ TEST(TensionLanes, LanesEqualTheScalarEvaluationBitForBit) {
       x = round % 7 == 0 ? 0.0 : T(rng);
     lanes.evaluate(t, all, h, arg);
     for (int i = 0; i < 2 * n; ++i) {
-      const SingleCableFeasibility& f = hc[static_cast<std::size_t>(i / 2)];
-      double s[9];
-      int a = -1;
-      const double hs = f.slacks(t[i], s, a);
-      ASSERT_EQ(bits(h[i]), bits(hs)) << "round " << round << " point " << i;
-      ASSERT_EQ(arg[i], a) << "round " << round << " point " << i;
-      for (int k = 0; k < f.count(); ++k)
-        ASSERT_EQ(bits(all[k * B + i]), bits(s[k])) << "round " << round << " slack " << k;
+      ASSERT_NO_FATAL_FAILURE(expect_point_equals_scalar(hc[static_cast<std::size_t>(i / 2)], t[i],
+                                                         all, i, h[i], arg[i], round));
     }
   }
   // Refused: no configuration, too many, exit kinds that differ.
@@ -163,14 +153,7 @@ TEST(TensionLanes, BatchEqualsTheScalarEvaluationBitForBit) {
     for (double& x : t)
       x = T(rng);
     f.slacks_batch(t, n, all, h, arg);
-    for (int i = 0; i < n; ++i) {
-      double s[9];
-      int a = -1;
-      const double hs = f.slacks(t[i], s, a);
-      ASSERT_EQ(bits(h[i]), bits(hs)) << "round " << round << " point " << i;
-      ASSERT_EQ(arg[i], a) << "round " << round << " point " << i;
-      for (int k = 0; k < f.count(); ++k)
-        ASSERT_EQ(bits(all[k * B + i]), bits(s[k])) << "round " << round << " slack " << k;
-    }
+    for (int i = 0; i < n; ++i)
+      ASSERT_NO_FATAL_FAILURE(expect_point_equals_scalar(f, t[i], all, i, h[i], arg[i], round));
   }
 }

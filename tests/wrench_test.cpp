@@ -346,24 +346,7 @@ TEST(TensionSpace, SingleCableEvaluatorEqualsGeneralStatics) {
   for (int k = 0; k < 300; ++k) {
     const int kind = k % 3;  // 0 tangent, 1 fixed, 2 ACTS
     System s = case_study(kind != 2, 90.0 * (1.0 + U(rng)));
-    s.cables[0].azimuth = M_PI * U(rng);
-    model::QuadrotorSlot& q = s.quadrotors[0];
-    q.yaw = M_PI * U(rng);
-    q.body.com = model::Vec3(0.02 * U(rng), 0.02 * U(rng), -0.02 + 0.01 * U(rng));
-    q.body.thrust_min = 0.3 * (1.0 + U(rng));
-    q.attach = model::Vec3(0.03 * U(rng), 0.03 * U(rng), -0.05 + 0.02 * U(rng));
-    q.winch.side = U(rng) > 0 ? 1 : -1;
-    q.winch.drum_radius = 0.01 + 0.02 * (1.0 + U(rng));
-    q.winch.axial_offset = 0.03 * U(rng);
-    q.winch.torque_max = 0.2 + 0.4 * (1.0 + U(rng));
-    if (kind == 1) {
-      q.winch.exit = model::ExitModel::fixed;
-      q.winch.point = model::Vec3(0.01 * U(rng), 0.01 * U(rng), -0.064);
-    }
-    s.cables[0].mount.offset = model::Vec3(0.04 * U(rng), 0.04 * U(rng), -0.03 + 0.02 * U(rng));
-    s.cables[0].mount.rot_z = M_PI * U(rng);
-    s.cables[0].mount.rot_y = 0.3 * U(rng);
-    s.cables[0].mount.rot_x = 0.3 * U(rng);
+    vacts::testing::randomize_quadrotor0(s, rng, kind, false);
     const QuadStaticsModel qm = model_of(s, 0);
     const SingleCableFeasibility fast(qm);
     const double top = std::max(1.0, 1.2 * thrust_tension_bound(qm));

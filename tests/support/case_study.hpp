@@ -9,6 +9,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -70,6 +71,41 @@ inline model::System case_study_system(bool winch = true, double inclination_deg
   s.payload.mass = 1.0;
   s.payload.attachments = {model::Vec3::Zero()};
   return s;
+}
+
+/// Draws quadrotor 0 of a case-study system `s` (case_study_system) at random, for the tests that
+/// hold a fast statics path against a reference on many configurations: cable 0's azimuth, the
+/// yaw, the COM, f_min, the attachment, the winch's side, drum radius, axial offset and stall
+/// torque, for `kind` 1 a fixed exit point, cable 0's mount offset and rotations (units of
+/// docs/model.md §8: m, rad, N, N m). With `wide`, f_min is sometimes close to f_max (narrow
+/// pieces, or none feasible at any sample), the stall torque starts at 0.05 instead of 0.2 N m
+/// and some cables get a rating (N); without it, the draws of the first test that used it.
+/// The draws are made in a fixed order from `rng`, so a seed names one set of systems.
+inline void randomize_quadrotor0(model::System& s, std::mt19937& rng, int kind, bool wide) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  constexpr double pi = std::numbers::pi;
+  s.cables[0].azimuth = pi * U(rng);
+  model::QuadrotorSlot& q = s.quadrotors[0];
+  q.yaw = pi * U(rng);
+  q.body.com = model::Vec3(0.02 * U(rng), 0.02 * U(rng), -0.02 + 0.01 * U(rng));
+  if (wide)
+    q.body.thrust_min = U(rng) > 0.6 ? 4.0 + 0.45 * U(rng) : 0.3 * (1.0 + U(rng));
+  else
+    q.body.thrust_min = 0.3 * (1.0 + U(rng));
+  q.attach = model::Vec3(0.03 * U(rng), 0.03 * U(rng), -0.05 + 0.02 * U(rng));
+  q.winch.side = U(rng) > 0 ? 1 : -1;
+  q.winch.drum_radius = 0.01 + 0.02 * (1.0 + U(rng));
+  q.winch.axial_offset = 0.03 * U(rng);
+  q.winch.torque_max = (wide ? 0.05 : 0.2) + 0.4 * (1.0 + U(rng));
+  if (kind == 1) {
+    q.winch.exit = model::ExitModel::fixed;
+    q.winch.point = model::Vec3(0.01 * U(rng), 0.01 * U(rng), -0.064);
+  }
+  s.cables[0].mount.offset = model::Vec3(0.04 * U(rng), 0.04 * U(rng), -0.03 + 0.02 * U(rng));
+  s.cables[0].mount.rot_z = pi * U(rng);
+  s.cables[0].mount.rot_y = 0.3 * U(rng);
+  s.cables[0].mount.rot_x = 0.3 * U(rng);
+  if (wide && U(rng) > 0.7) s.cables[0].tension_max = 3.0 + 10.0 * (1.0 + U(rng));
 }
 
 /// The paper's experiment (docs/model.md §7, studies/paper/experiment.yaml): the case study with
