@@ -193,6 +193,21 @@ TEST(SweepCertify, TangencyRowIsFlaggedAndCounted) {
       0);
   EXPECT_EQ(slurp(d / "filtered" / "results.csv"),
             "index,certified_1,status\n1,0," + tangency[col("status")] + "\n");
+  // `vacts analyze` always certifies (docs/model.md §11): its report flags the same cable, in
+  // the cables table (NO) and in the JSON (certified false, conventions.uncertified_cables 1).
+  const fs::path single = write_study(
+      d, narrow_study(tangent, "  - {path: quadrotor.thrust_max, values: [4.5]}\n"));
+  ASSERT_EQ(run_vacts({"analyze", single.string()}, d), 0);
+  const std::string report = slurp(d / "stdout.txt");
+  EXPECT_NE(report.find("pieces  certified\n"), std::string::npos) << report;
+  EXPECT_NE(report.find("1 tension interval NOT certified"), std::string::npos) << report;
+  ASSERT_EQ(run_vacts({"analyze", single.string(), "--json"}, d), 0);
+  const auto aj = nlohmann::json::parse(slurp(d / "stdout.txt"));
+  EXPECT_EQ(aj["cables"][0]["certified"], true);
+  EXPECT_EQ(aj["cables"][1]["certified"], false);
+  EXPECT_EQ(aj["cables"][2]["certified"], true);
+  EXPECT_EQ(aj["conventions"]["certified_tension_intervals"], true);
+  EXPECT_EQ(aj["conventions"]["uncertified_cables"], 1);
   fs::remove_all(d);
 }
 

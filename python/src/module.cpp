@@ -19,9 +19,9 @@
 
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/io/analysis_report.hpp"
-#include "vacts/io/simulation_output.hpp"
 #include "vacts/io/optimize_output.hpp"
 #include "vacts/io/simulate_study.hpp"
+#include "vacts/io/simulation_output.hpp"
 #include "vacts/sim/simulation.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/memory.hpp"
@@ -79,9 +79,7 @@ std::string analyze_json(const std::string& study, bool is_path, const std::stri
   const Source s = source(study, is_path, name);
   return without_gil(s, [&] {
     const study::Study st = load(s);
-    wrench::Options opt;
-    opt.want_vertices = true;  // as `vacts analyze`: the report lists W_a's vertices
-    opt.polygon_rays = st.analysis.polygon_rays;  // the study's `analysis:` section
+    const wrench::Options opt = io::analysis_options(st);  // as `vacts analyze`
     wrench::Workspace ws(st.system, opt);
     const wrench::Analysis& a = wrench::analyze(st.system, ws);
     const double w_s = dynamics::manipulability(st.system, st.system.has_winch);
@@ -132,8 +130,8 @@ void draw_progress(std::uint64_t done, std::uint64_t total) {
 /// engine (run_sweep: results.csv and results.json written to `out`, as `vacts sweep --out`)
 /// and returns ("", "") for Python to read the files back. Ctrl-C (SIGINT: Python's handler sets
 /// a flag that PyErr_CheckSignals reports) stops the sweep and raises KeyboardInterrupt.
-py::tuple sweep_table(const std::string& study, bool is_path, const std::string& name, unsigned threads,
-                bool progress, const std::string& out) {
+py::tuple sweep_table(const std::string& study, bool is_path, const std::string& name,
+                      unsigned threads, bool progress, const std::string& out) {
   const Source s = source(study, is_path, name);
   std::atomic<bool> stop{false};
   bool interrupted = false;
@@ -189,6 +187,6 @@ PYBIND11_MODULE(_vacts, m) {
   m.def("check_json", &check_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
   m.def("optimize_json", &optimize_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
   m.def("simulate", &simulate, py::arg("study"), py::arg("is_path"), py::arg("name"));
-  m.def("sweep", &sweep_table, py::arg("study"), py::arg("is_path"), py::arg("name"), py::arg("threads"),
-        py::arg("progress"), py::arg("out"));
+  m.def("sweep", &sweep_table, py::arg("study"), py::arg("is_path"), py::arg("name"),
+        py::arg("threads"), py::arg("progress"), py::arg("out"));
 }

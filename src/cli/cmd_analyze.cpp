@@ -29,10 +29,8 @@ struct AnalyzeArgs {
 
 int run_analyze(const AnalyzeArgs& args) {
   const study::Study st = study::load(args.study);
-  wrench::Options opt;
-  opt.want_vertices = true;
-  opt.list_facets = true;  // the report lists every facet of W_a (docs/wrench.md)
-  opt.polygon_rays = st.analysis.polygon_rays;  // the study's `analysis:` section
+  // W_a's vertices, every facet, every tension interval certified: io::analysis_options.
+  const wrench::Options opt = io::analysis_options(st);
   wrench::Workspace ws(st.system, opt);
   // analysis: {yaw: optimal} (docs/model.md §12b): analyse at the yaws that maximise gamma.
   model::System best = st.system;

@@ -28,13 +28,23 @@ nlohmann::json vec(const double* v, int n) {
   return a;
 }
 
-
 std::string fmt_num(double v, const char* f = "%.6g") {
   if (std::isnan(v)) return "n/a";
   if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
+}
+
+/// What certification says of cable i's tension interval (docs/model.md §11): proven, not
+/// proven, or nothing (its quadrotor holds two cables: a polygon, not certified; or an error).
+enum class Certification { proven, unproven, none };
+Certification certification_of(const model::System& sys, const wrench::Analysis& a, int i) {
+  if (a.status == wrench::Status::error) return Certification::none;
+  const int q = sys.cables[static_cast<size_t>(i)].quadrotor;
+  if (a.quadrotors[static_cast<size_t>(q)].cables != 1) return Certification::none;
+  return a.cables[static_cast<size_t>(i)].certified ? Certification::proven
+                                                    : Certification::unproven;
 }
 
 std::string fmt_vec(const double* v, int n, const char* f = "%.6g") {
@@ -45,6 +55,15 @@ std::string fmt_vec(const double* v, int n, const char* f = "%.6g") {
 }
 
 }  // namespace
+
+wrench::Options analysis_options(const study::Study& st) {
+  wrench::Options opt;
+  opt.want_vertices = true;
+  opt.list_facets = true;
+  opt.polygon_rays = st.analysis.polygon_rays;
+  opt.certify = true;
+  return opt;
+}
 
 nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, double w_s) {
   const model::System& sys = st.system;
@@ -66,13 +85,21 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
                    {"mass", json_number(sys.payload.mass)}}},
                  {"gravity", json_number(sys.gravity)}};
   nlohmann::json cables = nlohmann::json::array();
+  int uncertified = 0;
   for (int i = 0; i < sys.m(); ++i) {
     const wrench::CableResult& c = a.cables[static_cast<size_t>(i)];
-    cables.push_back({{"quadrotor", sys.cables[static_cast<size_t>(i)].quadrotor},
-                      {"tension_min", json_number(c.tension_min)},
-                      {"tension_max", json_number(c.tension_max)},
-                      {"limit", wrench::to_string(c.limit)},
-                      {"pieces", c.pieces}});
+    nlohmann::json cj = {{"quadrotor", sys.cables[static_cast<size_t>(i)].quadrotor},
+                         {"tension_min", json_number(c.tension_min)},
+                         {"tension_max", json_number(c.tension_max)},
+                         {"limit", wrench::to_string(c.limit)},
+                         {"pieces", c.pieces}};
+    // docs/model.md §11: true proven, false not (a tangency or degenerate attitude narrower than
+    // the end accuracy), null for a cable sharing its quadrotor (a polygon) or an error.
+    const Certification cert = certification_of(sys, a, i);
+    cj["certified"] = cert == Certification::none ? nlohmann::json(nullptr)
+                                                  : nlohmann::json(cert == Certification::proven);
+    if (cert == Certification::unproven) ++uncertified;
+    cables.push_back(cj);
   }
   j["cables"] = cables;
   nlohmann::json quads = nlohmann::json::array();
@@ -131,6 +158,8 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
       {"capacity_margin",
        "min over required vertices and facets of d_j - n_j . w (docs/model.md §5)"},
       {"tension_tolerance_N", 1e-9},
+      {"certified_tension_intervals", true},
+      {"uncertified_cables", uncertified},
       {"infinity", "\"inf\" / \"-inf\"; NaN is null"}};
   if (st.resolved.contains("analysis")) j["conventions"]["polygon_rays"] = st.analysis.polygon_rays;
   return j;
@@ -171,16 +200,33 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
   out << "  (propeller bounds [" << fmt_num(sys.quadrotors[0].body.thrust_min) << ", "
       << fmt_num(sys.quadrotors[0].body.thrust_max) << "] N; thrust_max is fz_hi for the moment "
       << "demand at the tension upper bound)\n";
-  out << "\ncable  quadrotor  tension_min (N)  tension_max (N)  limit         pieces\n";
+  out << "\ncable  quadrotor  tension_min (N)  tension_max (N)  limit         pieces  certified\n";
+  int uncertified = 0, certified = 0, polygons = 0;
   for (int i = 0; i < sys.m(); ++i) {
     const wrench::CableResult& c = a.cables[static_cast<size_t>(i)];
+    const Certification cert = certification_of(sys, a, i);
+    if (cert == Certification::unproven) ++uncertified;
+    if (cert == Certification::proven) ++certified;
+    if (cert == Certification::none && a.status != wrench::Status::error) ++polygons;
     char line[256];
-    std::snprintf(line, sizeof line, "%-6d %-10d %-16s %-16s %-13s %d\n", i,
+    std::snprintf(line, sizeof line, "%-6d %-10d %-16s %-16s %-13s %-7d %s\n", i,
                   sys.cables[static_cast<size_t>(i)].quadrotor,
                   fmt_num(c.tension_min, "%.9g").c_str(), fmt_num(c.tension_max, "%.9g").c_str(),
-                  wrench::to_string(c.limit), c.pieces);
+                  wrench::to_string(c.limit), c.pieces,
+                  cert == Certification::proven     ? "yes"
+                  : cert == Certification::unproven ? "NO"
+                                                    : "-");
     out << line;
   }
+  if (uncertified > 0)
+    out << "  (" << uncertified << " tension interval" << (uncertified == 1 ? "" : "s")
+        << " NOT certified: a tangency or a degenerate attitude narrower than the end accuracy;"
+        << " the values are the scan's, unproven; docs/model.md §11)\n";
+  if (certified > 0)
+    out << "  (certified: interval enclosures prove that no feasible piece was missed and that"
+        << " the ends are within the tolerance; docs/model.md §11)\n";
+  if (polygons > 0)
+    out << "  ('-': the cable shares its quadrotor, whose tension space is a polygon)\n";
   out << "\nW_a:       dimension " << d << ", " << a.wrench_set.facets.size() << " facets, "
       << a.wrench_set.vertices.size() << " vertices\n";
   out << "required:  w_r = " << fmt_vec(a.required_center.data(), d) << " ("

@@ -3,7 +3,7 @@
 set(_vacts_four_spaces ${PROJECT_SOURCE_DIR}/studies/paper/four_spaces.yaml)
 add_test(NAME cli.analyze.report COMMAND vacts analyze ${_vacts_four_spaces})
 set_tests_properties(cli.analyze.report PROPERTIES
-  PASS_REGULAR_EXPRESSION "status: +ok \\(feasible.*capacity margin: [0-9]")
+  PASS_REGULAR_EXPRESSION "status: +ok \\(feasible.*pieces  certified.*propeller +1 +yes.*capacity margin: [0-9]")
 add_test(NAME cli.analyze.json
   COMMAND sh -c "\"$1\" analyze \"$2\" --json | /usr/bin/python3 -c '
 import json, sys
@@ -13,6 +13,9 @@ for k in (\"status\", \"capacity_margin\", \"manipulability\", \"cables\", \"qua
 assert d[\"status\"] == \"ok\" and d[\"capacity_margin\"] > 0
 for c in d[\"cables\"]:
     assert set((\"tension_min\", \"tension_max\", \"limit\", \"pieces\")) <= set(c)
+    assert c[\"certified\"] is True, c
+assert d[\"conventions\"][\"certified_tension_intervals\"] is True
+assert d[\"conventions\"][\"uncertified_cables\"] == 0
 for q in d[\"quadrotors\"]:
     assert len(q[\"propeller_forces_at_tension_max\"]) == 4 and len(q[\"attitude\"]) == 3
     assert max(q[\"propeller_forces_at_tension_max\"]) <= 4.5 + 1e-9

@@ -16,6 +16,7 @@ assert d[\"capacity_margin\"] > 0, d[\"capacity_margin\"]
 assert d[\"wrench_set\"][\"dimension\"] == 6
 assert d[\"conventions\"][\"polygon_rays\"] == 64
 assert len(d[\"cables\"]) == 6 and len(d[\"quadrotors\"]) == 3
+assert all(c[\"certified\"] is None for c in d[\"cables\"])  # polygons: not certified (§11)
 print(\"flycrane analyze ok\", d[\"capacity_margin\"])
 '" sh $<TARGET_FILE:vacts> ${_fly}/${_name}.yaml)
   set_tests_properties(cli.flycrane.analyze.${_name} PROPERTIES

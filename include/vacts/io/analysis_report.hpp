@@ -12,6 +12,12 @@
 
 namespace vacts::io {
 
+/// The analysis options of the report, from the study (one place, so that `vacts analyze` and the
+/// Python module analyse alike): W_a's vertices and every facet listed (docs/wrench.md), the
+/// study's `analysis.polygon_rays`, and every single-cable tension interval certified
+/// (docs/model.md §11; a few microseconds per cable, nothing for one analysis).
+wrench::Options analysis_options(const study::Study& study);
+
 /// The JSON report of `analysis` as an object (the value write_analysis_json prints): for callers
 /// that keep it in memory (the Python module).
 nlohmann::json analysis_json(const study::Study& study, const wrench::Analysis& analysis,
