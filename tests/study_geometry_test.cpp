@@ -230,3 +230,20 @@ TEST(StudyAnalysis, PolygonRaysDefaultsTo64AndIsRecorded) {
       "single.yaml");
   EXPECT_FALSE(single.resolved.contains("analysis"));
 }
+
+TEST(StudyAnalysis, CertifyKeyIsReadAndShownOnlyWhenTrue) {
+  // docs/study-format.md `analysis`: certify (default false) asks every sweep of the study for
+  // certified tension intervals (docs/model.md §11); the resolved study shows it when true.
+  const study::Study plain = study::load_text(pair_study(30, 1), "pair.yaml");
+  EXPECT_FALSE(plain.analysis.certify);
+  EXPECT_FALSE(plain.resolved["analysis"].contains("certify"));
+  const study::Study on =
+      study::load_text(pair_study(30, 1, "analysis: {certify: true}\n"), "pair.yaml");
+  EXPECT_TRUE(on.analysis.certify);
+  EXPECT_EQ(on.resolved["analysis"]["certify"], true);
+  EXPECT_EQ(on.analysis.polygon_rays, 64);
+  const study::Study off =
+      study::load_text(pair_study(30, 1, "analysis: {certify: false}\n"), "pair.yaml");
+  EXPECT_FALSE(off.analysis.certify);
+  EXPECT_FALSE(off.resolved["analysis"].contains("certify"));
+}

@@ -110,6 +110,21 @@ TEST(SweepCertify, CertificationCountsAndTheDefaultKeepsTheTable) {
   EXPECT_EQ(on["conventions"]["certified_tension_intervals"], true);
   EXPECT_EQ(off["conventions"]["certified_tension_intervals"], false);
   EXPECT_EQ(on["columns"].size(), header.size());
+  // The study's own `analysis: {certify: true}` (docs/study-format.md) writes the bytes of
+  // --certify, with or without the flag, and resuming it with the flag given is the same setting.
+  const fs::path asked = write_study(
+      d, case_study("certify", vacts::testing::kSmallSweep) + "analysis: {certify: true}\n");
+  ASSERT_EQ(
+      run_vacts({"sweep", asked.string(), "--out", (d / "study").string(), "--no-progress"}, d), 0);
+  EXPECT_EQ(slurp(d / "study" / "results.csv"), on_csv);
+  ASSERT_EQ(run_vacts({"sweep", asked.string(), "--out", (d / "both").string(), "--no-progress",
+                       "--certify"},
+                      d),
+            0);
+  EXPECT_EQ(slurp(d / "both" / "results.csv"), on_csv);
+  const auto by_study = nlohmann::json::parse(slurp(d / "study" / "results.json"));
+  EXPECT_EQ(by_study["conventions"]["certified_tension_intervals"], true);
+  EXPECT_EQ(by_study["rows"]["uncertified"], 0);
   fs::remove_all(d);
 }
 
@@ -195,8 +210,8 @@ TEST(SweepCertify, TangencyRowIsFlaggedAndCounted) {
             "index,certified_1,status\n1,0," + tangency[col("status")] + "\n");
   // `vacts analyze` always certifies (docs/model.md §11): its report flags the same cable, in
   // the cables table (NO) and in the JSON (certified false, conventions.uncertified_cables 1).
-  const fs::path single = write_study(
-      d, narrow_study(tangent, "  - {path: quadrotor.thrust_max, values: [4.5]}\n"));
+  const fs::path single =
+      write_study(d, narrow_study(tangent, "  - {path: quadrotor.thrust_max, values: [4.5]}\n"));
   ASSERT_EQ(run_vacts({"analyze", single.string()}, d), 0);
   const std::string report = slurp(d / "stdout.txt");
   EXPECT_NE(report.find("pieces  certified\n"), std::string::npos) << report;

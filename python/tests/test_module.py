@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 import vacts
-from conftest import PAPER, cli_json, run_cli
+from conftest import PAPER, SOURCE_DIR, cli_json, run_cli
 
 # Fields that time a run, or that name the study's file (a dict has no file).
 TIMES = {"wall_time_s", "wall_time", "simulated_seconds_per_wall_second", "seconds", "time"}
@@ -93,6 +93,25 @@ def test_sweep_out_writes_the_programs_files(tmp_path):
     for f in ("results.csv",):
         assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes()
     pd.testing.assert_frame_equal(df, vacts.sweep(path), check_exact=True)
+
+
+def test_sweep_applies_the_studys_analysis_section(tmp_path):
+    # docs/model.md §11, docs/study-format.md `analysis`: polygon_rays and certify of the study
+    # act in memory as in the program (the certified_<i> columns, the polygons' resolution).
+    src = SOURCE_DIR / "studies" / "flycrane" / "flycrane_height.yaml"
+    text = src.read_text(encoding="utf-8")
+    assert "analysis: {polygon_rays: 64}" in text
+    study = tmp_path / "flycrane_height.yaml"
+    study.write_text(text.replace("analysis: {polygon_rays: 64}",
+                                  "analysis: {polygon_rays: 8, certify: true}"), encoding="utf-8")
+    run_cli("sweep", study, "--out", tmp_path / "cli", "--no-progress")
+    expected = pd.read_csv(tmp_path / "cli" / "results.csv", float_precision="round_trip")
+    df = vacts.sweep(study)
+    pd.testing.assert_frame_equal(df, expected, check_exact=True)
+    assert "certified_0" in df.columns and df.attrs["conventions"]["polygon_rays"] == 8
+    assert df.attrs["conventions"]["certified_tension_intervals"] is True
+    # Without the section's certify, no certified_<i> columns: the key is what asked for them.
+    assert "certified_0" not in vacts.sweep(src).columns
 
 
 def test_sweep_bad_threads():

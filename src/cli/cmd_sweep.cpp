@@ -243,6 +243,9 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
     opt.chunk_rows = a.chunk_rows;
     opt.checkpoint_interval_s = a.checkpoint_interval;
     opt.analysis.certify = a.certify;
+    // The study's `analysis:` section (polygon_rays, certify) applied here too, so that the
+    // header checked below is the one the sweep writes.
+    opt.analysis = sweep::sweep_analysis(s, opt.analysis);
     opt.output = output_options(a, s);
     // Resolved here too, so that a bad column is refused before any rank opens its folder.
     (void)io::compile_output(io::csv_header(sweep::columns_of(s, opt.analysis)), *opt.output);
@@ -378,7 +381,8 @@ void add_sweep(CLI::App& app, Run& run) {
   cmd->add_flag("--no-progress", args->no_progress, "No progress line even on a terminal");
   cmd->add_flag("--certify", args->certify,
                 "Certify every tension interval by interval enclosures (docs/model.md §11): no "
-                "feasible piece missed, whatever its width; about 6x the CPU time per row");
+                "feasible piece missed, whatever its width; about 3x the CPU time per row "
+                "(also the study's analysis.certify)");
   cmd->add_option("--columns", args->columns,
                   "Write only these columns, comma-separated, in this order (index always; "
                   "docs/model.md §14)");

@@ -42,13 +42,21 @@ TrajectoryWriter::TrajectoryWriter(int n, int m, bool rigid) : n_(n), m_(m), rig
   for (int j = 0; j < n; ++j) {
     const std::string s = std::to_string(j);
     for (const char* f :
-         {"x_", "y_", "z_", "vx_", "vy_", "vz_", "qw_", "qx_", "qy_", "qz_", "thrust_"})
-      h += "," + std::string(f) + s;
+         {"x_", "y_", "z_", "vx_", "vy_", "vz_", "qw_", "qx_", "qy_", "qz_", "thrust_"}) {
+      // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on the chained
+      // operator+ of temporaries once this is inlined.
+      h += ',';
+      h += f;
+      h += s;
+    }
   }
   for (int i = 0; i < m; ++i) {
     const std::string s = std::to_string(i);
-    for (const char* f : {"l_", "ld_", "tension_", "winch_speed_"})
-      h += "," + std::string(f) + s;
+    for (const char* f : {"l_", "ld_", "tension_", "winch_speed_"}) {
+      h += ',';
+      h += f;
+      h += s;
+    }
   }
   csv_ = h + "\n";
   csv_.reserve(1 << 20);

@@ -17,12 +17,16 @@ void read_analysis(const Reader& a, AnalysisOptions& out) {
                                  AnalysisOptions::kMaxPolygonRays));
   // The quadrotors' yaws: the System's own, or the best per configuration (docs/model.md §12b).
   out.optimal_yaw = a.choice("yaw", {"fixed", "optimal"}, "fixed") == "optimal";
+  // Certified tables (docs/model.md §11) asked by the study itself, so that its results do not
+  // depend on remembering a flag.
+  out.certify = a.boolean("certify", false);
   a.finish();
 }
 
 nlohmann::json analysis_json(const AnalysisOptions& a) {
   nlohmann::json j = {{"polygon_rays", a.polygon_rays}};
   if (a.optimal_yaw) j["yaw"] = "optimal";
+  if (a.certify) j["certify"] = true;
   return j;
 }
 

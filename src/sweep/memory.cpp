@@ -16,11 +16,14 @@
 
 #include "vacts/io/results.hpp"
 #include "vacts/io/text.hpp"
+#include "vacts/sweep/metadata.hpp"
 
 namespace vacts::sweep {
 
 MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& opt) {
   study::check_row_limit(study, opt.force, opt.row_limit);
+  // The study's `analysis:` section applied, as run_sweep does (polygon_rays, certify).
+  const wrench::Options analysis = sweep_analysis(study, opt.analysis);
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t rows = study.row_count();
   const unsigned threads =
@@ -36,7 +39,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   r.shard = shard_rows(rows, Shard{});
   r.study_rows = rows;
   r.threads = threads;
-  out.csv = io::csv_header(columns_of(study, opt.analysis));
+  out.csv = io::csv_header(columns_of(study, analysis));
 
   tbb::task_arena arena(static_cast<int>(threads));
   tbb::enumerable_thread_specific<std::unique_ptr<RowEngine>> engines;
@@ -53,7 +56,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
     arena.execute([&] {
       tbb::parallel_for(std::uint64_t{0}, n_chunks, [&](std::uint64_t k) {
         std::unique_ptr<RowEngine>& e = engines.local();
-        if (!e) e = std::make_unique<RowEngine>(study, opt.analysis);
+        if (!e) e = std::make_unique<RowEngine>(study, analysis);
         Piece& p = pieces[static_cast<std::size_t>(k)];
         p.text.clear();
         p.counts = {};
@@ -75,7 +78,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   r.outcome = done == rows ? SweepOutcome::complete : SweepOutcome::interrupted;
   r.run_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.wall_time_s = r.run_time_s;
-  out.metadata = results_json(study, r, opt.analysis);
+  out.metadata = results_json(study, r, analysis);
   return out;
 }
 

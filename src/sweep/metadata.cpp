@@ -9,6 +9,13 @@ namespace vacts::sweep {
 // ---------------------------------------------------------------------------------------------
 // Columns, conventions, metadata
 
+wrench::Options sweep_analysis(const Study& study, const wrench::Options& given) {
+  wrench::Options o = given;
+  o.polygon_rays = study.analysis.polygon_rays;
+  o.certify = given.certify || study.analysis.certify;
+  return o;
+}
+
 io::Columns columns_of(const Study& study, const wrench::Options& analysis) {
   return {study.axis_columns(), study.system.m(), study.system.n(),
           study.analysis.optimal_yaw ? study.system.n() : 0, analysis.certify};

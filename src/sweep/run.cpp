@@ -50,9 +50,10 @@ bool stop_requested(const SweepOptions& opt) {
 }  // namespace
 
 SweepReport run_sweep(const Study& study, const SweepOptions& given) {
-  // The study's `analysis:` section sets the polygon resolution (rows and results.json).
+  // The study's `analysis:` section: the polygon resolution, certification (rows, columns and
+  // results.json).
   SweepOptions opt = given;
-  opt.analysis.polygon_rays = study.analysis.polygon_rays;
+  opt.analysis = sweep_analysis(study, given.analysis);
   const auto t0 = Clock::now();
   SweepReport report;
   report.study_rows = study.row_count();

@@ -110,6 +110,9 @@ struct AnalysisOptions {
   /// margin over every quadrotor's yaw first (optimize::best_yaw, docs/model.md §12b) and adds
   /// yaw_<j> columns.
   bool optimal_yaw = false;
+  /// `certify: true`: every sweep of the study certifies its tension intervals (docs/model.md
+  /// §11), as `vacts sweep --certify` does; `analyze` always certifies.
+  bool certify = false;
 };
 
 /// The `sweep:` section (docs/model.md §8): the axes of the Cartesian product of rows, typed

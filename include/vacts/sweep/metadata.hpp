@@ -10,6 +10,12 @@
 
 namespace vacts::sweep {
 
+/// The analysis settings a sweep of `study` runs with: `given` (the command line's) with the
+/// study's `analysis:` section applied: its polygon_rays, and certification when either asks
+/// (docs/model.md §11). Every entry point (run_sweep, run_sweep_in_memory, the CLI's checks of
+/// the header) goes through it, so that the columns, the rows and the checkpoint agree.
+wrench::Options sweep_analysis(const Study& study, const wrench::Options& given);
+
 /// The columns of a study's table swept with `analysis` (its certify setting adds certified_<i>,
 /// docs/model.md §11).
 io::Columns columns_of(const Study& study, const wrench::Options& analysis);
