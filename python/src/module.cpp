@@ -17,7 +17,6 @@
 #include <thread>
 #include <utility>
 
-#include "vacts/dynamics/manipulability.hpp"
 #include "vacts/io/analysis_report.hpp"
 #include "vacts/io/optimize_output.hpp"
 #include "vacts/io/simulate_study.hpp"
@@ -79,11 +78,7 @@ std::string analyze_json(const std::string& study, bool is_path, const std::stri
   const Source s = source(study, is_path, name);
   return without_gil(s, [&] {
     const study::Study st = load(s);
-    const wrench::Options opt = io::analysis_options(st);  // as `vacts analyze`
-    wrench::Workspace ws(st.system, opt);
-    const wrench::Analysis& a = wrench::analyze(st.system, ws);
-    const double w_s = dynamics::manipulability(st.system, st.system.has_winch);
-    return io::analysis_json(st, a, w_s).dump();
+    return io::StudyAnalysis(st).json().dump();  // the steps of `vacts analyze`
   });
 }
 

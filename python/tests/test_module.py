@@ -35,7 +35,7 @@ def as_dict(path):
         return yaml.safe_load(f)
 
 
-@pytest.mark.parametrize("name", ["case_study", "four_spaces", "winch_placement"])
+@pytest.mark.parametrize("name", ["case_study", "four_spaces", "winch_placement", "yaw"])
 def test_analyze_path_equals_cli(name):
     path = str(PAPER / f"{name}.yaml")
     assert vacts.analyze(path) == cli_json("analyze", path, "--json")

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 
+#include "vacts/dynamics/manipulability.hpp"
 #include "vacts/io/results.hpp"
+#include "vacts/io/text.hpp"
 #include "vacts/model/system.hpp"
 
 namespace vacts::io {
@@ -63,6 +66,38 @@ wrench::Options analysis_options(const study::Study& st) {
   opt.polygon_rays = st.analysis.polygon_rays;
   opt.certify = true;
   return opt;
+}
+
+StudyAnalysis::StudyAnalysis(const study::Study& st)
+    : study(st), workspace(st.system, analysis_options(st)), analysed(st.system) {
+  if (st.analysis.optimal_yaw) best = optimize::best_yaw(st.system, analysed, workspace);
+  result = &wrench::analyze(analysed, workspace);
+  manipulability = dynamics::manipulability(analysed, analysed.has_winch);
+}
+
+nlohmann::json StudyAnalysis::json() const {
+  nlohmann::json j = analysis_json(study, *result, manipulability);
+  if (study.analysis.optimal_yaw) {
+    nlohmann::json y = nlohmann::json::array();
+    for (double v : best.yaw)
+      y.push_back(v * 180.0 / std::numbers::pi);
+    j["best_yaw"] = {{"yaw_deg", y},
+                     {"capacity_margin_at_study_yaw", json_number(best.margin_at_start)},
+                     {"analyses", best.analyses},
+                     {"gap_bound", best.gap_bound}};
+  }
+  return j;
+}
+
+void StudyAnalysis::write_text(std::ostream& out) const {
+  if (study.analysis.optimal_yaw) {
+    out << "best yaw (analysis: {yaw: optimal}):";
+    for (double v : best.yaw)
+      out << ' ' << shortest_text(v * 180.0 / std::numbers::pi);
+    out << " deg; capacity margin at the study's yaws " << shortest_text(best.margin_at_start)
+        << ", " << best.analyses << " analyses\n";
+  }
+  write_analysis_text(out, study, *result, manipulability);
 }
 
 nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, double w_s) {

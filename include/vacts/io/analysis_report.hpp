@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "vacts/optimize/best_yaw.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -17,6 +18,25 @@ namespace vacts::io {
 /// study's `analysis.polygon_rays`, and every single-cable tension interval certified
 /// (docs/model.md §11; a few microseconds per cable, nothing for one analysis).
 wrench::Options analysis_options(const study::Study& study);
+
+/// `vacts analyze` of a study, whole: the analysis with analysis_options, at the yaws that
+/// maximise gamma first when the study says `analysis: {yaw: optimal}` (docs/model.md §12b), and
+/// the manipulability of that configuration. The CLI and the Python module both run this.
+struct StudyAnalysis {
+  explicit StudyAnalysis(const study::Study& study);
+  StudyAnalysis(const StudyAnalysis&) = delete;
+  StudyAnalysis& operator=(const StudyAnalysis&) = delete;
+  const study::Study& study;
+  wrench::Workspace workspace;
+  model::System analysed;          ///< the study's system, with the best yaws when asked
+  optimize::BestYaw best;          ///< the yaw search (analyses 0 when not asked)
+  const wrench::Analysis* result;  ///< into `workspace`
+  double manipulability;           ///< w_s of `analysed` (NaN where it does not apply)
+  /// The JSON report (analysis_json), with `best_yaw` when the study asked for it.
+  [[nodiscard]] nlohmann::json json() const;
+  /// The readable report (write_analysis_text), after the best yaws' line when asked.
+  void write_text(std::ostream& out) const;
+};
 
 /// The JSON report of `analysis` as an object (the value write_analysis_json prints): for callers
 /// that keep it in memory (the Python module).
