@@ -59,6 +59,12 @@ std::string fmt_vec(const double* v, int n, const char* f = "%.6g") {
 
 }  // namespace
 
+nlohmann::json certified_json(const model::System& sys, const wrench::Analysis& a, int i) {
+  const Certification cert = certification_of(sys, a, i);
+  return cert == Certification::none ? nlohmann::json(nullptr)
+                                     : nlohmann::json(cert == Certification::proven);
+}
+
 wrench::Options analysis_options(const study::Study& st) {
   wrench::Options opt;
   opt.want_vertices = true;
@@ -130,10 +136,8 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
                          {"pieces", c.pieces}};
     // docs/model.md §11: true proven, false not (a tangency or degenerate attitude narrower than
     // the end accuracy), null for a cable sharing its quadrotor (a polygon) or an error.
-    const Certification cert = certification_of(sys, a, i);
-    cj["certified"] = cert == Certification::none ? nlohmann::json(nullptr)
-                                                  : nlohmann::json(cert == Certification::proven);
-    if (cert == Certification::unproven) ++uncertified;
+    cj["certified"] = certified_json(sys, a, i);
+    if (certification_of(sys, a, i) == Certification::unproven) ++uncertified;
     cables.push_back(cj);
   }
   j["cables"] = cables;

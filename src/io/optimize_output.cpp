@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "vacts/io/analysis_report.hpp"
 #include "vacts/io/files.hpp"
 #include "vacts/io/optimize_problem.hpp"
 #include "vacts/io/text.hpp"
@@ -61,6 +62,23 @@ void active_lines(std::ostringstream& o, const std::vector<std::string>& active)
 
 json finite_or_null(double x) {
   return std::isfinite(x) ? json(x) : json(nullptr);
+}
+
+/// The cross-check of one operating configuration at the optimum: the wrench area's own analysis
+/// of its System, with every single-cable tension interval certified (docs/model.md §11), so that
+/// optimum.json says per cable whether the interval at the reported design is proven.
+json checked_analysis(const model::System& sys, int polygon_rays) {
+  wrench::Options opt;
+  opt.polygon_rays = polygon_rays;
+  opt.certify = true;
+  wrench::Workspace ws(sys, opt);
+  const wrench::Analysis& a = wrench::analyze(sys, ws);
+  json certified = json::array();
+  for (int i = 0; i < sys.m(); ++i)
+    certified.push_back(certified_json(sys, a, i));
+  return {{"status", wrench::to_string(a.status)},
+          {"capacity_margin", finite_or_null(a.capacity_margin)},
+          {"certified", certified}};
 }
 
 json vec(const Eigen::VectorXd& v) {
@@ -154,11 +172,8 @@ json result_json(const study::Study& st, DesignModel& model, const OptimizeResul
     json cj;
     cj["status"] = e.feasible ? "ok" : "infeasible";
     cj["capacity_margin"] = finite_or_null(e.capacity_margin);
-    const model::System sys = model.system_at(res.design, c);
-    wrench::Workspace ws(sys);
-    const wrench::Analysis& a = wrench::analyze(sys, ws);
-    cj["analysis"] = {{"status", wrench::to_string(a.status)},
-                      {"capacity_margin", finite_or_null(a.capacity_margin)}};
+    cj["analysis"] =
+        checked_analysis(model.system_at(res.design, c), wrench::Options{}.polygon_rays);
     json cables = json::array();
     for (std::size_t i = 0; i < e.tension_max.size(); ++i) {
       cables.push_back({{"tension_min", e.tension_min[i]},
@@ -273,13 +288,16 @@ json result_json(const study::Study& st, const optimize::FreeModel& model,
                  const optimize::FreeResult& res) {
   const DesignSpec& spec = model.spec();
   Optimum o{res.status, res.margin, res.design, res.global, res.active, res.best, res.seconds};
-  for (const optimize::FreeConfig& e : res.configs) {
+  for (std::size_t c = 0; c < res.configs.size(); ++c) {
+    const optimize::FreeConfig& e = res.configs[c];
     json cj;
     cj["status"] = model.closure_enforced() && e.closure_gap > optimize::kClosureTolerance
                        ? "not_closed"
                        : wrench::to_string(e.status);
     cj["capacity_margin"] = finite_or_null(e.capacity_margin);
     cj["closure_gap"] = e.closure_gap;
+    cj["analysis"] = checked_analysis(model.system_at(res.design, static_cast<int>(c)),
+                                      model.settings().polygon_rays);
     json cables = json::array();
     for (std::size_t i = 0; i < e.tension_max.size(); ++i) {
       cables.push_back({{"tension_min", e.tension_min[i]},

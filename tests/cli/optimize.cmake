@@ -4,10 +4,10 @@ set(_opt_out ${CMAKE_CURRENT_BINARY_DIR}/optimize-out)
 set(_opt_study ${PROJECT_SOURCE_DIR}/studies/paper/winch_placement.yaml)
 
 add_test(NAME cli.optimize.winch_placement
-         COMMAND sh -c "rm -rf '${_opt_out}/wp' && \"$0\" optimize '${_opt_study}' --out '${_opt_out}/wp' && test -s '${_opt_out}/wp/optimum.json' && test -s '${_opt_out}/wp/history.csv' && grep -q '\"status\": \"optimal\"' '${_opt_out}/wp/optimum.json'; echo \"exit status $?\""
+         COMMAND sh -c "rm -rf '${_opt_out}/wp' && \"$0\" optimize '${_opt_study}' --out '${_opt_out}/wp' && test -s '${_opt_out}/wp/optimum.json' && test -s '${_opt_out}/wp/history.csv' && grep -q '\"status\": \"optimal\"' '${_opt_out}/wp/optimum.json' && /usr/bin/python3 -c \"import json, sys; o = json.load(open(sys.argv[1])); f = [c for op in o['operating'] for c in op['analysis']['certified']]; print('certified', f.count(True), 'of', len(f)); sys.exit(0 if f and all(f) else 1)\" '${_opt_out}/wp/optimum.json'; echo \"exit status $?\""
                  $<TARGET_FILE:vacts>)
 set_tests_properties(cli.optimize.winch_placement PROPERTIES
-  PASS_REGULAR_EXPRESSION "optimize winch_placement: optimal.*exit status 0")
+  PASS_REGULAR_EXPRESSION "optimize winch_placement: optimal.*certified [0-9]+ of [0-9]+.*exit status 0")
 
 # A study without an optimize: section.
 add_test(NAME cli.optimize.no_section
@@ -45,7 +45,7 @@ endforeach()
 # is at least the best row of a dense sweep of the same variable (0.5 deg steps), within 1e-6 N.
 set(_opt_rigid ${PROJECT_SOURCE_DIR}/studies/optimize/rigid_six.yaml)
 add_test(NAME cli.optimize.rigid_six
-         COMMAND sh -c "rm -rf '${_opt_out}/r6' '${_opt_out}/r6s' && \"$0\" optimize '${_opt_rigid}' --out '${_opt_out}/r6' && \"$0\" sweep '${_opt_rigid}' --out '${_opt_out}/r6s' >/dev/null && /usr/bin/python3 -c \"import csv, json, sys; o = json.load(open(sys.argv[1])); g = max(float(r['capacity_margin']) for r in csv.DictReader(open(sys.argv[2])) if r['status'] == 'ok'); print('optimum', o['capacity_margin'], 'grid', g, 'method', o['method']); sys.exit(0 if o['capacity_margin'] >= g - 1e-6 else 1)\" '${_opt_out}/r6/optimum.json' '${_opt_out}/r6s/results.csv'; echo \"exit status $?\""
+         COMMAND sh -c "rm -rf '${_opt_out}/r6' '${_opt_out}/r6s' && \"$0\" optimize '${_opt_rigid}' --out '${_opt_out}/r6' && \"$0\" sweep '${_opt_rigid}' --out '${_opt_out}/r6s' >/dev/null && /usr/bin/python3 -c \"import csv, json, sys; o = json.load(open(sys.argv[1])); g = max(float(r['capacity_margin']) for r in csv.DictReader(open(sys.argv[2])) if r['status'] == 'ok'); f = [c for op in o['operating'] for c in op['analysis']['certified']]; print('optimum', o['capacity_margin'], 'grid', g, 'method', o['method'], 'certified', f.count(True), 'of', len(f)); sys.exit(0 if o['capacity_margin'] >= g - 1e-6 and f and all(f) else 1)\" '${_opt_out}/r6/optimum.json' '${_opt_out}/r6s/results.csv'; echo \"exit status $?\""
                  $<TARGET_FILE:vacts>)
 set_tests_properties(cli.optimize.rigid_six PROPERTIES
   PASS_REGULAR_EXPRESSION "optimize rigid_six: optimal.*method: nlopt direct_l \\+ sbplx.*optimum [0-9.]+ grid [0-9.]+ method nlopt.*exit status 0")

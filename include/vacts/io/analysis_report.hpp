@@ -38,6 +38,12 @@ struct StudyAnalysis {
   void write_text(std::ostream& out) const;
 };
 
+/// What certification says of cable i's tension interval in `analysis` (of `system`, analysed
+/// with wrench::Options::certify): true proven, false not (a tangency or degenerate attitude
+/// narrower than the end accuracy), null for a cable that shares its quadrotor (a polygon, not
+/// certified) or an analysis that failed (docs/model.md §11). As the reports write it.
+nlohmann::json certified_json(const model::System& system, const wrench::Analysis& analysis, int i);
+
 /// The JSON report of `analysis` as an object (the value write_analysis_json prints): for callers
 /// that keep it in memory (the Python module).
 nlohmann::json analysis_json(const study::Study& study, const wrench::Analysis& analysis,
