@@ -70,7 +70,7 @@ struct Args {
   bool no_progress = false;
   bool certify = false;
   // Output options (docs/model.md §14): each overrides the study's `output:` key of that name.
-  std::optional<std::string> columns, filter, top, compress;
+  std::optional<std::string> columns, filter, top, compress, digits;
 };
 
 // The study's `output:` section with the command line's options over it. A bad option is bad
@@ -134,6 +134,20 @@ std::shared_ptr<const study::OutputSpec> output_options(const Args& a, const stu
     }
     spec->compress = *a.compress;
     spec->compress_where = {"--compress", 1, 1};
+  }
+  if (a.digits) {
+    const std::string& d = *a.digits;
+    int value = 0;
+    const auto [ptr, ec] = std::from_chars(d.data(), d.data() + d.size(), value);
+    if (d.empty() || ec != std::errc() || ptr != d.data() + d.size() || value < io::kMinDigits ||
+        value > io::kMaxDigits) {
+      throw study::Error({"--digits", 1, 1}, "output.digits",
+                         "expected an integer in [1, 17] (significant digits of the computed "
+                         "quantities), found '" +
+                             d + "'");
+    }
+    spec->digits = value;
+    spec->digits_where = {"--digits", 1, 1};
   }
   return spec;
 }
@@ -294,6 +308,7 @@ std::string resume_options(const Args& a) {
   add("--filter", a.filter);
   add("--top", a.top);
   add("--compress", a.compress);
+  add("--digits", a.digits);
   return s;
 }
 
@@ -390,6 +405,10 @@ void add_sweep(CLI::App& app, Run& run) {
                   "(default max)");
   cmd->add_option("--compress", args->compress,
                   "none (default) or gzip: results.csv.gz, read by pandas as it is");
+  cmd->add_option("--digits", args->digits,
+                  "Write the computed quantities with N significant digits (1..17), correctly "
+                  "rounded; the axes stay exact (default: the shortest text that reads back to "
+                  "the same double)");
   cmd->callback([&run, args] { run = [args] { return run_sweep_command(*args); }; });
 }
 

@@ -122,6 +122,25 @@ OutputPlan compile_output(const std::string& header, const study::OutputSpec& sp
   }
   plan.filter = spec.filter;
   plan.gzip = spec.compress == "gzip";
+  if (spec.digits != 0) {
+    if (!(spec.digits >= kMinDigits && spec.digits <= kMaxDigits)) {
+      throw study::Error(spec.digits_where, "output.digits",
+                         "expected an integer in [1, 17], found " + std::to_string(spec.digits));
+    }
+    plan.digits = spec.digits;
+    // The computed quantities follow `status` (the last field of that name: an axis cannot be
+    // named so, but the tail's layout is fixed whatever the axes are called).
+    const auto status = std::find(plan.names.rbegin(), plan.names.rend(), "status");
+    const std::size_t first = status == plan.names.rend()
+                                  ? plan.fields
+                                  : static_cast<std::size_t>(plan.names.rend() - status);
+    plan.rounded.assign(plan.fields, false);
+    for (std::size_t k = first; k < plan.fields; ++k) {
+      const std::string& n = plan.names[k];
+      plan.rounded[k] = !is_word_column(n) && n.substr(0, 10) != "certified_" &&
+                        !(plan.top_n > 0 && k == plan.top_field);
+    }
+  }
 
   if (plan.keep.empty()) {
     plan.header = header;
@@ -145,6 +164,7 @@ nlohmann::json output_json(const OutputPlan& plan) {
                                               {"n", plan.top_n},
                                               {"order", plan.top_max ? "max" : "min"}};
   j["compress"] = plan.gzip ? "gzip" : "none";
+  if (plan.digits > 0) j["digits"] = plan.digits;
   j["file"] = plan.file_name();
   return j;
 }
@@ -228,17 +248,26 @@ bool passes(const OutputPlan& plan, const std::vector<std::string_view>& f) {
 }
 
 void put_kept(const OutputPlan& plan, const std::vector<std::string_view>& f, TextBuffer& out) {
+  const bool all = plan.keep.empty();
+  const std::size_t count = all ? f.size() : plan.keep.size();
+  const bool round = plan.rounds_late();
   std::size_t bound = 1;
-  for (std::size_t k : plan.keep)
-    bound += (k < f.size() ? f[k].size() : 0) + 1;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = all ? k : plan.keep[k];
+    bound += (i < f.size() ? f[i].size() : 0) + 1 + (round ? kMaxDoubleChars : 0);
+  }
   char* p = out.room(bound);
-  for (std::size_t k = 0; k < plan.keep.size(); ++k) {
+  for (std::size_t k = 0; k < count; ++k) {
     if (k > 0) *p++ = ',';
-    const std::size_t i = plan.keep[k];
-    if (i < f.size() && !f[i].empty()) {
-      std::memcpy(p, f[i].data(), f[i].size());
-      p += f[i].size();
+    const std::size_t i = all ? k : plan.keep[k];
+    if (i >= f.size() || f[i].empty()) continue;
+    double v = 0.0;
+    if (round && i < plan.rounded.size() && plan.rounded[i] && parse_double(f[i], v)) {
+      p = put_double_digits(p, v, plan.digits);  // the shortest text read back: the same double
+      continue;
     }
+    std::memcpy(p, f[i].data(), f[i].size());
+    p += f[i].size();
   }
   *p++ = '\n';
   out.commit(p);
@@ -305,7 +334,7 @@ std::uint64_t select_rows(const OutputPlan& plan, std::string_view rows, TextBuf
       cand.push_back({key, index, whole});
       continue;
     }
-    if (plan.keep.empty()) {
+    if (plan.keep.empty() && !plan.rounds_late()) {
       out.append(whole);
     } else {
       put_kept(plan, fields, out);

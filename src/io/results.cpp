@@ -96,7 +96,7 @@ char* put_error_status(char* p, std::string_view message) {
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
                 const wrench::Analysis* analysis, double manipulability, RepeatedDouble* axis_text,
-                const double* yaw_deg, const signed char* certified) {
+                const double* yaw_deg, const signed char* certified, int digits) {
   const std::size_t nf = field_count(columns);
   // Every field is at most kMaxDoubleChars (limit words are shorter), plus separators.
   const std::size_t bound = nf * (kMaxDoubleChars + 1) + 2 * message.size() + 16;
@@ -119,16 +119,20 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
     return;
   }
   const wrench::Analysis& a = *analysis;
+  // A computed quantity: shortest, or rounded to `digits` (a well-predicted branch per field).
+  const auto put_quantity = [digits](char* q, double v) {
+    return digits > 0 ? put_double_digits(q, v, digits) : put_double(q, v);
+  };
   p = status == RowStatus::ok ? std::copy_n("ok", 2, p) : std::copy_n("infeasible", 10, p);
   *p++ = ',';
-  p = put_double(p, a.capacity_margin);
+  p = put_quantity(p, a.capacity_margin);
   for (int i = 0; i < columns.cables; ++i) {
     *p++ = ',';
     if (static_cast<std::size_t>(i) < a.cables.size()) {
       const wrench::CableResult& c = a.cables[static_cast<std::size_t>(i)];
-      p = put_double(p, c.tension_min);
+      p = put_quantity(p, c.tension_min);
       *p++ = ',';
-      p = put_double(p, c.tension_max);
+      p = put_quantity(p, c.tension_max);
       *p++ = ',';
       const std::string_view w = limit_word(c.limit);
       if (!w.empty()) {  // memcpy from an empty view's null data() is undefined (UBSan)
@@ -147,13 +151,13 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
   for (int j = 0; j < columns.quadrotors; ++j) {
     *p++ = ',';
     if (static_cast<std::size_t>(j) < a.quadrotors.size())
-      p = put_double(p, a.quadrotors[static_cast<std::size_t>(j)].thrust_max);
+      p = put_quantity(p, a.quadrotors[static_cast<std::size_t>(j)].thrust_max);
   }
   *p++ = ',';
-  p = put_double(p, manipulability);
+  p = put_quantity(p, manipulability);
   for (int j = 0; j < columns.yaw; ++j) {
     *p++ = ',';
-    if (yaw_deg != nullptr) p = put_double(p, yaw_deg[j]);
+    if (yaw_deg != nullptr) p = put_quantity(p, yaw_deg[j]);
   }
   *p++ = '\n';
   out.commit(p);

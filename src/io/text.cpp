@@ -106,6 +106,57 @@ int count_digits(std::uint64_t v) {
   return t - (v < kPow10[t] ? 1 : 0) + 1;
 }
 
+/// Writes the decimal d_1..d_n x 10^e (`digits` has exactly n digits, no trailing zeros needed)
+/// with a leading '-' when `negative`, laid out as std::to_chars' shortest form does: printf's %f
+/// or %e, whichever is shorter, %f on a tie. `point` (the --digits form, docs/model.md §9): an
+/// integer in %f gets ".0", so that every written number reads as a float; the comparison of the
+/// lengths counts those two bytes. `p` has kMaxDoubleChars bytes of room (see put_digits).
+char* put_decimal(char* p, bool negative, std::uint64_t digits, int n, int e, bool point) {
+  const int sci_exp = n - 1 + e;  // d_1.d_2..d_n x 10^sci_exp
+  const int abs_exp = sci_exp < 0 ? -sci_exp : sci_exp;
+  const int sci_len = n + (n > 1 ? 1 : 0) + 2 + (abs_exp >= 100 ? 3 : 2);
+  const int fixed_len = e >= 0 ? n + e + (point ? 2 : 0) : (n + e > 0 ? n + 1 : 2 - e);
+  if (negative) *p++ = '-';
+  if (fixed_len <= sci_len) {
+    if (e >= 0) {  // an integer: exactly the digits and e zeros
+      p = put_digits(p, digits, n);
+      std::memset(p, '0', static_cast<std::size_t>(e));
+      p += e;
+      if (point) {
+        *p++ = '.';
+        *p++ = '0';
+      }
+      return p;
+    }
+    const int int_digits = n + e;
+    if (int_digits > 0) {  // d_1..d_k . d_k+1..d_n
+      char* q = put_digits(p + 1, digits, n);
+      for (int i = 0; i < int_digits; ++i)
+        p[i] = p[i + 1];
+      p[int_digits] = '.';
+      return q;
+    }
+    p[0] = '0';  // 0.00d_1..d_n
+    p[1] = '.';
+    std::memset(p + 2, '0', static_cast<std::size_t>(-int_digits));
+    return put_digits(p + 2 - int_digits, digits, n);
+  }
+  // d_1[.d_2..d_n]e(+|-)XX[X]
+  char* q = put_digits(p + 1, digits, n);
+  p[0] = p[1];
+  if (n > 1) {
+    p[1] = '.';
+  } else {
+    q = p + 1;
+  }
+  *q++ = 'e';
+  *q++ = sci_exp < 0 ? '-' : '+';
+  if (abs_exp >= 100) *q++ = static_cast<char>('0' + abs_exp / 100);
+  *q++ = static_cast<char>('0' + (abs_exp / 10) % 10);
+  *q++ = static_cast<char>('0' + abs_exp % 10);
+  return q;
+}
+
 }  // namespace
 
 char* put_double(char* p, double v) {
@@ -135,40 +186,41 @@ char* put_double(char* p, double v) {
     // double's exact digits (the closest), not the digits padded with zeros, as std::to_chars does.
     return std::to_chars(p, p + kMaxDoubleChars, v).ptr;
   }
-  if (v < 0) *p++ = '-';
-  if (fixed_len <= sci_len) {
-    if (e >= 0) {  // an integer below 2^53: exactly the digits and e zeros
-      p = put_digits(p, digits, n);
-      std::memset(p, '0', static_cast<std::size_t>(e));
-      return p + e;
-    }
-    const int int_digits = n + e;
-    if (int_digits > 0) {  // d_1..d_k . d_k+1..d_n
-      char* q = put_digits(p + 1, digits, n);
-      for (int i = 0; i < int_digits; ++i)
-        p[i] = p[i + 1];
-      p[int_digits] = '.';
-      return q;
-    }
-    p[0] = '0';  // 0.00d_1..d_n
-    p[1] = '.';
-    std::memset(p + 2, '0', static_cast<std::size_t>(-int_digits));
-    return put_digits(p + 2 - int_digits, digits, n);
+  return put_decimal(p, v < 0, digits, n, e, false);
+}
+
+char* put_double_digits(char* p, double v, int digits) {
+  if (std::isnan(v) || std::isinf(v)) return put_double(p, v);
+  if (v == 0.0) {
+    if (std::signbit(v)) *p++ = '-';
+    return std::copy_n("0.0", 3, p);
   }
-  // d_1[.d_2..d_n]e(+|-)XX[X]
-  char* q = put_digits(p + 1, digits, n);
-  p[0] = p[1];
-  if (n > 1) {
-    p[1] = '.';
-  } else {
-    q = p + 1;
+  // The digits correctly rounded from the double's exact value (round half to even), as
+  // printf's %.*e: libstdc++'s std::to_chars with a precision (Ryu printf; exact, GCC 11 and
+  // later). Rounding the shortest form instead would round twice: the double nearest 2.675 is
+  // 2.67499999999999982..., whose shortest form "2.675" would round to 2.68 at 3 digits, where
+  // the double rounds to 2.67. The text d.ddd...e(+|-)XX is then taken apart and laid out as
+  // put_double lays out its digits, trailing zeros dropped.
+  char b[40];
+  const auto r =
+      std::to_chars(b, b + sizeof b, std::abs(v), std::chars_format::scientific, digits - 1);
+  std::uint64_t sig = 0;
+  int n = 0;
+  const char* q = b;
+  for (; q < r.ptr && *q != 'e'; ++q) {
+    if (*q == '.') continue;
+    sig = sig * 10 + static_cast<std::uint64_t>(*q - '0');
+    ++n;
   }
-  *q++ = 'e';
-  *q++ = sci_exp < 0 ? '-' : '+';
-  if (abs_exp >= 100) *q++ = static_cast<char>('0' + abs_exp / 100);
-  *q++ = static_cast<char>('0' + (abs_exp / 10) % 10);
-  *q++ = static_cast<char>('0' + abs_exp % 10);
-  return q;
+  int exp10 = 0;
+  std::from_chars(q + (q[1] == '+' ? 2 : 1), r.ptr, exp10);  // "e+XX" or "e-XX"
+  int e = exp10 - (n - 1);                                   // v ~ sig x 10^e
+  while (n > 1 && sig % 10 == 0) {
+    sig /= 10;
+    --n;
+    ++e;
+  }
+  return put_decimal(p, v < 0, sig, n, e, true);
 }
 
 std::string shortest_text(double v) {

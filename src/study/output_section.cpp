@@ -141,6 +141,10 @@ void read_output(const Reader& r, OutputSpec& out) {
   }
   out.compress = r.choice("compress", {"none", "gzip"}, "none");
   out.compress_where = r.where("compress");
+  if (r.has("digits")) {
+    out.digits = static_cast<int>(r.integer("digits", 1, 17));  // io::kMinDigits, kMaxDigits
+    out.digits_where = r.where("digits");
+  }
   r.finish();
 }
 

@@ -37,14 +37,16 @@ struct RowEngine::Impl {
   std::vector<double> yaw_deg;  // and those yaws (degrees), the yaw_<j> columns
   double manipulability = std::numeric_limits<double>::quiet_NaN();
   std::vector<signed char> cert;  // the certified_<i> columns of the last row (append_row)
+  int digits;                     // of the computed quantities (append_row), 0: shortest
 
-  Impl(const Study& s, const wrench::Options& o)
+  Impl(const Study& s, const wrench::Options& o, int d)
       : study(s),
         columns(columns_of(s, o)),
         sys(s.system),
         ws(s.system, o),
         variable_lengths(s.system.has_winch),
-        validate_rows(rows_need_validation(s)) {
+        validate_rows(rows_need_validation(s)),
+        digits(d) {
     values.reserve(columns.axes.size());
     axis_text.resize(columns.axes.size());
     yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
@@ -159,13 +161,14 @@ struct RowEngine::Impl {
                    st == RowStatus::error ? std::string_view(message) : std::string_view(),
                    st == RowStatus::error ? nullptr : analysis, manipulability, axis_text.data(),
                    columns.yaw > 0 ? yaw_deg.data() : nullptr,
-                   columns.certified && st != RowStatus::error ? certified_columns() : nullptr);
+                   columns.certified && st != RowStatus::error ? certified_columns() : nullptr,
+                   digits);
     return st;
   }
 };
 
-RowEngine::RowEngine(const Study& study, const wrench::Options& analysis)
-    : impl_(std::make_unique<Impl>(study, analysis)) {}
+RowEngine::RowEngine(const Study& study, const wrench::Options& analysis, int digits)
+    : impl_(std::make_unique<Impl>(study, analysis, digits)) {}
 RowEngine::~RowEngine() = default;
 
 io::RowStatus RowEngine::row(std::uint64_t index, io::TextBuffer& out) {

@@ -164,7 +164,10 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
     // Stage 2 (parallel): evaluates and formats the rows of a chunk.
     const auto evaluate = [&](Chunk* c) {
       std::unique_ptr<RowEngine>& e = engines.local();
-      if (!e) e = std::make_unique<RowEngine>(study, opt.analysis);
+      // --digits: rounded as the rows are written, unless a filter or top-N must see the full
+      // values first (io::OutputPlan::rounds_late: select_rows rounds the rows it keeps).
+      if (!e)
+        e = std::make_unique<RowEngine>(study, opt.analysis, plan.rounds_late() ? 0 : plan.digits);
       c->text.clear();
       c->counts = {};
       c->best = {};

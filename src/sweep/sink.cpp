@@ -186,7 +186,7 @@ void Sink::complete(const SweepReport& report) {
     // The best N rows, in sweep order, with the kept columns (docs/model.md §14).
     io::TextBuffer text;
     for (const std::string& line : top_.lines_in_order()) {
-      if (plan_.keep.empty()) {
+      if (plan_.keep.empty() && !plan_.rounds_late()) {
         text.append(line);
       } else {
         io::split_fields(std::string_view(line).substr(0, line.size() - 1), fields_);

@@ -5,7 +5,10 @@
 // filter, write the kept columns, keep the best N rows in bounded memory.
 //
 // Every operation works on the text rows the row engine writes, so a kept field is the very bytes
-// of the full table (no number is parsed and printed again).
+// of the full table (no number is parsed and printed again), with one exception: `--digits` with
+// a filter or top-N. The rows are then written in full, filtered and ranked on those full values,
+// and only the rows kept are rounded (their shortest text reads back to the very double, so the
+// rounding is the one the row engine would have made).
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -47,9 +50,20 @@ struct OutputPlan {
 
   bool gzip = false;
 
+  /// Significant digits of the computed quantities (docs/model.md §9), 0: shortest round-trip.
+  int digits = 0;
+  /// Per field of the full table: rounded to `digits` (the computed quantities after `status`:
+  /// capacity_margin, tension_min/max_i, thrust_max_j, manipulability, yaw_j). Not the index,
+  /// the axes, the words and flags, nor the top-N column, which stays exact so that `vacts
+  /// merge` ranks the shards' rows as one run ranks them.
+  std::vector<bool> rounded;
+
   [[nodiscard]] bool identity() const {
-    return keep.empty() && tests.empty() && top_n == 0 && !gzip;
+    return keep.empty() && tests.empty() && top_n == 0 && !gzip && digits == 0;
   }
+  /// Whether rows are rounded after the selection (filter or top-N on the full values) rather
+  /// than by the row engine as it writes them.
+  [[nodiscard]] bool rounds_late() const { return digits > 0 && (!tests.empty() || top_n > 0); }
   /// Whether rows are transformed (filtered, projected or ranked) before they are written.
   [[nodiscard]] bool selects() const { return !keep.empty() || !tests.empty() || top_n > 0; }
   /// The table's file name: results.csv or results.csv.gz.
@@ -63,7 +77,8 @@ struct OutputPlan {
 /// word column or a word with a numeric one, a status other than ok/infeasible/error.
 OutputPlan compile_output(const std::string& header, const study::OutputSpec& spec);
 
-/// The plan as results.json records it (`output`): columns, filter, top, compress.
+/// The plan as results.json records it (`output`): columns, filter, top, compress, and digits
+/// when given (absent otherwise, so that the records of earlier tables are unchanged).
 nlohmann::json output_json(const OutputPlan& plan);
 
 /// Splits one CSV line (without its '\n') into fields; a quoted field (only error messages are)
@@ -74,7 +89,8 @@ void split_fields(std::string_view line, std::vector<std::string_view>& out);
 /// error row's results) fails every comparison, `!=` included: the row has no value there.
 bool passes(const OutputPlan& plan, const std::vector<std::string_view>& fields);
 
-/// Appends the kept fields of a row, with its '\n'.
+/// Appends the kept fields of a row (all of them when the plan keeps all), with its '\n'; with
+/// rounds_late(), the `rounded` fields rounded to plan.digits.
 void put_kept(const OutputPlan& plan, const std::vector<std::string_view>& fields, TextBuffer& out);
 
 /// The ranking value of a row: false when the field is empty or not a number.

@@ -54,11 +54,15 @@ std::string_view limit_word(wrench::Limit l);
 /// interval certified), 0 (not: a tangency or a degenerate attitude, docs/model.md §11) or -1
 /// (not a tension interval: a cable that shares its quadrotor, whose polygon is not certified),
 /// written as `1`, `0` and an empty field; nullptr: every field empty.
+/// `digits` (0, or kMinDigits..kMaxDigits: `--digits`, docs/model.md §9): the computed quantities
+/// (capacity margin, tension ends, thrust_max, manipulability, yaws) rounded to that many
+/// significant digits (put_double_digits); 0, and always for the index and the axes: the
+/// shortest text that reads back to the same double.
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
                 const wrench::Analysis* analysis, double manipulability,
                 RepeatedDouble* axis_text = nullptr, const double* yaw_deg = nullptr,
-                const signed char* certified = nullptr);
+                const signed char* certified = nullptr, int digits = 0);
 
 /// Rows per status.
 struct StatusCounts {

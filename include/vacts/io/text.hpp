@@ -24,6 +24,19 @@ inline constexpr std::size_t kMaxUintChars = 20;
 /// overwritten (the digits are stored 8 at a time). Returns the end of what was written.
 char* put_double(char* p, double v);
 
+/// Fewest significant digits a table can be asked for (`--digits`, docs/model.md §9), and most:
+/// 17 digits tell every double apart.
+inline constexpr int kMinDigits = 1;
+inline constexpr int kMaxDigits = 17;
+
+/// Writes `v` rounded to `digits` significant digits (kMinDigits..kMaxDigits), correctly rounded
+/// from the double (round half to even on its exact value, as printf's `%.*e`), trailing zeros
+/// dropped, laid out as put_double lays out its digits (%f or %e, the shorter, %f on a tie); an
+/// integer in %f form gets ".0" (`100.0`, `0.0`, `-0.0`) so that every number reads as a float.
+/// Infinities and NaN as put_double (`inf`, `-inf`, an empty field). Room and return as
+/// put_double.
+char* put_double_digits(char* p, double v, int digits);
+
 /// `v` as text: what put_double writes for a finite value or an infinity, and `nan` for NaN (of
 /// either sign). The one shortest-double formatter of the program, for messages, reports and
 /// text files alike (a CSV field keeps put_double's empty NaN).

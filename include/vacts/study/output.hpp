@@ -38,7 +38,7 @@ struct FilterSyntaxError {
 /// than blanks and < > = ! (axis columns hold '.', '[', ']'). Throws FilterSyntaxError.
 std::vector<Condition> parse_filter(std::string_view text);
 
-/// The `output:` section, or the command line's --columns/--filter/--top/--compress (which
+/// The `output:` section, or the command line's --columns/--filter/--top/--compress/--digits (which
 /// override it key by key). Every field is "not given" by default: the full table, plain CSV.
 struct OutputSpec {
   std::vector<std::string> columns;  ///< kept columns, in this order (empty: all)
@@ -52,6 +52,10 @@ struct OutputSpec {
   Location top_where;
   std::string compress = "none";  ///< none | gzip
   Location compress_where;
+  /// Significant digits of the computed quantities (docs/model.md §9), 1..17; 0: not given (the
+  /// shortest text that reads back to the same double).
+  int digits = 0;
+  Location digits_where;
 };
 
 }  // namespace vacts::study

@@ -17,7 +17,8 @@ using study::Study;
 /// own wrench::Workspace, both made once (no allocation per row once the buffer has grown).
 class RowEngine {
  public:
-  RowEngine(const Study& study, const wrench::Options& analysis);
+  /// `digits`: significant digits of the computed quantities (io::append_row), 0: shortest.
+  RowEngine(const Study& study, const wrench::Options& analysis, int digits = 0);
   ~RowEngine();
   RowEngine(const RowEngine&) = delete;
   RowEngine& operator=(const RowEngine&) = delete;
