@@ -229,6 +229,16 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
     if (u64_at(p.meta, P("/study/rows"), j) != rows ||
         p.meta.value("columns", nlohmann::json()) != columns)
       throw MergeError(j.string() + ": its rows or columns differ from " + ref_json.string());
+    // --digits first, by name: rows rounded to other digits are not one table (docs/model.md §9).
+    const auto digits_of = [](const nlohmann::json& o) {
+      return o.is_object() && o.contains("digits") ? o.at("digits").dump() : std::string("none");
+    };
+    if (digits_of(options_of(p.meta)) != digits_of(output)) {
+      throw MergeError(j.string() + ": its rows were written with --digits " +
+                       digits_of(options_of(p.meta)) + ", " + ref_json.string() + "'s with " +
+                       digits_of(output) + " (results.json /output/digits; none: shortest " +
+                       "round-trip): sweep every shard with the same --digits");
+    }
     if (options_of(p.meta) != output) {
       throw MergeError(j.string() + ": its output options (results.json `output`) differ from " +
                        ref_json.string() + "'s: " + options_of(p.meta).dump() + " vs " +

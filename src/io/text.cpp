@@ -214,7 +214,15 @@ char* put_double_digits(char* p, double v, int digits) {
   }
   int exp10 = 0;
   std::from_chars(q + (q[1] == '+' ? 2 : 1), r.ptr, exp10);  // "e+XX" or "e-XX"
-  int e = exp10 - (n - 1);                                   // v ~ sig x 10^e
+  if (exp10 == 308) {
+    // Within a half unit of the last digit below DBL_MAX (1.7976931348623157e308), the rounded
+    // decimal can lie beyond every double (1.8e308 at 2 digits) and would read as infinity: the
+    // exact shortest form then, a finite number that reads back.
+    double back = 0.0;
+    if (std::from_chars(b, r.ptr, back).ec == std::errc::result_out_of_range)
+      return put_double(p, v);
+  }
+  int e = exp10 - (n - 1);  // v ~ sig x 10^e
   while (n > 1 && sig % 10 == 0) {
     sig /= 10;
     --n;

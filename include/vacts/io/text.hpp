@@ -33,8 +33,9 @@ inline constexpr int kMaxDigits = 17;
 /// from the double (round half to even on its exact value, as printf's `%.*e`), trailing zeros
 /// dropped, laid out as put_double lays out its digits (%f or %e, the shorter, %f on a tie); an
 /// integer in %f form gets ".0" (`100.0`, `0.0`, `-0.0`) so that every number reads as a float.
-/// Infinities and NaN as put_double (`inf`, `-inf`, an empty field). Room and return as
-/// put_double.
+/// Infinities and NaN as put_double (`inf`, `-inf`, an empty field), and so is a value whose
+/// rounding would lie beyond the largest double (|v| near 1.8e308: it would read as infinity).
+/// Room and return as put_double.
 char* put_double_digits(char* p, double v, int digits);
 
 /// `v` as text: what put_double writes for a finite value or an infinity, and `nan` for NaN (of
