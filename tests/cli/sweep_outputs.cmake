@@ -8,7 +8,7 @@ set(_out_mpi "")
 if(VACTS_MPI)
   set(_out_mpi ${MPIEXEC_EXECUTABLE})
 endif()
-foreach(scenario options gzip resume merge bad)
+foreach(scenario options gzip resume merge digits bad)
   add_test(NAME cli.sweep.output.${scenario}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/sweep_outputs.py ${scenario}
                    $<TARGET_FILE:vacts> ${_out_dir} ${_out_study} ${_out_mpi})

@@ -10,6 +10,9 @@ Usage: sweep_outputs.py SCENARIO VACTS WORKDIR STUDY [MPIEXEC]
            file with the same decompressed bytes); other options on resume are refused
   merge    3 shards merged, per option: the table of one process (top-N: the best N of all rows);
            with MPIEXEC, `mpirun -np 2` too
+  digits   --digits 4 / output.digits: axes exact, quantities correctly rounded (against Python's
+           own rounding), pandas reads floats; the filter and top-N act on the full values; resume
+           and merge (and MPI ranks) with equal digits, refused with different ones
   bad      bad options in a study file and on the command line: exit 2, FILE:LINE:COLUMN
 """
 import gzip
@@ -247,6 +250,11 @@ elif scenario == "bad":
         ("output:\n  top: {by: capacity_margin, n: -2}\n", r":\d+:\d+: output.top.n: "),
         ("output:\n  compress: zip\n", r":\d+:\d+: output.compress: "),
         ("output:\n  colums: [index]\n", r":\d+:3: output.colums: unknown key 'colums'"),
+        ("output:\n  digits: 3.5\n", r":\d+:11: output.digits: expected an integer in \[1, 17\]"),
+        ("output:\n  digits: 0\n", r":\d+:11: output.digits: expected an integer in \[1, 17\]"),
+        ("output:\n  digits: 18\n", r":\d+:11: output.digits: expected an integer in \[1, 17\]"),
+        ("output:\n  digits: abc\n", r":\d+:11: output.digits: expected an integer in \[1, 17\]"),
+        ("output:\n  digits: \"4\"\n", r":\d+:11: output.digits: expected an integer in \[1, 17\]"),
     ]
     for k, (section, pattern) in enumerate(cases):
         path = os.path.join(work, f"bad{k}.yaml")
@@ -269,10 +277,154 @@ elif scenario == "bad":
         (["--top", "capacity_margin:4:best"], r"^--top:1:1: output.top: expected COLUMN:N"),
         (["--top", "nope:4"], r"^--top:1:1: output.top.by: unknown column"),
         (["--compress", "zstd"], r"^--compress:1:1: output.compress: expected none or gzip"),
+        (["--digits", "0"], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),
+        (["--digits", "18"], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),
+        (["--digits", "abc"], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),
+        (["--digits", "3.5"], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),
+        (["--digits", ""], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),
     ]
     for k, (args, pattern) in enumerate(flags):
         p = run("--out", os.path.join(work, f"f{k}"), *args, expect=2)
         check(re.search(pattern, p.stderr.strip()), f"{args}: {p.stderr.strip()!r} !~ {pattern}")
     print(f"{len(cases)} bad study sections and {len(flags)} bad options: exit 2, located")
+elif scenario == "digits":
+    import math
+    N = 4
+
+    def rows_of(data):
+        lines = data.decode().splitlines()
+        return lines[0].split(","), [ln.split(",") for ln in lines[1:]]
+
+    cols, full_rows = rows_of(full)
+    first_quantity = cols.index("status") + 1
+    quantity = [k >= first_quantity and not cols[k].startswith(("limit_", "certified_"))
+                for k in range(len(cols))]
+
+    def rounded_ok(text, full_text):
+        """text is full_text's number correctly rounded to N digits (Python's own rounding)."""
+        if full_text in ("", "inf", "-inf"):
+            return text == full_text
+        v, g = float(full_text), float(text)
+        digits = re.sub(r"^0+", "", re.sub(r"[-.]", "", text.split("e")[0])).rstrip("0")
+        half = 0.5 * 10.0 ** (math.floor(math.log10(abs(v))) - N + 1) if v != 0 else 0.0
+        return (g == float(f"{v:.{N - 1}e}") and len(digits) <= N and abs(g - v) <= half * 1.000001
+                and ("." in text or "e" in text))
+
+    d4 = os.path.join(work, "d4")
+    run("--out", d4, "--digits", str(N))
+    h4, rows4 = rows_of(table_bytes(d4))
+    check(h4 == cols and len(rows4) == len(full_rows), "same columns and rows")
+    bad = [(r[0], cols[k], f[k], r[k]) for f, r in zip(full_rows, rows4) for k in range(len(cols))
+           if not (rounded_ok(r[k], f[k]) if quantity[k] else r[k] == f[k])]
+    check(not bad, f"{len(bad)} fields not as expected, e.g. {bad[:5]}")
+    df = pd.read_csv(os.path.join(d4, "results.csv"))
+    floats = [c for k, c in enumerate(cols) if quantity[k]]
+    check(all(df[c].dtype == "float64" for c in floats), f"pandas dtypes {df.dtypes.to_dict()}")
+    meta = json.load(open(os.path.join(d4, "results.json")))
+    check(meta["output"]["digits"] == N and meta["output"]["rows_written"] == len(rows4),
+          f"results.json output {meta['output']}")
+    print(f"digits {N}: {len(rows4)} rows, axes exact, quantities correctly rounded; "
+          f"{len(full)} -> {len(table_bytes(d4))} bytes")
+    # The study key, and the command line over it.
+    with open(study) as f:
+        text = f.read()
+    spec = os.path.join(work, "digits.yaml")
+    with open(spec, "w") as f:
+        f.write(text + f"\noutput:\n  digits: {N}\n")
+    for args, want in (([], d4), (["--digits", "6"], None)):
+        o = os.path.join(work, "st" + "".join(args))
+        p = subprocess.run([vacts, "sweep", spec, "--no-progress", "--out", o, *args],
+                           capture_output=True, text=True)
+        check(p.returncode == 0, p.stderr)
+        if want is None:
+            want = os.path.join(work, "d6")
+            run("--out", want, "--digits", "6")
+        check(table_bytes(o) == table_bytes(want), f"output.digits with {args}")
+    # The filter sees the full values: a threshold between a margin and its rounding.
+    ci = cols.index("capacity_margin")
+    k = next(i for i, (f, r) in enumerate(zip(full_rows, rows4))
+             if f[ci] not in ("", "inf", "-inf") and float(f[ci]) != float(r[ci]))
+    v, r = float(full_rows[k][ci]), float(rows4[k][ci])
+    t = repr((v + r) / 2)
+    check(min(v, r) < float(t) < max(v, r), "threshold between the value and its rounding")
+    fd = os.path.join(work, "filter")
+    run("--out", fd, "--digits", str(N), "--filter", f"capacity_margin > {t}")
+    _, kept = rows_of(table_bytes(fd))
+    want_idx = [f[0] for f in full_rows if f[ci] not in ("", "inf", "-inf") and float(f[ci]) > float(t)]
+    check([x[0] for x in kept] == want_idx, "filter on the full values")
+    check((full_rows[k][0] in want_idx) != (r > float(t)), "the rounded value would decide otherwise")
+    by_index = {x[0]: x for x in rows4}
+    check(all(x == by_index[x[0]] for x in kept), "kept rows rounded as the whole table's")
+    # Top-N ranks the full values; its column stays exact (merge ranks by it).
+    td = os.path.join(work, "top")
+    run("--out", td, "--digits", str(N), "--top", "capacity_margin:25")
+    _, top = rows_of(table_bytes(td))
+    full_by = {x[0]: x for x in full_rows}
+    ranked = sorted((f for f in full_rows if f[ci] not in ("",)),
+                    key=lambda f: (-float(f[ci]), int(f[0])))[:25]
+    check(sorted(int(x[0]) for x in top) == sorted(int(f[0]) for f in ranked), "top 25 rows")
+    check(all(x[ci] == full_by[x[0]][ci] and x[:ci] + x[ci + 1:] == by_index[x[0]][:ci] +
+              by_index[x[0]][ci + 1:] for x in top), "top column exact, the others rounded")
+    print(f"filter {t} and top 25 on the full values: {len(kept)} and {len(top)} rows")
+    # Resume: the same digits continue, others are refused.
+    env = dict(os.environ, VACTS_TEST_CHUNK_DELAY_MS="15")
+    for name, args in (("plain", ["--digits", str(N)]),
+                       ("top", ["--digits", str(N), "--top", "capacity_margin:25"])):
+        ref = d4 if name == "plain" else td
+        d = os.path.join(work, "resume_" + name)
+        cmd = [vacts, "sweep", study, "--no-progress", "--out", d, "--threads", "2",
+               "--chunk-rows", "50", "--checkpoint-interval", "0", *args]
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+        ck = os.path.join(d, "results.checkpoint.json")
+        t0 = time.time()
+        while time.time() - t0 < 60:
+            try:
+                if json.load(open(ck))["rows_done"] >= 1000:
+                    break
+            except (OSError, ValueError, KeyError):
+                pass
+            time.sleep(0.01)
+        p.send_signal(signal.SIGINT)
+        p.communicate(timeout=60)
+        check(p.returncode == 130, f"{name}: interrupted run exit {p.returncode}")
+        other = [a if a != str(N) else "5" for a in args]
+        for wrong in (other, [a for a in args if a not in ("--digits", str(N))]):
+            q = run("--out", d, "--resume", *wrong, expect=2)
+            check("differ" in q.stderr, f"{name}: resume with {wrong}: {q.stderr}")
+        run("--out", d, "--resume", *args)
+        check(table_bytes(d) == table_bytes(ref), f"{name}: resumed table differs")
+        print(f"resume {name}: other digits refused, same digits: the same table")
+    # Merge: shards with the same digits join into one run's table; mixed digits are refused.
+    for name, args in (("plain", ["--digits", str(N)]),
+                       ("top", ["--digits", str(N), "--top", "capacity_margin:25"])):
+        ref = d4 if name == "plain" else td
+        dirs = []
+        for i in range(3):
+            s = os.path.join(work, f"{name}_s{i}")
+            run("--out", s, "--shard", f"{i}/3", *args)
+            dirs.append(s)
+        m = os.path.join(work, name + "_merged")
+        p = subprocess.run([vacts, "merge", *dirs, "--out", m], capture_output=True, text=True)
+        check(p.returncode == 0, f"{name}: merge: {p.stderr}")
+        check(table_bytes(m) == table_bytes(ref), f"{name}: merged table differs from one run")
+        if mpiexec:
+            r = os.path.join(work, name + "_mpi")
+            q = subprocess.run(["timeout", "-s", "KILL", "60", mpiexec, "-q", "--oversubscribe",
+                                "-np", "2", vacts, "sweep", study, "--no-progress", "--out", r,
+                                "--threads", "1", "--chunk-rows", "97", *args],
+                               capture_output=True, text=True)
+            check(q.returncode == 0, f"{name}: mpirun: {q.stderr}")
+            check(table_bytes(r) == table_bytes(ref), f"{name}: 2 MPI ranks differ")
+        print(f"merge {name}: 3 shards{' and 2 MPI ranks' if mpiexec else ''}: one run's table")
+    s5 = os.path.join(work, "plain_s1_d5")
+    run("--out", s5, "--shard", "1/3", "--digits", "5")
+    s0 = os.path.join(work, "plain_s0_full")
+    run("--out", s0, "--shard", "0/3")
+    for mixed in ((os.path.join(work, "plain_s0"), s5, os.path.join(work, "plain_s2")),
+                  (s0, os.path.join(work, "plain_s1"), os.path.join(work, "plain_s2"))):
+        p = subprocess.run([vacts, "merge", *mixed, "--out", os.path.join(work, "mixed")],
+                           capture_output=True, text=True)
+        check(p.returncode == 2 and "--digits" in p.stderr, "mixed digits: " + p.stderr)
+    print("merge of shards with different digits: refused (exit 2)")
 else:
     sys.exit("unknown scenario " + scenario)
