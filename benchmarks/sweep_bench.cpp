@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "support/case_study.hpp"
 #include "vacts/io/text.hpp"
@@ -59,6 +60,22 @@ void BM_ComputeAndFormat(benchmark::State& state) {
 }
 BENCHMARK(BM_ComputeAndFormat);
 
+// The same with --digits 6: the row's quantities rounded as they are written.
+void BM_ComputeAndFormatDigits(benchmark::State& state) {
+  const study::Study& s = bench_study();
+  sweep::RowEngine e(s, {}, 6);
+  io::TextBuffer b;
+  std::uint64_t r = 0;
+  const std::uint64_t rows = s.row_count();
+  for (auto _ : state) {
+    if (b.size() > (1u << 20)) b.clear();
+    benchmark::DoNotOptimize(e.row(r, b));
+    r = (r + 1) % rows;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_ComputeAndFormatDigits);
+
 void BM_FormatDouble(benchmark::State& state) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-100.0, 100.0);
@@ -74,6 +91,25 @@ void BM_FormatDouble(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 BENCHMARK(BM_FormatDouble);
+
+// --digits N (docs/model.md §9): the same numbers rounded to N significant digits
+// (io::put_double_digits: std::to_chars with a precision, then put_double's layout).
+void BM_FormatDoubleDigits(benchmark::State& state) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-100.0, 100.0);
+  std::vector<double> v(4096);
+  for (double& x : v)
+    x = u(rng);
+  const int digits = static_cast<int>(state.range(0));
+  char buf[io::kMaxDoubleChars];
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(io::put_double_digits(buf, v[k], digits));
+    k = (k + 1) & 4095;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_FormatDoubleDigits)->Arg(4)->Arg(6)->Arg(8)->Arg(17);
 
 // End to end: the whole 200,000-row table written to a temporary folder (page cache; the fsync
 // of each checkpoint is included).

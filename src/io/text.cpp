@@ -79,29 +79,31 @@ char* put_digits(char* p, std::uint64_t digits, int n) {
   return end;
 }
 
+/// 10^k for k = 0..19.
+constexpr std::uint64_t kPow10[20] = {1ull,
+                                      10ull,
+                                      100ull,
+                                      1000ull,
+                                      10000ull,
+                                      100000ull,
+                                      1000000ull,
+                                      10000000ull,
+                                      100000000ull,
+                                      1000000000ull,
+                                      10000000000ull,
+                                      100000000000ull,
+                                      1000000000000ull,
+                                      10000000000000ull,
+                                      100000000000000ull,
+                                      1000000000000000ull,
+                                      10000000000000000ull,
+                                      100000000000000000ull,
+                                      1000000000000000000ull,
+                                      10000000000000000000ull};
+
 /// Number of decimal digits of v >= 1: floor(log10 v) + 1, from the bit length (1233 / 4096 is
 /// log10(2) to 4 digits, which is exact enough below 2^64) and one comparison.
 int count_digits(std::uint64_t v) {
-  static constexpr std::uint64_t kPow10[20] = {1ull,
-                                               10ull,
-                                               100ull,
-                                               1000ull,
-                                               10000ull,
-                                               100000ull,
-                                               1000000ull,
-                                               10000000ull,
-                                               100000000ull,
-                                               1000000000ull,
-                                               10000000000ull,
-                                               100000000000ull,
-                                               1000000000000ull,
-                                               10000000000000ull,
-                                               100000000000000ull,
-                                               1000000000000000ull,
-                                               10000000000000000ull,
-                                               100000000000000000ull,
-                                               1000000000000000000ull,
-                                               10000000000000000000ull};
   const int t = ((64 - __builtin_clzll(v | 1)) * 1233) >> 12;
   return t - (v < kPow10[t] ? 1 : 0) + 1;
 }
@@ -195,15 +197,53 @@ char* put_double_digits(char* p, double v, int digits) {
     if (std::signbit(v)) *p++ = '-';
     return std::copy_n("0.0", 3, p);
   }
-  // The digits correctly rounded from the double's exact value (round half to even), as
-  // printf's %.*e: libstdc++'s std::to_chars with a precision (Ryu printf; exact, GCC 11 and
-  // later). Rounding the shortest form instead would round twice: the double nearest 2.675 is
-  // 2.67499999999999982..., whose shortest form "2.675" would round to 2.68 at 3 digits, where
-  // the double rounds to 2.67. The text d.ddd...e(+|-)XX is then taken apart and laid out as
-  // put_double lays out its digits, trailing zeros dropped.
+  // The digits correctly rounded from the double's exact value x (round half to even), as
+  // printf's %.*e. Rounding the shortest form s naively would round twice: the double nearest
+  // 2.675 is 2.67499999999999982..., whose shortest form "2.675" rounds to 2.68 at 3 digits,
+  // where the double rounds to 2.67. But s decides the rounding of x everywhere except at such
+  // a tie, and the fast path below takes s (Dragonbox's digits, as put_double) where it does:
+  //  - s has n <= N <= 15 digits: x rounds to s. |x - s| <= ulp(x)/2 <= 2^-53 x (x normal),
+  //    while the nearest N-digit midpoint is at least 0.5 10^(1-N) s / 10 >= 5e-16 s from s
+  //    (also below a power of ten s, where x's grid is 10 times finer: 0.5 10^-N s).
+  //  - s has n > N digits and its digits after the N-th are not exactly 5 (a tie of s): x rounds
+  //    as s does. Were an N-digit midpoint b between x and s (b = x included), b would lie in
+  //    x's round-trip interval, as both x and s do, with N + 1 <= n digits: shorter than s if
+  //    N + 1 < n, or as short but nearer to x, each excluded by Dragonbox's choice of s (the
+  //    shortest, then the nearest); nor can a power of ten lie between them (it would be the
+  //    1-digit s).
+  // A tie of s, subnormals, |x| near the ends of the range and N >= 16 take libstdc++'s
+  // std::to_chars with a precision (Ryu printf, exact, GCC 11 and later) instead;
+  // tests/sweep_digits_test.cpp holds every path equal to glibc's printf("%.*e").
+  const double a = std::abs(v);
+  if (digits <= 15 && a > 1e-300 && a < 1e300) {
+    const auto dec = fmt::detail::dragonbox::to_decimal(a);
+    std::uint64_t sig = dec.significand;
+    int n = count_digits(sig), e = dec.exponent;
+    bool fast = true;
+    if (n > digits) {
+      const std::uint64_t unit = kPow10[n - digits];
+      const std::uint64_t tail = sig % unit, half = unit / 2;
+      sig /= unit;
+      e += n - digits;
+      n = digits;
+      if (tail == half) {
+        fast = false;                                  // a tie of s: x's own digits decide
+      } else if (tail > half && ++sig == kPow10[n]) {  // 9.99 -> 10.0: one digit fewer
+        sig /= 10;
+        ++e;
+      }
+    }
+    if (fast) {
+      while (n > 1 && sig % 10 == 0) {
+        sig /= 10;
+        --n;
+        ++e;
+      }
+      return put_decimal(p, v < 0, sig, n, e, true);
+    }
+  }
   char b[40];
-  const auto r =
-      std::to_chars(b, b + sizeof b, std::abs(v), std::chars_format::scientific, digits - 1);
+  const auto r = std::to_chars(b, b + sizeof b, a, std::chars_format::scientific, digits - 1);
   std::uint64_t sig = 0;
   int n = 0;
   const char* q = b;
