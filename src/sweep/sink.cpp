@@ -212,6 +212,16 @@ void Sink::complete(const SweepReport& report) {
     out["rows_written"] = plan_.selects() ? ck_.rows_written : ck_.rows_done;
     meta["output"] = std::move(out);
   }
+  if (plan_.digits > 0) {  // --digits: the number format of the computed quantities (§9)
+    meta["conventions"]["numbers"] =
+        "index and axis columns: shortest round-trip decimal (std::to_chars); the computed "
+        "quantities (capacity_margin, tension_min/max_<i>, thrust_max_<j>, manipulability, "
+        "yaw_<j>" +
+        std::string(plan_.top_n > 0 ? "; not the top column " + plan_.top_by + ", exact" : "") +
+        "): " + std::to_string(plan_.digits) +
+        " significant digits, correctly rounded from the double (half to even), trailing zeros "
+        "dropped, %f or %e as the shorter, an integer as N.0; -inf as -inf; NaN as an empty field";
+  }
   io::write_file_atomic(paths_.json, meta.dump(2) + "\n");
   std::error_code ec;
   fs::remove(paths_.checkpoint, ec);
