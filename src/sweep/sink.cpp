@@ -260,7 +260,9 @@ void Sink::check_matches(const io::Checkpoint& old) const {
     throw bad(where + "it was written by vacts " + old.version + ", this is vacts " + ck_.version);
   }
   if (old.header_sha256 != ck_.header_sha256)
-    throw bad(where + "its columns differ from this study's");
+    throw bad(where +
+              "its columns or output options differ from this run's (repeat the unfinished "
+              "sweep's --certify, --columns, --filter, --top, --compress and --digits)");
   if (old.rows_done > ck_.shard.row_end - ck_.shard.row_begin)
     throw bad(where + "it records more rows than the sweep has");
 }

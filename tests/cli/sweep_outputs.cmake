@@ -1,4 +1,4 @@
-# Output options of `vacts sweep` (docs/model.md §14): columns, filter, top-N, gzip; each against
+# Output options of `vacts sweep` (docs/model.md §14): columns, filter, top-N, gzip, digits (§9); each against
 # the full table selected independently by pandas, read back by pandas (.csv.gz), resumed after
 # SIGINT, and merged from shards (and MPI ranks with -DVACTS_MPI=ON). The scenarios are in
 # sweep_outputs.py; the paper's drum-radius study (7,790 rows) runs in ~0.2 s per sweep.
