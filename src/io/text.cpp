@@ -113,7 +113,10 @@ int count_digits(std::uint64_t v) {
 /// or %e, whichever is shorter, %f on a tie. `point` (the --digits form, docs/model.md §9): an
 /// integer in %f gets ".0", so that every written number reads as a float; the comparison of the
 /// lengths counts those two bytes. `p` has kMaxDoubleChars bytes of room (see put_digits).
-char* put_decimal(char* p, bool negative, std::uint64_t digits, int n, int e, bool point) {
+// Inlined into both callers: put_double computes the same lengths first (CSE), and `point` is a
+// constant in each (callgrind: +0.2k instructions per case-study row as a call).
+[[gnu::always_inline]] inline char* put_decimal(char* p, bool negative, std::uint64_t digits, int n,
+                                                int e, bool point) {
   const int sci_exp = n - 1 + e;  // d_1.d_2..d_n x 10^sci_exp
   const int abs_exp = sci_exp < 0 ? -sci_exp : sci_exp;
   const int sci_len = n + (n > 1 ? 1 : 0) + 2 + (abs_exp >= 100 ? 3 : 2);
