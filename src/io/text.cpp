@@ -79,31 +79,87 @@ char* put_digits(char* p, std::uint64_t digits, int n) {
   return end;
 }
 
+/// 10^k for k = 0..19.
+constexpr std::uint64_t kPow10[20] = {1ull,
+                                      10ull,
+                                      100ull,
+                                      1000ull,
+                                      10000ull,
+                                      100000ull,
+                                      1000000ull,
+                                      10000000ull,
+                                      100000000ull,
+                                      1000000000ull,
+                                      10000000000ull,
+                                      100000000000ull,
+                                      1000000000000ull,
+                                      10000000000000ull,
+                                      100000000000000ull,
+                                      1000000000000000ull,
+                                      10000000000000000ull,
+                                      100000000000000000ull,
+                                      1000000000000000000ull,
+                                      10000000000000000000ull};
+
 /// Number of decimal digits of v >= 1: floor(log10 v) + 1, from the bit length (1233 / 4096 is
 /// log10(2) to 4 digits, which is exact enough below 2^64) and one comparison.
 int count_digits(std::uint64_t v) {
-  static constexpr std::uint64_t kPow10[20] = {1ull,
-                                               10ull,
-                                               100ull,
-                                               1000ull,
-                                               10000ull,
-                                               100000ull,
-                                               1000000ull,
-                                               10000000ull,
-                                               100000000ull,
-                                               1000000000ull,
-                                               10000000000ull,
-                                               100000000000ull,
-                                               1000000000000ull,
-                                               10000000000000ull,
-                                               100000000000000ull,
-                                               1000000000000000ull,
-                                               10000000000000000ull,
-                                               100000000000000000ull,
-                                               1000000000000000000ull,
-                                               10000000000000000000ull};
   const int t = ((64 - __builtin_clzll(v | 1)) * 1233) >> 12;
   return t - (v < kPow10[t] ? 1 : 0) + 1;
+}
+
+/// Writes the decimal d_1..d_n x 10^e (`digits` has exactly n digits, no trailing zeros needed)
+/// with a leading '-' when `negative`, laid out as std::to_chars' shortest form does: printf's %f
+/// or %e, whichever is shorter, %f on a tie. `point` (the --digits form, docs/model.md §9): an
+/// integer in %f gets ".0", so that every written number reads as a float; the comparison of the
+/// lengths counts those two bytes. `p` has kMaxDoubleChars bytes of room (see put_digits).
+// Inlined into both callers: put_double computes the same lengths first (CSE), and `point` is a
+// constant in each (callgrind: +0.2k instructions per case-study row as a call).
+[[gnu::always_inline]] inline char* put_decimal(char* p, bool negative, std::uint64_t digits, int n,
+                                                int e, bool point) {
+  const int sci_exp = n - 1 + e;  // d_1.d_2..d_n x 10^sci_exp
+  const int abs_exp = sci_exp < 0 ? -sci_exp : sci_exp;
+  const int sci_len = n + (n > 1 ? 1 : 0) + 2 + (abs_exp >= 100 ? 3 : 2);
+  const int fixed_len = e >= 0 ? n + e + (point ? 2 : 0) : (n + e > 0 ? n + 1 : 2 - e);
+  if (negative) *p++ = '-';
+  if (fixed_len <= sci_len) {
+    if (e >= 0) {  // an integer: exactly the digits and e zeros
+      p = put_digits(p, digits, n);
+      std::memset(p, '0', static_cast<std::size_t>(e));
+      p += e;
+      if (point) {
+        *p++ = '.';
+        *p++ = '0';
+      }
+      return p;
+    }
+    const int int_digits = n + e;
+    if (int_digits > 0) {  // d_1..d_k . d_k+1..d_n
+      char* q = put_digits(p + 1, digits, n);
+      for (int i = 0; i < int_digits; ++i)
+        p[i] = p[i + 1];
+      p[int_digits] = '.';
+      return q;
+    }
+    p[0] = '0';  // 0.00d_1..d_n
+    p[1] = '.';
+    std::memset(p + 2, '0', static_cast<std::size_t>(-int_digits));
+    return put_digits(p + 2 - int_digits, digits, n);
+  }
+  // d_1[.d_2..d_n]e(+|-)XX[X]
+  char* q = put_digits(p + 1, digits, n);
+  p[0] = p[1];
+  if (n > 1) {
+    p[1] = '.';
+  } else {
+    q = p + 1;
+  }
+  *q++ = 'e';
+  *q++ = sci_exp < 0 ? '-' : '+';
+  if (abs_exp >= 100) *q++ = static_cast<char>('0' + abs_exp / 100);
+  *q++ = static_cast<char>('0' + (abs_exp / 10) % 10);
+  *q++ = static_cast<char>('0' + abs_exp % 10);
+  return q;
 }
 
 }  // namespace
@@ -135,40 +191,87 @@ char* put_double(char* p, double v) {
     // double's exact digits (the closest), not the digits padded with zeros, as std::to_chars does.
     return std::to_chars(p, p + kMaxDoubleChars, v).ptr;
   }
-  if (v < 0) *p++ = '-';
-  if (fixed_len <= sci_len) {
-    if (e >= 0) {  // an integer below 2^53: exactly the digits and e zeros
-      p = put_digits(p, digits, n);
-      std::memset(p, '0', static_cast<std::size_t>(e));
-      return p + e;
-    }
-    const int int_digits = n + e;
-    if (int_digits > 0) {  // d_1..d_k . d_k+1..d_n
-      char* q = put_digits(p + 1, digits, n);
-      for (int i = 0; i < int_digits; ++i)
-        p[i] = p[i + 1];
-      p[int_digits] = '.';
-      return q;
-    }
-    p[0] = '0';  // 0.00d_1..d_n
-    p[1] = '.';
-    std::memset(p + 2, '0', static_cast<std::size_t>(-int_digits));
-    return put_digits(p + 2 - int_digits, digits, n);
+  return put_decimal(p, v < 0, digits, n, e, false);
+}
+
+char* put_double_digits(char* p, double v, int digits) {
+  if (std::isnan(v) || std::isinf(v)) return put_double(p, v);
+  if (v == 0.0) {
+    if (std::signbit(v)) *p++ = '-';
+    return std::copy_n("0.0", 3, p);
   }
-  // d_1[.d_2..d_n]e(+|-)XX[X]
-  char* q = put_digits(p + 1, digits, n);
-  p[0] = p[1];
-  if (n > 1) {
-    p[1] = '.';
-  } else {
-    q = p + 1;
+  // The digits correctly rounded from the double's exact value x (round half to even), as
+  // printf's %.*e. Rounding the shortest form s naively would round twice: the double nearest
+  // 2.675 is 2.67499999999999982..., whose shortest form "2.675" rounds to 2.68 at 3 digits,
+  // where the double rounds to 2.67. But s decides the rounding of x everywhere except at such
+  // a tie, and the fast path below takes s (Dragonbox's digits, as put_double) where it does:
+  //  - s has n <= N <= 15 digits: x rounds to s. |x - s| <= ulp(x)/2 <= 2^-53 x (x normal),
+  //    while the nearest N-digit midpoint is at least 0.5 10^(1-N) s / 10 >= 5e-16 s from s
+  //    (also below a power of ten s, where x's grid is 10 times finer: 0.5 10^-N s).
+  //  - s has n > N digits and its digits after the N-th are not exactly 5 (a tie of s): x rounds
+  //    as s does. Were an N-digit midpoint b between x and s (b = x included), b would lie in
+  //    x's round-trip interval, as both x and s do, with N + 1 <= n digits: shorter than s if
+  //    N + 1 < n, or as short but nearer to x, each excluded by Dragonbox's choice of s (the
+  //    shortest, then the nearest); nor can a power of ten lie between them (it would be the
+  //    1-digit s).
+  // A tie of s, subnormals, |x| near the ends of the range and N >= 16 take libstdc++'s
+  // std::to_chars with a precision (Ryu printf, exact, GCC 11 and later) instead;
+  // tests/sweep_digits_test.cpp holds every path equal to glibc's printf("%.*e").
+  const double a = std::abs(v);
+  if (digits <= 15 && a > 1e-300 && a < 1e300) {
+    const auto dec = fmt::detail::dragonbox::to_decimal(a);
+    std::uint64_t sig = dec.significand;
+    int n = count_digits(sig), e = dec.exponent;
+    bool fast = true;
+    if (n > digits) {
+      const std::uint64_t unit = kPow10[n - digits];
+      const std::uint64_t tail = sig % unit, half = unit / 2;
+      sig /= unit;
+      e += n - digits;
+      n = digits;
+      if (tail == half) {
+        fast = false;                                  // a tie of s: x's own digits decide
+      } else if (tail > half && ++sig == kPow10[n]) {  // 9.99 -> 10.0: one digit fewer
+        sig /= 10;
+        ++e;
+      }
+    }
+    if (fast) {
+      while (n > 1 && sig % 10 == 0) {
+        sig /= 10;
+        --n;
+        ++e;
+      }
+      return put_decimal(p, v < 0, sig, n, e, true);
+    }
   }
-  *q++ = 'e';
-  *q++ = sci_exp < 0 ? '-' : '+';
-  if (abs_exp >= 100) *q++ = static_cast<char>('0' + abs_exp / 100);
-  *q++ = static_cast<char>('0' + (abs_exp / 10) % 10);
-  *q++ = static_cast<char>('0' + abs_exp % 10);
-  return q;
+  char b[40];
+  const auto r = std::to_chars(b, b + sizeof b, a, std::chars_format::scientific, digits - 1);
+  std::uint64_t sig = 0;
+  int n = 0;
+  const char* q = b;
+  for (; q < r.ptr && *q != 'e'; ++q) {
+    if (*q == '.') continue;
+    sig = sig * 10 + static_cast<std::uint64_t>(*q - '0');
+    ++n;
+  }
+  int exp10 = 0;
+  std::from_chars(q + (q[1] == '+' ? 2 : 1), r.ptr, exp10);  // "e+XX" or "e-XX"
+  if (exp10 == 308) {
+    // Within a half unit of the last digit below DBL_MAX (1.7976931348623157e308), the rounded
+    // decimal can lie beyond every double (1.8e308 at 2 digits) and would read as infinity: the
+    // exact shortest form then, a finite number that reads back.
+    double back = 0.0;
+    if (std::from_chars(b, r.ptr, back).ec == std::errc::result_out_of_range)
+      return put_double(p, v);
+  }
+  int e = exp10 - (n - 1);  // v ~ sig x 10^e
+  while (n > 1 && sig % 10 == 0) {
+    sig /= 10;
+    --n;
+    ++e;
+  }
+  return put_decimal(p, v < 0, sig, n, e, true);
 }
 
 std::string shortest_text(double v) {

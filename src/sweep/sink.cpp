@@ -186,7 +186,7 @@ void Sink::complete(const SweepReport& report) {
     // The best N rows, in sweep order, with the kept columns (docs/model.md §14).
     io::TextBuffer text;
     for (const std::string& line : top_.lines_in_order()) {
-      if (plan_.keep.empty()) {
+      if (plan_.keep.empty() && !plan_.rounds_late()) {
         text.append(line);
       } else {
         io::split_fields(std::string_view(line).substr(0, line.size() - 1), fields_);
@@ -211,6 +211,16 @@ void Sink::complete(const SweepReport& report) {
     out["rows_computed"] = ck_.rows_done;
     out["rows_written"] = plan_.selects() ? ck_.rows_written : ck_.rows_done;
     meta["output"] = std::move(out);
+  }
+  if (plan_.digits > 0) {  // --digits: the number format of the computed quantities (§9)
+    meta["conventions"]["numbers"] =
+        "index and axis columns: shortest round-trip decimal (std::to_chars); the computed "
+        "quantities (capacity_margin, tension_min/max_<i>, thrust_max_<j>, manipulability, "
+        "yaw_<j>" +
+        std::string(plan_.top_n > 0 ? "; not the top column " + plan_.top_by + ", exact" : "") +
+        "): " + std::to_string(plan_.digits) +
+        " significant digits, correctly rounded from the double (half to even), trailing zeros "
+        "dropped, %f or %e as the shorter, an integer as N.0; -inf as -inf; NaN as an empty field";
   }
   io::write_file_atomic(paths_.json, meta.dump(2) + "\n");
   std::error_code ec;
@@ -250,7 +260,9 @@ void Sink::check_matches(const io::Checkpoint& old) const {
     throw bad(where + "it was written by vacts " + old.version + ", this is vacts " + ck_.version);
   }
   if (old.header_sha256 != ck_.header_sha256)
-    throw bad(where + "its columns differ from this study's");
+    throw bad(where +
+              "its columns or output options differ from this run's (repeat the unfinished "
+              "sweep's --certify, --columns, --filter, --top, --compress and --digits)");
   if (old.rows_done > ck_.shard.row_end - ck_.shard.row_begin)
     throw bad(where + "it records more rows than the sweep has");
 }
