@@ -45,9 +45,11 @@ void BM_ComputeOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_ComputeOnly);
 
+// Rows computed and formatted into a text buffer (no file): state.range(0) significant digits
+// (--digits N), 0 for the default shortest round-trip text.
 void BM_ComputeAndFormat(benchmark::State& state) {
   const study::Study& s = bench_study();
-  sweep::RowEngine e(s, {});
+  sweep::RowEngine e(s, {}, static_cast<int>(state.range(0)));
   io::TextBuffer b;
   std::uint64_t r = 0;
   const std::uint64_t rows = s.row_count();
@@ -58,23 +60,8 @@ void BM_ComputeAndFormat(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-BENCHMARK(BM_ComputeAndFormat);
-
-// The same with --digits 6: the row's quantities rounded as they are written.
-void BM_ComputeAndFormatDigits(benchmark::State& state) {
-  const study::Study& s = bench_study();
-  sweep::RowEngine e(s, {}, 6);
-  io::TextBuffer b;
-  std::uint64_t r = 0;
-  const std::uint64_t rows = s.row_count();
-  for (auto _ : state) {
-    if (b.size() > (1u << 20)) b.clear();
-    benchmark::DoNotOptimize(e.row(r, b));
-    r = (r + 1) % rows;
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-}
-BENCHMARK(BM_ComputeAndFormatDigits);
+// 0: the default table; 6: --digits 6, the row's quantities rounded as they are written.
+BENCHMARK(BM_ComputeAndFormat)->Arg(0)->Arg(6);
 
 void BM_FormatDouble(benchmark::State& state) {
   std::mt19937_64 rng(7);

@@ -59,6 +59,31 @@ def check(cond, what):
         sys.exit("FAILED: " + what)
 
 
+def interrupt_mid_run(d, args):
+    """Starts `vacts sweep --out d ARGS` slowed down (15 ms per 50-row chunk, 2 threads), sends
+    SIGINT once 1000 rows are checkpointed, checks exit 130 with the run stopped mid-way and
+    returns the rows checkpointed."""
+    env = dict(os.environ, VACTS_TEST_CHUNK_DELAY_MS="15")
+    cmd = [vacts, "sweep", study, "--no-progress", "--out", d, "--threads", "2",
+           "--chunk-rows", "50", "--checkpoint-interval", "0", *args]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    ck = os.path.join(d, "results.checkpoint.json")
+    t0 = time.time()
+    while time.time() - t0 < 60:
+        try:
+            if json.load(open(ck))["rows_done"] >= 1000:
+                break
+        except (OSError, ValueError, KeyError):
+            pass
+        time.sleep(0.01)
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=60)
+    check(p.returncode == 130, f"{d}: interrupted run exit {p.returncode}")
+    done = json.load(open(ck))["rows_done"]
+    check(0 < done < 7790, f"{d}: stopped mid-run ({done} rows)")
+    return done
+
+
 FILTER = "capacity_margin > 0.2 and status == ok and cables[*].inclination <= 60"
 OPTIONS = {
     "filter": ["--filter", FILTER],
@@ -163,29 +188,12 @@ elif scenario == "gzip":
     check(size * 2 < len(full), "gzip at least 2x smaller")
 
 elif scenario == "resume":
-    env = dict(os.environ, VACTS_TEST_CHUNK_DELAY_MS="15")
     for name in ("filter", "top_max", "gzip", "all"):
         args = OPTIONS[name]
         ref = os.path.join(work, name + "_ref")
         run("--out", ref, *args)
         d = os.path.join(work, name)
-        cmd = [vacts, "sweep", study, "--no-progress", "--out", d, "--threads", "2",
-               "--chunk-rows", "50", "--checkpoint-interval", "0", *args]
-        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
-        ck = os.path.join(d, "results.checkpoint.json")
-        t0 = time.time()
-        while time.time() - t0 < 60:
-            try:
-                if json.load(open(ck))["rows_done"] >= 1000:
-                    break
-            except (OSError, ValueError, KeyError):
-                pass
-            time.sleep(0.01)
-        p.send_signal(signal.SIGINT)
-        p.communicate(timeout=60)
-        check(p.returncode == 130, f"{name}: interrupted run exit {p.returncode}")
-        done = json.load(open(ck))["rows_done"]
-        check(0 < done < 7790, f"{name}: stopped mid-run ({done} rows)")
+        done = interrupt_mid_run(d, args)
         if "gzip" in name or name == "all":
             part = open(os.path.join(d, "results.csv.gz.partial"), "rb").read()
             gzip.decompress(part)  # the bytes up to the checkpoint are a complete gzip file
@@ -367,26 +375,11 @@ elif scenario == "digits":
               by_index[x[0]][ci + 1:] for x in top), "top column exact, the others rounded")
     print(f"filter {t} and top 25 on the full values: {len(kept)} and {len(top)} rows")
     # Resume: the same digits continue, others are refused.
-    env = dict(os.environ, VACTS_TEST_CHUNK_DELAY_MS="15")
     for name, args in (("plain", ["--digits", str(N)]),
                        ("top", ["--digits", str(N), "--top", "capacity_margin:25"])):
         ref = d4 if name == "plain" else td
         d = os.path.join(work, "resume_" + name)
-        cmd = [vacts, "sweep", study, "--no-progress", "--out", d, "--threads", "2",
-               "--chunk-rows", "50", "--checkpoint-interval", "0", *args]
-        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
-        ck = os.path.join(d, "results.checkpoint.json")
-        t0 = time.time()
-        while time.time() - t0 < 60:
-            try:
-                if json.load(open(ck))["rows_done"] >= 1000:
-                    break
-            except (OSError, ValueError, KeyError):
-                pass
-            time.sleep(0.01)
-        p.send_signal(signal.SIGINT)
-        p.communicate(timeout=60)
-        check(p.returncode == 130, f"{name}: interrupted run exit {p.returncode}")
+        interrupt_mid_run(d, args)
         other = [a if a != str(N) else "5" for a in args]
         for wrong in (other, [a for a in args if a not in ("--digits", str(N))]):
             q = run("--out", d, "--resume", *wrong, expect=2)
