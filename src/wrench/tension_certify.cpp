@@ -115,6 +115,29 @@ bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
   return hc.slacks_of(I(t), g);
 }
 
+/// Bounds of a slack g over a segment [a, b] of width at most `w` (N, rounded upward) from the
+/// enclosures of g at its ends (`ga`, `gb`) and of g' over it (`d`, with d.lower() <= 0 <=
+/// d.upper(): g not proven monotone), docs/model.md §11. For any split s in [0, w], a point x with
+/// x - a <= s has g(x) >= g(a) + d.lower() s (mean value from a), any other g(x) >= g(b) -
+/// d.upper() (w - s) (from b); so min g >= min of the two, and likewise max g <= max(g(a) +
+/// d.upper() s, g(b) - d.lower() (w - s)). Each s is taken where its two lines cross (the best
+/// split; the bound holds for any s, so its rounding does not matter): tighter than the mean-value
+/// forms from both ends, which are these bounds at s = w and s = 0. Every bound is one
+/// upward-rounded expression of non-negative products (a lower bound negated), under the upward
+/// rounding mode.
+I two_sided(const I& ga, const I& gb, const I& d, double w) {
+  const double dl = d.lower(), du = d.upper(), span = du - dl;
+  const auto split = [w](double s) { return s >= 0.0 ? (s <= w ? s : w) : 0.0; };  // NaN: 0
+  if (!(span > 0.0 && dl <= 0.0 && du >= 0.0 && w >= 0.0))
+    return I::raw(model::kInf, model::kInf);  // no information (cannot occur where called)
+  const double sl = split((ga.lower() - gb.lower() + du * w) / span);
+  const double su = split((gb.upper() - ga.upper() - dl * w) / span);
+  const double nlo = std::max(ga.nlo + d.nlo * sl, gb.nlo + du * (w - sl));
+  const double hi = std::max(ga.hi + du * su, gb.hi + d.nlo * (w - su));
+  // NaN (an infinite end): no information rather than a bound that compares false.
+  return I::raw(nlo == nlo ? nlo : model::kInf, hi == hi ? hi : model::kInf);
+}
+
 /// Appends a segment, merged with the previous one when both are feasible or both infeasible;
 /// false when the scratch is full (then nothing is certified).
 bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
@@ -131,6 +154,9 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
 
 void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
                D* out);
+void segments4(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out);
+bool has_avx2();
 
 /// Phase 1, under the upward rounding mode: the segments of `first` = [a, b] (with the
 /// enclosures of the slacks at its ends), left to right; `hi`: the top of the whole range.
@@ -141,6 +167,7 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
              bool ok_first = false) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
+  const bool four = has_avx2();
   int enclosures = 0;
   // Depth-first, left half on top: at most one pending segment per bisection level. The first
   // segment is read where it is; only the halves of a bisection are copied onto the stack.
@@ -184,6 +211,8 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
           range = intersect(range, p.ga[k] + d * w);
           nonempty = nonempty && !empty(range);
           range = intersect(range, p.gb[k] - d * w);
+          nonempty = nonempty && !empty(range);
+          range = intersect(range, two_sided(p.ga[k], p.gb[k], d, w.upper()));
           nonempty = nonempty && !empty(range);
           if (!nonempty) range = g[k].v;  // cannot happen in exact arithmetic
         }
@@ -246,15 +275,25 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
         seg.kind = K::unknown;
         full = !emit(segs, seg) || full;
       } else {
+        // Both halves' enclosures at once, and with AVX2 the midpoint's in the same batch (lane 2:
+        // the point [m, m], whose value part is bitwise the plain enclosure of m, as the
+        // derivative never enters a value; lane 3 repeats it): each lane the one-by-one
+        // enclosure. The left half is classified next, the right one once the left is done.
         I gm[9];
-        const bool ok_m = point_enclosure(hc, m, gm);
+        bool ok_m;
+        const double ha[4] = {p.a, m, m, m}, hb[4] = {m, p.b, m, m};
+        bool okh[4];
+        D gh[4 * 9];
+        if (four) {
+          segments4(hc, ha, hb, okh, gh);
+          ok_m = okh[2];
+          for (int k = 0; k < nc; ++k)
+            gm[k] = gh[2 * 9 + k].v;
+        } else {
+          ok_m = point_enclosure(hc, m, gm);
+          segments2(hc, ha, hb, okh, gh);
+        }
         ++enclosures;
-        // Both halves' enclosures at once (two lanes, each the one-by-one enclosure): the left
-        // one is classified next, the right one once the left is done.
-        const double ha[2] = {p.a, m}, hb[2] = {m, p.b};
-        bool okh[2];
-        D gh[2 * 9];
-        segments2(hc, ha, hb, okh, gh);
         // The halves at stack[top] (right) and stack[top + 1] (left, popped first). p's ends may
         // be stack[top]'s own arrays (the segment just popped): the left half takes p.ga before
         // the right half's ga is written, and the right half's gb is p.gb in place.
