@@ -378,13 +378,32 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
   }
 }
 
+/// Certifies (or corrects) the scan's `out` of the quadrotor `q` (docs/model.md §11), the scan's
+/// refined boundaries `guide` choosing the first cuts.
+void certify_scanned(const QuadStaticsModel& q, const SingleCableFeasibility& hc,
+                     const Options& options, const ScanBoundaries& guide, TensionInterval& out) {
+  // The same range as the scan: above t_thrust no tension is feasible.
+  const double t_thrust = thrust_tension_bound(q);
+  const bool capped = q.cable[0].tension_cap < t_thrust;
+  const double lo = q.cable[0].tension_min, hi = capped ? q.cable[0].tension_cap : t_thrust;
+  if (!(hi >= lo)) {
+    out.certified = true;  // empty by the thrust bound or the rating, in closed form
+    return;
+  }
+  const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
+  // Per thread: the 256 segments (8 kB) would otherwise be constructed for every cable.
+  thread_local CertifyScratch scratch;
+  certify_tension_interval(hc, lo, hi, capped, tol, certified_end_accuracy(tol), out, scratch,
+                           &guide);
+}
+
 }  // namespace
 
 void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
                        TensionInterval* out) {
   constexpr int C = FeasibilityLanes::kConfigs;
   const int N = std::max(2, options.scan_points);
-  if (options.certify || N > SingleCableFeasibility::kBatch) {
+  if (N > SingleCableFeasibility::kBatch) {
     for (int j = 0; j < n; ++j)
       out[j] = tension_interval(q[j], options);
     return;
@@ -423,9 +442,21 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
         }
       }
     }
+    // Certified: the boundaries each scan refined, in the order scan_tension_interval records
+    // them (the same values: the lockstep refinements are the one-by-one ones), then the proof.
+    thread_local ScanBoundaries guide;
     for (int j = 0; j < m; ++j) {
-      out[j0 + j] = scanned[j] ? finish_one_batch(batches[j])
-                               : scan_tension_interval(q[j0 + j], *hc[j], options, nullptr);
+      if (scanned[j]) {
+        out[j0 + j] = finish_one_batch(batches[j]);
+        guide.n = 0;
+        for (int b = 0; options.certify && b < batches[j].n_bd && guide.n < ScanBoundaries::kMax;
+             ++b)
+          guide.t[guide.n++] = batches[j].bd[b].result;
+      } else {
+        out[j0 + j] =
+            scan_tension_interval(q[j0 + j], *hc[j], options, options.certify ? &guide : nullptr);
+      }
+      if (options.certify) certify_scanned(q[j0 + j], *hc[j], options, guide, out[j0 + j]);
     }
   }
 }
@@ -433,23 +464,10 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
 TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {
   if (!options.certify)
     return scan_tension_interval(q, SingleCableFeasibility(q), options, nullptr);
-  thread_local ScanBoundaries boundaries;  // per thread, as the scratch below
-  TensionInterval out = scan_tension_interval(q, SingleCableFeasibility(q), options, &boundaries);
-  // The same range as the scan (docs/model.md §11): above t_thrust no tension is feasible.
-  const double t_thrust = thrust_tension_bound(q);
-  const bool capped = q.cable[0].tension_cap < t_thrust;
-  const double lo = q.cable[0].tension_min, hi = capped ? q.cable[0].tension_cap : t_thrust;
-  if (!(hi >= lo)) {
-    out.certified = true;  // empty by the thrust bound or the rating, in closed form
-    return out;
-  }
-  const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
+  thread_local ScanBoundaries boundaries;  // per thread (no workspace argument)
   const SingleCableFeasibility hc(q);
-  // Per thread: tension_interval has no workspace argument, and the 256 segments (8 kB) would
-  // otherwise be constructed for every cable of every row.
-  thread_local CertifyScratch scratch;
-  certify_tension_interval(hc, lo, hi, capped, tol, certified_end_accuracy(tol), out, scratch,
-                           &boundaries);
+  TensionInterval out = scan_tension_interval(q, hc, options, &boundaries);
+  certify_scanned(q, hc, options, boundaries, out);
   return out;
 }
 
