@@ -199,6 +199,15 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
       int end_falling = -1, end_unsure = 0;  // at the top of the range: see below
       bool all_positive = true;
       for (int k = 0; k < nc; ++k) {
+        // Where the natural enclosure decides the sign, every range below decides it the same
+        // way (each is inside it: the end enclosures are those of sub-intervals, interval
+        // arithmetic with outward rounding is inclusion-monotone, and an empty intersection
+        // falls back to it), so it is taken at once.
+        if (g[k].v.lower() >= 0.0) continue;
+        if (g[k].v.upper() < 0.0) {
+          negative = k;
+          break;
+        }
         const I& d = g[k].d;
         const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
         I range;
