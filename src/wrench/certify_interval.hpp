@@ -204,6 +204,30 @@ template <Interval J>
   const auto lo = O::sqrt(O::max(-a.nlo, O::zero())) * (1.0 - 0x1p-51);
   return J::raw(-lo, O::sqrt(a.hi));
 }
+/// x^2: the upper bound the larger square of the two ends, the lower one the square of the
+/// distance of x from 0 (0 when x holds 0), each one upward-rounded product (the lower one
+/// negated). Tighter than x * x (never below 0) and a quarter of its products.
+template <Interval J>
+[[gnu::always_inline]] inline J sq(const J& x) {
+  using O = Ops<J>;
+  const typename O::S lo = -x.nlo, m = O::max(O::max(lo, -x.hi), O::zero());
+  return J::raw((-m) * m, O::max(lo * lo, x.hi * x.hi));
+}
+/// a * p for p >= 0 (p.lower() >= 0: a reciprocal of a positive norm, or a square root): for
+/// each bound only the two products with p's ends can be the extreme one (a's bound fixed by the
+/// sign of p), the same bounds as a * p in half the products.
+template <Interval J>
+[[gnu::always_inline]] inline J mul_pos(const J& a, const J& p) {
+  using O = Ops<J>;
+  const typename O::S plo = -p.nlo;
+  return J::raw(O::max(a.nlo * plo, a.nlo * p.hi), O::max(a.hi * plo, a.hi * p.hi));
+}
+[[gnu::always_inline]] inline double sq(double x) {
+  return x * x;
+}
+[[gnu::always_inline]] inline double mul_pos(double a, double p) {
+  return a * p;
+}
 [[gnu::always_inline]] inline I hull(const I& a, const I& b) {
   return I::raw(std::max(a.nlo, b.nlo), std::max(a.hi, b.hi));
 }
@@ -291,6 +315,15 @@ template <Interval J>
 [[gnu::always_inline]] inline DT<J> sqrt(const DT<J>& a) {
   const J r = sqrt(a.v);
   return {r, a.d / (2.0 * r)};
+}
+/// (x^2)' = 2 x x'; (a p)' = a' p + a p' with p >= 0 (sq and mul_pos of the intervals).
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> sq(const DT<J>& a) {
+  return {sq(a.v), (a.d * a.v) * 2.0};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> mul_pos(const DT<J>& a, const DT<J>& p) {
+  return {mul_pos(a.v, p.v), mul_pos(a.d, p.v) + a.v * p.d};
 }
 using D = DT<I>;
 template <int W>

@@ -22,17 +22,17 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   using std::sqrt;
   const double vx = v_.x(), vy = v_.y(), vz = v_.z();
   const T fx = t * vx, fy = t * vy, fzc = t * vz + W_;
-  const T n2 = fx * fx + fy * fy + fzc * fzc;
+  const T n2 = sq(fx) + sq(fy) + sq(fzc);
   if (above(n2, 1e-24) != 1) return false;
   const T fz = sqrt(n2);
   const T inv_fz = 1.0 / fz;
-  const T b3[3] = {fx * inv_fz, fy * inv_fz, fzc * inv_fz};
+  const T b3[3] = {mul_pos(fx, inv_fz), mul_pos(fy, inv_fz), mul_pos(fzc, inv_fz)};
   const double cyaw = cy_, syaw = sy_;
   const T cx = -(b3[2] * syaw), cy = b3[2] * cyaw, cz = b3[0] * syaw - b3[1] * cyaw;
-  const T c2 = cx * cx + cy * cy + cz * cz;
+  const T c2 = sq(cx) + sq(cy) + sq(cz);
   if (above(c2, 1e-24) != 1) return false;
   const T inv_nc = 1.0 / sqrt(c2);
-  const T b2[3] = {cx * inv_nc, cy * inv_nc, cz * inv_nc};
+  const T b2[3] = {mul_pos(cx, inv_nc), mul_pos(cy, inv_nc), mul_pos(cz, inv_nc)};
   const T b1[3] = {b2[1] * b3[2] - b2[2] * b3[1], b2[2] * b3[0] - b2[0] * b3[2],
                    b2[0] * b3[1] - b2[1] * b3[0]};
   const T vb[3] = {b1[0] * vx + b1[1] * vy + b1[2] * vz, b2[0] * vx + b2[1] * vy + b2[2] * vz,
@@ -46,7 +46,7 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   if (exit_ == ExitKind::tangent) {
     const T dy = -(Rw_(0, 1) * vb[0] + Rw_(1, 1) * vb[1] + Rw_(2, 1) * vb[2]);
     const T dz = -(Rw_(0, 2) * vb[0] + Rw_(1, 2) * vb[1] + Rw_(2, 2) * vb[2]);
-    const T dp2 = dy * dy + dz * dz;
+    const T dp2 = sq(dy) + sq(dz);
     const int exits = above(dp2, 1e-18);
     if (exits < 0) return false;
     T wy(0.0), wz(0.0);
@@ -56,7 +56,7 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
       const T k = side_rd_ / dp;
       wy = -(k * dz);
       wz = k * dy;
-      tau = t * rd_ * dp;
+      tau = mul_pos(t * rd_, dp);
     }
     for (int r = 0; r < 3; ++r)
       xI[r] = xw_[r] + (T(Rw_(r, 0)) * a_ + Rw_(r, 1) * wy + Rw_(r, 2) * wz);
