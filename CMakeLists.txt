@@ -174,7 +174,7 @@ set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kern
 # The interval enclosures of certified tension intervals (docs/model.md §11) run with the rounding
 # mode set upward: that one file must not be compiled under the round-to-nearest assumption.
 set_source_files_properties(src/wrench/tension_certify.cpp PROPERTIES COMPILE_OPTIONS
-                            -frounding-math)
+                            "-frounding-math;-ffp-contract=off")
 # {fmt} in the one file that formats numbers, header-only (its Dragonbox inlines there).
 get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
 # Debian's is /usr/include, which must not become an -I (it would break libstdc++'s include_next).

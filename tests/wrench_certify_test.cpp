@@ -139,10 +139,11 @@ TEST(CertifiedTension, EnclosuresContainTheSlacksAndTheirSlopes) {
 }
 
 TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
-  // docs/model.md §11: the certification evaluates its enclosures 2 (SSE2) or 4 (AVX2) at a time;
-  // every lane must be bitwise the enclosure of one evaluation (the same IEEE operations in the
-  // same order), so that a certified table does not depend on the processor. Random systems,
-  // random segments of widths 1e-9 N to the whole range, and points.
+  // docs/model.md §11: the certification evaluates its enclosures 2 (SSE2), 4 (AVX2) or 8
+  // (AVX-512) at a time; every lane must be bitwise the enclosure of one evaluation (the same IEEE
+  // operations in the same order), so that a certified table does not depend on the processor.
+  // Random systems, random segments of widths 1e-9 N to the whole range, and points; 8 lanes run
+  // as AVX-512 where the processor has it, else as two batches of 4.
   std::mt19937_64 rng(41);
   std::printf("seed 41\n");
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -153,24 +154,27 @@ TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
     const SingleCableFeasibility hc(q);
     const double lo = q.cable[0].tension_min, hi = range_hi(q);
     if (!(hi > lo)) continue;
-    double a[4], b[4];
-    for (int l = 0; l < 4; ++l) {
+    double a[8], b[8];
+    for (int l = 0; l < 8; ++l) {
       const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
       a[l] = lo + (hi - lo - width) * u(rng);
       b[l] = a[l] + width;
     }
     for (const bool derivative : {true, false}) {
-      bool ok1[4], ok2[4], ok4[4];
-      SlackEnclosure e1[36], e2[36], e4[36];
-      enclose_slacks_batch(hc, a, b, 4, 1, derivative, ok1, e1);
-      enclose_slacks_batch(hc, a, b, 4, 2, derivative, ok2, e2);
-      enclose_slacks_batch(hc, a, b, 4, 4, derivative, ok4, e4);
-      for (int l = 0; l < 4; ++l) {
+      bool ok1[8], ok2[8], ok4[8], ok8[8];
+      SlackEnclosure e1[72], e2[72], e4[72], e8[72];
+      enclose_slacks_batch(hc, a, b, 8, 1, derivative, ok1, e1);
+      enclose_slacks_batch(hc, a, b, 8, 2, derivative, ok2, e2);
+      enclose_slacks_batch(hc, a, b, 8, 4, derivative, ok4, e4);
+      enclose_slacks_batch(hc, a, b, 8, 8, derivative, ok8, e8);
+      for (int l = 0; l < 8; ++l) {
         ASSERT_EQ(ok1[l], ok2[l]);
         ASSERT_EQ(ok1[l], ok4[l]);
+        ASSERT_EQ(ok1[l], ok8[l]);
         for (int k = 0; ok1[l] && k < hc.count(); ++k) {
-          const SlackEnclosure &x = e1[l * 9 + k], &y = e2[l * 9 + k], &z = e4[l * 9 + k];
-          for (const SlackEnclosure* w : {&y, &z}) {
+          const SlackEnclosure &x = e1[l * 9 + k], &y = e2[l * 9 + k], &z = e4[l * 9 + k],
+                               &v = e8[l * 9 + k];
+          for (const SlackEnclosure* w : {&y, &z, &v}) {
             EXPECT_EQ(std::memcmp(&x, w, sizeof x), 0)
                 << "trial " << trial << " lane " << l << " slack " << k << ": [" << x.lower << ", "
                 << x.upper << "] vs [" << w->lower << ", " << w->upper << "]";
@@ -188,8 +192,55 @@ TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
       }
     }
   }
-  EXPECT_GT(compared, 1500);
+  EXPECT_GT(compared, 3000);
   EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+}
+
+TEST(CertifiedTension, BisectionBatchGivesTheMidpointsPlainEnclosure) {
+  // docs/model.md §11 "Batches": a bisection of [a, b] at m evaluates [a, m], [m, b] and the point
+  // [m, m] in one batch with derivatives, and takes the point's value part as the plain enclosure
+  // of m. That value part must be bitwise the plain one (its slope part is not
+  // used): every lane of that shape, 1, 2, 4 and 8 lanes, against the points' own batch.
+  std::mt19937_64 rng(43);
+  std::printf("seed 43\n");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const System s = random_system(rng);
+    const QuadStaticsModel q = model_of(s, 1);
+    const SingleCableFeasibility hc(q);
+    const double lo = q.cable[0].tension_min, hi = range_hi(q);
+    if (!(hi > lo)) continue;
+    double a[8], b[8];
+    for (int h = 0; h < 2; ++h) {  // two bisections side by side, as 8 lanes would hold them
+      const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
+      const double sa = lo + (hi - lo - width) * u(rng), sb = sa + width;
+      const double m = 0.5 * sa + 0.5 * sb;
+      const double la[4] = {sa, m, m, m}, lb[4] = {m, sb, m, m};
+      for (int l = 0; l < 4; ++l) {
+        a[4 * h + l] = la[l];
+        b[4 * h + l] = lb[l];
+      }
+    }
+    bool okp[8];
+    SlackEnclosure ep[72];
+    enclose_slacks_batch(hc, a, b, 8, 1, false, okp, ep);  // the points a[l] one by one
+    for (const int lanes : {1, 2, 4, 8}) {
+      bool ok[8];
+      SlackEnclosure e[72];
+      enclose_slacks_batch(hc, a, b, 8, lanes, true, ok, e);
+      for (const int l : {2, 3, 6, 7}) {  // the midpoints
+        ASSERT_EQ(ok[l], okp[l]) << "lanes " << lanes << " lane " << l;
+        for (int k = 0; ok[l] && k < hc.count(); ++k) {
+          const SlackEnclosure &x = ep[l * 9 + k], &y = e[l * 9 + k];
+          EXPECT_EQ(std::memcmp(&x.lower, &y.lower, sizeof x.lower), 0) << trial << " " << k;
+          EXPECT_EQ(std::memcmp(&x.upper, &y.upper, sizeof x.upper), 0) << trial << " " << k;
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 3000);
 }
 
 TEST(CertifiedTension, RoundingModeIsRestored) {

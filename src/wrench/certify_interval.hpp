@@ -95,6 +95,32 @@ struct Lanes<4> {
 #endif
 };
 
+template <>
+struct Lanes<8> {
+  using V = double __attribute__((vector_size(64)));
+  [[gnu::always_inline]] static V splat(double c) { return V{c, c, c, c, c, c, c, c}; }
+#if defined(__x86_64__)
+  // Builtins, as for 4 lanes: inlined into the AVX-512 functions only. All 8 lanes (mask -1),
+  // rounded in the current mode (_MM_FROUND_CUR_DIRECTION = 4), as sqrtsd.
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return __builtin_ia32_maxpd512_mask(b, a, a, static_cast<unsigned char>(-1), 4);
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    return __builtin_ia32_sqrtpd512_mask(a, a, static_cast<unsigned char>(-1), 4);
+  }
+#else
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return a < b ? b : a;
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    V r;
+    for (int l = 0; l < 8; ++l)
+      r[l] = std::sqrt(a[l]);
+    return r;
+  }
+#endif
+};
+
 /// W intervals, each with the operations of I.
 template <int W>
 struct IV {
@@ -134,7 +160,8 @@ struct Ops<IV<W>> {
   [[gnu::always_inline]] static S zero() { return Lanes<W>::splat(0.0); }
 };
 template <class J>
-concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV<2>> || std::is_same_v<J, IV<4>>;
+concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV<2>> || std::is_same_v<J, IV<4>> ||
+    std::is_same_v<J, IV<8>>;
 
 template <Interval J>
 [[gnu::always_inline]] inline J operator+(const J& a, const J& b) {

@@ -343,7 +343,8 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
 
 /// The slacks of W tensions (points) or W segments [a[l], b[l]] at once, lane by lane the same
 /// bounds as one evaluation each (certify_interval.hpp); when the batch is refused (the kernel's
-/// selects disagree between lanes), every lane is evaluated one by one. ok[l]: lane l could be
+/// selects disagree between lanes), its two halves are evaluated as batches of W / 2, down to one
+/// by one. ok[l]: lane l could be
 /// enclosed; out[l * 9 + k]: slack k of lane l.
 template <int W>
 [[gnu::always_inline]] inline void point_enclosures(const SingleCableFeasibility& hc,
@@ -361,8 +362,13 @@ template <int W>
     }
     return;
   }
-  for (int l = 0; l < W; ++l)
-    ok[l] = point_enclosure(hc, t[l], out + l * 9);
+  if constexpr (W > 2) {  // the halves, which may agree (each lane the same bounds either way)
+    point_enclosures<W / 2>(hc, t, ok, out);
+    point_enclosures<W / 2>(hc, t + W / 2, ok + W / 2, out + W / 2 * 9);
+  } else {
+    for (int l = 0; l < W; ++l)
+      ok[l] = point_enclosure(hc, t[l], out + l * 9);
+  }
 }
 template <int W>
 [[gnu::always_inline]] inline void segment_enclosures(const SingleCableFeasibility& hc,
@@ -383,8 +389,13 @@ template <int W>
     }
     return;
   }
-  for (int l = 0; l < W; ++l)
-    ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
+  if constexpr (W > 2) {
+    segment_enclosures<W / 2>(hc, a, b, ok, out);
+    segment_enclosures<W / 2>(hc, a + W / 2, b + W / 2, ok + W / 2, out + W / 2 * 9);
+  } else {
+    for (int l = 0; l < W; ++l)
+      ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
+  }
 }
 
 // Four lanes where the processor has AVX2 (one instruction per operation), else two (SSE2, the
@@ -413,10 +424,34 @@ bool has_avx2() {
   static const bool avx2 = __builtin_cpu_supports("avx2");
   return avx2;
 }
+// Eight lanes where the processor has AVX-512 (F, DQ, VL, as the statics kernel's variant): one
+// 512-bit instruction per operation (AMD Zen 4 executes it as two 256-bit halves, but a batch of
+// 8 hides the latency of the kernel's chain of square roots and divisions that a batch of 4
+// waits on). tension_certify.cpp is compiled with -ffp-contract=off: AVX-512F has fused
+// multiply-adds, and a contraction would round once where the other variants round twice.
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void points8(
+    const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  point_enclosures<8>(hc, t, ok, out);
+}
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void segments8(
+    const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok, D* out) {
+  segment_enclosures<8>(hc, a, b, ok, out);
+}
+bool has_avx512() {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") &&
+                             __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512vl");
+  return avx512;
+}
 #else
 bool has_avx2() {
   return false;
 }
+bool has_avx512() {
+  return false;
+}
+void points8(const SingleCableFeasibility&, const double*, bool*, I*) {}
+void segments8(const SingleCableFeasibility&, const double*, const double*, bool*, D*) {}
 void points4(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
   points2(hc, t, ok, out);
   points2(hc, t + 2, ok + 2, out + 18);
@@ -428,33 +463,55 @@ void segments4(const SingleCableFeasibility& hc, const double* a, const double* 
 }
 #endif
 
+/// The widest batch the processor runs: 8 (AVX-512), 4 (AVX2) or 2 lanes (SSE2).
+int batch_lanes() {
+  return has_avx512() ? 8 : (has_avx2() ? 4 : 2);
+}
+/// `lanes` (2, 4 or 8) points or segments at once, in batches the processor has: 8 lanes without
+/// AVX-512 as two of 4, 4 without AVX2 as two of 2 (every lane the same bounds either way).
+void points_batch(int lanes, const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  if (lanes == 8 && has_avx512()) return points8(hc, t, ok, out);
+  if (lanes >= 4 && has_avx2()) {
+    for (int l = 0; l < lanes; l += 4)
+      points4(hc, t + l, ok + l, out + l * 9);
+    return;
+  }
+  for (int l = 0; l < lanes; l += 2)
+    points2(hc, t + l, ok + l, out + l * 9);
+}
+void segments_batch(int lanes, const SingleCableFeasibility& hc, const double* a, const double* b,
+                    bool* ok, D* out) {
+  if (lanes == 8 && has_avx512()) return segments8(hc, a, b, ok, out);
+  if (lanes >= 4 && has_avx2()) {
+    for (int l = 0; l < lanes; l += 4)
+      segments4(hc, a + l, b + l, ok + l, out + l * 9);
+    return;
+  }
+  for (int l = 0; l < lanes; l += 2)
+    segments2(hc, a + l, b + l, ok + l, out + l * 9);
+}
+
 }  // namespace
 
 void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
                           int lanes, bool derivative, bool* ok, SlackEnclosure* out) {
   const RoundingGuard guard;
   const int nc = hc.count();
-  double ta[4], tb[4];
-  for (int l = 0; l < 4; ++l) {
+  double ta[8], tb[8];
+  for (int l = 0; l < 8; ++l) {
     ta[l] = a[std::min(l, n - 1)];
     tb[l] = b[std::min(l, n - 1)];
   }
-  I gp[4 * 9];
-  D gd[4 * 9];
-  bool okl[4];
+  I gp[8 * 9];
+  D gd[8 * 9];
+  bool okl[8];
   for (int l0 = 0; l0 < n; l0 += lanes) {
     if (lanes == 1) {
       okl[l0] = derivative ? hc.slacks_of(D(I(ta[l0], tb[l0]), I(1.0)), gd + l0 * 9)
                            : point_enclosure(hc, ta[l0], gp + l0 * 9);
-    } else if (lanes == 2) {
-      derivative ? segments2(hc, ta + l0, tb + l0, okl + l0, gd + l0 * 9)
-                 : points2(hc, ta + l0, okl + l0, gp + l0 * 9);
     } else {
-      derivative ? (has_avx2() ? segments4(hc, ta, tb, okl, gd)
-                               : (segments2(hc, ta, tb, okl, gd),
-                                  segments2(hc, ta + 2, tb + 2, okl + 2, gd + 18)))
-                 : (has_avx2() ? points4(hc, ta, okl, gp)
-                               : (points2(hc, ta, okl, gp), points2(hc, ta + 2, okl + 2, gp + 18)));
+      derivative ? segments_batch(lanes, hc, ta + l0, tb + l0, okl + l0, gd + l0 * 9)
+                 : points_batch(lanes, hc, ta + l0, okl + l0, gp + l0 * 9);
     }
   }
   for (int l = 0; l < n; ++l) {
@@ -476,9 +533,8 @@ namespace {
 /// at a time, a bisection's two halves together (the same bounds as one by one).
 int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
                  int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
-  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 4;
-  const bool four = has_avx2();
-  const int lanes = four ? 4 : 2;
+  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 8;
+  const int lanes = batch_lanes();
   const int np = ncuts + 2;
   double t[kPoints + kPad];
   t[0] = lo;
@@ -491,7 +547,7 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
   bool okp[kPoints + kPad];
   for (int i = 0; i < np; i += lanes) {
     I* out = gp + static_cast<std::ptrdiff_t>(i) * 9;
-    four ? points4(hc, t + i, okp + i, out) : points2(hc, t + i, okp + i, out);
+    points_batch(lanes, hc, t + i, okp + i, out);
   }
   int enclosures = 0;
   D gs[kPad * 9];
@@ -499,8 +555,7 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
   Segment p;
   for (int i = 0; i < np - 1 && !full; ++i) {
     const int l = i % lanes;
-    if (l == 0)
-      four ? segments4(hc, t + i, t + i + 1, oks, gs) : segments2(hc, t + i, t + i + 1, oks, gs);
+    if (l == 0) segments_batch(lanes, hc, t + i, t + i + 1, oks, gs);
     p.a = t[i];
     p.b = t[i + 1];
     p.ok_a = okp[i];
