@@ -605,6 +605,27 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
         if (c > prev + 0.5 * delta && c < hi - 0.5 * delta) cuts[ncuts++] = c;
       }
     }
+    // Cuts that fell outside the range (a boundary near one end, or none) leave lanes of the
+    // batches of 8 points and 7 pieces unused: the widest piece is halved until there are 6 cuts
+    // (or every piece is narrower than 4 delta). A fixed count, not the processor's batch width:
+    // the cuts, and so the segments, must not depend on the machine.
+    while (ncuts < 6) {
+      int widest = 0;  // piece i is [cuts[i - 1], cuts[i]] with cuts[-1] = lo, cuts[ncuts] = hi
+      double width = -1.0;
+      for (int i = 0; i <= ncuts; ++i) {
+        const double a = i == 0 ? lo : cuts[i - 1], b = i == ncuts ? hi : cuts[i];
+        if (b - a > width) {
+          width = b - a;
+          widest = i;
+        }
+      }
+      if (!(width >= 4.0 * delta)) break;
+      const double a = widest == 0 ? lo : cuts[widest - 1], b = widest == ncuts ? hi : cuts[widest];
+      for (int i = ncuts; i > widest; --i)
+        cuts[i] = cuts[i - 1];
+      cuts[widest] = 0.5 * a + 0.5 * b;
+      ++ncuts;
+    }
     found.enclosures += classify_cut(hc, lo, hi, cuts, ncuts, min_width, !capped, scratch, full);
   }
   // Phase 2, in the caller's rounding mode: the feasible pieces the segments prove.
