@@ -5,6 +5,8 @@
 // as a whole analysis and as the facet enumeration alone, with its facet count. The coupled
 // analyses run in both modes: margin only (the default of sweeps, docs/model.md §10c: facets = 1,
 // `pruned` branches and candidates cut) and `...AllFacets` (every facet listed, vacts analyze).
+// Certified tension intervals (docs/model.md §11): one interval, one analysis, and one batch of
+// the interval enclosures at each lane width.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "vacts/wrench/analysis.hpp"
 #include "vacts/wrench/minkowski.hpp"
 #include "vacts/wrench/statics.hpp"
+#include "vacts/wrench/tension_certify.hpp"
 #include "vacts/wrench/tension_space.hpp"
 #include "vacts/wrench/zonotope.hpp"
 
@@ -102,6 +105,33 @@ void BM_AnalyzeCaseStudyCertified(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_AnalyzeCaseStudyCertified);
+
+/// One batch of the certification's enclosures (docs/model.md §11 "Batches"): 8 segments of the
+/// case study's first cable, with derivatives (arg 1: the pieces and bisections) or as points (0:
+/// the cuts), evaluated `lanes` at a time (arg 0: 1, 2, 4 = AVX2, 8 = AVX-512 where the
+/// processor has them, else as batches of 4 or 2), the rounding mode set and restored once per
+/// batch. The bounds do not depend on `lanes` (tests/wrench_certify_test.cpp).
+void BM_CertifyEnclosureBatch(benchmark::State& state) {
+  const model::System s = case_study();
+  const int idx = 0;
+  QuadStaticsModel q;
+  build_statics_model(s, 0, &idx, 1, q);
+  const SingleCableFeasibility hc(q);
+  const double a[8] = {1.0, 2.0, 3.0, 4.0, 1.2, 2.2, 3.2, 4.2};
+  const double b[8] = {1.5, 2.5, 3.5, 4.5, 1.7, 2.7, 3.7, 4.7};
+  bool ok[8];
+  SlackEnclosure out[8 * 9];
+  const int lanes = static_cast<int>(state.range(0));
+  const bool derivative = state.range(1) != 0;
+  for (auto _ : state) {
+    enclose_slacks_batch(hc, a, b, 8, lanes, derivative, ok, out);
+    benchmark::DoNotOptimize(out[0].lower);
+  }
+  state.SetItemsProcessed(8 * state.iterations());
+}
+BENCHMARK(BM_CertifyEnclosureBatch)
+    ->ArgsProduct({{1, 2, 4, 8}, {0, 1}})
+    ->ArgNames({"lanes", "derivative"});
 
 void BM_Statics(benchmark::State& state) {
   const model::System s = case_study();
