@@ -243,6 +243,43 @@ TEST(CertifiedTension, BisectionBatchGivesTheMidpointsPlainEnclosure) {
   EXPECT_GT(compared, 3000);
 }
 
+TEST(CertifiedTension, RowsCertifiedTogetherEqualOneByOne) {
+  // docs/model.md §11 "Batches": in a row (tension_intervals, as analyze calls it) the three
+  // cables' scans run in lockstep and each cable is then certified with that scan's refined
+  // boundaries as its guide; tension_interval scans and certifies one cable alone. Both must give
+  // the same interval, flags and costs, bit for bit (random systems: every kind of piece, exits
+  // fixed and tangent).
+  std::mt19937_64 rng(47);
+  std::printf("seed 47\n");
+  int certified = 0, compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const System s = random_system(rng);
+    std::vector<QuadStaticsModel> q;
+    for (int j = 0; j < static_cast<int>(s.quadrotors.size()); ++j)
+      q.push_back(model_of(s, j));
+    std::vector<TensionInterval> got(q.size());
+    const Options o = certifying();
+    tension_intervals(q.data(), static_cast<int>(q.size()), o, got.data());
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      const TensionInterval ref = tension_interval(q[j], o);
+      const TensionInterval& g = got[j];
+      SCOPED_TRACE("trial " + std::to_string(trial) + " quadrotor " + std::to_string(j));
+      ASSERT_EQ(g.pieces, ref.pieces);
+      ASSERT_EQ(std::memcmp(&g.lo, &ref.lo, sizeof g.lo), 0);
+      ASSERT_EQ(std::memcmp(&g.hi, &ref.hi, sizeof g.hi), 0);
+      ASSERT_EQ(g.limit, ref.limit);
+      ASSERT_EQ(g.certified, ref.certified);
+      ASSERT_EQ(g.corrected, ref.corrected);
+      ASSERT_EQ(g.enclosures, ref.enclosures);
+      ASSERT_EQ(g.evaluations, ref.evaluations);
+      certified += g.certified ? 1 : 0;
+      ++compared;
+    }
+  }
+  EXPECT_GT(certified, compared / 2);
+  EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+}
+
 TEST(CertifiedTension, RoundingModeIsRestored) {
   // The enclosures run with the rounding mode upward; afterwards it must be the caller's again,
   // checked by a value that depends on it (1/3 rounds differently up and to nearest), for the
