@@ -65,9 +65,13 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
     for (int r = 0; r < 3; ++r)
       xI[r] = T(point_[r]);
   }
-  const T mx = mb[0] + t * (xI[1] * vb[2] - xI[2] * vb[1]);
-  const T my = mb[1] + t * (xI[2] * vb[0] - xI[0] * vb[2]);
-  const T mz = mb[2] + t * (xI[0] * vb[1] - xI[1] * vb[0]);
+  // t * (...): with t >= 0 (always, on ranges from tension_min >= 0) a product with a
+  // non-negative factor, and for the derivative (t x)' = x + t x' (T is seeded with t' = 1).
+  const bool t_nonneg = nonneg(t);
+  const auto times = [&](const T& x) { return t_nonneg ? times_t(t, x) : t * x; };
+  const T mx = mb[0] + times(xI[1] * vb[2] - xI[2] * vb[1]);
+  const T my = mb[1] + times(xI[2] * vb[0] - xI[0] * vb[2]);
+  const T mz = mb[2] + times(xI[0] * vb[1] - xI[1] * vb[0]);
   const T yaw = mz * inv4k_, roll = mx * inv2r_, pitch = my * inv2r_;
   const T q = 0.25 * fz;
   const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
