@@ -172,9 +172,11 @@ set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kern
                             src/wrench/tension_bracketing.cpp src/wrench/tension_interval.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 # The interval enclosures of certified tension intervals (docs/model.md §11) run with the rounding
-# mode set upward: that one file must not be compiled under the round-to-nearest assumption.
-set_source_files_properties(src/wrench/tension_certify.cpp PROPERTIES COMPILE_OPTIONS
-                            "-frounding-math;-ffp-contract=off")
+# mode set upward: those two files must not be compiled under the round-to-nearest assumption,
+# nor contract a * b + c (AVX-512F has fused multiply-adds: one rounding where the other lane
+# widths round twice).
+set_source_files_properties(src/wrench/tension_certify.cpp src/wrench/certify_kernel.cpp
+                            PROPERTIES COMPILE_OPTIONS "-frounding-math;-ffp-contract=off")
 # {fmt} in the one file that formats numbers, header-only (its Dragonbox inlines there).
 get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
 # Debian's is /usr/include, which must not become an -I (it would break libstdc++'s include_next).

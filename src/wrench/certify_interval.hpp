@@ -1,12 +1,12 @@
 #pragma once
 // The interval arithmetic of certified tension intervals (docs/model.md §11), internal to
-// src/wrench/tension_certify.cpp (compiled with -frounding-math, the rounding mode upward while
-// these types are used: RoundingGuard).
+// src/wrench/certify_kernel.cpp and tension_certify.cpp (compiled with -frounding-math
+// -ffp-contract=off, the rounding mode upward while these types are used: RoundingGuard).
 //
-// I: one interval of doubles; IV<W>: W (2 or 4) independent intervals whose every operation is the
-// operation of I on each lane (the same IEEE operations in the same order, hence bitwise the same
-// bounds), written with GCC's vector extensions so that one instruction serves 2 or 4 lanes; DT:
-// a value and its derivative (forward mode) over either.
+// I: one interval of doubles; IV<W>: W (2, 4 or 8) independent intervals whose every operation is
+// the operation of I on each lane (the same IEEE operations in the same order, hence bitwise the
+// same bounds), written with GCC's vector extensions so that one instruction serves 2, 4 or 8
+// lanes; DT: a value and its derivative (forward mode) over either.
 #include <algorithm>
 #include <cfenv>
 #include <cmath>
@@ -46,10 +46,11 @@ struct I {
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 /// W lanes of doubles: W = 2, one SSE2 instruction per operation on the x86-64 baseline; W = 4,
-/// one AVX instruction, used only in functions compiled for AVX2 (tension_certify.cpp chooses at
-/// run time). max is as std::max writes it ((a < b) ? b : a), lane by lane: the same value as
-/// I's, NaN and signed zeros included (maxpd x, y is x > y ? x : y); sqrt the correctly rounded
-/// root in the current rounding mode, as sqrtsd.
+/// one AVX instruction, used only in functions compiled for AVX2; W = 8, one AVX-512 instruction,
+/// only in functions compiled for AVX-512 (certify_kernel.cpp chooses at run time). max is as
+/// std::max writes it ((a < b) ? b : a), lane by lane: the same value as I's, NaN and signed zeros
+/// included (maxpd x, y is x > y ? x : y); sqrt the correctly rounded root in the current rounding
+/// mode, as sqrtsd.
 template <int W>
 struct Lanes;
 template <>

@@ -70,10 +70,11 @@ class SingleCableFeasibility {
   [[nodiscard]] int count() const { return exit_ == ExitKind::attach ? 8 : 9; }
 
   /// The same slacks as `slacks`, in any arithmetic T that has +, -, *, /, sqrt and a
-  /// construction from double (tension_certify.cpp instantiates it for interval values with
-  /// their derivatives, docs/model.md §11): out[0..count()) at tension t (N). Returns false where
-  /// the evaluation cannot be enclosed (a zero-length thrust or b2, or a tangent exit whose
-  /// direction degenerates, anywhere in t): the caller treats every slack as unknown there.
+  /// construction from double, and sq, mul_pos, nonneg, times_t (src/wrench/certify_kernel.cpp
+  /// instantiates it for interval values with their derivatives, docs/model.md §11):
+  /// out[0..count()) at tension t (N). Returns false where the evaluation cannot be enclosed (a
+  /// zero-length thrust or b2, or a tangent exit whose direction degenerates, anywhere in t): the
+  /// caller treats every slack as unknown there.
   template <class T>
   bool slacks_of(const T& t, T* out) const;
 

@@ -1,0 +1,34 @@
+#pragma once
+// The batches of interval enclosures of certified tension intervals (docs/model.md §11), internal
+// to src/wrench: defined in certify_kernel.cpp, used by tension_certify.cpp's classification.
+// Every function runs under the upward rounding mode (certify::RoundingGuard, set by the caller).
+// ok[l]: lane l could be enclosed (SingleCableFeasibility::slacks_of); out[l * 9 + k]: slack k of
+// lane l; each lane bitwise the one-by-one enclosure, whatever the batch width.
+#include "certify_interval.hpp"
+#include "vacts/wrench/tension_space.hpp"
+
+namespace vacts::wrench::certify {
+
+/// The slacks at one tension t (N), plain intervals.
+bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g);
+/// The slacks over one segment [a, b] (N), with derivatives (1/N).
+bool segment_enclosure(const SingleCableFeasibility& hc, double a, double b, D* g);
+
+/// Whether the processor runs 4 lanes (AVX2), and the widest batch it runs: 8 (AVX-512 F, DQ and
+/// VL), 4 (AVX2) or 2 (SSE2).
+bool has_avx2();
+int batch_lanes();
+
+/// 2 or 4 segments [a[l], b[l]] at once (4: AVX2 only, has_avx2()).
+void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out);
+void segments4(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out);
+
+/// `lanes` (2, 4 or 8) points t[l] or segments [a[l], b[l]] at once, in the batches the processor
+/// has (8 without AVX-512 as two of 4, 4 without AVX2 as two of 2).
+void points_batch(int lanes, const SingleCableFeasibility& hc, const double* t, bool* ok, I* out);
+void segments_batch(int lanes, const SingleCableFeasibility& hc, const double* a, const double* b,
+                    bool* ok, D* out);
+
+}  // namespace vacts::wrench::certify

@@ -1,0 +1,295 @@
+// The interval enclosures of certified tension intervals (docs/model.md §11): the kernel's steps on
+// intervals (SingleCableFeasibility::slacks_of<T>) and their batches of 2, 4 and 8 lanes. This file
+// is compiled with -frounding-math -ffp-contract=off: the interval operations run with the
+// rounding mode set upward, and the compiler must neither fold nor reorder them under the
+// assumption of round-to-nearest, nor contract a * b + c into one rounding (AVX-512F has FMAs).
+#include <algorithm>
+#include <cfenv>
+#include <cmath>
+
+#include "certify_batch.hpp"
+#include "certify_interval.hpp"
+#include "vacts/wrench/tension_certify.hpp"
+
+namespace vacts::wrench {
+
+using namespace certify;  // the interval types (src/wrench/certify_interval.hpp)
+
+template <class T>
+bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
+  // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit as
+  // §3) in the same order, on T. A select the kernel makes per point is made here only where it
+  // holds over the whole interval; where it does not, the enclosure is refused (returns false).
+  using std::sqrt;
+  const double vx = v_.x(), vy = v_.y(), vz = v_.z();
+  const T fx = t * vx, fy = t * vy, fzc = t * vz + W_;
+  const T n2 = sq(fx) + sq(fy) + sq(fzc);
+  if (above(n2, 1e-24) != 1) return false;
+  const T fz = sqrt(n2);
+  const T inv_fz = 1.0 / fz;
+  const T b3[3] = {mul_pos(fx, inv_fz), mul_pos(fy, inv_fz), mul_pos(fzc, inv_fz)};
+  const double cyaw = cy_, syaw = sy_;
+  const T cx = -(b3[2] * syaw), cy = b3[2] * cyaw, cz = b3[0] * syaw - b3[1] * cyaw;
+  const T c2 = sq(cx) + sq(cy) + sq(cz);
+  if (above(c2, 1e-24) != 1) return false;
+  const T inv_nc = 1.0 / sqrt(c2);
+  const T b2[3] = {mul_pos(cx, inv_nc), mul_pos(cy, inv_nc), mul_pos(cz, inv_nc)};
+  const T b1[3] = {b2[1] * b3[2] - b2[2] * b3[1], b2[2] * b3[0] - b2[0] * b3[2],
+                   b2[0] * b3[1] - b2[1] * b3[0]};
+  const T vb[3] = {b1[0] * vx + b1[1] * vy + b1[2] * vz, b2[0] * vx + b2[1] * vy + b2[2] * vz,
+                   b3[0] * vx + b3[1] * vy + b3[2] * vz};
+  const T& ex = b1[2];
+  const T& ey = b2[2];
+  const T& ez = b3[2];
+  const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
+  const T mb[3] = {gy * ez - gz * ey, gz * ex - gx * ez, gx * ey - gy * ex};
+  T xI[3], tau;
+  if (exit_ == ExitKind::tangent) {
+    const T dy = -(Rw_(0, 1) * vb[0] + Rw_(1, 1) * vb[1] + Rw_(2, 1) * vb[2]);
+    const T dz = -(Rw_(0, 2) * vb[0] + Rw_(1, 2) * vb[1] + Rw_(2, 2) * vb[2]);
+    const T dp2 = sq(dy) + sq(dz);
+    const int exits = above(dp2, 1e-18);
+    if (exits < 0) return false;
+    T wy(0.0), wz(0.0);
+    tau = T(0.0);
+    if (exits == 1) {
+      const T dp = sqrt(dp2);
+      const T k = side_rd_ / dp;
+      wy = -(k * dz);
+      wz = k * dy;
+      tau = mul_pos(t * rd_, dp);
+    }
+    for (int r = 0; r < 3; ++r)
+      xI[r] = xw_[r] + (T(Rw_(r, 0)) * a_ + Rw_(r, 1) * wy + Rw_(r, 2) * wz);
+  } else {
+    tau = t * (exit_ == ExitKind::fixed ? rd_ : 0.0);
+    for (int r = 0; r < 3; ++r)
+      xI[r] = T(point_[r]);
+  }
+  // t * (...): with t >= 0 (always, on ranges from tension_min >= 0) a product with a
+  // non-negative factor, and for the derivative (t x)' = x + t x' (T is seeded with t' = 1).
+  const bool t_nonneg = nonneg(t);
+  const auto times = [&](const T& x) { return t_nonneg ? times_t(t, x) : t * x; };
+  const T mx = mb[0] + times(xI[1] * vb[2] - xI[2] * vb[1]);
+  const T my = mb[1] + times(xI[2] * vb[0] - xI[0] * vb[2]);
+  const T mz = mb[2] + times(xI[0] * vb[1] - xI[1] * vb[0]);
+  const T yaw = mz * inv4k_, roll = mx * inv2r_, pitch = my * inv2r_;
+  const T q = 0.25 * fz;
+  const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
+  const double inv_f = inv_f_, f_min = f_min_, f_max = f_max_;
+  for (int k = 0; k < 4; ++k) {
+    out[k] = (fp[k] - f_min) * inv_f;
+    out[4 + k] = (f_max - fp[k]) * inv_f;
+  }
+  if (count() == 9) out[8] = (tau_max_ - tau) * inv_tau_;
+  return true;
+}
+
+template bool SingleCableFeasibility::slacks_of<double>(const double&, double*) const;
+
+bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out) {
+  const RoundingGuard guard;
+  D g[9];
+  if (!hc.slacks_of(D(I(a, b), I(1.0)), g)) return false;
+  for (int k = 0; k < hc.count(); ++k)
+    out[k] = {g[k].v.lower(), g[k].v.upper(), g[k].d.lower(), g[k].d.upper()};
+  return true;
+}
+
+namespace certify {
+
+/// The slacks at one tension, enclosed (no derivative: plain intervals).
+bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
+  return hc.slacks_of(I(t), g);
+}
+
+/// One segment [a, b] with derivatives, one by one.
+bool segment_enclosure(const SingleCableFeasibility& hc, double a, double b, D* g) {
+  return hc.slacks_of(D(I(a, b), I(1.0)), g);
+}
+
+/// The slacks of W tensions (points) or W segments [a[l], b[l]] at once, lane by lane the same
+/// bounds as one evaluation each (certify_interval.hpp); when the batch is refused (the kernel's
+/// selects disagree between lanes), its two halves are evaluated as batches of W / 2, down to one
+/// by one. ok[l]: lane l could be
+/// enclosed; out[l * 9 + k]: slack k of lane l.
+template <int W>
+[[gnu::always_inline]] inline void point_enclosures(const SingleCableFeasibility& hc,
+                                                    const double* t, bool* ok, I* out) {
+  const int nc = hc.count();
+  typename IV<W>::V tv;
+  for (int l = 0; l < W; ++l)
+    tv[l] = t[l];
+  IV<W> g[9];
+  if (hc.slacks_of(IV<W>::of(tv, tv), g)) {
+    for (int l = 0; l < W; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = g[k].lane(l);
+    }
+    return;
+  }
+  if constexpr (W > 2) {  // the halves, which may agree (each lane the same bounds either way)
+    point_enclosures<W / 2>(hc, t, ok, out);
+    point_enclosures<W / 2>(hc, t + W / 2, ok + W / 2, out + W / 2 * 9);
+  } else {
+    for (int l = 0; l < W; ++l)
+      ok[l] = point_enclosure(hc, t[l], out + l * 9);
+  }
+}
+template <int W>
+[[gnu::always_inline]] inline void segment_enclosures(const SingleCableFeasibility& hc,
+                                                      const double* a, const double* b, bool* ok,
+                                                      D* out) {
+  const int nc = hc.count();
+  typename IV<W>::V av, bv;
+  for (int l = 0; l < W; ++l) {
+    av[l] = a[l];
+    bv[l] = b[l];
+  }
+  DV<W> g[9];
+  if (hc.slacks_of(DV<W>(IV<W>::of(av, bv), IV<W>(1.0)), g)) {
+    for (int l = 0; l < W; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
+    }
+    return;
+  }
+  if constexpr (W > 2) {
+    segment_enclosures<W / 2>(hc, a, b, ok, out);
+    segment_enclosures<W / 2>(hc, a + W / 2, b + W / 2, ok + W / 2, out + W / 2 * 9);
+  } else {
+    for (int l = 0; l < W; ++l)
+      ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
+  }
+}
+
+// Four lanes where the processor has AVX2 (one instruction per operation), else two (SSE2, the
+// x86-64 baseline). Neither enables FMA: the bounds are the same either way, and the same as one
+// interval at a time, so a certified table does not depend on the machine.
+void points2(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  point_enclosures<2>(hc, t, ok, out);
+}
+void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out) {
+  segment_enclosures<2>(hc, a, b, ok, out);
+}
+#if defined(__GNUC__) && defined(__x86_64__)
+// flatten: the kernel and every interval operation are inlined here, compiled for AVX2; nothing
+// of it is emitted out of line for AVX2 (no other function could pick such a copy up).
+[[gnu::target("avx2"), gnu::flatten]] void points4(const SingleCableFeasibility& hc,
+                                                   const double* t, bool* ok, I* out) {
+  point_enclosures<4>(hc, t, ok, out);
+}
+[[gnu::target("avx2"), gnu::flatten]] void segments4(const SingleCableFeasibility& hc,
+                                                     const double* a, const double* b, bool* ok,
+                                                     D* out) {
+  segment_enclosures<4>(hc, a, b, ok, out);
+}
+bool has_avx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+// Eight lanes where the processor has AVX-512 (F, DQ, VL, as the statics kernel's variant): one
+// 512-bit instruction per operation (AMD Zen 4 executes it as two 256-bit halves, but a batch of
+// 8 hides the latency of the kernel's chain of square roots and divisions that a batch of 4
+// waits on). this file is compiled with -ffp-contract=off: AVX-512F has fused
+// multiply-adds, and a contraction would round once where the other variants round twice.
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void points8(
+    const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  point_enclosures<8>(hc, t, ok, out);
+}
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void segments8(
+    const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok, D* out) {
+  segment_enclosures<8>(hc, a, b, ok, out);
+}
+bool has_avx512() {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") &&
+                             __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512vl");
+  return avx512;
+}
+#else
+bool has_avx2() {
+  return false;
+}
+bool has_avx512() {
+  return false;
+}
+void points8(const SingleCableFeasibility&, const double*, bool*, I*) {}
+void segments8(const SingleCableFeasibility&, const double*, const double*, bool*, D*) {}
+void points4(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  points2(hc, t, ok, out);
+  points2(hc, t + 2, ok + 2, out + 18);
+}
+void segments4(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
+               D* out) {
+  segments2(hc, a, b, ok, out);
+  segments2(hc, a + 2, b + 2, ok + 2, out + 18);
+}
+#endif
+
+/// The widest batch the processor runs: 8 (AVX-512), 4 (AVX2) or 2 lanes (SSE2).
+int batch_lanes() {
+  return has_avx512() ? 8 : (has_avx2() ? 4 : 2);
+}
+/// `lanes` (2, 4 or 8) points or segments at once, in batches the processor has: 8 lanes without
+/// AVX-512 as two of 4, 4 without AVX2 as two of 2 (every lane the same bounds either way).
+void points_batch(int lanes, const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  if (lanes == 8 && has_avx512()) return points8(hc, t, ok, out);
+  if (lanes >= 4 && has_avx2()) {
+    for (int l = 0; l < lanes; l += 4)
+      points4(hc, t + l, ok + l, out + l * 9);
+    return;
+  }
+  for (int l = 0; l < lanes; l += 2)
+    points2(hc, t + l, ok + l, out + l * 9);
+}
+void segments_batch(int lanes, const SingleCableFeasibility& hc, const double* a, const double* b,
+                    bool* ok, D* out) {
+  if (lanes == 8 && has_avx512()) return segments8(hc, a, b, ok, out);
+  if (lanes >= 4 && has_avx2()) {
+    for (int l = 0; l < lanes; l += 4)
+      segments4(hc, a + l, b + l, ok + l, out + l * 9);
+    return;
+  }
+  for (int l = 0; l < lanes; l += 2)
+    segments2(hc, a + l, b + l, ok + l, out + l * 9);
+}
+
+}  // namespace certify
+
+void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
+                          int lanes, bool derivative, bool* ok, SlackEnclosure* out) {
+  const RoundingGuard guard;
+  const int nc = hc.count();
+  double ta[8], tb[8];
+  for (int l = 0; l < 8; ++l) {
+    ta[l] = a[std::min(l, n - 1)];
+    tb[l] = b[std::min(l, n - 1)];
+  }
+  I gp[8 * 9];
+  D gd[8 * 9];
+  bool okl[8];
+  for (int l0 = 0; l0 < n; l0 += lanes) {
+    if (lanes == 1) {
+      okl[l0] = derivative ? hc.slacks_of(D(I(ta[l0], tb[l0]), I(1.0)), gd + l0 * 9)
+                           : point_enclosure(hc, ta[l0], gp + l0 * 9);
+    } else {
+      derivative ? segments_batch(lanes, hc, ta + l0, tb + l0, okl + l0, gd + l0 * 9)
+                 : points_batch(lanes, hc, ta + l0, okl + l0, gp + l0 * 9);
+    }
+  }
+  for (int l = 0; l < n; ++l) {
+    ok[l] = okl[l];
+    for (int k = 0; k < nc && okl[l]; ++k) {
+      const int i = l * 9 + k;
+      out[i] = derivative ? SlackEnclosure{gd[i].v.lower(), gd[i].v.upper(), gd[i].d.lower(),
+                                           gd[i].d.upper()}
+                          : SlackEnclosure{gp[i].lower(), gp[i].upper(), 0.0, 0.0};
+    }
+  }
+}
+
+}  // namespace vacts::wrench
