@@ -448,10 +448,11 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
     for (int j = 0; j < m; ++j) {
       if (scanned[j]) {
         out[j0 + j] = finish_one_batch(batches[j]);
-        guide.n = 0;
-        for (int b = 0; options.certify && b < batches[j].n_bd && guide.n < ScanBoundaries::kMax;
-             ++b)
-          guide.t[guide.n++] = batches[j].bd[b].result;
+        if (options.certify) {
+          guide.n = 0;
+          for (int b = 0; b < batches[j].n_bd && guide.n < ScanBoundaries::kMax; ++b)
+            guide.t[guide.n++] = batches[j].bd[b].result;
+        }
       } else {
         out[j0 + j] =
             scan_tension_interval(q[j0 + j], *hc[j], options, options.certify ? &guide : nullptr);
