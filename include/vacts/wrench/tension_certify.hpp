@@ -58,11 +58,12 @@ struct SlackEnclosure {
 /// be enclosed (SingleCableFeasibility::slacks_of). For tests and diagnostics.
 bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out);
 
-/// The enclosures the certification evaluates in batches, for tests: n <= 4 segments
-/// [a[l], b[l]] (N) evaluated together in `lanes` = 1, 2 or 4 lanes (4: AVX2, where the processor
-/// has it, else pairs of 2), with derivatives (`derivative`) or as the plain intervals of the
-/// points a[l] (b ignored). ok[l]: lane l could be enclosed; out[l * 9 + k]: slack k of lane l
-/// (dlower = dupper = 0 without derivatives). The bounds must not depend on `lanes`.
+/// The enclosures the certification evaluates in batches, for tests and benchmarks: n <= 8
+/// segments [a[l], b[l]] (N) evaluated together in `lanes` = 1, 2, 4 or 8 lanes (8: AVX-512, 4:
+/// AVX2, where the processor has them, else as batches of 4 or 2), with derivatives
+/// (`derivative`) or as the plain intervals of the points a[l] (b ignored). ok[l]: lane l could be
+/// enclosed; out[l * 9 + k]: slack k of lane l (dlower = dupper = 0 without derivatives). The
+/// bounds must not depend on `lanes`.
 void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
                           int lanes, bool derivative, bool* ok, SlackEnclosure* out);
 
@@ -77,9 +78,10 @@ void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, con
 ///
 /// `guide` (optional): the scan's boundaries b. The range is then first cut at b -+ delta,
 /// b -+ 8 delta and b -+ 24 delta (delta = (hi - lo) / 64) into segments expected to be feasible,
-/// one boundary, or infeasible, each bisected only if its enclosures do not decide it. A boundary
-/// the scan missed, or a wrong one, only costs the bisection of the segments around it: the guide
-/// chooses where to cut, never what is proven.
+/// one boundary, or infeasible, each bisected only if its enclosures do not decide it; with fewer
+/// than 6 such cuts inside the range (or no guide) the widest pieces are halved up to 6 cuts. A
+/// boundary the scan missed, or a wrong one, only costs the bisection of the segments around it:
+/// the guide chooses where to cut, never what is proven.
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
                               CertifyScratch& scratch, const ScanBoundaries* guide = nullptr);
