@@ -1,12 +1,12 @@
 #pragma once
 // The interval arithmetic of certified tension intervals (docs/model.md §11), internal to
-// src/wrench/tension_certify.cpp (compiled with -frounding-math, the rounding mode upward while
-// these types are used: RoundingGuard).
+// src/wrench/certify_kernel.cpp and tension_certify.cpp (compiled with -frounding-math
+// -ffp-contract=off, the rounding mode upward while these types are used: RoundingGuard).
 //
-// I: one interval of doubles; IV<W>: W (2 or 4) independent intervals whose every operation is the
-// operation of I on each lane (the same IEEE operations in the same order, hence bitwise the same
-// bounds), written with GCC's vector extensions so that one instruction serves 2 or 4 lanes; DT:
-// a value and its derivative (forward mode) over either.
+// I: one interval of doubles; IV<W>: W (2, 4 or 8) independent intervals whose every operation is
+// the operation of I on each lane (the same IEEE operations in the same order, hence bitwise the
+// same bounds), written with GCC's vector extensions so that one instruction serves 2, 4 or 8
+// lanes; DT: a value and its derivative (forward mode) over either.
 #include <algorithm>
 #include <cfenv>
 #include <cmath>
@@ -46,10 +46,11 @@ struct I {
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 /// W lanes of doubles: W = 2, one SSE2 instruction per operation on the x86-64 baseline; W = 4,
-/// one AVX instruction, used only in functions compiled for AVX2 (tension_certify.cpp chooses at
-/// run time). max is as std::max writes it ((a < b) ? b : a), lane by lane: the same value as
-/// I's, NaN and signed zeros included (maxpd x, y is x > y ? x : y); sqrt the correctly rounded
-/// root in the current rounding mode, as sqrtsd.
+/// one AVX instruction, used only in functions compiled for AVX2; W = 8, one AVX-512 instruction,
+/// only in functions compiled for AVX-512 (certify_kernel.cpp chooses at run time). max is as
+/// std::max writes it ((a < b) ? b : a), lane by lane: the same value as I's, NaN and signed zeros
+/// included (maxpd x, y is x > y ? x : y); sqrt the correctly rounded root in the current rounding
+/// mode, as sqrtsd.
 template <int W>
 struct Lanes;
 template <>
@@ -95,6 +96,32 @@ struct Lanes<4> {
 #endif
 };
 
+template <>
+struct Lanes<8> {
+  using V = double __attribute__((vector_size(64)));
+  [[gnu::always_inline]] static V splat(double c) { return V{c, c, c, c, c, c, c, c}; }
+#if defined(__x86_64__)
+  // Builtins, as for 4 lanes: inlined into the AVX-512 functions only. All 8 lanes (mask -1),
+  // rounded in the current mode (_MM_FROUND_CUR_DIRECTION = 4), as sqrtsd.
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return __builtin_ia32_maxpd512_mask(b, a, a, static_cast<unsigned char>(-1), 4);
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    return __builtin_ia32_sqrtpd512_mask(a, a, static_cast<unsigned char>(-1), 4);
+  }
+#else
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return a < b ? b : a;
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    V r;
+    for (int l = 0; l < 8; ++l)
+      r[l] = std::sqrt(a[l]);
+    return r;
+  }
+#endif
+};
+
 /// W intervals, each with the operations of I.
 template <int W>
 struct IV {
@@ -134,7 +161,8 @@ struct Ops<IV<W>> {
   [[gnu::always_inline]] static S zero() { return Lanes<W>::splat(0.0); }
 };
 template <class J>
-concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV<2>> || std::is_same_v<J, IV<4>>;
+concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV<2>> || std::is_same_v<J, IV<4>> ||
+    std::is_same_v<J, IV<8>>;
 
 template <Interval J>
 [[gnu::always_inline]] inline J operator+(const J& a, const J& b) {
@@ -203,6 +231,52 @@ template <Interval J>
   using O = Ops<J>;
   const auto lo = O::sqrt(O::max(-a.nlo, O::zero())) * (1.0 - 0x1p-51);
   return J::raw(-lo, O::sqrt(a.hi));
+}
+/// x^2: the upper bound the larger square of the two ends, the lower one the square of the
+/// distance of x from 0 (0 when x holds 0), each one upward-rounded product (the lower one
+/// negated). Tighter than x * x (never below 0) and a quarter of its products.
+template <Interval J>
+[[gnu::always_inline]] inline J sq(const J& x) {
+  using O = Ops<J>;
+  const typename O::S lo = -x.nlo, m = O::max(O::max(lo, -x.hi), O::zero());
+  return J::raw((-m) * m, O::max(lo * lo, x.hi * x.hi));
+}
+/// a * p for p >= 0 (p.lower() >= 0: a reciprocal of a positive norm, or a square root): for
+/// each bound only the two products with p's ends can be the extreme one (a's bound fixed by the
+/// sign of p), the same bounds as a * p in half the products.
+template <Interval J>
+[[gnu::always_inline]] inline J mul_pos(const J& a, const J& p) {
+  using O = Ops<J>;
+  const typename O::S plo = -p.nlo;
+  return J::raw(O::max(a.nlo * plo, a.nlo * p.hi), O::max(a.hi * plo, a.hi * p.hi));
+}
+/// Whether every value of x (every lane) is >= 0.
+[[gnu::always_inline]] inline bool nonneg(const I& x) {
+  return x.lower() >= 0.0;
+}
+template <int W>
+[[gnu::always_inline]] inline bool nonneg(const IV<W>& x) {
+  bool all = true;
+  for (int l = 0; l < W; ++l)
+    all = all && x.lane(l).lower() >= 0.0;
+  return all;
+}
+[[gnu::always_inline]] inline bool nonneg(double x) {
+  return x >= 0.0;
+}
+/// t * x where t is the tension, the variable of the enclosures, and nonneg(t): mul_pos.
+template <Interval J>
+[[gnu::always_inline]] inline J times_t(const J& t, const J& x) {
+  return mul_pos(x, t);
+}
+[[gnu::always_inline]] inline double times_t(double t, double x) {
+  return t * x;
+}
+[[gnu::always_inline]] inline double sq(double x) {
+  return x * x;
+}
+[[gnu::always_inline]] inline double mul_pos(double a, double p) {
+  return a * p;
 }
 [[gnu::always_inline]] inline I hull(const I& a, const I& b) {
   return I::raw(std::max(a.nlo, b.nlo), std::max(a.hi, b.hi));
@@ -291,6 +365,25 @@ template <Interval J>
 [[gnu::always_inline]] inline DT<J> sqrt(const DT<J>& a) {
   const J r = sqrt(a.v);
   return {r, a.d / (2.0 * r)};
+}
+/// (x^2)' = 2 x x'; (a p)' = a' p + a p' with p >= 0 (sq and mul_pos of the intervals).
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> sq(const DT<J>& a) {
+  return {sq(a.v), (a.d * a.v) * 2.0};
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> mul_pos(const DT<J>& a, const DT<J>& p) {
+  return {mul_pos(a.v, p.v), mul_pos(a.d, p.v) + a.v * p.d};
+}
+/// (t x)' = x + t x' for the tension t itself (t' = [1, 1] exactly: 1 * x is x, bound for bound)
+/// with t >= 0.
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> times_t(const DT<J>& t, const DT<J>& x) {
+  return {mul_pos(x.v, t.v), x.v + mul_pos(x.d, t.v)};
+}
+template <Interval J>
+[[gnu::always_inline]] inline bool nonneg(const DT<J>& x) {
+  return nonneg(x.v);
 }
 using D = DT<I>;
 template <int W>

@@ -1,5 +1,7 @@
-// Certified tension intervals (docs/model.md §11). This file is compiled with -frounding-math:
-// the interval operations run with the rounding mode set upward once per certification, and the
+// Certified tension intervals (docs/model.md §11): the classification of the range into proven
+// segments, and the certified row. The enclosures it classifies are
+// src/wrench/certify_kernel.cpp's. This file is compiled with -frounding-math -ffp-contract=off:
+// the interval operations of the classification run with the rounding mode set upward, and the
 // compiler must neither fold nor reorder them under the assumption of round-to-nearest.
 #include "vacts/wrench/tension_certify.hpp"
 
@@ -7,89 +9,13 @@
 #include <cfenv>
 #include <cmath>
 
+#include "certify_batch.hpp"
 #include "certify_interval.hpp"
 #include "vacts/wrench/tension_bracketing.hpp"
 
 namespace vacts::wrench {
 
 using namespace certify;  // the interval types (src/wrench/certify_interval.hpp)
-
-template <class T>
-bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
-  // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit as
-  // §3) in the same order, on T. A select the kernel makes per point is made here only where it
-  // holds over the whole interval; where it does not, the enclosure is refused (returns false).
-  using std::sqrt;
-  const double vx = v_.x(), vy = v_.y(), vz = v_.z();
-  const T fx = t * vx, fy = t * vy, fzc = t * vz + W_;
-  const T n2 = fx * fx + fy * fy + fzc * fzc;
-  if (above(n2, 1e-24) != 1) return false;
-  const T fz = sqrt(n2);
-  const T inv_fz = 1.0 / fz;
-  const T b3[3] = {fx * inv_fz, fy * inv_fz, fzc * inv_fz};
-  const double cyaw = cy_, syaw = sy_;
-  const T cx = -(b3[2] * syaw), cy = b3[2] * cyaw, cz = b3[0] * syaw - b3[1] * cyaw;
-  const T c2 = cx * cx + cy * cy + cz * cz;
-  if (above(c2, 1e-24) != 1) return false;
-  const T inv_nc = 1.0 / sqrt(c2);
-  const T b2[3] = {cx * inv_nc, cy * inv_nc, cz * inv_nc};
-  const T b1[3] = {b2[1] * b3[2] - b2[2] * b3[1], b2[2] * b3[0] - b2[0] * b3[2],
-                   b2[0] * b3[1] - b2[1] * b3[0]};
-  const T vb[3] = {b1[0] * vx + b1[1] * vy + b1[2] * vz, b2[0] * vx + b2[1] * vy + b2[2] * vz,
-                   b3[0] * vx + b3[1] * vy + b3[2] * vz};
-  const T& ex = b1[2];
-  const T& ey = b2[2];
-  const T& ez = b3[2];
-  const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
-  const T mb[3] = {gy * ez - gz * ey, gz * ex - gx * ez, gx * ey - gy * ex};
-  T xI[3], tau;
-  if (exit_ == ExitKind::tangent) {
-    const T dy = -(Rw_(0, 1) * vb[0] + Rw_(1, 1) * vb[1] + Rw_(2, 1) * vb[2]);
-    const T dz = -(Rw_(0, 2) * vb[0] + Rw_(1, 2) * vb[1] + Rw_(2, 2) * vb[2]);
-    const T dp2 = dy * dy + dz * dz;
-    const int exits = above(dp2, 1e-18);
-    if (exits < 0) return false;
-    T wy(0.0), wz(0.0);
-    tau = T(0.0);
-    if (exits == 1) {
-      const T dp = sqrt(dp2);
-      const T k = side_rd_ / dp;
-      wy = -(k * dz);
-      wz = k * dy;
-      tau = t * rd_ * dp;
-    }
-    for (int r = 0; r < 3; ++r)
-      xI[r] = xw_[r] + (T(Rw_(r, 0)) * a_ + Rw_(r, 1) * wy + Rw_(r, 2) * wz);
-  } else {
-    tau = t * (exit_ == ExitKind::fixed ? rd_ : 0.0);
-    for (int r = 0; r < 3; ++r)
-      xI[r] = T(point_[r]);
-  }
-  const T mx = mb[0] + t * (xI[1] * vb[2] - xI[2] * vb[1]);
-  const T my = mb[1] + t * (xI[2] * vb[0] - xI[0] * vb[2]);
-  const T mz = mb[2] + t * (xI[0] * vb[1] - xI[1] * vb[0]);
-  const T yaw = mz * inv4k_, roll = mx * inv2r_, pitch = my * inv2r_;
-  const T q = 0.25 * fz;
-  const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
-  const double inv_f = inv_f_, f_min = f_min_, f_max = f_max_;
-  for (int k = 0; k < 4; ++k) {
-    out[k] = (fp[k] - f_min) * inv_f;
-    out[4 + k] = (f_max - fp[k]) * inv_f;
-  }
-  if (count() == 9) out[8] = (tau_max_ - tau) * inv_tau_;
-  return true;
-}
-
-template bool SingleCableFeasibility::slacks_of<double>(const double&, double*) const;
-
-bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out) {
-  const RoundingGuard guard;
-  D g[9];
-  if (!hc.slacks_of(D(I(a, b), I(1.0)), g)) return false;
-  for (int k = 0; k < hc.count(); ++k)
-    out[k] = {g[k].v.lower(), g[k].v.upper(), g[k].d.lower(), g[k].d.upper()};
-  return true;
-}
 
 namespace {
 
@@ -110,9 +36,27 @@ struct Segment {
   const I* gb;
 };
 
-/// The slacks at one tension, enclosed (no derivative: plain intervals).
-bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
-  return hc.slacks_of(I(t), g);
+/// Bounds of a slack g over a segment [a, b] of width at most `w` (N, rounded upward) from the
+/// enclosures of g at its ends (`ga`, `gb`) and of g' over it (`d`, with d.lower() <= 0 <=
+/// d.upper(): g not proven monotone), docs/model.md §11. For any split s in [0, w], a point x with
+/// x - a <= s has g(x) >= g(a) + d.lower() s (mean value from a), any other g(x) >= g(b) -
+/// d.upper() (w - s) (from b); so min g >= min of the two, and likewise max g <= max(g(a) +
+/// d.upper() s, g(b) - d.lower() (w - s)). Each s is taken where its two lines cross (the best
+/// split; the bound holds for any s, so its rounding does not matter): tighter than the mean-value
+/// forms from both ends, which are these bounds at s = w and s = 0. Every bound is one
+/// upward-rounded expression of non-negative products (a lower bound negated), under the upward
+/// rounding mode.
+I two_sided(const I& ga, const I& gb, const I& d, double w) {
+  const double dl = d.lower(), du = d.upper(), span = du - dl;
+  const auto split = [w](double s) { return s >= 0.0 ? (s <= w ? s : w) : 0.0; };  // NaN: 0
+  if (!(span > 0.0 && dl <= 0.0 && du >= 0.0 && w >= 0.0))
+    return I::raw(model::kInf, model::kInf);  // no information (cannot occur where called)
+  const double sl = split((ga.lower() - gb.lower() + du * w) / span);
+  const double su = split((gb.upper() - ga.upper() - dl * w) / span);
+  const double nlo = std::max(ga.nlo + d.nlo * sl, gb.nlo + du * (w - sl));
+  const double hi = std::max(ga.hi + du * su, gb.hi + d.nlo * (w - su));
+  // NaN (an infinite end): no information rather than a bound that compares false.
+  return I::raw(nlo == nlo ? nlo : model::kInf, hi == hi ? hi : model::kInf);
 }
 
 /// Appends a segment, merged with the previous one when both are feasible or both infeasible;
@@ -129,9 +73,6 @@ bool emit(CertifyScratch& sc, const CertifiedSegment& s) {
   return true;
 }
 
-void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
-               D* out);
-
 /// Phase 1, under the upward rounding mode: the segments of `first` = [a, b] (with the
 /// enclosures of the slacks at its ends), left to right; `hi`: the top of the whole range.
 /// `g_first` (optional): the enclosures of `first` over [a, b] already evaluated (`ok_first`:
@@ -141,6 +82,7 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
              bool ok_first = false) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
+  const bool four = has_avx2();
   int enclosures = 0;
   // Depth-first, left half on top: at most one pending segment per bisection level. The first
   // segment is read where it is; only the halves of a bisection are copied onto the stack.
@@ -162,7 +104,7 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
       given = nullptr;
       ok = ok_first;
     } else {
-      ok = p.ok_a && p.ok_b && hc.slacks_of(D(I(p.a, p.b), I(1.0)), own);
+      ok = p.ok_a && p.ok_b && segment_enclosure(hc, p.a, p.b, own);
     }
     ++enclosures;
     if (ok) {
@@ -172,6 +114,15 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
       int end_falling = -1, end_unsure = 0;  // at the top of the range: see below
       bool all_positive = true;
       for (int k = 0; k < nc; ++k) {
+        // Where the natural enclosure decides the sign, every range below decides it the same
+        // way (each is inside it: the end enclosures are those of sub-intervals, interval
+        // arithmetic with outward rounding is inclusion-monotone, and an empty intersection
+        // falls back to it), so it is taken at once.
+        if (g[k].v.lower() >= 0.0) continue;
+        if (g[k].v.upper() < 0.0) {
+          negative = k;
+          break;
+        }
         const I& d = g[k].d;
         const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
         I range;
@@ -184,6 +135,8 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
           range = intersect(range, p.ga[k] + d * w);
           nonempty = nonempty && !empty(range);
           range = intersect(range, p.gb[k] - d * w);
+          nonempty = nonempty && !empty(range);
+          range = intersect(range, two_sided(p.ga[k], p.gb[k], d, w.upper()));
           nonempty = nonempty && !empty(range);
           if (!nonempty) range = g[k].v;  // cannot happen in exact arithmetic
         }
@@ -246,15 +199,25 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
         seg.kind = K::unknown;
         full = !emit(segs, seg) || full;
       } else {
+        // Both halves' enclosures at once, and with AVX2 the midpoint's in the same batch (lane 2:
+        // the point [m, m], whose value part is bitwise the plain enclosure of m, as the
+        // derivative never enters a value; lane 3 repeats it): each lane the one-by-one
+        // enclosure. The left half is classified next, the right one once the left is done.
         I gm[9];
-        const bool ok_m = point_enclosure(hc, m, gm);
+        bool ok_m;
+        const double ha[4] = {p.a, m, m, m}, hb[4] = {m, p.b, m, m};
+        bool okh[4];
+        D gh[4 * 9];
+        if (four) {
+          segments4(hc, ha, hb, okh, gh);
+          ok_m = okh[2];
+          for (int k = 0; k < nc; ++k)
+            gm[k] = gh[2 * 9 + k].v;
+        } else {
+          ok_m = point_enclosure(hc, m, gm);
+          segments2(hc, ha, hb, okh, gh);
+        }
         ++enclosures;
-        // Both halves' enclosures at once (two lanes, each the one-by-one enclosure): the left
-        // one is classified next, the right one once the left is done.
-        const double ha[2] = {p.a, m}, hb[2] = {m, p.b};
-        bool okh[2];
-        D gh[2 * 9];
-        segments2(hc, ha, hb, okh, gh);
         // The halves at stack[top] (right) and stack[top + 1] (left, popped first). p's ends may
         // be stack[top]'s own arrays (the segment just popped): the left half takes p.ga before
         // the right half's ga is written, and the right half's gb is p.gb in place.
@@ -293,144 +256,14 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
   return enclosures;
 }
 
-/// The slacks of W tensions (points) or W segments [a[l], b[l]] at once, lane by lane the same
-/// bounds as one evaluation each (certify_interval.hpp); when the batch is refused (the kernel's
-/// selects disagree between lanes), every lane is evaluated one by one. ok[l]: lane l could be
-/// enclosed; out[l * 9 + k]: slack k of lane l.
-template <int W>
-[[gnu::always_inline]] inline void point_enclosures(const SingleCableFeasibility& hc,
-                                                    const double* t, bool* ok, I* out) {
-  const int nc = hc.count();
-  typename IV<W>::V tv;
-  for (int l = 0; l < W; ++l)
-    tv[l] = t[l];
-  IV<W> g[9];
-  if (hc.slacks_of(IV<W>::of(tv, tv), g)) {
-    for (int l = 0; l < W; ++l) {
-      ok[l] = true;
-      for (int k = 0; k < nc; ++k)
-        out[l * 9 + k] = g[k].lane(l);
-    }
-    return;
-  }
-  for (int l = 0; l < W; ++l)
-    ok[l] = point_enclosure(hc, t[l], out + l * 9);
-}
-template <int W>
-[[gnu::always_inline]] inline void segment_enclosures(const SingleCableFeasibility& hc,
-                                                      const double* a, const double* b, bool* ok,
-                                                      D* out) {
-  const int nc = hc.count();
-  typename IV<W>::V av, bv;
-  for (int l = 0; l < W; ++l) {
-    av[l] = a[l];
-    bv[l] = b[l];
-  }
-  DV<W> g[9];
-  if (hc.slacks_of(DV<W>(IV<W>::of(av, bv), IV<W>(1.0)), g)) {
-    for (int l = 0; l < W; ++l) {
-      ok[l] = true;
-      for (int k = 0; k < nc; ++k)
-        out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
-    }
-    return;
-  }
-  for (int l = 0; l < W; ++l)
-    ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
-}
-
-// Four lanes where the processor has AVX2 (one instruction per operation), else two (SSE2, the
-// x86-64 baseline). Neither enables FMA: the bounds are the same either way, and the same as one
-// interval at a time, so a certified table does not depend on the machine.
-void points2(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
-  point_enclosures<2>(hc, t, ok, out);
-}
-void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
-               D* out) {
-  segment_enclosures<2>(hc, a, b, ok, out);
-}
-#if defined(__GNUC__) && defined(__x86_64__)
-// flatten: the kernel and every interval operation are inlined here, compiled for AVX2; nothing
-// of it is emitted out of line for AVX2 (no other function could pick such a copy up).
-[[gnu::target("avx2"), gnu::flatten]] void points4(const SingleCableFeasibility& hc,
-                                                   const double* t, bool* ok, I* out) {
-  point_enclosures<4>(hc, t, ok, out);
-}
-[[gnu::target("avx2"), gnu::flatten]] void segments4(const SingleCableFeasibility& hc,
-                                                     const double* a, const double* b, bool* ok,
-                                                     D* out) {
-  segment_enclosures<4>(hc, a, b, ok, out);
-}
-bool has_avx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-}
-#else
-bool has_avx2() {
-  return false;
-}
-void points4(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
-  points2(hc, t, ok, out);
-  points2(hc, t + 2, ok + 2, out + 18);
-}
-void segments4(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
-               D* out) {
-  segments2(hc, a, b, ok, out);
-  segments2(hc, a + 2, b + 2, ok + 2, out + 18);
-}
-#endif
-
-}  // namespace
-
-void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
-                          int lanes, bool derivative, bool* ok, SlackEnclosure* out) {
-  const RoundingGuard guard;
-  const int nc = hc.count();
-  double ta[4], tb[4];
-  for (int l = 0; l < 4; ++l) {
-    ta[l] = a[std::min(l, n - 1)];
-    tb[l] = b[std::min(l, n - 1)];
-  }
-  I gp[4 * 9];
-  D gd[4 * 9];
-  bool okl[4];
-  for (int l0 = 0; l0 < n; l0 += lanes) {
-    if (lanes == 1) {
-      okl[l0] = derivative ? hc.slacks_of(D(I(ta[l0], tb[l0]), I(1.0)), gd + l0 * 9)
-                           : point_enclosure(hc, ta[l0], gp + l0 * 9);
-    } else if (lanes == 2) {
-      derivative ? segments2(hc, ta + l0, tb + l0, okl + l0, gd + l0 * 9)
-                 : points2(hc, ta + l0, okl + l0, gp + l0 * 9);
-    } else {
-      derivative ? (has_avx2() ? segments4(hc, ta, tb, okl, gd)
-                               : (segments2(hc, ta, tb, okl, gd),
-                                  segments2(hc, ta + 2, tb + 2, okl + 2, gd + 18)))
-                 : (has_avx2() ? points4(hc, ta, okl, gp)
-                               : (points2(hc, ta, okl, gp), points2(hc, ta + 2, okl + 2, gp + 18)));
-    }
-  }
-  for (int l = 0; l < n; ++l) {
-    ok[l] = okl[l];
-    for (int k = 0; k < nc && okl[l]; ++k) {
-      const int i = l * 9 + k;
-      out[i] = derivative ? SlackEnclosure{gd[i].v.lower(), gd[i].v.upper(), gd[i].d.lower(),
-                                           gd[i].d.upper()}
-                          : SlackEnclosure{gp[i].lower(), gp[i].upper(), 0.0, 0.0};
-    }
-  }
-}
-
-namespace {
-
 /// Phase 1 over [lo, hi]: cut at the points `cuts` (increasing, inside (lo, hi)), each piece
 /// classified (and bisected where undecided); the slacks at every cut enclosed once, shared by the
 /// two pieces it ends. The enclosures at the cuts and over the pieces are evaluated 4 (AVX2) or 2
 /// at a time, a bisection's two halves together (the same bounds as one by one).
 int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const double* cuts,
                  int ncuts, double min_width, bool top_of_range, CertifyScratch& segs, bool& full) {
-  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 4;
-  const bool four = has_avx2();
-  const int lanes = four ? 4 : 2;
+  constexpr int kPoints = 6 * ScanBoundaries::kMax + 2, kPad = 8;
+  const int lanes = batch_lanes();
   const int np = ncuts + 2;
   double t[kPoints + kPad];
   t[0] = lo;
@@ -443,7 +276,7 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
   bool okp[kPoints + kPad];
   for (int i = 0; i < np; i += lanes) {
     I* out = gp + static_cast<std::ptrdiff_t>(i) * 9;
-    four ? points4(hc, t + i, okp + i, out) : points2(hc, t + i, okp + i, out);
+    points_batch(lanes, hc, t + i, okp + i, out);
   }
   int enclosures = 0;
   D gs[kPad * 9];
@@ -451,8 +284,7 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
   Segment p;
   for (int i = 0; i < np - 1 && !full; ++i) {
     const int l = i % lanes;
-    if (l == 0)
-      four ? segments4(hc, t + i, t + i + 1, oks, gs) : segments2(hc, t + i, t + i + 1, oks, gs);
+    if (l == 0) segments_batch(lanes, hc, t + i, t + i + 1, oks, gs);
     p.a = t[i];
     p.b = t[i + 1];
     p.ok_a = okp[i];
@@ -501,6 +333,27 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
         const double prev = ncuts > 0 ? cuts[ncuts - 1] : lo;
         if (c > prev + 0.5 * delta && c < hi - 0.5 * delta) cuts[ncuts++] = c;
       }
+    }
+    // Cuts that fell outside the range (a boundary near one end, or none) leave lanes of the
+    // batches of 8 points and 7 pieces unused: the widest piece is halved until there are 6 cuts
+    // (or every piece is narrower than 4 delta). A fixed count, not the processor's batch width:
+    // the cuts, and so the segments, must not depend on the machine.
+    while (ncuts < 6) {
+      int widest = 0;  // piece i is [cuts[i - 1], cuts[i]] with cuts[-1] = lo, cuts[ncuts] = hi
+      double width = -1.0;
+      for (int i = 0; i <= ncuts; ++i) {
+        const double a = i == 0 ? lo : cuts[i - 1], b = i == ncuts ? hi : cuts[i];
+        if (b - a > width) {
+          width = b - a;
+          widest = i;
+        }
+      }
+      if (!(width >= 4.0 * delta)) break;
+      const double a = widest == 0 ? lo : cuts[widest - 1], b = widest == ncuts ? hi : cuts[widest];
+      for (int i = ncuts; i > widest; --i)
+        cuts[i] = cuts[i - 1];
+      cuts[widest] = 0.5 * a + 0.5 * b;
+      ++ncuts;
     }
     found.enclosures += classify_cut(hc, lo, hi, cuts, ncuts, min_width, !capped, scratch, full);
   }
