@@ -67,6 +67,24 @@ System random_system(std::mt19937_64& rng) {
   return s;
 }
 
+/// Cable 1 of a random_system: its statics model q and its range [lo, hi] (N, range_hi); false
+/// when the range is empty (the trial is skipped).
+bool random_cable(std::mt19937_64& rng, QuadStaticsModel& q, double& lo, double& hi) {
+  q = model_of(random_system(rng), 1);
+  lo = q.cable[0].tension_min;
+  hi = range_hi(q);
+  return hi > lo;
+}
+
+/// A random segment [a, b] of [lo, hi] (N) whose width is (hi - lo) 10^(-9 u), u uniform in
+/// [0, 1): from 1e-9 of the range to all of it, placed uniformly.
+void random_segment(std::mt19937_64& rng, double lo, double hi, double& a, double& b) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
+  a = lo + (hi - lo - width) * u(rng);
+  b = a + width;
+}
+
 TEST(CertifiedTension, DoubleInstanceOfTheGenericKernelIsTheScalarKernel) {
   // slacks_of<double> is the interval kernel's code on doubles: a second implementation of the
   // slacks, held to the vectorised kernel (rounding only: 1e-13 in normalised slack).
@@ -97,17 +115,15 @@ TEST(CertifiedTension, EnclosuresContainTheSlacksAndTheirSlopes) {
   // 1e-9 N to the whole range, so that both the tight and the loose regime are met.
   std::mt19937_64 rng(23);
   std::printf("seed 23\n");
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   int enclosed = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const System s = random_system(rng);
-    const QuadStaticsModel q = model_of(s, 1);
+    QuadStaticsModel q;
+    double lo, hi;
+    if (!random_cable(rng, q, lo, hi)) continue;
     const SingleCableFeasibility hc(q);
-    const double lo = q.cable[0].tension_min, hi = range_hi(q);
-    if (!(hi > lo)) continue;
     for (int rep = 0; rep < 5; ++rep) {
-      const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
-      const double a = lo + (hi - lo - width) * u(rng), b = a + width;
+      double a, b;
+      random_segment(rng, lo, hi, a, b);
       SlackEnclosure e[9];
       if (!enclose_slacks(hc, a, b, e)) continue;
       ++enclosed;
@@ -146,20 +162,15 @@ TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
   // as AVX-512 where the processor has it, else as two batches of 4.
   std::mt19937_64 rng(41);
   std::printf("seed 41\n");
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   int compared = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    const System s = random_system(rng);
-    const QuadStaticsModel q = model_of(s, 1);
+    QuadStaticsModel q;
+    double lo, hi;
+    if (!random_cable(rng, q, lo, hi)) continue;
     const SingleCableFeasibility hc(q);
-    const double lo = q.cable[0].tension_min, hi = range_hi(q);
-    if (!(hi > lo)) continue;
     double a[8], b[8];
-    for (int l = 0; l < 8; ++l) {
-      const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
-      a[l] = lo + (hi - lo - width) * u(rng);
-      b[l] = a[l] + width;
-    }
+    for (int l = 0; l < 8; ++l)
+      random_segment(rng, lo, hi, a[l], b[l]);
     for (const bool derivative : {true, false}) {
       bool ok1[8], ok2[8], ok4[8], ok8[8];
       SlackEnclosure e1[72], e2[72], e4[72], e8[72];
@@ -203,18 +214,16 @@ TEST(CertifiedTension, BisectionBatchGivesTheMidpointsPlainEnclosure) {
   // used): every lane of that shape, 1, 2, 4 and 8 lanes, against the points' own batch.
   std::mt19937_64 rng(43);
   std::printf("seed 43\n");
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   int compared = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    const System s = random_system(rng);
-    const QuadStaticsModel q = model_of(s, 1);
+    QuadStaticsModel q;
+    double lo, hi;
+    if (!random_cable(rng, q, lo, hi)) continue;
     const SingleCableFeasibility hc(q);
-    const double lo = q.cable[0].tension_min, hi = range_hi(q);
-    if (!(hi > lo)) continue;
     double a[8], b[8];
     for (int h = 0; h < 2; ++h) {  // two bisections side by side, as 8 lanes would hold them
-      const double width = (hi - lo) * std::pow(10.0, -9.0 * u(rng));
-      const double sa = lo + (hi - lo - width) * u(rng), sb = sa + width;
+      double sa, sb;
+      random_segment(rng, lo, hi, sa, sb);
       const double m = 0.5 * sa + 0.5 * sb;
       const double la[4] = {sa, m, m, m}, lb[4] = {m, sb, m, m};
       for (int l = 0; l < 4; ++l) {
