@@ -84,6 +84,30 @@ def interrupt_mid_run(d, args):
     return done
 
 
+def shards_and_ranks(name, args, ref, mpi):
+    """Sweeps the study as 3 shards with ARGS, merges them (`vacts merge`) and, with `mpi` and
+    mpiexec, as 2 MPI ranks; checks that both give the table of one run in `ref`. The shards stay
+    in name_s0..2; returns the merged folder."""
+    dirs = []
+    for i in range(3):
+        s = os.path.join(work, f"{name}_s{i}")
+        run("--out", s, "--shard", f"{i}/3", *args)
+        dirs.append(s)
+    m = os.path.join(work, name + "_merged")
+    p = subprocess.run([vacts, "merge", *dirs, "--out", m], capture_output=True, text=True)
+    check(p.returncode == 0, f"{name}: merge: {p.stderr}")
+    check(table_bytes(m) == table_bytes(ref), f"{name}: merged table differs from one run")
+    if mpi and mpiexec:
+        r = os.path.join(work, name + "_mpi")
+        q = subprocess.run(["timeout", "-s", "KILL", "60", mpiexec, "-q", "--oversubscribe",
+                            "-np", "2", vacts, "sweep", study, "--no-progress", "--out", r,
+                            "--threads", "1", "--chunk-rows", "97", *args],
+                           capture_output=True, text=True)
+        check(q.returncode == 0, f"{name}: mpirun: {q.stderr}")
+        check(table_bytes(r) == table_bytes(ref), f"{name}: 2 MPI ranks differ")
+    return m
+
+
 FILTER = "capacity_margin > 0.2 and status == ok and cables[*].inclination <= 60"
 OPTIONS = {
     "filter": ["--filter", FILTER],
@@ -216,26 +240,10 @@ elif scenario == "merge":
     for name, args in OPTIONS.items():
         whole = os.path.join(work, name + "_whole")
         run("--out", whole, *args)
-        dirs = []
-        for i in range(3):
-            s = os.path.join(work, f"{name}_s{i}")
-            run("--out", s, "--shard", f"{i}/3", *args)
-            dirs.append(s)
-        m = os.path.join(work, name + "_merged")
-        p = subprocess.run([vacts, "merge", *dirs, "--out", m], capture_output=True, text=True)
-        check(p.returncode == 0, f"{name}: merge: {p.stderr}")
-        check(table_bytes(m) == table_bytes(whole), f"{name}: merged table differs from one run")
+        m = shards_and_ranks(name, args, whole, name in ("top_max", "all"))
         mo = json.load(open(os.path.join(m, "results.json")))["output"]
         wo = json.load(open(os.path.join(whole, "results.json")))["output"]
         check(mo == wo, f"{name}: merged output {mo} vs {wo}")
-        if mpiexec and name in ("top_max", "all"):
-            r = os.path.join(work, name + "_mpi")
-            q = subprocess.run(["timeout", "-s", "KILL", "60", mpiexec, "-q", "--oversubscribe",
-                                "-np", "2", vacts, "sweep", study, "--no-progress", "--out", r,
-                                "--threads", "1", "--chunk-rows", "97", *args],
-                               capture_output=True, text=True)
-            check(q.returncode == 0, f"{name}: mpirun: {q.stderr}")
-            check(table_bytes(r) == table_bytes(whole), f"{name}: 2 MPI ranks differ")
         print(f"{name}: 3 shards merged{' and 2 ranks' if mpiexec and name in ('top_max', 'all') else ''}: the table of one run")
     # Shards with different options are refused.
     p = subprocess.run([vacts, "merge", os.path.join(work, "filter_s0"),
@@ -391,23 +399,7 @@ elif scenario == "digits":
     for name, args in (("plain", ["--digits", str(N)]),
                        ("top", ["--digits", str(N), "--top", "capacity_margin:25"])):
         ref = d4 if name == "plain" else td
-        dirs = []
-        for i in range(3):
-            s = os.path.join(work, f"{name}_s{i}")
-            run("--out", s, "--shard", f"{i}/3", *args)
-            dirs.append(s)
-        m = os.path.join(work, name + "_merged")
-        p = subprocess.run([vacts, "merge", *dirs, "--out", m], capture_output=True, text=True)
-        check(p.returncode == 0, f"{name}: merge: {p.stderr}")
-        check(table_bytes(m) == table_bytes(ref), f"{name}: merged table differs from one run")
-        if mpiexec:
-            r = os.path.join(work, name + "_mpi")
-            q = subprocess.run(["timeout", "-s", "KILL", "60", mpiexec, "-q", "--oversubscribe",
-                                "-np", "2", vacts, "sweep", study, "--no-progress", "--out", r,
-                                "--threads", "1", "--chunk-rows", "97", *args],
-                               capture_output=True, text=True)
-            check(q.returncode == 0, f"{name}: mpirun: {q.stderr}")
-            check(table_bytes(r) == table_bytes(ref), f"{name}: 2 MPI ranks differ")
+        shards_and_ranks(name, args, ref, True)
         print(f"merge {name}: 3 shards{' and 2 MPI ranks' if mpiexec else ''}: one run's table")
     s5 = os.path.join(work, "plain_s1_d5")
     run("--out", s5, "--shard", "1/3", "--digits", "5")
