@@ -207,6 +207,32 @@ TEST(StudyLoad, ResolvedJsonLoadsBackToTheSameSystem) {
   }
 }
 
+TEST(StudyLoad, ResolvedStudyRestatesALongRangeAndListsAShortOne) {
+  // docs/study-format.md: the resolved study lists an axis's values up to kResolvedValuesMax; a
+  // longer range is restated as written ({from, to, count} or {from, to, step}), and read again
+  // it gives the same doubles. (A 10^7-value axis made 280 MB of JSON, found by the fuzzer.)
+  const std::string head = std::string(kMinimal) + "sweep:\n  - {path: \"cables[*].length\", ";
+  for (const std::string values :
+       {"values: {from: 0.5, to: 2, count: 20001}}", "values: {from: 0.5, to: 2, step: 1e-4}}"}) {
+    const study::Study a = study::load_text(head + values + "\n", "long.yaml");
+    ASSERT_GT(a.sweep.axes[0].count(), study::kResolvedValuesMax);
+    const nlohmann::json& v = a.resolved["sweep"][0]["values"];
+    ASSERT_TRUE(v.is_object()) << v.dump().substr(0, 200);
+    EXPECT_EQ(v["from"], 0.5);
+    EXPECT_EQ(v["to"], 2.0);
+    nlohmann::json doc = {{"vacts", 1},
+                          {"name", "again"},
+                          {"system", a.resolved["system"]},
+                          {"sweep", a.resolved["sweep"]}};
+    const study::Study b = study::load_text(doc.dump(), "again.json");
+    EXPECT_EQ(b.sweep.axes[0].values, a.sweep.axes[0].values) << values;  // bit for bit
+  }
+  const study::Study shorter =
+      study::load_text(head + "values: {from: 0.5, to: 2, count: 10000}}\n", "short.yaml");
+  ASSERT_TRUE(shorter.resolved["sweep"][0]["values"].is_array());
+  EXPECT_EQ(shorter.resolved["sweep"][0]["values"].size(), 10000u);
+}
+
 TEST(StudyLoad, Sha256OfTheFileBytes) {
   // Reference digest from coreutils `sha256sum` of exactly these bytes.
   const std::string text =
@@ -586,7 +612,8 @@ TEST(StudyValidate, PaperSweepsThatSkipRowValidationHaveOnlyValidRows) {
        std::filesystem::directory_iterator(std::string(VACTS_SOURCE_DIR) + "/studies/paper")) {
     if (e.path().extension() != ".yaml") continue;
     const study::Study st = study::load(e.path().string());
-    if (st.sweep.axes.empty() || study::rows_need_validation(st) || st.row_count() > 20000) continue;
+    if (st.sweep.axes.empty() || study::rows_need_validation(st) || st.row_count() > 20000)
+      continue;
     model::System s = st.system;
     for (std::uint64_t r = 0; r < st.row_count(); ++r) {
       st.apply_row(r, s);

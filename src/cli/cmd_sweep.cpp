@@ -396,7 +396,7 @@ void add_sweep(CLI::App& app, Run& run) {
   cmd->add_flag("--no-progress", args->no_progress, "No progress line even on a terminal");
   cmd->add_flag("--certify", args->certify,
                 "Certify every tension interval by interval enclosures (docs/model.md §11): no "
-                "feasible piece missed, whatever its width; about 3x the CPU time per row "
+                "feasible piece missed, whatever its width; about 2x the CPU time per row "
                 "(also the study's analysis.certify)");
   cmd->add_option("--columns", args->columns,
                   "Write only these columns, comma-separated, in this order (index always; "

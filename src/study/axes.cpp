@@ -20,6 +20,7 @@ void read_sweep(const Reader& sweep, Study& st) {
     sweep.fail("expected a list of axes {path, values}, found " + describe_node(sweep.node()));
   const std::vector<Reader> items = sweep.as_list();
   if (items.empty()) sweep.fail("expected at least one axis {path, values}, found an empty list");
+  std::size_t total_values = 0;  // over every axis: at most kMaxAxisValues (docs/study-format.md)
   for (std::size_t a = 0; a < items.size(); ++a) {
     const Reader& item = items[a];
     item.expect_map();
@@ -31,8 +32,34 @@ void read_sweep(const Reader& sweep, Study& st) {
     const Reader vals = item.required("values");
     // Where each value came from, for messages (a list element, or the values map).
     std::vector<Reader> value_nodes;
-    axis.values =
-        read_values(vals, axis.target.width, axis.target.path, kMaxAxisValues, &value_nodes);
+    if (total_values >= kMaxAxisValues) {
+      vals.fail("the axes before this one hold " + std::to_string(total_values) +
+                " values; expected at most " + std::to_string(kMaxAxisValues) + " in all");
+    }
+    try {
+      axis.values = read_values(vals, axis.target.width, axis.target.path,
+                                kMaxAxisValues - total_values, &value_nodes);
+    } catch (const Error& e) {
+      // Only the budget's own refusal (it names the remaining count) gets the note.
+      if (total_values == 0 ||
+          e.message().find(std::to_string(kMaxAxisValues - total_values)) == std::string::npos)
+        throw;
+      // The budget is shared: say so, or "at most 4000000" reads as a per-axis rule.
+      throw Error(e.where(), e.path(),
+                  e.message() + " (at most " + std::to_string(kMaxAxisValues) +
+                      " values in all the axes; the ones before hold " +
+                      std::to_string(total_values) + ")");
+    }
+    total_values += axis.count();
+    if (vals.is_map()) {  // a range (read_values accepted it): keep it as written
+      Axis::Range r;
+      r.from = vals.number("from");
+      r.to = vals.number("to");
+      r.step = vals.has("step");
+      r.count_or_step =
+          r.step ? vals.number("step") : static_cast<double>(axis.values.size());  // width 1
+      axis.range = r;
+    }
     item.finish();
 
     // Every value against the leaf's own range, then the system rules (e.g. thrust_min <=

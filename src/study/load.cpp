@@ -405,6 +405,16 @@ Study load_text(std::string_view text, const std::string& file) {
   if (!analysis.is_null() || pairs) j["analysis"] = detail::analysis_json(st.analysis);
   nlohmann::json axes = nlohmann::json::array();
   for (const Axis& a : st.sweep.axes) {
+    if (a.range && a.count() > kResolvedValuesMax) {
+      // A long range restated as written (kResolvedValuesMax): read again, the same doubles.
+      nlohmann::json r = {{"from", a.range->from}, {"to", a.range->to}};
+      if (a.range->step)
+        r["step"] = a.range->count_or_step;
+      else
+        r["count"] = static_cast<std::uint64_t>(a.range->count_or_step);
+      axes.push_back({{"path", a.target.path}, {"values", std::move(r)}});
+      continue;
+    }
     nlohmann::json vals = nlohmann::json::array();
     const auto w = static_cast<std::size_t>(a.target.width);
     for (std::size_t k = 0; k < a.count(); ++k) {

@@ -80,7 +80,16 @@ struct PathRef {
 /// One sweep axis: its path, its values (count x width, file units) and CSV column names.
 struct Axis {
   PathRef target;
-  std::vector<double> values;        ///< row-major, count() rows of target.width numbers
+  std::vector<double> values;  ///< row-major, count() rows of target.width numbers
+  /// The axis was written as a range `{from, to, count}` or `{from, to, step}` (file units):
+  /// kept so that the resolved study can restate a long axis as written (kResolvedValuesMax)
+  /// instead of listing every value.
+  struct Range {
+    double from = 0.0, to = 0.0;
+    double count_or_step = 0.0;  ///< the count, or the step when `step`
+    bool step = false;
+  };
+  std::optional<Range> range;
   std::vector<std::string> columns;  ///< "path" or "path[0]", "path[1]", ...
   Location where;                    ///< of the axis in the file
   [[nodiscard]] std::size_t count() const {
@@ -176,6 +185,10 @@ inline constexpr std::size_t kMaxFileBytes = 16u << 20;  ///< 16 MiB
 inline constexpr int kMaxNesting = 64;                   ///< nested lists/maps (pre-scanned)
 inline constexpr int kMaxCables = model::kMaxCables;
 inline constexpr std::size_t kMaxAxisValues = 10'000'000;  ///< values of one sweep axis
+/// The resolved study (check --json, results.json) lists an axis's values up to this many; a
+/// longer axis written as a range is restated as that range (the same doubles when read again),
+/// so that a 10^7-value axis does not make 280 MB of JSON.
+inline constexpr std::size_t kResolvedValuesMax = 10'000;
 
 /// Throws Error at the sweep's location when the row count exceeds `limit` and `force` is false
 /// (the sweep engine calls it before starting; `--force` lifts the limit).

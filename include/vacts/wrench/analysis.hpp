@@ -115,8 +115,9 @@ struct Options {
   int scan_points = 16;   ///< bracketing grid of each tension interval (s_j = 1), docs/wrench.md
   int polygon_rays = 64;  ///< boundary rays of each s_j = 2 tension polygon
   /// Certify every tension interval by interval enclosures of its slacks (docs/model.md §11).
-  /// Opt-in (`vacts sweep --certify`): it multiplies a row's CPU time by about 6 today, and the
-  /// default tables must keep their speed; uncertified rows are counted in results.json.
+  /// Opt-in for sweeps (`vacts sweep --certify`, or the study's analysis.certify): about 2x a
+  /// row's CPU time today, and the default tables must keep their speed; uncertified rows are
+  /// counted in results.json. `vacts analyze` and optimum.json's cross-checks always certify.
   bool certify = false;
 };
 
