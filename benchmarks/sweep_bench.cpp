@@ -63,7 +63,9 @@ void BM_ComputeAndFormat(benchmark::State& state) {
 // 0: the default table; 6: --digits 6, the row's quantities rounded as they are written.
 BENCHMARK(BM_ComputeAndFormat)->Arg(0)->Arg(6);
 
-void BM_FormatDouble(benchmark::State& state) {
+// One number formatted, `put(buf, v)`, over 4096 seeded doubles in [-100, 100].
+template <class Put>
+void format_numbers(benchmark::State& state, Put put) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-100.0, 100.0);
   std::vector<double> v(4096);
@@ -72,29 +74,24 @@ void BM_FormatDouble(benchmark::State& state) {
   char buf[io::kMaxDoubleChars];
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(io::put_double(buf, v[k]));
+    benchmark::DoNotOptimize(put(buf, v[k]));
     k = (k + 1) & 4095;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
+
+void BM_FormatDouble(benchmark::State& state) {
+  format_numbers(state, [](char* p, double x) { return io::put_double(p, x); });
+}
 BENCHMARK(BM_FormatDouble);
 
 // --digits N (docs/model.md §9): the same numbers rounded to N significant digits
-// (io::put_double_digits: std::to_chars with a precision, then put_double's layout).
+// (io::put_double_digits: Dragonbox's shortest digits where they decide the rounding, else
+// std::to_chars with a precision; then put_double's layout).
 void BM_FormatDoubleDigits(benchmark::State& state) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-100.0, 100.0);
-  std::vector<double> v(4096);
-  for (double& x : v)
-    x = u(rng);
   const int digits = static_cast<int>(state.range(0));
-  char buf[io::kMaxDoubleChars];
-  std::size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(io::put_double_digits(buf, v[k], digits));
-    k = (k + 1) & 4095;
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  format_numbers(state,
+                 [digits](char* p, double x) { return io::put_double_digits(p, x, digits); });
 }
 BENCHMARK(BM_FormatDoubleDigits)->Arg(4)->Arg(6)->Arg(8)->Arg(17);
 

@@ -128,12 +128,15 @@ inline std::string check_study(const study::Study& st, const std::string& file) 
     // Every value up to 10^5, else an even sample of 10^5 and the last one: an axis may hold
     // 10^7 values (kMaxAxisValues), and the loader has checked each already.
     const std::size_t n = a.values.size(), stride = std::max<std::size_t>(1, n / 100000);
-    for (std::size_t k = 0; k < n; k = k + stride < n || k + 1 == n ? k + stride : n - 1) {
-      const double v = a.values[k];
+    const auto bad_value = [&](double v) -> std::string {
       if (!std::isfinite(v)) return "non-finite sweep value on " + a.target.path;
       if (!a.target.check(v).empty())
         return "sweep value on " + a.target.path + " fails its check: " + a.target.check(v);
-    }
+      return {};
+    };
+    for (std::size_t k = 0; k < n; k += stride)
+      if (std::string e = bad_value(a.values[k]); !e.empty()) return e;
+    if (std::string e = bad_value(a.values[n - 1]); !e.empty()) return e;
     if (!a.target) return "axis without a field: " + a.target.path;
     ncols += a.columns.size();
   }

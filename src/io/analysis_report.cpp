@@ -50,6 +50,12 @@ Certification certification_of(const model::System& sys, const wrench::Analysis&
                                                     : Certification::unproven;
 }
 
+/// The JSON of a Certification: true, false, or null.
+nlohmann::json to_json(Certification c) {
+  return c == Certification::none ? nlohmann::json(nullptr)
+                                  : nlohmann::json(c == Certification::proven);
+}
+
 std::string fmt_vec(const double* v, int n, const char* f = "%.6g") {
   std::string s = "[";
   for (int i = 0; i < n; ++i)
@@ -60,9 +66,7 @@ std::string fmt_vec(const double* v, int n, const char* f = "%.6g") {
 }  // namespace
 
 nlohmann::json certified_json(const model::System& sys, const wrench::Analysis& a, int i) {
-  const Certification cert = certification_of(sys, a, i);
-  return cert == Certification::none ? nlohmann::json(nullptr)
-                                     : nlohmann::json(cert == Certification::proven);
+  return to_json(certification_of(sys, a, i));
 }
 
 wrench::Options analysis_options(const study::Study& st) {
@@ -136,8 +140,9 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
                          {"pieces", c.pieces}};
     // docs/model.md §11: true proven, false not (a tangency or degenerate attitude narrower than
     // the end accuracy), null for a cable sharing its quadrotor (a polygon) or an error.
-    cj["certified"] = certified_json(sys, a, i);
-    if (certification_of(sys, a, i) == Certification::unproven) ++uncertified;
+    const Certification cert = certification_of(sys, a, i);
+    cj["certified"] = to_json(cert);
+    if (cert == Certification::unproven) ++uncertified;
     cables.push_back(cj);
   }
   j["cables"] = cables;

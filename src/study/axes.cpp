@@ -55,9 +55,7 @@ void read_sweep(const Reader& sweep, Study& st) {
       Axis::Range r;
       r.from = vals.number("from");
       r.to = vals.number("to");
-      r.step = vals.has("step");
-      r.count_or_step =
-          r.step ? vals.number("step") : static_cast<double>(axis.values.size());  // width 1
+      if (vals.has("step")) r.step = vals.number("step");
       axis.range = r;
     }
     item.finish();

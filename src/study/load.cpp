@@ -409,9 +409,9 @@ Study load_text(std::string_view text, const std::string& file) {
       // A long range restated as written (kResolvedValuesMax): read again, the same doubles.
       nlohmann::json r = {{"from", a.range->from}, {"to", a.range->to}};
       if (a.range->step)
-        r["step"] = a.range->count_or_step;
+        r["step"] = *a.range->step;
       else
-        r["count"] = static_cast<std::uint64_t>(a.range->count_or_step);
+        r["count"] = a.count();
       axes.push_back({{"path", a.target.path}, {"values", std::move(r)}});
       continue;
     }

@@ -86,8 +86,7 @@ struct Axis {
   /// instead of listing every value.
   struct Range {
     double from = 0.0, to = 0.0;
-    double count_or_step = 0.0;  ///< the count, or the step when `step`
-    bool step = false;
+    std::optional<double> step;  ///< `{from, to, step}`; without it `{from, to, count}`, count()
   };
   std::optional<Range> range;
   std::vector<std::string> columns;  ///< "path" or "path[0]", "path[1]", ...
