@@ -69,6 +69,7 @@ struct Args {
   double checkpoint_interval = 2.0;
   bool no_progress = false;
   bool certify = false;
+  bool continuation = false;
   // Output options (docs/model.md §14): each overrides the study's `output:` key of that name.
   std::optional<std::string> columns, filter, top, compress, digits;
 };
@@ -257,6 +258,7 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
     opt.chunk_rows = a.chunk_rows;
     opt.checkpoint_interval_s = a.checkpoint_interval;
     opt.analysis.certify = a.certify;
+    opt.analysis.continuation = a.continuation;
     // The study's `analysis:` section (polygon_rays, certify) applied here too, so that the
     // header checked below is the one the sweep writes.
     opt.analysis = sweep::sweep_analysis(s, opt.analysis);
@@ -398,6 +400,11 @@ void add_sweep(CLI::App& app, Run& run) {
                 "Certify every tension interval by interval enclosures (docs/model.md §11): no "
                 "feasible piece missed, whatever its width; about 2x the CPU time per row "
                 "(also the study's analysis.certify)");
+  cmd->add_flag("--continuation", args->continuation,
+                "Start each tension boundary's refinement from the previous rows' along the "
+                "fastest axis (docs/model.md §11b): faster; the ends differ from a sweep without "
+                "it in their last bits, within the tension tolerance (also the study's "
+                "analysis.continuation)");
   cmd->add_option("--columns", args->columns,
                   "Write only these columns, comma-separated, in this order (index always; "
                   "docs/model.md §14)");

@@ -239,6 +239,21 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
                        digits_of(output) + " (results.json /output/digits; none: shortest " +
                        "round-trip): sweep every shard with the same --digits");
     }
+    // Continuation (docs/model.md §11b) gives other last bits: one table has it or not.
+    const auto continuation_of = [](const nlohmann::json& meta) {
+      const nlohmann::json* c = nullptr;
+      if (meta.contains("conventions") && meta.at("conventions").is_object() &&
+          meta.at("conventions").contains("continuation"))
+        c = &meta.at("conventions").at("continuation");
+      return c != nullptr;
+    };
+    if (continuation_of(p.meta) != continuation_of(ref.meta)) {
+      throw MergeError(j.string() + ": swept " + (continuation_of(p.meta) ? "with" : "without") +
+                       " --continuation, " + ref_json.string() + " " +
+                       (continuation_of(ref.meta) ? "with" : "without") +
+                       " (results.json /conventions/continuation; the ends differ in their last "
+                       "bits): sweep every shard the same way");
+    }
     if (options_of(p.meta) != output) {
       throw MergeError(j.string() + ": its output options (results.json `output`) differ from " +
                        ref_json.string() + "'s: " + options_of(p.meta).dump() + " vs " +

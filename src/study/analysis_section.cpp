@@ -20,6 +20,8 @@ void read_analysis(const Reader& a, AnalysisOptions& out) {
   // Certified tables (docs/model.md §11) asked by the study itself, so that its results do not
   // depend on remembering a flag.
   out.certify = a.boolean("certify", false);
+  // Continuation along the fastest axis (docs/model.md §11b): the study's own, like certify.
+  out.continuation = a.boolean("continuation", false);
   a.finish();
 }
 
@@ -27,6 +29,7 @@ nlohmann::json analysis_json(const AnalysisOptions& a) {
   nlohmann::json j = {{"polygon_rays", a.polygon_rays}};
   if (a.optimal_yaw) j["yaw"] = "optimal";
   if (a.certify) j["certify"] = true;
+  if (a.continuation) j["continuation"] = true;
   return j;
 }
 

@@ -28,10 +28,8 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   const std::uint64_t rows = study.row_count();
   const unsigned threads =
       opt.threads > 0 ? opt.threads : static_cast<unsigned>(tbb::info::default_concurrency());
-  // As run_sweep's automatic chunk: >= 8 chunks per worker for small sweeps, <= 4096 rows.
   const std::uint64_t chunk =
-      opt.chunk_rows > 0 ? opt.chunk_rows
-                         : std::clamp<std::uint64_t>(rows / (8ull * threads) + 1, 64, 4096);
+      opt.chunk_rows > 0 ? opt.chunk_rows : automatic_chunk_rows(rows, threads);
   const std::uint64_t batch_chunks = 4ull * threads;
 
   MemorySweep out;

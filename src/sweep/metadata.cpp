@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "vacts/sweep/row_engine.hpp"
+
 namespace vacts::sweep {
 
 // ---------------------------------------------------------------------------------------------
@@ -13,6 +15,7 @@ wrench::Options sweep_analysis(const Study& study, const wrench::Options& given)
   wrench::Options o = given;
   o.polygon_rays = study.analysis.polygon_rays;
   o.certify = given.certify || study.analysis.certify;
+  o.continuation = given.continuation || study.analysis.continuation;
   return o;
 }
 
@@ -30,7 +33,7 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
       (q.winch.exit == model::ExitModel::tangent ? tangent : fixed) = true;
     exit = tangent && fixed ? "mixed (per quadrotor)" : (tangent ? "tangent" : "fixed");
   }
-  return {
+  nlohmann::json c = {
       {"model_md",
        "docs/model.md §1 (frames: z up, gravity -g0 e3, cable unit u_i), §2 (propeller space P), "
        "§3 (winch, exit model), §4 (quasi-static equilibrium), §5 (four spaces, capacity margin), "
@@ -51,6 +54,16 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
       {"numbers",
        "shortest round-trip decimal (std::to_chars); -inf as -inf; NaN as an empty field"},
   };
+  // Only when on, so that the metadata of every other sweep stays as it was.
+  if (analysis.continuation) {
+    c["continuation"] =
+        "along the fastest axis: each tension boundary refined from the extrapolation of the "
+        "previous rows', restarted every " +
+        std::to_string(kContinuationBlock) +
+        " rows and at each run of the axis (docs/model.md §11b); the ends differ from a sweep "
+        "without it within tension_tolerance_N";
+  }
+  return c;
 }
 
 nlohmann::json results_json(const Study& study, const SweepReport& r,

@@ -1,11 +1,15 @@
 // The row engine (docs/sweep.md). Determinism: a row's text depends only on its index (each
-// thread evaluates from its own copy of the base System, and apply_row sets every axis).
+// thread evaluates from its own copy of the base System, and apply_row sets every axis). With
+// continuation (docs/model.md §11b) it depends on the rows before it in its block as well, and
+// the engine makes every evaluation of a row see the same ones (see continue_to).
 #include "vacts/sweep/row_engine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +42,13 @@ struct RowEngine::Impl {
   double manipulability = std::numeric_limits<double>::quiet_NaN();
   std::vector<signed char> cert;  // the certified_<i> columns of the last row (append_row)
   int digits;                     // of the computed quantities (append_row), 0: shortest
+  // Continuation (Options::continuation): the rows of the fastest axis, the row the Workspace's
+  // state continues to (none yet: the largest index), and with `yaw: optimal` a Workspace
+  // without it for the yaw search (whose analyses are not consecutive rows).
+  bool continuation;
+  std::uint64_t run = 1;
+  std::uint64_t next_row = std::numeric_limits<std::uint64_t>::max();
+  std::optional<wrench::Workspace> ws_search;
 
   Impl(const Study& s, const wrench::Options& o, int d)
       : study(s),
@@ -46,11 +57,41 @@ struct RowEngine::Impl {
         ws(s.system, o),
         variable_lengths(s.system.has_winch),
         validate_rows(rows_need_validation(s)),
-        digits(d) {
+        digits(d),
+        continuation(o.continuation) {
     values.reserve(columns.axes.size());
     axis_text.resize(columns.axes.size());
     yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
     cert.resize(static_cast<std::size_t>(columns.cables));
+    if (!s.sweep.axes.empty()) run = std::max<std::uint64_t>(1, s.sweep.axes.back().count());
+    if (continuation && columns.yaw > 0) {
+      wrench::Options plain = o;
+      plain.continuation = false;
+      ws_search.emplace(s.system, plain);
+    }
+  }
+
+  /// The first row of row `index`'s continuation block (docs/model.md §11b): blocks start every
+  /// kContinuationBlock rows of the table and wherever the fastest axis starts again, a grid of
+  /// row indices alone.
+  [[nodiscard]] std::uint64_t block_start(std::uint64_t index) const {
+    return std::max(index - index % kContinuationBlock, index - index % run);
+  }
+
+  /// Brings the Workspace's continuation state to what it is after the rows of `index`'s block
+  /// before `index`, evaluated in order from a reset: at a block's first row a reset; after the
+  /// row before, nothing; elsewhere (a chunk, shard, rank or resume that starts inside a block)
+  /// a reset and those rows evaluated again, their results dropped. So every evaluation of a row
+  /// sees the same previous rows, whichever thread, chunk, shard or rank computes it.
+  void continue_to(std::uint64_t index) {
+    const std::uint64_t first = block_start(index);
+    if (index == first) {
+      wrench::reset_continuation(ws);
+    } else if (next_row != index) {
+      wrench::reset_continuation(ws);
+      for (std::uint64_t r = first; r < index; ++r)
+        compute(r);
+    }
   }
 
   // A non-finite number where a finite one is expected makes the row an error (it would
@@ -69,6 +110,13 @@ struct RowEngine::Impl {
   }
 
   RowStatus evaluate(std::uint64_t index) {
+    if (continuation) continue_to(index);
+    const RowStatus st = compute(index);
+    next_row = index + 1;
+    return st;
+  }
+
+  RowStatus compute(std::uint64_t index) {
     analysis = nullptr;
     manipulability = std::numeric_limits<double>::quiet_NaN();
     try {
@@ -84,7 +132,7 @@ struct RowEngine::Impl {
       }
       const bool best_yaw = columns.yaw > 0;
       if (best_yaw) {  // docs/model.md §12b: maximise gamma over the yaws, analyse there
-        const optimize::BestYaw b = optimize::best_yaw(sys, yaw_sys, ws);
+        const optimize::BestYaw b = optimize::best_yaw(sys, yaw_sys, ws_search ? *ws_search : ws);
         for (std::size_t j = 0; j < yaw_deg.size(); ++j)
           yaw_deg[j] = b.yaw[j] * 180.0 / std::numbers::pi;
       }

@@ -36,13 +36,6 @@ using study::check_row_limit;
 
 namespace {
 
-std::uint64_t auto_chunk(std::uint64_t rows, unsigned workers) {
-  // A few thousand rows amortise the pipeline's hand-offs; small sweeps still get >= 8 chunks
-  // per worker so every thread has work.
-  const std::uint64_t target = rows / (8ull * std::max(1u, workers)) + 1;
-  return std::clamp<std::uint64_t>(target, 64, 4096);
-}
-
 bool stop_requested(const SweepOptions& opt) {
   return opt.stop != nullptr && opt.stop->load(std::memory_order_relaxed);
 }
@@ -110,7 +103,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
   }
   const std::uint64_t total_rows = range.row_end - range.row_begin;
   std::uint64_t chunk =
-      opt.chunk_rows > 0 ? opt.chunk_rows : auto_chunk(total_rows, threads * ranks);
+      opt.chunk_rows > 0 ? opt.chunk_rows : automatic_chunk_rows(total_rows, threads * ranks);
 #ifdef VACTS_HAVE_MPI
   if (ranks > 1) {
     std::uint64_t msg[4] = {refusal ? 0u : 1u, start_row, chunk, table_complete ? 1u : 0u};

@@ -42,6 +42,7 @@ Sink::Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& ran
   // setting is part of what the checkpoint's header hash covers (default: the header alone, so
   // that partial tables of earlier versions still resume). So are the output options (§14).
   std::string hashed = opt.analysis.certify ? header_ + "certify" : header_;
+  if (opt.analysis.continuation) hashed += "continuation";  // other last bits (§11b)
   if (!plan.identity()) hashed += io::output_json(plan).dump();
   ck_.header_sha256 = io::sha256_hex(hashed);
   ck_.shard = range;

@@ -86,7 +86,8 @@ struct Workspace::Impl {
   PolygonScratch ps;
   std::vector<std::vector<Vec6>> sets;
   std::vector<Vec6> vertex_scratch;
-  MinkowskiScratch mink;  // s_j = 2: the sum's summands (docs/model.md §10a)
+  MinkowskiScratch mink;     // s_j = 2: the sum's summands (docs/model.md §10a)
+  TensionContinuation cont;  // Options::continuation: the previous rows' boundaries
 };
 
 Workspace::Workspace(const model::System& shape, const Options& options) : impl_(new Impl) {
@@ -118,6 +119,7 @@ Workspace::Workspace(const model::System& shape, const Options& options) : impl_
   if (w.m < 1) w.shape_ok = false;
   w.models.resize(static_cast<size_t>(w.n));
   w.intervals.resize(static_cast<size_t>(w.n));
+  if (options.continuation) w.cont.tracks.resize(static_cast<size_t>(w.n));
   Analysis& a = w.result;
   a.cables.resize(static_cast<size_t>(w.m));
   a.quadrotors.resize(static_cast<size_t>(w.n));
@@ -163,6 +165,15 @@ Workspace& Workspace::operator=(Workspace&& o) noexcept {
 }
 const Options& Workspace::options() const {
   return impl_->options;
+}
+
+void reset_continuation(Workspace& ws) {
+  ws.impl().cont.reset();
+}
+
+ContinuationCounts continuation_counts(const Workspace& ws) {
+  const TensionContinuation& c = ws.impl().cont;
+  return {c.hits, c.misses};
 }
 
 namespace {
@@ -260,7 +271,12 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
     const auto ju = static_cast<size_t>(j);
     together = build_statics_model(sys, j, w.on_quad[ju].data(), 1, w.models[ju]);
   }
-  if (together) tension_intervals(w.models.data(), w.n, w.options, w.intervals.data());
+  if (together) {
+    tension_intervals(w.models.data(), w.n, w.options, w.intervals.data(),
+                      w.options.continuation ? &w.cont : nullptr);
+  } else if (w.options.continuation) {
+    w.cont.reset();  // the next row has no previous one to continue from
+  }
   bool empty = false;
   for (int j = 0; j < w.n; ++j) {
     const auto ju = static_cast<size_t>(j);

@@ -5,7 +5,8 @@
 
 namespace vacts::wrench::detail {
 
-void ActiveRefinement::start(const Sample& a0, const Sample& b0, double tol, double guess) {
+void ActiveRefinement::start(const Sample& a0, const Sample& b0, double tol, double guess,
+                             bool pair_first) {
   a_ = a0;
   b_ = b0.t;
   k_ = arg_b_ = b0.arg;
@@ -19,6 +20,8 @@ void ActiveRefinement::start(const Sample& a0, const Sample& b0, double tol, dou
   since_ = 0;
   iter_ = 0;
   pair_ = false;
+  pair_first_ = pair_first;
+  estimate_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 void ActiveRefinement::file(const Sample& p) {
@@ -51,8 +54,11 @@ int ActiveRefinement::plan(double* y) {
   // Once both points of the secant pair are near the root (from the third step on), the steps
   // shrink superlinearly and |x - x1|^2 / |x1 - x0| estimates the error of x.
   const double step = std::abs(x - x1_);
-  const bool converged =
-      step <= 0.5 * tol || (iter_ >= 2 && step * step <= 0.1 * tol * std::abs(x1_ - x0_));
+  // Continuation: the extrapolated guess, then the secant root of the pair around it, are
+  // taken as converged (steps 0 and 1); a miss costs one step, and the iteration goes on.
+  const bool converged = step <= 0.5 * tol ||
+                         (iter_ >= 2 && step * step <= 0.1 * tol * std::abs(x1_ - x0_)) ||
+                         (pair_first_ && iter_ < 2);
   pair_ = false;
   if (since_ >= 3 || !(x > lo && x < hi)) {
     since_ = 0;
@@ -75,9 +81,21 @@ int ActiveRefinement::plan(double* y) {
 
 void ActiveRefinement::absorb(const Sample* p) {
   if (pair_) {
+    // The secant root of the pair on the active constraint: the points are tol/2 apart around
+    // the boundary, so it is closer than tol by orders of magnitude (continuation keeps it).
+    const double g0 = p[0].s[k_], g1 = p[1].s[k_];
+    if (g0 != g1) estimate_ = p[0].t - g0 * (p[1].t - p[0].t) / (g1 - g0);
     // Each point only where it still shrinks the bracket (p[0] may have moved an end past p[1]).
     for (int i = 0; i < 2; ++i)
       if (p[i].t > std::min(a_.t, b_) && p[i].t < std::max(a_.t, b_)) file(p[i]);
+    if (pair_first_ && iter_ == 0) {
+      // Continuation's first pair missed: the next secant runs through its two points (on the
+      // constraint now active), not through a far end of the scan's bracket.
+      x0_ = p[0].t;
+      g0_ = p[0].s[k_];
+      x1_ = p[1].t;
+      g1_ = p[1].s[k_];
+    }
   } else {
     file(p[0]);
   }

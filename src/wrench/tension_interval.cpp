@@ -232,9 +232,12 @@ struct OneBatch {
     int feasible_k, infeasible_k;
     double guess, result;
     int arg, evals;
+    bool pair_first;  // continuation: `guess` is extrapolated, its closing pair comes first
+    double estimate;  // the refinement's best estimate (continuation's history)
   };
   Boundary bd[B];
   int n_bd = 0;
+  std::uint32_t starts = 0;  // bit b: boundary b starts a feasible run
 
   [[nodiscard]] Sample sample(int k) const {
     return detail::batch_sample(ts, hs, args, all, k, nc);
@@ -244,8 +247,28 @@ struct OneBatch {
 /// The scan of scan_tension_interval for N <= kBatch samples: the batch, and the boundaries it
 /// would refine (the same samples, the same first estimates). Returns false when the range is
 /// empty or no sample is feasible (scan_tension_interval then does the whole search itself).
-bool scan_one_batch(const QuadStaticsModel& q, const SingleCableFeasibility& hc, int N,
-                    OneBatch& s) {
+/// Continuation's first estimate of boundary b of a track (N): the polynomial through the
+/// track's last rows (up to a cubic through four), extrapolated one row on; NaN without history.
+/// The sweep's axis values are equally spaced along a range axis, so consecutive rows are steps
+/// of one size; elsewhere the estimate is only worse, never wrong (the refinement decides).
+double extrapolated(const TensionContinuation::Track& tr, int b) {
+  const double* x = tr.x[b];
+  switch (tr.rows) {
+    case 1:
+      return x[0];
+    case 2:
+      return 2.0 * x[0] - x[1];
+    case 3:
+      return 3.0 * x[0] - 3.0 * x[1] + x[2];
+    case 4:
+      return 4.0 * x[0] - 6.0 * x[1] + 4.0 * x[2] - x[3];
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+bool scan_one_batch(const QuadStaticsModel& q, const SingleCableFeasibility& hc, int N, OneBatch& s,
+                    const TensionContinuation::Track* track = nullptr) {
   const CableStaticsT<double>& c = q.cable[0];
   const double t_thrust = thrust_tension_bound(q);
   s.capped = c.tension_cap < t_thrust;
@@ -264,18 +287,59 @@ bool scan_one_batch(const QuadStaticsModel& q, const SingleCableFeasibility& hc,
   s.feasible = feasible;
   s.change = (feasible ^ (feasible << 1)) & ((std::uint32_t{1} << N) - 1);
   s.n_bd = 0;
+  s.starts = 0;
   for (std::uint32_t ch = s.change; ch != 0; ch &= ch - 1) {
     const int k = __builtin_ctz(ch);
     OneBatch::Boundary& b = s.bd[s.n_bd];
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     if ((feasible >> k) & 1u) {  // a run starts: refined against the infeasible sample before
       if (k == 0) continue;
-      b = {k, k - 1, std::numeric_limits<double>::quiet_NaN(), 0.0, 0, 0};
-    } else {  // a run ends: refined from the interpolated first estimate
-      b = {k - 1, k, interpolated_root(s.ts, s.all, N, k, s.args[k]), 0.0, 0, 0};
+      b = {k, k - 1, nan, 0.0, 0, 0, false, nan};
+      s.starts |= std::uint32_t{1} << s.n_bd;
+    } else {
+      b = {k - 1, k, nan, 0.0, 0, 0, false, nan};
     }
     ++s.n_bd;
   }
+  // Continuation (docs/model.md §11b): where the previous rows had boundaries of the same kinds
+  // in the same order, each starts from its extrapolation when that lies inside the scan's
+  // bracket; a run's end otherwise from the interpolated first estimate, as without.
+  const bool same = track != nullptr && track->rows > 0 && track->boundaries == s.n_bd &&
+                    track->starts == s.starts;
+  for (int i = 0; i < s.n_bd; ++i) {
+    OneBatch::Boundary& b = s.bd[i];
+    if (same) {
+      const double x = extrapolated(*track, i);
+      const double lo = std::min(s.ts[b.feasible_k], s.ts[b.infeasible_k]);
+      const double hi = std::max(s.ts[b.feasible_k], s.ts[b.infeasible_k]);
+      if (x > lo && x < hi) {
+        b.guess = x;
+        b.pair_first = true;
+        continue;
+      }
+    }
+    if (!((s.starts >> i) & 1u))  // a run ends: refined from the interpolated first estimate
+      b.guess = interpolated_root(s.ts, s.all, N, b.infeasible_k, s.args[b.infeasible_k]);
+  }
   return true;
+}
+
+/// A row's boundaries into its track (continuation's history): one row more of the same shape,
+/// else a new shape with this row alone.
+void record_track(const OneBatch& s, TensionContinuation::Track& tr) {
+  if (tr.rows > 0 && tr.boundaries == s.n_bd && tr.starts == s.starts) {
+    tr.rows = std::min(tr.rows + 1, TensionContinuation::kHistory);
+  } else {
+    tr.boundaries = s.n_bd;
+    tr.starts = s.starts;
+    tr.rows = 1;
+  }
+  for (int b = 0; b < s.n_bd; ++b) {
+    double* x = tr.x[b];
+    for (int h = TensionContinuation::kHistory - 1; h > 0; --h)
+      x[h] = x[h - 1];
+    x[0] = s.bd[b].estimate;
+  }
 }
 
 /// The walk of scan_tension_interval over the refined boundaries: pieces, the longest run, its
@@ -336,7 +400,7 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
   const auto start = [&](int j) {
     const OneBatch& s = *sb[j];
     const OneBatch::Boundary& b = s.bd[cur[j]];
-    it[j].start(s.sample(b.feasible_k), s.sample(b.infeasible_k), tol, b.guess);
+    it[j].start(s.sample(b.feasible_k), s.sample(b.infeasible_k), tol, b.guess, b.pair_first);
   };
   for (int j = 0; j < n; ++j)
     if (sb[j]->n_bd > 0) start(j);
@@ -355,6 +419,7 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
         OneBatch::Boundary& b = sb[j]->bd[cur[j]];  // converged
         b.result = it[j].result();
         b.arg = it[j].arg_b();
+        b.estimate = it[j].estimate();
         if (++cur[j] < sb[j]->n_bd) start(j);
       }
       t[2 * j] = y[0];
@@ -401,11 +466,19 @@ void certify_scanned(const QuadStaticsModel& q, const SingleCableFeasibility& hc
 
 void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
                        TensionInterval* out) {
+  tension_intervals(q, n, options, out, nullptr);
+}
+
+void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
+                       TensionInterval* out, TensionContinuation* cont) {
   constexpr int C = FeasibilityLanes::kConfigs;
   const int N = std::max(2, options.scan_points);
+  if (cont != nullptr && static_cast<int>(cont->tracks.size()) < n)
+    cont->tracks.resize(static_cast<std::size_t>(n));  // a Workspace sizes it; a caller may not
   if (N > SingleCableFeasibility::kBatch) {
     for (int j = 0; j < n; ++j)
       out[j] = tension_interval(q[j], options);
+    if (cont != nullptr) cont->reset();
     return;
   }
   const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
@@ -419,17 +492,29 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
     OneBatch* sb[C];
     int together = 0;  // the quadrotors with a feasible sample, first in hp and sb
     bool scanned[C];
+    TensionContinuation::Track* track[C] = {};
     for (int j = 0; j < m; ++j) {
       hc[j].emplace(q[j0 + j]);
-      scanned[j] = scan_one_batch(q[j0 + j], *hc[j], N, batches[j]);
+      if (cont != nullptr) track[j] = &cont->tracks[static_cast<std::size_t>(j0 + j)];
+      scanned[j] = scan_one_batch(q[j0 + j], *hc[j], N, batches[j], track[j]);
       if (scanned[j]) {
         hp[together] = &*hc[j];
         sb[together++] = &batches[j];
       }
     }
+    bool recorded = false;  // continuation: the tracks of this group's scanned quadrotors
     if (together > 0) {
       if (lanes.set(hp, together)) {
+        recorded = true;
         refine_together(lanes, hp, sb, together, tol);
+        for (int j = 0; cont != nullptr && j < m; ++j) {
+          if (!scanned[j]) continue;
+          for (int b = 0; b < batches[j].n_bd; ++b) {
+            if (!batches[j].bd[b].pair_first) continue;
+            ++(batches[j].bd[b].evals == 2 ? cont->hits : cont->misses);
+          }
+          record_track(batches[j], *track[j]);
+        }
       } else {  // exit kinds differ: one by one
         for (int k = 0; k < together; ++k) {
           for (int b = 0; b < sb[k]->n_bd; ++b) {
@@ -442,6 +527,10 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
         }
       }
     }
+    // Continuation follows only what the lockstep refinement found: any other quadrotor's track
+    // starts again at its next row.
+    for (int j = 0; cont != nullptr && j < m; ++j)
+      if (!(recorded && scanned[j])) *track[j] = TensionContinuation::Track{};
     // Certified: the boundaries each scan refined, in the order scan_tension_interval records
     // them (the same values: the lockstep refinements are the one-by-one ones), then the proof.
     thread_local ScanBoundaries guide;

@@ -121,6 +121,10 @@ struct AnalysisOptions {
   /// `certify: true`: every sweep of the study certifies its tension intervals (docs/model.md
   /// §11), as `vacts sweep --certify` does; `analyze` always certifies.
   bool certify = false;
+  /// `continuation: true`: every sweep of the study starts each tension boundary's refinement
+  /// from the previous rows' along the fastest axis (docs/model.md §11b), as `vacts sweep
+  /// --continuation` does: faster, with other last bits in the ends than without.
+  bool continuation = false;
 };
 
 /// The `sweep:` section (docs/model.md §8): the axes of the Cartesian product of rows, typed

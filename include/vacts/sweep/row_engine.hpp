@@ -13,8 +13,28 @@ namespace vacts::sweep {
 
 using study::Study;
 
+/// Continuation blocks (docs/model.md §11b): the state that wrench::Options::continuation carries
+/// from row to row is reset every kContinuationBlock rows of the table (and wherever the fastest
+/// axis starts again), so a row's result depends on at most this many rows before it, and a work
+/// unit that starts inside a block re-evaluates at most this many - 1 rows.
+inline constexpr std::uint64_t kContinuationBlock = 64;
+
+/// The automatic rows per work unit (`--chunk-rows` unset) for `rows` rows on `workers` threads
+/// in all: a few thousand amortise the pipeline's hand-offs, small sweeps still get >= 8 chunks
+/// per worker so that every thread has work; a multiple of kContinuationBlock in [64, 4096], so
+/// that with continuation a chunk of an unsharded sweep starts a block and re-evaluates nothing.
+/// The table does not depend on it.
+inline std::uint64_t automatic_chunk_rows(std::uint64_t rows, unsigned workers) {
+  const std::uint64_t target = rows / (8ull * (workers > 0 ? workers : 1u)) + 1;
+  const std::uint64_t rounded =
+      (target + kContinuationBlock - 1) / kContinuationBlock * kContinuationBlock;
+  return rounded < 64 ? 64 : (rounded > 4096 ? 4096 : rounded);
+}
+
 /// Evaluates and formats rows: one per thread, holding its own copy of the base System and its
-/// own wrench::Workspace, both made once (no allocation per row once the buffer has grown).
+/// own wrench::Workspace, both made once (no allocation per row once the buffer has grown). With
+/// wrench::Options::continuation, rows may come in any order: each is evaluated after the rows
+/// of its continuation block before it (again if the engine did not just evaluate them).
 class RowEngine {
  public:
   /// `digits`: significant digits of the computed quantities (io::append_row), 0: shortest.

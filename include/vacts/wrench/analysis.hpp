@@ -119,6 +119,14 @@ struct Options {
   /// row's CPU time today, and the default tables must keep their speed; uncertified rows are
   /// counted in results.json. `vacts analyze` and optimum.json's cross-checks always certify.
   bool certify = false;
+  /// Continuation along a sweep's fastest axis (docs/model.md §11b): each tension-interval
+  /// boundary starts from the extrapolation of the previous analyses' boundaries in the same
+  /// Workspace (one evaluation step instead of ~3), so consecutive analyses must be consecutive
+  /// rows of the axis and the Workspace must be reset (reset_continuation) where the rows stop
+  /// being so. The ends keep their guarantee (feasible, within tension_tolerance of an infeasible
+  /// point) with other last bits than without. Opt-in: `vacts sweep --continuation` or the
+  /// study's analysis.continuation; sweep::RowEngine does the resets.
+  bool continuation = false;
 };
 
 /// Scratch memory for `analyze`, sized once from a System's shape and reused for every row.
@@ -134,6 +142,7 @@ class Workspace {
   [[nodiscard]] const Options& options() const;
   struct Impl;
   Impl& impl() { return *impl_; }
+  [[nodiscard]] const Impl& impl() const { return *impl_; }
 
  private:
   Impl* impl_;
@@ -142,5 +151,16 @@ class Workspace {
 /// Runs the four-space analysis of `sys` (which must have the shape the Workspace was made for) and
 /// returns a reference to the result stored in the Workspace, valid until the next call.
 const Analysis& analyze(const model::System& sys, Workspace& ws);
+
+/// Forgets what continuation (Options::continuation) learnt from the Workspace's previous
+/// analyses: the next analysis refines as without continuation. No-op without it.
+void reset_continuation(Workspace& ws);
+
+/// Continuation's predictions since the Workspace was made: `hits` closed their boundary in one
+/// step, `misses` needed more (cost measure, benchmarks and tests).
+struct ContinuationCounts {
+  long long hits = 0, misses = 0;
+};
+[[nodiscard]] ContinuationCounts continuation_counts(const Workspace& ws);
 
 }  // namespace vacts::wrench

@@ -109,8 +109,12 @@ double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const S
 class ActiveRefinement {
  public:
   /// The bracket [a0 feasible, b0 infeasible] (N) to `tol` (N); `guess`: the first estimate, or
-  /// NaN.
-  void start(const Sample& a0, const Sample& b0, double tol, double guess);
+  /// NaN. `pair_first` (continuation, docs/model.md §11b: `guess` extrapolated from the previous
+  /// rows' boundaries, usually within tol/4): the first step is the closing pair around `guess`,
+  /// and should it miss, the second is the closing pair around the secant root of those two
+  /// points (tol/2 apart, so that root is as close as the slack's rounding allows); then the
+  /// iteration goes on as without.
+  void start(const Sample& a0, const Sample& b0, double tol, double guess, bool pair_first = false);
   /// The next points to evaluate into y[0..n) (N); returns n = 1 or 2, or 0 when converged.
   int plan(double* y);
   /// The points of the last `plan`, evaluated (t, h, arg, every slack), in the same order.
@@ -118,6 +122,11 @@ class ActiveRefinement {
   /// The feasible end (N), and the constraint violated at the infeasible end.
   [[nodiscard]] double result() const { return a_.t; }
   [[nodiscard]] int arg_b() const { return arg_b_; }
+  /// The best estimate of the boundary (N): the secant root of the last closing pair on the
+  /// active constraint (far closer than tol), else the feasible end. Continuation keeps it.
+  [[nodiscard]] double estimate() const { return std::isfinite(estimate_) ? estimate_ : a_.t; }
+  /// The iteration's steps so far (sequential evaluations: a pair counts once).
+  [[nodiscard]] int steps() const { return iter_; }
 
  private:
   void file(const Sample& p);
@@ -126,8 +135,9 @@ class ActiveRefinement {
   int k_ = 0, arg_b_ = 0;
   double x0_ = 0.0, g0_ = 0.0, x1_ = 0.0, g1_ = 0.0;  // the secant pair, on g_k
   double tol_ = 0.0, guess_ = 0.0, width_ref_ = 0.0;
+  double estimate_ = 0.0;
   int since_ = 0, iter_ = 0;
-  bool pair_ = false;
+  bool pair_ = false, pair_first_ = false;
 };
 
 /// First estimate of where constraint c crosses zero between samples k-1 and k of a batch: the

@@ -10,6 +10,7 @@
 // s_j = 2: a convex polygon in (t_a, t_b) whose vertices lie on the boundary of the feasible set
 // (rays from an interior point, each refined to the tolerance), counter-clockwise.
 
+#include <cstdint>
 #include <vector>
 
 #include "vacts/model/system.hpp"
@@ -153,6 +154,42 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
 /// more than kBatch scan points, or many boundaries, one by one as tension_interval.
 void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
                        TensionInterval* out);
+
+/// Continuation along a sweep's fastest axis (docs/model.md §11b, Options::continuation): what the
+/// previous rows' boundary refinements found, quadrotor by quadrotor, so that the next row's
+/// refinements start from an extrapolated boundary instead of the scan's interpolation. A row's
+/// result then depends on the rows before it since the last reset (sweep::RowEngine resets it
+/// on a grid of row indices that no thread count, chunk size, shard or rank changes).
+struct TensionContinuation {
+  static constexpr int kBoundaries = 16;  ///< SingleCableFeasibility::kBatch: a scan's most
+  static constexpr int kHistory = 4;      ///< rows kept: a cubic through the last four
+  /// One quadrotor's boundaries in the order the scan walks them: their kinds (bit b set: the
+  /// b-th starts a feasible run), and the refinement's last estimates of each, newest first.
+  struct Track {
+    int boundaries = -1;  ///< -1: no previous row (or its boundaries were not refined together)
+    std::uint32_t starts = 0;
+    int rows = 0;  ///< consecutive rows with this shape of boundaries, at most kHistory
+    double x[kBoundaries][kHistory] = {};
+  };
+  std::vector<Track> tracks;       ///< one per quadrotor
+  long long hits = 0, misses = 0;  ///< predictions that closed at once, or did not (cost measure)
+  /// Forgets every track (sizes kept): the next row refines as without continuation.
+  void reset() {
+    for (Track& t : tracks) {
+      t.boundaries = -1;
+      t.rows = 0;
+    }
+  }
+};
+
+/// tension_intervals with continuation: as above, each boundary's first estimate extrapolated
+/// from `cont`'s tracks of the previous rows (q[j]'s track is cont->tracks[j0 + j] for the
+/// quadrotors q[0..n) numbered from 0), evaluated as the closing pair at once; `cont` then holds
+/// this row's estimates. The reported ends keep their guarantee (feasible, within
+/// Options::tension_tolerance of an infeasible point), but their last bits depend on the path,
+/// so they differ from tension_intervals' within that tolerance. nullptr: tension_intervals.
+void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
+                       TensionInterval* out, TensionContinuation* cont);
 
 /// Scratch for `tension_polygon` (sized on first use, reused).
 struct PolygonScratch {

@@ -1,0 +1,184 @@
+// Continuation along the fastest axis (docs/model.md §11b, wrench::Options::continuation): each
+// tension boundary's refinement starts from the extrapolation of the previous rows'. Checked
+// against the analysis without it, row by row (the same statuses, piece counts and limits, every
+// end within the two brackets' widths, the capacity margin within what those ends move it), on
+// the case study and on seeded random systems along an inclination axis; the reset gives the row
+// without continuation bit for bit; the predictions mostly close at once (else the option would
+// cost without paying); and a sweep's table is one table whatever the thread count and chunk
+// size, with the rows at the block starts those of the table without continuation. (Shards,
+// merge, MPI ranks and resume: tests/cli/sweep_outputs.py, scenario `continuation`.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "support/case_study.hpp"
+#include "vacts/io/text.hpp"
+#include "vacts/study/study.hpp"
+#include "vacts/sweep/memory.hpp"
+#include "vacts/sweep/row_engine.hpp"
+#include "vacts/wrench/analysis.hpp"
+
+using namespace vacts;
+
+namespace {
+
+constexpr double kTol = 1e-9;  // wrench::Options::tension_tolerance (N)
+// Both refinements return the feasible end of a bracket of width <= kTol around the same
+// crossing of the scan's bracket, so the two ends are within kTol of each other; 2 kTol leaves
+// room for the slack's rounding right at the crossing (~1e-15 N).
+constexpr double kEndTol = 2 * kTol;
+// gamma = min_j (n_j . c + sum_i h_i |n_j . v_i| - n_j . w_r) with unit normals and unit cables
+// (docs/model.md §5): an end moved by e moves c and h by e/2 per cable end, so each facet's
+// d_j by at most sum over 3 cables of (e + e) = 6 e; rounding adds ~1e-14 N.
+constexpr double kMarginTol = 6 * kEndTol + 1e-12;
+
+struct AxisRun {
+  long rows = 0, differing = 0;
+  wrench::ContinuationCounts counts;
+};
+
+/// Analyses `base` at `n` inclinations from 0 to 80 deg (every cable), consecutively with
+/// continuation (reset every sweep::kContinuationBlock rows, as the row engine does) and alone
+/// without, and compares every row.
+AxisRun compare_along_inclination(const model::System& base, int n, const std::string& what) {
+  wrench::Options plain, cont;
+  cont.continuation = true;
+  wrench::Workspace wp(base, plain), wc(base, cont);
+  model::System s = base;
+  AxisRun run;
+  for (int r = 0; r < n; ++r) {
+    const double incl = (80.0 * r / (n - 1)) * std::numbers::pi / 180.0;
+    for (auto& c : s.cables)
+      c.inclination = incl;
+    if (static_cast<std::uint64_t>(r) % sweep::kContinuationBlock == 0)
+      wrench::reset_continuation(wc);
+    const wrench::Analysis& a = wrench::analyze(s, wp);
+    const wrench::Analysis& b = wrench::analyze(s, wc);
+    SCOPED_TRACE(what + ", row " + std::to_string(r));
+    EXPECT_EQ(a.status, b.status);
+    ++run.rows;
+    if (a.status != b.status) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < a.cables.size(); ++i) {
+      const wrench::CableResult &x = a.cables[i], &y = b.cables[i];
+      EXPECT_EQ(x.pieces, y.pieces) << "cable " << i;
+      if (x.pieces == 0) continue;
+      EXPECT_EQ(x.limit, y.limit) << "cable " << i;
+      EXPECT_NEAR(x.tension_min, y.tension_min, kEndTol) << "cable " << i;
+      EXPECT_NEAR(x.tension_max, y.tension_max, kEndTol) << "cable " << i;
+      same = same && x.tension_min == y.tension_min && x.tension_max == y.tension_max;
+    }
+    if (a.status == wrench::Status::ok)
+      EXPECT_NEAR(a.capacity_margin, b.capacity_margin, kMarginTol);
+    if (static_cast<std::uint64_t>(r) % sweep::kContinuationBlock == 0)
+      EXPECT_TRUE(same) << "the first row of a block has no history: the row without continuation";
+    run.differing += same ? 0 : 1;
+  }
+  run.counts = wrench::continuation_counts(wc);
+  return run;
+}
+
+}  // namespace
+
+TEST(SweepContinuation, CaseStudyAlongInclinationAgreesAndMostPredictionsCloseAtOnce) {
+  // 2,001 inclinations (0.04 deg apart; studies/bench/million.yaml has 5,001, 0.016 deg).
+  const AxisRun run = compare_along_inclination(vacts::testing::case_study_system(), 2001, "case");
+  const double predicted = static_cast<double>(run.counts.hits + run.counts.misses);
+  std::printf(
+      "case study: %ld rows, %ld with other last bits; %lld predictions closed at once, "
+      "%lld did not\n",
+      run.rows, run.differing, run.counts.hits, run.counts.misses);
+  EXPECT_GT(run.differing, 0) << "continuation changed no row: was it engaged?";
+  // Most boundaries are predicted (all but a block's first row's), and a cubic through four rows
+  // 0.04 deg apart closes most of them in one step: measured 0.9+; a regression in the
+  // extrapolation or the pair-first step would fall far below.
+  EXPECT_GT(predicted, 0.9 * 3 * run.rows);
+  EXPECT_GT(static_cast<double>(run.counts.hits), 0.75 * predicted);
+}
+
+TEST(SweepContinuation, RandomSystemsAlongInclinationAgree) {
+  // Quadrotor 0 drawn at random (wide: narrow pieces, f_min near f_max, ratings; fixed exits on
+  // every quadrotor for odd k), so that boundaries appear, vanish and change kind along the axis.
+  const unsigned seed = 20261218u;
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  for (int k = 0; k < 6; ++k) {
+    model::System s = vacts::testing::case_study_system();
+    vacts::testing::randomize_quadrotor0(s, rng, k % 2, true);
+    // Lockstep refinements (and so continuation) need one exit kind on every quadrotor.
+    for (model::QuadrotorSlot& q : s.quadrotors) {
+      q.winch.exit = s.quadrotors[0].winch.exit;
+      q.winch.point = s.quadrotors[0].winch.point;
+    }
+    const AxisRun run = compare_along_inclination(s, 2001, "system " + std::to_string(k));
+    std::printf("system %d: %ld rows, %ld with other last bits, %lld hits, %lld misses\n", k,
+                run.rows, run.differing, run.counts.hits, run.counts.misses);
+  }
+}
+
+TEST(SweepContinuation, OneTableWhateverTheThreadsAndChunks) {
+  // 3 drum radii x 2 mount offsets x 150 inclinations: runs of 150 rows, blocks of 64 cut by them.
+  const std::string axes =
+      "  - {path: winch.drum_radius, values: {from: 0.01, to: 0.05, count: 3}}\n"
+      "  - {path: winch.mount.offset, values: [[0, 0, 0], [0.03, 0, -0.05]]}\n"
+      "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: 150}}\n";
+  const std::string text = vacts::testing::case_study_text("continuation", axes);
+  const study::Study plain = study::load_text(text, "continuation.yaml");
+  const study::Study cont =
+      study::load_text(text + "analysis: {continuation: true}\n", "continuation.yaml");
+  sweep::MemorySweepOptions o;
+  o.threads = 1;
+  const sweep::MemorySweep ref = sweep::run_sweep_in_memory(cont, o);
+  const sweep::MemorySweep without = sweep::run_sweep_in_memory(plain, o);
+  ASSERT_EQ(ref.report.counts.error, 0u);
+  EXPECT_TRUE(ref.metadata["conventions"].contains("continuation"));
+  EXPECT_FALSE(without.metadata["conventions"].contains("continuation"));
+  // The option asked on the command line (wrench::Options) is the study's key.
+  sweep::MemorySweepOptions flag = o;
+  flag.analysis.continuation = true;
+  EXPECT_EQ(sweep::run_sweep_in_memory(plain, flag).csv, ref.csv);
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    for (const std::uint64_t chunk : {0ull, 1ull, 7ull, 64ull, 100ull, 1000ull}) {
+      sweep::MemorySweepOptions p;
+      p.threads = threads;
+      p.chunk_rows = chunk;
+      EXPECT_EQ(sweep::run_sweep_in_memory(cont, p).csv, ref.csv)
+          << threads << " threads, chunks of " << chunk;
+    }
+  }
+  // Row by row against the table without: the block starts (index % 64 == 0, or the start of a
+  // run of 150 inclinations) are the same text, and some other rows are not.
+  const auto lines = [](const std::string& csv) {
+    std::vector<std::string> out;
+    std::size_t at = 0;
+    for (std::size_t nl; (nl = csv.find('\n', at)) != std::string::npos; at = nl + 1)
+      out.push_back(csv.substr(at, nl - at));
+    return out;
+  };
+  const std::vector<std::string> a = lines(ref.csv), b = lines(without.csv);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), 901u);
+  EXPECT_EQ(a[0], b[0]);  // the header
+  int differ = 0;
+  for (std::size_t r = 0; r + 1 < a.size(); ++r) {
+    if (r % sweep::kContinuationBlock == 0 || r % 150 == 0)
+      EXPECT_EQ(a[r + 1], b[r + 1]) << "row " << r << " starts a block";
+    differ += a[r + 1] != b[r + 1] ? 1 : 0;
+  }
+  EXPECT_GT(differ, 0);
+}
+
+TEST(SweepContinuation, AutomaticChunksAreWholeBlocks) {
+  // So that an unsharded sweep's chunks start blocks and re-evaluate nothing.
+  for (const std::uint64_t rows : {1ull, 100ull, 7790ull, 123457ull, 1000200ull, 1ull << 40})
+    for (const unsigned workers : {1u, 2u, 3u, 64u}) {
+      const std::uint64_t c = sweep::automatic_chunk_rows(rows, workers);
+      EXPECT_EQ(c % sweep::kContinuationBlock, 0u) << rows << " rows, " << workers;
+      EXPECT_GE(c, 64u);
+      EXPECT_LE(c, 4096u);
+    }
+}
