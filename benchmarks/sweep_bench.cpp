@@ -30,9 +30,13 @@ const study::Study& bench_study() {
   return s;
 }
 
+// state.range(0) = 1: with continuation along the inclination (docs/model.md §11b; the rows are
+// consecutive, so the engine re-evaluates nothing but at the wrap to row 0).
 void BM_ComputeOnly(benchmark::State& state) {
   const study::Study& s = bench_study();
-  sweep::RowEngine e(s, {});
+  wrench::Options o;
+  o.continuation = state.range(0) != 0;
+  sweep::RowEngine e(s, o);
   std::uint64_t r = 0;
   const std::uint64_t rows = s.row_count();
   for (auto _ : state) {
@@ -43,7 +47,7 @@ void BM_ComputeOnly(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-BENCHMARK(BM_ComputeOnly);
+BENCHMARK(BM_ComputeOnly)->Arg(0)->Arg(1);
 
 // Rows computed and formatted into a text buffer (no file): state.range(0) significant digits
 // (--digits N), 0 for the default shortest round-trip text.

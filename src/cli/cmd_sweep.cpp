@@ -303,9 +303,12 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
   return p;
 }
 
-// The output options of this run, for the --resume hint (a resume must repeat them).
+// The options of this run that its checkpoint holds, for the --resume hint (a resume must repeat
+// them): the analysis flags, then the output options.
 std::string resume_options(const Args& a) {
   std::string s;
+  if (a.certify) s += " --certify";
+  if (a.continuation) s += " --continuation";
   const auto add = [&s](const char* flag, const std::optional<std::string>& v) {
     if (v) s += std::string(" ") + flag + " '" + *v + "'";
   };

@@ -14,6 +14,11 @@ Usage: sweep_outputs.py SCENARIO VACTS WORKDIR STUDY [MPIEXEC]
            own rounding), pandas reads floats; the filter and top-N act on the full values; resume
            and merge (and MPI ranks) with equal digits, refused with different ones
   bad      bad options in a study file and on the command line: exit 2, FILE:LINE:COLUMN
+  continuation
+           --continuation / analysis.continuation (docs/model.md §11b): one table whatever the
+           threads, chunks, shards (and MPI ranks) or SIGINT + --resume; resume and merge refused
+           with and without it mixed; against the default table (pandas): only the tension ends
+           and what depends on them differ, within the tension tolerance; block starts identical
 """
 import gzip
 import io
@@ -77,7 +82,8 @@ def interrupt_mid_run(d, args):
             pass
         time.sleep(0.01)
     p.send_signal(signal.SIGINT)
-    p.communicate(timeout=60)
+    _, err = p.communicate(timeout=60)
+    interrupt_mid_run.stderr = err.decode()  # the resume hint, for the scenarios that check it
     check(p.returncode == 130, f"{d}: interrupted run exit {p.returncode}")
     done = json.load(open(ck))["rows_done"]
     check(0 < done < 7790, f"{d}: stopped mid-run ({done} rows)")
@@ -391,7 +397,7 @@ elif scenario == "digits":
         other = [a if a != str(N) else "5" for a in args]
         for wrong in (other, [a for a in args if a not in ("--digits", str(N))]):
             q = run("--out", d, "--resume", *wrong, expect=2)
-            check("differ" in q.stderr, f"{name}: resume with {wrong}: {q.stderr}")
+            check("differ" in q.stderr and "--continuation" in q.stderr, f"{name}: resume with {wrong}: {q.stderr}")
         run("--out", d, "--resume", *args)
         check(table_bytes(d) == table_bytes(ref), f"{name}: resumed table differs")
         print(f"resume {name}: other digits refused, same digits: the same table")
@@ -411,5 +417,161 @@ elif scenario == "digits":
                            capture_output=True, text=True)
         check(p.returncode == 2 and "--digits" in p.stderr, "mixed digits: " + p.stderr)
     print("merge of shards with different digits: refused (exit 2)")
+elif scenario == "continuation":
+    t_start = time.time()
+    C = ["--continuation"]
+
+    def lines_of(data):
+        return data.decode().splitlines(keepends=True)
+
+    def differing_rows(a, b):
+        """The row indexes (first field) where the tables a and b (bytes) differ, for messages."""
+        la, lb = lines_of(a), lines_of(b)
+        return [x.split(",", 1)[0] for x, y in zip(la[1:], lb[1:]) if x != y][:10] + \
+            ([f"{len(la) - 1} vs {len(lb) - 1} rows"] if len(la) != len(lb) else [])
+
+    def same_table(folder, what):
+        got = table_bytes(folder)
+        check(got == ref_bytes, f"{what}: the table differs from the --continuation reference "
+                                f"(rows {differing_rows(got, ref_bytes)})")
+
+    # 1. The reference: --continuation with the defaults; the default table's header; results.json
+    # records the convention only when on.
+    ref = os.path.join(work, "ref")
+    run("--out", ref, *C)
+    ref_bytes = table_bytes(ref)
+    check(ref_bytes.split(b"\n", 1)[0] == full.split(b"\n", 1)[0],
+          "--continuation: the same header as the default table")
+    meta = json.load(open(os.path.join(ref, "results.json")))
+    conv = meta["conventions"].get("continuation")
+    check(isinstance(conv, str) and conv != "", f"results.json conventions.continuation: {conv!r}")
+    default_conv = json.load(open(os.path.join(full_dir, "results.json")))["conventions"]
+    check("continuation" not in default_conv, "no conventions.continuation by default")
+    print(f"reference: {len(lines_of(ref_bytes)) - 1} rows, the default header, "
+          f"conventions.continuation only with --continuation")
+
+    # 2. Threads and work units do not change the table (blocks re-evaluated from their start).
+    layouts = (["--threads", "1"], ["--threads", "3"], ["--chunk-rows", "1"],
+               ["--chunk-rows", "50"], ["--chunk-rows", "97"],
+               ["--threads", "3", "--chunk-rows", "7"])
+    for args in layouts:
+        d = os.path.join(work, "layout" + "".join(args).replace("--", "_"))
+        run("--out", d, *C, *args)
+        same_table(d, " ".join(C + list(args)))
+    print(f"{len(layouts)} thread counts and chunk sizes: the reference bytes")
+
+    # 3. The study's own key, alone and with the flag as well.
+    with open(study) as f:
+        text = f.read()
+    check(not re.search(r"^analysis\s*:", text, re.M), "the study has no analysis: section yet")
+    spec = os.path.join(work, "continuation.yaml")
+    with open(spec, "w") as f:
+        f.write(text + "\nanalysis: {continuation: true}\n")
+    for args in ([], C):
+        o = os.path.join(work, "key" + "".join(args).replace("--", "_"))
+        p = subprocess.run([vacts, "sweep", spec, "--no-progress", "--out", o, *args],
+                           capture_output=True, text=True, timeout=120)
+        check(p.returncode == 0, f"analysis.continuation {args}: exit {p.returncode}: {p.stderr}")
+        same_table(o, f"analysis: {{continuation: true}} with {args}")
+        check(json.load(open(os.path.join(o, "results.json")))["conventions"].get("continuation")
+              == conv, f"analysis.continuation {args}: results.json conventions.continuation")
+    print("analysis: {continuation: true}, without and with --continuation: the reference bytes")
+
+    # 4. Shards merged, and MPI ranks.
+    m = shards_and_ranks("continuation", C, ref, True)
+    check(json.load(open(os.path.join(m, "results.json")))["conventions"].get("continuation")
+          == conv, "merged results.json conventions.continuation")
+    print(f"3 shards merged{' and 2 MPI ranks' if mpiexec else ''}: the reference bytes")
+
+    # 5. SIGINT + --resume: the same table; a checkpoint with it is not resumed without it and
+    # vice versa (each refusal in a fresh interrupted folder, which then resumes as it should).
+    d = os.path.join(work, "resume")
+    done = interrupt_mid_run(d, C)
+    check("--continuation --resume`" in interrupt_mid_run.stderr,
+          "the resume hint repeats --continuation: " + interrupt_mid_run.stderr)
+    run("--out", d, "--resume", *C)
+    same_table(d, f"resumed after {done} rows")
+    check(json.load(open(os.path.join(d, "results.json")))["resumed"], "resumed: results.json")
+    for name, made, wrong, want in (("with", C, [], ref_bytes), ("without", [], C, full)):
+        d = os.path.join(work, "resume_refused_" + name)
+        interrupt_mid_run(d, made)
+        q = run("--out", d, "--resume", *wrong, expect=2)
+        check("differ" in q.stderr and "--continuation" in q.stderr, f"checkpoint {name} --continuation resumed with {wrong}: "
+                                    f"{q.stderr}")
+        run("--out", d, "--resume", *made)
+        check(table_bytes(d) == want, f"checkpoint {name} --continuation: resumed after a "
+                                      f"refusal, the table differs")
+    print(f"resume after {done} rows: the reference bytes; with/without --continuation mixed: "
+          f"refused (exit 2)")
+
+    # 6. Shards swept with and without it are not merged (either order).
+    s1 = os.path.join(work, "plain_s1")
+    run("--out", s1, "--shard", "1/3")
+    s0p = os.path.join(work, "plain_s0")
+    run("--out", s0p, "--shard", "0/3")
+    cs = [os.path.join(work, f"continuation_s{i}") for i in range(3)]
+    for mixed in ((cs[0], s1, cs[2]), (s0p, cs[1], cs[2])):
+        p = subprocess.run([vacts, "merge", *mixed, "--out", os.path.join(work, "mixed")],
+                           capture_output=True, text=True, timeout=120)
+        check(p.returncode == 2 and "--continuation" in p.stderr,
+              f"merge of shards with and without --continuation: exit {p.returncode}: {p.stderr}")
+        check(not os.path.exists(os.path.join(work, "mixed", "results.csv")), "no merged table")
+    print("merge of shards with and without --continuation: refused (exit 2)")
+
+    # 7. Against the default table, read by pandas as text (every field as written).
+    a = pd.read_csv(io.BytesIO(full), dtype=str, keep_default_na=False)
+    b = pd.read_csv(io.BytesIO(ref_bytes), dtype=str, keep_default_na=False)
+    check(list(a.columns) == list(b.columns) and len(a) == len(b),
+          f"same columns and rows: {a.shape} vs {b.shape}")
+    cols = list(a.columns)
+    ncable = sum(c.startswith("tension_max_") for c in cols)
+    tension = [f"tension_{e}_{i}" for i in range(ncable) for e in ("min", "max")]
+    thrust = [c for c in cols if c.startswith("thrust_max_")]
+    # capacity_margin = min over facets/vertices of (d_j - n_j . w): affine in the tension ends with
+    # |n_j . v| <= 1 per cable (unit normals, unit cable directions), so 3 cables x 2e-9 N < 1e-8.
+    # thrust_max_<j> = fz_hi = 4 min_k (f_max - b_k(m_b)) at the tension upper bound (§9): the
+    # moment demand m_b grows with the tension (winch torque t r_d, attachment offsets) and b_k
+    # divides it by the arm length (0.125 m) and by kappa = k_m/k_f (0.0152 m): a slope of a few
+    # N/N (~5 measured), so 10 x 2e-9 N = 2e-8 N; it may differ only where its cables' ends do.
+    tol = {**{c: 2e-9 for c in tension}, "capacity_margin": 1e-8, **{c: 2e-8 for c in thrust}}
+    same_text = {c: int((a[c] != b[c]).sum()) for c in cols}
+    others = {c: n for c, n in same_text.items() if c not in tol and n}
+    check(not others, f"columns other than the tension ends, capacity_margin and thrust_max_<j> "
+                      f"differ: {others}")
+    worst = {}
+    for c, t in tol.items():
+        diff = a[c] != b[c]
+        x = pd.to_numeric(a[c][diff]).to_numpy()
+        y = pd.to_numeric(b[c][diff]).to_numpy()
+        check(bool(((x - y) == (x - y)).all()), f"{c}: a non-finite value changed")  # inf-inf: NaN
+        worst[c] = float(abs(x - y).max()) if len(x) else 0.0
+        check(worst[c] <= t, f"{c}: |difference| {worst[c]:.3g} > {t:g} N")
+    quad_of = [c["quadrotor"] for c in meta["resolved"]["system"]["cables"]]
+    for c in thrust:
+        j = int(c.rsplit("_", 1)[1])
+        ends = pd.Series(False, index=a.index)
+        for i, q in enumerate(quad_of):
+            if q == j:
+                ends |= a[f"tension_max_{i}"] != b[f"tension_max_{i}"]
+        check(not ((a[c] != b[c]) & ~ends).any(), f"{c} differs where its cables' ends do not")
+    la, lb = lines_of(full)[1:], lines_of(ref_bytes)[1:]
+    changed = sum(x != y for x, y in zip(la, lb))
+    check(changed > 0 and sum(same_text[c] for c in tension) > 0,
+          "--continuation changes some tension ends (the option is engaged)")
+    last = meta["resolved"]["sweep"][-1]
+    n_last = len(last["values"])
+    check(a[cols[cols.index("status") - 1]].nunique() == n_last, "n_last from the last axis column")
+    starts = [k for k in range(len(la)) if int(la[k].split(",", 1)[0]) % 64 == 0 or
+              int(la[k].split(",", 1)[0]) % n_last == 0]
+    moved = [la[k].split(",", 1)[0] for k in starts if la[k] != lb[k]]
+    check(not moved, f"rows at block starts (index % 64 == 0 or % {n_last} == 0) differ: "
+                     f"{moved[:10]}")
+    print(f"against the default table: {changed} of {len(la)} rows differ, only in "
+          f"{', '.join(c for c in tol if same_text[c])}; max |difference| tension "
+          f"{max(worst[c] for c in tension):.2g} N, capacity_margin "
+          f"{worst['capacity_margin']:.2g} N, "
+          f"thrust_max {max([worst[c] for c in thrust] or [0]):.2g} N; "
+          f"{len(starts)} block-start rows (64, n_last {n_last}) identical")
+    print(f"continuation: {time.time() - t_start:.1f} s")
 else:
     sys.exit("unknown scenario " + scenario)
