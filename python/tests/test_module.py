@@ -114,6 +114,27 @@ def test_sweep_applies_the_studys_analysis_section(tmp_path):
     assert "certified_0" not in vacts.sweep(src).columns
 
 
+def test_sweep_continuation_of_the_study(tmp_path):
+    # docs/model.md §11b: the study's analysis.continuation acts in memory as in the program
+    # (the same bytes, whatever the thread count), and without it the table is the default one.
+    src = PAPER / "drum_radius.yaml"
+    text = src.read_text(encoding="utf-8")
+    assert "\nanalysis:" not in text
+    study = tmp_path / "drum_radius.yaml"
+    study.write_text(text + "analysis: {continuation: true}\n", encoding="utf-8")
+    run_cli("sweep", study, "--out", tmp_path / "cli", "--no-progress")
+    expected = pd.read_csv(tmp_path / "cli" / "results.csv", float_precision="round_trip")
+    for threads in (1, 2):
+        df = vacts.sweep(study, threads=threads)
+        pd.testing.assert_frame_equal(df, expected, check_exact=True)
+    assert "continuation" in df.attrs["conventions"]
+    plain = vacts.sweep(src)
+    assert "continuation" not in plain.attrs["conventions"]
+    # Other last bits in the tension ends, within the tolerance (1e-9 N; 2e-9 N for two ends).
+    diff = (df["tension_max_0"] - plain["tension_max_0"]).abs()
+    assert diff.max() <= 2e-9 and (diff > 0).any()
+
+
 def test_sweep_bad_threads():
     with pytest.raises(ValueError, match="threads"):
         vacts.sweep(PAPER / "case_study.yaml", threads=0)

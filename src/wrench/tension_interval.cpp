@@ -395,7 +395,9 @@ TensionInterval finish_one_batch(const OneBatch& s) {
 void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility* const* hc,
                      OneBatch* const* sb, int n, double tol) {
   constexpr int C = FeasibilityLanes::kConfigs;
-  ActiveRefinement it[C];
+  // Per thread, not per call: both zero their members when constructed (1.4 kB a row), and
+  // start() and each step write every field they read.
+  thread_local ActiveRefinement it[C];
   int cur[C] = {}, np[C] = {};
   const auto start = [&](int j) {
     const OneBatch& s = *sb[j];
@@ -407,7 +409,7 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
   double t[FeasibilityLanes::kPoints], all[9 * SingleCableFeasibility::kBatch];
   double h[FeasibilityLanes::kPoints];
   int arg[FeasibilityLanes::kPoints];
-  Sample p[C][2];  // the points of a step (constructed once: a Sample zeroes its 12 values)
+  thread_local Sample p[C][2];  // the points of a step
   for (;;) {
     bool any = false;
     for (int j = 0; j < C; ++j) {

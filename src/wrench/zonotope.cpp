@@ -82,8 +82,17 @@ ZonotopeStatus hsm(const Vec6* g, const double* h, int m, const Vec6& c, std::ve
   Eigen::Matrix<double, D, D> gram = Eigen::Matrix<double, D, D>::Zero();
   for (int i = 0; i < n; ++i)
     gram.noalias() += s.unit[i].template head<D>() * s.unit[i].template head<D>().transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig(gram, Eigen::EigenvaluesOnly);
-  if (!(eig.eigenvalues()[0] > 1e-14 * eig.eigenvalues()[D - 1])) return ZonotopeStatus::flat;
+  // 3-D: a determinant well above the threshold decides it without the eigen solver (a third of
+  // hsm<3>'s time). The eigenvalues l0 <= l1 <= l2 of G have l2 <= trace G = n (unit generators),
+  // so l0 / l2 >= det G / (l1 l2^2) >= det G / n^3: det G > 1e-10 n^3 puts the ratio at 1e-10,
+  // four orders above the threshold, where neither det's rounding (~1e-15 n^3) nor the solver's
+  // (~1e-15 n) can flip the test; below it, the solver decides as before (the same outcome).
+  bool full_rank = false;
+  if constexpr (D == 3) full_rank = gram.determinant() > 1e-10 * n * n * n;
+  if (!full_rank) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig(gram, Eigen::EigenvaluesOnly);
+    if (!(eig.eigenvalues()[0] > 1e-14 * eig.eigenvalues()[D - 1])) return ZonotopeStatus::flat;
+  }
 
   s.dots.resize(static_cast<size_t>(n));
   constexpr int Q = D - 2;

@@ -3,6 +3,7 @@
 # rotations RotZ x 5 mount offsets x 5001 common inclinations. The inclination is the last axis,
 # the fastest: consecutive rows differ in it alone.
 #   scripts/sweep_throughput.sh [VACTS ...]  runs it with each program given, side by side
+#   (--args --continuation: with continuation along the inclination, docs/model.md §11b)
 vacts: 1
 name: million
 system:
