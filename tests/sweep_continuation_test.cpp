@@ -172,6 +172,81 @@ TEST(SweepContinuation, OneTableWhateverTheThreadsAndChunks) {
   EXPECT_GT(differ, 0);
 }
 
+TEST(SweepContinuation, CertifiedTablesAreOneTableToo) {
+  // With --certify the cuts follow the refined boundaries (docs/model.md §11b): still a function
+  // of the row index alone, with every row certified on the case study.
+  const std::string axes =
+      "  - {path: winch.drum_radius, values: {from: 0.01, to: 0.05, count: 2}}\n"
+      "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: 300}}\n";
+  const study::Study st = study::load_text(vacts::testing::case_study_text("certified", axes) +
+                                               "analysis: {continuation: true, certify: true}\n",
+                                           "certified.yaml");
+  sweep::MemorySweepOptions o;
+  o.threads = 1;
+  const sweep::MemorySweep ref = sweep::run_sweep_in_memory(st, o);
+  EXPECT_EQ(ref.report.counts.uncertified, 0u);
+  EXPECT_NE(ref.csv.find("certified_0"), std::string::npos);
+  for (const unsigned threads : {2u, 3u})
+    for (const std::uint64_t chunk : {1ull, 7ull, 100ull}) {
+      sweep::MemorySweepOptions p;
+      p.threads = threads;
+      p.chunk_rows = chunk;
+      EXPECT_EQ(sweep::run_sweep_in_memory(st, p).csv, ref.csv)
+          << threads << " threads, chunks of " << chunk;
+    }
+}
+
+TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
+  // analysis: {yaw: optimal} (docs/model.md §12b): the yaw search's analyses are not consecutive
+  // rows, so they run in a Workspace without continuation: the same yaws as without it, and the
+  // row's final analysis continues (ends within 2e-9 N); one table for any threads and chunks.
+  const std::string axes =
+      "  - {path: \"cables[*].inclination\", values: {from: 20, to: 70, count: 40}}\n";
+  const std::string text = vacts::testing::case_study_text("yaw", axes);
+  const study::Study plain = study::load_text(text + "analysis: {yaw: optimal}\n", "yaw.yaml");
+  const study::Study cont =
+      study::load_text(text + "analysis: {yaw: optimal, continuation: true}\n", "yaw.yaml");
+  sweep::MemorySweepOptions o;
+  o.threads = 1;
+  const sweep::MemorySweep a = sweep::run_sweep_in_memory(plain, o);
+  const sweep::MemorySweep b = sweep::run_sweep_in_memory(cont, o);
+  const auto rows = [](const std::string& csv) {
+    std::vector<std::vector<std::string>> out;
+    std::size_t at = 0;
+    for (std::size_t nl; (nl = csv.find('\n', at)) != std::string::npos; at = nl + 1) {
+      std::vector<std::string> f;
+      const std::string line = csv.substr(at, nl - at);
+      std::size_t c = 0;
+      for (std::size_t comma; (comma = line.find(',', c)) != std::string::npos; c = comma + 1)
+        f.push_back(line.substr(c, comma - c));
+      f.push_back(line.substr(c));
+      out.push_back(f);
+    }
+    return out;
+  };
+  const auto ra = rows(a.csv), rb = rows(b.csv);
+  ASSERT_EQ(ra.size(), rb.size());
+  ASSERT_EQ(ra.size(), 41u);
+  const std::vector<std::string>& header = ra[0];
+  int differ = 0;
+  for (std::size_t r = 1; r < ra.size(); ++r) {
+    for (std::size_t k = 0; k < header.size(); ++k) {
+      if (header[k].rfind("yaw_", 0) == 0) EXPECT_EQ(ra[r][k], rb[r][k]) << header[k];
+      if (header[k].rfind("tension_max_", 0) == 0 && ra[r][k] != rb[r][k]) {
+        ++differ;
+        EXPECT_NEAR(std::stod(ra[r][k]), std::stod(rb[r][k]), kEndTol) << header[k];
+      }
+    }
+  }
+  EXPECT_GT(differ, 0);
+  for (const std::uint64_t chunk : {0ull, 7ull}) {
+    sweep::MemorySweepOptions p;
+    p.threads = 3;
+    p.chunk_rows = chunk;
+    EXPECT_EQ(sweep::run_sweep_in_memory(cont, p).csv, b.csv) << "chunks of " << chunk;
+  }
+}
+
 TEST(SweepContinuation, AutomaticChunksAreWholeBlocks) {
   // So that an unsharded sweep's chunks start blocks and re-evaluate nothing.
   for (const std::uint64_t rows : {1ull, 100ull, 7790ull, 123457ull, 1000200ull, 1ull << 40})
