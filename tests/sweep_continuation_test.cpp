@@ -186,7 +186,7 @@ TEST(SweepContinuation, CertifiedTablesAreOneTableToo) {
   const sweep::MemorySweep ref = sweep::run_sweep_in_memory(st, o);
   EXPECT_EQ(ref.report.counts.uncertified, 0u);
   EXPECT_NE(ref.csv.find("certified_0"), std::string::npos);
-  for (const unsigned threads : {2u, 3u})
+  for (const unsigned threads : {2u, 3u}) {
     for (const std::uint64_t chunk : {1ull, 7ull, 100ull}) {
       sweep::MemorySweepOptions p;
       p.threads = threads;
@@ -194,6 +194,7 @@ TEST(SweepContinuation, CertifiedTablesAreOneTableToo) {
       EXPECT_EQ(sweep::run_sweep_in_memory(st, p).csv, ref.csv)
           << threads << " threads, chunks of " << chunk;
     }
+  }
 }
 
 TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
@@ -249,11 +250,12 @@ TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
 
 TEST(SweepContinuation, AutomaticChunksAreWholeBlocks) {
   // So that an unsharded sweep's chunks start blocks and re-evaluate nothing.
-  for (const std::uint64_t rows : {1ull, 100ull, 7790ull, 123457ull, 1000200ull, 1ull << 40})
+  for (const std::uint64_t rows : {1ull, 100ull, 7790ull, 123457ull, 1000200ull, 1ull << 40}) {
     for (const unsigned workers : {1u, 2u, 3u, 64u}) {
       const std::uint64_t c = sweep::automatic_chunk_rows(rows, workers);
       EXPECT_EQ(c % sweep::kContinuationBlock, 0u) << rows << " rows, " << workers;
       EXPECT_GE(c, 64u);
       EXPECT_LE(c, 4096u);
     }
+  }
 }

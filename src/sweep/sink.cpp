@@ -260,11 +260,12 @@ void Sink::check_matches(const io::Checkpoint& old) const {
   if (old.version != ck_.version) {
     throw bad(where + "it was written by vacts " + old.version + ", this is vacts " + ck_.version);
   }
-  if (old.header_sha256 != ck_.header_sha256)
+  if (old.header_sha256 != ck_.header_sha256) {
     throw bad(where +
               "its columns or output options differ from this run's (repeat the unfinished "
               "sweep's --certify, --continuation, --columns, --filter, --top, --compress and "
               "--digits)");
+  }
   if (old.rows_done > ck_.shard.row_end - ck_.shard.row_begin)
     throw bad(where + "it records more rows than the sweep has");
 }

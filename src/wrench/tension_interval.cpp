@@ -497,7 +497,8 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
     TensionContinuation::Track* track[C] = {};
     for (int j = 0; j < m; ++j) {
       hc[j].emplace(q[j0 + j]);
-      if (cont != nullptr) track[j] = &cont->tracks[static_cast<std::size_t>(j0 + j)];
+      if (cont != nullptr)
+        track[j] = &cont->tracks[static_cast<std::size_t>(j0) + static_cast<std::size_t>(j)];
       scanned[j] = scan_one_batch(q[j0 + j], *hc[j], N, batches[j], track[j]);
       if (scanned[j]) {
         hp[together] = &*hc[j];
