@@ -9,6 +9,7 @@
 // merge, MPI ranks and resume: tests/cli/sweep_outputs.py, scenario `continuation`.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -248,6 +249,44 @@ TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
   }
 }
 
+TEST(SweepContinuation, RowsInAnyOrderGiveTheSameText) {
+  // sweep::RowEngine (docs/sweep.md "Determinism"): a row evaluated out of order (a chunk, shard,
+  // rank or resume that starts inside a block) re-evaluates its block's earlier rows first, so
+  // its text is the one of the rows evaluated in order. Seeded shuffles of 300 rows, 3 slow-axis
+  // runs of 100 inclinations.
+  const std::string axes =
+      "  - {path: winch.drum_radius, values: {from: 0.01, to: 0.05, count: 3}}\n"
+      "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: 100}}\n";
+  const study::Study st = study::load_text(
+      vacts::testing::case_study_text("order", axes) + "analysis: {continuation: true}\n",
+      "order.yaml");
+  wrench::Options o;
+  o.continuation = true;
+  sweep::RowEngine in_order(st, o);
+  std::vector<std::string> text;
+  io::TextBuffer b;
+  for (std::uint64_t r = 0; r < st.row_count(); ++r) {
+    b.clear();
+    in_order.row(r, b);
+    text.emplace_back(b.view());
+  }
+  const unsigned seed = 7u;
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::vector<std::uint64_t> order(st.row_count());
+  for (std::uint64_t r = 0; r < order.size(); ++r)
+    order[r] = r;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::shuffle(order.begin(), order.end(), rng);
+    sweep::RowEngine shuffled(st, o);
+    for (const std::uint64_t r : order) {
+      b.clear();
+      shuffled.row(r, b);
+      EXPECT_EQ(std::string(b.view()), text[r]) << "row " << r;
+    }
+  }
+}
+
 TEST(SweepContinuation, AutomaticChunksAreWholeBlocks) {
   // So that an unsharded sweep's chunks start blocks and re-evaluate nothing.
   for (const std::uint64_t rows : {1ull, 100ull, 7790ull, 123457ull, 1000200ull, 1ull << 40}) {
@@ -258,4 +297,9 @@ TEST(SweepContinuation, AutomaticChunksAreWholeBlocks) {
       EXPECT_LE(c, 4096u);
     }
   }
+  // And a chunk size asked for is rounded up to whole blocks.
+  EXPECT_EQ(sweep::continuation_chunk_rows(1), 64u);
+  EXPECT_EQ(sweep::continuation_chunk_rows(64), 64u);
+  EXPECT_EQ(sweep::continuation_chunk_rows(65), 128u);
+  EXPECT_EQ(sweep::continuation_chunk_rows(4096), 4096u);
 }

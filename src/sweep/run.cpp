@@ -104,6 +104,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
   const std::uint64_t total_rows = range.row_end - range.row_begin;
   std::uint64_t chunk =
       opt.chunk_rows > 0 ? opt.chunk_rows : automatic_chunk_rows(total_rows, threads * ranks);
+  if (opt.analysis.continuation) chunk = continuation_chunk_rows(chunk);  // whole blocks (§11b)
 #ifdef VACTS_HAVE_MPI
   if (ranks > 1) {
     std::uint64_t msg[4] = {refusal ? 0u : 1u, start_row, chunk, table_complete ? 1u : 0u};
@@ -121,11 +122,16 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
 
   if (!table_complete) {
     if (sink) sink->start_progress();
-    // Chunk c covers [start_row + c chunk, ...); with MPI, rank r evaluates chunks c = r mod K.
-    const std::uint64_t nchunks = (range.row_end - start_row + chunk - 1) / chunk;
-    const auto chunk_begin = [&](std::uint64_t c) { return start_row + c * chunk; };
+    // Chunk c covers [grid + c chunk, ...) (chunk 0 from start_row); with MPI, rank r evaluates
+    // chunks c = r mod K. The grid is start_row, or with continuation (docs/model.md §11b) the
+    // start of start_row's block: every chunk but the first then starts a block, and only the
+    // first of a shard or a resume re-evaluates rows (at most 63).
+    const std::uint64_t grid =
+        opt.analysis.continuation ? start_row - start_row % kContinuationBlock : start_row;
+    const std::uint64_t nchunks = (range.row_end - grid + chunk - 1) / chunk;
+    const auto chunk_begin = [&](std::uint64_t c) { return c == 0 ? start_row : grid + c * chunk; };
     const auto chunk_end = [&](std::uint64_t c) {
-      return std::min(range.row_end, start_row + (c + 1) * chunk);
+      return std::min(range.row_end, grid + (c + 1) * chunk);
     };
     tbb::enumerable_thread_specific<std::unique_ptr<RowEngine>> engines;
     const std::size_t tokens = 2 * static_cast<std::size_t>(threads) + 1;
@@ -189,7 +195,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
       if (rank == 0) {
         sink->write(c->text.view(), c->end, c->counts, c->best);
 #ifdef VACTS_HAVE_MPI
-        const std::uint64_t own = (c->begin - start_row) / chunk;
+        const std::uint64_t own = (c->begin - grid) / chunk;
         const std::uint64_t last = std::min(nchunks, own + static_cast<std::uint64_t>(ranks));
         for (std::uint64_t k = own + 1; k < last; ++k) {
           receive_chunk(static_cast<int>(k % static_cast<std::uint64_t>(ranks)), chunk_begin(k),

@@ -19,6 +19,13 @@ using study::Study;
 /// unit that starts inside a block re-evaluates at most this many - 1 rows.
 inline constexpr std::uint64_t kContinuationBlock = 64;
 
+/// Rows per work unit with continuation: `chunk` rounded up to whole kContinuationBlock blocks,
+/// so that chunks on the table's grid of blocks start blocks (a chunk of 50 rows would otherwise
+/// re-evaluate up to 63 rows before each). The table does not depend on it.
+inline std::uint64_t continuation_chunk_rows(std::uint64_t chunk) {
+  return (chunk + kContinuationBlock - 1) / kContinuationBlock * kContinuationBlock;
+}
+
 /// The automatic rows per work unit (`--chunk-rows` unset) for `rows` rows on `workers` threads
 /// in all: a few thousand amortise the pipeline's hand-offs, small sweeps still get >= 8 chunks
 /// per worker so that every thread has work; a multiple of kContinuationBlock in [64, 4096], so
