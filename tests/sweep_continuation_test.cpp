@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "support/case_study.hpp"
+#include "support/process.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/memory.hpp"
@@ -24,6 +25,8 @@
 #include "vacts/wrench/analysis.hpp"
 
 using namespace vacts;
+using vacts::testing::csv_fields;
+using vacts::testing::lines_of;
 
 namespace {
 
@@ -83,6 +86,15 @@ AxisRun compare_along_inclination(const model::System& base, int n, const std::s
   return run;
 }
 
+/// The table of `st` swept in memory with `threads` threads and chunks of `chunk` rows (0:
+/// automatic).
+sweep::MemorySweep swept(const study::Study& st, unsigned threads = 1, std::uint64_t chunk = 0) {
+  sweep::MemorySweepOptions o;
+  o.threads = threads;
+  o.chunk_rows = chunk;
+  return sweep::run_sweep_in_memory(st, o);
+}
+
 }  // namespace
 
 TEST(SweepContinuation, CaseStudyAlongInclinationAgreesAndMostPredictionsCloseAtOnce) {
@@ -131,36 +143,23 @@ TEST(SweepContinuation, OneTableWhateverTheThreadsAndChunks) {
   const study::Study plain = study::load_text(text, "continuation.yaml");
   const study::Study cont =
       study::load_text(text + "analysis: {continuation: true}\n", "continuation.yaml");
-  sweep::MemorySweepOptions o;
-  o.threads = 1;
-  const sweep::MemorySweep ref = sweep::run_sweep_in_memory(cont, o);
-  const sweep::MemorySweep without = sweep::run_sweep_in_memory(plain, o);
+  const sweep::MemorySweep ref = swept(cont), without = swept(plain);
   ASSERT_EQ(ref.report.counts.error, 0u);
   EXPECT_TRUE(ref.metadata["conventions"].contains("continuation"));
   EXPECT_FALSE(without.metadata["conventions"].contains("continuation"));
   // The option asked on the command line (wrench::Options) is the study's key.
-  sweep::MemorySweepOptions flag = o;
+  sweep::MemorySweepOptions flag;
+  flag.threads = 1;
   flag.analysis.continuation = true;
   EXPECT_EQ(sweep::run_sweep_in_memory(plain, flag).csv, ref.csv);
   for (const unsigned threads : {1u, 2u, 3u}) {
-    for (const std::uint64_t chunk : {0ull, 1ull, 7ull, 64ull, 100ull, 1000ull}) {
-      sweep::MemorySweepOptions p;
-      p.threads = threads;
-      p.chunk_rows = chunk;
-      EXPECT_EQ(sweep::run_sweep_in_memory(cont, p).csv, ref.csv)
+    for (const std::uint64_t chunk : {0ull, 1ull, 7ull, 64ull, 100ull, 1000ull})
+      EXPECT_EQ(swept(cont, threads, chunk).csv, ref.csv)
           << threads << " threads, chunks of " << chunk;
-    }
   }
   // Row by row against the table without: the block starts (index % 64 == 0, or the start of a
   // run of 150 inclinations) are the same text, and some other rows are not.
-  const auto lines = [](const std::string& csv) {
-    std::vector<std::string> out;
-    std::size_t at = 0;
-    for (std::size_t nl; (nl = csv.find('\n', at)) != std::string::npos; at = nl + 1)
-      out.push_back(csv.substr(at, nl - at));
-    return out;
-  };
-  const std::vector<std::string> a = lines(ref.csv), b = lines(without.csv);
+  const std::vector<std::string> a = lines_of(ref.csv), b = lines_of(without.csv);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.size(), 901u);
   EXPECT_EQ(a[0], b[0]);  // the header
@@ -182,19 +181,13 @@ TEST(SweepContinuation, CertifiedTablesAreOneTableToo) {
   const study::Study st = study::load_text(vacts::testing::case_study_text("certified", axes) +
                                                "analysis: {continuation: true, certify: true}\n",
                                            "certified.yaml");
-  sweep::MemorySweepOptions o;
-  o.threads = 1;
-  const sweep::MemorySweep ref = sweep::run_sweep_in_memory(st, o);
+  const sweep::MemorySweep ref = swept(st);
   EXPECT_EQ(ref.report.counts.uncertified, 0u);
   EXPECT_NE(ref.csv.find("certified_0"), std::string::npos);
   for (const unsigned threads : {2u, 3u}) {
-    for (const std::uint64_t chunk : {1ull, 7ull, 100ull}) {
-      sweep::MemorySweepOptions p;
-      p.threads = threads;
-      p.chunk_rows = chunk;
-      EXPECT_EQ(sweep::run_sweep_in_memory(st, p).csv, ref.csv)
+    for (const std::uint64_t chunk : {1ull, 7ull, 100ull})
+      EXPECT_EQ(swept(st, threads, chunk).csv, ref.csv)
           << threads << " threads, chunks of " << chunk;
-    }
   }
 }
 
@@ -208,25 +201,12 @@ TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
   const study::Study plain = study::load_text(text + "analysis: {yaw: optimal}\n", "yaw.yaml");
   const study::Study cont =
       study::load_text(text + "analysis: {yaw: optimal, continuation: true}\n", "yaw.yaml");
-  sweep::MemorySweepOptions o;
-  o.threads = 1;
-  const sweep::MemorySweep a = sweep::run_sweep_in_memory(plain, o);
-  const sweep::MemorySweep b = sweep::run_sweep_in_memory(cont, o);
-  const auto rows = [](const std::string& csv) {
-    std::vector<std::vector<std::string>> out;
-    std::size_t at = 0;
-    for (std::size_t nl; (nl = csv.find('\n', at)) != std::string::npos; at = nl + 1) {
-      std::vector<std::string> f;
-      const std::string line = csv.substr(at, nl - at);
-      std::size_t c = 0;
-      for (std::size_t comma; (comma = line.find(',', c)) != std::string::npos; c = comma + 1)
-        f.push_back(line.substr(c, comma - c));
-      f.push_back(line.substr(c));
-      out.push_back(f);
-    }
-    return out;
-  };
-  const auto ra = rows(a.csv), rb = rows(b.csv);
+  const sweep::MemorySweep a = swept(plain), b = swept(cont);
+  std::vector<std::vector<std::string>> ra, rb;
+  for (const std::string& line : lines_of(a.csv))
+    ra.push_back(csv_fields(line));
+  for (const std::string& line : lines_of(b.csv))
+    rb.push_back(csv_fields(line));
   ASSERT_EQ(ra.size(), rb.size());
   ASSERT_EQ(ra.size(), 41u);
   const std::vector<std::string>& header = ra[0];
@@ -241,12 +221,8 @@ TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
     }
   }
   EXPECT_GT(differ, 0);
-  for (const std::uint64_t chunk : {0ull, 7ull}) {
-    sweep::MemorySweepOptions p;
-    p.threads = 3;
-    p.chunk_rows = chunk;
-    EXPECT_EQ(sweep::run_sweep_in_memory(cont, p).csv, b.csv) << "chunks of " << chunk;
-  }
+  for (const std::uint64_t chunk : {0ull, 7ull})
+    EXPECT_EQ(swept(cont, 3, chunk).csv, b.csv) << "chunks of " << chunk;
 }
 
 TEST(SweepContinuation, RowsInAnyOrderGiveTheSameText) {
