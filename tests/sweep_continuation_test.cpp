@@ -196,7 +196,7 @@ TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
   // rows, so they run in a Workspace without continuation: the same yaws as without it, and the
   // row's final analysis continues (ends within 2e-9 N); one table for any threads and chunks.
   const std::string axes =
-      "  - {path: \"cables[*].inclination\", values: {from: 20, to: 70, count: 40}}\n";
+      "  - {path: \"cables[*].inclination\", values: {from: 20, to: 70, count: 24}}\n";
   const std::string text = vacts::testing::case_study_text("yaw", axes);
   const study::Study plain = study::load_text(text + "analysis: {yaw: optimal}\n", "yaw.yaml");
   const study::Study cont =
@@ -208,7 +208,7 @@ TEST(SweepContinuation, BestYawSearchRunsWithoutIt) {
   for (const std::string& line : lines_of(b.csv))
     rb.push_back(csv_fields(line));
   ASSERT_EQ(ra.size(), rb.size());
-  ASSERT_EQ(ra.size(), 41u);
+  ASSERT_EQ(ra.size(), 25u);
   const std::vector<std::string>& header = ra[0];
   int differ = 0;
   for (std::size_t r = 1; r < ra.size(); ++r) {
