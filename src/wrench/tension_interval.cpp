@@ -244,9 +244,6 @@ struct OneBatch {
   }
 };
 
-/// The scan of scan_tension_interval for N <= kBatch samples: the batch, and the boundaries it
-/// would refine (the same samples, the same first estimates). Returns false when the range is
-/// empty or no sample is feasible (scan_tension_interval then does the whole search itself).
 /// Continuation's first estimate of boundary b of a track (N): the polynomial through the
 /// track's last rows (up to a cubic through four), extrapolated one row on; NaN without history.
 /// The sweep's axis values are equally spaced along a range axis, so consecutive rows are steps
@@ -267,6 +264,10 @@ double extrapolated(const TensionContinuation::Track& tr, int b) {
   }
 }
 
+/// The scan of scan_tension_interval for N <= kBatch samples: the batch, and the boundaries it
+/// would refine (the same samples, the same first estimates). Returns false when the range is
+/// empty or no sample is feasible (scan_tension_interval then does the whole search itself).
+/// `track`: continuation's history of this quadrotor (docs/model.md §11b), or nullptr.
 bool scan_one_batch(const QuadStaticsModel& q, const SingleCableFeasibility& hc, int N, OneBatch& s,
                     const TensionContinuation::Track* track = nullptr) {
   const CableStaticsT<double>& c = q.cable[0];
