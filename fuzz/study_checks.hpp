@@ -205,9 +205,10 @@ inline std::string check_path(const study::Study& st, const std::string& path) {
   ref.get(st.system, before);
   // +inf is a base value only where the schema says it means "no limit" (tension_max).
   const bool inf_is_none = ref.field != nullptr && ref.field->infinite_means_none;
-  for (int k = 0; k < ref.width; ++k)
+  for (int k = 0; k < ref.width; ++k) {
     if (!std::isfinite(before[k]) && !(inf_is_none && before[k] > 0))
       return "base value of " + path + " is not finite";
+  }
   // The base value passes the leaf's own range check (the loader validated it with the same
   // rule); a new value is written when the check accepts it, else the base value again.
   model::System sys = st.system;

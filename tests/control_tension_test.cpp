@@ -68,9 +68,10 @@ TEST(TensionDistribution, MatchesActiveSetEnumeration) {
     const int nw = trial % 3 == 0 ? 3 : 6;
     const int m = nw + static_cast<int>(rng() % 5);  // 0 to 4 redundant cables
     MatrixXd W(nw, m);
-    for (int i = 0; i < nw; ++i)
+    for (int i = 0; i < nw; ++i) {
       for (int k = 0; k < m; ++k)
         W(i, k) = U(rng);
+    }
     const VectorXd tmin = VectorXd::Constant(m, 2.0 * P(rng));
     VectorXd w;
     if (trial % 4 == 3) {

@@ -42,21 +42,23 @@ Eigen::VectorXd values(const Eigen::Matrix<AD, Eigen::Dynamic, 1>& y) {
 
 Eigen::MatrixXd jac(const Eigen::Matrix<AD, Eigen::Dynamic, 1>& y, int n) {
   Eigen::MatrixXd J(y.size(), n);
-  for (Eigen::Index k = 0; k < y.size(); ++k)
+  for (Eigen::Index k = 0; k < y.size(); ++k) {
     if (y[k].derivatives().size() == n) {
       J.row(k) = y[k].derivatives().transpose();
     } else {
       J.row(k).setZero();  // a constant: AutoDiff leaves its derivative vector empty
     }
+  }
   return J;
 }
 
 template <class M>
 Eigen::Matrix<typename M::Scalar, Eigen::Dynamic, 1> flat(const M& m) {
   Eigen::Matrix<typename M::Scalar, Eigen::Dynamic, 1> v(m.size());
-  for (Eigen::Index c = 0; c < m.cols(); ++c)
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
     for (Eigen::Index r = 0; r < m.rows(); ++r)
       v[c * m.rows() + r] = m(r, c);
+  }
   return v;
 }
 
@@ -268,9 +270,10 @@ TEST(ModelGeometry, SinCosMemoIsStdSinAndCosBitForBit) {
   for (int k = 0; k < 3000; ++k)
     xs.push_back(angle(rng));
   SCOPED_TRACE("seed " + std::to_string(seed));
-  for (int round = 0; round < 3; ++round)  // new, remembered, then evicted and new again
+  for (int round = 0; round < 3; ++round) {  // new, remembered, then evicted and new again
     for (double x : xs)
       check(x);
+  }
   for (double x :
        {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
         std::numeric_limits<double>::quiet_NaN()}) {

@@ -107,9 +107,10 @@ Solved solve(const std::string& text) {
   // These tests hold the derivative-free path to dense grids: a system the smooth (Ipopt) path
   // covers as well (a rigid payload with one cable per quadrotor, docs/model.md §12a) is run on
   // the derivative-free path all the same, as `optimize.method: derivative_free` would.
-  if (s.problem.formulation.smooth)
+  if (s.problem.formulation.smooth) {
     s.problem.formulation =
         vacts::optimize::choose_formulation(s.problem.spec, s.problem.free, true);
+  }
   EXPECT_FALSE(s.problem.formulation.smooth);
   FreeModel model = vacts::io::make_free_model(s.st, s.problem.spec, s.problem.free);
   s.res = vacts::optimize::optimize_free(model, s.problem.formulation);

@@ -59,9 +59,10 @@ std::string without_columns(const std::string& table, const std::string& prefix)
   std::vector<bool> keep;
   for (const std::string& line : lines_of(table)) {
     const std::vector<std::string> f = csv_fields(line);
-    if (keep.empty())
+    if (keep.empty()) {
       for (const std::string& name : f)
         keep.push_back(name.rfind(prefix, 0) != 0);
+    }
     bool first = true;
     for (std::size_t k = 0; k < f.size(); ++k) {
       if (!keep[k]) continue;
@@ -100,9 +101,10 @@ TEST(SweepCertify, CertificationCountsAndTheDefaultKeepsTheTable) {
     }
   }
   ASSERT_EQ(flags.size(), 3u);
-  for (std::size_t r = 1; r < rows.size(); ++r)
+  for (std::size_t r = 1; r < rows.size(); ++r) {
     for (const std::size_t k : flags)
       EXPECT_EQ(csv_fields(rows[r])[k], "1") << rows[r];
+  }
   const auto on = nlohmann::json::parse(slurp(d / "on" / "results.json"));
   const auto off = nlohmann::json::parse(slurp(d / "off" / "results.json"));
   EXPECT_EQ(on["rows"]["uncertified"], 0);

@@ -149,9 +149,10 @@ void check_margins_equal(unsigned seed_fallback, int trials) {
     // ~1e-14); the QR of the double path and the determinants of the kernel differ in rounding.
     for (size_t j = 0; j < normals.size(); ++j) {
       bool found = false;
-      for (const Facet& f : facets)
+      for (const Facet& f : facets) {
         found = found || ((f.normal.head<D>() - normals[j]).cwiseAbs().maxCoeff() <= 1e-9 &&
                           std::abs(f.offset - offsets[j]) <= 1e-9 * (1 + std::abs(f.offset)));
+      }
       EXPECT_TRUE(found) << "trial " << t << " kernel facet " << j << " has no match";
     }
     const double kmin = *std::min_element(km.begin(), km.end());
@@ -188,9 +189,10 @@ TEST(WrenchKernel, SubsetNormalIsOrthogonalAndSpansVolume) {
   std::normal_distribution<double> N(0.0, 1.0);
   for (int t = 0; t < 20; ++t) {
     Eigen::Matrix<double, 6, 5> G;
-    for (int r = 0; r < 6; ++r)
+    for (int r = 0; r < 6; ++r) {
       for (int c = 0; c < 5; ++c)
         G(r, c) = N(rng);
+    }
     const Vec6 n = subset_normal_t(G);
     // |n|^2 = det(G^T G) (Cauchy-Binet), and n is orthogonal to every column (1e-10 relative:
     // round-off of 5x5 eliminations on O(1) entries).

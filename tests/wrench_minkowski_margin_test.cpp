@@ -115,9 +115,10 @@ void check_boxes(MinkowskiScratch& s, std::mt19937& rng, const std::string& what
     Vec6 c = Vec6::Zero(), half = Vec6::Zero();
     const double off = b == 0 ? 0.0 : (b == 3 ? 20.0 : 2.0 * u(rng));
     c.head(d) = mid.head(d) + off * random_unit(rng, d).head(d);
-    if (b % 2 == 1)
+    if (b % 2 == 1) {
       for (int k = 0; k < d; ++k)
         half[k] = 0.3 * u(rng);
+    }
     expect_same_margin(s, c, half, what + ", box " + std::to_string(b));
   }
 }
@@ -139,9 +140,10 @@ TEST(MinkowskiMargin, RandomSums3D) {
       add_polygon(s, random_unit(rng, 3), random_unit(rng, 3), poly.data(),
                   static_cast<int>(poly.size()));
     }
-    for (int i = 0; i < S; ++i)
+    for (int i = 0; i < S; ++i) {
       add_segment(s, random_unit(rng, 3), 0.5,
                   0.5 + 4 * std::uniform_real_distribution<>(0, 1)(rng));
+    }
     check_boxes(s, rng,
                 "3-D trial " + std::to_string(trial) + ": " + std::to_string(P) + " polygons, " +
                     std::to_string(S) + " segments");

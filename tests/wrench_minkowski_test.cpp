@@ -322,9 +322,10 @@ double cgal_gamma(const System& s, const Analysis& a, size_t* facet_count = null
       set.push_back(cr.tension_min * g[static_cast<size_t>(idx[0])]);
       set.push_back(cr.tension_max * g[static_cast<size_t>(idx[0])]);
     } else {
-      for (const Vec2& t : a.quadrotors[static_cast<size_t>(j)].polygon)
+      for (const Vec2& t : a.quadrotors[static_cast<size_t>(j)].polygon) {
         set.push_back(t.x() * g[static_cast<size_t>(idx[0])] +
                       t.y() * g[static_cast<size_t>(idx[1])]);
+      }
     }
   }
   std::vector<Vec6> verts;

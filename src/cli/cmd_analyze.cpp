@@ -27,10 +27,11 @@ int run_analyze(const AnalyzeArgs& args) {
   // Options, best yaws (analysis: {yaw: optimal}), the analysis and w_s: io::StudyAnalysis, the
   // same steps as the Python module's analyze.
   const io::StudyAnalysis run(st);
-  if (args.json)
+  if (args.json) {
     std::cout << run.json().dump(2) << '\n';
-  else
+  } else {
     run.write_text(std::cout);
+  }
   return run.result->status == wrench::Status::error ? 1 : 0;
 }
 

@@ -262,13 +262,15 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
                                                     : "-");
     out << line;
   }
-  if (uncertified > 0)
+  if (uncertified > 0) {
     out << "  (" << uncertified << " tension interval" << (uncertified == 1 ? "" : "s")
         << " NOT certified: a tangency or a degenerate attitude narrower than the end accuracy;"
         << " the values are the scan's, unproven; docs/model.md §11)\n";
-  if (certified > 0)
+  }
+  if (certified > 0) {
     out << "  (certified: interval enclosures prove that no feasible piece was missed and that"
         << " the ends are within the tolerance; docs/model.md §11)\n";
+  }
   if (polygons > 0)
     out << "  ('-': the cable shares its quadrotor, whose tension space is a polygon)\n";
   out << "\nW_a:       dimension " << d << ", " << a.wrench_set.facets.size() << " facets, "

@@ -210,9 +210,10 @@ std::optional<Violation> validate_open(const System& sys) {
     const int sj = cables_on(sys, j);
     c.rule(sj == 1 || sj == 2, Path{"quadrotors", j},
            [&] { return "expected 1 or 2 cables on each quadrotor, found " + std::to_string(sj); });
-    if (sys.has_winch)
+    if (sys.has_winch) {
       for (const Entry& f : g.quad_winch)
         c.field(f, sys, e, path_of(*f.field, e));
+    }
   }
   const PayloadParams& pl = sys.payload;
   const std::size_t na = pl.attachments.size();
@@ -246,9 +247,10 @@ std::optional<Violation> validate_open(const System& sys) {
            });
     for (const Entry& f : g.cable_body)
       c.field(f, sys, e, path_of(*f.field, e));
-    if (sys.has_winch)
+    if (sys.has_winch) {
       for (const Entry& f : g.cable_winch)
         c.field(f, sys, e, path_of(*f.field, e));
+    }
   }
   for (const Entry& f : g.required)
     c.field(f, sys, 0, path_of(*f.field, 0));

@@ -143,9 +143,10 @@ BestYaw best_yaw(const model::System& sys, model::System& scratch, wrench::Works
     if (!improved) break;
     local(bestyaw);
   }
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
     scratch.quadrotors[static_cast<std::size_t>(j)].yaw =
         wrap(bestyaw[static_cast<std::size_t>(j)]);
+  }
   for (int j = 0; j < n; ++j)
     out.yaw[static_cast<std::size_t>(j)] = scratch.quadrotors[static_cast<std::size_t>(j)].yaw;
   // The final analysis at the reported yaws: its status and margin are what a row reports.

@@ -116,9 +116,10 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
     std::vector<StaticsParams<double>> p0(static_cast<std::size_t>(I.m));
     std::array<double, kPayloadCount> q0{};
     StaticsShape sh;
-    for (int i = 0; i < I.m; ++i)
+    for (int i = 0; i < I.m; ++i) {
       wrench::extract_statics_params(s0, s0.cables[static_cast<std::size_t>(i)].quadrotor, i, p0[i],
                                      K.shape[i]);
+    }
     extract_payload(s0, q0);
     if (q0[kDistForce] != 0.0 || q0[kDistForce + 1] != 0.0 || q0[kDistForce + 2] != 0.0)
       any_disturbance = true;
@@ -196,9 +197,10 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
           set += (set.empty() ? "" : ",") + std::to_string(e);
       }
       for (const char* sg : {"+", "-"}) {
-        for (int k = 0; k < I.V; ++k)
+        for (int k = 0; k < I.V; ++k) {
           I.names.push_back(cs + "margin facet(" + set + "," + sg + ") vertex " +
                             std::to_string(k));
+        }
       }
     }
     const std::size_t epi_end = I.names.size();

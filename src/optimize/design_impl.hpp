@@ -156,9 +156,10 @@ template <class T, int N>
 bool solve_pivot(Eigen::Matrix<T, N, N> A, Eigen::Matrix<T, N, 1> b, Eigen::Matrix<T, N, 1>& y,
                  T& det) {
   double scale = 0.0;
-  for (int r = 0; r < N; ++r)
+  for (int r = 0; r < N; ++r) {
     for (int c = 0; c < N; ++c)
       scale = std::max(scale, std::abs(val(A(r, c))));
+  }
   det = T(1.0);
   for (int k = 0; k < N; ++k) {
     int piv = k;
@@ -452,9 +453,10 @@ struct DesignModel::Impl {
       margin_rows<3, T>(v.data(), lo.data(), hi.data(), w.data(), s, out, r, gamma, gamma_row);
     } else {
       const T L = T(K.L);
-      for (int i = 0; i < m; ++i)
+      for (int i = 0; i < m; ++i) {
         g[i] = wrench::wrench_generator_t(
             6, v[i], V3<T>(K.xB[static_cast<std::size_t>(i)].template cast<T>()), L);
+      }
       wr = wrench::required_wrench_t(q[kPayloadMass], q[kPGravity], fe,
                                      V3<T>(K.xC.template cast<T>()), V3<T>(K.me.template cast<T>()),
                                      L);

@@ -408,10 +408,11 @@ Study load_text(std::string_view text, const std::string& file) {
     if (a.range && a.count() > kResolvedValuesMax) {
       // A long range restated as written (kResolvedValuesMax): read again, the same doubles.
       nlohmann::json r = {{"from", a.range->from}, {"to", a.range->to}};
-      if (a.range->step)
+      if (a.range->step) {
         r["step"] = *a.range->step;
-      else
+      } else {
         r["count"] = a.count();
+      }
       axes.push_back({{"path", a.target.path}, {"values", std::move(r)}});
       continue;
     }

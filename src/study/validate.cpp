@@ -178,9 +178,10 @@ int cross_field_group(const std::string& path) {
 // Whether some quadrotor carries two cables whose geometry is given (not derived from a
 // position): only those can stop closing when an axis changes a direction, length or mount.
 bool has_given_pair(const model::System& sys) {
-  for (int j = 0; j < sys.n(); ++j)
+  for (int j = 0; j < sys.n(); ++j) {
     if (!sys.quadrotors[static_cast<std::size_t>(j)].placed && model::cables_on(sys, j) == 2)
       return true;
+  }
   return false;
 }
 

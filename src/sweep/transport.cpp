@@ -50,11 +50,12 @@ void receive_chunk(int src, std::uint64_t begin, std::uint64_t end, Chunk& into)
   ChunkHeader h{};
   MPI_Recv(&h, static_cast<int>(sizeof h), MPI_BYTE, src, kHeaderTag, MPI_COMM_WORLD,
            MPI_STATUS_IGNORE);
-  if (h.begin != begin || h.end != end)
+  if (h.begin != begin || h.end != end) {
     throw SweepError(SweepError::Kind::io,
                      "MPI: rank " + std::to_string(src) + " sent rows " + std::to_string(h.begin) +
                          ".." + std::to_string(h.end) + " where rows " + std::to_string(begin) +
                          ".." + std::to_string(end) + " were expected");
+  }
   into.begin = h.begin;
   into.end = h.end;
   into.counts = {h.ok, h.infeasible, h.error, h.uncertified};

@@ -420,9 +420,10 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
     // (FlyCrane at K = 64: 262144 points), so the report then lists the exact facets alone.
     constexpr double kMaxHullPoints6 = 1000;
     double points = 1;
-    for (int j = 0; j < w.n; ++j)
+    for (int j = 0; j < w.n; ++j) {
       points *=
           w.s[static_cast<size_t>(j)] == 1 ? 2.0 : static_cast<double>(w.options.polygon_rays);
+    }
     ws_out.vertices_omitted = w.options.want_vertices && d == 6 && points > kMaxHullPoints6;
     if (w.options.want_vertices && !ws_out.vertices_omitted) {
       for (int j = 0; j < w.n; ++j) {

@@ -34,9 +34,10 @@ struct Span {
   bool add(const Vec6& v) {
     if (rank >= d) return false;
     Vec6 r = v;
-    for (int pass = 0; pass < 2; ++pass)
+    for (int pass = 0; pass < 2; ++pass) {
       for (int i = 0; i < rank; ++i)
         r -= q[static_cast<size_t>(i)].dot(r) * q[static_cast<size_t>(i)];
+    }
     const double len = r.norm();
     if (!(len > kMinkowskiRankTol)) return false;
     q[static_cast<size_t>(rank++)] = r / len;
@@ -54,9 +55,10 @@ struct Span {
       for (int a = 0; a < d; ++a) {
         Vec6 r = Vec6::Zero();
         r[a] = 1.0;
-        for (int pass = 0; pass < 2; ++pass)
+        for (int pass = 0; pass < 2; ++pass) {
           for (int i = 0; i < s.rank; ++i)
             r -= s.q[static_cast<size_t>(i)].dot(r) * s.q[static_cast<size_t>(i)];
+        }
         const double len = r.norm();
         if (len > best_len) {
           best_len = len;
@@ -447,9 +449,10 @@ struct Enumerator {
     // not explored (without this, FlyCrane's 3 polygons would enumerate K^3 edge triples for the
     // 5 edges that no choice can supply).
     int avail = 0;
-    for (int j = from; j < N; ++j)
+    for (int j = from; j < N; ++j) {
       if (s.summands[static_cast<size_t>(j)].dim == 2 && s.choice[static_cast<size_t>(j)] == -2)
         ++avail;
+    }
     // When the children's cones are the first pointed ones (D - 1 free dimensions, 3 or 2, and
     // at least as many edge conditions), this node's complement basis is computed once and cut
     // for every child (cut_basis) instead of region_exceeds computing each child's afresh.

@@ -44,12 +44,14 @@ int fast_complement(const Span& sp, std::array<Vec6, 6>& out) {
     }
     Vec6 b = M.col(best);
     // Re-orthogonalise against the span and the basis so far (rounding of the projector).
-    for (int i = 0; i < sp.rank; ++i)
+    for (int i = 0; i < sp.rank; ++i) {
       b.head(d) -= sp.q[static_cast<size_t>(i)].head(d).dot(b.head(d)) *
                    sp.q[static_cast<size_t>(i)].head(d);
-    for (int i = 0; i < t; ++i)
+    }
+    for (int i = 0; i < t; ++i) {
       b.head(d) -=
           out[static_cast<size_t>(i)].head(d).dot(b.head(d)) * out[static_cast<size_t>(i)].head(d);
+    }
     b.head(d).normalize();
     out[static_cast<size_t>(t)] = b;
     // Deflate: M <- (I - b b^T) M.
@@ -106,9 +108,10 @@ bool Enumerator::cut_basis(const std::array<Vec6, 6>& B, int D, const Vec6& e,
     vv += v[static_cast<size_t>(i)] * v[static_cast<size_t>(i)];
     z += v[static_cast<size_t>(i)] * B[static_cast<size_t>(i)];
   }
-  for (int t = 0; t + 1 < D; ++t)
+  for (int t = 0; t + 1 < D; ++t) {
     out[static_cast<size_t>(t)] =
         B[static_cast<size_t>(t)] - (2.0 * v[static_cast<size_t>(t)] / vv) * z;
+  }
   return true;
 }
 
@@ -427,9 +430,10 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
     }
     double big = g.origin.head(d).norm();
     if (g.dim == 1) big = std::max(big, (g.origin + g.u).head(d).norm());
-    for (int k = 0; g.dim == 2 && k < g.count; ++k)
+    for (int k = 0; g.dim == 2 && k < g.count; ++k) {
       big = std::max(
           big, detail::polygon_point(g, s.local[static_cast<size_t>(g.first + k)]).head(d).norm());
+    }
     size += big;
   }
   if (all.rank < d) {
@@ -438,10 +442,12 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
   }
   // The polygons' vertices in R^d, for the bound's points (within the reserve: no allocation).
   s.point.resize(s.local.size());
-  for (const Summand& g : s.summands)
-    for (int k = 0; g.dim == 2 && k < g.count; ++k)
+  for (const Summand& g : s.summands) {
+    for (int k = 0; g.dim == 2 && k < g.count; ++k) {
       s.point[static_cast<size_t>(g.first + k)] =
           detail::polygon_point(g, s.local[static_cast<size_t>(g.first + k)]);
+    }
+  }
   detail::MarginSearch m;
   m.center.head(d) = center.head(d);
   m.half.head(d) = half.head(d);

@@ -88,10 +88,11 @@ inline void randomize_quadrotor0(model::System& s, std::mt19937& rng, int kind, 
   model::QuadrotorSlot& q = s.quadrotors[0];
   q.yaw = pi * U(rng);
   q.body.com = model::Vec3(0.02 * U(rng), 0.02 * U(rng), -0.02 + 0.01 * U(rng));
-  if (wide)
+  if (wide) {
     q.body.thrust_min = U(rng) > 0.6 ? 4.0 + 0.45 * U(rng) : 0.3 * (1.0 + U(rng));
-  else
+  } else {
     q.body.thrust_min = 0.3 * (1.0 + U(rng));
+  }
   q.attach = model::Vec3(0.03 * U(rng), 0.03 * U(rng), -0.05 + 0.02 * U(rng));
   q.winch.side = U(rng) > 0 ? 1 : -1;
   q.winch.drum_radius = 0.01 + 0.02 * (1.0 + U(rng));

@@ -108,9 +108,10 @@ model::Vec3T<S> pair_normal_t(const model::Vec3T<S>& a, const model::Vec3T<S>& b
 template <class S, int N>
 S determinant_pivot_t(Eigen::Matrix<S, N, N> A) {
   double scale = 0.0;
-  for (int r = 0; r < N; ++r)
+  for (int r = 0; r < N; ++r) {
     for (int c = 0; c < N; ++c)
       scale = std::max(scale, std::abs(value_of(A(r, c))));
+  }
   S det = S(1.0);
   for (int k = 0; k < N; ++k) {
     int piv = k;
