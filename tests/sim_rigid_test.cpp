@@ -358,7 +358,7 @@ TEST(RigidSimulation, TwoCablesPerQuadrotorTakeOffAndTurn) {
   for (int j = 0; j < 3; ++j) {
     const double a = (120.0 * j + 30.0) * kDeg;
     q.x[static_cast<size_t>(j)] =
-        Vec3(0.9 * std::cos(a), 0.9 * std::sin(a), 0.8) - km.x_I[static_cast<size_t>(2 * j)];
+        Vec3(0.9 * std::cos(a), 0.9 * std::sin(a), 0.8) - km.x_I[2 * static_cast<size_t>(j)];
   }
   kinematics::Configuration cfg(6);
   ASSERT_TRUE(kinematics::cable_parameters(km, q, cfg));

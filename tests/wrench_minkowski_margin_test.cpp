@@ -106,7 +106,7 @@ void check_boxes(MinkowskiScratch& s, std::mt19937& rng, const std::string& what
     if (g.dim == 2) {
       Vec2 c = Vec2::Zero();
       for (int k = 0; k < g.count; ++k)
-        c += s.local[static_cast<size_t>(g.first + k)] / g.count;
+        c += s.local[static_cast<size_t>(g.first) + static_cast<size_t>(k)] / g.count;
       mid += c.x() * g.e1 + c.y() * g.e2;
     }
   }

@@ -70,7 +70,7 @@ std::vector<std::vector<Vec6>> vertex_sets(const MinkowskiScratch& s) {
     }
     if (g.dim == 2) {
       for (int k = 0; k < g.count; ++k) {
-        const Vec2& p = s.local[static_cast<size_t>(g.first + k)];
+        const Vec2& p = s.local[static_cast<size_t>(g.first) + static_cast<size_t>(k)];
         v.push_back(g.origin + p.x() * g.e1 + p.y() * g.e2);
       }
     }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cfenv>
 #include <cmath>
+#include <cstddef>
 
 #include "certify_batch.hpp"
 #include "certify_interval.hpp"
@@ -131,10 +132,11 @@ template <int W>
   }
   if constexpr (W > 2) {  // the halves, which may agree (each lane the same bounds either way)
     point_enclosures<W / 2>(hc, t, ok, out);
-    point_enclosures<W / 2>(hc, t + W / 2, ok + W / 2, out + W / 2 * 9);
+    point_enclosures<W / 2>(hc, t + W / 2, ok + W / 2,
+                            out + static_cast<std::ptrdiff_t>(W / 2) * 9);
   } else {
     for (int l = 0; l < W; ++l)
-      ok[l] = point_enclosure(hc, t[l], out + l * 9);
+      ok[l] = point_enclosure(hc, t[l], out + static_cast<std::ptrdiff_t>(l) * 9);
   }
 }
 template <int W>
@@ -158,10 +160,11 @@ template <int W>
   }
   if constexpr (W > 2) {
     segment_enclosures<W / 2>(hc, a, b, ok, out);
-    segment_enclosures<W / 2>(hc, a + W / 2, b + W / 2, ok + W / 2, out + W / 2 * 9);
+    segment_enclosures<W / 2>(hc, a + W / 2, b + W / 2, ok + W / 2,
+                              out + static_cast<std::ptrdiff_t>(W / 2) * 9);
   } else {
     for (int l = 0; l < W; ++l)
-      ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + l * 9);
+      ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + static_cast<std::ptrdiff_t>(l) * 9);
   }
 }
 
@@ -240,22 +243,22 @@ void points_batch(int lanes, const SingleCableFeasibility& hc, const double* t, 
   if (lanes == 8 && has_avx512()) return points8(hc, t, ok, out);
   if (lanes >= 4 && has_avx2()) {
     for (int l = 0; l < lanes; l += 4)
-      points4(hc, t + l, ok + l, out + l * 9);
+      points4(hc, t + l, ok + l, out + static_cast<std::ptrdiff_t>(l) * 9);
     return;
   }
   for (int l = 0; l < lanes; l += 2)
-    points2(hc, t + l, ok + l, out + l * 9);
+    points2(hc, t + l, ok + l, out + static_cast<std::ptrdiff_t>(l) * 9);
 }
 void segments_batch(int lanes, const SingleCableFeasibility& hc, const double* a, const double* b,
                     bool* ok, D* out) {
   if (lanes == 8 && has_avx512()) return segments8(hc, a, b, ok, out);
   if (lanes >= 4 && has_avx2()) {
     for (int l = 0; l < lanes; l += 4)
-      segments4(hc, a + l, b + l, ok + l, out + l * 9);
+      segments4(hc, a + l, b + l, ok + l, out + static_cast<std::ptrdiff_t>(l) * 9);
     return;
   }
   for (int l = 0; l < lanes; l += 2)
-    segments2(hc, a + l, b + l, ok + l, out + l * 9);
+    segments2(hc, a + l, b + l, ok + l, out + static_cast<std::ptrdiff_t>(l) * 9);
 }
 
 }  // namespace certify
@@ -274,11 +277,14 @@ void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, con
   bool okl[8];
   for (int l0 = 0; l0 < n; l0 += lanes) {
     if (lanes == 1) {
-      okl[l0] = derivative ? hc.slacks_of(D(I(ta[l0], tb[l0]), I(1.0)), gd + l0 * 9)
-                           : point_enclosure(hc, ta[l0], gp + l0 * 9);
+      okl[l0] = derivative ? hc.slacks_of(D(I(ta[l0], tb[l0]), I(1.0)),
+                                          gd + static_cast<std::ptrdiff_t>(l0) * 9)
+                           : point_enclosure(hc, ta[l0], gp + static_cast<std::ptrdiff_t>(l0) * 9);
     } else {
-      derivative ? segments_batch(lanes, hc, ta + l0, tb + l0, okl + l0, gd + l0 * 9)
-                 : points_batch(lanes, hc, ta + l0, okl + l0, gp + l0 * 9);
+      derivative
+          ? segments_batch(lanes, hc, ta + l0, tb + l0, okl + l0,
+                           gd + static_cast<std::ptrdiff_t>(l0) * 9)
+          : points_batch(lanes, hc, ta + l0, okl + l0, gp + static_cast<std::ptrdiff_t>(l0) * 9);
     }
   }
   for (int l = 0; l < n; ++l) {

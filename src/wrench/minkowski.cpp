@@ -25,7 +25,7 @@ void MinkowskiScratch::reserve(int n, int max_vertices) {
   sorted_edge.reserve(total);
   edge.reserve(total);
   point.reserve(total);
-  hull_in.reserve(static_cast<size_t>(max_vertices + 8));
+  hull_in.reserve(static_cast<size_t>(max_vertices) + 8);
   hull_out.reserve(2 * static_cast<size_t>(max_vertices + 8));
   choice.reserve(static_cast<size_t>(n));
   window.reserve(total);
@@ -136,7 +136,7 @@ void add_polygon(MinkowskiScratch& s, const Vec6& ga, const Vec6& gb, const Vec2
     int rot = 0;
     double amin = model::kInf;
     for (int k = 0; k < K; ++k) {
-      const Vec2& nu = s.normal2[static_cast<size_t>(sm.first + k)];
+      const Vec2& nu = s.normal2[static_cast<size_t>(sm.first) + static_cast<size_t>(k)];
       const double a = std::atan2(nu.y(), nu.x());
       if (a < amin) {
         amin = a;
@@ -146,7 +146,7 @@ void add_polygon(MinkowskiScratch& s, const Vec6& ga, const Vec6& gb, const Vec2
     sm.rot = rot;
     for (int i = 0; i < K; ++i) {
       const int k = (rot + i) % K;
-      const Vec2& nu = s.normal2[static_cast<size_t>(sm.first + k)];
+      const Vec2& nu = s.normal2[static_cast<size_t>(sm.first) + static_cast<size_t>(k)];
       s.angle.push_back(std::atan2(nu.y(), nu.x()));
       s.sorted_edge.push_back(k);
     }
@@ -188,7 +188,7 @@ double support_brute_force(const MinkowskiScratch& s, const Vec6& n) {
     if (g.dim == 2) {
       best = -model::kInf;
       for (int k = 0; k < g.count; ++k) {
-        const Vec2& v = s.local[static_cast<size_t>(g.first + k)];
+        const Vec2& v = s.local[static_cast<size_t>(g.first) + static_cast<size_t>(k)];
         const Vec6 w = g.origin + v.x() * g.e1 + v.y() * g.e2;
         best = std::max(best, w.head(d).dot(n.head(d)));
       }

@@ -197,11 +197,11 @@ struct Enumerator {
     if (sm.dim == 2 && k >= 0) {
       const double x = sm.e1.head(d).dot(n.head(d)), y = sm.e2.head(d).dot(n.head(d));
       const double len = std::sqrt(x * x + y * y);
-      const Vec2& nu = s.normal2[static_cast<size_t>(sm.first + k)];
+      const Vec2& nu = s.normal2[static_cast<size_t>(sm.first) + static_cast<size_t>(k)];
       if (len > kMinkowskiRankTol &&
           std::abs(x * nu.y() - y * nu.x()) <= 0.5 * kMinkowskiAngleTol * len &&
           x * nu.x() + y * nu.y() > 0) {
-        const Vec2& v = s.local[static_cast<size_t>(sm.first + k)];
+        const Vec2& v = s.local[static_cast<size_t>(sm.first) + static_cast<size_t>(k)];
         return Face{k, k, sm.origin.head(d).dot(n.head(d)) + v.x() * x + v.y() * y};
       }
     }
@@ -253,7 +253,8 @@ struct Enumerator {
       if (c == -1) continue;
       const Face f = j < 64 ? small[j] : chosen_face(j, sm, n);
       if (sm.dim == 2 && f.kind >= 0) {
-        const bool added = g.add(s.edge[static_cast<size_t>(sm.first + f.kind)]);
+        const bool added =
+            g.add(s.edge[static_cast<size_t>(sm.first) + static_cast<size_t>(f.kind)]);
         if (added ? c != f.kind : c >= 0) return;
       } else if (c >= 0) {
         return;
@@ -351,7 +352,7 @@ struct Enumerator {
       const int k = s.choice[static_cast<size_t>(i)];
       if (k < 0) continue;
       const Summand& q = s.summands[static_cast<size_t>(i)];
-      const Vec2& nu = s.normal2[static_cast<size_t>(q.first + k)];
+      const Vec2& nu = s.normal2[static_cast<size_t>(q.first) + static_cast<size_t>(k)];
       const Vec6 w = nu.x() * q.e1 + nu.y() * q.e2;  // n . w > 0
       const double b1 = w.head(d).dot(c1.head(d)), b2 = w.head(d).dot(c2.head(d));
       if (!(b1 * b1 + b2 * b2 > kMinkowskiRankTol * kMinkowskiRankTol))
@@ -376,7 +377,7 @@ struct Enumerator {
     std::array<Vec6, kBlock> block_n;
     int nb = 0;
     auto candidate = [&](int k) {
-      if (seeding && s.window[static_cast<size_t>(p.first + k)] == 0) return;
+      if (seeding && s.window[static_cast<size_t>(p.first) + static_cast<size_t>(k)] == 0) return;
       const Vec2& nu = nrm[k];
       // x = A^{-1} nu.
       const double x1 = inv * (a22 * nu.x() - a12 * nu.y());
@@ -414,7 +415,7 @@ struct Enumerator {
       int i = lower_angle(s, p, start);
       for (int step = 0; step < K; ++step) {
         const int ii = (i + step) % K;
-        const double a = s.angle[static_cast<size_t>(p.first + ii)];
+        const double a = s.angle[static_cast<size_t>(p.first) + static_cast<size_t>(ii)];
         double off = a - start;
         while (off < 0)
           off += kTwoPi;
@@ -472,14 +473,15 @@ struct Enumerator {
         continue;
       }
       for (int k = 0; k < p.count; ++k) {
-        if (seeding && s.window[static_cast<size_t>(p.first + k)] == 0) continue;
-        const Vec6& e = s.edge[static_cast<size_t>(p.first + k)];
+        if (seeding && s.window[static_cast<size_t>(p.first) + static_cast<size_t>(k)] == 0)
+          continue;
+        const Vec6& e = s.edge[static_cast<size_t>(p.first) + static_cast<size_t>(k)];
         // The child's cone from this node's rays (docs/model.md §10c): most children of a narrow
         // cone are empty, and are skipped before the span is even extended.
         std::array<Vec6, kMaxCutRays> child;
         int nc = -1;
         if (nr >= 1 && left == 2) {
-          const Vec2& nu = s.normal2[static_cast<size_t>(p.first + k)];
+          const Vec2& nu = s.normal2[static_cast<size_t>(p.first) + static_cast<size_t>(k)];
           nc = cut_cone(rays.data(), nr, e, nu.x() * p.e1 + nu.y() * p.e2, child.data());
           if (nc == 0) {
             ++bnb->pruned_branches;

@@ -71,7 +71,7 @@ double Enumerator::quick_margin(const Vec6& n) const {
     if (sm.dim == 2 && c != -2) {
       // The chosen edge's start vertex, or any vertex of a whole plane: a point of the polygon,
       // whose value is at most the support (equal when n is in the face's normal cone).
-      const Vec2& p = s.local[static_cast<size_t>(sm.first + (c >= 0 ? c : 0))];
+      const Vec2& p = s.local[static_cast<size_t>(sm.first) + static_cast<size_t>(c >= 0 ? c : 0)];
       v += sm.origin.head(d).dot(n.head(d)) + p.x() * sm.e1.head(d).dot(n.head(d)) +
            p.y() * sm.e2.head(d).dot(n.head(d));
     } else {
@@ -127,7 +127,7 @@ bool Enumerator::region_exceeds(const Span& sp, Vec6* rays_out, int& nr_out,
     const int k = s.choice[static_cast<size_t>(i)];
     if (k < 0) continue;
     const Summand& q = s.summands[static_cast<size_t>(i)];
-    const Vec2& nu = s.normal2[static_cast<size_t>(q.first + k)];
+    const Vec2& nu = s.normal2[static_cast<size_t>(q.first) + static_cast<size_t>(k)];
     w[static_cast<size_t>(r++)] = nu.x() * q.e1 + nu.y() * q.e2;
   }
   // Fewer conditions than dimensions: the allowed cone holds a line, on which a linear bound
@@ -255,7 +255,7 @@ Vec6 Enumerator::fixed_point() const {
     const Summand& sm = s.summands[static_cast<size_t>(j)];
     const int c = s.choice[static_cast<size_t>(j)];
     if (sm.dim == 2 && c != -2) {
-      u += s.point[static_cast<size_t>(sm.first + (c >= 0 ? c : 0))];
+      u += s.point[static_cast<size_t>(sm.first) + static_cast<size_t>(c >= 0 ? c : 0)];
     } else if (sm.dim == 0 || c != -2) {
       u += sm.origin;
     }
@@ -330,7 +330,7 @@ bool Enumerator::rays_exceed(const Vec6* rays_in, int nr, const Vec6& ufix) cons
     const Summand& sm = s.summands[static_cast<size_t>(j)];
     if (s.choice[static_cast<size_t>(j)] != -2 || sm.dim == 0) continue;
     if (sm.dim == 2) {
-      u += s.point[static_cast<size_t>(sm.first + support_vertex(j, sm, n0))];
+      u += s.point[static_cast<size_t>(sm.first) + static_cast<size_t>(support_vertex(j, sm, n0))];
     } else {
       u += sm.u.dot(n0) > 0 ? Vec6(sm.origin + sm.u) : sm.origin;
     }
@@ -431,8 +431,10 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
     double big = g.origin.head(d).norm();
     if (g.dim == 1) big = std::max(big, (g.origin + g.u).head(d).norm());
     for (int k = 0; g.dim == 2 && k < g.count; ++k) {
-      big = std::max(
-          big, detail::polygon_point(g, s.local[static_cast<size_t>(g.first + k)]).head(d).norm());
+      big = std::max(big, detail::polygon_point(
+                              g, s.local[static_cast<size_t>(g.first) + static_cast<size_t>(k)])
+                              .head(d)
+                              .norm());
     }
     size += big;
   }
@@ -444,8 +446,8 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
   s.point.resize(s.local.size());
   for (const Summand& g : s.summands) {
     for (int k = 0; g.dim == 2 && k < g.count; ++k) {
-      s.point[static_cast<size_t>(g.first + k)] =
-          detail::polygon_point(g, s.local[static_cast<size_t>(g.first + k)]);
+      s.point[static_cast<size_t>(g.first) + static_cast<size_t>(k)] =
+          detail::polygon_point(g, s.local[static_cast<size_t>(g.first) + static_cast<size_t>(k)]);
     }
   }
   detail::MarginSearch m;
@@ -529,8 +531,9 @@ MinkowskiMargin minkowski_margin(MinkowskiScratch& s, const Vec6& center, const 
       const int i = detail::lower_angle(s, g, std::atan2(y, x));
       for (int o = -1; o <= 0; ++o) {
         const int ii = (i + o + g.count) % g.count;
-        s.window[static_cast<size_t>(g.first + s.sorted_edge[static_cast<size_t>(g.first + ii)])] =
-            1;
+        s.window[static_cast<size_t>(g.first) +
+                 static_cast<size_t>(
+                     s.sorted_edge[static_cast<size_t>(g.first) + static_cast<size_t>(ii)])] = 1;
       }
     }
     s.choice.assign(s.summands.size(), -2);

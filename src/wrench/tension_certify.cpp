@@ -292,8 +292,8 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
     p.ga = gp + static_cast<std::ptrdiff_t>(i) * 9;
     p.gb = gp + static_cast<std::ptrdiff_t>(i + 1) * 9;
     enclosures += (i == 0 ? 2 : 1);  // the points at its ends (lo: the first piece's)
-    enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full, gs + l * 9,
-                           p.ok_a && p.ok_b && oks[l]);
+    enclosures += classify(hc, p, hi, min_width, top_of_range, segs, full,
+                           gs + static_cast<std::ptrdiff_t>(l) * 9, p.ok_a && p.ok_b && oks[l]);
   }
   return enclosures;
 }

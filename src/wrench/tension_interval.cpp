@@ -1,6 +1,7 @@
 // Tension interval T of a quadrotor with one cable (docs/model.md §5, §11).
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -424,7 +425,7 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
         b.estimate = it[j].estimate();
         if (++cur[j] < sb[j]->n_bd) start(j);
       }
-      t[2 * j] = y[0];
+      t[2 * static_cast<std::ptrdiff_t>(j)] = y[0];
       t[2 * j + 1] = np[j] == 2 ? y[1] : y[0];
       any = any || np[j] > 0;
     }
