@@ -172,7 +172,7 @@ BENCHMARK(BM_HyperplaneShifting6D)->Arg(12)->Arg(24)->Unit(benchmark::kMicroseco
 
 /// One whole analysis of a two-cable system with K = state.range(0) polygon rays; counters:
 /// facets of W_a, candidate normals, vertices per polygon.
-void analyze_coupled(benchmark::State& state, model::System s, bool list_facets) {
+void analyze_coupled(benchmark::State& state, const model::System& s, bool list_facets) {
   Options o;
   o.polygon_rays = static_cast<int>(state.range(0));
   o.list_facets = list_facets;

@@ -251,16 +251,22 @@ std::string render_schema_table() {
       fallback = f.required               ? "required"
                  : std::isinf(f.fallback) ? "none"
                                           : number_text(f.fallback);
-      if (f.width() == 3 && !f.required)
-        fallback = "[" + fallback + ", " + fallback + ", " + fallback + "]";
+      if (f.width() == 3 && !f.required) {
+        const std::string one = fallback;
+        fallback = "[";
+        fallback.append(one).append(", ").append(one).append(", ").append(one).append("]");
+      }
     }
     std::string notes(f.doc);
     if (f.needs_winch) notes += " (VACTS)";
     if (f.rigid_only) notes += " (rigid payload)";
     if (f.derived_when_placed) notes += " (derived when the quadrotor is placed)";
-    out += "| `" + path + "` | " + (f.base.empty() ? "" : "`" + std::string(f.base) + "`") + " | " +
-           kinds[static_cast<int>(f.kind)] + " | " + std::string(f.unit) +
-           (f.angle ? " (deg)" : "") + " | " + range + " | " + fallback + " | " + notes + " |\n";
+    out.append("| `").append(path).append("` | ");
+    if (!f.base.empty()) out.append("`").append(f.base).append("`");
+    out.append(" | ").append(kinds[static_cast<int>(f.kind)]).append(" | ").append(f.unit);
+    if (f.angle) out.append(" (deg)");
+    out.append(" | ").append(range).append(" | ").append(fallback).append(" | ").append(notes);
+    out.append(" |\n");
   }
   return out;
 }

@@ -2,10 +2,11 @@
 // the rounding mode, random systems against a dense scan, constructed narrow pieces.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cfenv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <random>
 #include <vector>
 
@@ -21,6 +22,18 @@ namespace {
 using namespace vacts;
 using namespace vacts::wrench;
 using model::System;
+
+/// Bitwise equality of two doubles (-0.0 and 0.0 differ, NaNs are equal only with the same
+/// payload).
+bool same_bits(double x, double y) {
+  return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+}
+/// Bitwise equality of two enclosures, member by member (four doubles, no padding).
+static_assert(sizeof(SlackEnclosure) == 4 * sizeof(double));
+bool same_bits(const SlackEnclosure& x, const SlackEnclosure& y) {
+  return same_bits(x.lower, y.lower) && same_bits(x.upper, y.upper) &&
+         same_bits(x.dlower, y.dlower) && same_bits(x.dupper, y.dupper);
+}
 
 /// Analysis options with the certification on (it is opt-in: `vacts sweep --certify`).
 Options certifying() {
@@ -186,7 +199,7 @@ TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
           const SlackEnclosure &x = e1[l * 9 + k], &y = e2[l * 9 + k], &z = e4[l * 9 + k],
                                &v = e8[l * 9 + k];
           for (const SlackEnclosure* w : {&y, &z, &v}) {
-            EXPECT_EQ(std::memcmp(&x, w, sizeof x), 0)
+            EXPECT_TRUE(same_bits(x, *w))
                 << "trial " << trial << " lane " << l << " slack " << k << ": [" << x.lower << ", "
                 << x.upper << "] vs [" << w->lower << ", " << w->upper << "]";
           }
@@ -198,7 +211,7 @@ TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
         if (enclose_slacks(hc, a[0], b[0], e)) {
           ASSERT_TRUE(ok1[0]);
           for (int k = 0; k < hc.count(); ++k)
-            EXPECT_EQ(std::memcmp(&e[k], &e1[k], sizeof e[k]), 0) << "slack " << k;
+            EXPECT_TRUE(same_bits(e[k], e1[k])) << "slack " << k;
         }
       }
     }
@@ -242,8 +255,8 @@ TEST(CertifiedTension, BisectionBatchGivesTheMidpointsPlainEnclosure) {
         ASSERT_EQ(ok[l], okp[l]) << "lanes " << lanes << " lane " << l;
         for (int k = 0; ok[l] && k < hc.count(); ++k) {
           const SlackEnclosure &x = ep[l * 9 + k], &y = e[l * 9 + k];
-          EXPECT_EQ(std::memcmp(&x.lower, &y.lower, sizeof x.lower), 0) << trial << " " << k;
-          EXPECT_EQ(std::memcmp(&x.upper, &y.upper, sizeof x.upper), 0) << trial << " " << k;
+          EXPECT_TRUE(same_bits(x.lower, y.lower)) << trial << " " << k;
+          EXPECT_TRUE(same_bits(x.upper, y.upper)) << trial << " " << k;
           ++compared;
         }
       }
@@ -264,6 +277,7 @@ TEST(CertifiedTension, RowsCertifiedTogetherEqualOneByOne) {
   for (int trial = 0; trial < 60; ++trial) {
     const System s = random_system(rng);
     std::vector<QuadStaticsModel> q;
+    q.reserve(s.quadrotors.size());
     for (int j = 0; j < static_cast<int>(s.quadrotors.size()); ++j)
       q.push_back(model_of(s, j));
     std::vector<TensionInterval> got(q.size());
@@ -274,8 +288,8 @@ TEST(CertifiedTension, RowsCertifiedTogetherEqualOneByOne) {
       const TensionInterval& g = got[j];
       SCOPED_TRACE("trial " + std::to_string(trial) + " quadrotor " + std::to_string(j));
       ASSERT_EQ(g.pieces, ref.pieces);
-      ASSERT_EQ(std::memcmp(&g.lo, &ref.lo, sizeof g.lo), 0);
-      ASSERT_EQ(std::memcmp(&g.hi, &ref.hi, sizeof g.hi), 0);
+      ASSERT_TRUE(same_bits(g.lo, ref.lo));
+      ASSERT_TRUE(same_bits(g.hi, ref.hi));
       ASSERT_EQ(g.limit, ref.limit);
       ASSERT_EQ(g.certified, ref.certified);
       ASSERT_EQ(g.corrected, ref.corrected);

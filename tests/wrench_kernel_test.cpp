@@ -109,6 +109,7 @@ Random random_case(std::mt19937& rng, int d, int m) {
 template <int D>
 std::vector<Eigen::Matrix<double, D, 1>> heads(const std::vector<Vec6>& g) {
   std::vector<Eigen::Matrix<double, D, 1>> out;
+  out.reserve(g.size());
   for (const Vec6& x : g)
     out.push_back(x.head<D>());
   return out;
@@ -306,6 +307,7 @@ TEST(WrenchKernel, RequiredWrenchJacobianMatchesFiniteDifferences) {
     return Eigen::VectorXd(eval(v));
   };
   std::vector<ADd> xa;
+  xa.reserve(12);
   for (int k = 0; k < 12; ++k)
     xa.emplace_back(x[k], Eigen::VectorXd::Unit(12, k));
   const Eigen::Matrix<ADd, 6, 1> wa = eval(xa);

@@ -68,6 +68,8 @@ TEST(TensionLanes, LanesEqualTheScalarEvaluationBitForBit) {
     const int kind = round % 3, n = 1 + round % FeasibilityLanes::kConfigs;
     std::vector<QuadStaticsModel> models;
     std::vector<SingleCableFeasibility> hc;
+    models.reserve(static_cast<std::size_t>(n));
+    hc.reserve(static_cast<std::size_t>(n));
     for (int j = 0; j < n; ++j)
       models.push_back(random_model(rng, kind));
     for (const QuadStaticsModel& m : models)
@@ -108,6 +110,7 @@ TEST(TensionLanes, IntervalsTogetherEqualIntervalsOneByOne) {
     o.certify = round % 23 == 0;
     const int n = 1 + round % 6;  // groups of 4 and what remains
     std::vector<QuadStaticsModel> q;
+    q.reserve(static_cast<std::size_t>(n));
     for (int j = 0; j < n; ++j)  // mostly one exit kind per round; every 4th round mixed
       q.push_back(random_model(rng, round % 4 == 3 ? j % 3 : (round / 4) % 3));
     std::vector<TensionInterval> got(static_cast<std::size_t>(n));

@@ -238,7 +238,7 @@ TEST(MinkowskiMargin, DegenerateSums) {
 
 namespace {
 /// analyze with and without the full listing: identical gamma, limiting facet and vertex.
-void expect_same_analysis(System s, int K, const char* what) {
+void expect_same_analysis(const System& s, int K, const char* what) {
   Options full, fast;
   full.polygon_rays = fast.polygon_rays = K;
   full.list_facets = true;

@@ -197,9 +197,10 @@ DesignModel::DesignModel(DesignSpec spec) : impl_(nullptr) {
           set += (set.empty() ? "" : ",") + std::to_string(e);
       }
       for (const char* sg : {"+", "-"}) {
+        std::string facet = cs;
+        facet.append("margin facet(").append(set).append(",").append(sg).append(") vertex ");
         for (int k = 0; k < I.V; ++k) {
-          I.names.push_back(cs + "margin facet(" + set + "," + sg + ") vertex " +
-                            std::to_string(k));
+          I.names.push_back(facet + std::to_string(k));
         }
       }
     }

@@ -63,8 +63,6 @@ Error::Error(Location where, std::string path, std::string message)
 
 namespace {
 
-using detail::to_radians;
-
 // ---- pre-scans of the raw bytes (before yaml-cpp sees them) -----------------------------------
 
 // Rejects bytes that are not UTF-8 (overlong forms, surrogates and code points beyond U+10FFFF

@@ -13,8 +13,6 @@ namespace vacts::study {
 
 namespace {
 
-using detail::to_radians;
-
 // ---- resolution of the system section ----------------------------------------------------------
 
 using Fields = std::set<std::string, std::less<>>;

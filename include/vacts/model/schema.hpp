@@ -161,9 +161,11 @@ constexpr Field index_field(std::string_view name, std::string_view doc) {
 }  // namespace schema_detail
 
 // NOLINTBEGIN(readability-function-cognitive-complexity): a table, one entry per field
-// Accessors: captureless lambdas, so the table is constexpr and a tool can list it.
+// Accessors: captureless lambdas, so the table is constexpr and a tool can list it. The lambda is
+// parenthesised like any expression macro (bugprone-macro-parentheses: its `double*` otherwise
+// reads as a multiplication); a parenthesised lambda is the same closure.
 #define VACTS_FIELD_AT(...) \
-  [](System& s, [[maybe_unused]] std::size_t e) -> double* { return (__VA_ARGS__); }
+  ([](System& s, [[maybe_unused]] std::size_t e) -> double* { return (__VA_ARGS__); })
 /// Every field of a System, in the order the loader reads and validate_system checks them within
 /// an element (the first failing rule is the one reported).
 inline constexpr auto kFields = [] {
