@@ -103,12 +103,24 @@ struct Lanes<8> {
 #if defined(__x86_64__)
   // Builtins, as for 4 lanes: inlined into the AVX-512 functions only. All 8 lanes (mask -1),
   // rounded in the current mode (_MM_FROUND_CUR_DIRECTION = 4), as sqrtsd.
+#if defined(__clang__)
+  // clang has no _mask forms: its own builtins, those its _mm512_max_pd and _mm512_sqrt_pd
+  // expand to (vmaxpd with the same operands b, a, and vsqrtpd; all lanes, rounding 4), so that
+  // clang parses this header (clang-tidy). GCC compiles the code, with the builtins below.
+  [[gnu::always_inline]] static V max(V a, V b) {
+    return __builtin_ia32_maxpd512(b, a, 4);
+  }
+  [[gnu::always_inline]] static V sqrt(V a) {
+    return __builtin_ia32_sqrtpd512(a, 4);
+  }
+#else
   [[gnu::always_inline]] static V max(V a, V b) {
     return __builtin_ia32_maxpd512_mask(b, a, a, static_cast<unsigned char>(-1), 4);
   }
   [[gnu::always_inline]] static V sqrt(V a) {
     return __builtin_ia32_sqrtpd512_mask(a, a, static_cast<unsigned char>(-1), 4);
   }
+#endif
 #else
   [[gnu::always_inline]] static V max(V a, V b) {
     return a < b ? b : a;
