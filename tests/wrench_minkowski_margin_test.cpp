@@ -106,7 +106,7 @@ void check_boxes(MinkowskiScratch& s, std::mt19937& rng, const std::string& what
     if (g.dim == 2) {
       Vec2 c = Vec2::Zero();
       for (int k = 0; k < g.count; ++k)
-        c += s.local[static_cast<size_t>(g.first + k)] / g.count;
+        c += s.local[static_cast<size_t>(g.first) + static_cast<size_t>(k)] / g.count;
       mid += c.x() * g.e1 + c.y() * g.e2;
     }
   }
@@ -115,9 +115,10 @@ void check_boxes(MinkowskiScratch& s, std::mt19937& rng, const std::string& what
     Vec6 c = Vec6::Zero(), half = Vec6::Zero();
     const double off = b == 0 ? 0.0 : (b == 3 ? 20.0 : 2.0 * u(rng));
     c.head(d) = mid.head(d) + off * random_unit(rng, d).head(d);
-    if (b % 2 == 1)
+    if (b % 2 == 1) {
       for (int k = 0; k < d; ++k)
         half[k] = 0.3 * u(rng);
+    }
     expect_same_margin(s, c, half, what + ", box " + std::to_string(b));
   }
 }
@@ -139,9 +140,10 @@ TEST(MinkowskiMargin, RandomSums3D) {
       add_polygon(s, random_unit(rng, 3), random_unit(rng, 3), poly.data(),
                   static_cast<int>(poly.size()));
     }
-    for (int i = 0; i < S; ++i)
+    for (int i = 0; i < S; ++i) {
       add_segment(s, random_unit(rng, 3), 0.5,
                   0.5 + 4 * std::uniform_real_distribution<>(0, 1)(rng));
+    }
     check_boxes(s, rng,
                 "3-D trial " + std::to_string(trial) + ": " + std::to_string(P) + " polygons, " +
                     std::to_string(S) + " segments");
@@ -236,7 +238,7 @@ TEST(MinkowskiMargin, DegenerateSums) {
 
 namespace {
 /// analyze with and without the full listing: identical gamma, limiting facet and vertex.
-void expect_same_analysis(System s, int K, const char* what) {
+void expect_same_analysis(const System& s, int K, const char* what) {
   Options full, fast;
   full.polygon_rays = fast.polygon_rays = K;
   full.list_facets = true;
