@@ -14,6 +14,9 @@
 namespace vacts::io {
 
 /// The outputs of one optimisation, whichever formulation ran.
+// bugprone-exception-escape: only through nlohmann::json's noexcept move, which clang-tidy 14
+// follows into a throw its null case never reaches (LLVM #54956); as for sweep::MemorySweep.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct OptimizeOutcome {
   /// "optimal", or "not_converged" / "infeasible" (the best point found is still reported).
   std::string status;
