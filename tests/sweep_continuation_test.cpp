@@ -153,9 +153,10 @@ TEST(SweepContinuation, OneTableWhateverTheThreadsAndChunks) {
   flag.analysis.continuation = true;
   EXPECT_EQ(sweep::run_sweep_in_memory(plain, flag).csv, ref.csv);
   for (const unsigned threads : {1u, 2u, 3u}) {
-    for (const std::uint64_t chunk : {0ull, 1ull, 7ull, 64ull, 100ull, 1000ull})
+    for (const std::uint64_t chunk : {0ull, 1ull, 7ull, 64ull, 100ull, 1000ull}) {
       EXPECT_EQ(swept(cont, threads, chunk).csv, ref.csv)
           << threads << " threads, chunks of " << chunk;
+    }
   }
   // Row by row against the table without: the block starts (index % 64 == 0, or the start of a
   // run of 150 inclinations) are the same text, and some other rows are not.
@@ -185,9 +186,10 @@ TEST(SweepContinuation, CertifiedTablesAreOneTableToo) {
   EXPECT_EQ(ref.report.counts.uncertified, 0u);
   EXPECT_NE(ref.csv.find("certified_0"), std::string::npos);
   for (const unsigned threads : {2u, 3u}) {
-    for (const std::uint64_t chunk : {1ull, 7ull, 100ull})
+    for (const std::uint64_t chunk : {1ull, 7ull, 100ull}) {
       EXPECT_EQ(swept(st, threads, chunk).csv, ref.csv)
           << threads << " threads, chunks of " << chunk;
+    }
   }
 }
 
