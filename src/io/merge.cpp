@@ -240,12 +240,8 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
                        "round-trip): sweep every shard with the same --digits");
     }
     // Continuation (docs/model.md §11b) gives other last bits: one table has it or not.
-    const auto continuation_of = [](const nlohmann::json& meta) {
-      const nlohmann::json* c = nullptr;
-      if (meta.contains("conventions") && meta.at("conventions").is_object() &&
-          meta.at("conventions").contains("continuation"))
-        c = &meta.at("conventions").at("continuation");
-      return c != nullptr;
+    const auto continuation_of = [&](const nlohmann::json& meta) {
+      return meta.contains(P("/conventions/continuation"));
     };
     if (continuation_of(p.meta) != continuation_of(ref.meta)) {
       throw MergeError(j.string() + ": swept " + (continuation_of(p.meta) ? "with" : "without") +
