@@ -349,6 +349,54 @@ TEST(Files, ReopenCutsToTheCheckpointedSize) {
   fs::remove_all(d);
 }
 
+// The threads of this process (Linux: the entries of /proc/self/task), or -1 elsewhere.
+int thread_count() {
+  std::error_code ec;
+  int n = 0;
+  for (fs::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec))
+    ++n;
+  return ec ? -1 : n;
+}
+
+TEST(Files, LargeFileSyncsInTheBackgroundAndKeepsEveryByte) {
+  // Past AppendFile::kBackgroundSyncBytes a thread of the file's own runs fdatasync while
+  // writes go on; the bytes must be exactly those written, across syncs and a move, and the
+  // thread must end with the file. 1 MiB blocks, each filled with its own letter.
+  const fs::path d = fresh_dir("background");
+  const fs::path p = d / "t.csv";
+  const std::size_t block = std::size_t{1} << 20;
+  const int blocks = static_cast<int>(3 * AppendFile::kBackgroundSyncBytes / block) + 1;
+  const int before = thread_count();
+  {
+    AppendFile f = AppendFile::create(p);
+    f.write(std::string(block, 'a'));
+    if (before > 0) EXPECT_EQ(thread_count(), before) << "a small file starts no thread";
+    for (int i = 1; i < blocks; ++i) {
+      f.write(std::string(block, static_cast<char>('a' + i % 26)));
+      if (i == blocks / 2) {
+        f.sync();  // waits for the background sync in progress, then its own
+        AppendFile moved = std::move(f);
+        moved.write("x");
+        f = std::move(moved);
+      }
+    }
+    if (before > 0) EXPECT_EQ(thread_count(), before + 1) << "one background thread";
+    f.sync();
+    f.close();
+    if (before > 0) EXPECT_EQ(thread_count(), before) << "the thread ends with the file";
+  }
+  const std::string got = slurp(p);
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(blocks) * block + 1);
+  std::size_t at = 0;
+  for (int i = 0; i < blocks; ++i) {
+    const std::size_t end = at + block == got.size() ? std::string::npos : at + block;
+    ASSERT_EQ(got.find_first_not_of(static_cast<char>('a' + i % 26), at), end) << "block " << i;
+    at += block;
+    if (i == blocks / 2) ASSERT_EQ(got[at++], 'x');
+  }
+  fs::remove_all(d);
+}
+
 TEST(Files, FullDeviceIsAnErrorNamingTheReason) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   AppendFile f = AppendFile::create("/dev/full");

@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 namespace vacts::io {
@@ -20,8 +23,65 @@ IoError::IoError(const fs::path& path, const std::string& what, int error_number
           (error_number != 0 ? std::string(": ") + std::strerror(error_number) : std::string())),
       errno_(error_number) {}
 
+/// The background fdatasync of an AppendFile (AppendFile::write): one request at a time; a
+/// request made while one runs is served after it.
+struct AppendFile::Background {
+  explicit Background(int descriptor) : fd(descriptor), thread([this] { run(); }) {}
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+  ~Background() {
+    {
+      const std::lock_guard<std::mutex> lock(m);
+      quit = true;
+    }
+    cv.notify_all();
+    thread.join();
+  }
+  void request() {
+    {
+      const std::lock_guard<std::mutex> lock(m);
+      wanted = true;
+    }
+    cv.notify_all();
+  }
+  /// Waits for a sync in progress; returns the first failure so far (an errno, or 0).
+  int settle() {
+    std::unique_lock<std::mutex> lock(m);
+    wanted = false;  // the caller's own fdatasync covers it
+    cv.wait(lock, [this] { return !busy; });
+    return error;
+  }
+  [[nodiscard]] int failure() {
+    const std::lock_guard<std::mutex> lock(m);
+    return error;
+  }
+
+ private:
+  void run() {
+    std::unique_lock<std::mutex> lock(m);
+    for (;;) {
+      cv.wait(lock, [this] { return wanted || quit; });
+      if (quit) return;
+      wanted = false;
+      busy = true;
+      lock.unlock();
+      const int e = ::fdatasync(fd) != 0 ? errno : 0;
+      lock.lock();
+      busy = false;
+      if (error == 0) error = e;
+      cv.notify_all();
+    }
+  }
+  int fd;
+  std::mutex m;
+  std::condition_variable cv;
+  bool wanted = false, busy = false, quit = false;
+  int error = 0;
+  std::thread thread;  // last: started once the members above are initialised
+};
+
 AppendFile::AppendFile(fs::path path, int fd, std::uint64_t size)
-    : path_(std::move(path)), fd_(fd), size_(size) {}
+    : path_(std::move(path)), fd_(fd), size_(size), requested_(size) {}
 
 AppendFile AppendFile::create(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -55,21 +115,31 @@ AppendFile AppendFile::reopen_at(const fs::path& path, std::uint64_t size) {
 }
 
 AppendFile::AppendFile(AppendFile&& other) noexcept
-    : path_(std::move(other.path_)), fd_(std::exchange(other.fd_, -1)), size_(other.size_) {}
+    : path_(std::move(other.path_)),
+      fd_(std::exchange(other.fd_, -1)),
+      size_(other.size_),
+      requested_(other.requested_),
+      background_(std::move(other.background_)) {}
 
 AppendFile& AppendFile::operator=(AppendFile&& other) noexcept {
   if (this != &other) {
+    stop_background();
     if (fd_ >= 0) ::close(fd_);
     path_ = std::move(other.path_);
     fd_ = std::exchange(other.fd_, -1);
     size_ = other.size_;
+    requested_ = other.requested_;
+    background_ = std::move(other.background_);
   }
   return *this;
 }
 
 AppendFile::~AppendFile() {
+  stop_background();
   if (fd_ >= 0) ::close(fd_);
 }
+
+void AppendFile::stop_background() { background_.reset(); }
 
 void AppendFile::write(std::string_view bytes) {
   const char* p = bytes.data();
@@ -84,13 +154,25 @@ void AppendFile::write(std::string_view bytes) {
     left -= static_cast<std::size_t>(n);
     size_ += static_cast<std::uint64_t>(n);
   }
+  if (size_ - requested_ >= kBackgroundSyncBytes) {
+    if (!background_) {
+      background_ = std::make_unique<Background>(fd_);
+    } else if (const int e = background_->failure(); e != 0) {
+      throw IoError(path_, "cannot sync", e);
+    }
+    requested_ = size_;
+    background_->request();
+  }
 }
 
 void AppendFile::sync() {
+  const int earlier = background_ ? background_->settle() : 0;
   if (::fdatasync(fd_) != 0) throw IoError(path_, "cannot sync", errno);
+  if (earlier != 0) throw IoError(path_, "cannot sync", earlier);
 }
 
 void AppendFile::close() {
+  stop_background();
   if (fd_ < 0) return;
   const int fd = std::exchange(fd_, -1);
   if (::close(fd) != 0) throw IoError(path_, "cannot close", errno);

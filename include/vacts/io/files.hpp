@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -39,10 +40,22 @@ class AppendFile {
   AppendFile& operator=(const AppendFile&) = delete;
   ~AppendFile();
 
-  /// Writes all of `bytes` (retrying short writes and EINTR); throws IoError (e.g. ENOSPC).
+  /// Writes all of `bytes` (retrying short writes and EINTR); throws IoError (e.g. ENOSPC, or
+  /// a failure of a background fdatasync, below).
+  ///
+  /// Every kBackgroundSyncBytes written, a thread of this file's own runs fdatasync on it while
+  /// the caller goes on: sync() then waits only for what was written since. On a virtual disk an
+  /// fdatasync costs about 0.5 ms per MB written before it, whether or not the kernel had written
+  /// those pages back already (measured here: 140 ms for a 230 MB table, the million workload's),
+  /// so without it the sweep's serial output stage waited that long at its last checkpoint and at
+  /// every periodic one. The thread is started only once a file passes that size.
   void write(std::string_view bytes);
-  /// Forces written data to the device (fdatasync).
+  /// Forces written data to the device (fdatasync); waits for a background one in progress
+  /// first, and reports its failure if it had one (the kernel reports a write-back error to one
+  /// fdatasync only).
   void sync();
+  /// The bytes after which write() hands an fdatasync to the background thread (16 MiB).
+  static constexpr std::uint64_t kBackgroundSyncBytes = std::uint64_t{16} << 20;
   /// Closes, reporting a failure as IoError.
   void close();
   /// Bytes in the file (what was there plus what was written).
@@ -51,9 +64,13 @@ class AppendFile {
 
  private:
   AppendFile(std::filesystem::path path, int fd, std::uint64_t size);
+  void stop_background();
+  struct Background;  // the thread, and what it was asked to sync (src/io/files.cpp)
   std::filesystem::path path_;
   int fd_ = -1;
   std::uint64_t size_ = 0;
+  std::uint64_t requested_ = 0;  ///< size_ when a background fdatasync was last requested
+  std::unique_ptr<Background> background_;
 };
 
 /// Replaces `path` by `contents` atomically: readers see the old file or the new one, never a
