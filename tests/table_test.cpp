@@ -7,6 +7,8 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -94,6 +96,20 @@ TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
       for (double x : {m * p10, std::nextafter(m * p10, 0.0), std::nextafter(m * p10, 1e308)}) {
         check(x);
         check(-x);
+      }
+    }
+  }
+  // Every count of digits n (1..17) with the point after every k < n (fixed form: magnitudes 1 to
+  // 10^16), the cases where put_double writes the point into a group of digits' register, right
+  // after the group, or (further right) moves the digits: values of d significant digits.
+  for (int j = 0; j <= 16; ++j) {
+    std::uniform_real_distribution<double> mag(std::pow(10.0, j), std::pow(10.0, j + 1));
+    for (int d = 1; d <= 17; ++d) {
+      for (int i = 0; i < 200; ++i) {
+        char t[40];
+        std::snprintf(t, sizeof t, "%.*e", d - 1, mag(rng));
+        check(std::strtod(t, nullptr));
+        check(-std::strtod(t, nullptr));
       }
     }
   }
