@@ -266,18 +266,22 @@ TEST(SweepContinuation, RowsInAnyOrderGiveTheSameText) {
 }
 
 TEST(SweepContinuation, AutomaticChunksAreWholeBlocks) {
-  // So that an unsharded sweep's chunks start blocks and re-evaluate nothing.
+  // So that an unsharded sweep's chunks start blocks and re-evaluate nothing (with continuation
+  // or without: the automatic size does not depend on it).
   for (const std::uint64_t rows : {1ull, 100ull, 7790ull, 123457ull, 1000200ull, 1ull << 40}) {
     for (const unsigned workers : {1u, 2u, 3u, 64u}) {
-      const std::uint64_t c = sweep::automatic_chunk_rows(rows, workers);
+      const std::uint64_t c = sweep::chunk_rows(0, rows, workers, true);
       EXPECT_EQ(c % sweep::kContinuationBlock, 0u) << rows << " rows, " << workers;
       EXPECT_GE(c, 64u);
       EXPECT_LE(c, 4096u);
+      EXPECT_EQ(sweep::chunk_rows(0, rows, workers, false), c);
     }
   }
-  // And a chunk size asked for is rounded up to whole blocks.
-  EXPECT_EQ(sweep::continuation_chunk_rows(1), 64u);
-  EXPECT_EQ(sweep::continuation_chunk_rows(64), 64u);
-  EXPECT_EQ(sweep::continuation_chunk_rows(65), 128u);
-  EXPECT_EQ(sweep::continuation_chunk_rows(4096), 4096u);
+  // A chunk size asked for is rounded up to whole blocks with continuation, kept without.
+  EXPECT_EQ(sweep::chunk_rows(1, 1000, 2, true), 64u);
+  EXPECT_EQ(sweep::chunk_rows(64, 1000, 2, true), 64u);
+  EXPECT_EQ(sweep::chunk_rows(65, 1000, 2, true), 128u);
+  EXPECT_EQ(sweep::chunk_rows(4096, 1000, 2, true), 4096u);
+  EXPECT_EQ(sweep::chunk_rows(65, 1000, 2, false), 65u);
+  EXPECT_EQ(sweep::chunk_rows(1, 1000, 2, false), 1u);
 }

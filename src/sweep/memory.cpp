@@ -28,8 +28,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   const std::uint64_t rows = study.row_count();
   const unsigned threads =
       opt.threads > 0 ? opt.threads : static_cast<unsigned>(tbb::info::default_concurrency());
-  std::uint64_t chunk = opt.chunk_rows > 0 ? opt.chunk_rows : automatic_chunk_rows(rows, threads);
-  if (analysis.continuation) chunk = continuation_chunk_rows(chunk);  // whole blocks (§11b)
+  const std::uint64_t chunk = chunk_rows(opt.chunk_rows, rows, threads, analysis.continuation);
   const std::uint64_t batch_chunks = 4ull * threads;
 
   MemorySweep out;

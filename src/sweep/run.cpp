@@ -103,8 +103,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
   }
   const std::uint64_t total_rows = range.row_end - range.row_begin;
   std::uint64_t chunk =
-      opt.chunk_rows > 0 ? opt.chunk_rows : automatic_chunk_rows(total_rows, threads * ranks);
-  if (opt.analysis.continuation) chunk = continuation_chunk_rows(chunk);  // whole blocks (§11b)
+      chunk_rows(opt.chunk_rows, total_rows, threads * ranks, opt.analysis.continuation);
 #ifdef VACTS_HAVE_MPI
   if (ranks > 1) {
     std::uint64_t msg[4] = {refusal ? 0u : 1u, start_row, chunk, table_complete ? 1u : 0u};

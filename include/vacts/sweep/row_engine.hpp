@@ -19,22 +19,20 @@ using study::Study;
 /// unit that starts inside a block re-evaluates at most this many - 1 rows.
 inline constexpr std::uint64_t kContinuationBlock = 64;
 
-/// Rows per work unit with continuation: `chunk` rounded up to whole kContinuationBlock blocks,
-/// so that chunks on the table's grid of blocks start blocks (a chunk of 50 rows would otherwise
-/// re-evaluate up to 63 rows before each). The table does not depend on it.
-inline std::uint64_t continuation_chunk_rows(std::uint64_t chunk) {
-  return (chunk + kContinuationBlock - 1) / kContinuationBlock * kContinuationBlock;
-}
-
-/// The automatic rows per work unit (`--chunk-rows` unset) for `rows` rows on `workers` threads
-/// in all: a few thousand amortise the pipeline's hand-offs, small sweeps still get >= 8 chunks
-/// per worker so that every thread has work; a multiple of kContinuationBlock in [64, 4096], so
-/// that with continuation a chunk of an unsharded sweep starts a block and re-evaluates nothing.
-/// The table does not depend on it.
-inline std::uint64_t automatic_chunk_rows(std::uint64_t rows, unsigned workers) {
-  const std::uint64_t target = rows / (8ull * (workers > 0 ? workers : 1u)) + 1;
-  const std::uint64_t rounded =
-      (target + kContinuationBlock - 1) / kContinuationBlock * kContinuationBlock;
+/// Rows per work unit: `requested` (`--chunk-rows`, 0: automatic) or, automatically, for `rows`
+/// rows on `workers` threads in all, a few thousand to amortise the pipeline's hand-offs while
+/// small sweeps still get >= 8 chunks per worker so that every thread has work (a multiple of
+/// kContinuationBlock in [64, 4096]). With `continuation` a requested size is rounded up to
+/// whole kContinuationBlock blocks, so that chunks on the table's grid of blocks start blocks (a
+/// chunk of 50 rows would otherwise re-evaluate up to 63 rows before each). The table does not
+/// depend on it.
+inline std::uint64_t chunk_rows(std::uint64_t requested, std::uint64_t rows, unsigned workers,
+                                bool continuation) {
+  const auto blocks = [](std::uint64_t n) {
+    return (n + kContinuationBlock - 1) / kContinuationBlock * kContinuationBlock;
+  };
+  if (requested > 0) return continuation ? blocks(requested) : requested;
+  const std::uint64_t rounded = blocks(rows / (8ull * (workers > 0 ? workers : 1u)) + 1);
   return rounded < 64 ? 64 : (rounded > 4096 ? 4096 : rounded);
 }
 

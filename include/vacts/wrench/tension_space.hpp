@@ -183,8 +183,8 @@ struct TensionContinuation {
 };
 
 /// tension_intervals with continuation: as above, each boundary's first estimate extrapolated
-/// from `cont`'s tracks of the previous rows (q[j]'s track is cont->tracks[j0 + j] for the
-/// quadrotors q[0..n) numbered from 0), evaluated as the closing pair at once; `cont` then holds
+/// from `cont`'s tracks of the previous rows (q[j]'s track is cont->tracks[j], j = 0..n-1),
+/// evaluated as the closing pair at once; `cont` then holds
 /// this row's estimates. The reported ends keep their guarantee (feasible, within
 /// Options::tension_tolerance of an infeasible point), but their last bits depend on the path,
 /// so they differ from tension_intervals' within that tolerance. nullptr: tension_intervals.
