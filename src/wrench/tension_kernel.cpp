@@ -2,6 +2,7 @@
 // tension, scalar and vectorised over batches of tensions.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "vacts/wrench/tension_bracketing.hpp"
 #include "vacts/wrench/tension_space.hpp"
@@ -104,6 +105,9 @@ void SingleCableFeasibility::full_batch(const double* t, double* out, double* h,
 #endif
 
 namespace {
+
+/// 8 doubles as one GCC vector: each target's registers hold it (slack_kernel's minimum).
+typedef double Lanes8 __attribute__((vector_size(64)));  // NOLINT(modernize-use-using)
 
 /// A constant of the kernel: the same value for every point (one configuration), or one per point
 /// (FeasibilityLanes: several configurations evaluated together).
@@ -224,24 +228,47 @@ template <int n, class K>
       out[8 * B + i] = ok[i] != 0.0 ? winch : -1.0;
     }
   }
-  // Minimum over the constraints, first index kept on ties; constraint-major so that it
-  // vectorises like the rest.
-  double best[B], which[B];
-  for (int i = 0; i < n; ++i) {
-    best[i] = out[i];
-    which[i] = 0.0;
-  }
-  for (int k = 1; k < nc; ++k) {
-    for (int i = 0; i < n; ++i) {
-      const double sk = out[k * B + i];
-      const bool lower = sk < best[i];
-      best[i] = lower ? sk : best[i];
-      which[i] = lower ? static_cast<double>(k) : which[i];
+  // Minimum over the constraints, first index kept on ties (a strict <, as the scalar form), in
+  // GCC vectors of 8 doubles (one AVX-512 register, two AVX2 ones), the groups of 8 points of a
+  // batch side by side. Written as two loops over constraints and points, GCC unrolled the points'
+  // loop completely and left the constraints' loop scalar: 512 compares and selects per batch of
+  // 16, half of the scan kernel's instructions (callgrind).
+  if constexpr (n % 8 == 0) {
+    constexpr int G = n / 8;
+    Lanes8 best[G], which[G], kv = {};
+    for (int g = 0; g < G; ++g) {
+      std::memcpy(&best[g], out + 8 * g, sizeof(Lanes8));
+      which[g] = Lanes8{};
     }
-  }
-  for (int i = 0; i < n; ++i) {
-    h[i] = best[i];
-    arg[i] = static_cast<int>(which[i]);
+    for (int k = 1; k < nc; ++k) {
+      kv += 1.0;  // k, exactly (a small integer)
+      for (int g = 0; g < G; ++g) {
+        Lanes8 sk;
+        std::memcpy(&sk, out + static_cast<std::ptrdiff_t>(k) * B + 8 * g, sizeof sk);
+        const auto lower = sk < best[g];
+        best[g] = lower ? sk : best[g];
+        which[g] = lower ? kv : which[g];
+      }
+    }
+    for (int g = 0; g < G; ++g) {
+      std::memcpy(h + 8 * g, &best[g], sizeof(Lanes8));
+      for (int i = 0; i < 8; ++i)
+        arg[8 * g + i] = static_cast<int>(which[g][i]);
+    }
+  } else {  // one or two points (slacks, slacks2): the same comparisons, one by one
+    for (int i = 0; i < n; ++i) {
+      double best = out[i];
+      int which = 0;
+      for (int k = 1; k < nc; ++k) {
+        const double sk = out[k * B + i];
+        if (sk < best) {
+          best = sk;
+          which = k;
+        }
+      }
+      h[i] = best;
+      arg[i] = which;
+    }
   }
 }
 
