@@ -106,8 +106,11 @@ void SingleCableFeasibility::full_batch(const double* t, double* out, double* h,
 
 namespace {
 
-/// 8 doubles as one GCC vector: each target's registers hold it (slack_kernel's minimum).
-typedef double Lanes8 __attribute__((vector_size(64)));  // NOLINT(modernize-use-using)
+/// 4 doubles as one GCC vector (slack_kernel's minimum): one AVX2 register, one AVX-512VL
+/// register, two SSE2 ones. 8 doubles would fill an AVX-512 register, but GCC lowers them
+/// element by element on AVX2 (callgrind: twice the kernel's instructions there), and an AMD
+/// Zen 4 executes a 512-bit operation as two of 256 bits anyway.
+typedef double Lanes4 __attribute__((vector_size(32)));  // NOLINT(modernize-use-using)
 
 /// A constant of the kernel: the same value for every point (one configuration), or one per point
 /// (FeasibilityLanes: several configurations evaluated together).
@@ -229,31 +232,31 @@ template <int n, class K>
     }
   }
   // Minimum over the constraints, first index kept on ties (a strict <, as the scalar form), in
-  // GCC vectors of 8 doubles (one AVX-512 register, two AVX2 ones), the groups of 8 points of a
-  // batch side by side. Written as two loops over constraints and points, GCC unrolled the points'
-  // loop completely and left the constraints' loop scalar: 512 compares and selects per batch of
-  // 16, half of the scan kernel's instructions (callgrind).
-  if constexpr (n % 8 == 0) {
-    constexpr int G = n / 8;
-    Lanes8 best[G], which[G], kv = {};
+  // GCC vectors of 4 doubles, the groups of 4 points of a batch side by side. Written as two
+  // loops over constraints and points, GCC unrolled the points' loop completely and left the
+  // constraints' loop scalar: 512 compares and selects per batch of 16, half of the scan
+  // kernel's instructions (callgrind).
+  if constexpr (n % 4 == 0) {
+    constexpr int G = n / 4;
+    Lanes4 best[G], which[G], kv = {};
     for (int g = 0; g < G; ++g) {
-      std::memcpy(&best[g], out + 8 * g, sizeof(Lanes8));
-      which[g] = Lanes8{};
+      std::memcpy(&best[g], out + 4 * g, sizeof(Lanes4));
+      which[g] = Lanes4{};
     }
     for (int k = 1; k < nc; ++k) {
       kv += 1.0;  // k, exactly (a small integer)
       for (int g = 0; g < G; ++g) {
-        Lanes8 sk;
-        std::memcpy(&sk, out + static_cast<std::ptrdiff_t>(k) * B + 8 * g, sizeof sk);
+        Lanes4 sk;
+        std::memcpy(&sk, out + static_cast<std::ptrdiff_t>(k) * B + 4 * g, sizeof sk);
         const auto lower = sk < best[g];
         best[g] = lower ? sk : best[g];
         which[g] = lower ? kv : which[g];
       }
     }
     for (int g = 0; g < G; ++g) {
-      std::memcpy(h + 8 * g, &best[g], sizeof(Lanes8));
-      for (int i = 0; i < 8; ++i)
-        arg[8 * g + i] = static_cast<int>(which[g][i]);
+      std::memcpy(h + 4 * g, &best[g], sizeof(Lanes4));
+      for (int i = 0; i < 4; ++i)
+        arg[4 * g + i] = static_cast<int>(which[g][i]);
     }
   } else {  // one or two points (slacks, slacks2): the same comparisons, one by one
     for (int i = 0; i < n; ++i) {
