@@ -155,12 +155,16 @@ void AppendFile::write(std::string_view bytes) {
     size_ += static_cast<std::uint64_t>(n);
   }
   if (size_ - requested_ >= kBackgroundSyncBytes) {
+    requested_ = size_;
     if (!background_) {
-      background_ = std::make_unique<Background>(fd_);
+      try {
+        background_ = std::make_unique<Background>(fd_);
+      } catch (const std::system_error&) {
+        return;  // no thread to be had (a process limit): sync() does it all, as before
+      }
     } else if (const int e = background_->failure(); e != 0) {
       throw IoError(path_, "cannot sync", e);
     }
-    requested_ = size_;
     background_->request();
   }
 }
