@@ -139,7 +139,9 @@ AppendFile::~AppendFile() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void AppendFile::stop_background() { background_.reset(); }
+void AppendFile::stop_background() {
+  background_.reset();
+}
 
 void AppendFile::write(std::string_view bytes) {
   const char* p = bytes.data();

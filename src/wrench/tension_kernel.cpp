@@ -2,6 +2,7 @@
 // tension, scalar and vectorised over batches of tensions.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 #include "vacts/wrench/tension_bracketing.hpp"
@@ -237,15 +238,15 @@ template <int n, class K>
   // constraints' loop scalar: 512 compares and selects per batch of 16, half of the scan
   // kernel's instructions (callgrind).
   if constexpr (n % 4 == 0) {
-    constexpr int G = n / 4;
+    constexpr std::ptrdiff_t G = n / 4;
     Lanes4 best[G], which[G], kv = {};
-    for (int g = 0; g < G; ++g) {
+    for (std::ptrdiff_t g = 0; g < G; ++g) {
       std::memcpy(&best[g], out + 4 * g, sizeof(Lanes4));
       which[g] = Lanes4{};
     }
     for (int k = 1; k < nc; ++k) {
       kv += 1.0;  // k, exactly (a small integer)
-      for (int g = 0; g < G; ++g) {
+      for (std::ptrdiff_t g = 0; g < G; ++g) {
         Lanes4 sk;
         std::memcpy(&sk, out + static_cast<std::ptrdiff_t>(k) * B + 4 * g, sizeof sk);
         const auto lower = sk < best[g];
@@ -253,9 +254,9 @@ template <int n, class K>
         which[g] = lower ? kv : which[g];
       }
     }
-    for (int g = 0; g < G; ++g) {
+    for (std::ptrdiff_t g = 0; g < G; ++g) {
       std::memcpy(h + 4 * g, &best[g], sizeof(Lanes4));
-      for (int i = 0; i < 4; ++i)
+      for (std::ptrdiff_t i = 0; i < 4; ++i)
         arg[4 * g + i] = static_cast<int>(which[g][i]);
     }
   } else {  // one or two points (slacks, slacks2): the same comparisons, one by one
