@@ -346,7 +346,8 @@ int run_sweep_command(const Args& a) {
     if (speak) {
       std::cout << r.counts.total() << " rows (ok " << r.counts.ok << ", infeasible "
                 << r.counts.infeasible << ", error " << r.counts.error << ") in " << r.run_time_s
-                << " s with " << r.threads << " threads" << (r.ranks > 1 ? " x " : "")
+                << " s with " << r.threads << (r.threads == 1 ? " thread" : " threads")
+                << (r.ranks > 1 ? " x " : "")
                 << (r.ranks > 1 ? std::to_string(r.ranks) + " ranks" : "") << " -> "
                 << (opt.out_dir /
                     io::compile_output(io::csv_header(sweep::columns_of(*p.study, opt.analysis)),
@@ -354,6 +355,20 @@ int run_sweep_command(const Args& a) {
                         .file_name())
                        .string()
                 << '\n';
+      // What the table proves (docs/model.md §11), said where the user looks, not only in
+      // results.json: a sampled scan can miss a piece narrower than its spacing.
+      const std::uint64_t analysed = r.counts.ok + r.counts.infeasible;
+      if (sweep::sweep_analysis(*p.study, opt.analysis).certify) {
+        std::cout << "tension intervals certified";
+        if (r.counts.uncertified > 0) {
+          std::cout << ", except in " << r.counts.uncertified << " of " << analysed
+                    << " rows (certified_<i> = 0: a tangency or a degenerate attitude)";
+        }
+        std::cout << '\n';
+      } else if (analysed > 0) {
+        std::cout << "tension intervals not certified (a sampled scan; --certify proves them, "
+                     "docs/model.md §11)\n";
+      }
     }
     return r.counts.error > 0 ? 1 : 0;
   } catch (const study::Error& e) {

@@ -24,6 +24,10 @@ add_test(NAME cli.sweep.merge_same_bytes
 set_tests_properties(cli.sweep.merge_same_bytes PROPERTIES DEPENDS "cli.sweep.merge;cli.sweep.drum_radius")
 set_tests_properties(cli.sweep.drum_radius cli.sweep.shard0 cli.sweep.shard1 PROPERTIES
                      FIXTURES_SETUP sweep_tables)
+# The summary says what the table proves (docs/sweep.md "Files"): a default table is a sampled
+# scan's, not certified.
+set_tests_properties(cli.sweep.drum_radius PROPERTIES PASS_REGULAR_EXPRESSION
+  "7790 rows \\(ok 7600, infeasible 190, error 0\\) in [0-9.e-]+ s with 2 threads -> [^\n]*results.csv\ntension intervals not certified \\(a sampled scan; --certify proves them")
 set_tests_properties(cli.sweep.merge cli.sweep.merge_same_bytes PROPERTIES FIXTURES_REQUIRED sweep_tables)
 # The MPI tests are in sweep_mpi.cmake.
 # Certified tables (--certify, docs/model.md §11) with their certified_<i> columns: 1, 2 and 3
@@ -42,6 +46,9 @@ add_test(NAME cli.sweep.certify_shard1
 set_tests_properties(cli.sweep.certify_t1 cli.sweep.certify_t2 cli.sweep.certify_t3
                      cli.sweep.certify_shard0 cli.sweep.certify_shard1 PROPERTIES
                      FIXTURES_SETUP sweep_certified_tables)
+# A certified table with no row left unproven says so (one thread: "1 thread").
+set_tests_properties(cli.sweep.certify_t1 PROPERTIES PASS_REGULAR_EXPRESSION
+  "7790 rows \\(ok 7600, infeasible 190, error 0\\) in [0-9.e-]+ s with 1 thread -> [^\n]*results.csv\ntension intervals certified\n$")
 add_test(NAME cli.sweep.certify_merge
          COMMAND vacts merge ${_sweep_out}/c_s0 ${_sweep_out}/c_s1 --out ${_sweep_out}/c_merged)
 set_tests_properties(cli.sweep.certify_merge PROPERTIES FIXTURES_REQUIRED sweep_certified_tables
