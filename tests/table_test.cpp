@@ -45,6 +45,15 @@ void write_text(const fs::path& p, const std::string& s) {
   f << s;
 }
 
+/// The threads of this process (Linux: the entries of /proc/self/task), or -1 elsewhere.
+int thread_count() {
+  std::error_code ec;
+  int n = 0;
+  for (fs::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec))
+    ++n;
+  return ec ? -1 : n;
+}
+
 std::string slurp(const fs::path& p) {
   return read_file(p);
 }
@@ -100,8 +109,8 @@ TEST(Text, PutDoubleWritesWhatStdToCharsWrites) {
     }
   }
   // Every count of digits n (1..17) with the point after every k < n (fixed form: magnitudes 1 to
-  // 10^16), the cases where put_double writes the point into a group of digits' register, right
-  // after the group, or (further right) moves the digits: values of d significant digits.
+  // 10^16), where put_double writes the digits one byte on and moves the first k back to make
+  // room for the point: values of d significant digits.
   for (int j = 0; j <= 16; ++j) {
     std::uniform_real_distribution<double> mag(std::pow(10.0, j), std::pow(10.0, j + 1));
     for (int d = 1; d <= 17; ++d) {
@@ -363,15 +372,6 @@ TEST(Files, ReopenCutsToTheCheckpointedSize) {
   EXPECT_THROW(AppendFile::reopen_at(p, 1000), IoError);  // shorter than its checkpoint
   EXPECT_EQ(read_file(p, 6), "header");
   fs::remove_all(d);
-}
-
-// The threads of this process (Linux: the entries of /proc/self/task), or -1 elsewhere.
-int thread_count() {
-  std::error_code ec;
-  int n = 0;
-  for (fs::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec))
-    ++n;
-  return ec ? -1 : n;
 }
 
 TEST(Files, LargeFileSyncsInTheBackgroundAndKeepsEveryByte) {
