@@ -18,6 +18,7 @@
 #include "support/case_study.hpp"
 #include "support/process.hpp"
 #include "vacts/study/study.hpp"
+#include "vacts/sweep/run.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace fs = std::filesystem;
@@ -127,6 +128,21 @@ TEST(SweepCertify, CertificationCountsAndTheDefaultKeepsTheTable) {
   const auto by_study = nlohmann::json::parse(slurp(d / "study" / "results.json"));
   EXPECT_EQ(by_study["conventions"]["certified_tension_intervals"], true);
   EXPECT_EQ(by_study["rows"]["uncertified"], 0);
+  // The report carries the settings the rows ran with, the study's section applied (the CLI's
+  // closing line and results.json read them): certified here without asking in the options.
+  sweep::SweepOptions o;
+  o.out_dir = d / "report";
+  o.threads = 1;
+  const sweep::SweepReport r = sweep::run_sweep(study::load(asked.string()), o);
+  EXPECT_TRUE(r.analysis.certify);
+  EXPECT_EQ(r.counts.uncertified, 0u);
+  sweep::SweepOptions plain;
+  plain.out_dir = d / "report_off";
+  plain.threads = 1;
+  const sweep::SweepReport r_off = sweep::run_sweep(
+      study::load(write_study(d, case_study("plain", vacts::testing::kSmallSweep)).string()),
+      plain);
+  EXPECT_FALSE(r_off.analysis.certify);
   fs::remove_all(d);
 }
 

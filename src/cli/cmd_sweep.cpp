@@ -358,7 +358,7 @@ int run_sweep_command(const Args& a) {
       // What the table proves (docs/model.md §11), said where the user looks, not only in
       // results.json: a sampled scan can miss a piece narrower than its spacing.
       const std::uint64_t analysed = r.counts.ok + r.counts.infeasible;
-      if (sweep::sweep_analysis(*p.study, opt.analysis).certify) {
+      if (r.analysis.certify) {
         std::cout << "tension intervals certified";
         if (r.counts.uncertified > 0) {
           std::cout << ", except in " << r.counts.uncertified << " of " << analysed

@@ -36,6 +36,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   r.shard = shard_rows(rows, Shard{});
   r.study_rows = rows;
   r.threads = threads;
+  r.analysis = analysis;
   out.csv = io::csv_header(columns_of(study, analysis));
 
   tbb::task_arena arena(static_cast<int>(threads));
@@ -75,7 +76,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   r.outcome = done == rows ? SweepOutcome::complete : SweepOutcome::interrupted;
   r.run_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.wall_time_s = r.run_time_s;
-  out.metadata = results_json(study, r, analysis);
+  out.metadata = results_json(study, r);
   return out;
 }
 

@@ -66,8 +66,8 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
   return c;
 }
 
-nlohmann::json results_json(const Study& study, const SweepReport& r,
-                            const wrench::Options& analysis) {
+nlohmann::json results_json(const Study& study, const SweepReport& r) {
+  const wrench::Options& analysis = r.analysis;
   const io::Columns cols = columns_of(study, analysis);
   nlohmann::json best = nullptr;
   if (r.best.found) {

@@ -49,6 +49,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
   opt.analysis = sweep_analysis(study, given.analysis);
   const auto t0 = Clock::now();
   SweepReport report;
+  report.analysis = opt.analysis;
   report.study_rows = study.row_count();
   check_row_limit(study, opt.force, opt.row_limit);
   if (opt.shard.count == 0 || opt.shard.index >= opt.shard.count)

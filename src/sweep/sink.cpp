@@ -204,7 +204,7 @@ void Sink::complete(const SweepReport& report) {
     io::rename_durable(paths_.partial, paths_.final_csv);
   }
   if (progress_) progress_->finish(ck_.rows_done);
-  nlohmann::json meta = results_json(study_, report, opt_.analysis);
+  nlohmann::json meta = results_json(study_, report);
   if (!plan_.identity()) {
     // What was kept: shown only when an option is given, so that default results.json files stay
     // as they were.

@@ -23,8 +23,8 @@ io::Columns columns_of(const Study& study, const wrench::Options& analysis);
 /// The conventions of model.md and docs/model.md that a study's results depend on.
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis);
 
-/// results.json of a (complete or partial) sweep.
-nlohmann::json results_json(const Study& study, const SweepReport& report,
-                            const wrench::Options& analysis);
+/// results.json of a (complete or partial) sweep, with the analysis settings it ran with
+/// (report.analysis).
+nlohmann::json results_json(const Study& study, const SweepReport& report);
 
 }  // namespace vacts::sweep

@@ -58,6 +58,9 @@ struct SweepReport {
   unsigned threads = 0;            ///< worker threads per process
   int ranks = 1;                   ///< MPI ranks (1 without MPI)
   int rank = 0;                    ///< this process's rank: only rank 0 writes files
+  /// The analysis settings the rows ran with: SweepOptions::analysis with the study's `analysis:`
+  /// section applied (sweep_analysis), e.g. whether the table's tension intervals are certified.
+  wrench::Options analysis;
 };
 
 /// Runs (or resumes) a sweep: validates everything first (row limit, shard, output folder,
