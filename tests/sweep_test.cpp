@@ -24,6 +24,8 @@
 #include "vacts/io/merge.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/study/study.hpp"
+#include "vacts/sweep/memory.hpp"
+#include "vacts/sweep/run.hpp"
 #include "vacts/wrench/analysis.hpp"
 
 namespace fs = std::filesystem;
@@ -572,3 +574,61 @@ TEST(Sweep, MpiRanksWriteTheSingleProcessTable) {
   fs::remove_all(d);
 }
 #endif
+
+TEST(Sweep, InMemoryKeepsWhatTheOutputOptionsKeep) {
+  // docs/model.md §14-§15: the in-memory table (the Python module's vacts.sweep) is the text
+  // run_sweep writes to results.csv under the same output options, given in the options or by
+  // the study's `output:` section, and its metadata records what was kept as results.json does.
+  const fs::path d = fresh_dir("memory_output");
+  const std::string base = case_study("memory_output", vacts::testing::kSmallSweep);
+  const study::Study plain = study::load(write_study(d, base).string());
+  ASSERT_EQ(sweep_into(plain, d / "plain", 1).outcome, sweep::SweepOutcome::complete);
+  const std::string plain_csv = slurp(d / "plain" / "results.csv");
+  struct Case {
+    std::string yaml;  // an `output:` section
+    bool in_study;     // in the study, else as the options' override
+  };
+  const std::vector<Case> cases = {
+      {"output: {columns: [capacity_margin, status], filter: 'capacity_margin > 0.1', "
+       "digits: 4}\n",
+       false},
+      {"output: {top: {by: capacity_margin, n: 9, order: min}, filter: 'status == ok', "
+       "digits: 3}\n",
+       true},
+      {"output: {columns: [tension_max_1, limit_1], top: {by: tension_max_1, n: 4}}\n", false},
+      {"output: {digits: 2}\n", true},
+      {"output: {compress: gzip}\n", true},  // in memory the whole table, never compressed
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.yaml);
+    const study::Study with = study::load(write_study(d, base + c.yaml).string());
+    const std::shared_ptr<const study::OutputSpec> spec =
+        std::make_shared<study::OutputSpec>(*with.output);
+    const study::Study& s = c.in_study ? with : plain;
+    sweep::SweepOptions o;
+    o.out_dir = d / ("out" + std::to_string(k++));
+    o.threads = 2;
+    if (!c.in_study) o.output = spec;
+    const sweep::SweepReport r = sweep::run_sweep(s, o);
+    ASSERT_EQ(r.outcome, sweep::SweepOutcome::complete);
+    const auto meta = nlohmann::json::parse(slurp(o.out_dir / "results.json"));
+    sweep::MemorySweepOptions m;
+    m.threads = 3;
+    if (!c.in_study) m.output = spec;
+    const sweep::MemorySweep mem = sweep::run_sweep_in_memory(s, m);
+    if (spec->compress == "gzip") {
+      EXPECT_EQ(mem.csv, plain_csv);
+      EXPECT_FALSE(mem.metadata.contains("output"));
+      continue;
+    }
+    EXPECT_EQ(mem.csv, slurp(o.out_dir / "results.csv"));
+    ASSERT_TRUE(meta.contains("output"));
+    EXPECT_EQ(mem.metadata["output"], meta["output"]);
+    EXPECT_EQ(mem.metadata["conventions"], meta["conventions"]);
+    EXPECT_LE(meta["output"]["rows_written"].get<std::uint64_t>(),
+              meta["output"]["rows_computed"].get<std::uint64_t>());
+    EXPECT_NE(mem.csv, plain_csv);  // each section keeps less, or other digits
+  }
+  fs::remove_all(d);
+}

@@ -135,6 +135,52 @@ def test_sweep_continuation_of_the_study(tmp_path):
     assert diff.max() <= 2e-9 and (diff > 0).any()
 
 
+@pytest.mark.parametrize("output", [
+    "output: {columns: [capacity_margin, status], filter: 'capacity_margin > 0', digits: 4}\n",
+    "output: {top: {by: capacity_margin, n: 7, order: min}, filter: 'status == ok', digits: 3}\n",
+    "output: {columns: [tension_max_1, capacity_margin], top: {by: capacity_margin, n: 5}}\n",
+])
+def test_sweep_applies_the_studys_output_section(tmp_path, output):
+    # docs/model.md §14, docs/study-format.md `output`: the columns, filter, top-N and digits of
+    # the study act in memory as in the program (results.csv's bytes read back, and results.json's
+    # record of what was kept), and with `out=` as well.
+    src = PAPER / "inclination.yaml"
+    text = src.read_text(encoding="utf-8")
+    assert "\noutput:" not in text
+    study = tmp_path / "inclination.yaml"
+    study.write_text(text + output, encoding="utf-8")
+    run_cli("sweep", study, "--out", tmp_path / "cli", "--no-progress")
+    expected = pd.read_csv(tmp_path / "cli" / "results.csv", float_precision="round_trip")
+    with open(tmp_path / "cli" / "results.json", encoding="utf-8") as f:
+        meta = json.load(f)
+    assert 0 < len(expected) < meta["rows"]["total"]  # the section keeps less than the table
+    for df in (vacts.sweep(study, threads=2), vacts.sweep(study, out=tmp_path / "py")):
+        assert list(df.columns) == meta["output"]["columns"]
+        pd.testing.assert_frame_equal(df, expected, check_exact=True)
+        assert df.attrs["output"] == meta["output"]
+        assert df.attrs["conventions"] == meta["conventions"]
+    assert (tmp_path / "py" / "results.csv").read_bytes() == \
+        (tmp_path / "cli" / "results.csv").read_bytes()
+
+
+def test_sweep_out_reads_a_compressed_table_back(tmp_path):
+    # `compress: gzip` writes results.csv.gz (results.json names it): read back as it is. In
+    # memory the text is never compressed: the whole table, recorded as without the section.
+    src = PAPER / "inclination.yaml"
+    study = tmp_path / "inclination.yaml"
+    study.write_text(src.read_text(encoding="utf-8") + "output: {compress: gzip}\n",
+                     encoding="utf-8")
+    df = vacts.sweep(study, out=tmp_path / "py")
+    assert (tmp_path / "py" / "results.csv.gz").exists()
+    assert not (tmp_path / "py" / "results.csv").exists()
+    assert df.attrs["output"]["file"] == "results.csv.gz"
+    plain = vacts.sweep(src)
+    pd.testing.assert_frame_equal(df, plain, check_exact=True)
+    in_memory = vacts.sweep(study)
+    pd.testing.assert_frame_equal(in_memory, plain, check_exact=True)
+    assert "output" not in in_memory.attrs  # the whole table, as without the section
+
+
 def test_sweep_bad_threads():
     with pytest.raises(ValueError, match="threads"):
         vacts.sweep(PAPER / "case_study.yaml", threads=0)

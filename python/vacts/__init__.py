@@ -86,9 +86,13 @@ def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
         df = _read_csv(_io.BytesIO(csv))
         df.attrs.update(_json.loads(meta))
     else:
-        df = _read_csv(_os.path.join(out_dir, "results.csv"))
         with open(_os.path.join(out_dir, "results.json"), encoding="utf-8") as f:
-            df.attrs.update(_json.load(f))
+            meta = _json.load(f)
+        # The table's file as results.json names it: results.csv.gz with `compress: gzip`
+        # (pandas reads it by its extension).
+        table = meta.get("output", {}).get("file", "results.csv")
+        df = _read_csv(_os.path.join(out_dir, table))
+        df.attrs.update(meta)
     return df
 
 

@@ -307,6 +307,35 @@ std::vector<std::string> TopRows::lines_in_order() const {
   return out;
 }
 
+void offer_top_rows(const OutputPlan& plan, std::string_view lines, TopRows& top,
+                    std::vector<std::string_view>& fields) {
+  std::size_t p = 0;
+  while (p < lines.size()) {
+    std::size_t e = lines.find('\n', p);
+    if (e == std::string_view::npos) e = lines.size() - 1;
+    const std::string_view whole = lines.substr(p, e + 1 - p);
+    p = e + 1;
+    split_fields(whole.substr(0, whole.size() - (whole.back() == '\n' ? 1 : 0)), fields);
+    double key = 0.0;
+    std::uint64_t index = 0;
+    if (plan.top_field >= fields.size() || !rank_key(fields[plan.top_field], key)) continue;
+    std::from_chars(fields[0].data(), fields[0].data() + fields[0].size(), index);
+    top.offer(key, index, whole);
+  }
+}
+
+void put_top_rows(const OutputPlan& plan, const TopRows& top, TextBuffer& out,
+                  std::vector<std::string_view>& fields) {
+  for (const std::string& line : top.lines_in_order()) {
+    if (plan.keep.empty() && !plan.rounds_late()) {
+      out.append(line);
+    } else {
+      split_fields(std::string_view(line).substr(0, line.size() - 1), fields);
+      put_kept(plan, fields, out);
+    }
+  }
+}
+
 std::uint64_t select_rows(const OutputPlan& plan, std::string_view rows, TextBuffer& out,
                           std::vector<std::string_view>& fields) {
   out.clear();

@@ -12,8 +12,10 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <string_view>
 #include <vector>
 
+#include "vacts/io/output_plan.hpp"
 #include "vacts/io/results.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/sweep/metadata.hpp"
@@ -24,6 +26,13 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   study::check_row_limit(study, opt.force, opt.row_limit);
   // The study's `analysis:` section applied, as run_sweep does (polygon_rays, certify).
   const wrench::Options analysis = sweep_analysis(study, opt.analysis);
+  // What is kept (docs/model.md §14), resolved as run_sweep resolves it: a bad column is bad
+  // input before any row. The text is the table itself, never compressed.
+  const study::OutputSpec no_options;
+  const study::OutputSpec& spec =
+      opt.output ? *opt.output : (study.output ? *study.output : no_options);
+  io::OutputPlan plan = io::compile_output(io::csv_header(columns_of(study, analysis)), spec);
+  plan.gzip = false;
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t rows = study.row_count();
   const unsigned threads =
@@ -37,46 +46,69 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   r.study_rows = rows;
   r.threads = threads;
   r.analysis = analysis;
-  out.csv = io::csv_header(columns_of(study, analysis));
+  out.csv = plan.header;
 
   tbb::task_arena arena(static_cast<int>(threads));
   tbb::enumerable_thread_specific<std::unique_ptr<RowEngine>> engines;
   struct Piece {
-    io::TextBuffer text;
+    io::TextBuffer text, spare;
+    std::vector<std::string_view> fields;
     io::StatusCounts counts;
     io::BestRow best;
   };
   std::vector<Piece> pieces(static_cast<std::size_t>(batch_chunks));
-  std::uint64_t done = 0;
+  io::TopRows top(plan.top_n, plan.top_max);
+  std::vector<std::string_view> fields;
+  std::uint64_t done = 0, written = 0;
   while (done < rows) {
     if (opt.stop != nullptr && opt.stop->load(std::memory_order_relaxed)) break;
     const std::uint64_t n_chunks = std::min(batch_chunks, (rows - done + chunk - 1) / chunk);
     arena.execute([&] {
       tbb::parallel_for(std::uint64_t{0}, n_chunks, [&](std::uint64_t k) {
         std::unique_ptr<RowEngine>& e = engines.local();
-        if (!e) e = std::make_unique<RowEngine>(study, analysis);
+        // --digits as run_sweep: rounded as the rows are formatted, unless a filter or top-N
+        // must see the full values first (select_rows then rounds the rows it keeps).
+        if (!e)
+          e = std::make_unique<RowEngine>(study, analysis, plan.rounds_late() ? 0 : plan.digits);
         Piece& p = pieces[static_cast<std::size_t>(k)];
         p.text.clear();
         p.counts = {};
         p.best = {};
         const std::uint64_t begin = done + k * chunk;
         e->rows(begin, std::min(rows, begin + chunk), p.text, p.counts, p.best);
+        if (plan.selects()) {  // filter, columns, the chunk's best N, as run_sweep's stage 2
+          io::select_rows(plan, p.text.view(), p.spare, p.fields);
+          std::swap(p.text, p.spare);
+        }
       });
     });
     for (std::uint64_t k = 0; k < n_chunks; ++k) {
       const Piece& p = pieces[static_cast<std::size_t>(k)];
-      out.csv.append(p.text.view());
+      if (plan.top_n > 0) {
+        io::offer_top_rows(plan, p.text.view(), top, fields);
+      } else {
+        out.csv.append(p.text.view());
+        written += static_cast<std::uint64_t>(
+            std::count(p.text.view().begin(), p.text.view().end(), '\n'));
+      }
       r.counts.add(p.counts);
       r.best.offer(p.best);
     }
     done = std::min(rows, done + n_chunks * chunk);
     if (opt.progress && !opt.progress(done, rows)) break;
   }
+  if (plan.top_n > 0) {  // the best N of the rows done, in sweep order
+    io::TextBuffer text;
+    io::put_top_rows(plan, top, text, fields);
+    out.csv.append(text.view());
+    written = top.size();
+  }
   r.rows_done = done;
   r.outcome = done == rows ? SweepOutcome::complete : SweepOutcome::interrupted;
   r.run_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.wall_time_s = r.run_time_s;
   out.metadata = results_json(study, r);
+  add_output_metadata(plan, done, written, out.metadata);
   return out;
 }
 

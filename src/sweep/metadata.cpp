@@ -66,6 +66,26 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
   return c;
 }
 
+void add_output_metadata(const io::OutputPlan& plan, std::uint64_t rows_computed,
+                         std::uint64_t rows_written, nlohmann::json& meta) {
+  if (!plan.identity()) {
+    nlohmann::json out = io::output_json(plan);
+    out["rows_computed"] = rows_computed;
+    out["rows_written"] = plan.selects() ? rows_written : rows_computed;
+    meta["output"] = std::move(out);
+  }
+  if (plan.digits > 0) {  // --digits: the number format of the computed quantities (§9)
+    meta["conventions"]["numbers"] =
+        "index and axis columns: shortest round-trip decimal (std::to_chars); the computed "
+        "quantities (capacity_margin, tension_min/max_<i>, thrust_max_<j>, manipulability, "
+        "yaw_<j>" +
+        std::string(plan.top_n > 0 ? "; not the top column " + plan.top_by + ", exact" : "") +
+        "): " + std::to_string(plan.digits) +
+        " significant digits, correctly rounded from the double (half to even), trailing zeros "
+        "dropped, %f or %e as the shorter, an integer as N.0; -inf as -inf; NaN as an empty field";
+  }
+}
+
 nlohmann::json results_json(const Study& study, const SweepReport& r) {
   const wrench::Options& analysis = r.analysis;
   const io::Columns cols = columns_of(study, analysis);

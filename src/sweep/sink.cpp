@@ -60,19 +60,7 @@ void Sink::take_selected(std::string_view text) {
 }
 
 void Sink::offer_top(std::string_view lines) {
-  std::size_t p = 0;
-  while (p < lines.size()) {
-    std::size_t e = lines.find('\n', p);
-    if (e == std::string_view::npos) e = lines.size() - 1;
-    const std::string_view whole = lines.substr(p, e + 1 - p);
-    p = e + 1;
-    io::split_fields(whole.substr(0, whole.size() - (whole.back() == '\n' ? 1 : 0)), fields_);
-    double key = 0.0;
-    std::uint64_t index = 0;
-    if (plan_.top_field >= fields_.size() || !io::rank_key(fields_[plan_.top_field], key)) continue;
-    std::from_chars(fields_[0].data(), fields_[0].data() + fields_[0].size(), index);
-    top_.offer(key, index, whole);
-  }
+  io::offer_top_rows(plan_, lines, top_, fields_);
 }
 
 bool Sink::open() {
@@ -186,14 +174,7 @@ void Sink::complete(const SweepReport& report) {
   if (file_ && plan_.top_n > 0 && ck_.has_top) {
     // The best N rows, in sweep order, with the kept columns (docs/model.md §14).
     io::TextBuffer text;
-    for (const std::string& line : top_.lines_in_order()) {
-      if (plan_.keep.empty() && !plan_.rounds_late()) {
-        text.append(line);
-      } else {
-        io::split_fields(std::string_view(line).substr(0, line.size() - 1), fields_);
-        io::put_kept(plan_, fields_, text);
-      }
-    }
+    io::put_top_rows(plan_, top_, text, fields_);
     put(text.view());
     ck_.rows_written = top_.size();
     ck_.has_top = false;  // the rows are in the table now
@@ -205,24 +186,7 @@ void Sink::complete(const SweepReport& report) {
   }
   if (progress_) progress_->finish(ck_.rows_done);
   nlohmann::json meta = results_json(study_, report);
-  if (!plan_.identity()) {
-    // What was kept: shown only when an option is given, so that default results.json files stay
-    // as they were.
-    nlohmann::json out = io::output_json(plan_);
-    out["rows_computed"] = ck_.rows_done;
-    out["rows_written"] = plan_.selects() ? ck_.rows_written : ck_.rows_done;
-    meta["output"] = std::move(out);
-  }
-  if (plan_.digits > 0) {  // --digits: the number format of the computed quantities (§9)
-    meta["conventions"]["numbers"] =
-        "index and axis columns: shortest round-trip decimal (std::to_chars); the computed "
-        "quantities (capacity_margin, tension_min/max_<i>, thrust_max_<j>, manipulability, "
-        "yaw_<j>" +
-        std::string(plan_.top_n > 0 ? "; not the top column " + plan_.top_by + ", exact" : "") +
-        "): " + std::to_string(plan_.digits) +
-        " significant digits, correctly rounded from the double (half to even), trailing zeros "
-        "dropped, %f or %e as the shorter, an integer as N.0; -inf as -inf; NaN as an empty field";
-  }
+  add_output_metadata(plan_, ck_.rows_done, ck_.rows_written, meta);
   io::write_file_atomic(paths_.json, meta.dump(2) + "\n");
   std::error_code ec;
   fs::remove(paths_.checkpoint, ec);

@@ -125,6 +125,17 @@ class TopRows {
   std::vector<Entry> heap_;  // the worst kept row on top
 };
 
+/// Offers each of `lines` (whole CSV lines with '\n', as select_rows leaves them with top-N) to
+/// `top`, keyed by the plan's ranked column (a line whose field there is empty or not a number is
+/// not ranked) and ordered by its index (field 0). `fields` is scratch.
+void offer_top_rows(const OutputPlan& plan, std::string_view lines, TopRows& top,
+                    std::vector<std::string_view>& fields);
+
+/// The rows `top` kept, in sweep order, as the plan writes them (its kept columns; with
+/// rounds_late() rounded now), appended to `out`. `fields` is scratch.
+void put_top_rows(const OutputPlan& plan, const TopRows& top, TextBuffer& out,
+                  std::vector<std::string_view>& fields);
+
 /// The rows of one chunk (CSV lines) as the plan writes them, into `out` (cleared first): those
 /// that pass the filter, with the kept columns. With top-N, the chunk's own best N rows as whole
 /// lines instead (any row of the overall best N is among its chunk's best N), for TopRows.

@@ -7,9 +7,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "vacts/study/output.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/sweep.hpp"
 #include "vacts/wrench/analysis.hpp"
@@ -23,6 +25,9 @@ struct MemorySweepOptions {
   std::uint64_t chunk_rows = 0;             ///< rows per chunk; 0 = automatic (64 to 4096)
   const std::atomic<bool>* stop = nullptr;  ///< set to stop after the current batch of chunks
   wrench::Options analysis;                 ///< analysis settings (tolerances, scan points)
+  /// What the table keeps (docs/model.md §14: columns, filter, top-N, digits), overriding the
+  /// study's `output:` section; null: the study's own. In memory the text is never compressed.
+  std::shared_ptr<const study::OutputSpec> output;
   /// Called in the calling thread after each batch of chunks (a few per worker) with the rows
   /// done so far and the total: the place to draw progress or to check for an interrupt (the
   /// Python module's Ctrl-C). Returning false stops the sweep as `stop` does.

@@ -3,6 +3,7 @@
 // numbers depend on, and results.json.
 #include <nlohmann/json.hpp>
 
+#include "vacts/io/output_plan.hpp"
 #include "vacts/io/results.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/run.hpp"
@@ -22,6 +23,13 @@ io::Columns columns_of(const Study& study, const wrench::Options& analysis);
 
 /// The conventions of model.md and docs/model.md that a study's results depend on.
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis);
+
+/// What an output plan kept (docs/model.md §14), added to results.json's `meta` when the plan is
+/// not the identity (so that default results.json files stay as they were): "output" with the
+/// rows computed and written (`rows_written` counts only where the plan selects rows), and with
+/// digits the number format in "conventions".
+void add_output_metadata(const io::OutputPlan& plan, std::uint64_t rows_computed,
+                         std::uint64_t rows_written, nlohmann::json& meta);
 
 /// results.json of a (complete or partial) sweep, with the analysis settings it ran with
 /// (report.analysis).
