@@ -259,3 +259,57 @@ TEST(OutputGzip, MembersReadBackAsOneStream) {
   EXPECT_EQ(read_all(dir / "p.csv"), "index\n1\n");
   std::filesystem::remove_all(dir);
 }
+
+TEST(OutputOverrides, ReplaceTheSectionsKeysOneByOneAndLocateTheirErrors) {
+  // study::override_output (the command line's --columns ... --digits, the Python keywords): a
+  // given key replaces the section's, the others stay; a bad value is an Error located in the
+  // override itself (PREFIX<key>:1:COLUMN).
+  study::OutputSpec base = spec_with_filter("capacity_margin > 0");
+  base.columns = {"capacity_margin"};
+  base.digits = 3;
+  study::OutputOverrides o;
+  o.digits = "6";
+  o.top = "tension_max_0:5:min";
+  const study::OutputSpec s = study::override_output(&base, o);
+  EXPECT_EQ(s.columns, base.columns);
+  EXPECT_EQ(s.filter, "capacity_margin > 0");
+  EXPECT_EQ(s.digits, 6);
+  EXPECT_EQ(s.top_by, "tension_max_0");
+  EXPECT_EQ(s.top_n, 5u);
+  EXPECT_FALSE(s.top_max);
+  EXPECT_EQ(s.top_where.file, "--top");
+  const study::OutputSpec none = study::override_output(nullptr, study::OutputOverrides{});
+  EXPECT_TRUE(none.columns.empty() && none.filter.empty() && none.top_n == 0 && none.digits == 0);
+  const auto message = [](study::OutputOverrides bad) {
+    try {
+      (void)study::override_output(nullptr, bad);
+    } catch (const study::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  study::OutputOverrides f;
+  f.filter = "capacity_margin >> 0";
+  EXPECT_EQ(message(f).rfind("--filter:1:18: output.filter: expected a number", 0), 0u)
+      << message(f);
+  f.prefix = "";
+  EXPECT_EQ(message(f).rfind("filter:1:18: output.filter:", 0), 0u) << message(f);
+  study::OutputOverrides c;
+  c.columns = "a,,b";
+  EXPECT_EQ(message(c).rfind("--columns:1:3: output.columns:", 0), 0u) << message(c);
+  for (const char* t : {"x", "x:0", "x:5:up", ":5", "x:100000001", "x:-1"}) {
+    study::OutputOverrides top;
+    top.top = t;
+    EXPECT_EQ(message(top).rfind("--top:1:1: output.top: expected COLUMN:N", 0), 0u) << t;
+  }
+  for (const char* d : {"0", "18", "3.5", "", "x"}) {
+    study::OutputOverrides dg;
+    dg.digits = d;
+    EXPECT_EQ(message(dg).rfind("--digits:1:1: output.digits: expected an integer in [1, 17]", 0),
+              0u)
+        << d;
+  }
+  study::OutputOverrides z;
+  z.compress = "zip";
+  EXPECT_EQ(message(z).rfind("--compress:1:1: output.compress: expected none or gzip", 0), 0u);
+}

@@ -4,6 +4,7 @@
 // turns into dicts and DataFrames. The GIL is released around the C++ work; a long sweep checks
 // for Ctrl-C between batches of rows.
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include <atomic>
 #include <chrono>
@@ -22,6 +23,7 @@
 #include "vacts/io/simulate_study.hpp"
 #include "vacts/io/simulation_output.hpp"
 #include "vacts/sim/simulation.hpp"
+#include "vacts/study/output.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/memory.hpp"
 #include "vacts/sweep/sweep.hpp"
@@ -125,9 +127,38 @@ void draw_progress(std::uint64_t done, std::uint64_t total) {
 /// engine (run_sweep: results.csv and results.json written to `out`, as `vacts sweep --out`)
 /// and returns ("", "") for Python to read the files back. Ctrl-C (SIGINT: Python's handler sets
 /// a flag that PyErr_CheckSignals reports) stops the sweep and raises KeyboardInterrupt.
+/// The sweep options of `vacts sweep` that the Python function takes (docs/model.md §15): the
+/// analysis switches and the output overrides, as the command line's text.
+struct SweepArgs {
+  bool certify = false;
+  bool continuation = false;
+  study::OutputOverrides output;
+};
+
+/// The study's `output:` section with the call's overrides over it; null when none is given
+/// (the engines then read the study's own section).
+std::shared_ptr<const study::OutputSpec> output_of(const study::Study& st, const SweepArgs& a) {
+  const study::OutputOverrides& o = a.output;
+  if (!(o.columns || o.filter || o.top || o.compress || o.digits)) return nullptr;
+  return std::make_shared<study::OutputSpec>(
+      study::override_output(st.output ? &*st.output : nullptr, o));
+}
+
 py::tuple sweep_table(const std::string& study, bool is_path, const std::string& name,
-                      unsigned threads, bool progress, const std::string& out) {
+                      unsigned threads, bool progress, const std::string& out, bool certify,
+                      bool continuation, std::optional<std::string> columns,
+                      std::optional<std::string> filter, std::optional<std::string> top,
+                      std::optional<std::string> compress, std::optional<std::string> digits) {
   const Source s = source(study, is_path, name);
+  SweepArgs args;
+  args.certify = certify;
+  args.continuation = continuation;
+  args.output.columns = std::move(columns);
+  args.output.filter = std::move(filter);
+  args.output.top = std::move(top);
+  args.output.compress = std::move(compress);
+  args.output.digits = std::move(digits);
+  args.output.prefix = "";  // "filter:1:COLUMN: output.filter: ...": the keyword's name
   std::atomic<bool> stop{false};
   bool interrupted = false;
   if (out.empty()) {
@@ -135,6 +166,9 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
       const study::Study st = load(s);
       sweep::MemorySweepOptions opt;
       opt.threads = threads;
+      opt.analysis.certify = args.certify;
+      opt.analysis.continuation = args.continuation;
+      opt.output = output_of(st, args);
       opt.progress = [&](std::uint64_t done, std::uint64_t total) {
         py::gil_scoped_acquire acquire;
         if (PyErr_CheckSignals() != 0) {
@@ -155,6 +189,9 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
     sweep::SweepOptions opt;
     opt.out_dir = out;
     opt.threads = threads;
+    opt.analysis.certify = args.certify;
+    opt.analysis.continuation = args.continuation;
+    opt.output = output_of(st, args);
     opt.stop = &stop;
     opt.progress = progress ? stderr : nullptr;
     std::future<sweep::SweepReport> f =
@@ -183,5 +220,7 @@ PYBIND11_MODULE(_vacts, m) {
   m.def("optimize_json", &optimize_json, py::arg("study"), py::arg("is_path"), py::arg("name"));
   m.def("simulate", &simulate, py::arg("study"), py::arg("is_path"), py::arg("name"));
   m.def("sweep", &sweep_table, py::arg("study"), py::arg("is_path"), py::arg("name"),
-        py::arg("threads"), py::arg("progress"), py::arg("out"));
+        py::arg("threads"), py::arg("progress"), py::arg("out"), py::arg("certify"),
+        py::arg("continuation"), py::arg("columns"), py::arg("filter"), py::arg("top"),
+        py::arg("compress"), py::arg("digits"));
 }

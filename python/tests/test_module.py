@@ -181,6 +181,62 @@ def test_sweep_out_reads_a_compressed_table_back(tmp_path):
     assert "output" not in in_memory.attrs  # the whole table, as without the section
 
 
+@pytest.mark.parametrize("kwargs,flags", [
+    (dict(columns=["capacity_margin", "limit_0"], filter="capacity_margin > 0.2", digits=5),
+     ["--columns", "capacity_margin,limit_0", "--filter", "capacity_margin > 0.2",
+      "--digits", "5"]),
+    (dict(top=("tension_max_0", 6, "min"), certify=True),
+     ["--top", "tension_max_0:6:min", "--certify"]),
+    (dict(top={"by": "capacity_margin", "n": 3}, columns="status", continuation=True),
+     ["--top", "capacity_margin:3", "--columns", "status", "--continuation"]),
+    (dict(compress="gzip", filter="status == ok"), ["--compress", "gzip", "--filter", "status == ok"]),
+])
+def test_sweep_keywords_are_the_programs_options(tmp_path, kwargs, flags):
+    # docs/model.md §15: each keyword is the `vacts sweep` option of that name, over the study's
+    # `output:` section; the same table in memory and with `out=` (the same bytes).
+    path = str(PAPER / "inclination.yaml")
+    run_cli("sweep", path, "--out", tmp_path / "cli", "--no-progress", *flags)
+    with open(tmp_path / "cli" / "results.json", encoding="utf-8") as f:
+        meta = json.load(f)
+    table = meta.get("output", {}).get("file", "results.csv")
+    expected = pd.read_csv(tmp_path / "cli" / table, float_precision="round_trip")
+    on_disk = vacts.sweep(path, out=tmp_path / "py", **kwargs)
+    assert (tmp_path / "py" / table).read_bytes() == (tmp_path / "cli" / table).read_bytes()
+    pd.testing.assert_frame_equal(on_disk, expected, check_exact=True)
+    assert without(on_disk.attrs, TIMES) == without(meta, TIMES)
+    in_memory = vacts.sweep(path, **kwargs)
+    pd.testing.assert_frame_equal(in_memory, expected, check_exact=True)
+    if "compress" not in kwargs:
+        assert without(in_memory.attrs, TIMES) == without(meta, TIMES)
+
+
+def test_sweep_keywords_override_the_studys_section(tmp_path):
+    src = PAPER / "inclination.yaml"
+    study = tmp_path / "inclination.yaml"
+    study.write_text(src.read_text(encoding="utf-8")
+                     + "output: {columns: [capacity_margin], digits: 3}\n", encoding="utf-8")
+    df = vacts.sweep(study, digits=6)  # columns from the study, digits from the keyword
+    assert list(df.columns) == ["index", "capacity_margin"]
+    assert df.attrs["output"]["digits"] == 6
+    assert list(vacts.sweep(study, columns="status").columns) == ["index", "status"]
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    (dict(filter="capacity_margin >> 0"), r"^filter:1:18: output\.filter: expected a number"),
+    (dict(columns=["nope"]), r"^columns:1:1: output\.columns: unknown column 'nope'"),
+    (dict(columns="a,,b"), r"^columns:1:3: output\.columns: expected a comma-separated"),
+    (dict(top="capacity_margin:0"), r"^top:1:1: output\.top: expected COLUMN:N"),
+    (dict(top=("capacity_margin", "5")), r"^top: expected"),
+    (dict(digits=18), r"^digits:1:1: output\.digits: expected an integer in \[1, 17\]"),
+    (dict(digits=2.5), r"^digits: expected an integer"),
+    (dict(compress="zip"), r"^compress:1:1: output\.compress: expected none or gzip"),
+    (dict(certify="yes"), r"^certify: expected True or False"),
+])
+def test_sweep_bad_keywords(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        vacts.sweep(PAPER / "case_study.yaml", **kwargs)
+
+
 def test_sweep_bad_threads():
     with pytest.raises(ValueError, match="threads"):
         vacts.sweep(PAPER / "case_study.yaml", threads=0)

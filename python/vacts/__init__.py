@@ -19,7 +19,7 @@ from __future__ import annotations
 import io as _io
 import json as _json
 import os as _os
-from typing import Any, Mapping, Optional, Tuple, Union
+from typing import Any, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _vacts
 
@@ -69,19 +69,63 @@ def check(study: Study) -> dict:
     return _json.loads(_vacts.check_json(*_source(study)))
 
 
+def _top_text(top) -> Optional[str]:
+    """`top` as the command line's COLUMN:N[:max|min]: a str as it is, (by, n[, order]) or a
+    mapping {by, n, order} as the study's `output.top`."""
+    if top is None or isinstance(top, str):
+        return top
+    if isinstance(top, Mapping):
+        parts = [top.get("by"), top.get("n"), top.get("order", "max")]
+    elif isinstance(top, (tuple, list)) and len(top) in (2, 3):
+        parts = list(top) + (["max"] if len(top) == 2 else [])
+    else:
+        parts = None
+    if not (parts and isinstance(parts[0], str) and isinstance(parts[1], int)
+            and not isinstance(parts[1], bool) and isinstance(parts[2], str)):
+        raise ValueError("top: expected 'COLUMN:N[:max|min]', (column, n[, order]) or "
+                         f"{{'by': column, 'n': n, 'order': 'max'|'min'}}, found {top!r}")
+    return f"{parts[0]}:{parts[1]}:{parts[2]}"
+
+
 def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
-          out: Optional[Union[str, "_os.PathLike[str]"]] = None):
+          out: Optional[Union[str, "_os.PathLike[str]"]] = None, *, certify: bool = False,
+          continuation: bool = False, columns: Optional[Union[str, Sequence[str]]] = None,
+          filter: Optional[str] = None, top=None, digits: Optional[int] = None,
+          compress: Optional[str] = None):
     """Every row of the study's sweep as a pandas.DataFrame with results.csv's columns and values
     (docs/model.md §9, §14); .attrs holds results.json's metadata (resolved study, conventions,
     counts, best row, times). Nothing is written unless `out` names a folder: then the program's
     engine writes results.csv and results.json there (as `vacts sweep --out`) and they are read
-    back. threads: worker threads (None: every core). progress: draw rows done on stderr."""
+    back. threads: worker threads (None: every core). progress: draw rows done on stderr.
+
+    The keywords are `vacts sweep`'s options (docs/sweep.md): certify (--certify, docs/model.md
+    §11), continuation (--continuation, §11b), and over the study's `output:` section key by key
+    (§14) columns (names, or one string joined by ','), filter ('capacity_margin > 0 and ...'),
+    top ('COLUMN:N[:max|min]', (column, n[, order]) or {'by', 'n', 'order'}), digits (1..17) and
+    compress ('none' or 'gzip': the file written with `out`; in memory the table is never
+    compressed). A bad value raises ValueError with the program's message, located in the
+    keyword ('filter:1:COLUMN: output.filter: ...')."""
     if threads is None:
         threads = 0
     elif not (isinstance(threads, int) and threads > 0):
         raise ValueError(f"threads: expected a positive integer or None, found {threads!r}")
+    for key, flag in (("certify", certify), ("continuation", continuation)):
+        if not isinstance(flag, bool):
+            raise ValueError(f"{key}: expected True or False, found {flag!r}")
+    if columns is not None and not isinstance(columns, str):
+        if not (isinstance(columns, Sequence) and all(isinstance(c, str) for c in columns)):
+            raise ValueError(f"columns: expected column names, found {columns!r}")
+        columns = ",".join(columns)
+    if digits is not None:
+        if isinstance(digits, bool) or not isinstance(digits, int):
+            raise ValueError(f"digits: expected an integer in [1, 17], found {digits!r}")
+        digits = str(digits)
+    for key, text in (("filter", filter), ("compress", compress)):
+        if text is not None and not isinstance(text, str):
+            raise ValueError(f"{key}: expected a string, found {text!r}")
     out_dir = "" if out is None else _os.fspath(out)
-    csv, meta = _vacts.sweep(*_source(study), threads, bool(progress), out_dir)
+    csv, meta = _vacts.sweep(*_source(study), threads, bool(progress), out_dir, certify,
+                             continuation, columns, filter, _top_text(top), compress, digits)
     if out is None:
         df = _read_csv(_io.BytesIO(csv))
         df.attrs.update(_json.loads(meta))

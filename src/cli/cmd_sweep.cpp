@@ -3,9 +3,7 @@
 // 1 some row has status error (or writing failed mid-run), 2 bad input, 130 interrupted.
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -74,83 +72,18 @@ struct Args {
   std::optional<std::string> columns, filter, top, compress, digits;
 };
 
-// The study's `output:` section with the command line's options over it. A bad option is bad
-// input located in the option itself ("--filter:1:COLUMN: output.filter: ...", exit 2).
+// The study's `output:` section with the command line's options over it (study::override_output).
+// A bad option is bad input located in the option itself ("--filter:1:COLUMN: output.filter:
+// ...", exit 2).
 std::shared_ptr<const study::OutputSpec> output_options(const Args& a, const study::Study& s) {
-  auto spec = std::make_shared<study::OutputSpec>();
-  if (s.output) *spec = *s.output;
-  if (a.columns) {
-    spec->columns.clear();
-    spec->columns_where.clear();
-    std::size_t p = 0;
-    const std::string& c = *a.columns;
-    for (;;) {
-      const std::size_t q = std::min(c.find(',', p), c.size());
-      if (q == p) {
-        throw study::Error({"--columns", 1, static_cast<int>(p) + 1}, "output.columns",
-                           "expected a comma-separated list of column names");
-      }
-      spec->columns.push_back(c.substr(p, q - p));
-      spec->columns_where.push_back({"--columns", 1, static_cast<int>(p) + 1});
-      if (q == c.size()) break;
-      p = q + 1;
-    }
-  }
-  if (a.filter) {
-    spec->filter = *a.filter;
-    spec->filter_where = {"--filter", 1, 1};
-    try {
-      spec->conditions = study::parse_filter(*a.filter);
-    } catch (const study::FilterSyntaxError& e) {
-      throw study::Error({"--filter", 1, e.offset + 1}, "output.filter", e.message);
-    }
-  }
-  if (a.top) {
-    // COLUMN:N or COLUMN:N:max|min
-    const std::string& t = *a.top;
-    const study::Location at{"--top", 1, 1};
-    const std::size_t c1 = t.find(':');
-    const std::size_t c2 = c1 == std::string::npos ? c1 : t.find(':', c1 + 1);
-    const std::string by = t.substr(0, c1);
-    const std::string n = c1 == std::string::npos ? "" : t.substr(c1 + 1, c2 - c1 - 1);
-    const std::string order = c2 == std::string::npos ? "max" : t.substr(c2 + 1);
-    std::uint64_t value = 0;
-    const auto [ptr, ec] = std::from_chars(n.data(), n.data() + n.size(), value);
-    if (by.empty() || ec != std::errc() || ptr != n.data() + n.size() || value == 0 ||
-        value > 100'000'000 || (order != "max" && order != "min")) {
-      throw study::Error(at, "output.top",
-                         "expected COLUMN:N or COLUMN:N:max|min with 1 <= N <= 100000000 (e.g. "
-                         "capacity_margin:100), found '" +
-                             t + "'");
-    }
-    spec->top_by = by;
-    spec->top_n = value;
-    spec->top_max = order == "max";
-    spec->top_where = at;
-  }
-  if (a.compress) {
-    if (*a.compress != "none" && *a.compress != "gzip") {
-      throw study::Error({"--compress", 1, 1}, "output.compress",
-                         "expected none or gzip, found '" + *a.compress + "'");
-    }
-    spec->compress = *a.compress;
-    spec->compress_where = {"--compress", 1, 1};
-  }
-  if (a.digits) {
-    const std::string& d = *a.digits;
-    int value = 0;
-    const auto [ptr, ec] = std::from_chars(d.data(), d.data() + d.size(), value);
-    if (d.empty() || ec != std::errc() || ptr != d.data() + d.size() || value < io::kMinDigits ||
-        value > io::kMaxDigits) {
-      throw study::Error({"--digits", 1, 1}, "output.digits",
-                         "expected an integer in [1, 17] (significant digits of the computed "
-                         "quantities), found '" +
-                             d + "'");
-    }
-    spec->digits = value;
-    spec->digits_where = {"--digits", 1, 1};
-  }
-  return spec;
+  study::OutputOverrides o;
+  o.columns = a.columns;
+  o.filter = a.filter;
+  o.top = a.top;
+  o.compress = a.compress;
+  o.digits = a.digits;
+  return std::make_shared<study::OutputSpec>(
+      study::override_output(s.output ? &*s.output : nullptr, o));
 }
 
 #ifdef VACTS_HAVE_MPI

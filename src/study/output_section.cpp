@@ -1,10 +1,12 @@
 // The `output:` section of a study file (docs/model.md §14): what a sweep writes. Read and checked
 // for form here; the column names are resolved by the sweep (io/output_plan.cpp), which knows the
 // table's columns.
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "vacts/study/detail.hpp"
 #include "vacts/study/output.hpp"
@@ -149,5 +151,83 @@ void read_output(const Reader& r, OutputSpec& out) {
 }
 
 }  // namespace detail
+
+OutputSpec override_output(const OutputSpec* base, const OutputOverrides& a) {
+  OutputSpec out;
+  if (base != nullptr) out = *base;
+  OutputSpec* spec = &out;  // (io::kMinDigits and kMaxDigits are 1 and 17, as the section's)
+  const auto at = [&a](const char* key, int column) { return Location{a.prefix + key, 1, column}; };
+  if (a.columns) {
+    spec->columns.clear();
+    spec->columns_where.clear();
+    std::size_t p = 0;
+    const std::string& c = *a.columns;
+    for (;;) {
+      const std::size_t q = std::min(c.find(',', p), c.size());
+      if (q == p) {
+        throw Error(at("columns", static_cast<int>(p) + 1), "output.columns",
+                    "expected a comma-separated list of column names");
+      }
+      spec->columns.push_back(c.substr(p, q - p));
+      spec->columns_where.push_back(at("columns", static_cast<int>(p) + 1));
+      if (q == c.size()) break;
+      p = q + 1;
+    }
+  }
+  if (a.filter) {
+    spec->filter = *a.filter;
+    spec->filter_where = at("filter", 1);
+    try {
+      spec->conditions = parse_filter(*a.filter);
+    } catch (const FilterSyntaxError& e) {
+      throw Error(at("filter", e.offset + 1), "output.filter", e.message);
+    }
+  }
+  if (a.top) {
+    // COLUMN:N or COLUMN:N:max|min
+    const std::string& t = *a.top;
+    const Location top_at = at("top", 1);
+    const std::size_t c1 = t.find(':');
+    const std::size_t c2 = c1 == std::string::npos ? c1 : t.find(':', c1 + 1);
+    const std::string by = t.substr(0, c1);
+    const std::string n = c1 == std::string::npos ? "" : t.substr(c1 + 1, c2 - c1 - 1);
+    const std::string order = c2 == std::string::npos ? "max" : t.substr(c2 + 1);
+    std::uint64_t value = 0;
+    const auto [ptr, ec] = std::from_chars(n.data(), n.data() + n.size(), value);
+    if (by.empty() || ec != std::errc() || ptr != n.data() + n.size() || value == 0 ||
+        value > 100'000'000 || (order != "max" && order != "min")) {
+      throw Error(top_at, "output.top",
+                  "expected COLUMN:N or COLUMN:N:max|min with 1 <= N <= 100000000 (e.g. "
+                  "capacity_margin:100), found '" +
+                      t + "'");
+    }
+    spec->top_by = by;
+    spec->top_n = value;
+    spec->top_max = order == "max";
+    spec->top_where = top_at;
+  }
+  if (a.compress) {
+    if (*a.compress != "none" && *a.compress != "gzip") {
+      throw Error(at("compress", 1), "output.compress",
+                  "expected none or gzip, found '" + *a.compress + "'");
+    }
+    spec->compress = *a.compress;
+    spec->compress_where = at("compress", 1);
+  }
+  if (a.digits) {
+    const std::string& d = *a.digits;
+    int value = 0;
+    const auto [ptr, ec] = std::from_chars(d.data(), d.data() + d.size(), value);
+    if (d.empty() || ec != std::errc() || ptr != d.data() + d.size() || value < 1 || value > 17) {
+      throw Error(at("digits", 1), "output.digits",
+                  "expected an integer in [1, 17] (significant digits of the computed "
+                  "quantities), found '" +
+                      d + "'");
+    }
+    spec->digits = value;
+    spec->digits_where = at("digits", 1);
+  }
+  return out;
+}
 
 }  // namespace vacts::study

@@ -5,6 +5,7 @@
 // (io/output_plan.hpp), so that its messages still point into the study file.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -57,5 +58,19 @@ struct OutputSpec {
   int digits = 0;
   Location digits_where;
 };
+
+/// Overrides of `output:` keys as text, as the command line gives them (docs/model.md §14): each
+/// absent when not given. columns: names joined by ','; filter: the filter text; top:
+/// `COLUMN:N` or `COLUMN:N:max|min`; compress: none | gzip; digits: an integer in [1, 17].
+struct OutputOverrides {
+  std::optional<std::string> columns, filter, top, compress, digits;
+  /// Where a message locates them: the option's name after this prefix ("--filter:1:COLUMN:
+  /// output.filter: ..." for the CLI's "--").
+  std::string prefix = "--";
+};
+
+/// `base` (a study's `output:` section, or null for none) with `over` applied key by key.
+/// Throws Error located in the override (PREFIX<key>:1:COLUMN) for a bad value.
+OutputSpec override_output(const OutputSpec* base, const OutputOverrides& over);
 
 }  // namespace vacts::study
