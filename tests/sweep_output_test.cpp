@@ -280,7 +280,7 @@ TEST(OutputOverrides, ReplaceTheSectionsKeysOneByOneAndLocateTheirErrors) {
   EXPECT_EQ(s.top_where.file, "--top");
   const study::OutputSpec none = study::override_output(nullptr, study::OutputOverrides{});
   EXPECT_TRUE(none.columns.empty() && none.filter.empty() && none.top_n == 0 && none.digits == 0);
-  const auto message = [](study::OutputOverrides bad) {
+  const auto message = [](const study::OutputOverrides& bad) {
     try {
       (void)study::override_output(nullptr, bad);
     } catch (const study::Error& e) {
