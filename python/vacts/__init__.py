@@ -69,7 +69,7 @@ def check(study: Study) -> dict:
     return _json.loads(_vacts.check_json(*_source(study)))
 
 
-def _top_text(top) -> Optional[str]:
+def _top_text(top: Any) -> Optional[str]:
     """`top` as the command line's COLUMN:N[:max|min]: a str as it is, (by, n[, order]) or a
     mapping {by, n, order} as the study's `output.top`."""
     if top is None or isinstance(top, str):
@@ -90,7 +90,9 @@ def _top_text(top) -> Optional[str]:
 def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
           out: Optional[Union[str, "_os.PathLike[str]"]] = None, *, certify: bool = False,
           continuation: bool = False, columns: Optional[Union[str, Sequence[str]]] = None,
-          filter: Optional[str] = None, top=None, digits: Optional[int] = None,
+          filter: Optional[str] = None,
+          top: Optional[Union[str, Sequence[Any], Mapping[str, Any]]] = None,
+          digits: Optional[int] = None,
           compress: Optional[str] = None):
     """Every row of the study's sweep as a pandas.DataFrame with results.csv's columns and values
     (docs/model.md §9, §14); .attrs holds results.json's metadata (resolved study, conventions,
