@@ -37,13 +37,15 @@ struct MemorySweepOptions {
 // NOLINTNEXTLINE(bugprone-exception-escape): only through nlohmann::json's destructor (no throw)
 struct MemorySweep {
   SweepReport report;       ///< outcome, counts, best row, times (rank 0 of 1 process, one shard)
-  std::string csv;          ///< results.csv's bytes: the header and every row done, in row order
+  std::string csv;          ///< results.csv's bytes: the header and the rows done that the
+                            ///< output options keep (all by default), in row order
   nlohmann::json metadata;  ///< results.json of this table (results_json)
 };
 
-/// Runs every row of `study` (study::check_row_limit first; throws study::Error). The rows are
-/// the bytes run_sweep would write for the same study and analysis options, whatever the thread
-/// count. When stopped, `csv` holds the rows [0, report.rows_done) and the outcome is interrupted.
+/// Runs every row of `study` (study::check_row_limit first; throws study::Error, also for a bad
+/// output option). The rows are the bytes run_sweep would write for the same study, analysis and
+/// output options (never compressed), whatever the thread count. When stopped, `csv` holds what
+/// the options keep of the rows [0, report.rows_done) and the outcome is interrupted.
 MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& options);
 
 }  // namespace vacts::sweep
