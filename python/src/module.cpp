@@ -132,6 +132,8 @@ void draw_progress(std::uint64_t done, std::uint64_t total) {
 struct SweepArgs {
   bool certify = false;
   bool continuation = false;
+  bool resume = false;  // out= only (the Python side checks)
+  bool force = false;
   study::OutputOverrides output;
 };
 
@@ -148,7 +150,8 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
                       unsigned threads, bool progress, const std::string& out, bool certify,
                       bool continuation, std::optional<std::string> columns,
                       std::optional<std::string> filter, std::optional<std::string> top,
-                      std::optional<std::string> compress, std::optional<std::string> digits) {
+                      std::optional<std::string> compress, std::optional<std::string> digits,
+                      bool resume, bool force) {
   const Source s = source(study, is_path, name);
   SweepArgs args;
   args.certify = certify;
@@ -158,6 +161,8 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
   args.output.top = std::move(top);
   args.output.compress = std::move(compress);
   args.output.digits = std::move(digits);
+  args.resume = resume;
+  args.force = force;
   args.output.prefix = "";  // "filter:1:COLUMN: output.filter: ...": the keyword's name
   std::atomic<bool> stop{false};
   bool interrupted = false;
@@ -169,6 +174,7 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
       opt.analysis.certify = args.certify;
       opt.analysis.continuation = args.continuation;
       opt.output = output_of(st, args);
+      opt.force = args.force;
       opt.progress = [&](std::uint64_t done, std::uint64_t total) {
         py::gil_scoped_acquire acquire;
         if (PyErr_CheckSignals() != 0) {
@@ -192,6 +198,8 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
     opt.analysis.certify = args.certify;
     opt.analysis.continuation = args.continuation;
     opt.output = output_of(st, args);
+    opt.resume = args.resume;
+    opt.force = args.force;
     opt.stop = &stop;
     opt.progress = progress ? stderr : nullptr;
     std::future<sweep::SweepReport> f =
@@ -222,5 +230,5 @@ PYBIND11_MODULE(_vacts, m) {
   m.def("sweep", &sweep_table, py::arg("study"), py::arg("is_path"), py::arg("name"),
         py::arg("threads"), py::arg("progress"), py::arg("out"), py::arg("certify"),
         py::arg("continuation"), py::arg("columns"), py::arg("filter"), py::arg("top"),
-        py::arg("compress"), py::arg("digits"));
+        py::arg("compress"), py::arg("digits"), py::arg("resume"), py::arg("force"));
 }

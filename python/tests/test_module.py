@@ -326,6 +326,33 @@ def test_ctrl_c_in_a_sweep_raises_keyboard_interrupt(tmp_path, to_disk):
     assert vacts.analyze(PAPER / "case_study.yaml")["status"] == "ok"
 
 
+def test_an_interrupted_sweep_resumes_to_the_programs_table(tmp_path):
+    # resume=True is `vacts sweep --resume` (docs/sweep.md "Resume protocol"): the table that a
+    # Ctrl-C left in `out` is continued, and the whole table is the program's, byte for byte.
+    study = long_sweep()
+    out = tmp_path / "out"
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vacts.sweep(study, threads=2, out=out)
+    finally:
+        timer.cancel()
+    with open(out / "results.checkpoint.json", encoding="utf-8") as f:
+        done = json.load(f)["rows_done"]
+    assert 0 < done < 10**6  # rows are kept and the resume has rows left to compute
+    with pytest.raises(ValueError, match="unfinished sweep"):  # not resumed unless asked
+        vacts.sweep(study, threads=2, out=out)
+    df = vacts.sweep(study, threads=2, out=out, resume=True)
+    assert len(df) == 10**6 and df.attrs["rows"]["total"] == 10**6
+    path = tmp_path / "long.json"
+    path.write_text(json.dumps(study), encoding="utf-8")
+    run_cli("sweep", path, "--out", tmp_path / "cli", "--no-progress")
+    assert (out / "results.csv").read_bytes() == (tmp_path / "cli" / "results.csv").read_bytes()
+    with pytest.raises(ValueError, match="resume: expected out="):
+        vacts.sweep(study, resume=True)
+
+
 def test_the_gil_is_released_during_a_sweep():
     # A sweep of 50000 rows on one thread (about a second) in a second Python thread: with the
     # GIL released this thread keeps waking every 10 ms; held, it would wake once per batch of

@@ -93,7 +93,7 @@ def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
           filter: Optional[str] = None,
           top: Optional[Union[str, Sequence[Any], Mapping[str, Any]]] = None,
           digits: Optional[int] = None,
-          compress: Optional[str] = None):
+          compress: Optional[str] = None, resume: bool = False, force: bool = False):
     """Every row of the study's sweep as a pandas.DataFrame with results.csv's columns and values
     (docs/model.md §9, §14); .attrs holds results.json's metadata (resolved study, conventions,
     counts, best row, times). Nothing is written unless `out` names a folder: then the program's
@@ -105,13 +105,16 @@ def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
     (§14) columns (names, or one string joined by ','), filter ('capacity_margin > 0 and ...'),
     top ('COLUMN:N[:max|min]', (column, n[, order]) or {'by', 'n', 'order'}), digits (1..17) and
     compress ('none' or 'gzip': the file written with `out`; in memory the table is never
-    compressed). A bad value raises ValueError with the program's message, located in the
-    keyword ('filter:1:COLUMN: output.filter: ...')."""
+    compressed), and with `out` resume (--resume: continue the unfinished table that an
+    interrupted call, or `vacts sweep`, left in `out`); force (--force) runs more than 10^9 rows.
+    A bad value raises ValueError with the program's message, located in the keyword
+    ('filter:1:COLUMN: output.filter: ...')."""
     if threads is None:
         threads = 0
     elif not (isinstance(threads, int) and threads > 0):
         raise ValueError(f"threads: expected a positive integer or None, found {threads!r}")
-    for key, flag in (("certify", certify), ("continuation", continuation)):
+    for key, flag in (("certify", certify), ("continuation", continuation), ("resume", resume),
+                      ("force", force)):
         if not isinstance(flag, bool):
             raise ValueError(f"{key}: expected True or False, found {flag!r}")
     if columns is not None and not isinstance(columns, str):
@@ -125,9 +128,12 @@ def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
     for key, text in (("filter", filter), ("compress", compress)):
         if text is not None and not isinstance(text, str):
             raise ValueError(f"{key}: expected a string, found {text!r}")
+    if resume and out is None:
+        raise ValueError("resume: expected out= (the folder of the unfinished table)")
     out_dir = "" if out is None else _os.fspath(out)
     csv, meta = _vacts.sweep(*_source(study), threads, bool(progress), out_dir, certify,
-                             continuation, columns, filter, _top_text(top), compress, digits)
+                             continuation, columns, filter, _top_text(top), compress, digits,
+                             resume, force)
     if out is None:
         df = _read_csv(_io.BytesIO(csv))
         df.attrs.update(_json.loads(meta))
