@@ -127,25 +127,9 @@ void draw_progress(std::uint64_t done, std::uint64_t total) {
 /// engine (run_sweep: results.csv and results.json written to `out`, as `vacts sweep --out`)
 /// and returns ("", "") for Python to read the files back. Ctrl-C (SIGINT: Python's handler sets
 /// a flag that PyErr_CheckSignals reports) stops the sweep and raises KeyboardInterrupt.
-/// The sweep options of `vacts sweep` that the Python function takes (docs/model.md §15): the
-/// analysis switches and the output overrides, as the command line's text.
-struct SweepArgs {
-  bool certify = false;
-  bool continuation = false;
-  bool resume = false;  // out= only (the Python side checks)
-  bool force = false;
-  study::OutputOverrides output;
-};
-
-/// The study's `output:` section with the call's overrides over it; null when none is given
-/// (the engines then read the study's own section).
-std::shared_ptr<const study::OutputSpec> output_of(const study::Study& st, const SweepArgs& a) {
-  const study::OutputOverrides& o = a.output;
-  if (!(o.columns || o.filter || o.top || o.compress || o.digits)) return nullptr;
-  return std::make_shared<study::OutputSpec>(
-      study::override_output(st.output ? &*st.output : nullptr, o));
-}
-
+/// The other arguments are `vacts sweep`'s options of the same names (docs/model.md §15), the
+/// output ones as the command line's text over the study's `output:` section; `resume` with
+/// `out` only (the Python side checks).
 py::tuple sweep_table(const std::string& study, bool is_path, const std::string& name,
                       unsigned threads, bool progress, const std::string& out, bool certify,
                       bool continuation, std::optional<std::string> columns,
@@ -153,17 +137,13 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
                       std::optional<std::string> compress, std::optional<std::string> digits,
                       bool resume, bool force) {
   const Source s = source(study, is_path, name);
-  SweepArgs args;
-  args.certify = certify;
-  args.continuation = continuation;
-  args.output.columns = std::move(columns);
-  args.output.filter = std::move(filter);
-  args.output.top = std::move(top);
-  args.output.compress = std::move(compress);
-  args.output.digits = std::move(digits);
-  args.resume = resume;
-  args.force = force;
-  args.output.prefix = "";  // "filter:1:COLUMN: output.filter: ...": the keyword's name
+  study::OutputOverrides over{
+      std::move(columns), std::move(filter),
+      std::move(top),     std::move(compress),
+      std::move(digits),  ""};  // "filter:1:COLUMN: output.filter: ...": the keyword's name
+  const auto output_of = [&over](const study::Study& st) {
+    return std::make_shared<const study::OutputSpec>(study::override_output(st.output.get(), over));
+  };
   std::atomic<bool> stop{false};
   bool interrupted = false;
   if (out.empty()) {
@@ -171,10 +151,10 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
       const study::Study st = load(s);
       sweep::MemorySweepOptions opt;
       opt.threads = threads;
-      opt.analysis.certify = args.certify;
-      opt.analysis.continuation = args.continuation;
-      opt.output = output_of(st, args);
-      opt.force = args.force;
+      opt.analysis.certify = certify;
+      opt.analysis.continuation = continuation;
+      opt.output = output_of(st);
+      opt.force = force;
       opt.progress = [&](std::uint64_t done, std::uint64_t total) {
         py::gil_scoped_acquire acquire;
         if (PyErr_CheckSignals() != 0) {
@@ -195,11 +175,11 @@ py::tuple sweep_table(const std::string& study, bool is_path, const std::string&
     sweep::SweepOptions opt;
     opt.out_dir = out;
     opt.threads = threads;
-    opt.analysis.certify = args.certify;
-    opt.analysis.continuation = args.continuation;
-    opt.output = output_of(st, args);
-    opt.resume = args.resume;
-    opt.force = args.force;
+    opt.analysis.certify = certify;
+    opt.analysis.continuation = continuation;
+    opt.output = output_of(st);
+    opt.resume = resume;
+    opt.force = force;
     opt.stop = &stop;
     opt.progress = progress ? stderr : nullptr;
     std::future<sweep::SweepReport> f =

@@ -69,21 +69,14 @@ struct Args {
   bool certify = false;
   bool continuation = false;
   // Output options (docs/model.md §14): each overrides the study's `output:` key of that name.
-  std::optional<std::string> columns, filter, top, compress, digits;
+  study::OutputOverrides output;
 };
 
 // The study's `output:` section with the command line's options over it (study::override_output).
 // A bad option is bad input located in the option itself ("--filter:1:COLUMN: output.filter:
 // ...", exit 2).
 std::shared_ptr<const study::OutputSpec> output_options(const Args& a, const study::Study& s) {
-  study::OutputOverrides o;
-  o.columns = a.columns;
-  o.filter = a.filter;
-  o.top = a.top;
-  o.compress = a.compress;
-  o.digits = a.digits;
-  return std::make_shared<study::OutputSpec>(
-      study::override_output(s.output ? &*s.output : nullptr, o));
+  return std::make_shared<study::OutputSpec>(study::override_output(s.output.get(), a.output));
 }
 
 #ifdef VACTS_HAVE_MPI
@@ -149,7 +142,8 @@ struct Ranks {
 struct Prepared {
   std::optional<study::Study> study;
   sweep::SweepOptions opt;
-  int code = 0;  // 0 ready, else the exit status
+  std::string table;  // the table's file name (results.csv, or results.csv.gz)
+  int code = 0;       // 0 ready, else the exit status
   std::string message;
 };
 
@@ -197,7 +191,7 @@ Prepared prepare(const Args& a, const Ranks& ranks) {
     opt.analysis = sweep::sweep_analysis(s, opt.analysis);
     opt.output = output_options(a, s);
     // Resolved here too, so that a bad column is refused before any rank opens its folder.
-    (void)io::compile_output(io::csv_header(sweep::columns_of(s, opt.analysis)), *opt.output);
+    p.table = sweep::output_plan(s, opt.analysis, opt.output.get()).file_name();
     opt.progress =
         (!a.no_progress && ranks.rank == 0 && ::isatty(STDERR_FILENO)) ? stderr : nullptr;
     opt.stop = &g_stop;
@@ -245,11 +239,11 @@ std::string resume_options(const Args& a) {
   const auto add = [&s](const char* flag, const std::optional<std::string>& v) {
     if (v) s += std::string(" ") + flag + " '" + *v + "'";
   };
-  add("--columns", a.columns);
-  add("--filter", a.filter);
-  add("--top", a.top);
-  add("--compress", a.compress);
-  add("--digits", a.digits);
+  add("--columns", a.output.columns);
+  add("--filter", a.output.filter);
+  add("--top", a.output.top);
+  add("--compress", a.output.compress);
+  add("--digits", a.output.digits);
   return s;
 }
 
@@ -282,12 +276,7 @@ int run_sweep_command(const Args& a) {
                 << " s with " << r.threads << (r.threads == 1 ? " thread" : " threads")
                 << (r.ranks > 1 ? " x " : "")
                 << (r.ranks > 1 ? std::to_string(r.ranks) + " ranks" : "") << " -> "
-                << (opt.out_dir /
-                    io::compile_output(io::csv_header(sweep::columns_of(*p.study, opt.analysis)),
-                                       *opt.output)
-                        .file_name())
-                       .string()
-                << '\n';
+                << (opt.out_dir / p.table).string() << '\n';
       // What the table proves (docs/model.md §11), said where the user looks, not only in
       // results.json: a sampled scan can miss a piece narrower than its spacing.
       const std::uint64_t analysed = r.counts.ok + r.counts.infeasible;
@@ -356,18 +345,18 @@ void add_sweep(CLI::App& app, Run& run) {
                 "fastest axis (docs/model.md §11b): faster; the ends differ from a sweep without "
                 "it in their last bits, within the tension tolerance (also the study's "
                 "analysis.continuation)");
-  cmd->add_option("--columns", args->columns,
+  cmd->add_option("--columns", args->output.columns,
                   "Write only these columns, comma-separated, in this order (index always; "
                   "docs/model.md §14)");
-  cmd->add_option("--filter", args->filter,
+  cmd->add_option("--filter", args->output.filter,
                   "Write only the rows where EXPR holds, e.g. 'capacity_margin > 0 and status "
                   "== ok' (< <= > >= == !=, joined by and)");
-  cmd->add_option("--top", args->top,
+  cmd->add_option("--top", args->output.top,
                   "Write only the best N rows by COLUMN, in sweep order: COLUMN:N[:max|min] "
                   "(default max)");
-  cmd->add_option("--compress", args->compress,
+  cmd->add_option("--compress", args->output.compress,
                   "none (default) or gzip: results.csv.gz, read by pandas as it is");
-  cmd->add_option("--digits", args->digits,
+  cmd->add_option("--digits", args->output.digits,
                   "Write the computed quantities with N significant digits (1..17), correctly "
                   "rounded; the axes stay exact (default: the shortest text that reads back to "
                   "the same double)");

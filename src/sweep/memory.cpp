@@ -28,10 +28,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   const wrench::Options analysis = sweep_analysis(study, opt.analysis);
   // What is kept (docs/model.md §14), resolved as run_sweep resolves it: a bad column is bad
   // input before any row. The text is the table itself, never compressed.
-  const study::OutputSpec no_options;
-  const study::OutputSpec& spec =
-      opt.output ? *opt.output : (study.output ? *study.output : no_options);
-  io::OutputPlan plan = io::compile_output(io::csv_header(columns_of(study, analysis)), spec);
+  io::OutputPlan plan = output_plan(study, analysis, opt.output.get());
   plan.gzip = false;
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t rows = study.row_count();
@@ -53,6 +50,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   struct Piece {
     io::TextBuffer text, spare;
     std::vector<std::string_view> fields;
+    std::uint64_t kept = 0;  // rows in `text` after the selection
     io::StatusCounts counts;
     io::BestRow best;
   };
@@ -68,8 +66,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
         std::unique_ptr<RowEngine>& e = engines.local();
         // --digits as run_sweep: rounded as the rows are formatted, unless a filter or top-N
         // must see the full values first (select_rows then rounds the rows it keeps).
-        if (!e)
-          e = std::make_unique<RowEngine>(study, analysis, plan.rounds_late() ? 0 : plan.digits);
+        if (!e) e = std::make_unique<RowEngine>(study, analysis, plan.row_digits());
         Piece& p = pieces[static_cast<std::size_t>(k)];
         p.text.clear();
         p.counts = {};
@@ -77,7 +74,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
         const std::uint64_t begin = done + k * chunk;
         e->rows(begin, std::min(rows, begin + chunk), p.text, p.counts, p.best);
         if (plan.selects()) {  // filter, columns, the chunk's best N, as run_sweep's stage 2
-          io::select_rows(plan, p.text.view(), p.spare, p.fields);
+          p.kept = io::select_rows(plan, p.text.view(), p.spare, p.fields);
           std::swap(p.text, p.spare);
         }
       });
@@ -88,8 +85,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
         io::offer_top_rows(plan, p.text.view(), top, fields);
       } else {
         out.csv.append(p.text.view());
-        written += static_cast<std::uint64_t>(
-            std::count(p.text.view().begin(), p.text.view().end(), '\n'));
+        written += p.kept;  // read only where the plan selects (add_output_metadata)
       }
       r.counts.add(p.counts);
       r.best.offer(p.best);

@@ -66,6 +66,14 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
   return c;
 }
 
+io::OutputPlan output_plan(const Study& study, const wrench::Options& analysis,
+                           const study::OutputSpec* given) {
+  const study::OutputSpec no_options;
+  const study::OutputSpec& spec =
+      given != nullptr ? *given : (study.output ? *study.output : no_options);
+  return io::compile_output(io::csv_header(columns_of(study, analysis)), spec);
+}
+
 void add_output_metadata(const io::OutputPlan& plan, std::uint64_t rows_computed,
                          std::uint64_t rows_written, nlohmann::json& meta) {
   if (!plan.identity()) {

@@ -63,11 +63,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
   }
   // What is written (docs/model.md §14); an unknown column or a bad filter is bad input, found
   // the same way by every rank before any work.
-  const study::OutputSpec no_options;
-  const study::OutputSpec& spec =
-      opt.output ? *opt.output : (study.output ? *study.output : no_options);
-  const io::OutputPlan plan =
-      io::compile_output(io::csv_header(columns_of(study, opt.analysis)), spec);
+  const io::OutputPlan plan = output_plan(study, opt.analysis, opt.output.get());
   const io::ShardInfo range = shard_rows(report.study_rows, opt.shard);
   report.shard = range;
   const unsigned threads =
@@ -166,8 +162,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
       std::unique_ptr<RowEngine>& e = engines.local();
       // --digits: rounded as the rows are written, unless a filter or top-N must see the full
       // values first (io::OutputPlan::rounds_late: select_rows rounds the rows it keeps).
-      if (!e)
-        e = std::make_unique<RowEngine>(study, opt.analysis, plan.rounds_late() ? 0 : plan.digits);
+      if (!e) e = std::make_unique<RowEngine>(study, opt.analysis, plan.row_digits());
       c->text.clear();
       c->counts = {};
       c->best = {};

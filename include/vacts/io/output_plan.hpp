@@ -64,6 +64,9 @@ struct OutputPlan {
   /// Whether rows are rounded after the selection (filter or top-N on the full values) rather
   /// than by the row engine as it writes them.
   [[nodiscard]] bool rounds_late() const { return digits > 0 && (!tests.empty() || top_n > 0); }
+  /// The digits the rows are formatted with (the row engine's): `digits`, or 0 (shortest round
+  /// trip) when they are rounded late.
+  [[nodiscard]] int row_digits() const { return rounds_late() ? 0 : digits; }
   /// Whether rows are transformed (filtered, projected or ranked) before they are written.
   [[nodiscard]] bool selects() const { return !keep.empty() || !tests.empty() || top_n > 0; }
   /// The table's file name: results.csv or results.csv.gz.

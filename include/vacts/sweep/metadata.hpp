@@ -24,6 +24,12 @@ io::Columns columns_of(const Study& study, const wrench::Options& analysis);
 /// The conventions of model.md and docs/model.md that a study's results depend on.
 nlohmann::json conventions(const Study& study, const wrench::Options& analysis);
 
+/// What the sweep of `study` writes (docs/model.md §14): `given` (options over the study's
+/// section, e.g. SweepOptions::output), else the study's `output:` section, resolved against the
+/// table's columns under `analysis`. Throws study::Error for an unknown column or a bad filter.
+io::OutputPlan output_plan(const Study& study, const wrench::Options& analysis,
+                           const study::OutputSpec* given);
+
 /// What an output plan kept (docs/model.md §14), added to results.json's `meta` when the plan is
 /// not the identity (so that default results.json files stay as they were): "output" with the
 /// rows computed and written (`rows_written` counts only where the plan selects rows), and with
