@@ -168,9 +168,12 @@ set_target_properties(vacts_text PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -ffp-contract=off: the kernel has an AVX-512 variant, and AVX-512F has fused multiply-adds, which
 # GCC would otherwise contract a*b+c into (one rounding instead of two: other bits than the SSE2
 # and AVX2 variants, and a table that would depend on the machine).
+# -falign-functions=64: the kernel's functions start on a cache line, so that their loops keep
+# their alignment when unrelated code before them in the link changes size (two builds that
+# differed by 48 bytes there ran the sweep 2-5 % apart; measured builds compare like with like).
 set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kernel.cpp
                             src/wrench/tension_bracketing.cpp src/wrench/tension_interval.cpp
-                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off;-falign-functions=64")
 # The interval enclosures of certified tension intervals (docs/model.md §11) run with the rounding
 # mode set upward: those two files must not be compiled under the round-to-nearest assumption,
 # nor contract a * b + c (AVX-512F has fused multiply-adds: one rounding where the other lane

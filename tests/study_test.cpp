@@ -534,6 +534,53 @@ TEST(StudySweep, RandomRowsMatchMixedRadixDigits) {
   }
 }
 
+TEST(StudySweep, IncrementalRowsLeaveTheSystemFullRowsLeave) {
+  // apply_row with an AppliedRow writes only the axes from the first changed one on; the System
+  // must be the one writing every axis into a fresh copy gives (system_json: every field), in
+  // sweep order, on random jumps, with overlapping axes (the later must still win) and after a
+  // forget(). An attitude angle (a decomposition of R_p) makes it write every axis.
+  const unsigned seed = vacts::testing::test_seed(20261224u);
+  std::cout << "seed " << seed << " (set VACTS_SEED to replay)\n";
+  std::mt19937_64 rng(seed);
+  std::string text = kMinimal;
+  text +=
+      "sweep:\n  - {path: \"cables[*].length\", values: [1, 2, 3]}\n"
+      "  - {path: winch.mount.offset, values: [[0, 0, 0], [0.01, 0.02, -0.03]]}\n"
+      "  - {path: \"cables[1].length\", values: [5, 7]}\n"
+      "  - {path: \"cables[*].inclination\", values: {from: 10, to: 70, count: 7}}\n";
+  const study::Study st = study::load_text(text, "incremental.yaml");
+  ASSERT_EQ(st.row_count(), 3u * 2u * 2u * 7u);
+  model::System inc = st.system;
+  study::AppliedRow last;
+  auto check = [&](std::uint64_t r) {
+    model::System full = st.system;
+    st.apply_row(r, full);
+    st.apply_row(r, inc, last);
+    ASSERT_EQ(study::system_json(inc), study::system_json(full)) << "row " << r;
+    ASSERT_EQ(last.digits.size(), st.sweep.axes.size());
+  };
+  for (std::uint64_t r = 0; r < st.row_count(); ++r)
+    check(r);
+  EXPECT_EQ(inc.cables[1].length, 7.0);  // the later, narrower axis wins over cables[*]
+  for (int k = 0; k < 300; ++k) {
+    check(rng() % st.row_count());
+    if (k % 50 == 0) {
+      inc.cables[0].length = 99.0;  // changed otherwise: the caller forgets
+      last.forget();
+    }
+  }
+  std::string rigid = read_file(kData + "good/rigid.yaml");
+  const study::Study at = study::load_text(rigid, "rigid.yaml");
+  model::System a = at.system;
+  study::AppliedRow al;
+  for (std::uint64_t r = 0; r < at.row_count(); ++r) {
+    model::System full = at.system;
+    at.apply_row(r, full);
+    at.apply_row(r, a, al);
+    ASSERT_EQ(study::system_json(a), study::system_json(full)) << "rigid row " << r;
+  }
+}
+
 TEST(StudySweep, RowCountSaturatesAndTheLimitNeedsForce) {
   std::string text = kMinimal;
   text += "sweep:\n";

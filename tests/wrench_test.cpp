@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <unsupported/Eigen/AutoDiff>
@@ -304,6 +305,105 @@ TEST(Statics, AutoDiffDerivativesMatchFiniteDifferences) {
     J.row(i) = out[i].derivatives().transpose();
   EXPECT_TRUE(vacts::testing::jacobian_matches(slacks, x, J, 1e-6, 1e-8));
   EXPECT_NEAR(out[0].value(), slacks(x)[0], 1e-15);
+}
+
+/// Every field of two statics models equal (==: what the memo must reproduce).
+void expect_same_model(const QuadStaticsModel& a, const QuadStaticsModel& b, const char* what) {
+  EXPECT_EQ(a.s, b.s) << what;
+  EXPECT_EQ(a.exit, b.exit) << what;
+  const double sa[] = {a.mass,    a.g0,      a.r,           a.kappa,        a.f_min, a.f_max,
+                       a.cos_yaw, a.sin_yaw, a.drum_radius, a.axial_offset, a.side,  a.tau_max};
+  const double sb[] = {b.mass,    b.g0,      b.r,           b.kappa,        b.f_min, b.f_max,
+                       b.cos_yaw, b.sin_yaw, b.drum_radius, b.axial_offset, b.side,  b.tau_max};
+  for (int k = 0; k < 12; ++k)
+    EXPECT_EQ(sa[k], sb[k]) << what << " scalar " << k;
+  EXPECT_EQ(a.xG, b.xG) << what;
+  for (int k = 0; k < a.s; ++k) {
+    const auto ku = static_cast<size_t>(k);
+    EXPECT_EQ(a.cable[ku].v, b.cable[ku].v) << what << " cable " << k;
+    EXPECT_EQ(a.cable[ku].Rw, b.cable[ku].Rw) << what << " cable " << k;
+    EXPECT_EQ(a.cable[ku].xw, b.cable[ku].xw) << what << " cable " << k;
+    EXPECT_EQ(a.cable[ku].point, b.cable[ku].point) << what << " cable " << k;
+    EXPECT_EQ(a.cable[ku].tension_min, b.cable[ku].tension_min) << what << " cable " << k;
+    EXPECT_EQ(a.cable[ku].tension_cap, b.cable[ku].tension_cap) << what << " cable " << k;
+  }
+}
+
+TEST(Statics, MemoGivesTheModelOfAFreshBuild) {
+  // build_statics_model with a StaticsModelMemo keeps the quadrotor's part when only the cables'
+  // own parameters changed. On a random walk that changes a cable's direction or bounds most
+  // steps and a quadrotor or mount parameter (or the exit, the payload's attitude) some steps,
+  // the memo's model equals a fresh build at every step, with one cable and with two.
+  const unsigned seed = vacts::testing::test_seed(20261224u);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  System s = case_study(true, 50.0);
+  s.cables[1].quadrotor = 0;  // quadrotor 0 holds cables 0 and 1
+  const std::array<int, 2> both{0, 1};
+  for (int s_j : {1, 2}) {
+    QuadStaticsModel q;
+    StaticsModelMemo memo;
+    int hits = 0;
+    for (int k = 0; k < 400; ++k) {
+      const double u = U(rng);
+      auto& c = s.cables[static_cast<size_t>(k % s_j)];
+      auto& quad = s.quadrotors[0];
+      if (u < 0.5) {
+        c.inclination = M_PI * U(rng);
+      } else if (u < 0.6) {
+        c.azimuth = 6 * U(rng);
+      } else if (u < 0.7) {
+        c.tension_min = U(rng);
+        c.tension_max = U(rng) < 0.5 ? model::kInf : 20 + U(rng);
+      } else if (u < 0.75) {
+        c.mount.rot_z = 6 * U(rng);
+      } else if (u < 0.8) {
+        c.mount.offset.x() = 0.05 * U(rng);
+      } else if (u < 0.85) {
+        quad.yaw = 6 * U(rng);
+      } else if (u < 0.88) {
+        quad.winch.exit = U(rng) < 0.5 ? model::ExitModel::fixed : model::ExitModel::tangent;
+      } else if (u < 0.91) {
+        quad.body.mass = 1 + U(rng);
+      } else if (u < 0.92) {
+        quad.winch.side = U(rng) < 0.5 ? -1 : 1;
+      } else if (u < 0.93) {
+        s.gravity = 9 + U(rng);
+      } else if (u < 0.94) {
+        quad.winch.point = model::Vec3(0.01 * U(rng), 0.0, -0.02);  // read with a fixed exit
+      } else if (u < 0.95) {
+        quad.body.thrust_max = 4 + U(rng);
+        quad.body.k_m = 5e-8 * (1 + U(rng));
+      } else if (u < 0.96) {
+        quad.winch.com = model::Vec3(0.0, 0.01 * U(rng), 0.0);
+        quad.winch.axial_offset = 0.03 * U(rng);
+        quad.winch.torque_max = 0.3 + U(rng);
+      } else {
+        s.payload.orientation = Eigen::AngleAxisd(U(rng), model::Vec3::UnitZ()).toRotationMatrix();
+      }
+      const int before = memo.s;
+      const bool same_quad = before == s_j && u < 0.7;
+      ASSERT_TRUE(build_statics_model(s, 0, both.data(), s_j, q, memo));
+      QuadStaticsModel fresh;
+      ASSERT_TRUE(build_statics_model(s, 0, both.data(), s_j, fresh));
+      expect_same_model(q, fresh, s_j == 1 ? "one cable" : "two cables");
+      if (same_quad) ++hits;
+    }
+    EXPECT_GT(hits, 200) << "the walk should mostly change the cables alone";
+  }
+  // A failed build leaves the model and memo as they were: the next build still agrees.
+  System bad = s;
+  bad.quadrotors[0].body.arm_length = -1.0;
+  QuadStaticsModel q;
+  StaticsModelMemo memo;
+  ASSERT_TRUE(build_statics_model(s, 0, both.data(), 1, q, memo));
+  EXPECT_FALSE(build_statics_model(bad, 0, both.data(), 1, q, memo));
+  s.cables[0].inclination = 0.7;
+  ASSERT_TRUE(build_statics_model(s, 0, both.data(), 1, q, memo));
+  QuadStaticsModel fresh;
+  ASSERT_TRUE(build_statics_model(s, 0, both.data(), 1, fresh));
+  expect_same_model(q, fresh, "after a failed build");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1049,6 +1149,35 @@ TEST(Analysis, DegenerateConfigurationsGiveStatuses) {
     Workspace ws(s);
     const System other = rigid_six();
     EXPECT_EQ(analyze(other, ws).error, ErrorCode::bad_shape);
+  }
+}
+
+TEST(Analysis, AReusedWorkspaceGivesAFreshOnesResults) {
+  // A sweep reuses one Workspace row after row (its statics memos keep the quadrotors' parts):
+  // along the inclination, with the drum radius or a mount changed now and then, every result
+  // equals that of a fresh Workspace, exactly.
+  System s = case_study(true, 0.0);
+  Workspace ws(s);
+  for (int k = 0; k < 600; ++k) {
+    for (auto& c : s.cables)
+      c.inclination = (0.2 * (k % 200)) * kDeg * 2.0;
+    if (k % 200 == 0) {
+      for (auto& q : s.quadrotors)
+        q.winch.drum_radius = 0.005 + 0.01 * (k / 200);
+      s.cables[1].mount.rot_z = 0.3 * (k / 200);
+    }
+    const Analysis& a = analyze(s, ws);
+    Workspace fresh_ws(s);
+    const Analysis& b = analyze(s, fresh_ws);
+    ASSERT_EQ(a.status, b.status) << "row " << k;
+    EXPECT_EQ(a.capacity_margin, b.capacity_margin) << "row " << k;
+    for (std::size_t i = 0; i < a.cables.size(); ++i) {
+      EXPECT_EQ(a.cables[i].tension_min, b.cables[i].tension_min) << "row " << k;
+      EXPECT_EQ(a.cables[i].tension_max, b.cables[i].tension_max) << "row " << k;
+      EXPECT_EQ(a.cables[i].pieces, b.cables[i].pieces) << "row " << k;
+    }
+    for (std::size_t j = 0; j < a.quadrotors.size(); ++j)
+      EXPECT_EQ(a.quadrotors[j].thrust_max, b.quadrotors[j].thrust_max) << "row " << k;
   }
 }
 

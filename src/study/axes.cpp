@@ -139,22 +139,54 @@ std::uint64_t Study::row_count() const {
 }
 
 void Study::apply_row(std::uint64_t index, model::System& sys) const {
+  AppliedRow none;
+  apply_row(index, sys, none);
+}
+
+namespace {
+/// Every axis writes plain fields (a value per component, whatever the System held before), so
+/// that writing an axis again with the value it holds leaves the System as it is. An attitude
+/// angle decomposes the current R_p (not exact near pitch = +-90 deg) and a position places the
+/// quadrotor's cables: not plain.
+bool plain_axes(const Study& st) {
+  if (st.any_placed) return false;
+  for (const Axis& ax : st.sweep.axes) {
+    const model::Field* f = ax.target.field;
+    if (f == nullptr || f->kind == model::Kind::attitude ||
+        (f->element == model::Element::quadrotor && f->name == "position"))
+      return false;
+  }
+  return true;
+}
+}  // namespace
+
+void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last) const {
   // Mixed radix with the last axis fastest. The digits are found last to first, then the values
   // are written first to last, so that where two axes overlap (cables[*].length, then
   // cables[0].length) the later axis wins.
+  const std::size_t n = sweep.axes.size();
   std::array<std::uint64_t, 64> small{};
   std::vector<std::uint64_t> large;
   std::uint64_t* digit = small.data();
-  if (sweep.axes.size() > small.size()) {
-    large.resize(sweep.axes.size());
+  if (n > small.size()) {
+    large.resize(n);
     digit = large.data();
   }
-  for (std::size_t a = sweep.axes.size(); a-- > 0;) {
+  for (std::size_t a = n; a-- > 0;) {
     const std::uint64_t c = sweep.axes[a].count();
     digit[a] = index % c;
     index /= c;
   }
-  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+  // From the first axis whose digit differs from the last row's: the axes before it hold their
+  // values already, and every axis after it is written again, in order.
+  std::size_t from = 0;
+  if (last.digits.size() == n && n > 0 && plain_axes(*this)) {
+    while (from < n && digit[from] == last.digits[from])
+      ++from;
+  }
+  // Forgotten first: should a setter throw, `sys` is half-written and `last` knows nothing.
+  last.forget();
+  for (std::size_t a = from; a < n; ++a) {
     const Axis& ax = sweep.axes[a];
     ax.target.set(
         sys,
@@ -166,6 +198,7 @@ void Study::apply_row(std::uint64_t index, model::System& sys) const {
     const std::string why = place_quadrotors(sys);
     if (!why.empty()) throw std::runtime_error(why);
   }
+  last.digits.assign(digit, digit + n);
 }
 
 void Study::row_values(std::uint64_t index, std::vector<double>& out) const {

@@ -1,5 +1,6 @@
 // The row engine (docs/sweep.md). Determinism: a row's text depends only on its index (each
-// thread evaluates from its own copy of the base System, and apply_row sets every axis). With
+// thread evaluates from its own copy of the base System, and apply_row leaves it as if it set every
+// axis, writing those from the first whose value changed since the thread's last row on). With
 // continuation (docs/model.md §11b) it depends on the rows before it in its block as well, and
 // the engine makes every evaluation of a row see the same ones (see continue_to).
 #include "vacts/sweep/row_engine.hpp"
@@ -29,7 +30,8 @@ using study::validate_system;
 struct RowEngine::Impl {
   const Study& study;
   io::Columns columns;
-  model::System sys;  // this thread's copy of the base, rows written into it by apply_row
+  model::System sys;          // this thread's copy of the base, rows written into it by apply_row
+  study::AppliedRow applied;  // the row `sys` holds (apply_row then writes only what changed)
   wrench::Workspace ws;
   std::vector<double> values;
   std::vector<io::RepeatedDouble> axis_text;  // the axes' last text, one per axis
@@ -120,7 +122,7 @@ struct RowEngine::Impl {
     analysis = nullptr;
     manipulability = std::numeric_limits<double>::quiet_NaN();
     try {
-      study.apply_row(index, sys);
+      study.apply_row(index, sys, applied);
       // Axis values are validated one by one when the study is loaded; a combination can still
       // break a cross-field rule (e.g. thrust_min > thrust_max) when two axes set its fields:
       // such a row is an error row.
@@ -174,6 +176,7 @@ struct RowEngine::Impl {
     }
     // The copy may be half-written: start the next row from the base again.
     sys = study.system;
+    applied.forget();
     analysis = nullptr;
     return RowStatus::error;
   }

@@ -77,6 +77,7 @@ struct Workspace::Impl {
   std::vector<std::array<int, 2>> on_quad;  // cables of each quadrotor
   std::vector<int> s;                       // s_j
   std::vector<QuadStaticsModel> models;
+  std::vector<StaticsModelMemo> memos;  // what each model was last built from (a sweep's next row)
   std::vector<TensionInterval> intervals;  // all_single: every quadrotor's, from tension_intervals
   Analysis result;
   std::vector<Vec6> gens;
@@ -118,6 +119,7 @@ Workspace::Workspace(const model::System& shape, const Options& options) : impl_
   }
   if (w.m < 1) w.shape_ok = false;
   w.models.resize(static_cast<size_t>(w.n));
+  w.memos.resize(static_cast<size_t>(w.n));
   w.intervals.resize(static_cast<size_t>(w.n));
   if (options.continuation) w.cont.tracks.resize(static_cast<size_t>(w.n));
   Analysis& a = w.result;
@@ -269,7 +271,7 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
   bool together = w.all_single;
   for (int j = 0; together && j < w.n; ++j) {
     const auto ju = static_cast<size_t>(j);
-    together = build_statics_model(sys, j, w.on_quad[ju].data(), 1, w.models[ju]);
+    together = build_statics_model(sys, j, w.on_quad[ju].data(), 1, w.models[ju], w.memos[ju]);
   }
   if (together) {
     tension_intervals(w.models.data(), w.n, w.options, w.intervals.data(),
@@ -282,7 +284,7 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
     const auto ju = static_cast<size_t>(j);
     const int sj = w.s[ju];
     QuadStaticsModel& q = w.models[ju];
-    if (!together && !build_statics_model(sys, j, w.on_quad[ju].data(), sj, q)) {
+    if (!together && !build_statics_model(sys, j, w.on_quad[ju].data(), sj, q, w.memos[ju])) {
       a.error = ErrorCode::invalid_parameter;
       return a;
     }

@@ -3,7 +3,9 @@
 #include "vacts/wrench/statics.hpp"
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "vacts/model/frames.hpp"
 
@@ -67,8 +69,10 @@ void extract_statics_params(const model::System& sys, int j, int i, StaticsParam
   }
 }
 
-bool build_statics_model(const model::System& sys, int j, const int* cable_idx, int s,
-                         QuadStaticsModel& q) {
+namespace {
+/// build_statics_model, with a memo or without (null).
+bool build(const model::System& sys, int j, const int* cable_idx, int s, QuadStaticsModel& q,
+           StaticsModelMemo* memo) {
   // Input checks (NaN-safe), then the one templated builder on the flattened parameters.
   if (j < 0 || j >= sys.n() || s < 1 || s > 2) return false;
   const model::QuadrotorSlot& slot = sys.quadrotors[static_cast<size_t>(j)];
@@ -104,8 +108,48 @@ bool build_statics_model(const model::System& sys, int j, const int* cable_idx, 
     if (std::isnan(c.tension_max)) return false;
     extract_statics_params(sys, j, i, p[static_cast<size_t>(k)], shape);
   }
+  if (memo == nullptr) {
+    statics_model_t(p.data(), s, shape, sys.payload.orientation, q);
+    return true;
+  }
+  // The model's quadrotor part holds when everything past the cables' own parameters is bitwise
+  // the same (bit patterns: -0.0 and 0.0 differ, as their sines do).
+  bool same = memo->s == s && memo->shape.has_winch == shape.has_winch &&
+              memo->shape.fixed_exit == shape.fixed_exit && memo->shape.side == shape.side;
+  for (int k = 0; same && k < s; ++k) {
+    const auto ku = static_cast<size_t>(k);
+    std::uint64_t diff = 0;
+    for (int i = kCableParamEnd; i < kStaticsParamCount; ++i) {
+      const auto iu = static_cast<size_t>(i);
+      diff |=
+          std::bit_cast<std::uint64_t>(p[ku][iu]) ^ std::bit_cast<std::uint64_t>(memo->p[ku][iu]);
+    }
+    same = diff == 0;
+  }
+  if (same) {
+    for (int k = 0; k < s; ++k) {
+      const auto ku = static_cast<size_t>(k);
+      cable_statics_t(p[ku], sys.payload.orientation, q.cable[ku]);
+    }
+    return true;
+  }
   statics_model_t(p.data(), s, shape, sys.payload.orientation, q);
+  for (int k = 0; k < s; ++k)
+    memo->p[static_cast<size_t>(k)] = p[static_cast<size_t>(k)];
+  memo->shape = shape;
+  memo->s = s;
   return true;
+}
+}  // namespace
+
+bool build_statics_model(const model::System& sys, int j, const int* cable_idx, int s,
+                         QuadStaticsModel& q) {
+  return build(sys, j, cable_idx, s, q, nullptr);
+}
+
+bool build_statics_model(const model::System& sys, int j, const int* cable_idx, int s,
+                         QuadStaticsModel& q, StaticsModelMemo& memo) {
+  return build(sys, j, cable_idx, s, q, &memo);
 }
 
 }  // namespace vacts::wrench

@@ -145,6 +145,13 @@ struct SectionLocations {
 
 struct OutputSpec;  // vacts/study/output.hpp
 
+/// The row a System was last written with by Study::apply_row: the digit of every axis (the
+/// index of its value), for the next call to write only what changed.
+struct AppliedRow {
+  std::vector<std::uint64_t> digits;  ///< empty: unknown, every axis is written
+  void forget() { digits.clear(); }
+};
+
 struct Study {
   std::string file;         ///< as given on the command line
   std::string name;         ///< names the output folder
@@ -171,6 +178,15 @@ struct Study {
   /// then derives the cables of placed quadrotors (docs/model.md §10b); throws
   /// std::runtime_error with the reason when one cannot be placed (an `error` row).
   void apply_row(std::uint64_t index, model::System& sys) const;
+  /// The same, where `sys` holds the row `last` records (from the previous call with it): only
+  /// the axes from the first one whose value differs are written (every later one again too, so
+  /// that where two axes overlap the later axis still wins), which leaves the same System, as
+  /// every axis writes plain fields. A sweep's consecutive rows differ in the last axis alone,
+  /// so most rows write one axis. Where some axis decomposes the payload's attitude (a single
+  /// angle), places a quadrotor, or some quadrotor is placed, every axis is written, as above.
+  /// `last` then records this row; clear it (AppliedRow::forget) whenever `sys` is changed
+  /// otherwise.
+  void apply_row(std::uint64_t index, model::System& sys, AppliedRow& last) const;
   /// The axis values of row `index` in CSV column order (file units), appended to `out` after
   /// clear.
   void row_values(std::uint64_t index, std::vector<double>& out) const;

@@ -227,6 +227,26 @@ Vec3T<S> param3(const StaticsParams<S>& p, int at) {
   return Vec3T<S>(p[at], p[at + 1], p[at + 2]);
 }
 
+/// The parameters of the cable itself in p (its direction and tension bounds; kLength is not read):
+/// every other one concerns its quadrotor or its winch mount. They come first in StaticsParams,
+/// so the rest is the range [kCableParamEnd, kStaticsParamCount).
+inline constexpr int kCableParamEnd = kTensionCap + 1;
+static_assert(kAzimuth == 0 && kInclination < kCableParamEnd && kLength < kCableParamEnd &&
+              kTensionMin < kCableParamEnd);
+
+/// The cable's part of its statics model from its parameters pk: direction v = R_p u(phi, theta)
+/// in F_0 (docs/model.md §1) and tension bounds (N); Rp: payload orientation R_p (F_p in F_0).
+template <class S>
+void cable_statics_t(const StaticsParams<S>& pk, const model::Mat3& Rp, CableStaticsT<S>& c) {
+  if constexpr (std::is_same_v<S, double>) {
+    c.v = Rp * model::cable_unit_t(pk[kAzimuth], pk[kInclination]);
+  } else {
+    c.v = Rp.cast<S>() * model::cable_unit_t(pk[kAzimuth], pk[kInclination]);
+  }
+  c.tension_min = pk[kTensionMin];
+  c.tension_cap = pk[kTensionCap];
+}
+
 /// The statics model of a quadrotor with s = 1 or 2 cables from their parameters p[0..s) (the
 /// quadrotor's own parameters are read from p[0]); Rp: payload orientation R_p (F_p in F_0).
 /// v_k = R_p u(phi_k, theta_k) (docs/model.md §1), R_w = RotZ RotY RotX of each mount (§3),
@@ -247,13 +267,7 @@ void statics_model_t(const StaticsParams<S>* p, int s, const StaticsShape& shape
   for (int k = 0; k < s; ++k) {
     CableStaticsT<S>& c = q.cable[static_cast<size_t>(k)];
     const StaticsParams<S>& pk = p[k];
-    if constexpr (std::is_same_v<S, double>) {
-      c.v = Rp * model::cable_unit_t(pk[kAzimuth], pk[kInclination]);
-    } else {
-      c.v = Rp.cast<S>() * model::cable_unit_t(pk[kAzimuth], pk[kInclination]);
-    }
-    c.tension_min = pk[kTensionMin];
-    c.tension_cap = pk[kTensionCap];
+    cable_statics_t(pk, Rp, c);
     if (shape.has_winch) {
       Rw[static_cast<size_t>(k)] = model::mount_rotation_t(pk[kRotZ], pk[kRotY], pk[kRotX]);
       xw[static_cast<size_t>(k)] = param3(pk, kOffset);
@@ -290,6 +304,24 @@ void statics_model_t(const StaticsParams<S>* p, int s, const StaticsShape& shape
 /// mass, g0 > 0, f_min >= 0 (<= f_max), and with a winch r_d >= 0, tau_max > 0.
 bool build_statics_model(const model::System& sys, int j, const int* cable_idx, int s,
                          QuadStaticsModel& out);
+
+/// The parameters build_statics_model last built a model from, with this memo. A sweep's next row
+/// usually changes a cable's direction alone (its inclination, the fastest axis): when every
+/// parameter but the cables' own (p[k][kCableParamEnd..)) and the shape are bitwise those of the
+/// last build, the model's quadrotor part (yaw's sine and cosine, R_w, m_j, x_G, kappa) is left as
+/// it is instead of derived again (its sines and cosines), and only cable_statics_t runs: the same
+/// doubles in, the same model out.
+struct StaticsModelMemo {
+  std::array<StaticsParams<double>, 2> p{};
+  StaticsShape shape;
+  int s = 0;  ///< 0: nothing built yet (the next build derives everything)
+};
+
+/// build_statics_model with a memo of the last build (see StaticsModelMemo), the same result.
+/// `out` must be the model the last call with `memo` built (or left, returning false), unchanged
+/// since: the Workspace of an analysis keeps the pair.
+bool build_statics_model(const model::System& sys, int j, const int* cable_idx, int s,
+                         QuadStaticsModel& out, StaticsModelMemo& memo);
 
 /// Converts a double model to another scalar type (e.g. AutoDiffScalar): values copied,
 /// derivatives zero; the caller then seeds the derivatives of the parameters of interest.
