@@ -94,8 +94,11 @@ TEST(TensionLanes, LanesEqualTheScalarEvaluationBitForBit) {
   const SingleCableFeasibility* two[2] = {&a, &b};
   EXPECT_FALSE(lanes.set(two, 2));
   EXPECT_FALSE(lanes.set(two, 0));
-  const SingleCableFeasibility* five[5] = {&a, &a, &a, &a, &a};
-  EXPECT_FALSE(lanes.set(five, 5));
+  const SingleCableFeasibility* many[FeasibilityLanes::kConfigs + 1];
+  for (const SingleCableFeasibility*& p : many)
+    p = &a;
+  EXPECT_TRUE(lanes.set(many, FeasibilityLanes::kConfigs));
+  EXPECT_FALSE(lanes.set(many, FeasibilityLanes::kConfigs + 1));
 }
 
 TEST(TensionLanes, IntervalsTogetherEqualIntervalsOneByOne) {
@@ -108,13 +111,25 @@ TEST(TensionLanes, IntervalsTogetherEqualIntervalsOneByOne) {
     o.scan_points = std::vector<int>{16, 16, 16, 9, 2, 3, 48}[static_cast<std::size_t>(round % 7)];
     o.tension_tolerance = round % 5 == 0 ? 1e-6 : 1e-9;
     o.certify = round % 23 == 0;
-    const int n = 1 + round % 6;  // groups of 4 and what remains
+    // Groups of kConfigs and what remains, narrow (<= kNarrow) and wide lanes.
+    const int n = 1 + round % (FeasibilityLanes::kConfigs + 4);
     std::vector<QuadStaticsModel> q;
     q.reserve(static_cast<std::size_t>(n));
     for (int j = 0; j < n; ++j)  // mostly one exit kind per round; every 4th round mixed
       q.push_back(random_model(rng, round % 4 == 3 ? j % 3 : (round / 4) % 3));
     std::vector<TensionInterval> got(static_cast<std::size_t>(n));
-    tension_intervals(q.data(), n, o, got.data());
+    if (round % 2 == 0) {
+      tension_intervals(q.data(), n, o, got.data());
+    } else {
+      // By pointers (two rows of a sweep at once, analyze_pair), in reversed order.
+      std::vector<const QuadStaticsModel*> qp;
+      std::vector<TensionInterval*> op;
+      for (int j = n; j-- > 0;) {
+        qp.push_back(&q[static_cast<std::size_t>(j)]);
+        op.push_back(&got[static_cast<std::size_t>(j)]);
+      }
+      tension_intervals(qp.data(), n, o, op.data());
+    }
     for (int j = 0; j < n; ++j) {
       const TensionInterval ref = tension_interval(q[static_cast<std::size_t>(j)], o);
       const TensionInterval& g = got[static_cast<std::size_t>(j)];

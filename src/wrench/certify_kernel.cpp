@@ -195,9 +195,9 @@ bool has_avx2() {
   return avx2;
 }
 // Eight lanes where the processor has AVX-512 (F, DQ, VL, as the statics kernel's variant): one
-// 512-bit instruction per operation (AMD Zen 4 executes it as two 256-bit halves, but a batch of
-// 8 hides the latency of the kernel's chain of square roots and divisions that a batch of 4
-// waits on). this file is compiled with -ffp-contract=off: AVX-512F has fused
+// 512-bit instruction per operation (even where the processor executes it as two 256-bit halves,
+// as AMD Zen 4 does, a batch of 8 hides the latency of the kernel's chain of square roots and
+// divisions that a batch of 4 waits on). this file is compiled with -ffp-contract=off: AVX-512F has fused
 // multiply-adds, and a contraction would round once where the other variants round twice.
 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void points8(
     const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {

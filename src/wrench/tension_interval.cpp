@@ -411,10 +411,11 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
   double t[FeasibilityLanes::kPoints], all[9 * SingleCableFeasibility::kBatch];
   double h[FeasibilityLanes::kPoints];
   int arg[FeasibilityLanes::kPoints];
-  thread_local Sample p[C][2];  // the points of a step
+  thread_local Sample p[C][2];             // the points of a step
+  const int lanes_c = lanes.points() / 2;  // the configurations evaluate computes (n and idle)
   for (;;) {
     bool any = false;
-    for (int j = 0; j < C; ++j) {
+    for (int j = 0; j < lanes_c; ++j) {
       np[j] = 0;
       double y[2] = {0.0, 0.0};  // an idle lane evaluates t = 0 (finite); its values are ignored
       while (j < n && cur[j] < sb[j]->n_bd) {
@@ -468,20 +469,19 @@ void certify_scanned(const QuadStaticsModel& q, const SingleCableFeasibility& hc
 
 }  // namespace
 
-void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
-                       TensionInterval* out) {
-  tension_intervals(q, n, options, out, nullptr);
-}
-
-void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
-                       TensionInterval* out, TensionContinuation* cont) {
+namespace {
+/// tension_intervals on quadrotors q(j) -> out(j), j in [0, n) (accessors: contiguous arrays or
+/// pointers).
+template <class Q, class Out>
+void intervals_of(const Q& q, int n, const Options& options, const Out& out,
+                  TensionContinuation* cont) {
   constexpr int C = FeasibilityLanes::kConfigs;
   const int N = std::max(2, options.scan_points);
   if (cont != nullptr && static_cast<int>(cont->tracks.size()) < n)
     cont->tracks.resize(static_cast<std::size_t>(n));  // a Workspace sizes it; a caller may not
   if (N > SingleCableFeasibility::kBatch) {
     for (int j = 0; j < n; ++j)
-      out[j] = tension_interval(q[j], options);
+      out(j) = tension_interval(q(j), options);
     if (cont != nullptr) cont->reset();
     return;
   }
@@ -498,10 +498,10 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
     bool scanned[C];
     TensionContinuation::Track* track[C] = {};
     for (int j = 0; j < m; ++j) {
-      hc[j].emplace(q[j0 + j]);
+      hc[j].emplace(q(j0 + j));
       if (cont != nullptr)
         track[j] = &cont->tracks[static_cast<std::size_t>(j0) + static_cast<std::size_t>(j)];
-      scanned[j] = scan_one_batch(q[j0 + j], *hc[j], N, batches[j], track[j]);
+      scanned[j] = scan_one_batch(q(j0 + j), *hc[j], N, batches[j], track[j]);
       if (scanned[j]) {
         hp[together] = &*hc[j];
         sb[together++] = &batches[j];
@@ -541,19 +541,38 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
     thread_local ScanBoundaries guide;
     for (int j = 0; j < m; ++j) {
       if (scanned[j]) {
-        out[j0 + j] = finish_one_batch(batches[j]);
+        out(j0 + j) = finish_one_batch(batches[j]);
         if (options.certify) {
           guide.n = 0;
           for (int b = 0; b < batches[j].n_bd && guide.n < ScanBoundaries::kMax; ++b)
             guide.t[guide.n++] = batches[j].bd[b].result;
         }
       } else {
-        out[j0 + j] =
-            scan_tension_interval(q[j0 + j], *hc[j], options, options.certify ? &guide : nullptr);
+        out(j0 + j) =
+            scan_tension_interval(q(j0 + j), *hc[j], options, options.certify ? &guide : nullptr);
       }
-      if (options.certify) certify_scanned(q[j0 + j], *hc[j], options, guide, out[j0 + j]);
+      if (options.certify) certify_scanned(q(j0 + j), *hc[j], options, guide, out(j0 + j));
     }
   }
+}
+
+}  // namespace
+
+void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
+                       TensionInterval* out) {
+  tension_intervals(q, n, options, out, nullptr);
+}
+
+void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
+                       TensionInterval* out, TensionContinuation* cont) {
+  intervals_of([q](int j) -> const QuadStaticsModel& { return q[j]; }, n, options,
+               [out](int j) -> TensionInterval& { return out[j]; }, cont);
+}
+
+void tension_intervals(const QuadStaticsModel* const* q, int n, const Options& options,
+                       TensionInterval* const* out) {
+  intervals_of([q](int j) -> const QuadStaticsModel& { return *q[j]; }, n, options,
+               [out](int j) -> TensionInterval& { return *out[j]; }, nullptr);
 }
 
 TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {

@@ -109,8 +109,8 @@ namespace {
 
 /// 4 doubles as one GCC vector (slack_kernel's minimum): one AVX2 register, one AVX-512VL
 /// register, two SSE2 ones. 8 doubles would fill an AVX-512 register, but GCC lowers them
-/// element by element on AVX2 (callgrind: twice the kernel's instructions there), and an AMD
-/// Zen 4 executes a 512-bit operation as two of 256 bits anyway.
+/// element by element on AVX2 (callgrind: twice the kernel's instructions there); the minimum is
+/// a small part of the kernel, whose loops the AVX-512 variant vectorises 8 wide anyway.
 typedef double Lanes4 __attribute__((vector_size(32)));  // NOLINT(modernize-use-using)
 
 /// A constant of the kernel: the same value for every point (one configuration), or one per point
@@ -326,17 +326,31 @@ bool FeasibilityLanes::set(const SingleCableFeasibility* const* hc, int n) {
   // computed and ignored.
   for (int i = 0; i < 2 * n; ++i)
     hc[i / 2]->constants(c_, i);
+  n_ = n;
   return true;
 }
 
+// Two widths, each for AVX-512, AVX2 and the baseline: the narrow one (kNarrow configurations, a
+// row of the case study) costs what it did before the wide one existed; the wide one is two
+// vectors of points whose evaluations overlap.
 #if defined(__GNUC__) && defined(__x86_64__)
 [[gnu::target("avx2")]] void FeasibilityLanes::evaluate_avx2(const double* t, double* out,
                                                              double* h, int* arg) const {
-  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+  slack_kernel<2 * kNarrow>(c_, exit_, nc_, t, out, h, arg);
 }
 
 [[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void
 FeasibilityLanes::evaluate_avx512(const double* t, double* out, double* h, int* arg) const {
+  slack_kernel<2 * kNarrow>(c_, exit_, nc_, t, out, h, arg);
+}
+
+[[gnu::target("avx2")]] void FeasibilityLanes::evaluate_wide_avx2(const double* t, double* out,
+                                                                  double* h, int* arg) const {
+  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+}
+
+[[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void
+FeasibilityLanes::evaluate_wide_avx512(const double* t, double* out, double* h, int* arg) const {
   slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
 }
 
@@ -345,19 +359,28 @@ void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* ar
                              __builtin_cpu_supports("avx512dq") &&
                              __builtin_cpu_supports("avx512vl");
   static const bool avx2 = __builtin_cpu_supports("avx2");
+  const bool wide = n_ > kNarrow;
   if (avx512) {
-    evaluate_avx512(t, out, h, arg);
+    wide ? evaluate_wide_avx512(t, out, h, arg) : evaluate_avx512(t, out, h, arg);
     return;
   }
   if (avx2) {
-    evaluate_avx2(t, out, h, arg);
+    wide ? evaluate_wide_avx2(t, out, h, arg) : evaluate_avx2(t, out, h, arg);
     return;
   }
-  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+  if (wide) {
+    slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+  } else {
+    slack_kernel<2 * kNarrow>(c_, exit_, nc_, t, out, h, arg);
+  }
 }
 #else
 void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* arg) const {
-  slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+  if (n_ > kNarrow) {
+    slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
+  } else {
+    slack_kernel<2 * kNarrow>(c_, exit_, nc_, t, out, h, arg);
+  }
 }
 #endif
 

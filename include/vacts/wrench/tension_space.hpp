@@ -108,24 +108,33 @@ class SingleCableFeasibility {
 /// evaluations (each waits for the last), so one evaluation of all of them, the points in vector
 /// lanes with each lane's own constants, costs about the latency of one. Point i belongs to
 /// configuration i / 2; the operations are those of SingleCableFeasibility::slacks in the same
-/// order, hence bitwise the same values.
+/// order, hence bitwise the same values. Up to kNarrow configurations (a sweep row of the case
+/// study: 3 quadrotors) are evaluated as one vector of kPoints / 2 points; more (two rows at once,
+/// tension_intervals over pointers) as kPoints, two independent vectors whose chains overlap.
 class FeasibilityLanes {
  public:
-  static constexpr int kConfigs = 4;
+  static constexpr int kConfigs = 8;
   static constexpr int kPoints = 2 * kConfigs;
+  static constexpr int kNarrow = kConfigs / 2;
   /// The configurations hc[0..n) (1 <= n <= kConfigs; they must outlive nothing: the constants are
   /// copied). False, and nothing usable, when n is out of range or their exit kinds differ.
   bool set(const SingleCableFeasibility* const* hc, int n);
-  /// Every slack at t[0..kPoints) (N): out[k * SingleCableFeasibility::kBatch + i], the minima
+  /// Number of points `evaluate` computes: 2 * kNarrow when the configurations set fit in it,
+  /// else kPoints.
+  [[nodiscard]] int points() const { return n_ <= kNarrow ? 2 * kNarrow : kPoints; }
+  /// Every slack at t[0..points()) (N): out[k * SingleCableFeasibility::kBatch + i], the minima
   /// h[i] and their first indices arg[i], as SingleCableFeasibility::slacks_batch.
   void evaluate(const double* t, double* out, double* h, int* arg) const;
 
  private:
   void evaluate_avx2(const double* t, double* out, double* h, int* arg) const;
   void evaluate_avx512(const double* t, double* out, double* h, int* arg) const;
+  void evaluate_wide_avx2(const double* t, double* out, double* h, int* arg) const;
+  void evaluate_wide_avx512(const double* t, double* out, double* h, int* arg) const;
   alignas(64) detail::KernelConstants<double[kPoints]> c_{};
   ExitKind exit_ = ExitKind::tangent;
   int nc_ = 9;
+  int n_ = 1;
 };
 
 struct TensionInterval {
@@ -154,6 +163,11 @@ TensionInterval tension_interval(const QuadStaticsModel& q, const Options& optio
 /// more than kBatch scan points, or many boundaries, one by one as tension_interval.
 void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
                        TensionInterval* out);
+/// The same for quadrotors given by pointers, *q[j] -> *out[j]: the quadrotors of two rows of a
+/// sweep at once (wrench::analyze_pair), whose refinements then advance in lockstep too (up to
+/// FeasibilityLanes::kConfigs of them). Each out[j] is what tension_interval(*q[j]) gives.
+void tension_intervals(const QuadStaticsModel* const* q, int n, const Options& options,
+                       TensionInterval* const* out);
 
 /// Continuation along a sweep's fastest axis (docs/model.md §11b, Options::continuation): what the
 /// previous rows' boundary refinements found, quadrotor by quadrotor, so that the next row's
