@@ -25,6 +25,7 @@
 #include "vacts/io/text.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/memory.hpp"
+#include "vacts/sweep/row_engine.hpp"
 #include "vacts/sweep/run.hpp"
 #include "vacts/wrench/analysis.hpp"
 
@@ -352,6 +353,60 @@ TEST(Sweep, RowLimitNeedsForce) {
   EXPECT_FALSE(fs::exists(d / "huge" / "results.csv.partial"));
   EXPECT_NE(slurp(d / "stderr.txt").find("--force"), std::string::npos) << slurp(d / "stderr.txt");
   fs::remove_all(d);
+}
+
+TEST(Sweep, RowsInPairsGiveEachRowsOwnText) {
+  // RowEngine::rows evaluates two rows at a time where every quadrotor holds one cable
+  // (wrench::analyze_pair); each row's text must be the one RowEngine::row gives it alone, byte
+  // for byte: error rows (a cross-field rule broken) next to good ones, infeasible rows, with and
+  // without certification, a rigid payload, and ranges that start or end on an odd row.
+  const std::string axes =
+      "  - {path: quadrotor.thrust_min, values: [0, 3]}\n"
+      "  - {path: quadrotor.thrust_max, values: [2, 4.5]}\n"
+      "  - {path: \"cables[*].inclination\", values: {from: 0, to: 80, count: 9}}\n";
+  const study::Study point = study::load_text(case_study("pairs", axes), "pairs.yaml");
+  const study::Study rigid =
+      study::load(std::string(VACTS_SOURCE_DIR) + "/tests/data/good/rigid.yaml");
+  int compared = 0, errors = 0;
+  for (const study::Study* st : {&point, &rigid}) {
+    for (const bool certify : {false, true}) {
+      wrench::Options o;
+      o.certify = certify;
+      sweep::RowEngine alone(*st, o);
+      std::vector<std::string> text;
+      std::vector<io::RowStatus> status;
+      io::TextBuffer b;
+      for (std::uint64_t r = 0; r < st->row_count(); ++r) {
+        b.clear();
+        status.push_back(alone.row(r, b));
+        text.emplace_back(b.view());
+        errors += status.back() == io::RowStatus::error ? 1 : 0;
+      }
+      const std::uint64_t n = st->row_count();
+      for (const auto& [begin, end] : std::vector<std::pair<std::uint64_t, std::uint64_t>>{
+               {0, n}, {1, n}, {3, n - 2}, {5, 6}}) {
+        sweep::RowEngine paired(*st, o);
+        io::TextBuffer out;
+        io::StatusCounts counts;
+        io::BestRow best;
+        paired.rows(begin, end, out, counts, best);
+        std::string expect;
+        io::StatusCounts want;
+        for (std::uint64_t r = begin; r < end; ++r) {
+          expect += text[r];
+          want.add(status[r]);
+        }
+        ASSERT_EQ(std::string(out.view()), expect)
+            << st->name << (certify ? " certified" : "") << " rows " << begin << ".." << end;
+        EXPECT_EQ(counts.ok, want.ok);
+        EXPECT_EQ(counts.infeasible, want.infeasible);
+        EXPECT_EQ(counts.error, want.error);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 16);
+  EXPECT_GT(errors, 0);  // the error rows were exercised
 }
 
 TEST(Sweep, ErrorRowKeepsTheRunGoingAndExitsOne) {

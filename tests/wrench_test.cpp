@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <unsupported/Eigen/AutoDiff>
 
@@ -1178,6 +1179,82 @@ TEST(Analysis, AReusedWorkspaceGivesAFreshOnesResults) {
     }
     for (std::size_t j = 0; j < a.quadrotors.size(); ++j)
       EXPECT_EQ(a.quadrotors[j].thrust_max, b.quadrotors[j].thrust_max) << "row " << k;
+  }
+}
+
+/// Two analyses bit for bit equal (what analyze_pair must give against analyze alone).
+void expect_same_analysis(const Analysis& a, const Analysis& b, const std::string& what) {
+  const auto bits = [](double x) {
+    std::uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  ASSERT_EQ(a.status, b.status) << what;
+  EXPECT_EQ(a.error, b.error) << what;
+  EXPECT_EQ(a.reason, b.reason) << what;
+  EXPECT_EQ(bits(a.capacity_margin), bits(b.capacity_margin)) << what;
+  EXPECT_EQ(a.limiting_facet, b.limiting_facet) << what;
+  EXPECT_EQ(a.wrench_set.facets.size(), b.wrench_set.facets.size()) << what;
+  for (std::size_t i = 0; i < a.cables.size(); ++i) {
+    EXPECT_EQ(bits(a.cables[i].tension_min), bits(b.cables[i].tension_min)) << what << " " << i;
+    EXPECT_EQ(bits(a.cables[i].tension_max), bits(b.cables[i].tension_max)) << what << " " << i;
+    EXPECT_EQ(a.cables[i].pieces, b.cables[i].pieces) << what << " " << i;
+    EXPECT_EQ(a.cables[i].limit, b.cables[i].limit) << what << " " << i;
+    EXPECT_EQ(a.cables[i].certified, b.cables[i].certified) << what << " " << i;
+  }
+  for (std::size_t j = 0; j < a.quadrotors.size(); ++j)
+    EXPECT_EQ(bits(a.quadrotors[j].thrust_max), bits(b.quadrotors[j].thrust_max)) << what;
+}
+
+TEST(Analysis, PairsGiveWhatEachRowGivesAlone) {
+  // analyze_pair against analyze on each system alone (fresh Workspaces), on seeded random pairs
+  // of case-study systems (every exit kind, feasible and not, some invalid), with and without
+  // certification; and where it must fall back: a two-cable quadrotor (hull path), continuation,
+  // six quadrotors per row (more than the lanes hold for two rows).
+  const unsigned seed = vacts::testing::test_seed(20261224u);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const auto random_system = [&](System s) {
+    for (auto& q : s.quadrotors) {
+      q.winch.drum_radius = 0.05 * U(rng);
+      q.winch.exit = U(rng) < 0.2 ? model::ExitModel::fixed : model::ExitModel::tangent;
+      q.yaw = 6 * U(rng);
+    }
+    for (auto& c : s.cables) {
+      c.inclination = 1.4 * U(rng);
+      c.mount.rot_z = 6 * U(rng);
+    }
+    if (U(rng) < 0.05) s.quadrotors[1].body.arm_length = -1.0;  // invalid: an error result
+    return s;
+  };
+  int together = 0;
+  for (int k = 0; k < 200; ++k) {
+    Options o;
+    o.certify = k % 3 == 0;
+    const System a = random_system(case_study(true, 50.0));
+    const System b = random_system(case_study(k % 4 != 0, 50.0));  // ACTS with VACTS too
+    Workspace wa(a, o), wb(b, o);
+    const std::array<const Analysis*, 2> r = analyze_pair(a, wa, b, wb);
+    Workspace fa(a, o), fb(b, o);
+    expect_same_analysis(*r[0], analyze(a, fa), "first of pair " + std::to_string(k));
+    expect_same_analysis(*r[1], analyze(b, fb), "second of pair " + std::to_string(k));
+    together += r[0]->status != Status::error && r[1]->status != Status::error ? 1 : 0;
+  }
+  EXPECT_GT(together, 150);
+  // Fallbacks: the same results, each analysed alone.
+  Options cont;
+  cont.continuation = true;
+  const System six = rigid_six(40.0), shared = shared_quadrotor();
+  for (const auto& [sys, o] : std::vector<std::pair<System, Options>>{
+           {shared, Options{}}, {case_study(true, 45.0), cont}, {six, Options{}}}) {
+    System other = sys;
+    other.cables[0].inclination += 0.05;
+    Workspace wa(sys, o), wb(other, o);
+    const std::array<const Analysis*, 2> r = analyze_pair(sys, wa, other, wb);
+    Workspace fa(sys, o), fb(other, o);
+    expect_same_analysis(*r[0], analyze(sys, fa), "fallback, first");
+    expect_same_analysis(*r[1], analyze(other, fb), "fallback, second");
   }
 }
 

@@ -6,6 +6,7 @@
 #include "vacts/sweep/row_engine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -17,6 +18,7 @@
 #include "vacts/dynamics/manipulability.hpp"
 #include "vacts/optimize/best_yaw.hpp"
 #include "vacts/sweep/metadata.hpp"
+#include "vacts/wrench/tension_space.hpp"
 
 namespace vacts::sweep {
 
@@ -27,21 +29,35 @@ using study::validate_system;
 // ---------------------------------------------------------------------------------------------
 // Row evaluation
 
-struct RowEngine::Impl {
-  const Study& study;
-  io::Columns columns;
+/// What one row is computed in and what it gave: a copy of the base System the row's values are
+/// written into, its Workspace, and the row's analysis, manipulability and error message.
+struct Slot {
   model::System sys;          // this thread's copy of the base, rows written into it by apply_row
   study::AppliedRow applied;  // the row `sys` holds (apply_row then writes only what changed)
   wrench::Workspace ws;
+  const wrench::Analysis* analysis = nullptr;
+  double manipulability = std::numeric_limits<double>::quiet_NaN();
+  std::string message;
+  RowStatus status = RowStatus::error;
+  Slot(const model::System& base, const wrench::Options& o) : sys(base), ws(base, o) {}
+  /// Back to the base System: after an exception, `sys` may be half-written.
+  void reset(const model::System& base) {
+    sys = base;
+    applied.forget();
+    analysis = nullptr;
+  }
+};
+
+struct RowEngine::Impl {
+  const Study& study;
+  io::Columns columns;
+  Slot a;  // the row (and the first of a pair)
   std::vector<double> values;
   std::vector<io::RepeatedDouble> axis_text;  // the axes' last text, one per axis
-  std::string message;
   bool variable_lengths;
-  bool validate_rows;  // rows_need_validation: only when two axes meet in a cross-field rule
-  const wrench::Analysis* analysis = nullptr;
-  model::System yaw_sys;        // analysis: {yaw: optimal}: the row with its best yaws
-  std::vector<double> yaw_deg;  // and those yaws (degrees), the yaw_<j> columns
-  double manipulability = std::numeric_limits<double>::quiet_NaN();
+  bool validate_rows;     // rows_need_validation: only when two axes meet in a cross-field rule
+  model::System yaw_sys;  // analysis: {yaw: optimal}: the row with its best yaws
+  std::vector<double> yaw_deg;    // and those yaws (degrees), the yaw_<j> columns
   std::vector<signed char> cert;  // the certified_<i> columns of the last row (append_row)
   int digits;                     // of the computed quantities (append_row), 0: shortest
   // Continuation (Options::continuation): the rows of the fastest axis, the row the Workspace's
@@ -51,12 +67,15 @@ struct RowEngine::Impl {
   std::uint64_t run = 1;
   std::uint64_t next_row = std::numeric_limits<std::uint64_t>::max();
   std::optional<wrench::Workspace> ws_search;
+  // Rows two at a time (wrench::analyze_pair; docs/sweep.md "Two rows at once"): the second row's
+  // slot. Only where every quadrotor holds one cable, without continuation (each row continues
+  // from the one before) and without `yaw: optimal` (its search analyses one system at a time).
+  std::optional<Slot> b;
 
   Impl(const Study& s, const wrench::Options& o, int d)
       : study(s),
         columns(columns_of(s, o)),
-        sys(s.system),
-        ws(s.system, o),
+        a(s.system, o),
         variable_lengths(s.system.has_winch),
         validate_rows(rows_need_validation(s)),
         digits(d),
@@ -71,6 +90,12 @@ struct RowEngine::Impl {
       plain.continuation = false;
       ws_search.emplace(s.system, plain);
     }
+    bool single = s.system.n() > 0;
+    for (int j = 0; single && j < s.system.n(); ++j)
+      single = model::cables_on(s.system, j) == 1;
+    if (single && !continuation && columns.yaw == 0 &&
+        2 * s.system.n() <= wrench::FeasibilityLanes::kConfigs)
+      b.emplace(s.system, o);
   }
 
   /// The first row of row `index`'s continuation block (docs/model.md §11b): blocks start every
@@ -88,9 +113,9 @@ struct RowEngine::Impl {
   void continue_to(std::uint64_t index) {
     const std::uint64_t first = block_start(index);
     if (index == first) {
-      wrench::reset_continuation(ws);
+      wrench::reset_continuation(a.ws);
     } else if (next_row != index) {
-      wrench::reset_continuation(ws);
+      wrench::reset_continuation(a.ws);
       for (std::uint64_t r = first; r < index; ++r)
         compute(r);
     }
@@ -98,7 +123,7 @@ struct RowEngine::Impl {
 
   // A non-finite number where a finite one is expected makes the row an error (it would
   // otherwise be an empty field that reads as "not applicable").
-  bool finite_or_error(double v, const char* what, int k) {
+  static bool finite_or_error(double v, const char* what, int k, std::string& message) {
     if (std::isfinite(v)) return true;
     // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on the chained
     // operator+ of temporaries once this is inlined.
@@ -118,103 +143,159 @@ struct RowEngine::Impl {
     return st;
   }
 
-  RowStatus compute(std::uint64_t index) {
-    analysis = nullptr;
-    manipulability = std::numeric_limits<double>::quiet_NaN();
-    try {
-      study.apply_row(index, sys, applied);
-      // Axis values are validated one by one when the study is loaded; a combination can still
-      // break a cross-field rule (e.g. thrust_min > thrust_max) when two axes set its fields:
-      // such a row is an error row.
-      if (validate_rows) {
-        if (auto v = validate_system(sys)) {
-          message = v->path + ": " + v->message;
-          return RowStatus::error;
-        }
+  /// Row `index`'s values written into the slot's System. False (an error row, the slot's
+  /// message says why) where the row breaks a cross-field rule. Throws where a quadrotor cannot
+  /// be placed.
+  bool prepare(std::uint64_t index, Slot& s) {
+    s.analysis = nullptr;
+    s.manipulability = std::numeric_limits<double>::quiet_NaN();
+    study.apply_row(index, s.sys, s.applied);
+    // Axis values are validated one by one when the study is loaded; a combination can still
+    // break a cross-field rule (e.g. thrust_min > thrust_max) when two axes set its fields:
+    // such a row is an error row.
+    if (validate_rows) {
+      if (auto v = validate_system(s.sys)) {
+        s.message = v->path + ": " + v->message;
+        return false;
       }
-      const bool best_yaw = columns.yaw > 0;
-      if (best_yaw) {  // docs/model.md §12b: maximise gamma over the yaws, analyse there
-        const optimize::BestYaw b = optimize::best_yaw(sys, yaw_sys, ws_search ? *ws_search : ws);
-        for (std::size_t j = 0; j < yaw_deg.size(); ++j)
-          yaw_deg[j] = b.yaw[j] * 180.0 / std::numbers::pi;
-      }
-      const model::System& row_sys = best_yaw ? yaw_sys : sys;
-      const wrench::Analysis& a = wrench::analyze(row_sys, ws);
-      analysis = &a;
-      if (a.status == wrench::Status::error) {
-        message = wrench::message(a.error);
-        return RowStatus::error;
-      }
-      if (a.status == wrench::Status::infeasible) {
-        if (!(a.capacity_margin == -std::numeric_limits<double>::infinity())) {
-          message = "infeasible analysis with a capacity margin other than -inf";
-          return RowStatus::error;
-        }
-      } else if (!finite_or_error(a.capacity_margin, "capacity_margin", -1)) {
-        return RowStatus::error;
-      } else {
-        for (std::size_t i = 0; i < a.cables.size(); ++i) {
-          if (!finite_or_error(a.cables[i].tension_min, "tension_min", static_cast<int>(i)) ||
-              !finite_or_error(a.cables[i].tension_max, "tension_max", static_cast<int>(i)))
-            return RowStatus::error;
-        }
-        for (std::size_t j = 0; j < a.quadrotors.size(); ++j) {
-          if (!finite_or_error(a.quadrotors[j].thrust_max, "thrust_max", static_cast<int>(j)))
-            return RowStatus::error;
-        }
-      }
-      manipulability = dynamics::manipulability(row_sys, variable_lengths);
-      if (std::isinf(manipulability)) {  // NaN means "not applicable", infinity is a failure
-        message = "non-finite manipulability";
-        return RowStatus::error;
-      }
-      return a.status == wrench::Status::ok ? RowStatus::ok : RowStatus::infeasible;
-    } catch (const std::exception& e) {
-      message = e.what();
-    } catch (...) {
-      message = "unknown exception";
-    }
-    // The copy may be half-written: start the next row from the base again.
-    sys = study.system;
-    applied.forget();
-    analysis = nullptr;
-    return RowStatus::error;
-  }
-
-  /// Every tension interval of the last row's quadrotors with one cable certified (docs/model.md
-  /// §11; the polygons of two-cable quadrotors are not part of the certification).
-  [[nodiscard]] bool certified() const {
-    if (analysis == nullptr) return true;
-    for (std::size_t i = 0; i < analysis->cables.size(); ++i) {
-      const auto j = static_cast<std::size_t>(sys.cables[i].quadrotor);
-      if (analysis->quadrotors[j].cables == 1 && !analysis->cables[i].certified) return false;
     }
     return true;
   }
 
-  /// The certified_<i> columns of the last row: 1 or 0 for a cable alone on its quadrotor (its
+  /// The status of a row analysed as `an` (of `row_sys`), into the slot, with its manipulability.
+  RowStatus finish(const wrench::Analysis& an, const model::System& row_sys, Slot& s) const {
+    s.analysis = &an;
+    if (an.status == wrench::Status::error) {
+      s.message = wrench::message(an.error);
+      return RowStatus::error;
+    }
+    if (an.status == wrench::Status::infeasible) {
+      if (!(an.capacity_margin == -std::numeric_limits<double>::infinity())) {
+        s.message = "infeasible analysis with a capacity margin other than -inf";
+        return RowStatus::error;
+      }
+    } else if (!finite_or_error(an.capacity_margin, "capacity_margin", -1, s.message)) {
+      return RowStatus::error;
+    } else {
+      for (std::size_t i = 0; i < an.cables.size(); ++i) {
+        if (!finite_or_error(an.cables[i].tension_min, "tension_min", static_cast<int>(i),
+                             s.message) ||
+            !finite_or_error(an.cables[i].tension_max, "tension_max", static_cast<int>(i),
+                             s.message))
+          return RowStatus::error;
+      }
+      for (std::size_t j = 0; j < an.quadrotors.size(); ++j) {
+        if (!finite_or_error(an.quadrotors[j].thrust_max, "thrust_max", static_cast<int>(j),
+                             s.message))
+          return RowStatus::error;
+      }
+    }
+    s.manipulability = dynamics::manipulability(row_sys, variable_lengths);
+    if (std::isinf(s.manipulability)) {  // NaN means "not applicable", infinity is a failure
+      s.message = "non-finite manipulability";
+      return RowStatus::error;
+    }
+    return an.status == wrench::Status::ok ? RowStatus::ok : RowStatus::infeasible;
+  }
+
+  /// Row `index` in slot `a`.
+  RowStatus compute(std::uint64_t index) { return compute(index, a); }
+
+  RowStatus compute(std::uint64_t index, Slot& s) {
+    try {
+      if (!prepare(index, s)) return s.status = RowStatus::error;
+      const bool best_yaw = columns.yaw > 0;
+      if (best_yaw) {  // docs/model.md §12b: maximise gamma over the yaws, analyse there
+        const optimize::BestYaw by =
+            optimize::best_yaw(s.sys, yaw_sys, ws_search ? *ws_search : s.ws);
+        for (std::size_t j = 0; j < yaw_deg.size(); ++j)
+          yaw_deg[j] = by.yaw[j] * 180.0 / std::numbers::pi;
+      }
+      const model::System& row_sys = best_yaw ? yaw_sys : s.sys;
+      return s.status = finish(wrench::analyze(row_sys, s.ws), row_sys, s);
+    } catch (const std::exception& e) {
+      s.message = e.what();
+    } catch (...) {
+      s.message = "unknown exception";
+    }
+    // The copy may be half-written: start the next row from the base again.
+    s.reset(study.system);
+    return s.status = RowStatus::error;
+  }
+
+  /// Rows `index` (slot a) and `index + 1` (slot b) at once: wrench::analyze_pair, whose results
+  /// are bitwise each row's alone, so each row's status and text are what compute gives it.
+  void compute_pair(std::uint64_t index) {
+    Slot& s = *b;
+    try {
+      const bool ok_a = prepare(index, a);
+      const bool ok_b = prepare(index + 1, s);
+      if (ok_a && ok_b) {
+        const std::array<const wrench::Analysis*, 2> r =
+            wrench::analyze_pair(a.sys, a.ws, s.sys, s.ws);
+        a.status = finish(*r[0], a.sys, a);
+        s.status = finish(*r[1], s.sys, s);
+        return;
+      }
+      a.status = ok_a ? finish(wrench::analyze(a.sys, a.ws), a.sys, a) : RowStatus::error;
+      s.status = ok_b ? finish(wrench::analyze(s.sys, s.ws), s.sys, s) : RowStatus::error;
+      return;
+    } catch (...) {
+    }
+    // A quadrotor that cannot be placed: each row alone from the base, with its own message.
+    a.reset(study.system);
+    s.reset(study.system);
+    compute(index, a);
+    compute(index + 1, s);
+  }
+
+  /// Every tension interval of the slot's row's quadrotors with one cable certified
+  /// (docs/model.md §11; the polygons of two-cable quadrotors are not part of the certification).
+  [[nodiscard]] static bool certified(const Slot& s) {
+    if (s.analysis == nullptr) return true;
+    for (std::size_t i = 0; i < s.analysis->cables.size(); ++i) {
+      const auto j = static_cast<std::size_t>(s.sys.cables[i].quadrotor);
+      if (s.analysis->quadrotors[j].cables == 1 && !s.analysis->cables[i].certified) return false;
+    }
+    return true;
+  }
+
+  /// The certified_<i> columns of the slot's row: 1 or 0 for a cable alone on its quadrotor (its
   /// tension interval), -1 (an empty field) for one that shares it (a polygon) or past the
   /// analysis' cables; the same cables as certified() counts.
-  const signed char* certified_columns() {
+  const signed char* certified_columns(const Slot& s) {
     for (std::size_t i = 0; i < cert.size(); ++i) {
       cert[i] = -1;
-      if (analysis == nullptr || i >= analysis->cables.size()) continue;
-      const auto j = static_cast<std::size_t>(sys.cables[i].quadrotor);
-      if (analysis->quadrotors[j].cables == 1) cert[i] = analysis->cables[i].certified ? 1 : 0;
+      if (s.analysis == nullptr || i >= s.analysis->cables.size()) continue;
+      const auto j = static_cast<std::size_t>(s.sys.cables[i].quadrotor);
+      if (s.analysis->quadrotors[j].cables == 1) cert[i] = s.analysis->cables[i].certified ? 1 : 0;
     }
     return cert.data();
   }
 
-  RowStatus row(std::uint64_t index, io::TextBuffer& out) {
-    const RowStatus st = evaluate(index);
+  /// Appends the CSV line of row `index`, computed in slot `s` with status `st`.
+  void append(std::uint64_t index, const Slot& s, RowStatus st, io::TextBuffer& out) {
     study.row_values(index, values);
     io::append_row(out, columns, index, values.data(), st,
-                   st == RowStatus::error ? std::string_view(message) : std::string_view(),
-                   st == RowStatus::error ? nullptr : analysis, manipulability, axis_text.data(),
-                   columns.yaw > 0 ? yaw_deg.data() : nullptr,
-                   columns.certified && st != RowStatus::error ? certified_columns() : nullptr,
+                   st == RowStatus::error ? std::string_view(s.message) : std::string_view(),
+                   st == RowStatus::error ? nullptr : s.analysis, s.manipulability,
+                   axis_text.data(), columns.yaw > 0 ? yaw_deg.data() : nullptr,
+                   columns.certified && st != RowStatus::error ? certified_columns(s) : nullptr,
                    digits);
+  }
+
+  RowStatus row(std::uint64_t index, io::TextBuffer& out) {
+    const RowStatus st = evaluate(index);
+    append(index, a, st, out);
     return st;
+  }
+
+  /// A row's status, uncertified count and best-row offer.
+  static void count(std::uint64_t index, const Slot& s, RowStatus st, io::StatusCounts& counts,
+                    io::BestRow& best) {
+    counts.add(st);
+    if (st != RowStatus::error && !certified(s)) ++counts.uncertified;
+    if (st == RowStatus::ok) best.offer(index, s.analysis->capacity_margin);
   }
 };
 
@@ -228,18 +309,27 @@ io::RowStatus RowEngine::row(std::uint64_t index, io::TextBuffer& out) {
 
 io::RowStatus RowEngine::evaluate(std::uint64_t index, double& margin) {
   const RowStatus st = impl_->evaluate(index);
-  margin = impl_->analysis != nullptr ? impl_->analysis->capacity_margin
-                                      : -std::numeric_limits<double>::infinity();
+  margin = impl_->a.analysis != nullptr ? impl_->a.analysis->capacity_margin
+                                        : -std::numeric_limits<double>::infinity();
   return st;
 }
 
 void RowEngine::rows(std::uint64_t begin, std::uint64_t end, io::TextBuffer& out,
                      io::StatusCounts& counts, io::BestRow& best) {
-  for (std::uint64_t r = begin; r < end; ++r) {
-    const RowStatus st = impl_->row(r, out);
-    counts.add(st);
-    if (st != RowStatus::error && !impl_->certified()) ++counts.uncertified;
-    if (st == RowStatus::ok) best.offer(r, impl_->analysis->capacity_margin);
+  Impl& m = *impl_;
+  std::uint64_t r = begin;
+  if (m.b) {  // two at a time, the last one alone when the count is odd
+    for (; end - r >= 2; r += 2) {
+      m.compute_pair(r);
+      m.append(r, m.a, m.a.status, out);
+      Impl::count(r, m.a, m.a.status, counts, best);
+      m.append(r + 1, *m.b, m.b->status, out);
+      Impl::count(r + 1, *m.b, m.b->status, counts, best);
+    }
+  }
+  for (; r < end; ++r) {
+    const RowStatus st = m.row(r, out);
+    Impl::count(r, m.a, st, counts, best);
   }
 }
 

@@ -87,8 +87,9 @@ struct Workspace::Impl {
   PolygonScratch ps;
   std::vector<std::vector<Vec6>> sets;
   std::vector<Vec6> vertex_scratch;
-  MinkowskiScratch mink;     // s_j = 2: the sum's summands (docs/model.md §10a)
-  TensionContinuation cont;  // Options::continuation: the previous rows' boundaries
+  MinkowskiScratch mink;      // s_j = 2: the sum's summands (docs/model.md §10a)
+  TensionContinuation cont;   // Options::continuation: the previous rows' boundaries
+  Vec6 req_center, req_half;  // the required wrench box (analyze_begin, analyze_end)
 };
 
 Workspace::Workspace(const model::System& shape, const Options& options) : impl_(new Impl) {
@@ -215,8 +216,19 @@ void report_quadrotor(const QuadStaticsModel& q, const double* t, QuadrotorResul
 
 }  // namespace
 
-const Analysis& analyze(const model::System& sys, Workspace& ws) {
-  Workspace::Impl& w = ws.impl();
+namespace {
+
+/// Where analyze_begin left an analysis.
+enum class Begun {
+  done,      ///< decided already (an error): the result stands
+  together,  ///< every quadrotor holds one cable and its model is built: tension_intervals next
+  alone,     ///< analyze_end builds the models and computes the tension spaces one by one
+};
+
+/// The analysis of `sys` up to the tension spaces: the result cleared, the shape and the
+/// parameters checked, the required wrench box, and with one cable on every quadrotor its statics
+/// models (w.models), whose tension intervals the caller then computes into w.intervals.
+Begun analyze_begin(const model::System& sys, Workspace::Impl& w) {
   Analysis& a = w.result;
   a.status = Status::error;
   a.error = ErrorCode::none;
@@ -252,17 +264,15 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
   }
   if (!shape) {
     a.error = ErrorCode::bad_shape;
-    return a;
+    return Begun::done;
   }
   if (!payload_valid(sys, w.d) || !(std::isfinite(sys.gravity) && sys.gravity > 0)) {
     a.error = ErrorCode::invalid_parameter;
-    return a;
+    return Begun::done;
   }
-  const int d = w.d;
-  Vec6 center, half;
-  required_wrench(sys, d, center, half);
-  a.required_center = center;
-  required_box_vertices(d, center, half, a.required_vertices);
+  required_wrench(sys, w.d, w.req_center, w.req_half);
+  a.required_center = w.req_center;
+  required_box_vertices(w.d, w.req_center, w.req_half, a.required_vertices);
 
   // P -> H -> T, quadrotor by quadrotor. With one cable on every quadrotor the tension intervals
   // are computed together first (tension_intervals: their boundary refinements share vector
@@ -273,12 +283,16 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
     const auto ju = static_cast<size_t>(j);
     together = build_statics_model(sys, j, w.on_quad[ju].data(), 1, w.models[ju], w.memos[ju]);
   }
-  if (together) {
-    tension_intervals(w.models.data(), w.n, w.options, w.intervals.data(),
-                      w.options.continuation ? &w.cont : nullptr);
-  } else if (w.options.continuation) {
-    w.cont.reset();  // the next row has no previous one to continue from
-  }
+  return together ? Begun::together : Begun::alone;
+}
+
+/// The rest of the analysis of `sys` once analyze_begin returned `together` or `alone` (and, for
+/// `together`, w.intervals holds the quadrotors' tension intervals): T, W_a, gamma.
+const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool together) {
+  Analysis& a = w.result;
+  const int d = w.d;
+  const Vec6& center = w.req_center;
+  const Vec6& half = w.req_half;
   bool empty = false;
   for (int j = 0; j < w.n; ++j) {
     const auto ju = static_cast<size_t>(j);
@@ -459,6 +473,63 @@ const Analysis& analyze(const model::System& sys, Workspace& ws) {
   a.limiting_vertex = mg.vertex;
   a.status = Status::ok;
   return a;
+}
+
+/// The tension intervals of a Workspace's quadrotors after analyze_begin returned `b`.
+void intervals_alone(Workspace::Impl& w, Begun b) {
+  if (b == Begun::together) {
+    tension_intervals(w.models.data(), w.n, w.options, w.intervals.data(),
+                      w.options.continuation ? &w.cont : nullptr);
+  } else if (b == Begun::alone && w.options.continuation) {
+    w.cont.reset();  // the next row has no previous one to continue from
+  }
+}
+
+}  // namespace
+
+const Analysis& analyze(const model::System& sys, Workspace& ws) {
+  Workspace::Impl& w = ws.impl();
+  const Begun b = analyze_begin(sys, w);
+  if (b == Begun::done) return w.result;
+  intervals_alone(w, b);
+  return analyze_end(sys, w, b == Begun::together);
+}
+
+std::array<const Analysis*, 2> analyze_pair(const model::System& sys_a, Workspace& ws_a,
+                                            const model::System& sys_b, Workspace& ws_b) {
+  Workspace::Impl& wa = ws_a.impl();
+  Workspace::Impl& wb = ws_b.impl();
+  const Begun ba = analyze_begin(sys_a, wa);
+  const Begun bb = analyze_begin(sys_b, wb);
+  // Together when both rows' quadrotors hold one cable each and fit in one group of lanes, with
+  // the settings the tension intervals read alike (continuation: each Workspace continues its
+  // own rows, so never).
+  const Options& oa = wa.options;
+  const Options& ob = wb.options;
+  const bool joint = ba == Begun::together && bb == Begun::together && !oa.continuation &&
+                     !ob.continuation && wa.n + wb.n <= FeasibilityLanes::kConfigs &&
+                     oa.scan_points == ob.scan_points &&
+                     oa.tension_tolerance == ob.tension_tolerance && oa.certify == ob.certify;
+  if (joint) {
+    std::array<const QuadStaticsModel*, FeasibilityLanes::kConfigs> q{};
+    std::array<TensionInterval*, FeasibilityLanes::kConfigs> out{};
+    std::size_t k = 0;
+    for (Workspace::Impl* w : {&wa, &wb}) {
+      for (std::size_t j = 0; j < w->models.size(); ++j, ++k) {
+        q[k] = &w->models[j];
+        out[k] = &w->intervals[j];
+      }
+    }
+    tension_intervals(q.data(), wa.n + wb.n, oa, out.data());
+  } else {
+    intervals_alone(wa, ba);
+    intervals_alone(wb, bb);
+  }
+  const Analysis* ra =
+      ba == Begun::done ? &wa.result : &analyze_end(sys_a, wa, ba == Begun::together);
+  const Analysis* rb =
+      bb == Begun::done ? &wb.result : &analyze_end(sys_b, wb, bb == Begun::together);
+  return {ra, rb};
 }
 
 }  // namespace vacts::wrench

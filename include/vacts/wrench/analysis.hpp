@@ -152,6 +152,16 @@ class Workspace {
 /// returns a reference to the result stored in the Workspace, valid until the next call.
 const Analysis& analyze(const model::System& sys, Workspace& ws);
 
+/// analyze(sys_a, ws_a) and analyze(sys_b, ws_b), their results (in the two Workspaces) the same,
+/// bit for bit: two rows of a sweep at once. Where every quadrotor of both holds one cable, the
+/// boundary refinements of both rows' tension intervals advance in lockstep, one vector
+/// evaluation per step for all of them (each refinement is a chain of sequential evaluations,
+/// latency-bound: two rows' chains overlap where one row's leave the vector half empty). Otherwise
+/// (two-cable quadrotors, continuation, more than FeasibilityLanes::kConfigs quadrotors, or
+/// Workspaces whose settings differ) each is analysed alone. The Workspaces must be different.
+std::array<const Analysis*, 2> analyze_pair(const model::System& sys_a, Workspace& ws_a,
+                                            const model::System& sys_b, Workspace& ws_b);
+
 /// Forgets what continuation (Options::continuation) learnt from the Workspace's previous
 /// analyses: the next analysis refines as without continuation. No-op without it.
 void reset_continuation(Workspace& ws);
