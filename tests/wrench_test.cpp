@@ -330,6 +330,74 @@ void expect_same_model(const QuadStaticsModel& a, const QuadStaticsModel& b, con
   }
 }
 
+TEST(Statics, EachEqualsOneByOne) {
+  // quad_statics_each (the report of a row's quadrotors at t_max, step by step over all of them)
+  // against quad_statics one quadrotor at a time, bit for bit, on seeded random models of every
+  // exit kind, with tensions from 0 to beyond the thrust bound and degenerate attitudes (zero
+  // thrust, thrust horizontal along the heading).
+  const unsigned seed = vacts::testing::test_seed(20261225u);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const auto bits = [](double x) {
+    std::uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  int degenerate = 0;
+  for (int round = 0; round < 300; ++round) {
+    const int n = 1 + round % 8;
+    std::vector<QuadStaticsModel> models;
+    std::vector<double> t;
+    for (int j = 0; j < n; ++j) {
+      const int kind = (round + j) % 3;  // 0 tangent, 1 fixed, 2 ACTS
+      System s = case_study(kind != 2, 180.0 * U(rng));
+      vacts::testing::randomize_quadrotor0(s, rng, kind, false);
+      QuadStaticsModel q = model_of(s, 0);
+      double tj = 1.2 * thrust_tension_bound(q) * U(rng);
+      if (round % 17 == 0 && j == 0) {  // zero thrust: t v = -W e3
+        q.cable[0].v = -model::Vec3::UnitZ();
+        tj = q.mass * q.g0;
+      }
+      if (round % 19 == 0 && j == n - 1) {  // horizontal thrust along the heading
+        q.cable[0].v = model::Vec3(q.cos_yaw, q.sin_yaw, 0.0);
+        q.mass = 0.0;
+      }
+      models.push_back(q);
+      t.push_back(tj);
+    }
+    std::vector<const QuadStaticsModel*> qp;
+    for (const QuadStaticsModel& q : models)
+      qp.push_back(&q);
+    std::vector<QuadStaticsState> each(static_cast<std::size_t>(n));
+    quad_statics_each(qp.data(), t.data(), each.data(), n);
+    for (int j = 0; j < n; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      QuadStaticsState ref;
+      quad_statics(models[ju], &t[ju], ref);
+      const QuadStaticsState& got = each[ju];
+      SCOPED_TRACE("round " + std::to_string(round) + " quadrotor " + std::to_string(j));
+      ASSERT_EQ(got.attitude_ok, ref.attitude_ok);
+      degenerate += ref.attitude_ok ? 0 : 1;
+      ASSERT_EQ(bits(got.fz), bits(ref.fz));
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(bits(got.f[k]), bits(ref.f[k]));
+        ASSERT_EQ(bits(got.mb[k]), bits(ref.mb[k]));
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(bits(got.R(k, c)), bits(ref.R(k, c)));
+      }
+      for (int k = 0; k < 4; ++k)
+        ASSERT_EQ(bits(got.fp[k]), bits(ref.fp[k]));
+      ASSERT_EQ(bits(got.tau[0]), bits(ref.tau[0]));
+      if (ref.attitude_ok) {
+        for (int k = 0; k < 3; ++k)
+          ASSERT_EQ(bits(got.xI[0][k]), bits(ref.xI[0][k]));
+      }
+    }
+  }
+  EXPECT_GT(degenerate, 10);
+}
+
 TEST(Statics, MemoGivesTheModelOfAFreshBuild) {
   // build_statics_model with a StaticsModelMemo keeps the quadrotor's part when only the cables'
   // own parameters changed. On a random walk that changes a cable's direction or bounds most

@@ -90,6 +90,11 @@ struct Workspace::Impl {
   MinkowskiScratch mink;      // s_j = 2: the sum's summands (docs/model.md §10a)
   TensionContinuation cont;   // Options::continuation: the previous rows' boundaries
   Vec6 req_center, req_half;  // the required wrench box (analyze_begin, analyze_end)
+  // analyze_end's report at t_max of the quadrotors with one cable (quad_statics_each)
+  std::vector<const QuadStaticsModel*> report_models;
+  std::vector<double> report_t;
+  std::vector<QuadStaticsState> report_states;
+  std::vector<QuadrotorResult*> report_out;
 };
 
 Workspace::Workspace(const model::System& shape, const Options& options) : impl_(new Impl) {
@@ -121,6 +126,10 @@ Workspace::Workspace(const model::System& shape, const Options& options) : impl_
   if (w.m < 1) w.shape_ok = false;
   w.models.resize(static_cast<size_t>(w.n));
   w.memos.resize(static_cast<size_t>(w.n));
+  w.report_models.resize(static_cast<size_t>(w.n));
+  w.report_t.resize(static_cast<size_t>(w.n));
+  w.report_states.resize(static_cast<size_t>(w.n));
+  w.report_out.resize(static_cast<size_t>(w.n));
   w.intervals.resize(static_cast<size_t>(w.n));
   if (options.continuation) w.cont.tracks.resize(static_cast<size_t>(w.n));
   Analysis& a = w.result;
@@ -203,15 +212,20 @@ bool payload_valid(const model::System& sys, int d) {
   return true;
 }
 
-/// Fills the quadrotor report at tensions t (N) of its cables.
-void report_quadrotor(const QuadStaticsModel& q, const double* t, QuadrotorResult& out) {
-  QuadStaticsState st;
-  quad_statics(q, t, st);
+/// The quadrotor report from its equilibrium `st` at the tensions of its cables.
+void report_state(const QuadStaticsModel& q, const QuadStaticsState& st, QuadrotorResult& out) {
   const ThrustRange<double> H = thrust_range(st.mb, q.r, q.kappa, q.f_min, q.f_max);
   out.thrust_max = st.attitude_ok ? H.hi : 0.0;
   for (int k = 0; k < 4; ++k)
     out.propeller_forces_at_tension_max[static_cast<size_t>(k)] = st.fp[k];
   out.attitude = st.R;
+}
+
+/// Fills the quadrotor report at tensions t (N) of its cables.
+void report_quadrotor(const QuadStaticsModel& q, const double* t, QuadrotorResult& out) {
+  QuadStaticsState st;
+  quad_statics(q, t, st);
+  report_state(q, st, out);
 }
 
 }  // namespace
@@ -294,6 +308,9 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
   const Vec6& center = w.req_center;
   const Vec6& half = w.req_half;
   bool empty = false;
+  // The quadrotors with one cable and a non-empty interval, reported together at t_max after the
+  // loop (quad_statics_each: the same values as report_quadrotor one by one).
+  int single = 0;
   for (int j = 0; j < w.n; ++j) {
     const auto ju = static_cast<size_t>(j);
     const int sj = w.s[ju];
@@ -318,7 +335,9 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
       cr.limit = T.limit;
       w.tmin[static_cast<size_t>(i)] = T.lo;
       w.tmax[static_cast<size_t>(i)] = T.hi;
-      report_quadrotor(q, &T.hi, qr);
+      w.report_models[static_cast<size_t>(single)] = &q;
+      w.report_t[static_cast<size_t>(single)] = T.hi;
+      w.report_out[static_cast<size_t>(single++)] = &qr;
     } else {
       const TensionPolygon P = tension_polygon(q, w.options, qr.polygon, w.ps);
       if (P.empty) {
@@ -353,6 +372,11 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
       }
       report_quadrotor(q, qr.polygon[best].data(), qr);
     }
+  }
+  quad_statics_each(w.report_models.data(), w.report_t.data(), w.report_states.data(), single);
+  for (int k = 0; k < single; ++k) {
+    const auto ku = static_cast<size_t>(k);
+    report_state(*w.report_models[ku], w.report_states[ku], *w.report_out[ku]);
   }
   if (empty) {
     a.status = Status::infeasible;

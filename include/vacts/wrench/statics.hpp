@@ -128,6 +128,63 @@ void quad_statics(const QuadStaticsModelT<S>& q, const S* t, QuadStaticsStateT<S
   st.fp = model::propeller_forces(st.fz, mb, q.r, q.kappa);
 }
 
+/// quad_statics of n quadrotors with one cable each (q[j]->s == 1) at tensions t[j] (N) into
+/// st[j]: bitwise what quad_statics gives each, by the same expressions, but each step done for
+/// every quadrotor before the next, so that the chains of square roots and divisions of different
+/// quadrotors overlap instead of each waiting on itself (a sweep row's report at t_max, one
+/// quadrotor after the other, was 12 % of its time).
+inline void quad_statics_each(const QuadStaticsModel* const* q, const double* t,
+                              QuadStaticsState* st, int n) {
+  using model::Vec3;
+  for (int j = 0; j < n; ++j) {
+    const QuadStaticsModel& m = *q[j];
+    Vec3 f(0.0, 0.0, m.mass * m.g0);
+    f += t[j] * m.cable[0].v;
+    st[j].f = f;
+    st[j].fz = std::sqrt(f.squaredNorm());
+  }
+  for (int j = 0; j < n; ++j) {
+    const QuadStaticsModel& m = *q[j];
+    QuadStaticsState& s = st[j];
+    s.attitude_ok = attitude_from_thrust_t(s.f, m.cos_yaw, m.sin_yaw, s.R);
+    if (!s.attitude_ok) {  // as quad_statics: a level frame and zero forces
+      s.R.setIdentity();
+      s.mb.setZero();
+      s.fp.setZero();
+      s.tau = {0.0, 0.0};
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    const QuadStaticsModel& m = *q[j];
+    QuadStaticsState& s = st[j];
+    if (!s.attitude_ok) continue;
+    const Vec3 e3b = s.R.row(2).transpose();  // R_j^T e3
+    Vec3 mb = (m.mass * m.g0) * m.xG.cross(e3b);
+    const CableStaticsT<double>& c = m.cable[0];
+    const Vec3 vb = s.R.transpose() * c.v;  // cable direction in F_j
+    Vec3 xI = c.point;
+    double tau = 0.0;
+    switch (m.exit) {
+      case ExitKind::attach:
+        break;
+      case ExitKind::fixed:
+        tau = t[j] * m.drum_radius;
+        break;
+      case ExitKind::tangent: {
+        double dp;
+        xI = model::tangent_exit_point(c.Rw, c.xw, vb, m.axial_offset, m.drum_radius, m.side, dp);
+        if (dp > 0.0) tau = t[j] * m.drum_radius * dp;
+        break;
+      }
+    }
+    s.xI[0] = xI;
+    s.tau[0] = tau;
+    mb += t[j] * xI.cross(vb);
+    s.mb = mb;
+    s.fp = model::propeller_forces(s.fz, mb, m.r, m.kappa);
+  }
+}
+
 /// Number of constraint functions of `constraint_slacks`: 8 propeller bounds + s winch torques
 /// (VACTS only).
 template <class S>
