@@ -1,8 +1,9 @@
 // Throughput of the batch engine on the paper's case study (docs/model.md §7: 3 quadrotors,
 // point mass, tangent exit) with a winch axis (drum radius) and the common inclination swept
 // (studies/bench/throughput.yaml, 100 x 2000 rows):
-// compute only (analysis + manipulability per row), compute + CSV formatting, CSV number
-// formatting alone, and end to end (run_sweep writing results.csv) for 1 and 2 threads.
+// compute only (analysis + manipulability per row), compute + CSV formatting (row by row, and two
+// rows at a time as the sweep does), CSV number formatting alone, and end to end (run_sweep
+// writing results.csv) for 1 and 2 threads.
 // Counters: rows/s (items_per_second).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -66,6 +67,26 @@ void BM_ComputeAndFormat(benchmark::State& state) {
 }
 // 0: the default table; 6: --digits 6, the row's quantities rounded as they are written.
 BENCHMARK(BM_ComputeAndFormat)->Arg(0)->Arg(6);
+
+// The same rows as the sweep evaluates them, two at a time (RowEngine::rows:
+// wrench::analyze_pair, docs/sweep.md "Determinism"), the default table's text. Items: rows.
+void BM_ComputeAndFormatPairs(benchmark::State& state) {
+  const study::Study& s = bench_study();
+  sweep::RowEngine e(s, {});
+  io::TextBuffer b;
+  io::StatusCounts counts;
+  io::BestRow best;
+  std::uint64_t r = 0;
+  const std::uint64_t rows = s.row_count();  // even: pairs never straddle the wrap
+  for (auto _ : state) {
+    if (b.size() > (1u << 20)) b.clear();
+    e.rows(r, r + 2, b, counts, best);
+    r = (r + 2) % rows;
+  }
+  benchmark::DoNotOptimize(counts.ok);
+  state.SetItemsProcessed(2 * static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_ComputeAndFormatPairs);
 
 // One number formatted, `put(buf, v)`, over 4096 seeded doubles in [-100, 100].
 template <class Put>

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -264,6 +265,19 @@ TEST(Sweep, SameBytesForAnyThreadCountAndChunkSize) {
   const std::string one = slurp(d / "t1" / "results.csv");
   EXPECT_EQ(one, slurp(d / "t2" / "results.csv"));
   EXPECT_EQ(one, slurp(d / "t3" / "results.csv"));
+  // With a progress line the rows of a chunk go two at a time between its updates (odd chunks
+  // end on a row alone): the same bytes.
+  std::FILE* line = std::tmpfile();
+  ASSERT_NE(line, nullptr);
+  sweep::SweepOptions o;
+  o.out_dir = d / "progress";
+  o.threads = 2;
+  o.chunk_rows = 7;
+  o.progress = line;
+  ASSERT_EQ(sweep::run_sweep(s, o).outcome, sweep::SweepOutcome::complete);
+  EXPECT_GT(std::ftell(line), 0);  // the line was drawn: the progress path ran
+  std::fclose(line);
+  EXPECT_EQ(one, slurp(d / "progress" / "results.csv"));
   fs::remove_all(d);
 }
 

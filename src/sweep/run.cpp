@@ -167,10 +167,12 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
       c->counts = {};
       c->best = {};
       if (io::Progress* p = sink ? sink->progress() : nullptr) {
-        // Row by row, so that the progress line shows the rate from the first rows on.
-        for (std::uint64_t r = c->begin; r < c->end; ++r) {
-          e->rows(r, r + 1, c->text, c->counts, c->best);
-          p->evaluated(1);
+        // Two rows at a time (the engine's pairs, docs/sweep.md "Determinism"), so that the
+        // progress line shows the rate from the first rows on.
+        for (std::uint64_t r = c->begin; r < c->end; r += 2) {
+          const std::uint64_t n = std::min<std::uint64_t>(2, c->end - r);
+          e->rows(r, r + n, c->text, c->counts, c->best);
+          p->evaluated(n);
         }
       } else {
         e->rows(c->begin, c->end, c->text, c->counts, c->best);
