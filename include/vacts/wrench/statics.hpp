@@ -76,21 +76,26 @@ using QuadStaticsState = QuadStaticsStateT<double>;
 
 using model::attitude_from_thrust_t;
 
-/// Equilibrium of quadrotor j at tensions t[0..s-1] (N) of its cables (docs/model.md §4):
-/// f = sum t_k v_k + m_j g0 e3, f_z = |f|, R_j = attitude(f, psi_j),
-/// m_b = m_j g0 (x_G x R_j^T e3) + sum t_k (x_I,k x R_j^T v_k), f_p = M^{-1}[f_z; m_b].
-/// Tangent exit (docs/model.md §3): d = -(R_w^T R_j^T v), d_perp = d - (d.x)x; if |d_perp| > 1e-9,
-/// x_I^w = a x + side r_d (x cross d_perp/|d_perp|) and tau = t r_d |d_perp|; else x_I^w = a x,
-/// tau = 0. Fixed exit: x_I given, tau = t r_d. ACTS: x_I = attach, tau = 0.
-template <class S>
-void quad_statics(const QuadStaticsModelT<S>& q, const S* t, QuadStaticsStateT<S>& st) {
+// quad_statics in its three steps (each waits on the one before), so that quad_statics_each can
+// take every quadrotor through one step before the next: the thrust f and |f|; the attitude (or,
+// where none exists, a level frame and zero forces); the moments, propeller forces and winch
+// torques at that attitude.
+// `cables`: q.s when 0, else that count known to the compiler (quad_statics_each: 1).
+template <class S, int cables = 0>
+[[gnu::always_inline]] inline void statics_thrust_t(const QuadStaticsModelT<S>& q, const S* t,
+                                                    QuadStaticsStateT<S>& st) {
   using std::sqrt;
+  const int s = cables > 0 ? cables : q.s;
   Vec3T<S> f(S(0), S(0), q.mass * q.g0);
-  for (int k = 0; k < q.s; ++k)
+  for (int k = 0; k < s; ++k)
     f += t[k] * q.cable[static_cast<size_t>(k)].v;
   st.f = f;
   st.fz = sqrt(f.squaredNorm());
-  st.attitude_ok = attitude_from_thrust_t(f, q.cos_yaw, q.sin_yaw, st.R);
+}
+template <class S>
+[[gnu::always_inline]] inline bool statics_attitude_t(const QuadStaticsModelT<S>& q,
+                                                      QuadStaticsStateT<S>& st) {
+  st.attitude_ok = attitude_from_thrust_t(st.f, q.cos_yaw, q.sin_yaw, st.R);
   if (!st.attitude_ok) {
     // No attitude exists (zero or heading-aligned horizontal thrust): report a level frame and
     // zero forces; the caller treats the point as infeasible.
@@ -98,11 +103,16 @@ void quad_statics(const QuadStaticsModelT<S>& q, const S* t, QuadStaticsStateT<S
     st.mb.setZero();
     st.fp.setZero();
     st.tau = {S(0), S(0)};
-    return;
   }
+  return st.attitude_ok;
+}
+template <class S, int cables = 0>
+[[gnu::always_inline]] inline void statics_moments_t(const QuadStaticsModelT<S>& q, const S* t,
+                                                     QuadStaticsStateT<S>& st) {
   const Vec3T<S> e3b = st.R.row(2).transpose();  // R_j^T e3
   Vec3T<S> mb = (q.mass * q.g0) * q.xG.cross(e3b);
-  for (int k = 0; k < q.s; ++k) {
+  const int s = cables > 0 ? cables : q.s;
+  for (int k = 0; k < s; ++k) {
     const CableStaticsT<S>& c = q.cable[static_cast<size_t>(k)];
     const Vec3T<S> vb = st.R.transpose() * c.v;  // cable direction in F_j
     Vec3T<S> xI = c.point;
@@ -128,61 +138,31 @@ void quad_statics(const QuadStaticsModelT<S>& q, const S* t, QuadStaticsStateT<S
   st.fp = model::propeller_forces(st.fz, mb, q.r, q.kappa);
 }
 
+/// Equilibrium of quadrotor j at tensions t[0..s-1] (N) of its cables (docs/model.md §4):
+/// f = sum t_k v_k + m_j g0 e3, f_z = |f|, R_j = attitude(f, psi_j),
+/// m_b = m_j g0 (x_G x R_j^T e3) + sum t_k (x_I,k x R_j^T v_k), f_p = M^{-1}[f_z; m_b].
+/// Tangent exit (docs/model.md §3): d = -(R_w^T R_j^T v), d_perp = d - (d.x)x; if |d_perp| > 1e-9,
+/// x_I^w = a x + side r_d (x cross d_perp/|d_perp|) and tau = t r_d |d_perp|; else x_I^w = a x,
+/// tau = 0. Fixed exit: x_I given, tau = t r_d. ACTS: x_I = attach, tau = 0.
+template <class S>
+void quad_statics(const QuadStaticsModelT<S>& q, const S* t, QuadStaticsStateT<S>& st) {
+  statics_thrust_t(q, t, st);
+  if (statics_attitude_t(q, st)) statics_moments_t(q, t, st);
+}
+
 /// quad_statics of n quadrotors with one cable each (q[j]->s == 1) at tensions t[j] (N) into
-/// st[j]: bitwise what quad_statics gives each, by the same expressions, but each step done for
-/// every quadrotor before the next, so that the chains of square roots and divisions of different
-/// quadrotors overlap instead of each waiting on itself (a sweep row's report at t_max, one
-/// quadrotor after the other, was 12 % of its time).
+/// st[j]: bitwise what quad_statics gives each, by its three steps, each done for every quadrotor
+/// before the next, so that the chains of square roots and divisions of different quadrotors
+/// overlap instead of each waiting on itself (a sweep row's report at t_max, one quadrotor after
+/// the other, was 12 % of its time).
 inline void quad_statics_each(const QuadStaticsModel* const* q, const double* t,
                               QuadStaticsState* st, int n) {
-  using model::Vec3;
-  for (int j = 0; j < n; ++j) {
-    const QuadStaticsModel& m = *q[j];
-    Vec3 f(0.0, 0.0, m.mass * m.g0);
-    f += t[j] * m.cable[0].v;
-    st[j].f = f;
-    st[j].fz = std::sqrt(f.squaredNorm());
-  }
-  for (int j = 0; j < n; ++j) {
-    const QuadStaticsModel& m = *q[j];
-    QuadStaticsState& s = st[j];
-    s.attitude_ok = attitude_from_thrust_t(s.f, m.cos_yaw, m.sin_yaw, s.R);
-    if (!s.attitude_ok) {  // as quad_statics: a level frame and zero forces
-      s.R.setIdentity();
-      s.mb.setZero();
-      s.fp.setZero();
-      s.tau = {0.0, 0.0};
-    }
-  }
-  for (int j = 0; j < n; ++j) {
-    const QuadStaticsModel& m = *q[j];
-    QuadStaticsState& s = st[j];
-    if (!s.attitude_ok) continue;
-    const Vec3 e3b = s.R.row(2).transpose();  // R_j^T e3
-    Vec3 mb = (m.mass * m.g0) * m.xG.cross(e3b);
-    const CableStaticsT<double>& c = m.cable[0];
-    const Vec3 vb = s.R.transpose() * c.v;  // cable direction in F_j
-    Vec3 xI = c.point;
-    double tau = 0.0;
-    switch (m.exit) {
-      case ExitKind::attach:
-        break;
-      case ExitKind::fixed:
-        tau = t[j] * m.drum_radius;
-        break;
-      case ExitKind::tangent: {
-        double dp;
-        xI = model::tangent_exit_point(c.Rw, c.xw, vb, m.axial_offset, m.drum_radius, m.side, dp);
-        if (dp > 0.0) tau = t[j] * m.drum_radius * dp;
-        break;
-      }
-    }
-    s.xI[0] = xI;
-    s.tau[0] = tau;
-    mb += t[j] * xI.cross(vb);
-    s.mb = mb;
-    s.fp = model::propeller_forces(s.fz, mb, m.r, m.kappa);
-  }
+  for (int j = 0; j < n; ++j)
+    statics_thrust_t<double, 1>(*q[j], t + j, st[j]);
+  for (int j = 0; j < n; ++j)
+    statics_attitude_t(*q[j], st[j]);
+  for (int j = 0; j < n; ++j)
+    if (st[j].attitude_ok) statics_moments_t<double, 1>(*q[j], t + j, st[j]);
 }
 
 /// Number of constraint functions of `constraint_slacks`: 8 propeller bounds + s winch torques
