@@ -67,7 +67,7 @@ struct RowEngine::Impl {
   std::uint64_t run = 1;
   std::uint64_t next_row = std::numeric_limits<std::uint64_t>::max();
   std::optional<wrench::Workspace> ws_search;
-  // Rows two at a time (wrench::analyze_pair; docs/sweep.md "Two rows at once"): the second row's
+  // Rows two at a time (wrench::analyze_pair; docs/sweep.md "Determinism"): the second row's
   // slot. Only where every quadrotor holds one cable, without continuation (each row continues
   // from the one before) and without `yaw: optimal` (its search analyses one system at a time).
   std::optional<Slot> b;

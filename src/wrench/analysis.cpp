@@ -311,11 +311,19 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
   // The quadrotors with one cable and a non-empty interval, reported together at t_max after the
   // loop (quad_statics_each: the same values as report_quadrotor one by one).
   int single = 0;
+  const auto report_singles = [&w, &single] {
+    quad_statics_each(w.report_models.data(), w.report_t.data(), w.report_states.data(), single);
+    for (int k = 0; k < single; ++k) {
+      const auto ku = static_cast<size_t>(k);
+      report_state(*w.report_models[ku], w.report_states[ku], *w.report_out[ku]);
+    }
+  };
   for (int j = 0; j < w.n; ++j) {
     const auto ju = static_cast<size_t>(j);
     const int sj = w.s[ju];
     QuadStaticsModel& q = w.models[ju];
     if (!together && !build_statics_model(sys, j, w.on_quad[ju].data(), sj, q, w.memos[ju])) {
+      report_singles();  // the quadrotors before it reported, as one by one
       a.error = ErrorCode::invalid_parameter;
       return a;
     }
@@ -373,11 +381,7 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
       report_quadrotor(q, qr.polygon[best].data(), qr);
     }
   }
-  quad_statics_each(w.report_models.data(), w.report_t.data(), w.report_states.data(), single);
-  for (int k = 0; k < single; ++k) {
-    const auto ku = static_cast<size_t>(k);
-    report_state(*w.report_models[ku], w.report_states[ku], *w.report_out[ku]);
-  }
+  report_singles();
   if (empty) {
     a.status = Status::infeasible;
     a.reason = InfeasibleReason::empty_tension_space;
