@@ -557,6 +557,7 @@ TEST(StudySweep, IncrementalRowsLeaveTheSystemFullRowsLeave) {
     st.apply_row(r, full);
     st.apply_row(r, inc, last);
     ASSERT_EQ(study::system_json(inc), study::system_json(full)) << "row " << r;
+    ASSERT_TRUE(last.valid);
     ASSERT_EQ(last.digits.size(), st.sweep.axes.size());
   };
   for (std::uint64_t r = 0; r < st.row_count(); ++r)

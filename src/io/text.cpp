@@ -108,6 +108,25 @@ int count_digits(std::uint64_t v) {
   return t - (v < kPow10[t] ? 1 : 0) + 1;
 }
 
+/// p[0..k) = p[1..k] (the integer digits moved over the byte before them), k >= 1. Usually k <= 2
+/// ("4.718...", "16.49..."): as one 8-byte load and store that keeps the bytes from p[k] on (p has
+/// room for 9 bytes, see put_digits), not a call of memmove for a byte or two, which is what GCC
+/// makes of the loop.
+inline void shift_left(char* p, int k) {
+  if constexpr (std::endian::native == std::endian::little) {
+    if (k < 8) {
+      std::uint64_t from, to;
+      std::memcpy(&from, p + 1, 8);
+      std::memcpy(&to, p, 8);
+      const std::uint64_t low = (std::uint64_t{1} << (8 * k)) - 1;  // bytes 0..k-1 in memory
+      to = (from & low) | (to & ~low);
+      std::memcpy(p, &to, 8);
+      return;
+    }
+  }
+  std::memmove(p, p + 1, static_cast<std::size_t>(k));
+}
+
 /// Writes the decimal d_1..d_n x 10^e (`digits` has exactly n digits, no trailing zeros needed)
 /// with a leading '-' when `negative`, laid out as std::to_chars' shortest form does: printf's %f
 /// or %e, whichever is shorter, %f on a tie. `point` (the --digits form, docs/model.md §9): an
@@ -136,8 +155,7 @@ int count_digits(std::uint64_t v) {
     const int int_digits = n + e;
     if (int_digits > 0) {  // d_1..d_k . d_k+1..d_n
       char* q = put_digits(p + 1, digits, n);
-      for (int i = 0; i < int_digits; ++i)
-        p[i] = p[i + 1];
+      shift_left(p, int_digits);
       p[int_digits] = '.';
       return q;
     }

@@ -178,14 +178,18 @@ void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last)
     index /= c;
   }
   // From the first axis whose digit differs from the last row's: the axes before it hold their
-  // values already, and every axis after it is written again, in order.
-  std::size_t from = 0;
-  if (last.digits.size() == n && n > 0 && plain_axes(*this)) {
-    while (from < n && digit[from] == last.digits[from])
-      ++from;
+  // values already, and every axis after it is written again, in order. The digits are recorded
+  // in the same pass (element by element: a copy loop of its own would be a call of memmove), and
+  // `last` is marked unknown until the axes are written: should a setter throw, `sys` is
+  // half-written and `last` knows nothing.
+  const bool known = last.valid && last.digits.size() == n && plain_axes(*this);
+  last.valid = false;
+  last.digits.resize(n);
+  std::size_t from = known ? n : 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    if (from == n && digit[a] != last.digits[a]) from = a;
+    last.digits[a] = digit[a];
   }
-  // Forgotten first: should a setter throw, `sys` is half-written and `last` knows nothing.
-  last.forget();
   for (std::size_t a = from; a < n; ++a) {
     const Axis& ax = sweep.axes[a];
     ax.target.set(
@@ -198,7 +202,7 @@ void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last)
     const std::string why = place_quadrotors(sys);
     if (!why.empty()) throw std::runtime_error(why);
   }
-  last.digits.assign(digit, digit + n);
+  last.valid = true;
 }
 
 void Study::row_values(std::uint64_t index, std::vector<double>& out) const {

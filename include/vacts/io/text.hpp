@@ -57,7 +57,9 @@ class RepeatedDouble {
       bits_ = bits;
       valid_ = true;
     }
-    std::memcpy(p, text_, len_);
+    // The whole buffer (a constant size: a few vector moves, not a call): p has the room, and
+    // what follows the number overwrites the bytes past it.
+    std::memcpy(p, text_, kMaxDoubleChars);
     return p + len_;
   }
 

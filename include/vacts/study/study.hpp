@@ -148,8 +148,9 @@ struct OutputSpec;  // vacts/study/output.hpp
 /// The row a System was last written with by Study::apply_row: the digit of every axis (the
 /// index of its value), for the next call to write only what changed.
 struct AppliedRow {
-  std::vector<std::uint64_t> digits;  ///< empty: unknown, every axis is written
-  void forget() { digits.clear(); }
+  std::vector<std::uint64_t> digits;  ///< of the row written last, when `valid`
+  bool valid = false;                 ///< false: unknown, every axis is written
+  void forget() { valid = false; }
 };
 
 struct Study {
