@@ -550,6 +550,7 @@ TEST(StudySweep, IncrementalRowsLeaveTheSystemFullRowsLeave) {
       "  - {path: \"cables[*].inclination\", values: {from: 10, to: 70, count: 7}}\n";
   const study::Study st = study::load_text(text, "incremental.yaml");
   ASSERT_EQ(st.row_count(), 3u * 2u * 2u * 7u);
+  EXPECT_TRUE(st.plain_rows);  // only the changed axes are written
   model::System inc = st.system;
   study::AppliedRow last;
   auto check = [&](std::uint64_t r) {
@@ -572,6 +573,7 @@ TEST(StudySweep, IncrementalRowsLeaveTheSystemFullRowsLeave) {
   }
   std::string rigid = read_file(kData + "good/rigid.yaml");
   const study::Study at = study::load_text(rigid, "rigid.yaml");
+  EXPECT_FALSE(at.plain_rows);  // an attitude angle: every axis is written
   model::System a = at.system;
   study::AppliedRow al;
   for (std::uint64_t r = 0; r < at.row_count(); ++r) {

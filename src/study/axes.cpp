@@ -14,6 +14,23 @@ namespace vacts::study {
 
 void read_sweep(const Reader& sweep, Study& st);
 
+namespace {
+/// Every axis writes plain fields (a value per component, whatever the System held before), so
+/// that writing an axis again with the value it holds leaves the System as it is. An attitude
+/// angle decomposes the current R_p (not exact near pitch = +-90 deg) and a position places the
+/// quadrotor's cables: not plain.
+bool plain_axes(const Study& st) {
+  if (st.any_placed) return false;
+  for (const Axis& ax : st.sweep.axes) {
+    const model::Field* f = ax.target.field;
+    if (f == nullptr || f->kind == model::Kind::attitude ||
+        (f->element == model::Element::quadrotor && f->name == "position"))
+      return false;
+  }
+  return true;
+}
+}  // namespace
+
 void read_sweep(const Reader& sweep, Study& st) {
   if (sweep.is_null()) return;
   if (!sweep.is_list())
@@ -125,6 +142,7 @@ void read_sweep(const Reader& sweep, Study& st) {
     }
     st.sweep.axes.push_back(std::move(axis));
   }
+  st.plain_rows = plain_axes(st);
 }
 
 std::uint64_t Study::row_count() const {
@@ -142,23 +160,6 @@ void Study::apply_row(std::uint64_t index, model::System& sys) const {
   AppliedRow none;
   apply_row(index, sys, none);
 }
-
-namespace {
-/// Every axis writes plain fields (a value per component, whatever the System held before), so
-/// that writing an axis again with the value it holds leaves the System as it is. An attitude
-/// angle decomposes the current R_p (not exact near pitch = +-90 deg) and a position places the
-/// quadrotor's cables: not plain.
-bool plain_axes(const Study& st) {
-  if (st.any_placed) return false;
-  for (const Axis& ax : st.sweep.axes) {
-    const model::Field* f = ax.target.field;
-    if (f == nullptr || f->kind == model::Kind::attitude ||
-        (f->element == model::Element::quadrotor && f->name == "position"))
-      return false;
-  }
-  return true;
-}
-}  // namespace
 
 void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last) const {
   // Mixed radix with the last axis fastest. The digits are found last to first, then the values
@@ -182,7 +183,7 @@ void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last)
   // in the same pass (element by element: a copy loop of its own would be a call of memmove), and
   // `last` is marked unknown until the axes are written: should a setter throw, `sys` is
   // half-written and `last` knows nothing.
-  const bool known = last.valid && last.digits.size() == n && plain_axes(*this);
+  const bool known = last.valid && last.digits.size() == n && plain_rows;
   last.valid = false;
   last.digits.resize(n);
   std::size_t from = known ? n : 0;

@@ -321,10 +321,11 @@ void RowEngine::rows(std::uint64_t begin, std::uint64_t end, io::TextBuffer& out
   if (m.b) {  // two at a time, the last one alone when the count is odd
     for (; end - r >= 2; r += 2) {
       m.compute_pair(r);
-      m.append(r, m.a, m.a.status, out);
-      Impl::count(r, m.a, m.a.status, counts, best);
-      m.append(r + 1, *m.b, m.b->status, out);
-      Impl::count(r + 1, *m.b, m.b->status, counts, best);
+      std::uint64_t index = r;
+      for (const Slot* s : {&m.a, &*m.b}) {
+        m.append(index, *s, s->status, out);
+        Impl::count(index++, *s, s->status, counts, best);
+      }
     }
   }
   for (; r < end; ++r) {

@@ -359,7 +359,7 @@ void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* ar
                              __builtin_cpu_supports("avx512dq") &&
                              __builtin_cpu_supports("avx512vl");
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  const bool wide = n_ > kNarrow;
+  const bool wide = points() == kPoints;
   if (avx512) {
     wide ? evaluate_wide_avx512(t, out, h, arg) : evaluate_avx512(t, out, h, arg);
     return;
@@ -376,7 +376,7 @@ void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* ar
 }
 #else
 void FeasibilityLanes::evaluate(const double* t, double* out, double* h, int* arg) const {
-  if (n_ > kNarrow) {
+  if (points() == kPoints) {
     slack_kernel<kPoints>(c_, exit_, nc_, t, out, h, arg);
   } else {
     slack_kernel<2 * kNarrow>(c_, exit_, nc_, t, out, h, arg);

@@ -172,6 +172,10 @@ struct Study {
   std::shared_ptr<const OutputSpec> output;  ///< the `output:` section (never null after load)
   /// Some quadrotor is placed by `position`: apply_row re-derives its cables after the axes.
   bool any_placed = false;
+  /// Every axis writes plain fields (no single attitude angle, no position) and no quadrotor is
+  /// placed: apply_row with an AppliedRow may write only the axes that changed (set by the
+  /// loader; false writes every axis).
+  bool plain_rows = false;
 
   /// Number of rows: the product of the axis counts (1 without a sweep), saturating at UINT64_MAX.
   [[nodiscard]] std::uint64_t row_count() const;
@@ -183,8 +187,8 @@ struct Study {
   /// the axes from the first one whose value differs are written (every later one again too, so
   /// that where two axes overlap the later axis still wins), which leaves the same System, as
   /// every axis writes plain fields. A sweep's consecutive rows differ in the last axis alone,
-  /// so most rows write one axis. Where some axis decomposes the payload's attitude (a single
-  /// angle), places a quadrotor, or some quadrotor is placed, every axis is written, as above.
+  /// so most rows write one axis. Without `plain_rows` (an axis decomposes the payload's attitude
+  /// or places a quadrotor, or some quadrotor is placed) every axis is written, as above.
   /// `last` then records this row; clear it (AppliedRow::forget) whenever `sys` is changed
   /// otherwise.
   void apply_row(std::uint64_t index, model::System& sys, AppliedRow& last) const;
