@@ -45,38 +45,53 @@ void store8(char* p, std::uint64_t w) {
   std::memcpy(p, &w, 8);
 }
 
-/// Writes the n low digits of v (v < 10^n, 1 <= n <= 8) at p, most significant first, as one
-/// 8-byte store: the (8 - n) bytes after them are overwritten with zeros (see put_digits).
-void put_low(char* p, std::uint32_t v, int n) {
-  const std::uint64_t w = eight_digits(v);
+/// The n low digits of v (v < 10^n, 1 <= n <= 8) as 8 bytes in memory order, most significant
+/// first, then (8 - n) zero bytes.
+std::uint64_t low_digits(std::uint32_t v, int n) {
   // In memory order, the last n of the 8 digits: a shift towards the first byte.
-  store8(p, w >> (8 * (8 - n)));
+  return eight_digits(v) >> (8 * (8 - n));
 }
 
 /// Writes the `n` decimal digits of `digits` (exactly n: digits < 10^n, 1 <= n <= 19) at p, most
-/// significant first; returns the end. A significand has up to 17 digits: groups of 8 from the
-/// right, the leftmost group (n mod 8 digits, or 8) first. Each group is one 8-byte store, the
-/// leftmost one's zero bytes spilling right over where the next group (or, after the last digit,
-/// the rest of the number's text) is written after it: put_double has kMaxDoubleChars bytes of
-/// room, and its digits end at most 24 bytes into them, so a spill (at most 7 bytes past the
-/// end) stays within the room, and whatever follows the number overwrites it.
-char* put_digits(char* p, std::uint64_t digits, int n) {
+/// significant first; returns the end, and sets `head` to the first 8 of the bytes written
+/// (memory order; zeros past the n-th), which put_point uses instead of reading them back. A
+/// significand has up to 17 digits: groups of 8 from the right, the leftmost group (n mod 8
+/// digits, or 8) first. Each group is one 8-byte store, the leftmost one's zero bytes spilling
+/// right over where the next group (or, after the last digit, the rest of the number's text) is
+/// written after it: put_double has kMaxDoubleChars bytes of room, and its digits end at most 24
+/// bytes into them, so a spill (at most 7 bytes past the end) stays within the room, and
+/// whatever follows the number overwrites it.
+char* put_digits(char* p, std::uint64_t digits, int n, std::uint64_t& head) {
   char* const end = p + n;
   if (n <= 8) {
-    put_low(p, static_cast<std::uint32_t>(digits), n);
+    head = low_digits(static_cast<std::uint32_t>(digits), n);
+    store8(p, head);
     return end;
   }
   const std::uint64_t high = digits / 100000000;
-  const auto low = static_cast<std::uint32_t>(digits - high * 100000000);
+  const std::uint64_t low = eight_digits(static_cast<std::uint32_t>(digits - high * 100000000));
   if (n <= 16) {
-    put_low(p, static_cast<std::uint32_t>(high), n - 8);
+    const int m = n - 8;  // the leftmost group's digits, 1..8; `low` follows them
+    const std::uint64_t first = low_digits(static_cast<std::uint32_t>(high), m);
+    store8(p, first);
+    head = m == 8 ? first : first | (low << (8 * m));
   } else {  // 17..19 digits: high has 9 to 11, more than 32 bits can hold above 9
+    const int m = n - 16;  // 1..3
     const std::uint64_t top = high / 100000000;
-    put_low(p, static_cast<std::uint32_t>(top), n - 16);
-    store8(end - 16, eight_digits(static_cast<std::uint32_t>(high - top * 100000000)));
+    const std::uint64_t first = low_digits(static_cast<std::uint32_t>(top), m);
+    const std::uint64_t middle = eight_digits(static_cast<std::uint32_t>(high - top * 100000000));
+    store8(p, first);
+    store8(end - 16, middle);
+    head = first | (middle << (8 * m));
   }
-  store8(end - 8, eight_digits(low));
+  store8(end - 8, low);
   return end;
+}
+
+/// put_digits without the head.
+char* put_digits(char* p, std::uint64_t digits, int n) {
+  std::uint64_t head;
+  return put_digits(p, digits, n, head);
 }
 
 /// 10^k for k = 0..19.
@@ -108,23 +123,27 @@ int count_digits(std::uint64_t v) {
   return t - (v < kPow10[t] ? 1 : 0) + 1;
 }
 
-/// p[0..k) = p[1..k] (the integer digits moved over the byte before them), k >= 1. Usually k <= 2
-/// ("4.718...", "16.49..."): as one 8-byte load and store that keeps the bytes from p[k] on (p has
-/// room for 9 bytes, see put_digits), not a call of memmove for a byte or two, which is what GCC
-/// makes of the loop.
-inline void shift_left(char* p, int k) {
+/// Given the digits d_1..d_n written at p + 1 (n > k >= 1) and `head`, the first 8 of them
+/// (put_digits), writes d_1..d_k '.' over p[0..k]: the integer digits moved over the byte
+/// before them and the point after them. Usually k <= 2 ("4.718...", "16.49..."): one 8-byte
+/// store of a word composed from `head` (bytes past the point are the digits as they were, one
+/// byte on), not a call of memmove for a byte or two, which is what GCC makes of a loop. Nor
+/// are the digits read back: a load of p[0..8) just after put_digits' stores at p + 1 can be
+/// served by no single store, and waits until they reach the cache (8 % of a row on 2 threads,
+/// where the output buffer's lines first come back from the writer's core).
+inline void put_point(char* p, int k, std::uint64_t head) {
   if constexpr (std::endian::native == std::endian::little) {
     if (k < 8) {
-      std::uint64_t from, to;
-      std::memcpy(&from, p + 1, 8);
-      std::memcpy(&to, p, 8);
       const std::uint64_t low = (std::uint64_t{1} << (8 * k)) - 1;  // bytes 0..k-1 in memory
-      to = (from & low) | (to & ~low);
-      std::memcpy(p, &to, 8);
+      const std::uint64_t point = std::uint64_t{0xFF} << (8 * k);  // byte k
+      const std::uint64_t word =
+          (head & low) | ((head << 8) & ~(low | point)) | (std::uint64_t{'.'} << (8 * k));
+      std::memcpy(p, &word, 8);
       return;
     }
   }
   std::memmove(p, p + 1, static_cast<std::size_t>(k));
+  p[k] = '.';
 }
 
 /// Writes the decimal d_1..d_n x 10^e (`digits` has exactly n digits, no trailing zeros needed)
@@ -154,9 +173,9 @@ inline void shift_left(char* p, int k) {
     }
     const int int_digits = n + e;
     if (int_digits > 0) {  // d_1..d_k . d_k+1..d_n
-      char* q = put_digits(p + 1, digits, n);
-      shift_left(p, int_digits);
-      p[int_digits] = '.';
+      std::uint64_t head;
+      char* q = put_digits(p + 1, digits, n, head);
+      put_point(p, int_digits, head);
       return q;
     }
     p[0] = '0';  // 0.00d_1..d_n
