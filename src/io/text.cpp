@@ -75,7 +75,8 @@ char* put_digits(char* p, std::uint64_t digits, int n, std::uint64_t& head) {
     const std::uint64_t first = low_digits(static_cast<std::uint32_t>(high), m);
     store8(p, first);
     head = m == 8 ? first : first | (low << (8 * m));
-  } else {  // 17..19 digits: high has 9 to 11, more than 32 bits can hold above 9
+  } else {
+    // 17..19 digits: high has 9 to 11, more than 32 bits can hold above 9.
     const int m = n - 16;  // 1..3
     const std::uint64_t top = high / 100000000;
     const std::uint64_t first = low_digits(static_cast<std::uint32_t>(top), m);
@@ -135,7 +136,7 @@ inline void put_point(char* p, int k, std::uint64_t head) {
   if constexpr (std::endian::native == std::endian::little) {
     if (k < 8) {
       const std::uint64_t low = (std::uint64_t{1} << (8 * k)) - 1;  // bytes 0..k-1 in memory
-      const std::uint64_t point = std::uint64_t{0xFF} << (8 * k);  // byte k
+      const std::uint64_t point = std::uint64_t{0xFF} << (8 * k);   // byte k
       const std::uint64_t word =
           (head & low) | ((head << 8) & ~(low | point)) | (std::uint64_t{'.'} << (8 * k));
       std::memcpy(p, &word, 8);
