@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -45,44 +46,70 @@ struct AxisRun {
   wrench::ContinuationCounts counts;
 };
 
+/// The row's analysis against the one without continuation: the same status, piece counts and
+/// limits, every end within kEndTol, the margin within kMarginTol; whether it is the same bits.
+bool agrees(const wrench::Analysis& a, const wrench::Analysis& b) {
+  EXPECT_EQ(a.status, b.status);
+  if (a.status != b.status) return false;
+  bool same = true;
+  for (std::size_t i = 0; i < a.cables.size(); ++i) {
+    const wrench::CableResult &x = a.cables[i], &y = b.cables[i];
+    EXPECT_EQ(x.pieces, y.pieces) << "cable " << i;
+    if (x.pieces == 0) continue;
+    EXPECT_EQ(x.limit, y.limit) << "cable " << i;
+    EXPECT_NEAR(x.tension_min, y.tension_min, kEndTol) << "cable " << i;
+    EXPECT_NEAR(x.tension_max, y.tension_max, kEndTol) << "cable " << i;
+    same = same && x.tension_min == y.tension_min && x.tension_max == y.tension_max;
+  }
+  if (a.status == wrench::Status::ok) EXPECT_NEAR(a.capacity_margin, b.capacity_margin, kMarginTol);
+  return same;
+}
+
 /// Analyses `base` at `n` inclinations from 0 to 80 deg (every cable), consecutively with
 /// continuation (reset every sweep::kContinuationBlock rows, as the row engine does) and alone
-/// without, and compares every row.
-AxisRun compare_along_inclination(const model::System& base, int n, const std::string& what) {
+/// without, and compares every row. `paired`: with continuation the rows of a block go in pairs
+/// (wrench::analyze_pair, the second row extrapolated two rows on), as the row engine runs them.
+AxisRun compare_along_inclination(const model::System& base, int n, const std::string& what,
+                                  bool paired = false) {
   wrench::Options plain, cont;
   cont.continuation = true;
-  wrench::Workspace wp(base, plain), wc(base, cont);
-  model::System s = base;
-  AxisRun run;
-  for (int r = 0; r < n; ++r) {
+  wrench::Workspace wp(base, plain), wc(base, cont), wc2(base, cont);
+  const auto at = [&base, n](int r) {
+    model::System s = base;
     const double incl = (80.0 * r / (n - 1)) * std::numbers::pi / 180.0;
     for (auto& c : s.cables)
       c.inclination = incl;
-    if (static_cast<std::uint64_t>(r) % sweep::kContinuationBlock == 0)
-      wrench::reset_continuation(wc);
-    const wrench::Analysis& a = wrench::analyze(s, wp);
-    const wrench::Analysis& b = wrench::analyze(s, wc);
-    SCOPED_TRACE(what + ", row " + std::to_string(r));
-    EXPECT_EQ(a.status, b.status);
-    ++run.rows;
-    if (a.status != b.status) continue;
-    bool same = true;
-    for (std::size_t i = 0; i < a.cables.size(); ++i) {
-      const wrench::CableResult &x = a.cables[i], &y = b.cables[i];
-      EXPECT_EQ(x.pieces, y.pieces) << "cable " << i;
-      if (x.pieces == 0) continue;
-      EXPECT_EQ(x.limit, y.limit) << "cable " << i;
-      EXPECT_NEAR(x.tension_min, y.tension_min, kEndTol) << "cable " << i;
-      EXPECT_NEAR(x.tension_max, y.tension_max, kEndTol) << "cable " << i;
-      same = same && x.tension_min == y.tension_min && x.tension_max == y.tension_max;
+    return s;
+  };
+  AxisRun run;
+  for (int r = 0; r < n;) {
+    const bool block = static_cast<std::uint64_t>(r) % sweep::kContinuationBlock == 0;
+    if (block) wrench::reset_continuation(wc);
+    const model::System s = at(r);
+    const bool pair =
+        paired && r + 1 < n && static_cast<std::uint64_t>(r + 1) % sweep::kContinuationBlock != 0;
+    std::vector<const wrench::Analysis*> got;
+    std::optional<model::System> s2;
+    if (pair) {
+      s2 = at(r + 1);
+      const auto both = wrench::analyze_pair(s, wc, *s2, wc2);
+      got = {both[0], both[1]};
+    } else {
+      got = {&wrench::analyze(s, wc)};
     }
-    if (a.status == wrench::Status::ok)
-      EXPECT_NEAR(a.capacity_margin, b.capacity_margin, kMarginTol);
-    if (static_cast<std::uint64_t>(r) % sweep::kContinuationBlock == 0)
-      EXPECT_TRUE(same) << "the first row of a block has no history: the row without continuation";
-    run.differing += same ? 0 : 1;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      SCOPED_TRACE(what + ", row " + std::to_string(r + static_cast<int>(k)));
+      const bool same = agrees(wrench::analyze(k == 0 ? s : *s2, wp), *got[k]);
+      if (block && k == 0)
+        EXPECT_TRUE(same) << "the first row of a block has no history: the row without it";
+      ++run.rows;
+      run.differing += same ? 0 : 1;
+    }
+    r += static_cast<int>(got.size());
   }
   run.counts = wrench::continuation_counts(wc);
+  const wrench::ContinuationCounts second = wrench::continuation_counts(wc2);
+  EXPECT_EQ(second.hits + second.misses, 0) << "the pair's second Workspace keeps no state";
   return run;
 }
 
@@ -98,19 +125,25 @@ sweep::MemorySweep swept(const study::Study& st, unsigned threads = 1, std::uint
 }  // namespace
 
 TEST(SweepContinuation, CaseStudyAlongInclinationAgreesAndMostPredictionsCloseAtOnce) {
-  // 2,001 inclinations (0.04 deg apart; studies/bench/million.yaml has 5,001, 0.016 deg).
-  const AxisRun run = compare_along_inclination(vacts::testing::case_study_system(), 2001, "case");
-  const double predicted = static_cast<double>(run.counts.hits + run.counts.misses);
-  std::printf(
-      "case study: %ld rows, %ld with other last bits; %lld predictions closed at once, "
-      "%lld did not\n",
-      run.rows, run.differing, run.counts.hits, run.counts.misses);
-  EXPECT_GT(run.differing, 0) << "continuation changed no row: was it engaged?";
-  // Most boundaries are predicted (all but a block's first row's), and a cubic through four rows
-  // 0.04 deg apart closes most of them in one step: measured 0.9+; a regression in the
-  // extrapolation or the pair-first step would fall far below.
-  EXPECT_GT(predicted, 0.9 * 3 * run.rows);
-  EXPECT_GT(static_cast<double>(run.counts.hits), 0.75 * predicted);
+  // 2,001 inclinations (0.04 deg apart; studies/bench/million.yaml has 5,001, 0.016 deg), row by
+  // row and in the row engine's pairs.
+  for (const bool paired : {false, true}) {
+    const AxisRun run = compare_along_inclination(vacts::testing::case_study_system(), 2001,
+                                                  paired ? "case, pairs" : "case", paired);
+    const double predicted = static_cast<double>(run.counts.hits + run.counts.misses);
+    std::printf(
+        "case study%s: %ld rows, %ld with other last bits; %lld predictions closed at once, "
+        "%lld did not\n",
+        paired ? " in pairs" : "", run.rows, run.differing, run.counts.hits, run.counts.misses);
+    EXPECT_EQ(run.rows, 2001);
+    EXPECT_GT(run.differing, 0) << "continuation changed no row: was it engaged?";
+    // Most boundaries are predicted (all but a block's first row's, and in pairs its second's),
+    // and a cubic through four rows 0.04 deg apart closes most of them in one step, also two
+    // rows on: measured 0.9+ (0.8+ in pairs); a regression in the extrapolation or the
+    // pair-first step would fall far below.
+    EXPECT_GT(predicted, (paired ? 0.85 : 0.9) * 3 * run.rows);
+    EXPECT_GT(static_cast<double>(run.counts.hits), 0.75 * predicted);
+  }
 }
 
 TEST(SweepContinuation, RandomSystemsAlongInclinationAgree) {
@@ -127,9 +160,13 @@ TEST(SweepContinuation, RandomSystemsAlongInclinationAgree) {
       q.winch.exit = s.quadrotors[0].winch.exit;
       q.winch.point = s.quadrotors[0].winch.point;
     }
-    const AxisRun run = compare_along_inclination(s, 2001, "system " + std::to_string(k));
-    std::printf("system %d: %ld rows, %ld with other last bits, %lld hits, %lld misses\n", k,
-                run.rows, run.differing, run.counts.hits, run.counts.misses);
+    for (const bool paired : {false, true}) {
+      const AxisRun run = compare_along_inclination(
+          s, 2001, "system " + std::to_string(k) + (paired ? ", pairs" : ""), paired);
+      std::printf("system %d%s: %ld rows, %ld with other last bits, %lld hits, %lld misses\n", k,
+                  paired ? " in pairs" : "", run.rows, run.differing, run.counts.hits,
+                  run.counts.misses);
+    }
   }
 }
 

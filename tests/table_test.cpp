@@ -541,6 +541,26 @@ TEST(Merge, RefusesGapsOverlapsAndOtherStudies) {
   meta["study"]["sha256"] = "different";
   write_text(other / "results.json", meta.dump());
   expect_refusal({a, b, other}, "another study file");
+  // Continuation (docs/model.md §11b): shards swept with it and without, or with another scheme
+  // of it (another build's text of conventions.continuation), are not one table.
+  const auto with_continuation = [&](const fs::path& from, const std::string& name,
+                                     const std::string& scheme) {
+    const fs::path d = root / name;
+    fs::create_directories(d);
+    fs::copy(from / "results.csv", d / "results.csv");
+    auto m = nlohmann::json::parse(slurp(from / "results.json"));
+    m["conventions"]["continuation"] = scheme;
+    write_text(d / "results.json", m.dump());
+    return d;
+  };
+  const fs::path ca = with_continuation(a, "ca", "in pairs"),
+                 cb = with_continuation(b, "cb", "in pairs"),
+                 cc = with_continuation(c, "cc", "row by row");
+  expect_refusal({ca, cb, c}, "without --continuation");
+  expect_refusal({ca, cb, cc}, "another continuation");
+  EXPECT_EQ(merge_tables({ca, cb, with_continuation(c, "cc2", "in pairs")}, root / "out").rows,
+            10u);
+  fs::remove_all(root / "out");
   // A table whose row count disagrees with its results.json.
   const fs::path cut = root / "cut";
   fs::create_directories(cut);

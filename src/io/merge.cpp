@@ -239,10 +239,22 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
                        digits_of(output) + " (results.json /output/digits; none: shortest " +
                        "round-trip): sweep every shard with the same --digits");
     }
-    // Continuation (docs/model.md §11b) gives other last bits: one table has it or not.
+    // Continuation (docs/model.md §11b) gives other last bits: one table has it or not, and
+    // one scheme of it (its convention's text: another build may go through the rows otherwise).
     const auto continuation_of = [&](const nlohmann::json& meta) {
       return meta.contains(P("/conventions/continuation"));
     };
+    const auto scheme_of = [&](const nlohmann::json& meta) {
+      const nlohmann::json& c = meta.at(P("/conventions/continuation"));
+      return c.is_string() ? c.get<std::string>() : c.dump();
+    };
+    if (continuation_of(p.meta) && continuation_of(ref.meta) &&
+        scheme_of(p.meta) != scheme_of(ref.meta)) {
+      throw MergeError(j.string() + ": swept with another continuation than " + ref_json.string() +
+                       " (results.json /conventions/continuation: \"" + scheme_of(p.meta) +
+                       "\" against \"" + scheme_of(ref.meta) +
+                       "\"; another vacts): sweep every shard with the same program");
+    }
     if (continuation_of(p.meta) != continuation_of(ref.meta)) {
       throw MergeError(j.string() + ": swept " + (continuation_of(p.meta) ? "with" : "without") +
                        " --continuation, " + ref_json.string() + " " +

@@ -58,7 +58,7 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
   if (analysis.continuation) {
     c["continuation"] =
         "along the fastest axis: each tension boundary refined from the extrapolation of the "
-        "previous rows', restarted every " +
+        "previous rows', in pairs of rows (the second two rows on), restarted every " +
         std::to_string(kContinuationBlock) +
         " rows and at each run of the axis (docs/model.md §11b); the ends differ from a sweep "
         "without it within tension_tolerance_N";

@@ -68,9 +68,14 @@ struct RowEngine::Impl {
   std::uint64_t next_row = std::numeric_limits<std::uint64_t>::max();
   std::optional<wrench::Workspace> ws_search;
   // Rows two at a time (wrench::analyze_pair; docs/sweep.md "Determinism"): the second row's
-  // slot. Only where every quadrotor holds one cable, without continuation (each row continues
-  // from the one before) and without `yaw: optimal` (its search analyses one system at a time).
+  // slot. Only where every quadrotor holds one cable, and without `yaw: optimal` (its search
+  // analyses one system at a time). With continuation the rows of a block go in pairs on the
+  // block's grid (offsets 2k, 2k + 1 from its first row), both continued from the rows before
+  // the pair (docs/model.md §11b); `held` is then the row slot b holds, computed with the pair
+  // before it and not yet asked for (none: the largest index).
   std::optional<Slot> b;
+  std::uint64_t rows_total;
+  std::uint64_t held = std::numeric_limits<std::uint64_t>::max();
 
   Impl(const Study& s, const wrench::Options& o, int d)
       : study(s),
@@ -79,7 +84,8 @@ struct RowEngine::Impl {
         variable_lengths(s.system.has_winch),
         validate_rows(rows_need_validation(s)),
         digits(d),
-        continuation(o.continuation) {
+        continuation(o.continuation),
+        rows_total(s.row_count()) {
     values.reserve(columns.axes.size());
     axis_text.resize(columns.axes.size());
     yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
@@ -93,10 +99,12 @@ struct RowEngine::Impl {
     bool single = s.system.n() > 0;
     for (int j = 0; single && j < s.system.n(); ++j)
       single = model::cables_on(s.system, j) == 1;
-    if (single && !continuation && columns.yaw == 0 &&
-        2 * s.system.n() <= wrench::FeasibilityLanes::kConfigs)
+    if (single && columns.yaw == 0 && 2 * s.system.n() <= wrench::FeasibilityLanes::kConfigs)
       b.emplace(s.system, o);
   }
+
+  /// Continuation in pairs of rows (see `b`).
+  [[nodiscard]] bool paired_continuation() const { return continuation && b.has_value(); }
 
   /// The first row of row `index`'s continuation block (docs/model.md §11b): blocks start every
   /// kContinuationBlock rows of the table and wherever the fastest axis starts again, a grid of
@@ -110,15 +118,46 @@ struct RowEngine::Impl {
   /// row before, nothing; elsewhere (a chunk, shard, rank or resume that starts inside a block)
   /// a reset and those rows evaluated again, their results dropped. So every evaluation of a row
   /// sees the same previous rows, whichever thread, chunk, shard or rank computes it.
+  /// With pairs (paired_continuation), `index` is a pair's first row and the rows before it are
+  /// evaluated in their pairs.
   void continue_to(std::uint64_t index) {
     const std::uint64_t first = block_start(index);
     if (index == first) {
       wrench::reset_continuation(a.ws);
     } else if (next_row != index) {
       wrench::reset_continuation(a.ws);
-      for (std::uint64_t r = first; r < index; ++r)
-        compute(r);
+      if (paired_continuation()) {
+        for (std::uint64_t r = first; r < index; r += 2)
+          compute_pair(r);
+      } else {
+        for (std::uint64_t r = first; r < index; ++r)
+          compute(r);
+      }
     }
+  }
+
+  /// Row `index` evaluated in continuation's pairs: the slot that holds it. The pair's first row
+  /// (even offset in its block) is computed with the second, whose slot is then held for the
+  /// next call; a block's last row at an even offset (no second in the block or the table) is
+  /// computed alone, as it would be first of a pair.
+  Slot& paired(std::uint64_t index) {
+    if (held == index) {
+      held = std::numeric_limits<std::uint64_t>::max();
+      return *b;
+    }
+    held = std::numeric_limits<std::uint64_t>::max();
+    const std::uint64_t first = block_start(index);
+    const std::uint64_t k = index - (index - first) % 2;  // the pair's first row
+    continue_to(k);
+    if (k + 1 < rows_total && block_start(k + 1) == first) {
+      compute_pair(k);
+      next_row = k + 2;
+      if (index == k) held = k + 1;
+      return index == k ? a : *b;
+    }
+    compute(k);
+    next_row = k + 1;
+    return a;
   }
 
   // A non-finite number where a finite one is expected makes the row an error (it would
@@ -136,11 +175,14 @@ struct RowEngine::Impl {
     return false;
   }
 
-  RowStatus evaluate(std::uint64_t index) {
+  /// Row `index` evaluated (with continuation after the rows of its block before it): the slot
+  /// that holds it.
+  Slot& evaluate(std::uint64_t index) {
+    if (paired_continuation()) return paired(index);
     if (continuation) continue_to(index);
-    const RowStatus st = compute(index);
+    compute(index);
     next_row = index + 1;
-    return st;
+    return a;
   }
 
   /// Row `index`'s values written into the slot's System. False (an error row, the slot's
@@ -238,7 +280,7 @@ struct RowEngine::Impl {
         return;
       }
       a.status = ok_a ? finish(wrench::analyze(a.sys, a.ws), a.sys, a) : RowStatus::error;
-      s.status = ok_b ? finish(wrench::analyze(s.sys, s.ws), s.sys, s) : RowStatus::error;
+      s.status = ok_b ? finish(analyze_second(s), s.sys, s) : RowStatus::error;
       return;
     } catch (...) {
     }
@@ -246,7 +288,21 @@ struct RowEngine::Impl {
     a.reset(study.system);
     s.reset(study.system);
     compute(index, a);
+    if (continuation) wrench::swap_continuation(a.ws, s.ws);
     compute(index + 1, s);
+    if (continuation) wrench::swap_continuation(a.ws, s.ws);
+  }
+
+  /// analyze of the second slot's row; with continuation from slot a's state (the one state of
+  /// the engine's rows), which then holds the row.
+  const wrench::Analysis& analyze_second(Slot& s) {
+    if (!continuation) return wrench::analyze(s.sys, s.ws);
+    wrench::swap_continuation(a.ws, s.ws);
+    struct Back {  // swapped back on an exception too
+      Slot &x, &y;
+      ~Back() { wrench::swap_continuation(x.ws, y.ws); }
+    } back{a, s};
+    return wrench::analyze(s.sys, s.ws);
   }
 
   /// Every tension interval of the slot's row's quadrotors with one cable certified
@@ -285,9 +341,9 @@ struct RowEngine::Impl {
   }
 
   RowStatus row(std::uint64_t index, io::TextBuffer& out) {
-    const RowStatus st = evaluate(index);
-    append(index, a, st, out);
-    return st;
+    const Slot& s = evaluate(index);
+    append(index, s, s.status, out);
+    return s.status;
   }
 
   /// A row's status, uncertified count and best-row offer.
@@ -308,16 +364,24 @@ io::RowStatus RowEngine::row(std::uint64_t index, io::TextBuffer& out) {
 }
 
 io::RowStatus RowEngine::evaluate(std::uint64_t index, double& margin) {
-  const RowStatus st = impl_->evaluate(index);
-  margin = impl_->a.analysis != nullptr ? impl_->a.analysis->capacity_margin
-                                        : -std::numeric_limits<double>::infinity();
-  return st;
+  const Slot& s = impl_->evaluate(index);
+  margin = s.analysis != nullptr ? s.analysis->capacity_margin
+                                 : -std::numeric_limits<double>::infinity();
+  return s.status;
 }
 
 void RowEngine::rows(std::uint64_t begin, std::uint64_t end, io::TextBuffer& out,
                      io::StatusCounts& counts, io::BestRow& best) {
   Impl& m = *impl_;
   std::uint64_t r = begin;
+  if (m.paired_continuation()) {  // in the pairs of continuation's blocks
+    for (; r < end; ++r) {
+      const Slot& s = m.evaluate(r);
+      m.append(r, s, s.status, out);
+      Impl::count(r, s, s.status, counts, best);
+    }
+    return;
+  }
   if (m.b) {  // two at a time, the last one alone when the count is odd
     for (; end - r >= 2; r += 2) {
       m.compute_pair(r);

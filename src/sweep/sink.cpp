@@ -41,7 +41,9 @@ Sink::Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& ran
   // setting is part of what the checkpoint's header hash covers (default: the header alone, so
   // that partial tables of earlier versions still resume). So are the output options (§14).
   std::string hashed = opt.analysis.certify ? header_ + "certify" : header_;
-  if (opt.analysis.continuation) hashed += "continuation";  // other last bits (§11b)
+  // Continuation gives other last bits (§11b); since its rows go in pairs, another scheme's
+  // partial table (hashed "continuation" alone) is not resumed either.
+  if (opt.analysis.continuation) hashed += "continuation-pairs";
   if (!plan.identity()) hashed += io::output_json(plan).dump();
   ck_.header_sha256 = io::sha256_hex(hashed);
   ck_.shard = range;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "vacts/wrench/capacity_margin.hpp"
 #include "vacts/wrench/hull.hpp"
@@ -181,6 +182,10 @@ const Options& Workspace::options() const {
 
 void reset_continuation(Workspace& ws) {
   ws.impl().cont.reset();
+}
+
+void swap_continuation(Workspace& a, Workspace& b) {
+  std::swap(a.impl().cont, b.impl().cont);
 }
 
 ContinuationCounts continuation_counts(const Workspace& ws) {
@@ -530,12 +535,16 @@ std::array<const Analysis*, 2> analyze_pair(const model::System& sys_a, Workspac
   const Begun ba = analyze_begin(sys_a, wa);
   const Begun bb = analyze_begin(sys_b, wb);
   // Together when both rows' quadrotors hold one cable each and fit in one group of lanes, with
-  // the settings the tension intervals read alike (continuation: each Workspace continues its
-  // own rows, so never).
+  // the settings the tension intervals read alike. With continuation the two rows are
+  // consecutive rows of a sweep that continue from ws_a's tracks (docs/model.md §11b): together,
+  // both from the rows before the pair, the second extrapolated two rows on; otherwise one after
+  // the other, the second from the first.
   const Options& oa = wa.options;
   const Options& ob = wb.options;
-  const bool joint = ba == Begun::together && bb == Begun::together && !oa.continuation &&
-                     !ob.continuation && wa.n + wb.n <= FeasibilityLanes::kConfigs &&
+  const bool cont = oa.continuation;
+  const bool joint = ba == Begun::together && bb == Begun::together &&
+                     oa.continuation == ob.continuation &&
+                     wa.n + wb.n <= FeasibilityLanes::kConfigs && (!cont || wa.n == wb.n) &&
                      oa.scan_points == ob.scan_points &&
                      oa.tension_tolerance == ob.tension_tolerance && oa.certify == ob.certify;
   if (joint) {
@@ -548,10 +557,19 @@ std::array<const Analysis*, 2> analyze_pair(const model::System& sys_a, Workspac
         out[k] = &w->intervals[j];
       }
     }
-    tension_intervals(q.data(), wa.n + wb.n, oa, out.data());
+    if (cont)
+      tension_intervals(q.data(), wa.n + wb.n, oa, out.data(), &wa.cont, 2);
+    else
+      tension_intervals(q.data(), wa.n + wb.n, oa, out.data());
   } else {
     intervals_alone(wa, ba);
-    intervals_alone(wb, bb);
+    if (cont && ob.continuation) {
+      std::swap(wa.cont, wb.cont);  // b continues from a's tracks
+      intervals_alone(wb, bb);
+      std::swap(wa.cont, wb.cont);
+    } else {
+      intervals_alone(wb, bb);
+    }
   }
   const Analysis* ra =
       ba == Begun::done ? &wa.result : &analyze_end(sys_a, wa, ba == Begun::together);

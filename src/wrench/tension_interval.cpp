@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <type_traits>
 
 #include "vacts/wrench/tension_bracketing.hpp"
@@ -246,31 +247,34 @@ struct OneBatch {
 };
 
 /// Continuation's first estimate of boundary b of a track (N): the polynomial through the
-/// track's last rows (up to a cubic through four), extrapolated one row on; NaN without history.
-/// The sweep's axis values are equally spaced along a range axis, so consecutive rows are steps
-/// of one size; elsewhere the estimate is only worse, never wrong (the refinement decides).
-double extrapolated(const TensionContinuation::Track& tr, int b) {
+/// track's last rows (up to a cubic through four), extrapolated `steps` rows on (1: the next row;
+/// 2: the second of a pair of rows, docs/model.md §11b); NaN without history. The sweep's axis
+/// values are equally spaced along a range axis, so consecutive rows are steps of one size;
+/// elsewhere the estimate is only worse, never wrong (the refinement decides).
+double extrapolated(const TensionContinuation::Track& tr, int b, int steps) {
+  // Lagrange weights at row `steps` of the polynomial through rows 0, -1, .., 1 - rows (the
+  // newest first), by the number of rows, for 1 and 2 steps. Summed from the newest on: with one
+  // step the same operations as 4 x0 - 6 x1 + 4 x2 - x3 and its shorter forms.
+  static constexpr double kWeights[2][4][4] = {
+      {{1, 0, 0, 0}, {2, -1, 0, 0}, {3, -3, 1, 0}, {4, -6, 4, -1}},
+      {{1, 0, 0, 0}, {3, -2, 0, 0}, {6, -8, 3, 0}, {10, -20, 15, -4}}};
+  if (tr.rows < 1 || tr.rows > TensionContinuation::kHistory || steps < 1 || steps > 2)
+    return std::numeric_limits<double>::quiet_NaN();
   const double* x = tr.x[b];
-  switch (tr.rows) {
-    case 1:
-      return x[0];
-    case 2:
-      return 2.0 * x[0] - x[1];
-    case 3:
-      return 3.0 * x[0] - 3.0 * x[1] + x[2];
-    case 4:
-      return 4.0 * x[0] - 6.0 * x[1] + 4.0 * x[2] - x[3];
-    default:
-      return std::numeric_limits<double>::quiet_NaN();
-  }
+  const double* w = kWeights[steps - 1][tr.rows - 1];
+  double sum = w[0] * x[0];
+  for (int h = 1; h < tr.rows; ++h)
+    sum += w[h] * x[h];
+  return sum;
 }
 
 /// The scan of scan_tension_interval for N <= kBatch samples: the batch, and the boundaries it
 /// would refine (the same samples, the same first estimates). Returns false when the range is
 /// empty or no sample is feasible (scan_tension_interval then does the whole search itself).
-/// `track`: continuation's history of this quadrotor (docs/model.md §11b), or nullptr.
+/// `track`: continuation's history of this quadrotor (docs/model.md §11b), or nullptr; `steps`:
+/// how many rows on from the track's newest this row is.
 bool scan_one_batch(const QuadStaticsModel& q, const SingleCableFeasibility& hc, int N, OneBatch& s,
-                    const TensionContinuation::Track* track = nullptr) {
+                    const TensionContinuation::Track* track = nullptr, int steps = 1) {
   const CableStaticsT<double>& c = q.cable[0];
   const double t_thrust = thrust_tension_bound(q);
   s.capped = c.tension_cap < t_thrust;
@@ -311,7 +315,7 @@ bool scan_one_batch(const QuadStaticsModel& q, const SingleCableFeasibility& hc,
   for (int i = 0; i < s.n_bd; ++i) {
     OneBatch::Boundary& b = s.bd[i];
     if (same) {
-      const double x = extrapolated(*track, i);
+      const double x = extrapolated(*track, i, steps);
       const double lo = std::min(s.ts[b.feasible_k], s.ts[b.infeasible_k]);
       const double hi = std::max(s.ts[b.feasible_k], s.ts[b.infeasible_k]);
       if (x > lo && x < hi) {
@@ -472,13 +476,17 @@ void certify_scanned(const QuadStaticsModel& q, const SingleCableFeasibility& hc
 namespace {
 /// tension_intervals on quadrotors q(j) -> out(j), j in [0, n) (accessors: contiguous arrays or
 /// pointers).
+/// With continuation, q(j) is quadrotor j % per_row of row j / per_row (rows of per_row
+/// quadrotors, consecutive rows of a sweep): its track is cont->tracks[j % per_row], and its
+/// boundaries are extrapolated 1 + j / per_row rows on from the rows before these.
 template <class Q, class Out>
 void intervals_of(const Q& q, int n, const Options& options, const Out& out,
-                  TensionContinuation* cont) {
+                  TensionContinuation* cont, int per_row) {
   constexpr int C = FeasibilityLanes::kConfigs;
   const int N = std::max(2, options.scan_points);
-  if (cont != nullptr && static_cast<int>(cont->tracks.size()) < n)
-    cont->tracks.resize(static_cast<std::size_t>(n));  // a Workspace sizes it; a caller may not
+  if (cont != nullptr && static_cast<int>(cont->tracks.size()) < per_row)
+    cont->tracks.resize(
+        static_cast<std::size_t>(per_row));  // a Workspace sizes it; a caller may not
   if (N > SingleCableFeasibility::kBatch) {
     for (int j = 0; j < n; ++j)
       out(j) = tension_interval(q(j), options);
@@ -499,9 +507,12 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
     TensionContinuation::Track* track[C] = {};
     for (int j = 0; j < m; ++j) {
       hc[j].emplace(q(j0 + j));
-      if (cont != nullptr)
-        track[j] = &cont->tracks[static_cast<std::size_t>(j0) + static_cast<std::size_t>(j)];
-      scanned[j] = scan_one_batch(q(j0 + j), *hc[j], N, batches[j], track[j]);
+      int steps = 1;
+      if (cont != nullptr) {
+        track[j] = &cont->tracks[static_cast<std::size_t>((j0 + j) % per_row)];
+        steps = 1 + (j0 + j) / per_row;
+      }
+      scanned[j] = scan_one_batch(q(j0 + j), *hc[j], N, batches[j], track[j], steps);
       if (scanned[j]) {
         hp[together] = &*hc[j];
         sb[together++] = &batches[j];
@@ -512,14 +523,6 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
       if (lanes.set(hp, together)) {
         recorded = true;
         refine_together(lanes, hp, sb, together, tol);
-        for (int j = 0; cont != nullptr && j < m; ++j) {
-          if (!scanned[j]) continue;
-          for (int b = 0; b < batches[j].n_bd; ++b) {
-            if (!batches[j].bd[b].pair_first) continue;
-            ++(batches[j].bd[b].evals == 2 ? cont->hits : cont->misses);
-          }
-          record_track(batches[j], *track[j]);
-        }
       } else {  // exit kinds differ: one by one
         for (int k = 0; k < together; ++k) {
           for (int b = 0; b < sb[k]->n_bd; ++b) {
@@ -533,9 +536,19 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
       }
     }
     // Continuation follows only what the lockstep refinement found: any other quadrotor's track
-    // starts again at its next row.
-    for (int j = 0; cont != nullptr && j < m; ++j)
-      if (!(recorded && scanned[j])) *track[j] = TensionContinuation::Track{};
+    // starts again at its next row. In the order of the configurations, so that where rows share
+    // the tracks they hold the rows one after the other (all scans above read the rows before).
+    for (int j = 0; cont != nullptr && j < m; ++j) {
+      if (!(recorded && scanned[j])) {
+        *track[j] = TensionContinuation::Track{};
+        continue;
+      }
+      for (int b = 0; b < batches[j].n_bd; ++b) {
+        if (!batches[j].bd[b].pair_first) continue;
+        ++(batches[j].bd[b].evals == 2 ? cont->hits : cont->misses);
+      }
+      record_track(batches[j], *track[j]);
+    }
     // Certified: the boundaries each scan refined, in the order scan_tension_interval records
     // them (the same values: the lockstep refinements are the one-by-one ones), then the proof.
     thread_local ScanBoundaries guide;
@@ -566,13 +579,24 @@ void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
 void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
                        TensionInterval* out, TensionContinuation* cont) {
   intervals_of([q](int j) -> const QuadStaticsModel& { return q[j]; }, n, options,
-               [out](int j) -> TensionInterval& { return out[j]; }, cont);
+               [out](int j) -> TensionInterval& { return out[j]; }, cont, n);
 }
 
 void tension_intervals(const QuadStaticsModel* const* q, int n, const Options& options,
                        TensionInterval* const* out) {
   intervals_of([q](int j) -> const QuadStaticsModel& { return *q[j]; }, n, options,
-               [out](int j) -> TensionInterval& { return *out[j]; }, nullptr);
+               [out](int j) -> TensionInterval& { return *out[j]; }, nullptr, n);
+}
+
+void tension_intervals(const QuadStaticsModel* const* q, int n, const Options& options,
+                       TensionInterval* const* out, TensionContinuation* cont, int rows) {
+  if (cont == nullptr || !(rows == 1 || rows == 2) || n % rows != 0 ||
+      n > FeasibilityLanes::kConfigs)
+    throw std::invalid_argument(
+        "tension_intervals: continuation over 1 or 2 rows of equal size, at most "
+        "FeasibilityLanes::kConfigs quadrotors in all");
+  intervals_of([q](int j) -> const QuadStaticsModel& { return *q[j]; }, n, options,
+               [out](int j) -> TensionInterval& { return *out[j]; }, cont, n / rows);
 }
 
 TensionInterval tension_interval(const QuadStaticsModel& q, const Options& options) {

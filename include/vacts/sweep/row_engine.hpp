@@ -39,7 +39,8 @@ inline std::uint64_t chunk_rows(std::uint64_t requested, std::uint64_t rows, uns
 /// Evaluates and formats rows: one per thread, holding its own copy of the base System and its
 /// own wrench::Workspace, both made once (no allocation per row once the buffer has grown). With
 /// wrench::Options::continuation, rows may come in any order: each is evaluated after the rows
-/// of its continuation block before it (again if the engine did not just evaluate them).
+/// of its continuation block before it (again if the engine did not just evaluate them), in the
+/// block's pairs of rows where rows go two at a time (docs/model.md §11b).
 class RowEngine {
  public:
   /// `digits`: significant digits of the computed quantities (io::append_row), 0: shortest.

@@ -157,14 +157,25 @@ const Analysis& analyze(const model::System& sys, Workspace& ws);
 /// boundary refinements of both rows' tension intervals advance in lockstep, one vector
 /// evaluation per step for all of them (each refinement is a chain of sequential evaluations,
 /// latency-bound: two rows' chains overlap where one row's leave the vector half empty). Otherwise
-/// (two-cable quadrotors, continuation, more than FeasibilityLanes::kConfigs quadrotors, or
-/// Workspaces whose settings differ) each is analysed alone. The Workspaces must be different.
+/// (two-cable quadrotors, more than FeasibilityLanes::kConfigs quadrotors, or Workspaces whose
+/// settings differ) each is analysed alone. The Workspaces must be different.
+/// With Options::continuation (both Workspaces; docs/model.md §11b) the two are consecutive rows
+/// of a sweep, continued from ws_a's state alone, which then holds both rows: together, both
+/// rows' boundaries are extrapolated from the rows before the pair (the second two rows on);
+/// otherwise (a row that is an error before its tension intervals, or the fallbacks above) row
+/// b continues from row a, as analyze would one after the other. So b's results are not
+/// analyze(sys_b)'s of any one Workspace, but a function of the rows before the pair and the
+/// pair alone; ws_b's own continuation state is not used.
 std::array<const Analysis*, 2> analyze_pair(const model::System& sys_a, Workspace& ws_a,
                                             const model::System& sys_b, Workspace& ws_b);
 
 /// Forgets what continuation (Options::continuation) learnt from the Workspace's previous
 /// analyses: the next analysis refines as without continuation. No-op without it.
 void reset_continuation(Workspace& ws);
+
+/// Exchanges what continuation learnt between two Workspaces of one System's shape (the row
+/// engine's two slots share one state: sweep::RowEngine).
+void swap_continuation(Workspace& a, Workspace& b);
 
 /// Continuation's predictions since the Workspace was made: `hits` closed their boundary in one
 /// step, `misses` needed more (cost measure, benchmarks and tests).

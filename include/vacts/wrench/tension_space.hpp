@@ -205,6 +205,16 @@ struct TensionContinuation {
 void tension_intervals(const QuadStaticsModel* q, int n, const Options& options,
                        TensionInterval* out, TensionContinuation* cont);
 
+/// tension_intervals with continuation over consecutive rows of a sweep at once
+/// (wrench::analyze_pair, docs/model.md §11b): q[0..n) are the quadrotors of `rows` rows (1 or
+/// 2; n / rows each, row by row, n <= FeasibilityLanes::kConfigs), quadrotor j of every row on
+/// cont->tracks[j]. Each row's boundaries are extrapolated from the rows before these (the
+/// second row two rows on), their refinements advance in lockstep, and the tracks then hold
+/// the rows in order. With rows = 1 the same as tension_intervals(q, n, options, out, cont).
+/// Throws std::invalid_argument otherwise.
+void tension_intervals(const QuadStaticsModel* const* q, int n, const Options& options,
+                       TensionInterval* const* out, TensionContinuation* cont, int rows);
+
 /// Scratch for `tension_polygon` (sized on first use, reused).
 struct PolygonScratch {
   std::vector<Vec2> points;
