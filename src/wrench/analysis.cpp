@@ -195,24 +195,21 @@ ContinuationCounts continuation_counts(const Workspace& ws) {
 
 namespace {
 
-bool finite3(const Vec3& v) {
-  return v.allFinite();
-}
-
 bool payload_valid(const model::System& sys, int d) {
   const model::PayloadParams& p = sys.payload;
   if (!(std::isfinite(p.mass) && p.mass >= 0)) return false;
-  if (!p.orientation.allFinite() || !finite3(p.position)) return false;
+  if (!model::all_finite(p.orientation) || !model::all_finite(p.position)) return false;
   const model::Required& r = sys.required;
-  if (!finite3(r.external_force) || !finite3(r.external_moment)) return false;
-  if (!(r.disturbance_force.allFinite() && (r.disturbance_force.array() >= 0).all())) return false;
-  if (!(r.disturbance_moment.allFinite() && (r.disturbance_moment.array() >= 0).all()))
+  if (!model::all_finite(r.external_force) || !model::all_finite(r.external_moment)) return false;
+  if (!(model::all_finite(r.disturbance_force) && (r.disturbance_force.array() >= 0).all()))
+    return false;
+  if (!(model::all_finite(r.disturbance_moment) && (r.disturbance_moment.array() >= 0).all()))
     return false;
   if (d == 6) {
     if (!(std::isfinite(r.moment_scale) && r.moment_scale > 0)) return false;
-    if (!finite3(p.com)) return false;
+    if (!model::all_finite(p.com)) return false;
     for (const Vec3& b : p.attachments)
-      if (!finite3(b)) return false;
+      if (!model::all_finite(b)) return false;
   }
   return true;
 }

@@ -14,12 +14,9 @@ namespace vacts::wrench {
 using model::Vec3;
 
 namespace {
-bool finite3(const Vec3& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
 bool finite_rot(const model::WinchMount& m) {
   return std::isfinite(m.rot_x) && std::isfinite(m.rot_y) && std::isfinite(m.rot_z) &&
-         finite3(m.offset);
+         model::all_finite(m.offset);
 }
 }  // namespace
 
@@ -83,17 +80,19 @@ bool build(const model::System& sys, int j, const int* cable_idx, int s, QuadSta
   if (!(std::isfinite(b.thrust_max) && b.thrust_max > 0)) return false;
   if (!(std::isfinite(b.thrust_min) && b.thrust_min >= 0 && b.thrust_min <= b.thrust_max))
     return false;
-  if (!(std::isfinite(b.mass) && b.mass > 0) || !finite3(b.com) || !std::isfinite(slot.yaw))
+  if (!(std::isfinite(b.mass) && b.mass > 0) || !model::all_finite(b.com) ||
+      !std::isfinite(slot.yaw))
     return false;
-  if (!sys.payload.orientation.allFinite()) return false;
+  if (!model::all_finite(sys.payload.orientation)) return false;
   if (sys.has_winch) {
     const model::WinchParams& w = slot.winch;
     if (!(std::isfinite(w.mass) && w.mass >= 0)) return false;
     if (!(std::isfinite(w.drum_radius) && w.drum_radius >= 0)) return false;
     if (!(std::isfinite(w.torque_max) && w.torque_max > 0)) return false;
-    if (!std::isfinite(w.axial_offset) || !finite3(w.com) || !finite3(w.point)) return false;
+    if (!std::isfinite(w.axial_offset) || !model::all_finite(w.com) || !model::all_finite(w.point))
+      return false;
     if (!(w.side == 1 || w.side == -1)) return false;
-  } else if (!finite3(slot.attach)) {
+  } else if (!model::all_finite(slot.attach)) {
     return false;
   }
   std::array<StaticsParams<double>, 2> p;

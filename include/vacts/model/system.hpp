@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -21,16 +22,28 @@ using Mat4 = Eigen::Matrix4d;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// Whether every coefficient of the fixed-size matrix or vector `m` is finite. Eigen's allFinite
+/// (x - x == x - x, coefficient by coefficient) is an out-of-line unrolled call in GCC's code, ~1 %
+/// of a sweep row where the analysis checks its inputs per quadrotor; this is a loop of
+/// std::isfinite that the compiler keeps inline.
+template <class Derived>
+bool all_finite(const Eigen::PlainObjectBase<Derived>& m) {
+  bool ok = true;
+  for (Eigen::Index k = 0; k < m.size(); ++k)
+    ok = ok && std::isfinite(m.data()[k]);
+  return ok;
+}
+
 /// Quadrotor body without winches (docs/model.md §2; the paper's eq:quad).
 struct QuadrotorParams {
-  double mass = 0.0;             ///< m_q (kg), body only
-  Vec3 com = Vec3::Zero();       ///< x_Q, COM of the body in F_j (m)
-  double arm_length = 0.0;       ///< r, propeller distance from J (m)
-  double k_f = 0.0;              ///< thrust coefficient (N s^2 / rad^2)
-  double k_m = 0.0;              ///< drag-moment coefficient (N m s^2 / rad^2)
-  double thrust_min = 0.0;       ///< per-propeller lower bound f_min (N)
-  double thrust_max = 0.0;       ///< per-propeller upper bound f_max (N)
-  Vec3 inertia = Vec3::Zero();   ///< principal inertia of the body about its COM, in F_j (kg m^2)
+  double mass = 0.0;            ///< m_q (kg), body only
+  Vec3 com = Vec3::Zero();      ///< x_Q, COM of the body in F_j (m)
+  double arm_length = 0.0;      ///< r, propeller distance from J (m)
+  double k_f = 0.0;             ///< thrust coefficient (N s^2 / rad^2)
+  double k_m = 0.0;             ///< drag-moment coefficient (N m s^2 / rad^2)
+  double thrust_min = 0.0;      ///< per-propeller lower bound f_min (N)
+  double thrust_max = 0.0;      ///< per-propeller upper bound f_max (N)
+  Vec3 inertia = Vec3::Zero();  ///< principal inertia of the body about its COM, in F_j (kg m^2)
 };
 
 enum class ExitModel { tangent, fixed };
@@ -46,27 +59,27 @@ struct WinchMount {
 
 /// Winch design shared by the cables of one quadrotor (docs/model.md §3). The mount is per cable.
 struct WinchParams {
-  double mass = 0.0;             ///< m_w (kg), one winch
-  double drum_radius = 0.0;      ///< r_d (m)
-  Vec3 com = Vec3::Zero();       ///< x_A, COM of the winch in F_w (m)
-  double torque_max = 0.0;       ///< tau_max (N m), stall torque
-  double axial_offset = 0.0;     ///< a, position of the coincident point along x_w (m)
+  double mass = 0.0;          ///< m_w (kg), one winch
+  double drum_radius = 0.0;   ///< r_d (m)
+  Vec3 com = Vec3::Zero();    ///< x_A, COM of the winch in F_w (m)
+  double torque_max = 0.0;    ///< tau_max (N m), stall torque
+  double axial_offset = 0.0;  ///< a, position of the coincident point along x_w (m)
   ExitModel exit = ExitModel::tangent;
-  int side = 1;                  ///< +1 or -1: which side of the drum the cable leaves (tangent exit)
-  Vec3 point = Vec3::Zero();     ///< x_I in F_j for the fixed (guide hole) exit (m)
-  double drum_inertia = 0.0;     ///< I_xx of the drum about x_w (kg m^2), dynamics only
-  double speed_max = 0.0;        ///< no-load drum speed omega_r,max (rad/s), dynamics only; 0 = unlimited
+  int side = 1;               ///< +1 or -1: which side of the drum the cable leaves (tangent exit)
+  Vec3 point = Vec3::Zero();  ///< x_I in F_j for the fixed (guide hole) exit (m)
+  double drum_inertia = 0.0;  ///< I_xx of the drum about x_w (kg m^2), dynamics only
+  double speed_max = 0.0;  ///< no-load drum speed omega_r,max (rad/s), dynamics only; 0 = unlimited
 };
 
 enum class PayloadType { point, rigid };
 
 struct PayloadParams {
   PayloadType type = PayloadType::point;
-  double mass = 0.0;                 ///< m_p (kg)
-  Vec3 com = Vec3::Zero();           ///< x_C in F_p (m), rigid only
-  Vec3 inertia = Vec3::Zero();       ///< principal inertia about C in F_p (kg m^2), rigid only
-  std::vector<Vec3> attachments;     ///< x_B,i in F_p (m); point mass: one entry, the origin
-  Vec3 position = Vec3::Zero();      ///< x_p in F_0 (m)
+  double mass = 0.0;                    ///< m_p (kg)
+  Vec3 com = Vec3::Zero();              ///< x_C in F_p (m), rigid only
+  Vec3 inertia = Vec3::Zero();          ///< principal inertia about C in F_p (kg m^2), rigid only
+  std::vector<Vec3> attachments;        ///< x_B,i in F_p (m); point mass: one entry, the origin
+  Vec3 position = Vec3::Zero();         ///< x_p in F_0 (m)
   Mat3 orientation = Mat3::Identity();  ///< R_p, F_p in F_0
 };
 
@@ -84,28 +97,28 @@ struct QuadrotorSlot {
 
 /// One cable, from payload attachment B_i to quadrotor `quadrotor` (docs/model.md §1).
 struct Cable {
-  int quadrotor = 0;             ///< index j of the quadrotor it ends on
-  int attachment = 0;            ///< index into PayloadParams::attachments
-  double azimuth = 0.0;          ///< phi_i (rad), in F_p
-  double inclination = 0.0;      ///< theta_i (rad) from z_p
-  double length = 1.0;           ///< l_i (m)
-  double tension_min = 0.0;      ///< lower tension bound (N), >= 0
-  double tension_max = kInf;     ///< optional cap (N): cable or sensor rating; `cap` limit
-  WinchMount mount;              ///< resolved mount of this cable's winch (VACTS only)
+  int quadrotor = 0;          ///< index j of the quadrotor it ends on
+  int attachment = 0;         ///< index into PayloadParams::attachments
+  double azimuth = 0.0;       ///< phi_i (rad), in F_p
+  double inclination = 0.0;   ///< theta_i (rad) from z_p
+  double length = 1.0;        ///< l_i (m)
+  double tension_min = 0.0;   ///< lower tension bound (N), >= 0
+  double tension_max = kInf;  ///< optional cap (N): cable or sensor rating; `cap` limit
+  WinchMount mount;           ///< resolved mount of this cable's winch (VACTS only)
 };
 
 /// The wrench the cables must supply (docs/model.md §5).
 struct Required {
-  Vec3 external_force = Vec3::Zero();    ///< f_e on the payload, in F_0 (N)
-  Vec3 external_moment = Vec3::Zero();   ///< m_e on the payload, in F_0 (N m)
-  Vec3 disturbance_force = Vec3::Zero(); ///< half-widths of the disturbance box (N)
-  Vec3 disturbance_moment = Vec3::Zero();///< half-widths (N m)
-  double moment_scale = 1.0;             ///< L (m): moments are divided by L in W
+  Vec3 external_force = Vec3::Zero();      ///< f_e on the payload, in F_0 (N)
+  Vec3 external_moment = Vec3::Zero();     ///< m_e on the payload, in F_0 (N m)
+  Vec3 disturbance_force = Vec3::Zero();   ///< half-widths of the disturbance box (N)
+  Vec3 disturbance_moment = Vec3::Zero();  ///< half-widths (N m)
+  double moment_scale = 1.0;               ///< L (m): moments are divided by L in W
 };
 
 struct System {
-  double gravity = 9.81;              ///< g0 (m/s^2), gravity is -g0 e3 in F_0
-  bool has_winch = false;             ///< VACTS (true) or ACTS (false)
+  double gravity = 9.81;   ///< g0 (m/s^2), gravity is -g0 e3 in F_0
+  bool has_winch = false;  ///< VACTS (true) or ACTS (false)
   std::vector<QuadrotorSlot> quadrotors;
   std::vector<Cable> cables;
   PayloadParams payload;
