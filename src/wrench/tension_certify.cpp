@@ -308,16 +308,18 @@ struct Piece {
 
 }  // namespace
 
-void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
-                              double tol, double min_width, TensionInterval& found,
-                              CertifyScratch& scratch, const ScanBoundaries* guide) {
-  using K = CertifiedSegment::Kind;
+namespace {
+
+/// certify_tension_interval in two phases. This one, with the rounding mode upward (set by the
+/// caller): the segments into `scratch`; false where the certification ended there.
+bool certify_segments(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
+                      double min_width, TensionInterval& found, CertifyScratch& scratch,
+                      const ScanBoundaries* guide) {
   scratch.count = 0;
   bool full = false;
   found.certified = false;
   found.corrected = false;
   {
-    const RoundingGuard guard;  // upward for the enclosures; the caller's mode back after
     // Cuts at b -+ delta, b -+ 8 delta and b -+ 24 delta around each boundary b of the guide
     // (increasing, inside (lo, hi), at least delta / 2 apart): the segment [b - delta, b + delta]
     // is then usually one boundary by its first enclosure, and the segments further out, whose
@@ -357,8 +359,14 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
     }
     found.enclosures += classify_cut(hc, lo, hi, cuts, ncuts, min_width, !capped, scratch, full);
   }
-  // Phase 2, in the caller's rounding mode: the feasible pieces the segments prove.
-  if (full) return;
+  return !full;
+}
+
+/// The second, in the caller's rounding mode (round to nearest): the feasible pieces the
+/// segments prove, compared with or replacing `found`.
+void certify_pieces(const SingleCableFeasibility& hc, double lo, double hi, bool capped, double tol,
+                    TensionInterval& found, const CertifyScratch& scratch) {
+  using K = CertifiedSegment::Kind;
   const auto& segs = scratch.segments;
   Piece pieces[64];
   int np = 0;
@@ -483,6 +491,41 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
   found.limit = np > 0 ? best_limit : Limit::none;
   found.certified = true;
   found.corrected = true;
+}
+
+}  // namespace
+
+void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
+                              double tol, double min_width, TensionInterval& found,
+                              CertifyScratch& scratch, const ScanBoundaries* guide) {
+  bool segmented = false;
+  {
+    const RoundingGuard guard;  // upward for the enclosures; the caller's mode back after
+    segmented = certify_segments(hc, lo, hi, capped, min_width, found, scratch, guide);
+  }
+  // In the caller's rounding mode: the feasible pieces the segments prove.
+  if (segmented) certify_pieces(hc, lo, hi, capped, tol, found, scratch);
+}
+
+void certify_tension_intervals(const CertifyJob* jobs, int n, double tol, double min_width,
+                               CertifyScratch* scratch) {
+  constexpr int kMaxJobs = 64;
+  bool segmented[kMaxJobs];
+  for (int k0 = 0; k0 < n; k0 += kMaxJobs) {
+    const int m = std::min(kMaxJobs, n - k0);
+    {
+      const RoundingGuard guard;  // upward for every cable's enclosures
+      for (int k = 0; k < m; ++k) {
+        const CertifyJob& j = jobs[k0 + k];
+        segmented[k] = certify_segments(*j.hc, j.lo, j.hi, j.capped, min_width, *j.found,
+                                        scratch[k0 + k], j.guide);
+      }
+    }
+    for (int k = 0; k < m; ++k) {
+      const CertifyJob& j = jobs[k0 + k];
+      if (segmented[k]) certify_pieces(*j.hc, j.lo, j.hi, j.capped, tol, *j.found, scratch[k0 + k]);
+    }
+  }
 }
 
 }  // namespace vacts::wrench

@@ -452,15 +452,50 @@ void refine_together(const FeasibilityLanes& lanes, const SingleCableFeasibility
   }
 }
 
+/// The range the certification of quadrotor `q`'s scan covers (the scan's): false where it is
+/// empty, by the thrust bound or the rating, in closed form (certified so).
+bool certified_range(const QuadStaticsModel& q, double& lo, double& hi, bool& capped) {
+  // The same range as the scan: above t_thrust no tension is feasible.
+  const double t_thrust = thrust_tension_bound(q);
+  capped = q.cable[0].tension_cap < t_thrust;
+  lo = q.cable[0].tension_min;
+  hi = capped ? q.cable[0].tension_cap : t_thrust;
+  return hi >= lo;
+}
+
+/// certify_scanned for the m quadrotors of a group (q(j), hc(j), out(j), the scans' boundaries
+/// guide[j]): certify_tension_intervals, one change of the rounding mode for all of them. The
+/// ranges are computed here, in the caller's rounding mode, as certify_scanned does.
+template <class Q, class H, class Out>
+void certify_group(int m, const Q& q, const H& hc, const Options& options,
+                   const ScanBoundaries* guide, const Out& out) {
+  constexpr int C = FeasibilityLanes::kConfigs;
+  const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
+  // Per thread: 256 segments (8 kB) each would otherwise be constructed for every row.
+  thread_local CertifyScratch scratch[C];
+  CertifyJob jobs[C];
+  int n = 0;
+  for (int j = 0; j < m; ++j) {
+    CertifyJob& k = jobs[n];
+    if (!certified_range(q(j), k.lo, k.hi, k.capped)) {
+      out(j).certified = true;  // empty by the thrust bound or the rating, in closed form
+      continue;
+    }
+    k.hc = &hc(j);
+    k.guide = &guide[j];
+    k.found = &out(j);
+    ++n;
+  }
+  certify_tension_intervals(jobs, n, tol, certified_end_accuracy(tol), scratch);
+}
+
 /// Certifies (or corrects) the scan's `out` of the quadrotor `q` (docs/model.md §11), the scan's
 /// refined boundaries `guide` choosing the first cuts.
 void certify_scanned(const QuadStaticsModel& q, const SingleCableFeasibility& hc,
                      const Options& options, const ScanBoundaries& guide, TensionInterval& out) {
-  // The same range as the scan: above t_thrust no tension is feasible.
-  const double t_thrust = thrust_tension_bound(q);
-  const bool capped = q.cable[0].tension_cap < t_thrust;
-  const double lo = q.cable[0].tension_min, hi = capped ? q.cable[0].tension_cap : t_thrust;
-  if (!(hi >= lo)) {
+  double lo = 0.0, hi = 0.0;
+  bool capped = false;
+  if (!certified_range(q, lo, hi, capped)) {
     out.certified = true;  // empty by the thrust bound or the rating, in closed form
     return;
   }
@@ -551,20 +586,26 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
     }
     // Certified: the boundaries each scan refined, in the order scan_tension_interval records
     // them (the same values: the lockstep refinements are the one-by-one ones), then the proof.
-    thread_local ScanBoundaries guide;
+    thread_local ScanBoundaries guide[C];
     for (int j = 0; j < m; ++j) {
       if (scanned[j]) {
         out(j0 + j) = finish_one_batch(batches[j]);
         if (options.certify) {
-          guide.n = 0;
-          for (int b = 0; b < batches[j].n_bd && guide.n < ScanBoundaries::kMax; ++b)
-            guide.t[guide.n++] = batches[j].bd[b].result;
+          guide[j].n = 0;
+          for (int b = 0; b < batches[j].n_bd && guide[j].n < ScanBoundaries::kMax; ++b)
+            guide[j].t[guide[j].n++] = batches[j].bd[b].result;
         }
       } else {
-        out(j0 + j) =
-            scan_tension_interval(q(j0 + j), *hc[j], options, options.certify ? &guide : nullptr);
+        out(j0 + j) = scan_tension_interval(q(j0 + j), *hc[j], options,
+                                            options.certify ? &guide[j] : nullptr);
       }
-      if (options.certify) certify_scanned(q(j0 + j), *hc[j], options, guide, out(j0 + j));
+    }
+    if (options.certify) {
+      std::optional<SingleCableFeasibility> const* h = hc;
+      certify_group(
+          m, [&](int j) -> const QuadStaticsModel& { return q(j0 + j); },
+          [h](int j) -> const SingleCableFeasibility& { return *h[j]; }, options, guide,
+          [&](int j) -> TensionInterval& { return out(j0 + j); });
     }
   }
 }

@@ -86,4 +86,19 @@ void certify_tension_interval(const SingleCableFeasibility& hc, double lo, doubl
                               double tol, double min_width, TensionInterval& found,
                               CertifyScratch& scratch, const ScanBoundaries* guide = nullptr);
 
+/// One cable of certify_tension_intervals: certify_tension_interval's arguments.
+struct CertifyJob {
+  const SingleCableFeasibility* hc = nullptr;
+  double lo = 0.0, hi = 0.0;  ///< the scan's range (N)
+  bool capped = false;
+  const ScanBoundaries* guide = nullptr;
+  TensionInterval* found = nullptr;
+};
+
+/// certify_tension_interval of n cables (a row's quadrotors: tension_intervals), scratch[k] for
+/// jobs[k]: the same results, bit for bit, with one change of the rounding mode for all of them
+/// (each change stalls the pipeline) instead of one per cable. Restores the mode as that does.
+void certify_tension_intervals(const CertifyJob* jobs, int n, double tol, double min_width,
+                               CertifyScratch* scratch);
+
 }  // namespace vacts::wrench
