@@ -545,7 +545,7 @@ TEST(Merge, RefusesGapsOverlapsAndOtherStudies) {
   // of it (another build's text of conventions.continuation), are not one table.
   const auto with_continuation = [&](const fs::path& from, const std::string& name,
                                      const std::string& scheme) {
-    const fs::path d = root / name;
+    fs::path d = root / name;
     fs::create_directories(d);
     fs::copy(from / "results.csv", d / "results.csv");
     auto m = nlohmann::json::parse(slurp(from / "results.json"));

@@ -554,10 +554,11 @@ std::array<const Analysis*, 2> analyze_pair(const model::System& sys_a, Workspac
         out[k] = &w->intervals[j];
       }
     }
-    if (cont)
+    if (cont) {
       tension_intervals(q.data(), wa.n + wb.n, oa, out.data(), &wa.cont, 2);
-    else
+    } else {
       tension_intervals(q.data(), wa.n + wb.n, oa, out.data());
+    }
   } else {
     intervals_alone(wa, ba);
     if (cont && ob.continuation) {

@@ -519,9 +519,10 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
                   TensionContinuation* cont, int per_row) {
   constexpr int C = FeasibilityLanes::kConfigs;
   const int N = std::max(2, options.scan_points);
-  if (cont != nullptr && static_cast<int>(cont->tracks.size()) < per_row)
-    cont->tracks.resize(
-        static_cast<std::size_t>(per_row));  // a Workspace sizes it; a caller may not
+  // A Workspace sizes the tracks; a caller may not.
+  if (cont != nullptr && static_cast<int>(cont->tracks.size()) < per_row) {
+    cont->tracks.resize(static_cast<std::size_t>(per_row));
+  }
   if (N > SingleCableFeasibility::kBatch) {
     for (int j = 0; j < n; ++j)
       out(j) = tension_interval(q(j), options);
@@ -632,10 +633,11 @@ void tension_intervals(const QuadStaticsModel* const* q, int n, const Options& o
 void tension_intervals(const QuadStaticsModel* const* q, int n, const Options& options,
                        TensionInterval* const* out, TensionContinuation* cont, int rows) {
   if (cont == nullptr || !(rows == 1 || rows == 2) || n % rows != 0 ||
-      n > FeasibilityLanes::kConfigs)
+      n > FeasibilityLanes::kConfigs) {
     throw std::invalid_argument(
         "tension_intervals: continuation over 1 or 2 rows of equal size, at most "
         "FeasibilityLanes::kConfigs quadrotors in all");
+  }
   intervals_of([q](int j) -> const QuadStaticsModel& { return *q[j]; }, n, options,
                [out](int j) -> TensionInterval& { return *out[j]; }, cont, n / rows);
 }
