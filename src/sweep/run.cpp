@@ -132,7 +132,14 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
     tbb::enumerable_thread_specific<std::unique_ptr<RowEngine>> engines;
     const std::size_t tokens = 2 * static_cast<std::size_t>(threads) + 1;
     std::vector<std::unique_ptr<Chunk>> pool;
-    tbb::concurrent_queue<Chunk*> free_chunks;
+    // Free chunks by the thread that last filled them: a thread then formats rows into text
+    // lines that its own cache holds, not lines the writing thread's core read last, each of
+    // whose first stores would wait for the other core (2 threads: ~4 % of a row's CPU time,
+    // docs/sweep.md "Figures"). Which buffer a chunk uses never changes its text.
+    std::vector<tbb::concurrent_queue<Chunk*>> free_chunks(threads);
+    const auto free_list = [&free_chunks](int thread) -> tbb::concurrent_queue<Chunk*>& {
+      return free_chunks[static_cast<std::size_t>(thread >= 0 ? thread : 0) % free_chunks.size()];
+    };
     std::uint64_t next = static_cast<std::uint64_t>(rank);
     bool stopped = false;
 #ifdef VACTS_HAVE_MPI
@@ -147,8 +154,13 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
         fc.stop();
         return nullptr;
       }
+      // This thread's own free chunk (the thread that takes a chunk usually evaluates it), else
+      // a new one while fewer than `tokens` exist, else another thread's: at most `tokens` in all.
       Chunk* c = nullptr;
-      if (!free_chunks.try_pop(c)) {
+      bool got = free_list(tbb::this_task_arena::current_thread_index()).try_pop(c);
+      for (std::size_t k = 0; !got && pool.size() >= tokens && k < free_chunks.size(); ++k)
+        got = free_chunks[k].try_pop(c);
+      if (!got) {
         pool.push_back(std::make_unique<Chunk>());
         c = pool.back().get();
       }
@@ -160,6 +172,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
     // Stage 2 (parallel): evaluates and formats the rows of a chunk.
     const auto evaluate = [&](Chunk* c) {
       std::unique_ptr<RowEngine>& e = engines.local();
+      c->owner = tbb::this_task_arena::current_thread_index();
       // --digits: rounded as the rows are written, unless a filter or top-N must see the full
       // values first (io::OutputPlan::rounds_late: select_rows rounds the rows it keeps).
       if (!e) e = std::make_unique<RowEngine>(study, opt.analysis, plan.row_digits());
@@ -205,7 +218,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& given) {
         send_chunk(*c);
 #endif
       }
-      free_chunks.push(c);
+      free_list(c->owner).push(c);
     };
 
     tbb::task_arena arena(static_cast<int>(threads));

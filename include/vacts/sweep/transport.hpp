@@ -16,6 +16,7 @@ namespace vacts::sweep::detail {
 struct Chunk {
   std::uint64_t begin = 0;
   std::uint64_t end = 0;
+  int owner = -1;  // the arena thread that last evaluated it (sweep::run_sweep's free lists)
   io::TextBuffer text;
   io::StatusCounts counts;
   io::BestRow best;
