@@ -178,8 +178,10 @@ set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kern
 # mode set upward: those two files must not be compiled under the round-to-nearest assumption,
 # nor contract a * b + c (AVX-512F has fused multiply-adds: one rounding where the other lane
 # widths round twice).
+# Aligned as the kernel's files above, for the same reason.
 set_source_files_properties(src/wrench/tension_certify.cpp src/wrench/certify_kernel.cpp
-                            PROPERTIES COMPILE_OPTIONS "-frounding-math;-ffp-contract=off")
+                            PROPERTIES COMPILE_OPTIONS
+                            "-frounding-math;-ffp-contract=off;-falign-functions=64")
 # {fmt} in the one file that formats numbers, header-only (its Dragonbox inlines there).
 get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
 # Debian's is /usr/include, which must not become an -I (it would break libstdc++'s include_next).

@@ -463,6 +463,14 @@ bool certified_range(const QuadStaticsModel& q, double& lo, double& hi, bool& ca
   return hi >= lo;
 }
 
+/// The certification's scratch of a group, per thread: one set for every instantiation of
+/// certify_group (a thread_local inside the template would be one per instantiation), made
+/// once (256 segments, 8 kB, per quadrotor: not constructed per row).
+CertifyScratch* group_scratch() {
+  thread_local CertifyScratch scratch[FeasibilityLanes::kConfigs];
+  return scratch;
+}
+
 /// certify_scanned for the m quadrotors of a group (q(j), hc(j), out(j), the scans' boundaries
 /// guide[j]): certify_tension_intervals, one change of the rounding mode for all of them. The
 /// ranges are computed here, in the caller's rounding mode, as certify_scanned does.
@@ -471,8 +479,6 @@ void certify_group(int m, const Q& q, const H& hc, const Options& options,
                    const ScanBoundaries* guide, const Out& out) {
   constexpr int C = FeasibilityLanes::kConfigs;
   const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
-  // Per thread: 256 segments (8 kB) each would otherwise be constructed for every row.
-  thread_local CertifyScratch scratch[C];
   CertifyJob jobs[C];
   int n = 0;
   for (int j = 0; j < m; ++j) {
@@ -486,7 +492,7 @@ void certify_group(int m, const Q& q, const H& hc, const Options& options,
     k.found = &out(j);
     ++n;
   }
-  certify_tension_intervals(jobs, n, tol, certified_end_accuracy(tol), scratch);
+  certify_tension_intervals(jobs, n, tol, certified_end_accuracy(tol), group_scratch());
 }
 
 /// Certifies (or corrects) the scan's `out` of the quadrotor `q` (docs/model.md §11), the scan's
