@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #include "vacts/wrench/tension_bracketing.hpp"
 #include "vacts/wrench/tension_certify.hpp"
@@ -466,9 +467,19 @@ bool certified_range(const QuadStaticsModel& q, double& lo, double& hi, bool& ca
 /// The certification's scratch of a group, per thread: one set for every instantiation of
 /// certify_group (a thread_local inside the template would be one per instantiation), made
 /// once (256 segments, 8 kB, per quadrotor: not constructed per row).
+/// The scans' boundaries of a group, per thread (certification's guides), one set for every
+/// instantiation of intervals_of.
+ScanBoundaries* scan_guides() {
+  thread_local ScanBoundaries guides[FeasibilityLanes::kConfigs];
+  return guides;
+}
+
 CertifyScratch* group_scratch() {
-  thread_local CertifyScratch scratch[FeasibilityLanes::kConfigs];
-  return scratch;
+  // On the heap, made on first use: as a thread_local array it was 64 kB of every thread's
+  // static TLS block, certifying or not.
+  thread_local std::vector<CertifyScratch> scratch;
+  if (scratch.empty()) scratch.resize(FeasibilityLanes::kConfigs);
+  return scratch.data();
 }
 
 /// certify_scanned for the m quadrotors of a group (q(j), hc(j), out(j), the scans' boundaries
@@ -593,21 +604,22 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
     }
     // Certified: the boundaries each scan refined, in the order scan_tension_interval records
     // them (the same values: the lockstep refinements are the one-by-one ones), then the proof.
-    thread_local ScanBoundaries guide[C];
+    ScanBoundaries* const guide = options.certify ? scan_guides() : nullptr;
     for (int j = 0; j < m; ++j) {
       if (scanned[j]) {
         out(j0 + j) = finish_one_batch(batches[j]);
-        if (options.certify) {
-          guide[j].n = 0;
-          for (int b = 0; b < batches[j].n_bd && guide[j].n < ScanBoundaries::kMax; ++b)
-            guide[j].t[guide[j].n++] = batches[j].bd[b].result;
+        if (guide != nullptr) {
+          ScanBoundaries& g = guide[j];
+          g.n = 0;
+          for (int b = 0; b < batches[j].n_bd && g.n < ScanBoundaries::kMax; ++b)
+            g.t[g.n++] = batches[j].bd[b].result;
         }
       } else {
         out(j0 + j) = scan_tension_interval(q(j0 + j), *hc[j], options,
-                                            options.certify ? &guide[j] : nullptr);
+                                            guide != nullptr ? &guide[j] : nullptr);
       }
     }
-    if (options.certify) {
+    if (guide != nullptr) {
       std::optional<SingleCableFeasibility> const* h = hc;
       certify_group(
           m, [&](int j) -> const QuadStaticsModel& { return q(j0 + j); },
