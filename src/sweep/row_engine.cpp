@@ -254,7 +254,7 @@ struct RowEngine::Impl {
           yaw_deg[j] = by.yaw[j] * 180.0 / std::numbers::pi;
       }
       const model::System& row_sys = best_yaw ? yaw_sys : s.sys;
-      return s.status = finish(wrench::analyze(row_sys, s.ws), row_sys, s);
+      return s.status = finish(analyze_in(s, row_sys), row_sys, s);
     } catch (const std::exception& e) {
       s.message = e.what();
     } catch (...) {
@@ -266,7 +266,8 @@ struct RowEngine::Impl {
   }
 
   /// Rows `index` (slot a) and `index + 1` (slot b) at once: wrench::analyze_pair, whose results
-  /// are bitwise each row's alone, so each row's status and text are what compute gives it.
+  /// are bitwise each row's alone, so each row's status and text are what compute gives it
+  /// (with continuation: what the pair of rows gives, docs/model.md §11b).
   void compute_pair(std::uint64_t index) {
     Slot& s = *b;
     try {
@@ -279,8 +280,8 @@ struct RowEngine::Impl {
         s.status = finish(*r[1], s.sys, s);
         return;
       }
-      a.status = ok_a ? finish(wrench::analyze(a.sys, a.ws), a.sys, a) : RowStatus::error;
-      s.status = ok_b ? finish(analyze_second(s), s.sys, s) : RowStatus::error;
+      a.status = ok_a ? finish(analyze_in(a, a.sys), a.sys, a) : RowStatus::error;
+      s.status = ok_b ? finish(analyze_in(s, s.sys), s.sys, s) : RowStatus::error;
       return;
     } catch (...) {
     }
@@ -288,21 +289,19 @@ struct RowEngine::Impl {
     a.reset(study.system);
     s.reset(study.system);
     compute(index, a);
-    if (continuation) wrench::swap_continuation(a.ws, s.ws);
     compute(index + 1, s);
-    if (continuation) wrench::swap_continuation(a.ws, s.ws);
   }
 
-  /// analyze of the second slot's row; with continuation from slot a's state (the one state of
-  /// the engine's rows), which then holds the row.
-  const wrench::Analysis& analyze_second(Slot& s) {
-    if (!continuation) return wrench::analyze(s.sys, s.ws);
+  /// wrench::analyze of `sys` in slot `s`'s Workspace. With continuation the engine's rows have
+  /// one state, slot a's: a row of slot b continues from it, and it then holds that row.
+  const wrench::Analysis& analyze_in(Slot& s, const model::System& sys) {
+    if (!continuation || &s == &a) return wrench::analyze(sys, s.ws);
     wrench::swap_continuation(a.ws, s.ws);
     struct Back {  // swapped back on an exception too
       Slot &x, &y;
       ~Back() { wrench::swap_continuation(x.ws, y.ws); }
     } back{a, s};
-    return wrench::analyze(s.sys, s.ws);
+    return wrench::analyze(sys, s.ws);
   }
 
   /// Every tension interval of the slot's row's quadrotors with one cable certified

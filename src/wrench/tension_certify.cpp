@@ -498,13 +498,8 @@ void certify_pieces(const SingleCableFeasibility& hc, double lo, double hi, bool
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
                               CertifyScratch& scratch, const ScanBoundaries* guide) {
-  bool segmented = false;
-  {
-    const RoundingGuard guard;  // upward for the enclosures; the caller's mode back after
-    segmented = certify_segments(hc, lo, hi, capped, min_width, found, scratch, guide);
-  }
-  // In the caller's rounding mode: the feasible pieces the segments prove.
-  if (segmented) certify_pieces(hc, lo, hi, capped, tol, found, scratch);
+  const CertifyJob job{&hc, lo, hi, capped, guide, &found};
+  certify_tension_intervals(&job, 1, tol, min_width, &scratch);
 }
 
 void certify_tension_intervals(const CertifyJob* jobs, int n, double tol, double min_width,
@@ -514,13 +509,14 @@ void certify_tension_intervals(const CertifyJob* jobs, int n, double tol, double
   for (int k0 = 0; k0 < n; k0 += kMaxJobs) {
     const int m = std::min(kMaxJobs, n - k0);
     {
-      const RoundingGuard guard;  // upward for every cable's enclosures
+      const RoundingGuard guard;  // upward for every cable's enclosures; the caller's mode after
       for (int k = 0; k < m; ++k) {
         const CertifyJob& j = jobs[k0 + k];
         segmented[k] = certify_segments(*j.hc, j.lo, j.hi, j.capped, min_width, *j.found,
                                         scratch[k0 + k], j.guide);
       }
     }
+    // In the caller's rounding mode: the feasible pieces the segments prove.
     for (int k = 0; k < m; ++k) {
       const CertifyJob& j = jobs[k0 + k];
       if (segmented[k]) certify_pieces(*j.hc, j.lo, j.hi, j.capped, tol, *j.found, scratch[k0 + k]);

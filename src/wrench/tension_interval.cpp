@@ -464,9 +464,6 @@ bool certified_range(const QuadStaticsModel& q, double& lo, double& hi, bool& ca
   return hi >= lo;
 }
 
-/// The certification's scratch of a group, per thread: one set for every instantiation of
-/// certify_group (a thread_local inside the template would be one per instantiation), made
-/// once (256 segments, 8 kB, per quadrotor: not constructed per row).
 /// The scans' boundaries of a group, per thread (certification's guides), one set for every
 /// instantiation of intervals_of.
 ScanBoundaries* scan_guides() {
@@ -474,6 +471,9 @@ ScanBoundaries* scan_guides() {
   return guides;
 }
 
+/// The certification's scratch of a group, per thread: one set for every instantiation of
+/// certify_group (a thread_local inside the template would be one per instantiation), made
+/// once (256 segments, 8 kB, per quadrotor: not constructed per row).
 CertifyScratch* group_scratch() {
   // On the heap, made on first use: as a thread_local array it was 64 kB of every thread's
   // static TLS block, certifying or not.
