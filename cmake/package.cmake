@@ -15,9 +15,11 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 string(CONCAT VACTS_DEB_DEPENDS
        "libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libtbb-dev, libssl-dev, "
-       "libnlopt-cxx-dev, coinor-libipopt-dev, libcgal-dev, libsuitesparse-dev")
+       "libnlopt-cxx-dev, coinor-libipopt-dev, libcgal-dev, libsuitesparse-dev, zlib1g-dev, "
+       "libzstd-dev")
 if(VACTS_PYTHON)
-  string(APPEND VACTS_DEB_DEPENDS ", python3 (>= 3.11), python3 (<< 3.12), python3-pandas")
+  string(APPEND VACTS_DEB_DEPENDS ", python3 (>= 3.11), python3 (<< 3.12), python3-pandas, "
+                "python3-zstandard")
 endif()
 if(VACTS_MPI)
   string(APPEND VACTS_DEB_DEPENDS ", libopenmpi-dev")

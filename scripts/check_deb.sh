@@ -25,7 +25,7 @@ echo "check_deb: built $(basename "$deb") ($(du -k "$deb" | cut -f1) kB) in $(( 
 [ "$(dpkg-deb -f "$deb" Architecture)" = amd64 ] || fail "Architecture field"
 depends=$(dpkg-deb -f "$deb" Depends) || fail "unparsable control file"
 for d in libc6 libstdc++6 libyaml-cpp libtbb libssl libnlopt libipopt python3-pandas libeigen3-dev \
-         nlohmann-json3-dev libcgal-dev; do
+         nlohmann-json3-dev libcgal-dev libzstd-dev python3-zstandard; do
   grep -q "$d" <<<"$depends" || fail "Depends lacks $d: $depends"
 done
 

@@ -17,6 +17,7 @@ packages=(
   libtbb-dev                   # parallel sweeps
   libssl-dev                   # SHA-256 of study files recorded in results
   zlib1g-dev                   # gzip result tables (vacts sweep --compress gzip)
+  libzstd-dev                  # zstd result tables (vacts sweep --compress zstd)
   libglpk-dev                  # LP oracle in the tests (thrust space, capacity margin)
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # optional distributed sweeps (-DVACTS_MPI=ON)
@@ -27,6 +28,7 @@ packages=(
   python3-yaml                 # study files in the independent reference (scripts/reference/)
   pybind11-dev python3-pybind11 python3-dev   # the Python module `vacts` (python/, docs/model.md §15)
   python3-pandas               # vacts.sweep/simulate return DataFrames; the examples use them
+  python3-zstandard            # pandas' reader of results.csv.zst (--compress zstd)
   python3-pytest               # the module's tests (python/tests, run by ctest)
 )
 

@@ -1,6 +1,7 @@
 // Output options of a sweep (docs/model.md §14): the filter grammar, resolving options against a
 // table's columns, row tests, the best-N selection (against a full sort, in any grouping of the
-// rows) and the gzip members (against zlib's own reading of them, through TableReader).
+// rows) and the gzip members and zstd frames (through TableReader; tests/cli reads them
+// independently).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,12 +9,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "vacts/io/compression.hpp"
 #include "vacts/io/files.hpp"
-#include "vacts/io/gzip.hpp"
 #include "vacts/io/output_plan.hpp"
 #include "vacts/study/output.hpp"
 
@@ -226,29 +228,67 @@ TEST(OutputTop, BestNInAnyGroupingEqualsAFullSort) {
   }
 }
 
-TEST(OutputGzip, MembersReadBackAsOneStream) {
+class OutputCompression : public ::testing::TestWithParam<io::Compression> {};
+
+TEST_P(OutputCompression, MembersReadBackAsOneStream) {
+  // gzip members or zstd frames, one per checkpoint, read back as one stream by TableReader (the
+  // format told by the magic bytes, not the name); the CLI tests read them with gzip/zstd -d and
+  // pandas as well (tests/cli/sweep_outputs.py).
+  const io::Compression kind = GetParam();
   const auto dir =
-      std::filesystem::temp_directory_path() / ("vacts_output_test_" + std::to_string(::getpid()));
+      std::filesystem::temp_directory_path() / ("vacts_output_test_" + std::to_string(::getpid()) +
+                                                "_" + std::string(io::compression_name(kind)));
   std::filesystem::create_directories(dir);
-  const auto path = dir / "t.csv.gz";
+  const auto path = dir / "t.csv.z";
   std::string text;
   {
     io::AppendFile f = io::AppendFile::create(path);
-    io::GzipWriter gz;
+    const std::unique_ptr<io::Compressor> packer = io::make_compressor(kind);
+    ASSERT_NE(packer, nullptr);
     for (int m = 0; m < 5; ++m) {
       std::string part;
       for (int i = 0; i < 1000 * m; ++i)
         part += std::to_string(m * 100000 + i) + ",ok,0.25\n";
-      gz.write(part, f);
-      gz.finish(f);  // a checkpoint: member m ends (an empty one writes nothing)
+      packer->write(part, f);
+      packer->finish(f);  // a checkpoint: member m ends (an empty one writes nothing)
       text += part;
     }
+    // One member larger than every buffer (the compressor's, the reader's 256 kB of input).
+    std::string big;
+    for (int i = 0; i < 200000; ++i)
+      big += std::to_string(i * 7919 % 100003) + "," + std::to_string(i) + "\n";
+    packer->write(big, f);
+    packer->finish(f);
+    text += big;
     f.close();
   }
   EXPECT_EQ(read_all(path), text);
+  // Read in small pieces: the same bytes.
+  {
+    io::TableReader in(path);
+    std::string back;
+    char buf[7];
+    for (std::size_t n; (n = in.read(buf, sizeof buf)) > 0;)
+      back.append(buf, n);
+    EXPECT_EQ(back, text);
+  }
   // A member cut short is an error, not a silently shorter table.
   const auto size = std::filesystem::file_size(path);
+  std::filesystem::copy_file(path, dir / "whole");
   std::filesystem::resize_file(path, size - 3);
+  EXPECT_THROW((void)read_all(path), io::IoError);
+  // So is a changed byte in the middle (the member's CRC-32 or the frame's checksum).
+  std::filesystem::copy_file(dir / "whole", path,
+                             std::filesystem::copy_options::overwrite_existing);
+  {
+    std::FILE* fp = std::fopen(path.c_str(), "r+b");
+    ASSERT_NE(fp, nullptr);
+    ASSERT_EQ(std::fseek(fp, static_cast<long>(size / 2), SEEK_SET), 0);
+    const int c = std::fgetc(fp);
+    ASSERT_EQ(std::fseek(fp, static_cast<long>(size / 2), SEEK_SET), 0);
+    std::fputc(c ^ 0x10, fp);
+    std::fclose(fp);
+  }
   EXPECT_THROW((void)read_all(path), io::IoError);
   // A plain file reads as it is.
   {
@@ -258,6 +298,24 @@ TEST(OutputGzip, MembersReadBackAsOneStream) {
   }
   EXPECT_EQ(read_all(dir / "p.csv"), "index\n1\n");
   std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(GzipAndZstd, OutputCompression,
+                         ::testing::Values(io::Compression::gzip, io::Compression::zstd),
+                         [](const auto& info) {
+                           return std::string(io::compression_name(info.param));
+                         });
+
+TEST(OutputCompression, NamesFilesAndWords) {
+  using io::Compression;
+  EXPECT_EQ(io::table_file_name(Compression::none), "results.csv");
+  EXPECT_EQ(io::table_file_name(Compression::gzip), "results.csv.gz");
+  EXPECT_EQ(io::table_file_name(Compression::zstd), "results.csv.zst");
+  for (const Compression c : {Compression::none, Compression::gzip, Compression::zstd})
+    EXPECT_EQ(io::compression_named(io::compression_name(c)), c);
+  EXPECT_FALSE(io::compression_named("zip").has_value());
+  EXPECT_FALSE(io::compression_named("ZSTD").has_value());
+  EXPECT_EQ(io::make_compressor(Compression::none), nullptr);
 }
 
 TEST(OutputOverrides, ReplaceTheSectionsKeysOneByOneAndLocateTheirErrors) {
@@ -311,5 +369,8 @@ TEST(OutputOverrides, ReplaceTheSectionsKeysOneByOneAndLocateTheirErrors) {
   }
   study::OutputOverrides z;
   z.compress = "zip";
-  EXPECT_EQ(message(z).rfind("--compress:1:1: output.compress: expected none or gzip", 0), 0u);
+  EXPECT_EQ(message(z).rfind("--compress:1:1: output.compress: expected none, gzip or zstd", 0), 0u)
+      << message(z);
+  z.compress = "zstd";
+  EXPECT_EQ(study::override_output(nullptr, z).compress, "zstd");
 }

@@ -21,6 +21,7 @@
 #include "support/case_study.hpp"
 #include "support/process.hpp"
 #include "vacts/dynamics/manipulability.hpp"
+#include "vacts/io/compression.hpp"
 #include "vacts/io/files.hpp"
 #include "vacts/io/merge.hpp"
 #include "vacts/io/text.hpp"
@@ -667,6 +668,7 @@ TEST(Sweep, InMemoryKeepsWhatTheOutputOptionsKeep) {
       {"output: {columns: [tension_max_1, limit_1], top: {by: tension_max_1, n: 4}}\n", false},
       {"output: {digits: 2}\n", true},
       {"output: {compress: gzip}\n", true},  // in memory the whole table, never compressed
+      {"output: {compress: zstd}\n", false},
   };
   int k = 0;
   for (const Case& c : cases) {
@@ -686,9 +688,18 @@ TEST(Sweep, InMemoryKeepsWhatTheOutputOptionsKeep) {
     m.threads = 3;
     if (!c.in_study) m.output = spec;
     const sweep::MemorySweep mem = sweep::run_sweep_in_memory(s, m);
-    if (spec->compress == "gzip") {
+    if (spec->compress != "none") {
       EXPECT_EQ(mem.csv, plain_csv);
       EXPECT_FALSE(mem.metadata.contains("output"));
+      // On disk: the file results.json names, the whole table once decompressed.
+      const std::string file = meta["output"]["file"].get<std::string>();
+      EXPECT_EQ(file, spec->compress == "gzip" ? "results.csv.gz" : "results.csv.zst");
+      io::TableReader in(o.out_dir / file);
+      std::string disk;
+      std::vector<char> buf(1 << 16);
+      for (std::size_t n; (n = in.read(buf.data(), buf.size())) > 0;)
+        disk.append(buf.data(), n);
+      EXPECT_EQ(disk, plain_csv);
       continue;
     }
     EXPECT_EQ(mem.csv, slurp(o.out_dir / "results.csv"));

@@ -163,17 +163,20 @@ def test_sweep_applies_the_studys_output_section(tmp_path, output):
         (tmp_path / "cli" / "results.csv").read_bytes()
 
 
-def test_sweep_out_reads_a_compressed_table_back(tmp_path):
-    # `compress: gzip` writes results.csv.gz (results.json names it): read back as it is. In
-    # memory the text is never compressed: the whole table, recorded as without the section.
+@pytest.mark.parametrize("kind,file", [("gzip", "results.csv.gz"), ("zstd", "results.csv.zst")])
+def test_sweep_out_reads_a_compressed_table_back(tmp_path, kind, file):
+    # `compress: gzip` writes results.csv.gz, `compress: zstd` results.csv.zst (results.json names
+    # it): read back as it is. In memory the text is never compressed: the whole table, recorded
+    # as without the section.
     src = PAPER / "inclination.yaml"
     study = tmp_path / "inclination.yaml"
-    study.write_text(src.read_text(encoding="utf-8") + "output: {compress: gzip}\n",
+    study.write_text(src.read_text(encoding="utf-8") + f"output: {{compress: {kind}}}\n",
                      encoding="utf-8")
     df = vacts.sweep(study, out=tmp_path / "py")
-    assert (tmp_path / "py" / "results.csv.gz").exists()
+    assert (tmp_path / "py" / file).exists()
     assert not (tmp_path / "py" / "results.csv").exists()
-    assert df.attrs["output"]["file"] == "results.csv.gz"
+    assert df.attrs["output"]["file"] == file
+    assert df.attrs["output"]["compress"] == kind
     plain = vacts.sweep(src)
     pd.testing.assert_frame_equal(df, plain, check_exact=True)
     in_memory = vacts.sweep(study)
@@ -190,6 +193,7 @@ def test_sweep_out_reads_a_compressed_table_back(tmp_path):
     (dict(top={"by": "capacity_margin", "n": 3}, columns="status", continuation=True),
      ["--top", "capacity_margin:3", "--columns", "status", "--continuation"]),
     (dict(compress="gzip", filter="status == ok"), ["--compress", "gzip", "--filter", "status == ok"]),
+    (dict(compress="zstd", columns="status"), ["--compress", "zstd", "--columns", "status"]),
 ])
 def test_sweep_keywords_are_the_programs_options(tmp_path, kwargs, flags):
     # docs/model.md §15: each keyword is the `vacts sweep` option of that name, over the study's
@@ -229,7 +233,7 @@ def test_sweep_keywords_override_the_studys_section(tmp_path):
     (dict(top=("capacity_margin", "5")), r"^top: expected"),
     (dict(digits=18), r"^digits:1:1: output\.digits: expected an integer in \[1, 17\]"),
     (dict(digits=2.5), r"^digits: expected an integer"),
-    (dict(compress="zip"), r"^compress:1:1: output\.compress: expected none or gzip"),
+    (dict(compress="zip"), r"^compress:1:1: output\.compress: expected none, gzip or zstd"),
     (dict(certify="yes"), r"^certify: expected True or False"),
 ])
 def test_sweep_bad_keywords(kwargs, message):

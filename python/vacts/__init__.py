@@ -104,8 +104,8 @@ def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
     §11), continuation (--continuation, §11b), and over the study's `output:` section key by key
     (§14) columns (names, or one string joined by ','), filter ('capacity_margin > 0 and ...'),
     top ('COLUMN:N[:max|min]', (column, n[, order]) or {'by', 'n', 'order'}), digits (1..17) and
-    compress ('none' or 'gzip': the file written with `out`; in memory the table is never
-    compressed), and with `out` resume (--resume: continue the unfinished table that an
+    compress ('none', 'gzip' or 'zstd': the file written with `out`; in memory the table is
+    never compressed), and with `out` resume (--resume: continue the unfinished table that an
     interrupted call, or `vacts sweep`, left in `out`); force (--force) runs more than 10^9 rows.
     A bad value raises ValueError with the program's message, located in the keyword
     ('filter:1:COLUMN: output.filter: ...')."""
@@ -140,8 +140,8 @@ def sweep(study: Study, threads: Optional[int] = None, progress: bool = False,
     else:
         with open(_os.path.join(out_dir, "results.json"), encoding="utf-8") as f:
             meta = _json.load(f)
-        # The table's file as results.json names it: results.csv.gz with `compress: gzip`
-        # (pandas reads it by its extension).
+        # The table's file as results.json names it: results.csv.gz with `compress: gzip`,
+        # results.csv.zst with `compress: zstd` (pandas reads either by its extension).
         table = meta.get("output", {}).get("file", "results.csv")
         df = _read_csv(_os.path.join(out_dir, table))
         df.attrs.update(meta)

@@ -7,12 +7,13 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <system_error>
 
+#include "vacts/io/compression.hpp"
 #include "vacts/io/files.hpp"
-#include "vacts/io/gzip.hpp"
 #include "vacts/io/output_plan.hpp"
 
 namespace vacts::io {
@@ -46,24 +47,24 @@ std::string str_at(const nlohmann::json& j, const nlohmann::json::json_pointer& 
 // (absent: the full table).
 struct Shape {
   std::string file = "results.csv";
-  bool gzip = false;
+  Compression compress = Compression::none;
   bool every_row = true;  // no filter, no top-N: shard k holds exactly its rows
   std::uint64_t top_n = 0;
   bool top_max = true;
   std::size_t top_field = 0;  // among the written columns
 };
 
-// Where the merged rows go: the table (plain or gzip), or the best N rows (top-N).
+// Where the merged rows go: the table (plain or compressed), or the best N rows (top-N).
 struct Out {
   AppendFile& file;
-  GzipWriter* gzip;
+  Compressor* compressor;  // nullptr: plain
   TopRows* top;
   std::size_t top_field;
   std::string carry;  // top-N: a line cut by a read
   std::vector<std::string_view> fields;
   void put(std::string_view b) {
-    if (gzip != nullptr) {
-      gzip->write(b, file);
+    if (compressor != nullptr) {
+      compressor->write(b, file);
     } else {
       file.write(b);
     }
@@ -273,9 +274,14 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   if (output.is_object()) {
     try {
       shape.file = output.at("file").get<std::string>();
-      if (shape.file != "results.csv" && shape.file != "results.csv.gz")
-        throw MergeError(ref_json.string() + ": /output/file: expected results.csv(.gz)");
-      shape.gzip = output.at("compress").get<std::string>() == "gzip";
+      const std::optional<Compression> c =
+          compression_named(output.at("compress").get<std::string>());
+      if (!c || shape.file != table_file_name(*c)) {
+        throw MergeError(ref_json.string() +
+                         ": /output/file and /output/compress: expected results.csv with none, "
+                         "results.csv.gz with gzip or results.csv.zst with zstd");
+      }
+      shape.compress = *c;
       written = output.at("columns");
       const nlohmann::json& top = output.at("top");
       shape.every_row = output.at("filter").is_null() && top.is_null();
@@ -333,11 +339,10 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
   {
     AppendFile f = AppendFile::create(partial);
     try {
-      std::optional<GzipWriter> gz;
-      if (shape.gzip) gz.emplace();
+      const std::unique_ptr<Compressor> packer = make_compressor(shape.compress);
       std::optional<TopRows> top;
       if (shape.top_n > 0) top.emplace(shape.top_n, shape.top_max);
-      Out o{f, gz ? &*gz : nullptr, top ? &*top : nullptr, shape.top_field, {}, {}};
+      Out o{f, packer.get(), top ? &*top : nullptr, shape.top_field, {}, {}};
       o.put(header);
       for (const Part& p : parts) {
         const fs::path j = p.dir / "results.json";
@@ -370,7 +375,7 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
           o.put(line);
         rows_written = top->size();
       }
-      if (gz) gz->finish(f);
+      if (packer) packer->finish(f);
       f.sync();
       f.close();
     } catch (...) {

@@ -121,7 +121,8 @@ OutputPlan compile_output(const std::string& header, const study::OutputSpec& sp
     plan.tests.push_back(std::move(t));
   }
   plan.filter = spec.filter;
-  plan.gzip = spec.compress == "gzip";
+  // The study's reader and the command line accept only these words (study::output_spec).
+  plan.compress = compression_named(spec.compress).value_or(Compression::none);
   if (spec.digits != 0) {
     if (!(spec.digits >= kMinDigits && spec.digits <= kMaxDigits)) {
       throw study::Error(spec.digits_where, "output.digits",
@@ -163,7 +164,7 @@ nlohmann::json output_json(const OutputPlan& plan) {
                              : nlohmann::json{{"by", plan.top_by},
                                               {"n", plan.top_n},
                                               {"order", plan.top_max ? "max" : "min"}};
-  j["compress"] = plan.gzip ? "gzip" : "none";
+  j["compress"] = compression_name(plan.compress);
   if (plan.digits > 0) j["digits"] = plan.digits;
   j["file"] = plan.file_name();
   return j;

@@ -141,7 +141,7 @@ void read_output(const Reader& r, OutputSpec& out) {
     out.top_max = t.choice("order", {"max", "min"}, "max") == "max";
     t.finish();
   }
-  out.compress = r.choice("compress", {"none", "gzip"}, "none");
+  out.compress = r.choice("compress", {"none", "gzip", "zstd"}, "none");
   out.compress_where = r.where("compress");
   if (r.has("digits")) {
     out.digits = static_cast<int>(r.integer("digits", 1, 17));  // io::kMinDigits, kMaxDigits
@@ -207,9 +207,9 @@ OutputSpec override_output(const OutputSpec* base, const OutputOverrides& a) {
     spec->top_where = top_at;
   }
   if (a.compress) {
-    if (*a.compress != "none" && *a.compress != "gzip") {
+    if (*a.compress != "none" && *a.compress != "gzip" && *a.compress != "zstd") {
       throw Error(at("compress", 1), "output.compress",
-                  "expected none or gzip, found '" + *a.compress + "'");
+                  "expected none, gzip or zstd, found '" + *a.compress + "'");
     }
     spec->compress = *a.compress;
     spec->compress_where = at("compress", 1);

@@ -29,7 +29,7 @@ MemorySweep run_sweep_in_memory(const Study& study, const MemorySweepOptions& op
   // What is kept (docs/model.md §14), resolved as run_sweep resolves it: a bad column is bad
   // input before any row. The text is the table itself, never compressed.
   io::OutputPlan plan = output_plan(study, analysis, opt.output.get());
-  plan.gzip = false;
+  plan.compress = io::Compression::none;
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t rows = study.row_count();
   const unsigned threads =

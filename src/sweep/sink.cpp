@@ -34,7 +34,7 @@ Sink::Sink(const Study& study, const SweepOptions& opt, const io::ShardInfo& ran
       paths_(opt.out_dir, plan.file_name()),
       range_(range) {
   header_ = plan.header;
-  if (plan.gzip) gzip_.emplace();
+  compressor_ = io::make_compressor(plan.compress);
   ck_.study_sha256 = study.sha256;
   ck_.version = VACTS_VERSION;
   // A table certified (--certify) and one that is not must not be resumed into each other: the
@@ -114,9 +114,9 @@ bool Sink::open() {
                 " exists; delete the checkpoint to start again");
     }
     try {
-      // A gzip table's header is compressed: the checkpoint's header hash covers it.
+      // A compressed table's header is compressed: the checkpoint's header hash covers it.
       const std::string head = read_prefix(paths_.partial, header_.size());
-      if (!plan_.gzip && head != header_)
+      if (plan_.compress == io::Compression::none && head != header_)
         throw bad(paths_.partial.string() + ": its header differs from this study's columns");
       file_.emplace(io::AppendFile::reopen_at(paths_.partial, old.bytes));
     } catch (const io::IoError& e) {
@@ -153,8 +153,9 @@ void Sink::start_progress() {
 }
 
 void Sink::checkpoint() {
-  // A gzip member ends here, so the bytes up to the checkpoint are a complete gzip file.
-  if (gzip_) gzip_->finish(*file_);
+  // A gzip member or zstd frame ends here, so the bytes up to the checkpoint are a complete
+  // compressed file.
+  if (compressor_) compressor_->finish(*file_);
   if (plan_.top_n > 0) ck_.top = top_.lines_in_order();
   file_->sync();
   ck_.bytes = file_->size();

@@ -5,9 +5,11 @@ implementation of the filter, the columns and the top-N).
 
 Usage: sweep_outputs.py SCENARIO VACTS WORKDIR STUDY [MPIEXEC]
   options  every option alone and combined: the rows and bytes pandas selects from the full table
-  gzip     results.csv.gz: pandas reads it as it is; same decompressed bytes as the plain table
-  resume   SIGINT mid-run then --resume, per option: the same table (gzip: a valid multi-member
-           file with the same decompressed bytes); other options on resume are refused
+  compress results.csv.gz and results.csv.zst: pandas reads each as it is; the same decompressed
+           bytes as the plain table (Python's gzip and zstandard modules, not vacts' reader)
+  resume   SIGINT mid-run then --resume, per option: the same table (gzip, zstd: a valid
+           multi-member / multi-frame file with the same decompressed bytes); other options on
+           resume are refused
   merge    3 shards merged, per option: the table of one process (top-N: the best N of all rows);
            with MPIEXEC, `mpirun -np 2` too
   digits   --digits 4 / output.digits: axes exact, quantities correctly rounded (against Python's
@@ -32,6 +34,7 @@ import sys
 import time
 
 import pandas as pd
+import zstandard
 
 scenario, vacts, work, study = sys.argv[1:5]
 mpiexec = sys.argv[5] if len(sys.argv) > 5 else ""
@@ -50,12 +53,25 @@ def run(*args, env=None, expect=0):
     return p
 
 
+def unzstd(data):
+    """Every frame of `data`, each required whole (a cut frame is an error, not fewer bytes)."""
+    out = []
+    while data:
+        d = zstandard.ZstdDecompressor().decompressobj()
+        out.append(d.decompress(data))
+        check(d.eof, "a zstd frame is cut short")
+        data = d.unused_data
+    return b"".join(out)
+
+
 def table_bytes(folder):
-    for name in ("results.csv", "results.csv.gz"):
+    for name in ("results.csv", "results.csv.gz", "results.csv.zst"):
         path = os.path.join(folder, name)
         if os.path.exists(path):
             data = open(path, "rb").read()
-            return gzip.decompress(data) if name.endswith(".gz") else data
+            if name.endswith(".gz"):
+                return gzip.decompress(data)
+            return unzstd(data) if name.endswith(".zst") else data
     sys.exit(f"{folder}: no table")
 
 
@@ -121,6 +137,7 @@ OPTIONS = {
     "top_max": ["--top", "capacity_margin:25"],
     "top_min": ["--top", "manipulability:7:min"],
     "gzip": ["--compress", "gzip"],
+    "zstd": ["--compress", "zstd"],
     "all": ["--filter", "status != error and manipulability < 1000", "--columns",
             "capacity_margin,cables[*].inclination", "--top", "capacity_margin:10",
             "--compress", "gzip"],
@@ -186,13 +203,13 @@ if scenario == "options":
     spec = os.path.join(work, "with_output.yaml")
     with open(spec, "w") as f:
         f.write(text + "\noutput:\n  filter: \"" + FILTER + "\"\n  columns: [winch.drum_radius]\n"
-                "  top: {by: capacity_margin, n: 5}\n  compress: gzip\n")
+                "  top: {by: capacity_margin, n: 5}\n  compress: zstd\n")
     p = subprocess.run([vacts, "sweep", spec, "--no-progress", "--out", os.path.join(work, "st")],
                        capture_output=True, text=True)
     check(p.returncode == 0, "study output section: " + p.stderr)
     q = subprocess.run([vacts, "sweep", study, "--no-progress", "--out", os.path.join(work, "cl"),
                         "--filter", FILTER, "--columns", "winch.drum_radius", "--top",
-                        "capacity_margin:5", "--compress", "gzip"], capture_output=True, text=True)
+                        "capacity_margin:5", "--compress", "zstd"], capture_output=True, text=True)
     check(q.returncode == 0, q.stderr)
     check(table_bytes(os.path.join(work, "st")) == table_bytes(os.path.join(work, "cl")),
           "the study's output: section and the same command-line options give the same table")
@@ -204,29 +221,39 @@ if scenario == "options":
     check(os.path.exists(os.path.join(work, "ov", "results.csv")) and
           table_bytes(os.path.join(work, "ov")).count(b"\n") == 4, "--compress/--top override")
 
-elif scenario == "gzip":
-    d = os.path.join(work, "gz")
-    run("--out", d, "--compress", "gzip")
-    path = os.path.join(d, "results.csv.gz")
-    check(open(path, "rb").read(2) == b"\x1f\x8b", "gzip magic")
-    a = pd.read_csv(path)  # compression inferred from the name, as a user would read it
-    b = pd.read_csv(os.path.join(full_dir, "results.csv"))
-    pd.testing.assert_frame_equal(a, b)
-    check(gzip.decompress(open(path, "rb").read()) == full, "same decompressed bytes")
-    size = os.path.getsize(path)
-    print(f"gzip: {len(full)} -> {size} bytes ({len(full) / size:.1f}x); pandas reads it")
-    check(size * 2 < len(full), "gzip at least 2x smaller")
+elif scenario == "compress":
+    for kind, file, magic, unpack in (("gzip", "results.csv.gz", b"\x1f\x8b", gzip.decompress),
+                                      ("zstd", "results.csv.zst", b"\x28\xb5\x2f\xfd", unzstd)):
+        d = os.path.join(work, kind)
+        # 2 threads, small chunks and a checkpoint after every chunk: many members / frames.
+        run("--out", d, "--compress", kind, "--threads", "2", "--chunk-rows", "300",
+            "--checkpoint-interval", "0")
+        path = os.path.join(d, file)
+        data = open(path, "rb").read()
+        check(data[:len(magic)] == magic, f"{kind} magic")
+        check(json.load(open(os.path.join(d, "results.json")))["output"]["compress"] == kind,
+              f"{kind}: results.json output.compress")
+        a = pd.read_csv(path)  # compression inferred from the name, as a user would read it
+        b = pd.read_csv(os.path.join(full_dir, "results.csv"))
+        pd.testing.assert_frame_equal(a, b)
+        check(unpack(data) == full, f"{kind}: same decompressed bytes")
+        members = data.count(magic)
+        print(f"{kind}: {len(full)} -> {len(data)} bytes ({len(full) / len(data):.1f}x), "
+              f"~{members} members; pandas reads it")
+        check(len(data) * 2 < len(full) and members > 1, f"{kind}: at least 2x smaller, members")
 
 elif scenario == "resume":
-    for name in ("filter", "top_max", "gzip", "all"):
+    for name in ("filter", "top_max", "gzip", "zstd", "all"):
         args = OPTIONS[name]
         ref = os.path.join(work, name + "_ref")
         run("--out", ref, *args)
         d = os.path.join(work, name)
         done = interrupt_mid_run(d, args)
-        if "gzip" in name or name == "all":
+        if name in ("gzip", "all"):
             part = open(os.path.join(d, "results.csv.gz.partial"), "rb").read()
             gzip.decompress(part)  # the bytes up to the checkpoint are a complete gzip file
+        if name == "zstd":
+            unzstd(open(os.path.join(d, "results.csv.zst.partial"), "rb").read())  # frames whole
         # Other options than the unfinished sweep's: refused.
         bad = run("--out", d, "--resume", "--top", "capacity_margin:3", expect=2)
         check("differ" in bad.stderr, f"{name}: resume with other options: {bad.stderr}")
@@ -235,10 +262,11 @@ elif scenario == "resume":
         meta = json.load(open(os.path.join(d, "results.json")))
         check(meta["resumed"] and meta["output"] == json.load(
             open(os.path.join(ref, "results.json")))["output"], f"{name}: results.json output")
-        if name in ("gzip", "all"):
-            data = open(os.path.join(d, "results.csv.gz"), "rb").read()
-            members = data.count(b"\x1f\x8b\x08")
-            print(f"{name}: resumed after {done} rows, gzip with ~{members} members")
+        if name in ("gzip", "zstd", "all"):
+            file, magic = (("results.csv.zst", b"\x28\xb5\x2f\xfd") if name == "zstd" else
+                           ("results.csv.gz", b"\x1f\x8b\x08"))
+            members = open(os.path.join(d, file), "rb").read().count(magic)
+            print(f"{name}: resumed after {done} rows, with ~{members} members")
         else:
             print(f"{name}: resumed after {done} rows: same table")
 
@@ -298,7 +326,7 @@ elif scenario == "bad":
         (["--top", "capacity_margin"], r"^--top:1:1: output.top: expected COLUMN:N"),
         (["--top", "capacity_margin:4:best"], r"^--top:1:1: output.top: expected COLUMN:N"),
         (["--top", "nope:4"], r"^--top:1:1: output.top.by: unknown column"),
-        (["--compress", "zstd"], r"^--compress:1:1: output.compress: expected none or gzip"),
+        (["--compress", "zip"], r"^--compress:1:1: output.compress: expected none, gzip or zstd"),
         (["--digits", "0"], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),
         (["--digits", "18"], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),
         (["--digits", "abc"], r"^--digits:1:1: output.digits: expected an integer in \[1, 17\]"),

@@ -25,8 +25,8 @@ struct MergeReport {
   BestRow best;
   std::uint64_t rows = 0;  ///< rows of the merged table (the study's row count)
   std::size_t shards = 0;  ///< tables merged
-  /// The merged table's file name (results.csv, or results.csv.gz for gzip shards) and its rows
-  /// (fewer than `rows` with a filter or top-N: docs/model.md §14).
+  /// The merged table's file name (results.csv, or results.csv.gz / .zst for gzip / zstd shards)
+  /// and its rows (fewer than `rows` with a filter or top-N: docs/model.md §14).
   std::string file = "results.csv";
   std::uint64_t rows_written = 0;
 };
@@ -35,7 +35,7 @@ struct MergeReport {
 /// `out`/results.csv and `out`/results.json, written atomically (results.csv.partial, renamed).
 /// Shards written with output options (results.json `output`, the same in all) merge into the
 /// table one process writes with them: filtered rows joined, top-N the best N of all shards,
-/// gzip in and out.
+/// compressed (gzip or zstd) in and out as the shards are.
 /// Throws MergeError (inconsistent shards) or IoError.
 MergeReport merge_tables(const std::vector<std::filesystem::path>& dirs,
                          const std::filesystem::path& out);

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vacts/io/compression.hpp"
 #include "vacts/io/results.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/study/output.hpp"
@@ -48,7 +49,7 @@ struct OutputPlan {
   bool top_max = true;
   std::string top_by;
 
-  bool gzip = false;
+  Compression compress = Compression::none;  ///< of the table file
 
   /// Significant digits of the computed quantities (docs/model.md §9), 0: shortest round-trip.
   int digits = 0;
@@ -59,7 +60,8 @@ struct OutputPlan {
   std::vector<bool> rounded;
 
   [[nodiscard]] bool identity() const {
-    return keep.empty() && tests.empty() && top_n == 0 && !gzip && digits == 0;
+    return keep.empty() && tests.empty() && top_n == 0 && compress == Compression::none &&
+           digits == 0;
   }
   /// Whether rows are rounded after the selection (filter or top-N on the full values) rather
   /// than by the row engine as it writes them.
@@ -69,8 +71,8 @@ struct OutputPlan {
   [[nodiscard]] int row_digits() const { return rounds_late() ? 0 : digits; }
   /// Whether rows are transformed (filtered, projected or ranked) before they are written.
   [[nodiscard]] bool selects() const { return !keep.empty() || !tests.empty() || top_n > 0; }
-  /// The table's file name: results.csv or results.csv.gz.
-  [[nodiscard]] std::string file_name() const { return gzip ? "results.csv.gz" : "results.csv"; }
+  /// The table's file name: results.csv, results.csv.gz or results.csv.zst.
+  [[nodiscard]] std::string file_name() const { return std::string(table_file_name(compress)); }
 };
 
 /// Resolves `spec` against the columns of `header` (the full header line, as csv_header writes

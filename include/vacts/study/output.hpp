@@ -51,7 +51,7 @@ struct OutputSpec {
   std::uint64_t top_n = 0;
   bool top_max = true;  ///< keep the largest values (order: max), else the smallest
   Location top_where;
-  std::string compress = "none";  ///< none | gzip
+  std::string compress = "none";  ///< none | gzip | zstd
   Location compress_where;
   /// Significant digits of the computed quantities (docs/model.md §9), 1..17; 0: not given (the
   /// shortest text that reads back to the same double).
@@ -61,7 +61,7 @@ struct OutputSpec {
 
 /// Overrides of `output:` keys as text, as the command line gives them (docs/model.md §14): each
 /// absent when not given. columns: names joined by ','; filter: the filter text; top:
-/// `COLUMN:N` or `COLUMN:N:max|min`; compress: none | gzip; digits: an integer in [1, 17].
+/// `COLUMN:N` or `COLUMN:N:max|min`; compress: none | gzip | zstd; digits: an integer in [1, 17].
 struct OutputOverrides {
   std::optional<std::string> columns, filter, top, compress, digits;
   /// Where a message locates them: the option's name after this prefix ("--filter:1:COLUMN:

@@ -6,13 +6,14 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "vacts/io/compression.hpp"
 #include "vacts/io/files.hpp"
-#include "vacts/io/gzip.hpp"
 #include "vacts/io/output_plan.hpp"
 #include "vacts/io/progress.hpp"
 #include "vacts/io/results.hpp"
@@ -25,7 +26,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Paths {
   fs::path partial, final_csv, json, checkpoint;
-  /// `table`: results.csv, or results.csv.gz with --compress gzip (docs/model.md §14).
+  /// `table`: results.csv, or results.csv.gz / .zst with --compress gzip / zstd (docs/model.md
+  /// §14).
   Paths(const fs::path& dir, const std::string& table)
       : partial(dir / (table + ".partial")),
         final_csv(dir / table),
@@ -99,10 +101,10 @@ class Sink {
 
   void check_matches(const io::Checkpoint& old) const;
 
-  /// Text to the table: plain, or into the open gzip member.
+  /// Text to the table: plain, or into the open gzip member or zstd frame.
   void put(std::string_view text) {
-    if (gzip_) {
-      gzip_->write(text, *file_);
+    if (compressor_) {
+      compressor_->write(text, *file_);
     } else {
       file_->write(text);
     }
@@ -117,7 +119,7 @@ class Sink {
   const Study& study_;
   const SweepOptions& opt_;
   const io::OutputPlan& plan_;
-  std::optional<io::GzipWriter> gzip_;
+  std::unique_ptr<io::Compressor> compressor_;  ///< nullptr: a plain table
   io::TopRows top_;
   std::vector<std::string_view> fields_;  // scratch of offer_top
   Paths paths_;
