@@ -5,6 +5,7 @@ The scripts read only what the program writes; they never recompute the wrench a
 Run them with /usr/bin/python3 (Debian's matplotlib and numpy, see scripts/setup.sh)."""
 
 import csv
+import gzip
 import json
 import math
 import os
@@ -112,10 +113,24 @@ class Table:
 
     def __init__(self, directory):
         self.directory = directory
-        path = os.path.join(directory, "results.csv")
+        meta = os.path.join(directory, "results.json")
+        self.meta = {}
+        if os.path.isfile(meta):
+            with open(meta) as fh:
+                self.meta = json.load(fh)
+        # The table results.json names: results.csv, or results.csv.gz / .zst with `--compress`.
+        name = self.meta.get("output", {}).get("file", "results.csv")
+        path = os.path.join(directory, name)
         if not os.path.isfile(path):
             fail(f"{path}: missing; expected the output of `vacts sweep STUDY --out {directory}`")
-        with open(path, newline="") as fh:
+        if name.endswith(".gz"):
+            opened = gzip.open(path, "rt", newline="")
+        elif name.endswith(".zst"):
+            import zstandard  # python3-zstandard (scripts/setup.sh); only for .zst tables
+            opened = zstandard.open(path, "rt", newline="")
+        else:
+            opened = open(path, newline="")
+        with opened as fh:
             reader = csv.reader(fh)
             try:
                 self.header = next(reader)
@@ -135,11 +150,6 @@ class Table:
                 self.cols[name] = np.array(values, dtype=float)
             else:
                 self.cols[name] = cells
-        meta = os.path.join(directory, "results.json")
-        self.meta = {}
-        if os.path.isfile(meta):
-            with open(meta) as fh:
-                self.meta = json.load(fh)
         for required in ("index", "status", "capacity_margin"):
             if required not in self.cols:
                 fail(f"{path}:1:1: no column `{required}`; expected docs/model.md §9 columns")
