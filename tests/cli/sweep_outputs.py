@@ -6,7 +6,8 @@ implementation of the filter, the columns and the top-N).
 Usage: sweep_outputs.py SCENARIO VACTS WORKDIR STUDY [MPIEXEC]
   options  every option alone and combined: the rows and bytes pandas selects from the full table
   compress results.csv.gz and results.csv.zst: pandas reads each as it is; the same decompressed
-           bytes as the plain table (Python's gzip and zstandard modules, not vacts' reader)
+           bytes as the plain table (Python's gzip and zstandard modules, not vacts' reader); the
+           plotting scripts' reader (scripts/plot_common.py) gives the plain table's columns
   resume   SIGINT mid-run then --resume, per option: the same table (gzip, zstd: a valid
            multi-member / multi-frame file with the same decompressed bytes); other options on
            resume are refused
@@ -33,6 +34,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pandas as pd
 import zstandard
 
@@ -241,6 +243,16 @@ elif scenario == "compress":
         print(f"{kind}: {len(full)} -> {len(data)} bytes ({len(full) / len(data):.1f}x), "
               f"~{members} members; pandas reads it")
         check(len(data) * 2 < len(full) and members > 1, f"{kind}: at least 2x smaller, members")
+        # The plotting scripts read the table results.json names (scripts/plot_common.py).
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                        "scripts"))
+        import plot_common
+        got, want = plot_common.Table(d), plot_common.Table(full_dir)
+        same = [np.array_equal(got.cols[c], want.cols[c], equal_nan=True)
+                if isinstance(want.cols[c], np.ndarray) else got.cols[c] == want.cols[c]
+                for c in want.header]
+        check(got.path.endswith(file) and got.header == want.header and got.n == want.n and
+              all(same), f"{kind}: plot_common.Table reads the table as the plain one")
 
 elif scenario == "resume":
     for name in ("filter", "top_max", "gzip", "zstd", "all"):
