@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "support/case_study.hpp"
+#include "vacts/io/compression.hpp"
+#include "vacts/io/files.hpp"
 #include "vacts/io/text.hpp"
 #include "vacts/study/study.hpp"
 #include "vacts/sweep/sweep.hpp"
@@ -119,6 +121,36 @@ void BM_FormatDoubleDigits(benchmark::State& state) {
                  [digits](char* p, double x) { return io::put_double_digits(p, x, digits); });
 }
 BENCHMARK(BM_FormatDoubleDigits)->Arg(4)->Arg(6)->Arg(8)->Arg(17);
+
+// The table's text compressed (--compress, docs/sweep.md "Output volume"): 4 MiB of the default
+// table's rows (the bench study's first rows) per iteration, as one member into a file of the
+// temporary folder (page cache; truncated every iteration, so no fdatasync). Arg: 1 gzip, 2 zstd.
+// Bytes: uncompressed bytes per second; counter `ratio`: uncompressed / compressed.
+void BM_CompressTable(benchmark::State& state) {
+  const study::Study& s = bench_study();
+  sweep::RowEngine e(s, {});
+  io::TextBuffer b;
+  for (std::uint64_t r = 0; b.size() < (4u << 20); ++r)
+    e.row(r % s.row_count(), b);
+  const std::string_view text = b.view();
+  const auto kind = static_cast<io::Compression>(state.range(0));
+  const fs::path path =
+      fs::temp_directory_path() / ("vacts_compress_bench_" + std::to_string(::getpid()));
+  std::uint64_t out = 0;
+  for (auto _ : state) {
+    io::AppendFile f = io::AppendFile::create(path);
+    const std::unique_ptr<io::Compressor> packer = io::make_compressor(kind);
+    packer->write(text, f);
+    packer->finish(f);
+    out = f.size();
+    f.close();
+  }
+  fs::remove(path);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+  state.counters["ratio"] = static_cast<double>(text.size()) / static_cast<double>(out);
+  state.SetLabel(std::string(io::compression_name(kind)));
+}
+BENCHMARK(BM_CompressTable)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // End to end: the whole 200,000-row table written to a temporary folder (page cache; the fsync
 // of each checkpoint is included).

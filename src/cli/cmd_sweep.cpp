@@ -356,7 +356,7 @@ void add_sweep(CLI::App& app, Run& run) {
                   "(default max)");
   cmd->add_option("--compress", args->output.compress,
                   "none (default), gzip (results.csv.gz) or zstd (results.csv.zst: compressed "
-                  "3.7x faster than gzip, 16 % smaller); pandas reads either as it is");
+                  "about 3x faster than gzip, and 16 % smaller); pandas reads either as it is");
   cmd->add_option("--digits", args->output.digits,
                   "Write the computed quantities with N significant digits (1..17), correctly "
                   "rounded; the axes stay exact (default: the shortest text that reads back to "
