@@ -15,35 +15,36 @@
 
 namespace vacts::io {
 
-std::string_view compression_name(Compression c) {
-  switch (c) {
-    case Compression::gzip:
-      return "gzip";
-    case Compression::zstd:
-      return "zstd";
-    case Compression::none:
-      break;
+namespace {
+/// Each compression's word and table file.
+struct Kind {
+  Compression c;
+  std::string_view name, file;
+};
+constexpr Kind kKinds[] = {{Compression::none, "none", "results.csv"},
+                           {Compression::gzip, "gzip", "results.csv.gz"},
+                           {Compression::zstd, "zstd", "results.csv.zst"}};
+const Kind& kind_of(Compression c) {
+  for (const Kind& k : kKinds) {
+    if (k.c == c) return k;
   }
-  return "none";
+  return kKinds[0];
+}
+}  // namespace
+
+std::string_view compression_name(Compression c) {
+  return kind_of(c).name;
 }
 
 std::optional<Compression> compression_named(std::string_view word) {
-  for (const Compression c : {Compression::none, Compression::gzip, Compression::zstd}) {
-    if (word == compression_name(c)) return c;
+  for (const Kind& k : kKinds) {
+    if (word == k.name) return k.c;
   }
   return std::nullopt;
 }
 
 std::string_view table_file_name(Compression c) {
-  switch (c) {
-    case Compression::gzip:
-      return "results.csv.gz";
-    case Compression::zstd:
-      return "results.csv.zst";
-    case Compression::none:
-      break;
-  }
-  return "results.csv";
+  return kind_of(c).file;
 }
 
 std::unique_ptr<Compressor> make_compressor(Compression c) {
