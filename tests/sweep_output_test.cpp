@@ -268,6 +268,7 @@ TEST_P(OutputCompression, MembersReadBackAsOneStream) {
     io::TableReader in(path);
     std::string back;
     char buf[7];
+    EXPECT_EQ(in.read(buf, 0), 0u);  // nothing asked, nothing read (and no wait)
     for (std::size_t n; (n = in.read(buf, sizeof buf)) > 0;)
       back.append(buf, n);
     EXPECT_EQ(back, text);

@@ -226,6 +226,7 @@ TableReader::TableReader(const std::filesystem::path& path) : impl_(std::make_un
 TableReader::~TableReader() = default;
 
 std::size_t TableReader::read(char* out, std::size_t n) {
+  if (n == 0) return 0;  // nothing asked: not the end (the decoders would wait for room forever)
   Impl& m = *impl_;
   switch (m.kind) {
     case Compression::gzip:

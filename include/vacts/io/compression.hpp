@@ -102,8 +102,8 @@ class TableReader {
   TableReader(TableReader&&) = delete;
   TableReader& operator=(TableReader&&) = delete;
 
-  /// Up to `n` uncompressed bytes into `out`; 0 at the end. Throws IoError (also for a corrupt
-  /// or truncated stream).
+  /// Up to `n` uncompressed bytes into `out`; 0 at the end (or for n = 0). Throws IoError (also for
+  /// a corrupt or truncated stream).
   std::size_t read(char* out, std::size_t n);
 
  private:
