@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -167,6 +168,154 @@ TEST(CertifiedTension, EnclosuresContainTheSlacksAndTheirSlopes) {
   EXPECT_EQ(std::fegetround(), FE_TONEAREST);
 }
 
+TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
+  // The thrust's direction and length as the segment enclosures take them (enclose_thrust): at
+  // 2001 points of each segment, b3 = f / |f| and |f| of f = t v + W e3 (computed here in double,
+  // 1e-13 to cover their rounding) and their chord slopes (1e-6 1/N) lie in the enclosures. Cable
+  // directions over the whole sphere, W from 1 to 30 N, segments around |f|'s minimum, across the
+  // horizontal (v_z < 0) and random ones of widths 1e-9 to 40 N; the geometric case (above the
+  // horizontal at both ends) and the step-by-step one are each met (counted).
+  std::mt19937_64 rng(31);
+  std::printf("seed 31\n");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int geometric = 0, stepwise = 0, around_min = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double th = std::acos(2.0 * u(rng) - 1.0), ph = 2.0 * std::numbers::pi * u(rng);
+    const Vec3 v(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+    const double W = 1.0 + 29.0 * u(rng);
+    const double t_min = -W * v.z() / v.squaredNorm(), t_flat = v.z() < 0.0 ? -W / v.z() : 0.0;
+    double a = 0.0, b = 0.0;
+    switch (trial % 3) {
+      case 0:  // around the minimum of |f|
+        a = std::max(0.0, t_min - 10.0 * u(rng));
+        b = t_min + 10.0 * u(rng);
+        break;
+      case 1:  // around the horizontal
+        a = std::max(0.0, t_flat - 10.0 * u(rng));
+        b = t_flat + 10.0 * u(rng);
+        break;
+      default: {
+        const double w = 40.0 * std::pow(10.0, -9.0 * u(rng));
+        a = 40.0 * u(rng);
+        b = a + w;
+      }
+    }
+    const ThrustEnclosure e = enclose_thrust(v, W, a, b);
+    if (!e.ok) continue;
+    (e.geometric ? geometric : stepwise) += 1;
+    around_min += e.geometric && a < t_min && t_min < b ? 1 : 0;
+    double prev_b3[3] = {}, prev_n = 0.0, t_prev = a;
+    for (int i = 0; i <= 2000; ++i) {
+      const double t = i == 2000 ? b : a + (b - a) * i / 2000.0;
+      const Vec3 f = t * v + W * Vec3::UnitZ();
+      const double n = f.norm();
+      const Vec3 b3 = f / n;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GE(b3[k], e.b3_lower[k] - 1e-13) << "trial " << trial << " k " << k << " t " << t;
+        ASSERT_LE(b3[k], e.b3_upper[k] + 1e-13) << "trial " << trial << " k " << k << " t " << t;
+      }
+      ASSERT_GE(n, e.norm_lower - 1e-13 * n) << "trial " << trial << " t " << t;
+      ASSERT_LE(n, e.norm_upper + 1e-13 * n) << "trial " << trial << " t " << t;
+      if (i > 0 && t - t_prev > 1e-4) {
+        for (int k = 0; k < 3; ++k) {
+          const double slope = (b3[k] - prev_b3[k]) / (t - t_prev);
+          ASSERT_GE(slope, e.db3_lower[k] - 1e-6) << "trial " << trial << " k " << k;
+          ASSERT_LE(slope, e.db3_upper[k] + 1e-6) << "trial " << trial << " k " << k;
+        }
+        const double slope = (n - prev_n) / (t - t_prev);
+        ASSERT_GE(slope, e.dnorm_lower - 1e-6) << "trial " << trial;
+        ASSERT_LE(slope, e.dnorm_upper + 1e-6) << "trial " << trial;
+      }
+      for (int k = 0; k < 3; ++k)
+        prev_b3[k] = b3[k];
+      prev_n = n;
+      t_prev = t;
+    }
+  }
+  std::printf("segments: %d geometric (%d around |f|'s minimum), %d step by step\n", geometric,
+              around_min, stepwise);
+  EXPECT_GT(geometric, 150);
+  EXPECT_GT(around_min, 30);
+  EXPECT_GT(stepwise, 50);
+}
+
+TEST(CertifiedTension, ThrustGeometryEnclosuresContainTheSlacksInEveryCase) {
+  // The segment enclosures take the thrust's direction and length from its geometry
+  // (certify_kernel.cpp thrust_of, docs/model.md §11 "The thrust's direction"): b3 hulled from
+  // its ends where the thrust stays above the horizontal, |f| with its interior minimum where
+  // f . v changes sign inside the segment, step by step where the thrust is below the horizontal
+  // at an end. Each case is met here on purpose (counted), and every slack and chord slope at 401
+  // points of each segment must lie in its enclosure (1e-12, 1e-6 1/N as above): segments around
+  // the minimum of |f| (t* = -W v_z / |v|^2), segments across the horizontal (t = -W / v_z) and
+  // random ones, on random systems whose cables run from vertical to 85 deg, and for every
+  // other trial from 95 to 175 deg (v, payload -> quadrotor, points down: the quadrotor below the
+  // payload, the only case where |f| has a minimum at t > 0 and the thrust can pass the
+  // horizontal).
+  std::mt19937_64 rng(29);
+  std::printf("seed 29\n");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int above = 0, around_min = 0, across = 0, below = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    System sys = random_system(rng);
+    if (trial % 2 == 1) {
+      for (auto& c : sys.cables)
+        c.inclination = (95.0 + 80.0 * u(rng)) * std::numbers::pi / 180.0;
+    }
+    const QuadStaticsModel q = model_of(sys, 1);
+    const double lo = q.cable[0].tension_min, hi = range_hi(q);
+    if (!(hi > lo)) continue;
+    const SingleCableFeasibility hc(q);
+    const Vec3 v = q.cable[0].v;
+    const double W = q.mass * q.g0;
+    const double t_min = -W * v.z() / v.squaredNorm();      // |f| smallest
+    const double t_flat = v.z() < 0.0 ? -W / v.z() : -1.0;  // f_z = 0
+    std::vector<std::pair<double, double>> segs;
+    for (const double c : {t_min, t_flat}) {
+      if (!(c > lo && c < hi)) continue;
+      for (const double w : {1e-6, 1e-3, 0.1, 1.0, 5.0})
+        segs.emplace_back(std::max(lo, c - w * u(rng)), std::min(hi, c + w * u(rng)));
+    }
+    double a, b;
+    random_segment(rng, lo, hi, a, b);
+    segs.emplace_back(a, b);
+    segs.emplace_back(lo, hi);
+    for (const auto& [sa, sb] : segs) {
+      SlackEnclosure e[9];
+      if (!(sa < sb) || !enclose_slacks(hc, sa, sb, e)) continue;
+      const bool up = W + sa * v.z() > 0.0 && W + sb * v.z() > 0.0;
+      (up ? above : below) += 1;
+      around_min += up && sa < t_min && t_min < sb ? 1 : 0;
+      across += sa < t_flat && t_flat < sb ? 1 : 0;
+      double prev[9] = {};
+      double t_prev = sa;
+      for (int i = 0; i <= 400; ++i) {
+        const double t = i == 400 ? sb : sa + (sb - sa) * i / 400.0;
+        double g[9];
+        int arg = 0;
+        hc.slacks(t, g, arg);
+        for (int k = 0; k < hc.count(); ++k) {
+          ASSERT_GE(g[k], e[k].lower - 1e-12) << "trial " << trial << " slack " << k << " t " << t;
+          ASSERT_LE(g[k], e[k].upper + 1e-12) << "trial " << trial << " slack " << k << " t " << t;
+          if (i > 0 && t - t_prev > 1e-4) {
+            const double slope = (g[k] - prev[k]) / (t - t_prev);
+            ASSERT_GE(slope, e[k].dlower - 1e-6) << "trial " << trial << " slack " << k;
+            ASSERT_LE(slope, e[k].dupper + 1e-6) << "trial " << trial << " slack " << k;
+          }
+          prev[k] = g[k];
+        }
+        t_prev = t;
+      }
+    }
+  }
+  std::printf(
+      "segments: %d above the horizontal (%d around |f|'s minimum), %d below at an end (%d "
+      "across it)\n",
+      above, around_min, below, across);
+  EXPECT_GT(above, 100);
+  EXPECT_GT(around_min, 20);
+  EXPECT_GT(below, 5);
+}
+
 TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
   // docs/model.md §11: the certification evaluates its enclosures 2 (SSE2), 4 (AVX2) or 8
   // (AVX-512) at a time; every lane must be bitwise the enclosure of one evaluation (the same IEEE
@@ -263,6 +412,37 @@ TEST(CertifiedTension, BisectionBatchGivesTheMidpointsPlainEnclosure) {
     }
   }
   EXPECT_GT(compared, 3000);
+  // Every point as a segment with derivatives gives the plain enclosure's bits, also at the
+  // range's ends (t = 0: a vertical thrust, whose f_z equals |f|), from the thrust's geometry or
+  // step by step (cables from vertical to 175°: some below the horizontal at large tensions).
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int points = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    System sys = random_system(rng);
+    if (trial % 2 == 1) {
+      for (auto& c : sys.cables)
+        c.inclination = (95.0 + 80.0 * u(rng)) * std::numbers::pi / 180.0;
+    }
+    const QuadStaticsModel q = model_of(sys, 1);
+    const double lo = q.cable[0].tension_min, hi = range_hi(q);
+    if (!(hi > lo)) continue;
+    const SingleCableFeasibility hc(q);
+    const double t[8] = {0.0, lo, hi, lo + (hi - lo) * u(rng), lo + (hi - lo) * u(rng),
+                         lo + 1e-9 * (hi - lo), hi - 1e-9 * (hi - lo), 0.5 * lo + 0.5 * hi};
+    bool okp[8], okd[8];
+    SlackEnclosure ep[72], ed[72];
+    enclose_slacks_batch(hc, t, t, 8, 8, false, okp, ep);
+    enclose_slacks_batch(hc, t, t, 8, 8, true, okd, ed);
+    for (int l = 0; l < 8; ++l) {
+      ASSERT_EQ(okp[l], okd[l]) << "trial " << trial << " t " << t[l];
+      for (int k = 0; okp[l] && k < hc.count(); ++k) {
+        EXPECT_TRUE(same_bits(ep[l * 9 + k].lower, ed[l * 9 + k].lower)) << trial << " " << l;
+        EXPECT_TRUE(same_bits(ep[l * 9 + k].upper, ed[l * 9 + k].upper)) << trial << " " << l;
+        ++points;
+      }
+    }
+  }
+  EXPECT_GT(points, 1500);
 }
 
 TEST(CertifiedTension, RowsCertifiedTogetherEqualOneByOne) {

@@ -161,6 +161,7 @@ struct Ops;
 template <>
 struct Ops<I> {
   using S = double;
+  static constexpr int kLanes = 1;
   [[gnu::always_inline]] static double max(double a, double b) { return std::max(a, b); }
   [[gnu::always_inline]] static double sqrt(double a) { return std::sqrt(a); }
   [[gnu::always_inline]] static double zero() { return 0.0; }
@@ -168,6 +169,7 @@ struct Ops<I> {
 template <int W>
 struct Ops<IV<W>> {
   using S = typename IV<W>::V;
+  static constexpr int kLanes = W;
   [[gnu::always_inline]] static S max(S a, S b) { return Lanes<W>::max(a, b); }
   [[gnu::always_inline]] static S sqrt(S a) { return Lanes<W>::sqrt(a); }
   [[gnu::always_inline]] static S zero() { return Lanes<W>::splat(0.0); }
@@ -290,8 +292,10 @@ template <Interval J>
 [[gnu::always_inline]] inline double mul_pos(double a, double p) {
   return a * p;
 }
-[[gnu::always_inline]] inline I hull(const I& a, const I& b) {
-  return I::raw(std::max(a.nlo, b.nlo), std::max(a.hi, b.hi));
+template <Interval J>
+[[gnu::always_inline]] inline J hull(const J& a, const J& b) {
+  using O = Ops<J>;
+  return J::raw(O::max(a.nlo, b.nlo), O::max(a.hi, b.hi));
 }
 [[gnu::always_inline]] inline I intersect(const I& a, const I& b) {
   return I::raw(std::min(a.nlo, b.nlo), std::min(a.hi, b.hi));

@@ -10,25 +10,143 @@
 
 #include "certify_batch.hpp"
 #include "certify_interval.hpp"
+#include "vacts/model/system.hpp"
 #include "vacts/wrench/tension_certify.hpp"
 
 namespace vacts::wrench {
 
 using namespace certify;  // the interval types (src/wrench/certify_interval.hpp)
 
+namespace {
+
+/// Lane l of a mask of vector comparisons, or the comparison itself for one interval.
+[[gnu::always_inline]] inline long lane_of(bool m, int /*l*/) {
+  return m ? 1 : 0;
+}
+[[gnu::always_inline]] inline long lane_of(int m, int /*l*/) {
+  return m;
+}
+template <class M>
+[[gnu::always_inline]] inline long lane_of(const M& m, int l) {
+  return m[l];
+}
+
+/// The thrust f = t v + W e3 (W = m_j g0, v the cable's unit direction), its direction b3 = f / |f|
+/// and its length |f| at the tensions t, as the kernel computes them: 1 done, 0 refused (|f|
+/// not above 1e-24 N^2 for every t).
+template <class T>
+[[gnu::always_inline]] inline int thrust_of(const T& t, double vx, double vy, double vz, double W,
+                                            T* b3, T& fz) {
+  using std::sqrt;
+  const T fx = t * vx, fy = t * vy, fzc = t * vz + W;
+  const T n2 = sq(fx) + sq(fy) + sq(fzc);
+  if (above(n2, 1e-24) != 1) return 0;
+  fz = sqrt(n2);
+  const T inv_fz = 1.0 / fz;
+  b3[0] = mul_pos(fx, inv_fz);
+  b3[1] = mul_pos(fy, inv_fz);
+  b3[2] = mul_pos(fzc, inv_fz);
+  return 1;
+}
+
+/// The same over segments with derivatives, enclosed from the geometry of f rather than step by
+/// step (docs/model.md §11 "The thrust's direction"): as t runs over [a, b], f moves along a line
+/// in the plane of e3 and v, so b3 turns monotonically, in that plane, from b3(a) to b3(b) by an
+/// angle phi from e3 that grows with t (tan phi = t |v_h| / (W + t v_z), whose derivative is
+/// |v_h| W / (W + t v_z)^2 >= 0). While the thrust stays above the horizontal (W + t v_z > 0 at a
+/// and b, hence on [a, b]), phi < 90 deg, so each component of b3, sin(phi) times a component of
+/// v_h / |v_h| or cos(phi), is monotone in t: its range is the hull of its values at a and b,
+/// enclosed as points. |f|^2 = s t^2 + 2 W v_z t + W^2 (s = |v|^2) is convex in t: its largest
+/// value at a or b, its smallest there too where the derivative 2 (s t + W v_z) has one sign on
+/// [a, b], else W^2 (s - v_z^2) / s (its minimum over every t). The derivatives are b3' = (v -
+/// (b3 . v) b3) / |f| and |f|' = b3 . v over those ranges. The step-by-step enclosures lose
+/// nearly every dependency over wide segments (docs/sweep.md "Figures", Session 13: on the case
+/// study's first cable the binding slack's derivative over [0, 3.73] N is [-0.0912, -0.0877], its
+/// step-by-step enclosure [-0.43, +0.28], with these [-0.138, -0.025]). Below the horizontal at
+/// an end (in every lane), the step-by-step enclosure; lanes that differ: refused (-1), the
+/// caller evaluates them apart. At a point (a = b) the value parts are bitwise those of
+/// thrust_of on the point.
+template <Interval J>
+[[gnu::always_inline]] inline int thrust_of(const DT<J>& t, double vx, double vy, double vz,
+                                            double W, DT<J>* b3, DT<J>& fz) {
+  using O = Ops<J>;
+  using S = typename O::S;
+  const S a = -t.v.nlo, b = t.v.hi;
+  const J ta = J::raw(-a, a), tb = J::raw(-b, b);
+  const J fza = ta * vz + W, fzb = tb * vz + W;
+  // Above the horizontal by more than 1e-12 N: |f|^2 >= f_z^2 > 1e-24, so that the ends need no
+  // test of their own (thrust_of on a point would pass it).
+  const int up_a = above(fza, 1e-12), up_b = above(fzb, 1e-12);
+  if (up_a == -1 || up_b == -1) return -1;
+  if (up_a != 1 || up_b != 1) {  // below the horizontal at an end: step by step
+    using std::sqrt;
+    const DT<J> fx = t * vx, fy = t * vy, fzc = t * vz + W;
+    const DT<J> n2 = sq(fx) + sq(fy) + sq(fzc);
+    if (above(n2, 1e-24) != 1) return 0;
+    fz = sqrt(n2);
+    const DT<J> inv_fz = 1.0 / fz;
+    b3[0] = mul_pos(fx, inv_fz);
+    b3[1] = mul_pos(fy, inv_fz);
+    b3[2] = mul_pos(fzc, inv_fz);
+    return 1;
+  }
+  // The ends, as thrust_of on points computes them (the same operations, hence the same bits).
+  J ea[3], eb[3], na, nb;
+  const auto ends = [&](const J& tt, const J& fzc, J* e, J& n) {
+    using std::sqrt;
+    const J fx = tt * vx, fy = tt * vy;
+    n = sqrt(sq(fx) + sq(fy) + sq(fzc));
+    const J inv = 1.0 / n;
+    e[0] = mul_pos(fx, inv);
+    e[1] = mul_pos(fy, inv);
+    e[2] = mul_pos(fzc, inv);
+  };
+  ends(ta, fza, ea, na);
+  ends(tb, fzb, eb, nb);
+  const J bv[3] = {hull(ea[0], eb[0]), hull(ea[1], eb[1]), hull(ea[2], eb[2])};
+  // |f| above: the larger end's. Below: the smaller end's where |f| is monotone on [a, b] (the
+  // sign of f . v = |f| (b3 . v), which grows with t, the same at both ends; or a point), else
+  // |f|'s smallest value over every t, W sqrt((vx^2 + vy^2) / s); and, but at a point, never
+  // below f_z's smaller end (|f| >= f_z, linear in t): the larger of two lower bounds is one.
+  const J dot_a = ea[0] * vx + ea[1] * vy + ea[2] * vz;
+  const J dot_b = eb[0] * vx + eb[1] * vy + eb[2] * vz;
+  const S zero = O::zero();
+  const auto mono = (-dot_a.nlo >= zero) | (dot_b.hi <= zero) | (a == b);
+  S n_any = O::max(na.nlo, nb.nlo);  // -min(lower ends)
+  bool all_mono = true;  // the usual case (v_z >= 0 and t >= 0: f . v > 0): no minimum inside
+  for (int l = 0; l < O::kLanes; ++l)
+    all_mono = all_mono && lane_of(mono, l) != 0;
+  if (!all_mono) {
+    const I vv = sq(I(vx)) + sq(I(vy)), m2 = (sq(I(W)) * vv) * reciprocal(vv + sq(I(vz)));
+    const double low = std::sqrt(std::max(m2.lower(), 0.0)) * (1.0 - 0x1p-51);
+    n_any = O::max(n_any, mono ? zero - HUGE_VAL : zero - low);  // and the global minimum
+  }
+  const S n_fz = O::max(fza.nlo, fzb.nlo);  // -min(f_z at the ends) < 0
+  // -max(lower bounds); at a point the end's alone, as thrust_of on it (at t = 0, f_z = |f|
+  // exactly, and the two lower bounds differ in their rounding).
+  const S n_norm = (a == b) ? n_any : -O::max(-n_any, -n_fz);
+  const J norm = J::raw(n_norm, O::max(na.hi, nb.hi));
+  const J dot = bv[0] * vx + bv[1] * vy + bv[2] * vz;  // |f|' = b3 . v
+  const J inv = reciprocal(norm);
+  const double vr[3] = {vx, vy, vz};
+  for (int r = 0; r < 3; ++r)
+    b3[r] = DT<J>(bv[r], (vr[r] - dot * bv[r]) * inv);
+  fz = DT<J>(norm, dot);
+  return 1;
+}
+
+}  // namespace
+
 template <class T>
 bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit as
-  // §3) in the same order, on T. A select the kernel makes per point is made here only where it
-  // holds over the whole interval; where it does not, the enclosure is refused (returns false).
+  // §3) in the same order, on T (the thrust's direction over a segment with derivatives from its
+  // geometry: thrust_of). A select the kernel makes per point is made here only where it holds
+  // over the whole interval; where it does not, the enclosure is refused (returns false).
   using std::sqrt;
   const double vx = v_.x(), vy = v_.y(), vz = v_.z();
-  const T fx = t * vx, fy = t * vy, fzc = t * vz + W_;
-  const T n2 = sq(fx) + sq(fy) + sq(fzc);
-  if (above(n2, 1e-24) != 1) return false;
-  const T fz = sqrt(n2);
-  const T inv_fz = 1.0 / fz;
-  const T b3[3] = {mul_pos(fx, inv_fz), mul_pos(fy, inv_fz), mul_pos(fzc, inv_fz)};
+  T b3[3], fz;
+  if (thrust_of(t, vx, vy, vz, W_, b3, fz) != 1) return false;
   const double cyaw = cy_, syaw = sy_;
   const T cx = -(b3[2] * syaw), cy = b3[2] * cyaw, cz = b3[0] * syaw - b3[1] * cyaw;
   const T c2 = sq(cx) + sq(cy) + sq(cz);
@@ -87,6 +205,31 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
 }
 
 template bool SingleCableFeasibility::slacks_of<double>(const double&, double*) const;
+
+ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
+  ThrustEnclosure out;
+  if (!(std::isfinite(a) && std::isfinite(b) && a <= b && std::isfinite(W) && W > 0.0 &&
+        model::all_finite(v)))
+    return out;
+  const RoundingGuard guard;
+  D b3[3], fz;
+  const int r = thrust_of(D(I(a, b), I(1.0)), v.x(), v.y(), v.z(), W, b3, fz);
+  if (r != 1) return out;
+  out.ok = true;
+  const I fza = I(a) * v.z() + W, fzb = I(b) * v.z() + W;
+  out.geometric = fza.lower() > 0.0 && fzb.lower() > 0.0;
+  for (int k = 0; k < 3; ++k) {
+    out.b3_lower[k] = b3[k].v.lower();
+    out.b3_upper[k] = b3[k].v.upper();
+    out.db3_lower[k] = b3[k].d.lower();
+    out.db3_upper[k] = b3[k].d.upper();
+  }
+  out.norm_lower = fz.v.lower();
+  out.norm_upper = fz.v.upper();
+  out.dnorm_lower = fz.d.lower();
+  out.dnorm_upper = fz.d.upper();
+  return out;
+}
 
 bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out) {
   const RoundingGuard guard;
@@ -197,8 +340,8 @@ bool has_avx2() {
 // Eight lanes where the processor has AVX-512 (F, DQ, VL, as the statics kernel's variant): one
 // 512-bit instruction per operation (even where the processor executes it as two 256-bit halves,
 // as AMD Zen 4 does, a batch of 8 hides the latency of the kernel's chain of square roots and
-// divisions that a batch of 4 waits on). this file is compiled with -ffp-contract=off: AVX-512F has fused
-// multiply-adds, and a contraction would round once where the other variants round twice.
+// divisions that a batch of 4 waits on). this file is compiled with -ffp-contract=off: AVX-512F has
+// fused multiply-adds, and a contraction would round once where the other variants round twice.
 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void points8(
     const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
   point_enclosures<8>(hc, t, ok, out);

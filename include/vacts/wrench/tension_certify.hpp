@@ -58,6 +58,18 @@ struct SlackEnclosure {
 /// be enclosed (SingleCableFeasibility::slacks_of). For tests and diagnostics.
 bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out);
 
+/// Enclosures of the thrust f = t v + W e3 over the tensions t in [a, b] (N), as the segment
+/// enclosures take them (docs/model.md §11 "The thrust's direction"): its direction b3 = f / |f|
+/// (world frame) and length |f| (N), each with its derivative in t (1/N, and 1). `v`: the cable's
+/// unit direction (payload -> quadrotor, world frame); `W` = m_j g0 (N). geometric: from the
+/// thrust's geometry (above the horizontal at a and b), else step by step. For tests.
+struct ThrustEnclosure {
+  bool ok = false, geometric = false;
+  double b3_lower[3], b3_upper[3], db3_lower[3], db3_upper[3];
+  double norm_lower, norm_upper, dnorm_lower, dnorm_upper;
+};
+ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b);
+
 /// The enclosures the certification evaluates in batches, for tests and benchmarks: n <= 8
 /// segments [a[l], b[l]] (N) evaluated together in `lanes` = 1, 2, 4 or 8 lanes (8: AVX-512, 4:
 /// AVX2, where the processor has them, else as batches of 4 or 2), with derivatives
