@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "support/case_study.hpp"
@@ -90,6 +91,51 @@ bool random_cable(std::mt19937_64& rng, QuadStaticsModel& q, double& lo, double&
   return hi > lo;
 }
 
+/// A random_system, whose cables run from 95 to 175 deg instead on odd trials: v (payload ->
+/// quadrotor) points down, the quadrotor below its payload, the only case where |f| has its
+/// minimum at a tension t > 0 and the thrust can pass the horizontal.
+System random_system_either_side(std::mt19937_64& rng, int trial) {
+  System sys = random_system(rng);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  if (trial % 2 == 1) {
+    for (auto& c : sys.cables)
+      c.inclination = (95.0 + 80.0 * u(rng)) * std::numbers::pi / 180.0;
+  }
+  return sys;
+}
+
+/// Whether every slack the double kernel computes at n + 1 points of [a, b] lies in its
+/// enclosure e (to its rounding, 1e-12), and every chord slope between consecutive points more
+/// than 1e-4 N apart in the derivative's (mean value theorem; the slopes' rounding is below 1e-12
+/// / spacing, covered by 1e-6 1/N). The first failure is reported with `what`.
+::testing::AssertionResult slacks_inside(const SingleCableFeasibility& hc, double a, double b,
+                                         const SlackEnclosure* e, int n, const std::string& what) {
+  double prev[9] = {};
+  double t_prev = a;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i == n ? b : a + (b - a) * i / n;
+    double g[9];
+    int arg = 0;
+    hc.slacks(t, g, arg);
+    for (int k = 0; k < hc.count(); ++k) {
+      if (!(e[k].lower <= e[k].upper && g[k] >= e[k].lower - 1e-12 && g[k] <= e[k].upper + 1e-12))
+        return ::testing::AssertionFailure()
+               << what << ": slack " << k << " at t " << t << " is " << g[k] << ", enclosed ["
+               << e[k].lower << ", " << e[k].upper << "]";
+      if (i > 0 && t - t_prev > 1e-4) {
+        const double slope = (g[k] - prev[k]) / (t - t_prev);
+        if (!(slope >= e[k].dlower - 1e-6 && slope <= e[k].dupper + 1e-6))
+          return ::testing::AssertionFailure()
+                 << what << ": slope of slack " << k << " at t " << t << " is " << slope
+                 << ", enclosed [" << e[k].dlower << ", " << e[k].dupper << "]";
+      }
+      prev[k] = g[k];
+    }
+    t_prev = t;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 /// A random segment [a, b] of [lo, hi] (N) whose width is (hi - lo) 10^(-9 u), u uniform in
 /// [0, 1): from 1e-9 of the range to all of it, placed uniformly.
 void random_segment(std::mt19937_64& rng, double lo, double hi, double& a, double& b) {
@@ -141,26 +187,7 @@ TEST(CertifiedTension, EnclosuresContainTheSlacksAndTheirSlopes) {
       SlackEnclosure e[9];
       if (!enclose_slacks(hc, a, b, e)) continue;
       ++enclosed;
-      double prev[9] = {};
-      double t_prev = a;
-      for (int i = 0; i <= 40; ++i) {
-        const double t = i == 40 ? b : a + (b - a) * i / 40.0;
-        double g[9];
-        int arg = 0;
-        hc.slacks(t, g, arg);
-        for (int k = 0; k < hc.count(); ++k) {
-          ASSERT_LE(e[k].lower, e[k].upper);
-          EXPECT_GE(g[k], e[k].lower - 1e-12) << "trial " << trial << " slack " << k;
-          EXPECT_LE(g[k], e[k].upper + 1e-12) << "trial " << trial << " slack " << k;
-          if (i > 0 && t - t_prev > 1e-4) {
-            const double slope = (g[k] - prev[k]) / (t - t_prev);
-            EXPECT_GE(slope, e[k].dlower - 1e-6) << "trial " << trial << " slack " << k;
-            EXPECT_LE(slope, e[k].dupper + 1e-6) << "trial " << trial << " slack " << k;
-          }
-          prev[k] = g[k];
-        }
-        t_prev = t;
-      }
+      EXPECT_TRUE(slacks_inside(hc, a, b, e, 40, "trial " + std::to_string(trial)));
     }
   }
   EXPECT_GT(enclosed, 200);
@@ -256,12 +283,7 @@ TEST(CertifiedTension, ThrustGeometryEnclosuresContainTheSlacksInEveryCase) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int above = 0, around_min = 0, across = 0, below = 0;
   for (int trial = 0; trial < 80; ++trial) {
-    System sys = random_system(rng);
-    if (trial % 2 == 1) {
-      for (auto& c : sys.cables)
-        c.inclination = (95.0 + 80.0 * u(rng)) * std::numbers::pi / 180.0;
-    }
-    const QuadStaticsModel q = model_of(sys, 1);
+    const QuadStaticsModel q = model_of(random_system_either_side(rng, trial), 1);
     const double lo = q.cable[0].tension_min, hi = range_hi(q);
     if (!(hi > lo)) continue;
     const SingleCableFeasibility hc(q);
@@ -286,25 +308,7 @@ TEST(CertifiedTension, ThrustGeometryEnclosuresContainTheSlacksInEveryCase) {
       (up ? above : below) += 1;
       around_min += up && sa < t_min && t_min < sb ? 1 : 0;
       across += sa < t_flat && t_flat < sb ? 1 : 0;
-      double prev[9] = {};
-      double t_prev = sa;
-      for (int i = 0; i <= 400; ++i) {
-        const double t = i == 400 ? sb : sa + (sb - sa) * i / 400.0;
-        double g[9];
-        int arg = 0;
-        hc.slacks(t, g, arg);
-        for (int k = 0; k < hc.count(); ++k) {
-          ASSERT_GE(g[k], e[k].lower - 1e-12) << "trial " << trial << " slack " << k << " t " << t;
-          ASSERT_LE(g[k], e[k].upper + 1e-12) << "trial " << trial << " slack " << k << " t " << t;
-          if (i > 0 && t - t_prev > 1e-4) {
-            const double slope = (g[k] - prev[k]) / (t - t_prev);
-            ASSERT_GE(slope, e[k].dlower - 1e-6) << "trial " << trial << " slack " << k;
-            ASSERT_LE(slope, e[k].dupper + 1e-6) << "trial " << trial << " slack " << k;
-          }
-          prev[k] = g[k];
-        }
-        t_prev = t;
-      }
+      ASSERT_TRUE(slacks_inside(hc, sa, sb, e, 400, "trial " + std::to_string(trial)));
     }
   }
   std::printf(
@@ -418,17 +422,18 @@ TEST(CertifiedTension, BisectionBatchGivesTheMidpointsPlainEnclosure) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int points = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    System sys = random_system(rng);
-    if (trial % 2 == 1) {
-      for (auto& c : sys.cables)
-        c.inclination = (95.0 + 80.0 * u(rng)) * std::numbers::pi / 180.0;
-    }
-    const QuadStaticsModel q = model_of(sys, 1);
+    const QuadStaticsModel q = model_of(random_system_either_side(rng, trial), 1);
     const double lo = q.cable[0].tension_min, hi = range_hi(q);
     if (!(hi > lo)) continue;
     const SingleCableFeasibility hc(q);
-    const double t[8] = {0.0, lo, hi, lo + (hi - lo) * u(rng), lo + (hi - lo) * u(rng),
-                         lo + 1e-9 * (hi - lo), hi - 1e-9 * (hi - lo), 0.5 * lo + 0.5 * hi};
+    const double t[8] = {0.0,
+                         lo,
+                         hi,
+                         lo + (hi - lo) * u(rng),
+                         lo + (hi - lo) * u(rng),
+                         lo + 1e-9 * (hi - lo),
+                         hi - 1e-9 * (hi - lo),
+                         0.5 * lo + 0.5 * hi};
     bool okp[8], okd[8];
     SlackEnclosure ep[72], ed[72];
     enclose_slacks_batch(hc, t, t, 8, 8, false, okp, ep);
