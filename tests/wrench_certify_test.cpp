@@ -200,8 +200,9 @@ TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
   // 2001 points of each segment, b3 = f / |f| and |f| of f = t v + W e3 (computed here in double,
   // 1e-13 to cover their rounding) and their chord slopes (1e-6 1/N) lie in the enclosures. Cable
   // directions over the whole sphere, W from 1 to 30 N, segments around |f|'s minimum, across the
-  // horizontal (v_z < 0) and random ones of widths 1e-9 to 40 N; the geometric case (above the
-  // horizontal at both ends) and the step-by-step one are each met (counted).
+  // horizontal (v_z < 0), across t = 0, and random ones of widths 1e-9 to 40 N; the geometric
+  // case (above the horizontal at both ends, t >= 0) and the step-by-step one are each met
+  // (counted).
   std::mt19937_64 rng(31);
   std::printf("seed 31\n");
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -212,7 +213,11 @@ TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
     const double W = 1.0 + 29.0 * u(rng);
     const double t_min = -W * v.z() / v.squaredNorm(), t_flat = v.z() < 0.0 ? -W / v.z() : 0.0;
     double a = 0.0, b = 0.0;
-    switch (trial % 3) {
+    switch (trial % 4) {
+      case 3:  // across t = 0 (no tension is negative, but the enclosure must hold anyway)
+        a = -10.0 * u(rng);
+        b = 10.0 * u(rng);
+        break;
       case 0:  // around the minimum of |f|
         a = std::max(0.0, t_min - 10.0 * u(rng));
         b = t_min + 10.0 * u(rng);
