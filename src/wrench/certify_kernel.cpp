@@ -54,9 +54,10 @@ template <class T>
 /// in the plane of e3 and v, so b3 turns monotonically, in that plane, from b3(a) to b3(b) by an
 /// angle phi from e3 that grows with t (tan phi = t |v_h| / (W + t v_z), whose derivative is
 /// |v_h| W / (W + t v_z)^2 >= 0). While the thrust stays above the horizontal (W + t v_z > 1e-12 N
-/// at a and b, hence on [a, b]) and t >= 0, 0 <= phi < 90 deg, so each component of b3, sin(phi)
-/// times a component of v_h / |v_h| or cos(phi), is monotone in t: its range is the hull of its
-/// values at a and b,
+/// at a and b, hence on [a, b]), |phi| < 90 deg, so each component of b3, sin(phi) times a
+/// component of v_h / |v_h| or cos(phi), is monotone in t (cos(phi) on either side of t = 0,
+/// where phi = 0: across it, its upper bound is 1): its range is the hull of its values at a and
+/// b,
 /// enclosed as points. |f|^2 = s t^2 + 2 W v_z t + W^2 (s = |v|^2) is convex in t: its largest
 /// value at a or b, its smallest there too where the derivative 2 (s t + W v_z) has one sign on
 /// [a, b], else W^2 (s - v_z^2) / s (its minimum over every t). The derivatives are b3' = (v -
@@ -64,8 +65,8 @@ template <class T>
 /// nearly every dependency over wide segments (docs/sweep.md "Figures", Session 13: on the case
 /// study's first cable the binding slack's derivative over [0, 3.73] N is [-0.0912, -0.0877], its
 /// step-by-step enclosure [-0.43, +0.28], with these [-0.138, -0.025]). Below the horizontal at
-/// an end, or from a t < 0 (in every lane), the step-by-step enclosure; lanes that differ: refused
-/// (-1), the caller evaluates them apart. At a point (a = b) the value parts are bitwise those of
+/// an end (in every lane), the step-by-step enclosure; lanes that differ: refused (-1), the caller
+/// evaluates them apart. At a point (a = b) the value parts are bitwise those of
 /// thrust_of on the point.
 template <Interval J>
 [[gnu::always_inline]] inline int thrust_of(const DT<J>& t, double vx, double vy, double vz,
@@ -76,12 +77,10 @@ template <Interval J>
   const J ta = J::raw(-a, a), tb = J::raw(-b, b);
   const J fza = ta * vz + W, fzb = tb * vz + W;
   // Above the horizontal by more than 1e-12 N: |f|^2 >= f_z^2 > 1e-24, so that the ends need no
-  // test of their own (thrust_of on a point would pass it). And t >= 0 (tensions are): across
-  // t = 0, phi would pass 0 and cos(phi) have its largest value inside.
+  // test of their own (thrust_of on a point would pass it).
   const int up_a = above(fza, 1e-12), up_b = above(fzb, 1e-12);
-  const int from_0 = above(ta, -0x1p-1074);  // a > -(least subnormal): a >= 0
-  if (up_a == -1 || up_b == -1 || from_0 == -1) return -1;
-  if (up_a != 1 || up_b != 1 || from_0 != 1) {  // below the horizontal, or t < 0: step by step
+  if (up_a == -1 || up_b == -1) return -1;
+  if (up_a != 1 || up_b != 1) {  // below the horizontal at an end: step by step
     using std::sqrt;
     const DT<J> fx = t * vx, fy = t * vy, fzc = t * vz + W;
     const DT<J> n2 = sq(fx) + sq(fy) + sq(fzc);
@@ -106,14 +105,17 @@ template <Interval J>
   };
   ends(ta, fza, ea, na);
   ends(tb, fzb, eb, nb);
-  const J bv[3] = {hull(ea[0], eb[0]), hull(ea[1], eb[1]), hull(ea[2], eb[2])};
+  J bv[3] = {hull(ea[0], eb[0]), hull(ea[1], eb[1]), hull(ea[2], eb[2])};
+  // Across t = 0 (never a tension, but the enclosure holds for any t) phi passes 0, where
+  // b3_z = cos(phi) = 1 is its largest value: the upper bound 1 there (|b3| = 1 everywhere).
+  const S zero = O::zero();
+  bv[2].hi = ((a < zero) & (b > zero)) ? O::max(bv[2].hi, zero + 1.0) : bv[2].hi;
   // |f| above: the larger end's. Below: the smaller end's where |f| is monotone on [a, b] (the
   // sign of f . v = |f| (b3 . v), which grows with t, the same at both ends; or a point), else
   // |f|'s smallest value over every t, W sqrt((vx^2 + vy^2) / s); and, but at a point, never
   // below f_z's smaller end (|f| >= f_z, linear in t): the larger of two lower bounds is one.
   const J dot_a = ea[0] * vx + ea[1] * vy + ea[2] * vz;
   const J dot_b = eb[0] * vx + eb[1] * vy + eb[2] * vz;
-  const S zero = O::zero();
   const auto mono = (-dot_a.nlo >= zero) | (dot_b.hi <= zero) | (a == b);
   S n_any = O::max(na.nlo, nb.nlo);  // -min(lower ends)
   bool all_mono = true;  // the usual case (v_z >= 0 and t >= 0: f . v > 0): no minimum inside
@@ -220,7 +222,7 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   if (r != 1) return out;
   out.ok = true;
   const I fza = I(a) * v.z() + W, fzb = I(b) * v.z() + W;
-  out.geometric = fza.lower() > 1e-12 && fzb.lower() > 1e-12 && a >= 0.0;
+  out.geometric = fza.lower() > 1e-12 && fzb.lower() > 1e-12;
   for (int k = 0; k < 3; ++k) {
     out.b3_lower[k] = b3[k].v.lower();
     out.b3_upper[k] = b3[k].v.upper();
