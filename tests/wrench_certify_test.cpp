@@ -200,9 +200,9 @@ TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
   // 2001 points of each segment, b3 = f / |f| and |f| of f = t v + W e3 (computed here in double,
   // 1e-13 to cover their rounding) and their chord slopes (1e-6 1/N) lie in the enclosures. Cable
   // directions over the whole sphere, W from 1 to 30 N, segments around |f|'s minimum, across the
-  // horizontal (v_z < 0), across t = 0, and random ones of widths 1e-9 to 40 N; the geometric
-  // case (above the horizontal at both ends, t >= 0) and the step-by-step one are each met
-  // (counted).
+  // horizontal (v_z < 0), across t = 0 (where b3_z peaks), and random ones of widths 1e-9 to
+  // 40 N; the geometric case (above the horizontal at both ends) and the step-by-step one are
+  // each met (counted).
   std::mt19937_64 rng(31);
   std::printf("seed 31\n");
   std::uniform_real_distribution<double> u(0.0, 1.0);
