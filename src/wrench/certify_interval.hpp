@@ -161,7 +161,6 @@ struct Ops;
 template <>
 struct Ops<I> {
   using S = double;
-  static constexpr int kLanes = 1;
   [[gnu::always_inline]] static double max(double a, double b) { return std::max(a, b); }
   [[gnu::always_inline]] static double sqrt(double a) { return std::sqrt(a); }
   [[gnu::always_inline]] static double zero() { return 0.0; }
@@ -169,7 +168,6 @@ struct Ops<I> {
 template <int W>
 struct Ops<IV<W>> {
   using S = typename IV<W>::V;
-  static constexpr int kLanes = W;
   [[gnu::always_inline]] static S max(S a, S b) { return Lanes<W>::max(a, b); }
   [[gnu::always_inline]] static S sqrt(S a) { return Lanes<W>::sqrt(a); }
   [[gnu::always_inline]] static S zero() { return Lanes<W>::splat(0.0); }

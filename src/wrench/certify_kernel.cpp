@@ -19,34 +19,37 @@ using namespace certify;  // the interval types (src/wrench/certify_interval.hpp
 
 namespace {
 
-/// Lane l of a mask of vector comparisons, or the comparison itself for one interval.
-[[gnu::always_inline]] inline long lane_of(bool m, int /*l*/) {
-  return m ? 1 : 0;
-}
-[[gnu::always_inline]] inline long lane_of(int m, int /*l*/) {
-  return m;
-}
-template <class M>
-[[gnu::always_inline]] inline long lane_of(const M& m, int l) {
-  return m[l];
-}
-
-/// The thrust f = t v + W e3 (W = m_j g0, v the cable's unit direction), its direction b3 = f / |f|
-/// and its length |f| at the tensions t, as the kernel computes them: 1 done, 0 refused (|f|
-/// not above 1e-24 N^2 for every t).
+/// |f| = sqrt(n2) and b3 = f / |f| from the components (fx, fy, fzc) of f and n2 = |f|^2, as
+/// the kernel computes them.
 template <class T>
-[[gnu::always_inline]] inline int thrust_of(const T& t, double vx, double vy, double vz, double W,
-                                            T* b3, T& fz) {
+[[gnu::always_inline]] inline void direction_of(const T& fx, const T& fy, const T& fzc, const T& n2,
+                                                T* b3, T& fz) {
   using std::sqrt;
-  const T fx = t * vx, fy = t * vy, fzc = t * vz + W;
-  const T n2 = sq(fx) + sq(fy) + sq(fzc);
-  if (above(n2, 1e-24) != 1) return 0;
   fz = sqrt(n2);
   const T inv_fz = 1.0 / fz;
   b3[0] = mul_pos(fx, inv_fz);
   b3[1] = mul_pos(fy, inv_fz);
   b3[2] = mul_pos(fzc, inv_fz);
+}
+
+/// The thrust f = t v + W e3 (W = m_j g0, v the cable's unit direction), its direction b3 = f / |f|
+/// and its length |f| at the tensions t, step by step as the kernel computes them: 1 done, 0
+/// refused (|f| not above 1e-24 N^2 for every t).
+template <class T>
+[[gnu::always_inline]] inline int thrust_by_steps(const T& t, double vx, double vy, double vz,
+                                                  double W, T* b3, T& fz) {
+  const T fx = t * vx, fy = t * vy, fzc = t * vz + W;
+  const T n2 = sq(fx) + sq(fy) + sq(fzc);
+  if (above(n2, 1e-24) != 1) return 0;
+  direction_of(fx, fy, fzc, n2, b3, fz);
   return 1;
+}
+
+/// The thrust at points, and over segments without derivatives: step by step.
+template <class T>
+[[gnu::always_inline]] inline int thrust_of(const T& t, double vx, double vy, double vz, double W,
+                                            T* b3, T& fz) {
+  return thrust_by_steps(t, vx, vy, vz, W, b3, fz);
 }
 
 /// The same over segments with derivatives, enclosed from the geometry of f rather than step by
@@ -65,9 +68,9 @@ template <class T>
 /// nearly every dependency over wide segments (docs/sweep.md "Figures", Session 13: on the case
 /// study's first cable the binding slack's derivative over [0, 3.73] N is [-0.0912, -0.0877], its
 /// step-by-step enclosure [-0.43, +0.28], with these [-0.138, -0.025]). Below the horizontal at
-/// an end (in every lane), the step-by-step enclosure; lanes that differ: refused (-1), the caller
-/// evaluates them apart. At a point (a = b) the value parts are bitwise those of
-/// thrust_of on the point.
+/// an end (in every lane), the step-by-step enclosure (1); lanes that differ: refused (-1), the
+/// caller evaluates them apart; from the geometry: 2. At a point (a = b) the value parts are
+/// bitwise those of thrust_of on the point.
 template <Interval J>
 [[gnu::always_inline]] inline int thrust_of(const DT<J>& t, double vx, double vy, double vz,
                                             double W, DT<J>* b3, DT<J>& fz) {
@@ -80,28 +83,13 @@ template <Interval J>
   // test of their own (thrust_of on a point would pass it).
   const int up_a = above(fza, 1e-12), up_b = above(fzb, 1e-12);
   if (up_a == -1 || up_b == -1) return -1;
-  if (up_a != 1 || up_b != 1) {  // below the horizontal at an end: step by step
-    using std::sqrt;
-    const DT<J> fx = t * vx, fy = t * vy, fzc = t * vz + W;
-    const DT<J> n2 = sq(fx) + sq(fy) + sq(fzc);
-    if (above(n2, 1e-24) != 1) return 0;
-    fz = sqrt(n2);
-    const DT<J> inv_fz = 1.0 / fz;
-    b3[0] = mul_pos(fx, inv_fz);
-    b3[1] = mul_pos(fy, inv_fz);
-    b3[2] = mul_pos(fzc, inv_fz);
-    return 1;
-  }
+  if (up_a != 1 || up_b != 1)  // below the horizontal at an end
+    return thrust_by_steps(t, vx, vy, vz, W, b3, fz);
   // The ends, as thrust_of on points computes them (the same operations, hence the same bits).
   J ea[3], eb[3], na, nb;
   const auto ends = [&](const J& tt, const J& fzc, J* e, J& n) {
-    using std::sqrt;
     const J fx = tt * vx, fy = tt * vy;
-    n = sqrt(sq(fx) + sq(fy) + sq(fzc));
-    const J inv = 1.0 / n;
-    e[0] = mul_pos(fx, inv);
-    e[1] = mul_pos(fy, inv);
-    e[2] = mul_pos(fzc, inv);
+    direction_of(fx, fy, fzc, sq(fx) + sq(fy) + sq(fzc), e, n);
   };
   ends(ta, fza, ea, na);
   ends(tb, fzb, eb, nb);
@@ -117,15 +105,10 @@ template <Interval J>
   const J dot_a = ea[0] * vx + ea[1] * vy + ea[2] * vz;
   const J dot_b = eb[0] * vx + eb[1] * vy + eb[2] * vz;
   const auto mono = (-dot_a.nlo >= zero) | (dot_b.hi <= zero) | (a == b);
-  S n_any = O::max(na.nlo, nb.nlo);  // -min(lower ends)
-  bool all_mono = true;  // the usual case (v_z >= 0 and t >= 0: f . v > 0): no minimum inside
-  for (int l = 0; l < O::kLanes; ++l)
-    all_mono = all_mono && lane_of(mono, l) != 0;
-  if (!all_mono) {
-    const I vv = sq(I(vx)) + sq(I(vy)), m2 = (sq(I(W)) * vv) * reciprocal(vv + sq(I(vz)));
-    const double low = std::sqrt(std::max(m2.lower(), 0.0)) * (1.0 - 0x1p-51);
-    n_any = O::max(n_any, mono ? zero - HUGE_VAL : zero - low);  // and the global minimum
-  }
+  const I vv = sq(I(vx)) + sq(I(vy)), m2 = (sq(I(W)) * vv) * reciprocal(vv + sq(I(vz)));
+  const double low = std::sqrt(std::max(m2.lower(), 0.0)) * (1.0 - 0x1p-51);
+  // -min(lower ends), and the global minimum where |f| is not monotone.
+  const S n_any = O::max(O::max(na.nlo, nb.nlo), mono ? zero - HUGE_VAL : zero - low);
   const S n_fz = O::max(fza.nlo, fzb.nlo);  // -min(f_z at the ends) < 0
   // -max(lower bounds); at a point the end's alone, as thrust_of on it (at t = 0, f_z = |f|
   // exactly, and the two lower bounds differ in their rounding).
@@ -137,7 +120,7 @@ template <Interval J>
   for (int r = 0; r < 3; ++r)
     b3[r] = DT<J>(bv[r], (vr[r] - dot * bv[r]) * inv);
   fz = DT<J>(norm, dot);
-  return 1;
+  return 2;
 }
 
 }  // namespace
@@ -151,7 +134,7 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   using std::sqrt;
   const double vx = v_.x(), vy = v_.y(), vz = v_.z();
   T b3[3], fz;
-  if (thrust_of(t, vx, vy, vz, W_, b3, fz) != 1) return false;
+  if (thrust_of(t, vx, vy, vz, W_, b3, fz) < 1) return false;
   const double cyaw = cy_, syaw = sy_;
   const T cx = -(b3[2] * syaw), cy = b3[2] * cyaw, cz = b3[0] * syaw - b3[1] * cyaw;
   const T c2 = sq(cx) + sq(cy) + sq(cz);
@@ -219,10 +202,9 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   const RoundingGuard guard;
   D b3[3], fz;
   const int r = thrust_of(D(I(a, b), I(1.0)), v.x(), v.y(), v.z(), W, b3, fz);
-  if (r != 1) return out;
+  if (r < 1) return out;
   out.ok = true;
-  const I fza = I(a) * v.z() + W, fzb = I(b) * v.z() + W;
-  out.geometric = fza.lower() > 1e-12 && fzb.lower() > 1e-12;
+  out.geometric = r == 2;
   for (int k = 0; k < 3; ++k) {
     out.b3_lower[k] = b3[k].v.lower();
     out.b3_upper[k] = b3[k].v.upper();
