@@ -20,10 +20,10 @@ bool has_avx2();
 int batch_lanes();
 
 /// 2 or 4 segments [a[l], b[l]] at once (4: AVX2 only, has_avx2()).
-void segments2(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
-               D* out);
-void segments4(const SingleCableFeasibility& hc, const double* a, const double* b, bool* ok,
-               D* out);
+[[gnu::noinline]] void segments2(const SingleCableFeasibility& hc, const double* a, const double* b,
+                                 bool* ok, D* out);
+[[gnu::noinline]] void segments4(const SingleCableFeasibility& hc, const double* a, const double* b,
+                                 bool* ok, D* out);
 
 /// `lanes` (2, 4 or 8) points t[l] or segments [a[l], b[l]] at once, in the batches the processor
 /// has (8 without AVX-512 as two of 4, 4 without AVX2 as two of 2).

@@ -239,6 +239,29 @@ bool segment_enclosure(const SingleCableFeasibility& hc, double a, double b, D* 
   return hc.slacks_of(D(I(a, b), I(1.0)), g);
 }
 
+// The halves of a refused batch, out of line (noinline: `flatten` would otherwise copy every
+// narrower batch and the one-by-one fallback into each batch function, and the rare fallback would
+// crowd the instruction cache of the common path).
+[[gnu::noinline]] void points2(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out);
+[[gnu::noinline]] void points4(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out);
+template <int H>
+inline void point_halves(const SingleCableFeasibility& hc, const double* t, bool* ok, I* out) {
+  if constexpr (H == 4) {
+    points4(hc, t, ok, out);
+  } else {
+    points2(hc, t, ok, out);
+  }
+}
+template <int H>
+inline void segment_halves(const SingleCableFeasibility& hc, const double* a, const double* b,
+                           bool* ok, D* out) {
+  if constexpr (H == 4) {
+    segments4(hc, a, b, ok, out);
+  } else {
+    segments2(hc, a, b, ok, out);
+  }
+}
+
 /// The slacks of W tensions (points) or W segments [a[l], b[l]] at once, lane by lane the same
 /// bounds as one evaluation each (certify_interval.hpp); when the batch is refused (the kernel's
 /// selects disagree between lanes), its two halves are evaluated as batches of W / 2, down to one
@@ -261,9 +284,8 @@ template <int W>
     return;
   }
   if constexpr (W > 2) {  // the halves, which may agree (each lane the same bounds either way)
-    point_enclosures<W / 2>(hc, t, ok, out);
-    point_enclosures<W / 2>(hc, t + W / 2, ok + W / 2,
-                            out + static_cast<std::ptrdiff_t>(W / 2) * 9);
+    point_halves<W / 2>(hc, t, ok, out);
+    point_halves<W / 2>(hc, t + W / 2, ok + W / 2, out + static_cast<std::ptrdiff_t>(W / 2) * 9);
   } else {
     for (int l = 0; l < W; ++l)
       ok[l] = point_enclosure(hc, t[l], out + static_cast<std::ptrdiff_t>(l) * 9);
@@ -289,9 +311,9 @@ template <int W>
     return;
   }
   if constexpr (W > 2) {
-    segment_enclosures<W / 2>(hc, a, b, ok, out);
-    segment_enclosures<W / 2>(hc, a + W / 2, b + W / 2, ok + W / 2,
-                              out + static_cast<std::ptrdiff_t>(W / 2) * 9);
+    segment_halves<W / 2>(hc, a, b, ok, out);
+    segment_halves<W / 2>(hc, a + W / 2, b + W / 2, ok + W / 2,
+                          out + static_cast<std::ptrdiff_t>(W / 2) * 9);
   } else {
     for (int l = 0; l < W; ++l)
       ok[l] = hc.slacks_of(D(I(a[l], b[l]), I(1.0)), out + static_cast<std::ptrdiff_t>(l) * 9);
