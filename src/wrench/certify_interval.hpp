@@ -227,10 +227,6 @@ template <Interval J>
   return J::raw(-1.0 / b.hi, 1.0 / -b.nlo);
 }
 template <Interval J>
-[[gnu::always_inline]] inline J operator/(const J& a, const J& b) {
-  return a * reciprocal(b);
-}
-template <Interval J>
 [[gnu::always_inline]] inline J operator/(double c, const J& b) {
   return reciprocal(b) * c;
 }
@@ -261,6 +257,12 @@ template <Interval J>
   using O = Ops<J>;
   const typename O::S plo = -p.nlo;
   return J::raw(O::max(a.nlo * plo, a.nlo * p.hi), O::max(a.hi * plo, a.hi * p.hi));
+}
+/// a / b for b > 0: a times the reciprocal, which is positive, as mul_pos (the bounds of the
+/// general product a * reciprocal(b), in half the products).
+template <Interval J>
+[[gnu::always_inline]] inline J operator/(const J& a, const J& b) {
+  return mul_pos(a, reciprocal(b));
 }
 /// Whether every value of x (every lane) is >= 0.
 [[gnu::always_inline]] inline bool nonneg(const I& x) {
@@ -340,10 +342,13 @@ template <Interval J>
 [[gnu::always_inline]] inline DT<J> operator*(const DT<J>& a, const DT<J>& b) {
   return {a.v * b.v, a.d * b.v + a.v * b.d};
 }
+// Every divisor is positive (a norm checked above its threshold), so each quotient is a product
+// with the positive reciprocal (mul_pos: the general product's bounds in half the products).
 template <Interval J>
 [[gnu::always_inline]] inline DT<J> operator/(const DT<J>& a, const DT<J>& b) {
-  const J q = a.v / b.v;
-  return {q, (a.d - q * b.d) / b.v};
+  const J r = reciprocal(b.v);
+  const J q = mul_pos(a.v, r);
+  return {q, mul_pos(a.d - q * b.d, r)};
 }
 // With a point constant: one interval product, not three (the kernel's constants are doubles).
 template <Interval J>
@@ -372,8 +377,9 @@ template <Interval J>
 }
 template <Interval J>
 [[gnu::always_inline]] inline DT<J> operator/(double c, const DT<J>& a) {
-  const J q = c / a.v;
-  return {q, -(q * a.d) / a.v};
+  const J r = reciprocal(a.v);
+  const J q = r * c;
+  return {q, -mul_pos(q * a.d, r)};
 }
 template <Interval J>
 [[gnu::always_inline]] inline DT<J> sqrt(const DT<J>& a) {

@@ -118,7 +118,7 @@ template <Interval J>
   const J inv = reciprocal(norm);
   const double vr[3] = {vx, vy, vz};
   for (int r = 0; r < 3; ++r)
-    b3[r] = DT<J>(bv[r], (vr[r] - dot * bv[r]) * inv);
+    b3[r] = DT<J>(bv[r], mul_pos(vr[r] - dot * bv[r], inv));
   fz = DT<J>(norm, dot);
   return 2;
 }
