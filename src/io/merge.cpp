@@ -62,13 +62,7 @@ struct Out {
   std::size_t top_field;
   std::string carry;  // top-N: a line cut by a read
   std::vector<std::string_view> fields;
-  void put(std::string_view b) {
-    if (compressor != nullptr) {
-      compressor->write(b, file);
-    } else {
-      file.write(b);
-    }
-  }
+  void put(std::string_view b) { write_table(compressor, b, file); }
   void line(std::string_view whole) {
     split_fields(whole.substr(0, whole.size() - 1), fields);
     double key = 0.0;

@@ -5,8 +5,10 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <string>
+#include <string_view>
 
 #include "vacts/study/detail.hpp"
 #include "vacts/study/output.hpp"
@@ -15,6 +17,10 @@
 namespace vacts::study {
 
 namespace {
+
+/// The words of output.compress and --compress (io::compression_named turns them into a
+/// Compression), for both checks below.
+constexpr std::string_view kCompress[] = {"none", "gzip", "zstd"};
 
 bool name_char(char c) {
   return !(c == ' ' || c == '\t' || c == '<' || c == '>' || c == '=' || c == '!' || c == '\n' ||
@@ -141,7 +147,7 @@ void read_output(const Reader& r, OutputSpec& out) {
     out.top_max = t.choice("order", {"max", "min"}, "max") == "max";
     t.finish();
   }
-  out.compress = r.choice("compress", {"none", "gzip", "zstd"}, "none");
+  out.compress = r.choice("compress", {kCompress[0], kCompress[1], kCompress[2]}, "none");
   out.compress_where = r.where("compress");
   if (r.has("digits")) {
     out.digits = static_cast<int>(r.integer("digits", 1, 17));  // io::kMinDigits, kMaxDigits
@@ -207,7 +213,7 @@ OutputSpec override_output(const OutputSpec* base, const OutputOverrides& a) {
     spec->top_where = top_at;
   }
   if (a.compress) {
-    if (*a.compress != "none" && *a.compress != "gzip" && *a.compress != "zstd") {
+    if (std::find(std::begin(kCompress), std::end(kCompress), *a.compress) == std::end(kCompress)) {
       throw Error(at("compress", 1), "output.compress",
                   "expected none, gzip or zstd, found '" + *a.compress + "'");
     }

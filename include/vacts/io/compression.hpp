@@ -90,6 +90,16 @@ class ZstdWriter final : public Compressor {
 /// The compressor of `c`; nullptr for Compression::none.
 [[nodiscard]] std::unique_ptr<Compressor> make_compressor(Compression c);
 
+/// Appends table bytes to `file`: through `compressor` (make_compressor), or as they are where it
+/// is null (a plain table). The one place that chooses, for the sweep's sink and `vacts merge`.
+inline void write_table(Compressor* compressor, std::string_view bytes, AppendFile& file) {
+  if (compressor != nullptr) {
+    compressor->write(bytes, file);
+  } else {
+    file.write(bytes);
+  }
+}
+
 /// Reads a table file, plain, gzip or zstd (any number of members or frames), as its
 /// uncompressed bytes. The format is told by the file's first bytes (the gzip magic 1f 8b, the
 /// zstd magic 28 b5 2f fd), never by its name.

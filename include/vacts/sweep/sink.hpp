@@ -102,13 +102,7 @@ class Sink {
   void check_matches(const io::Checkpoint& old) const;
 
   /// Text to the table: plain, or into the open gzip member or zstd frame.
-  void put(std::string_view text) {
-    if (compressor_) {
-      compressor_->write(text, *file_);
-    } else {
-      file_->write(text);
-    }
-  }
+  void put(std::string_view text) { io::write_table(compressor_.get(), text, *file_); }
   /// Rows of a chunk after select_rows: written (filter, columns) or ranked (top-N).
   void take_selected(std::string_view text);
   /// Top-N: offers whole lines to the best rows.
