@@ -173,10 +173,22 @@ void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last)
     large.resize(n);
     digit = large.data();
   }
-  for (std::size_t a = n; a-- > 0;) {
-    const std::uint64_t c = sweep.axes[a].count();
-    digit[a] = index % c;
-    index /= c;
+  // A few rows on from the last one (the next row, or the next of a pair) within the same run
+  // of the fastest axis: its digits are the last row's with the last one moved on, without the
+  // divisions (a chain of 64-bit divisions per row, 2 % of a case-study row).
+  const std::uint64_t row = index;
+  const std::uint64_t c_last = n > 0 ? sweep.axes[n - 1].count() : 0;
+  if (n > 0 && last.valid && last.digits.size() == n && index > last.index &&
+      index - last.index < c_last - last.digits[n - 1]) {
+    for (std::size_t a = 0; a + 1 < n; ++a)
+      digit[a] = last.digits[a];
+    digit[n - 1] = last.digits[n - 1] + (index - last.index);
+  } else {
+    for (std::size_t a = n; a-- > 0;) {
+      const std::uint64_t c = sweep.axes[a].count();
+      digit[a] = index % c;
+      index /= c;
+    }
   }
   // From the first axis whose digit differs from the last row's: the axes before it hold their
   // values already, and every axis after it is written again, in order. The digits are recorded
@@ -203,7 +215,31 @@ void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last)
     const std::string why = place_quadrotors(sys);
     if (!why.empty()) throw std::runtime_error(why);
   }
+  last.index = row;
   last.valid = true;
+}
+
+void Study::row_values(std::uint64_t index, const AppliedRow& applied,
+                       std::vector<double>& out) const {
+  const std::size_t n = sweep.axes.size();
+  if (!(applied.valid && applied.index == index && applied.digits.size() == n)) {
+    row_values(index, out);
+    return;
+  }
+  out.clear();
+  std::size_t width = 0;
+  for (const Axis& a : sweep.axes)
+    width += static_cast<std::size_t>(a.target.width);
+  out.resize(width);
+  std::size_t at = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const Axis& ax = sweep.axes[a];
+    const auto w = static_cast<std::size_t>(ax.target.width);
+    const auto k = static_cast<std::size_t>(applied.digits[a]);
+    for (std::size_t i = 0; i < w; ++i)
+      out[at + i] = ax.values[k * w + i];
+    at += w;
+  }
 }
 
 void Study::row_values(std::uint64_t index, std::vector<double>& out) const {

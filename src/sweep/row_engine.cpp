@@ -330,7 +330,7 @@ struct RowEngine::Impl {
 
   /// Appends the CSV line of row `index`, computed in slot `s` with status `st`.
   void append(std::uint64_t index, const Slot& s, RowStatus st, io::TextBuffer& out) {
-    study.row_values(index, values);
+    study.row_values(index, s.applied, values);
     io::append_row(out, columns, index, values.data(), st,
                    st == RowStatus::error ? std::string_view(s.message) : std::string_view(),
                    st == RowStatus::error ? nullptr : s.analysis, s.manipulability,

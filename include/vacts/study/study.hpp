@@ -149,6 +149,7 @@ struct OutputSpec;  // vacts/study/output.hpp
 /// index of its value), for the next call to write only what changed.
 struct AppliedRow {
   std::vector<std::uint64_t> digits;  ///< of the row written last, when `valid`
+  std::uint64_t index = 0;            ///< that row's index, when `valid`
   bool valid = false;                 ///< false: unknown, every axis is written
   void forget() { valid = false; }
 };
@@ -195,6 +196,9 @@ struct Study {
   /// The axis values of row `index` in CSV column order (file units), appended to `out` after
   /// clear.
   void row_values(std::uint64_t index, std::vector<double>& out) const;
+  /// The same, taking the digits from `applied` where it records row `index` (apply_row with it
+  /// wrote that row last), so that no division is needed.
+  void row_values(std::uint64_t index, const AppliedRow& applied, std::vector<double>& out) const;
   /// All CSV column names of the axes, in order.
   [[nodiscard]] std::vector<std::string> axis_columns() const;
 };
