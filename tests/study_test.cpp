@@ -555,17 +555,29 @@ TEST(StudySweep, IncrementalRowsLeaveTheSystemFullRowsLeave) {
   study::AppliedRow last;
   auto check = [&](std::uint64_t r) {
     model::System full = st.system;
-    st.apply_row(r, full);
+    study::AppliedRow fresh;  // its digits by division
+    st.apply_row(r, full, fresh);
     st.apply_row(r, inc, last);
     ASSERT_EQ(study::system_json(inc), study::system_json(full)) << "row " << r;
     ASSERT_TRUE(last.valid);
-    ASSERT_EQ(last.digits.size(), st.sweep.axes.size());
+    ASSERT_EQ(last.index, r);
+    // A row a few on from the last is moved on from its digits, not divided: the same digits,
+    // and the table's axis values read from them are row_values' by division.
+    ASSERT_EQ(last.digits, fresh.digits) << "row " << r;
+    std::vector<double> by_digits, by_division;
+    st.row_values(r, last, by_digits);
+    st.row_values(r, by_division);
+    ASSERT_EQ(by_digits, by_division) << "row " << r;
   };
   for (std::uint64_t r = 0; r < st.row_count(); ++r)
     check(r);
+  for (std::uint64_t r = 1; r < st.row_count(); r += 2)  // every other row, as pairs of rows go
+    check(r);
   EXPECT_EQ(inc.cables[1].length, 7.0);  // the later, narrower axis wins over cables[*]
   for (int k = 0; k < 300; ++k) {
-    check(rng() % st.row_count());
+    // Random jumps, and short steps forward (within the fastest axis's run or past its end).
+    check(k % 2 == 0 ? rng() % st.row_count()
+                     : std::min<std::uint64_t>(last.index + 1 + rng() % 9, st.row_count() - 1));
     if (k % 50 == 0) {
       inc.cables[0].length = 99.0;  // changed otherwise: the caller forgets
       last.forget();
