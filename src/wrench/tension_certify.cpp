@@ -82,7 +82,7 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
              bool ok_first = false) {
   using K = CertifiedSegment::Kind;
   const int nc = hc.count();
-  const bool four = has_avx2();
+  const bool four = has_avx2(), eight = batch_lanes() == 8;
   int enclosures = 0;
   // Depth-first, left half on top: at most one pending segment per bisection level. The first
   // segment is read where it is; only the halves of a bisection are copied onto the stack.
@@ -201,14 +201,23 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
       } else {
         // Both halves' enclosures at once, and with AVX2 the midpoint's in the same batch (lane 2:
         // the point [m, m], whose value part is bitwise the plain enclosure of m, as the
-        // derivative never enters a value; lane 3 repeats it): each lane the one-by-one
-        // enclosure. The left half is classified next, the right one once the left is done.
+        // derivative never enters a value; the lanes after it repeat it): each lane the
+        // one-by-one enclosure. With AVX-512 in the batch of 8 that the pieces use, though 3
+        // lanes would do: its code is in the instruction cache already, where the batch of 4
+        // would bring a second copy of the kernel (million --certify: 3.90-3.91 against
+        // 3.93-3.94 us of CPU per row). The left half is classified next, the right one once the
+        // left is done.
         I gm[9];
         bool ok_m;
-        const double ha[4] = {p.a, m, m, m}, hb[4] = {m, p.b, m, m};
-        bool okh[4];
-        D gh[4 * 9];
-        if (four) {
+        const double ha[8] = {p.a, m, m, m, m, m, m, m}, hb[8] = {m, p.b, m, m, m, m, m, m};
+        bool okh[8];
+        D gh[8 * 9];
+        if (eight) {
+          segments_batch(8, hc, ha, hb, okh, gh);
+          ok_m = okh[2];
+          for (int k = 0; k < nc; ++k)
+            gm[k] = gh[2 * 9 + k].v;
+        } else if (four) {
           segments4(hc, ha, hb, okh, gh);
           ok_m = okh[2];
           for (int k = 0; k < nc; ++k)
