@@ -123,6 +123,29 @@ template <Interval J>
   return 2;
 }
 
+
+/// d . v = cos(yaw) vx + sin(yaw) vy (the constants' real value): as a double on doubles, else
+/// an enclosure (upward rounding: the caller's mode).
+struct DotDv {
+  double cy, sy, vx, vy;
+};
+inline DotDv dot_dv(double cy, double sy, double vx, double vy) {
+  return {cy, sy, vx, vy};
+}
+/// c - x for the constant c = d . v: on doubles rounded as the kernel rounds; on intervals
+/// c's enclosure minus x (lower: c.lower() - x.upper(), upper: c.upper() - x.lower()).
+inline double minus(const DotDv& c, double x) {
+  return (c.cy * c.vx + c.sy * c.vy) - x;
+}
+template <Interval J>
+[[gnu::always_inline]] inline J minus(const DotDv& c, const J& x) {
+  const I e = I(c.cy) * c.vx + I(c.sy) * c.vy;
+  return J::raw(x.hi + e.nlo, x.nlo + e.hi);
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> minus(const DotDv& c, const DT<J>& x) {
+  return {minus(c, x.v), -x.d};
+}
 }  // namespace
 
 template <class T>
@@ -141,11 +164,15 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   if (above(c2, 1e-24) != 1) return false;
   const T inv_nc = 1.0 / sqrt(c2);
   const T b2[3] = {mul_pos(cx, inv_nc), mul_pos(cy, inv_nc), mul_pos(cz, inv_nc)};
-  const T b1[3] = {b2[1] * b3[2] - b2[2] * b3[1], b2[2] * b3[0] - b2[0] * b3[2],
-                   b2[0] * b3[1] - b2[1] * b3[0]};
-  const T vb[3] = {b1[0] * vx + b1[1] * vy + b1[2] * vz, b2[0] * vx + b2[1] * vy + b2[2] * vz,
-                   b3[0] * vx + b3[1] * vy + b3[2] * vz};
-  const T& ex = b1[2];
+  // b1 = b2 x b3 = (b3 x d) x b3 / |c| = (d - (b3 . d) b3) / |c| with d = (cos yaw, sin yaw, 0),
+  // as |b3| = 1 (exactly, in the reals the enclosures bound): of b1 only b1 . v and b1_z enter.
+  // Two products and two by 1/|c| >= 0 where b2 x b3 took six (and b1 . v three more), with less
+  // dependency between the factors. d . v as an enclosure of its real value.
+  const T bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
+  const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
+  const T vb[3] = {mul_pos(minus(dot_dv(cyaw, syaw, vx, vy), bd * vb2), inv_nc),
+                   b2[0] * vx + b2[1] * vy + b2[2] * vz, vb2};
+  const T ex = -mul_pos(bd * b3[2], inv_nc);
   const T& ey = b2[2];
   const T& ez = b3[2];
   const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
