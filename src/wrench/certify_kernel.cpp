@@ -163,7 +163,8 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   const T c2 = sq(cx) + sq(cy) + sq(cz);
   if (above(c2, 1e-24) != 1) return false;
   const T inv_nc = 1.0 / sqrt(c2);
-  const T b2[3] = {mul_pos(cx, inv_nc), mul_pos(cy, inv_nc), mul_pos(cz, inv_nc)};
+  // b2 = c / |c|: only b2 . v = (c . v) / |c| and b2_z enter (one product by 1/|c| for the dot
+  // product, not one per component).
   // b1 = b2 x b3 = (b3 x d) x b3 / |c| = (d - (b3 . d) b3) / |c| with d = (cos yaw, sin yaw, 0),
   // as |b3| = 1 (exactly, in the reals the enclosures bound): of b1 only b1 . v and b1_z enter.
   // Two products and two by 1/|c| >= 0 where b2 x b3 took six (and b1 . v three more), with less
@@ -171,9 +172,9 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   const T bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
   const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
   const T vb[3] = {mul_pos(minus(dot_dv(cyaw, syaw, vx, vy), bd * vb2), inv_nc),
-                   b2[0] * vx + b2[1] * vy + b2[2] * vz, vb2};
+                   mul_pos(cx * vx + cy * vy + cz * vz, inv_nc), vb2};
   const T ex = -mul_pos(bd * b3[2], inv_nc);
-  const T& ey = b2[2];
+  const T ey = mul_pos(cz, inv_nc);
   const T& ez = b3[2];
   const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
   const T mb[3] = {gy * ez - gz * ey, gz * ex - gx * ez, gx * ey - gy * ex};
