@@ -123,7 +123,6 @@ template <Interval J>
   return 2;
 }
 
-
 /// d . v = cos(yaw) vx + sin(yaw) vy (the constants' real value): as a double on doubles, else
 /// an enclosure (upward rounding: the caller's mode).
 struct DotDv {
