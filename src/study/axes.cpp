@@ -219,46 +219,49 @@ void Study::apply_row(std::uint64_t index, model::System& sys, AppliedRow& last)
   last.valid = true;
 }
 
-void Study::row_values(std::uint64_t index, const AppliedRow& applied,
-                       std::vector<double>& out) const {
-  const std::size_t n = sweep.axes.size();
-  if (!(applied.valid && applied.index == index && applied.digits.size() == n)) {
-    row_values(index, out);
-    return;
-  }
+namespace {
+/// The axis values of a row in CSV column order into `out` (after clear), axis by axis from the
+/// last: digit(a) names the index of axis a's value, asked for last to first.
+template <class Digit>
+void put_axis_values(const std::vector<Axis>& axes, Digit&& digit, std::vector<double>& out) {
   out.clear();
   std::size_t width = 0;
-  for (const Axis& a : sweep.axes)
-    width += static_cast<std::size_t>(a.target.width);
-  out.resize(width);
-  std::size_t at = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    const Axis& ax = sweep.axes[a];
-    const auto w = static_cast<std::size_t>(ax.target.width);
-    const auto k = static_cast<std::size_t>(applied.digits[a]);
-    for (std::size_t i = 0; i < w; ++i)
-      out[at + i] = ax.values[k * w + i];
-    at += w;
-  }
-}
-
-void Study::row_values(std::uint64_t index, std::vector<double>& out) const {
-  out.clear();
-  std::size_t width = 0;
-  for (const Axis& a : sweep.axes)
+  for (const Axis& a : axes)
     width += static_cast<std::size_t>(a.target.width);
   out.resize(width);
   std::size_t end = width;
-  for (std::size_t a = sweep.axes.size(); a-- > 0;) {
-    const Axis& ax = sweep.axes[a];
-    const std::uint64_t c = ax.count();
-    const auto k = static_cast<std::size_t>(index % c);
-    index /= c;
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    const Axis& ax = axes[a];
+    const auto k = static_cast<std::size_t>(digit(a));
     const auto w = static_cast<std::size_t>(ax.target.width);
     end -= w;
     for (std::size_t i = 0; i < w; ++i)
       out[end + i] = ax.values[k * w + i];
   }
+}
+}  // namespace
+
+void Study::row_values(std::uint64_t index, const AppliedRow& applied,
+                       std::vector<double>& out) const {
+  if (!(applied.valid && applied.index == index && applied.digits.size() == sweep.axes.size())) {
+    row_values(index, out);
+    return;
+  }
+  put_axis_values(
+      sweep.axes, [&applied](std::size_t a) { return applied.digits[a]; }, out);
+}
+
+void Study::row_values(std::uint64_t index, std::vector<double>& out) const {
+  // Mixed radix with the last axis fastest: the digits come last to first.
+  put_axis_values(
+      sweep.axes,
+      [this, &index](std::size_t a) {
+        const std::uint64_t c = sweep.axes[a].count();
+        const std::uint64_t k = index % c;
+        index /= c;
+        return k;
+      },
+      out);
 }
 
 std::vector<std::string> Study::axis_columns() const {
