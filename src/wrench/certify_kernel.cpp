@@ -128,9 +128,6 @@ template <Interval J>
 struct DotDv {
   double cy, sy, vx, vy;
 };
-inline DotDv dot_dv(double cy, double sy, double vx, double vy) {
-  return {cy, sy, vx, vy};
-}
 /// c - x for the constant c = d . v: on doubles rounded as the kernel rounds; on intervals
 /// c's enclosure minus x (lower: c.lower() - x.upper(), upper: c.upper() - x.lower()).
 inline double minus(const DotDv& c, double x) {
@@ -170,7 +167,7 @@ bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   // dependency between the factors. d . v as an enclosure of its real value.
   const T bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
   const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
-  const T vb[3] = {mul_pos(minus(dot_dv(cyaw, syaw, vx, vy), bd * vb2), inv_nc),
+  const T vb[3] = {mul_pos(minus(DotDv{cyaw, syaw, vx, vy}, bd * vb2), inv_nc),
                    mul_pos(cx * vx + cy * vy + cz * vz, inv_nc), vb2};
   const T ex = -mul_pos(bd * b3[2], inv_nc);
   const T ey = mul_pos(cz, inv_nc);
