@@ -84,11 +84,19 @@ TEST(System, MassAndComFollowModelSection2) {
   b.mount.rot_z = M_PI / 2;
   sys.cables = {a, b};
   EXPECT_EQ(cables_on(sys, 0), 2);
+  EXPECT_EQ(polygon_quadrotors(sys), 1);  // its tension space is a polygon (docs/model.md §11)
   EXPECT_DOUBLE_EQ(quadrotor_mass(sys, 0), 1.35);
   const Vec3 expected =
       (1.05 * Vec3(0, 0, -0.02) + 0.15 * (Vec3(0.01, 0, -0.05)) + 0.15 * Vec3(0.03, 0.01, -0.05)) /
       1.35;
   EXPECT_TRUE(quadrotor_com(sys, 0).isApprox(expected, 1e-14));
+  sys.quadrotors.push_back(q);  // a second quadrotor, with one cable
+  Cable c;
+  c.quadrotor = 1;
+  sys.cables.push_back(c);
+  EXPECT_EQ(polygon_quadrotors(sys), 1);
+  sys.cables.pop_back();
+  sys.quadrotors.pop_back();
   sys.has_winch = false;
   EXPECT_DOUBLE_EQ(quadrotor_mass(sys, 0), 1.05);
   EXPECT_TRUE(quadrotor_com(sys, 0).isApprox(q.body.com));

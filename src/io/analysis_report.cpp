@@ -206,6 +206,8 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
       {"uncertified_cables", uncertified},
       {"infinity", "\"inf\" / \"-inf\"; NaN is null"}};
   if (st.resolved.contains("analysis")) j["conventions"]["polygon_rays"] = st.analysis.polygon_rays;
+  // Not covered by certification (§11): said where there are any.
+  if (model::polygon_quadrotors(sys) > 0) j["conventions"]["certified_tension_polygons"] = false;
   return j;
 }
 
@@ -272,7 +274,8 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
         << " the ends are within the tolerance; docs/model.md §11)\n";
   }
   if (polygons > 0)
-    out << "  ('-': the cable shares its quadrotor, whose tension space is a polygon)\n";
+    out << "  ('-': the cable shares its quadrotor, whose tension space is a polygon from a ray"
+        << " search, not certified; docs/model.md §11)\n";
   out << "\nW_a:       dimension " << d << ", " << a.wrench_set.facets.size() << " facets, "
       << a.wrench_set.vertices.size() << " vertices\n";
   out << "required:  w_r = " << fmt_vec(a.required_center.data(), d) << " ("

@@ -11,6 +11,13 @@ int cables_on(const System& sys, int j) {
   return s;
 }
 
+int polygon_quadrotors(const System& sys) {
+  int n = 0;
+  for (int j = 0; j < sys.n(); ++j)
+    n += cables_on(sys, j) == 2 ? 1 : 0;
+  return n;
+}
+
 std::vector<int> cable_indices_on(const System& sys, int j) {
   std::vector<int> idx;
   for (int i = 0; i < sys.m(); ++i)
@@ -50,7 +57,7 @@ Vec3 coincident_point(const System& sys, int i, const Vec3& v, const Mat3& R_j) 
   const Mat3 R_w = mount_rotation(c.mount);
   double dperp = 0.0;
   return tangent_exit_point<double>(R_w, c.mount.offset, R_j.transpose() * v, w.axial_offset,
-                                           w.drum_radius, static_cast<double>(w.side), dperp);
+                                    w.drum_radius, static_cast<double>(w.side), dperp);
 }
 
 }  // namespace vacts::model

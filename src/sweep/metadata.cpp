@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "vacts/model/system.hpp"
 #include "vacts/sweep/row_engine.hpp"
 
 namespace vacts::sweep {
@@ -54,6 +55,9 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
       {"numbers",
        "shortest round-trip decimal (std::to_chars); -inf as -inf; NaN as an empty field"},
   };
+  // The polygons of quadrotors with two cables are not certified (docs/model.md §11): said
+  // where there are any (other sweeps' metadata stays as it was).
+  if (model::polygon_quadrotors(s) > 0) c["certified_tension_polygons"] = false;
   // Only when on, so that the metadata of every other sweep stays as it was.
   if (analysis.continuation) {
     c["continuation"] =

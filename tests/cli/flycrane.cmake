@@ -17,6 +17,7 @@ assert d[\"wrench_set\"][\"dimension\"] == 6
 assert d[\"conventions\"][\"polygon_rays\"] == 64
 assert len(d[\"cables\"]) == 6 and len(d[\"quadrotors\"]) == 3
 assert all(c[\"certified\"] is None for c in d[\"cables\"])  # polygons: not certified (§11)
+assert d[\"conventions\"][\"certified_tension_polygons\"] is False  # and said so
 print(\"flycrane analyze ok\", d[\"capacity_margin\"])
 '" sh $<TARGET_FILE:vacts> ${_fly}/${_name}.yaml)
   set_tests_properties(cli.flycrane.analyze.${_name} PROPERTIES
@@ -33,9 +34,21 @@ assert [float(r[\"quadrotors[*].position[2]\"]) for r in rows] == [0.6, 1.0, 1.4
 j = json.load(open(sys.argv[1] + \"/results.json\"))
 assert j[\"conventions\"][\"polygon_rays\"] == 64
 assert j[\"resolved\"][\"analysis\"][\"polygon_rays\"] == 64
+assert j[\"conventions\"][\"certified_tension_polygons\"] is False
 print(\"flycrane sweep ok\")
 ' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/height ${_fly}/flycrane_height.yaml)
 set_tests_properties(cli.flycrane.sweep PROPERTIES PASS_REGULAR_EXPRESSION "flycrane sweep ok")
+# What a sweep says it proves: with --certify, not that the polygons are certified (every
+# quadrotor holds two cables; docs/model.md §11), and without it the same of the polygons.
+add_test(NAME cli.flycrane.sweep_certify_says
+         COMMAND vacts sweep ${_fly}/flycrane_height.yaml --certify --out ${_fly_out}/height_c
+                 --no-progress)
+set_tests_properties(cli.flycrane.sweep_certify_says PROPERTIES PASS_REGULAR_EXPRESSION
+  "results.csv\ntension polygons not certified \\(3 quadrotors with two cables: a ray search, docs/model.md §11; --certify proves tension intervals only\\)\n$")
+add_test(NAME cli.flycrane.sweep_says
+         COMMAND vacts sweep ${_fly}/flycrane_height.yaml --out ${_fly_out}/height_u --no-progress)
+set_tests_properties(cli.flycrane.sweep_says PROPERTIES PASS_REGULAR_EXPRESSION
+  "results.csv\ntension polygons not certified \\(3 quadrotors with two cables: a ray search, docs/model.md §11\\)\n$")
 # Refused before any work, exit 2 with file:line (the messages: tests/data/bad/expected.tsv).
 foreach(_bad open_pair polygon_rays_small)
   add_test(NAME cli.flycrane.analyze_refuses.${_bad}
@@ -69,3 +82,10 @@ assert s.startswith(\"error\") and \"cables 0 and 1 of quadrotor 0 do not meet\"
 print(\"open row ok\")
 ' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/open_row ${CMAKE_CURRENT_BINARY_DIR}/flycrane_open_row.yaml)
 set_tests_properties(cli.flycrane.sweep_open_row PROPERTIES PASS_REGULAR_EXPRESSION "open row ok")
+# A system with both kinds: the intervals certified, the polygon said not to be (the error row
+# makes the exit status 1; the regular expression alone decides).
+add_test(NAME cli.flycrane.sweep_mixed_says
+         COMMAND vacts sweep ${CMAKE_CURRENT_BINARY_DIR}/flycrane_open_row.yaml --certify
+                 --out ${_fly_out}/open_row_c --threads 1 --no-progress)
+set_tests_properties(cli.flycrane.sweep_mixed_says PROPERTIES PASS_REGULAR_EXPRESSION
+  "results.csv\ntension intervals certified; tension polygons not certified \\(1 quadrotor with two cables: a ray search, docs/model.md §11\\)\n$")

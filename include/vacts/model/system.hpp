@@ -132,6 +132,10 @@ struct System {
 /// Number of cables s_j that end on quadrotor j.
 int cables_on(const System& sys, int j);
 
+/// Number of quadrotors that hold two cables: those whose tension space is a polygon
+/// (docs/model.md §5), which certification (§11) does not cover.
+int polygon_quadrotors(const System& sys);
+
 /// Indices of the cables that end on quadrotor j, in cable order (at most 2 in valid systems).
 std::vector<int> cable_indices_on(const System& sys, int j);
 
