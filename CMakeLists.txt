@@ -176,12 +176,12 @@ set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kern
                             src/wrench/tension_bracketing.cpp src/wrench/tension_interval.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off;-falign-functions=64")
 # The interval enclosures of certified tension intervals (docs/model.md §11) run with the rounding
-# mode set upward: those two files must not be compiled under the round-to-nearest assumption,
+# mode set upward: those files must not be compiled under the round-to-nearest assumption,
 # nor contract a * b + c (AVX-512F has fused multiply-adds: one rounding where the other lane
 # widths round twice).
 # Aligned as the kernel's files above, for the same reason.
 set_source_files_properties(src/wrench/tension_certify.cpp src/wrench/certify_kernel.cpp
-                            PROPERTIES COMPILE_OPTIONS
+                            src/wrench/polygon_certify.cpp PROPERTIES COMPILE_OPTIONS
                             "-frounding-math;-ffp-contract=off;-falign-functions=64")
 # {fmt} in the one file that formats numbers, header-only (its Dragonbox inlines there).
 get_target_property(VACTS_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)

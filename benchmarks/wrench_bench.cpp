@@ -172,10 +172,12 @@ BENCHMARK(BM_HyperplaneShifting6D)->Arg(12)->Arg(24)->Unit(benchmark::kMicroseco
 
 /// One whole analysis of a two-cable system with K = state.range(0) polygon rays; counters:
 /// facets of W_a, candidate normals, vertices per polygon.
-void analyze_coupled(benchmark::State& state, const model::System& s, bool list_facets) {
+void analyze_coupled(benchmark::State& state, const model::System& s, bool list_facets,
+                     bool certify = false) {
   Options o;
   o.polygon_rays = static_cast<int>(state.range(0));
   o.list_facets = list_facets;
+  o.certify = certify;
   Workspace ws(s, o);
   const Analysis* a = &analyze(s, ws);
   for (auto _ : state) {
@@ -197,6 +199,11 @@ void BM_AnalyzeFlyCrane(benchmark::State& state) {
   analyze_coupled(state, vacts::testing::flycrane(3), false);
 }
 BENCHMARK(BM_AnalyzeFlyCrane)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+// With the polygons' rays certified (docs/model.md §11 "Polygons"; what `analyze` does).
+void BM_AnalyzeFlyCraneCertified(benchmark::State& state) {
+  analyze_coupled(state, vacts::testing::flycrane(3), false, true);
+}
+BENCHMARK(BM_AnalyzeFlyCraneCertified)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 void BM_AnalyzeFlyCraneAllFacets(benchmark::State& state) {
   analyze_coupled(state, vacts::testing::flycrane(3), true);
@@ -285,25 +292,38 @@ void BM_FacetsPointMassFour(benchmark::State& state) {
 }
 BENCHMARK(BM_FacetsPointMassFour)->Arg(64)->Unit(benchmark::kMicrosecond);
 
-void BM_TensionPolygon(benchmark::State& state) {
+/// One FlyCrane polygon (K = state.range(0) rays), without and with the certification of its rays
+/// (docs/model.md §11 "Polygons").
+void tension_polygon_bench(benchmark::State& state, bool certify) {
   const model::System s = vacts::testing::flycrane(3);
   const int idx[2] = {0, 1};
   QuadStaticsModel q;
   build_statics_model(s, 0, idx, 2, q);
   Options o;
   o.polygon_rays = static_cast<int>(state.range(0));
+  o.certify = certify;
   std::vector<Vec2> poly;
   PolygonScratch scratch;
-  int evals = 0;
+  TensionPolygon P;
   for (auto _ : state) {
-    const TensionPolygon P = tension_polygon(q, o, poly, scratch);
-    evals = P.evaluations;
+    P = tension_polygon(q, o, poly, scratch);
     benchmark::DoNotOptimize(poly.data());
   }
-  state.counters["statics_evaluations"] = evals;
+  state.counters["statics_evaluations"] = P.evaluations;
   state.counters["vertices"] = static_cast<double>(poly.size());
+  if (certify) {
+    state.counters["enclosures"] = P.enclosures;
+    state.counters["certified"] = P.certified ? 1 : 0;
+  }
+}
+void BM_TensionPolygon(benchmark::State& state) {
+  tension_polygon_bench(state, false);
 }
 BENCHMARK(BM_TensionPolygon)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond);
+void BM_TensionPolygonCertified(benchmark::State& state) {
+  tension_polygon_bench(state, true);
+}
+BENCHMARK(BM_TensionPolygonCertified)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -281,30 +281,24 @@ int run_sweep_command(const Args& a) {
       // What the table proves (docs/model.md §11), said where the user looks, not only in
       // results.json: a sampled scan can miss a piece narrower than its spacing.
       const std::uint64_t analysed = r.counts.ok + r.counts.infeasible;
-      // The polygons of quadrotors with two cables come from a ray search that certification
-      // does not cover (§11): said, so that "certified" is never read as covering them.
+      // What is certified: the tension intervals of quadrotors with one cable and the polygons
+      // of those with two (their rays, docs/model.md §11 "Polygons").
       const int polygons = model::polygon_quadrotors(p.study->system);
       const bool intervals = polygons < p.study->system.n();
-      const std::string of_polygons = std::to_string(polygons) +
-                                      (polygons == 1 ? " quadrotor" : " quadrotors") +
-                                      " with two cables: a ray search, docs/model.md §11";
-      if (r.analysis.certify && intervals) {
-        std::cout << "tension intervals certified";
+      const char* what = polygons == 0 ? "tension intervals"
+                         : intervals   ? "tension intervals and polygons"
+                                       : "tension polygons";
+      if (r.analysis.certify) {
+        std::cout << what << " certified";
         if (r.counts.uncertified > 0) {
           std::cout << ", except in " << r.counts.uncertified << " of " << analysed
-                    << " rows (certified_<i> = 0: a tangency or a degenerate attitude)";
+                    << " rows (certified_<i> = 0: a tangency or a degenerate attitude"
+                    << (polygons > 0 ? ", or a polygon's ray undecided)" : ")");
         }
-        if (polygons > 0) std::cout << "; tension polygons not certified (" << of_polygons << ")";
         std::cout << '\n';
-      } else if (analysed > 0 && intervals) {
-        std::cout << "tension intervals not certified (a sampled scan; --certify proves them, "
-                     "docs/model.md §11)";
-        if (polygons > 0) std::cout << "; tension polygons not certified (" << of_polygons << ")";
-        std::cout << '\n';
-      } else if (analysed > 0 || r.analysis.certify) {
-        std::cout << "tension polygons not certified (" << of_polygons
-                  << (r.analysis.certify ? "; --certify proves tension intervals only" : "")
-                  << ")\n";
+      } else if (analysed > 0) {
+        std::cout << what << " not certified (" << (polygons == 0 ? "a sampled scan" : "sampled")
+                  << "; --certify proves them, docs/model.md §11)\n";
       }
     }
     return r.counts.error > 0 ? 1 : 0;

@@ -39,13 +39,14 @@ std::string fmt_num(double v, const char* f = "%.6g") {
   return b;
 }
 
-/// What certification says of cable i's tension interval (docs/model.md §11): proven, not
-/// proven, or nothing (its quadrotor holds two cables: a polygon, not certified; or an error).
+/// What certification says of cable i's tension interval, or of the polygon of its quadrotor
+/// when that holds two cables (docs/model.md §11): proven, not proven, or nothing (an error).
 enum class Certification { proven, unproven, none };
 Certification certification_of(const model::System& sys, const wrench::Analysis& a, int i) {
   if (a.status == wrench::Status::error) return Certification::none;
   const int q = sys.cables[static_cast<size_t>(i)].quadrotor;
-  if (a.quadrotors[static_cast<size_t>(q)].cables != 1) return Certification::none;
+  const int c = a.quadrotors[static_cast<size_t>(q)].cables;
+  if (c != 1 && c != 2) return Certification::none;
   return a.cables[static_cast<size_t>(i)].certified ? Certification::proven
                                                     : Certification::unproven;
 }
@@ -139,7 +140,7 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
                          {"limit", wrench::to_string(c.limit)},
                          {"pieces", c.pieces}};
     // docs/model.md §11: true proven, false not (a tangency or degenerate attitude narrower than
-    // the end accuracy), null for a cable sharing its quadrotor (a polygon) or an error.
+    // the end accuracy, or a polygon's ray undecided), null in an error.
     const Certification cert = certification_of(sys, a, i);
     cj["certified"] = to_json(cert);
     if (cert == Certification::unproven) ++uncertified;
@@ -206,8 +207,8 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
       {"uncertified_cables", uncertified},
       {"infinity", "\"inf\" / \"-inf\"; NaN is null"}};
   if (st.resolved.contains("analysis")) j["conventions"]["polygon_rays"] = st.analysis.polygon_rays;
-  // Not covered by certification (§11): said where there are any.
-  if (model::polygon_quadrotors(sys) > 0) j["conventions"]["certified_tension_polygons"] = false;
+  // The polygons' rays (§11 "Polygons"), where there are any.
+  if (model::polygon_quadrotors(sys) > 0) j["conventions"]["certified_tension_polygons"] = true;
   return j;
 }
 
@@ -247,13 +248,17 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
       << fmt_num(sys.quadrotors[0].body.thrust_max) << "] N; thrust_max is fz_hi for the moment "
       << "demand at the tension upper bound)\n";
   out << "\ncable  quadrotor  tension_min (N)  tension_max (N)  limit         pieces  certified\n";
-  int uncertified = 0, certified = 0, polygons = 0;
+  // Counts of proven and unproven cables, of intervals [0] and of polygons [1].
+  int uncertified[2] = {0, 0}, certified[2] = {0, 0};
   for (int i = 0; i < sys.m(); ++i) {
     const wrench::CableResult& c = a.cables[static_cast<size_t>(i)];
     const Certification cert = certification_of(sys, a, i);
-    if (cert == Certification::unproven) ++uncertified;
-    if (cert == Certification::proven) ++certified;
-    if (cert == Certification::none && a.status != wrench::Status::error) ++polygons;
+    const int kind =
+        a.quadrotors[static_cast<size_t>(sys.cables[static_cast<size_t>(i)].quadrotor)].cables == 2
+            ? 1
+            : 0;
+    if (cert == Certification::unproven) ++uncertified[kind];
+    if (cert == Certification::proven) ++certified[kind];
     char line[256];
     std::snprintf(line, sizeof line, "%-6d %-10d %-16s %-16s %-13s %-7d %s\n", i,
                   sys.cables[static_cast<size_t>(i)].quadrotor,
@@ -264,18 +269,25 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
                                                     : "-");
     out << line;
   }
-  if (uncertified > 0) {
-    out << "  (" << uncertified << " tension interval" << (uncertified == 1 ? "" : "s")
+  if (uncertified[0] > 0) {
+    out << "  (" << uncertified[0] << " tension interval" << (uncertified[0] == 1 ? "" : "s")
         << " NOT certified: a tangency or a degenerate attitude narrower than the end accuracy;"
         << " the values are the scan's, unproven; docs/model.md §11)\n";
   }
-  if (certified > 0) {
+  if (uncertified[1] > 0) {
+    out << "  (" << uncertified[1] << " cable" << (uncertified[1] == 1 ? "" : "s")
+        << " of a tension polygon NOT certified: a ray's end not proven its first exit; the"
+        << " values are the ray search's, unproven; docs/model.md §11)\n";
+  }
+  if (certified[0] > 0) {
     out << "  (certified: interval enclosures prove that no feasible piece was missed and that"
         << " the ends are within the tolerance; docs/model.md §11)\n";
   }
-  if (polygons > 0)
-    out << "  ('-': the cable shares its quadrotor, whose tension space is a polygon from a ray"
-        << " search, not certified; docs/model.md §11)\n";
+  if (certified[1] > 0) {
+    out << "  (certified, for a cable that shares its quadrotor: interval enclosures prove that"
+        << " each ray of its tension polygon ends at its first exit, within the end accuracy,"
+        << " feasible from the interior point on; not the limit; docs/model.md §11)\n";
+  }
   out << "\nW_a:       dimension " << d << ", " << a.wrench_set.facets.size() << " facets, "
       << a.wrench_set.vertices.size() << " vertices\n";
   out << "required:  w_r = " << fmt_vec(a.required_center.data(), d) << " ("

@@ -55,9 +55,9 @@ nlohmann::json conventions(const Study& study, const wrench::Options& analysis) 
       {"numbers",
        "shortest round-trip decimal (std::to_chars); -inf as -inf; NaN as an empty field"},
   };
-  // The polygons of quadrotors with two cables are not certified (docs/model.md §11): said
+  // The rays of the polygons of quadrotors with two cables (docs/model.md §11 "Polygons"): said
   // where there are any (other sweeps' metadata stays as it was).
-  if (model::polygon_quadrotors(s) > 0) c["certified_tension_polygons"] = false;
+  if (model::polygon_quadrotors(s) > 0) c["certified_tension_polygons"] = analysis.certify;
   // Only when on, so that the metadata of every other sweep stays as it was.
   if (analysis.continuation) {
     c["continuation"] =

@@ -304,26 +304,30 @@ struct RowEngine::Impl {
     return wrench::analyze(sys, s.ws);
   }
 
-  /// Every tension interval of the slot's row's quadrotors with one cable certified
-  /// (docs/model.md §11; the polygons of two-cable quadrotors are not part of the certification).
+  /// Whether cable i of the slot's row has a certification to report: its quadrotor's tension
+  /// interval (one cable) or polygon (two), docs/model.md §11.
+  [[nodiscard]] static bool reported(const Slot& s, std::size_t i) {
+    const auto j = static_cast<std::size_t>(s.sys.cables[i].quadrotor);
+    const int c = s.analysis->quadrotors[j].cables;
+    return c == 1 || c == 2;
+  }
+
+  /// Every tension interval and polygon of the slot's row certified (docs/model.md §11).
   [[nodiscard]] static bool certified(const Slot& s) {
     if (s.analysis == nullptr) return true;
-    for (std::size_t i = 0; i < s.analysis->cables.size(); ++i) {
-      const auto j = static_cast<std::size_t>(s.sys.cables[i].quadrotor);
-      if (s.analysis->quadrotors[j].cables == 1 && !s.analysis->cables[i].certified) return false;
-    }
+    for (std::size_t i = 0; i < s.analysis->cables.size(); ++i)
+      if (reported(s, i) && !s.analysis->cables[i].certified) return false;
     return true;
   }
 
-  /// The certified_<i> columns of the slot's row: 1 or 0 for a cable alone on its quadrotor (its
-  /// tension interval), -1 (an empty field) for one that shares it (a polygon) or past the
-  /// analysis' cables; the same cables as certified() counts.
+  /// The certified_<i> columns of the slot's row: 1 or 0 for a cable whose tension interval or
+  /// polygon is or is not certified, -1 (an empty field) past the analysis' cables; the same
+  /// cables as certified() counts.
   const signed char* certified_columns(const Slot& s) {
     for (std::size_t i = 0; i < cert.size(); ++i) {
       cert[i] = -1;
       if (s.analysis == nullptr || i >= s.analysis->cables.size()) continue;
-      const auto j = static_cast<std::size_t>(s.sys.cables[i].quadrotor);
-      if (s.analysis->quadrotors[j].cables == 1) cert[i] = s.analysis->cables[i].certified ? 1 : 0;
+      if (reported(s, i)) cert[i] = s.analysis->cables[i].certified ? 1 : 0;
     }
     return cert.data();
   }

@@ -371,6 +371,7 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
         cr.tension_min = lo;
         cr.tension_max = qr.polygon[vmax][k];
         cr.pieces = 1;
+        cr.certified = P.certified;  // the polygon's rays (docs/model.md §11 "Polygons")
         const double cap = q.cable[static_cast<size_t>(k)].tension_cap;
         if (cr.tension_max >= cap - 10 * w.options.tension_tolerance) {
           cr.limit = Limit::cap;

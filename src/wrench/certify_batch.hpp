@@ -5,6 +5,7 @@
 // ok[l]: lane l could be enclosed (SingleCableFeasibility::slacks_of); out[l * 9 + k]: slack k of
 // lane l; each lane bitwise the one-by-one enclosure, whatever the batch width.
 #include "certify_interval.hpp"
+#include "vacts/wrench/polygon_certify.hpp"
 #include "vacts/wrench/tension_space.hpp"
 
 namespace vacts::wrench::certify {
@@ -13,6 +14,14 @@ namespace vacts::wrench::certify {
 bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g);
 /// The slacks over one segment [a, b] (N), with derivatives (1/N).
 bool segment_enclosure(const SingleCableFeasibility& hc, double a, double b, D* g);
+
+/// The slacks of a quadrotor with two cables at the point p0 + s dir of a ray in the (t_a, t_b)
+/// plane (N; dir a unit direction), plain intervals, and over the points of s in [a, b] with
+/// their derivatives in s (1/N): the rays of a tension polygon (polygon_certify.cpp).
+bool ray_point_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double s,
+                         I* g);
+bool ray_segment_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
+                           double b, D* g);
 
 /// Whether the processor runs 4 lanes (AVX2), and the widest batch it runs: 8 (AVX-512 F, DQ and
 /// VL), 4 (AVX2) or 2 (SSE2).

@@ -304,6 +304,29 @@ template <Interval J>
   return a.lower() > a.upper();
 }
 
+/// Bounds of a slack g over a segment [a, b] of width at most `w` (N, rounded upward) from the
+/// enclosures of g at its ends (`ga`, `gb`) and of g' over it (`d`, with d.lower() <= 0 <=
+/// d.upper(): g not proven monotone), docs/model.md §11. For any split s in [0, w], a point x with
+/// x - a <= s has g(x) >= g(a) + d.lower() s (mean value from a), any other g(x) >= g(b) -
+/// d.upper() (w - s) (from b); so min g >= min of the two, and likewise max g <= max(g(a) +
+/// d.upper() s, g(b) - d.lower() (w - s)). Each s is taken where its two lines cross (the best
+/// split; the bound holds for any s, so its rounding does not matter): tighter than the mean-value
+/// forms from both ends, which are these bounds at s = w and s = 0. Every bound is one
+/// upward-rounded expression of non-negative products (a lower bound negated), under the upward
+/// rounding mode.
+inline I two_sided(const I& ga, const I& gb, const I& d, double w) {
+  const double dl = d.lower(), du = d.upper(), span = du - dl;
+  const auto split = [w](double s) { return s >= 0.0 ? (s <= w ? s : w) : 0.0; };  // NaN: 0
+  if (!(span > 0.0 && dl <= 0.0 && du >= 0.0 && w >= 0.0))
+    return I::raw(HUGE_VAL, HUGE_VAL);  // no information (cannot occur where called)
+  const double sl = split((ga.lower() - gb.lower() + du * w) / span);
+  const double su = split((gb.upper() - ga.upper() - dl * w) / span);
+  const double nlo = std::max(ga.nlo + d.nlo * sl, gb.nlo + du * (w - sl));
+  const double hi = std::max(ga.hi + du * su, gb.hi + d.nlo * (w - su));
+  // NaN (an infinite end): no information rather than a bound that compares false.
+  return I::raw(nlo == nlo ? nlo : HUGE_VAL, hi == hi ? hi : HUGE_VAL);
+}
+
 /// Saves the caller's rounding mode, sets it upward, restores it on destruction (also when an
 /// exception leaves the scope).
 class RoundingGuard {

@@ -11,6 +11,7 @@
 #include "certify_batch.hpp"
 #include "certify_interval.hpp"
 #include "vacts/model/system.hpp"
+#include "vacts/wrench/polygon_certify.hpp"
 #include "vacts/wrench/tension_certify.hpp"
 
 namespace vacts::wrench {
@@ -144,79 +145,191 @@ template <Interval J>
 }
 }  // namespace
 
+namespace detail {
+/// The steps of the slack kernels that do not depend on how many cables a quadrotor holds, on
+/// the constants of one leg (SingleCableFeasibility): written once, inlined into each kernel.
+struct CertifySteps {
+  using C = SingleCableFeasibility;
+  /// The body frame of b3: c = b3 x d (d = (cos yaw, sin yaw, 0)), 1 / |c|, b3 . d and R^T e3 =
+  /// (b1_z, b2_z, b3_z).
+  template <class T>
+  struct Body {
+    T cx, cy, cz, inv_nc, bd, e[3];
+  };
+  /// False where |c|^2 is not above 1e-24 over all of T (no attitude, or not proven).
+  template <class T>
+  [[gnu::always_inline]] static bool body(const C& c, const T* b3, Body<T>& o) {
+    using std::sqrt;
+    const double cyaw = c.cy_, syaw = c.sy_;
+    o.cx = -(b3[2] * syaw);
+    o.cy = b3[2] * cyaw;
+    o.cz = b3[0] * syaw - b3[1] * cyaw;
+    const T c2 = sq(o.cx) + sq(o.cy) + sq(o.cz);
+    if (above(c2, 1e-24) != 1) return false;
+    o.inv_nc = 1.0 / sqrt(c2);
+    o.bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
+    // b1 = b2 x b3 = (d - (b3 . d) b3) / |c| (|b3| = 1 in the reals), so b1_z = -(b3 . d) b3_z
+    // / |c|; b2_z = c_z / |c|.
+    o.e[0] = -mul_pos(o.bd * b3[2], o.inv_nc);
+    o.e[1] = mul_pos(o.cz, o.inv_nc);
+    o.e[2] = b3[2];
+    return true;
+  }
+  /// The leg's cable direction in the body frame, R^T v: b2 . v = (c . v) / |c| and b1 . v = (d
+  /// . v - (b3 . d) (b3 . v)) / |c| (two products and two by 1/|c| >= 0 where b2 x b3 took six,
+  /// with less dependency between the factors; d . v as an enclosure of its real value).
+  template <class T>
+  [[gnu::always_inline]] static void in_body(const C& c, const Body<T>& o, const T* b3, T* vb) {
+    const double vx = c.v_.x(), vy = c.v_.y(), vz = c.v_.z();
+    const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
+    vb[0] = mul_pos(minus(DotDv{c.cy_, c.sy_, vx, vy}, o.bd * vb2), o.inv_nc);
+    vb[1] = mul_pos(o.cx * vx + o.cy * vy + o.cz * vz, o.inv_nc);
+    vb[2] = vb2;
+  }
+  /// The weight's moment about the body origin, m_j g0 x_G x R^T e3 (N m).
+  template <class T>
+  [[gnu::always_inline]] static void weight_moment(const C& c, const Body<T>& o, T* m) {
+    const double gx = c.WxG_.x(), gy = c.WxG_.y(), gz = c.WxG_.z();
+    m[0] = gy * o.e[2] - gz * o.e[1];
+    m[1] = gz * o.e[0] - gx * o.e[2];
+    m[2] = gx * o.e[1] - gy * o.e[0];
+  }
+  /// The leg's coincident point x_I (F_j, m) and winch torque tau (N m) at tension t, its cable
+  /// in the body frame vb (tangent exit as §3, fixed exit t r_d, attachment 0); false where the
+  /// tangent exit's direction degenerates for some t and not others.
+  template <class T>
+  [[gnu::always_inline]] static bool exit_point(const C& c, const T& t, const T* vb, T* xI,
+                                                T& tau) {
+    using std::sqrt;
+    if (c.exit_ == ExitKind::tangent) {
+      const Mat3& Rw = c.Rw_;
+      const T dy = -(Rw(0, 1) * vb[0] + Rw(1, 1) * vb[1] + Rw(2, 1) * vb[2]);
+      const T dz = -(Rw(0, 2) * vb[0] + Rw(1, 2) * vb[1] + Rw(2, 2) * vb[2]);
+      const T dp2 = sq(dy) + sq(dz);
+      const int exits = above(dp2, 1e-18);
+      if (exits < 0) return false;
+      T wy(0.0), wz(0.0);
+      tau = T(0.0);
+      if (exits == 1) {
+        const T dp = sqrt(dp2);
+        const T k = c.side_rd_ / dp;
+        wy = -(k * dz);
+        wz = k * dy;
+        tau = mul_pos(t * c.rd_, dp);
+      }
+      for (int r = 0; r < 3; ++r)
+        xI[r] = c.xw_[r] + (T(Rw(r, 0)) * c.a_ + Rw(r, 1) * wy + Rw(r, 2) * wz);
+    } else {
+      tau = t * (c.exit_ == ExitKind::fixed ? c.rd_ : 0.0);
+      for (int r = 0; r < 3; ++r)
+        xI[r] = T(c.point_[r]);
+    }
+    return true;
+  }
+  /// The 8 propeller slacks from |f| (N) and the body moment m (N m): the forces M^-1 [|f|; m].
+  template <class T>
+  [[gnu::always_inline]] static void propeller_slacks(const C& c, const T& fz, const T* m, T* out) {
+    const T yaw = m[2] * c.inv4k_, roll = m[0] * c.inv2r_, pitch = m[1] * c.inv2r_;
+    const T q = 0.25 * fz;
+    const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
+    const double inv_f = c.inv_f_, f_min = c.f_min_, f_max = c.f_max_;
+    for (int k = 0; k < 4; ++k) {
+      out[k] = (fp[k] - f_min) * inv_f;
+      out[4 + k] = (f_max - fp[k]) * inv_f;
+    }
+  }
+  /// The winch slack of torque tau (N m).
+  template <class T>
+  [[gnu::always_inline]] static T winch_slack(const C& c, const T& tau) {
+    return (c.tau_max_ - tau) * c.inv_tau_;
+  }
+};
+}  // namespace detail
+
 template <class T>
 bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
   // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit as
   // §3) in the same order, on T (the thrust's direction over a segment with derivatives from its
   // geometry: thrust_of). A select the kernel makes per point is made here only where it holds
   // over the whole interval; where it does not, the enclosure is refused (returns false).
-  using std::sqrt;
-  const double vx = v_.x(), vy = v_.y(), vz = v_.z();
+  using St = detail::CertifySteps;
   T b3[3], fz;
-  if (thrust_of(t, vx, vy, vz, W_, b3, fz) < 1) return false;
-  const double cyaw = cy_, syaw = sy_;
-  const T cx = -(b3[2] * syaw), cy = b3[2] * cyaw, cz = b3[0] * syaw - b3[1] * cyaw;
-  const T c2 = sq(cx) + sq(cy) + sq(cz);
-  if (above(c2, 1e-24) != 1) return false;
-  const T inv_nc = 1.0 / sqrt(c2);
-  // b2 = c / |c|: only b2 . v = (c . v) / |c| and b2_z enter (one product by 1/|c| for the dot
-  // product, not one per component).
-  // b1 = b2 x b3 = (b3 x d) x b3 / |c| = (d - (b3 . d) b3) / |c| with d = (cos yaw, sin yaw, 0),
-  // as |b3| = 1 (exactly, in the reals the enclosures bound): of b1 only b1 . v and b1_z enter.
-  // Two products and two by 1/|c| >= 0 where b2 x b3 took six (and b1 . v three more), with less
-  // dependency between the factors. d . v as an enclosure of its real value.
-  const T bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
-  const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
-  const T vb[3] = {mul_pos(minus(DotDv{cyaw, syaw, vx, vy}, bd * vb2), inv_nc),
-                   mul_pos(cx * vx + cy * vy + cz * vz, inv_nc), vb2};
-  const T ex = -mul_pos(bd * b3[2], inv_nc);
-  const T ey = mul_pos(cz, inv_nc);
-  const T& ez = b3[2];
-  const double gx = WxG_.x(), gy = WxG_.y(), gz = WxG_.z();
-  const T mb[3] = {gy * ez - gz * ey, gz * ex - gx * ez, gx * ey - gy * ex};
-  T xI[3], tau;
-  if (exit_ == ExitKind::tangent) {
-    const T dy = -(Rw_(0, 1) * vb[0] + Rw_(1, 1) * vb[1] + Rw_(2, 1) * vb[2]);
-    const T dz = -(Rw_(0, 2) * vb[0] + Rw_(1, 2) * vb[1] + Rw_(2, 2) * vb[2]);
-    const T dp2 = sq(dy) + sq(dz);
-    const int exits = above(dp2, 1e-18);
-    if (exits < 0) return false;
-    T wy(0.0), wz(0.0);
-    tau = T(0.0);
-    if (exits == 1) {
-      const T dp = sqrt(dp2);
-      const T k = side_rd_ / dp;
-      wy = -(k * dz);
-      wz = k * dy;
-      tau = mul_pos(t * rd_, dp);
-    }
-    for (int r = 0; r < 3; ++r)
-      xI[r] = xw_[r] + (T(Rw_(r, 0)) * a_ + Rw_(r, 1) * wy + Rw_(r, 2) * wz);
-  } else {
-    tau = t * (exit_ == ExitKind::fixed ? rd_ : 0.0);
-    for (int r = 0; r < 3; ++r)
-      xI[r] = T(point_[r]);
-  }
+  if (thrust_of(t, v_.x(), v_.y(), v_.z(), W_, b3, fz) < 1) return false;
+  St::Body<T> o;
+  if (!St::body(*this, b3, o)) return false;
+  T vb[3], mb[3], xI[3], tau;
+  St::in_body(*this, o, b3, vb);
+  St::weight_moment(*this, o, mb);
+  if (!St::exit_point(*this, t, vb, xI, tau)) return false;
   // t * (...): with t >= 0 (always, on ranges from tension_min >= 0) a product with a
   // non-negative factor, and for the derivative (t x)' = x + t x' (T is seeded with t' = 1).
   const bool t_nonneg = nonneg(t);
   const auto times = [&](const T& x) { return t_nonneg ? times_t(t, x) : t * x; };
-  const T mx = mb[0] + times(xI[1] * vb[2] - xI[2] * vb[1]);
-  const T my = mb[1] + times(xI[2] * vb[0] - xI[0] * vb[2]);
-  const T mz = mb[2] + times(xI[0] * vb[1] - xI[1] * vb[0]);
-  const T yaw = mz * inv4k_, roll = mx * inv2r_, pitch = my * inv2r_;
-  const T q = 0.25 * fz;
-  const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
-  const double inv_f = inv_f_, f_min = f_min_, f_max = f_max_;
-  for (int k = 0; k < 4; ++k) {
-    out[k] = (fp[k] - f_min) * inv_f;
-    out[4 + k] = (f_max - fp[k]) * inv_f;
-  }
-  if (count() == 9) out[8] = (tau_max_ - tau) * inv_tau_;
+  const T m[3] = {mb[0] + times(xI[1] * vb[2] - xI[2] * vb[1]),
+                  mb[1] + times(xI[2] * vb[0] - xI[0] * vb[2]),
+                  mb[2] + times(xI[0] * vb[1] - xI[1] * vb[0])};
+  St::propeller_slacks(*this, fz, m, out);
+  if (count() == 9) out[8] = St::winch_slack(*this, tau);
   return true;
 }
 
 template bool SingleCableFeasibility::slacks_of<double>(const double&, double*) const;
+
+// ---- two cables on one quadrotor (the rays of a tension polygon, docs/model.md §11) -----------
+
+namespace {
+/// Quadrotor q with its cable k alone in the first slot (the constants of that leg).
+QuadStaticsModel one_cable(const QuadStaticsModel& q, int k) {
+  QuadStaticsModel o = q;
+  o.s = 1;
+  o.cable[0] = q.cable[static_cast<size_t>(k)];
+  return o;
+}
+}  // namespace
+
+TwoCableFeasibility::TwoCableFeasibility(const QuadStaticsModel& q)
+    : leg_{SingleCableFeasibility(one_cable(q, 0)), SingleCableFeasibility(one_cable(q, 1))} {}
+
+template <class T>
+bool TwoCableFeasibility::slacks_of(const T* t, T* out) const {
+  // quad_statics (docs/model.md §4) with two cables, the steps of SingleCableFeasibility::slacks_of
+  // for each cable, the thrust step by step: f = W e3 + t_a v_a + t_b v_b, b3 = f / |f|; m_b = W
+  // x_G x R^T e3 + sum_k t_k (x_I,k x R^T v_k); the propeller forces M^-1 [|f|; m_b]; the winch
+  // torques. A select the double evaluation makes per point is made here only where it holds
+  // over the whole interval; where it does not, the enclosure is refused (returns false).
+  using St = detail::CertifySteps;
+  const SingleCableFeasibility& a = leg_[0];
+  const Vec3 &va = leg_[0].v_, &vb0 = leg_[1].v_;
+  const T fx = t[0] * va.x() + t[1] * vb0.x();
+  const T fy = t[0] * va.y() + t[1] * vb0.y();
+  const T fzc = (t[0] * va.z() + t[1] * vb0.z()) + a.W_;
+  const T n2 = sq(fx) + sq(fy) + sq(fzc);
+  if (above(n2, 1e-24) != 1) return false;
+  T b3[3], fz;
+  direction_of(fx, fy, fzc, n2, b3, fz);
+  St::Body<T> o;
+  if (!St::body(a, b3, o)) return false;
+  T m[3], tau[2];
+  St::weight_moment(a, o, m);
+  for (int k = 0; k < 2; ++k) {
+    T vb[3], xI[3];
+    St::in_body(leg_[k], o, b3, vb);
+    if (!St::exit_point(leg_[k], t[k], vb, xI, tau[k])) return false;
+    // t_k (x_I x v_b): the tensions vary along a ray together (t_k' = its direction's
+    // component), so the general product.
+    m[0] = m[0] + t[k] * (xI[1] * vb[2] - xI[2] * vb[1]);
+    m[1] = m[1] + t[k] * (xI[2] * vb[0] - xI[0] * vb[2]);
+    m[2] = m[2] + t[k] * (xI[0] * vb[1] - xI[1] * vb[0]);
+  }
+  St::propeller_slacks(a, fz, m, out);
+  if (count() == 10) {
+    out[8] = St::winch_slack(leg_[0], tau[0]);
+    out[9] = St::winch_slack(leg_[1], tau[1]);
+  }
+  return true;
+}
+
+template bool TwoCableFeasibility::slacks_of<double>(const double*, double*) const;
 
 ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   ThrustEnclosure out;
@@ -261,6 +374,22 @@ bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
 /// One segment [a, b] with derivatives, one by one.
 bool segment_enclosure(const SingleCableFeasibility& hc, double a, double b, D* g) {
   return hc.slacks_of(D(I(a, b), I(1.0)), g);
+}
+
+/// The slacks at the point p0 + s dir of a ray (N, dir a unit direction in the (t_a, t_b)
+/// plane), enclosed: the tensions are the enclosures of the real p0_k + s dir_k.
+bool ray_point_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double s,
+                         I* g) {
+  const I t[2] = {I(s) * dir.x() + p0.x(), I(s) * dir.y() + p0.y()};
+  return hc.slacks_of(t, g);
+}
+
+/// The slacks over the points p0 + s dir, s in [a, b], with their derivatives in s (per N).
+bool ray_segment_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
+                           double b, D* g) {
+  const I s(a, b);
+  const D t[2] = {D(s * dir.x() + p0.x(), I(dir.x())), D(s * dir.y() + p0.y(), I(dir.y()))};
+  return hc.slacks_of(t, g);
 }
 
 // The halves of a refused batch, out of line (noinline: `flatten` would otherwise copy every

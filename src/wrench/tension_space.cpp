@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
+#include "vacts/wrench/polygon_certify.hpp"
 #include "vacts/wrench/tension_bracketing.hpp"
 
 namespace vacts::wrench {
@@ -105,6 +107,10 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       if (!moved) step *= 0.5;
     }
   }
+  // Certification (docs/model.md §11 "Polygons"): the slacks' enclosures along each ray.
+  std::optional<TwoCableFeasibility> hc;
+  if (options.certify) hc.emplace(q);
+  out.certified = options.certify;
   const int K = std::max(8, options.polygon_rays);
   scratch.points.clear();
   scratch.points.reserve(static_cast<size_t>(K));
@@ -120,7 +126,7 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
     }
     smax = std::max(0.0, smax);
     auto hs = [&](double s) { return h2(p0 + s * dir); };
-    double s_hit = smax;
+    double s_hit = smax, s_out = smax;  // the feasible end and the infeasible one beyond
     bool done = false;
     if (r_prev > 0.0) {
       // Neighbouring rays end at similar distances: feasible at 0.5 and 0.9 of the previous
@@ -132,7 +138,7 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       out.evaluations += 3;
       if (h1 >= 0.0 && hv2 >= 0.0) {
         if (h3 < 0.0) {
-          s_hit = refine_boundary(hs, s2, hv2, s3, h3, tol, out.evaluations);
+          s_hit = refine_boundary(hs, s2, hv2, s3, h3, tol, out.evaluations, &s_out);
           done = true;
         } else if (s3 >= smax) {
           s_hit = smax;
@@ -147,12 +153,26 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
         const double v = hs(s);
         ++out.evaluations;
         if (v < 0.0) {
-          s_hit = refine_boundary(hs, s_prev, h_prev, s, v, tol, out.evaluations);
+          s_hit = refine_boundary(hs, s_prev, h_prev, s, v, tol, out.evaluations, &s_out);
           break;
         }
         s_prev = s;
         h_prev = v;
       }
+    }
+    if (hc) {
+      // At the box's edge (s_hit = smax, no infeasible point found, or the infeasible point
+      // within tol of the edge, where the box's own slack may round below 0): feasible up to it.
+      const bool at_box = !(s_out > s_hit) || s_out >= smax - tol;
+      // The refinement's infeasible end can lie on the crossing to the rounding (its slack
+      // ~1e-15, not provably below 0): the proof looks 2 tol past the end, within the end
+      // accuracy (4 tol), and not past the box.
+      const double s_check = std::min(std::max(s_out, s_hit + 2.0 * tol), smax);
+      const RayCertificate c = certify_ray(*hc, p0, dir, s_hit, s_check, at_box, tol, hs);
+      out.enclosures += c.enclosures;
+      out.certified = out.certified && c.certified;
+      out.corrected = out.corrected || c.corrected;
+      s_hit = c.end;
     }
     r_prev = s_hit;
     scratch.points.push_back(p0 + s_hit * dir);

@@ -16,8 +16,8 @@ assert d[\"capacity_margin\"] > 0, d[\"capacity_margin\"]
 assert d[\"wrench_set\"][\"dimension\"] == 6
 assert d[\"conventions\"][\"polygon_rays\"] == 64
 assert len(d[\"cables\"]) == 6 and len(d[\"quadrotors\"]) == 3
-assert all(c[\"certified\"] is None for c in d[\"cables\"])  # polygons: not certified (§11)
-assert d[\"conventions\"][\"certified_tension_polygons\"] is False  # and said so
+assert all(c[\"certified\"] is True for c in d[\"cables\"])  # every polygon ray (§11)
+assert d[\"conventions\"][\"certified_tension_polygons\"] is True
 print(\"flycrane analyze ok\", d[\"capacity_margin\"])
 '" sh $<TARGET_FILE:vacts> ${_fly}/${_name}.yaml)
   set_tests_properties(cli.flycrane.analyze.${_name} PROPERTIES
@@ -34,21 +34,30 @@ assert [float(r[\"quadrotors[*].position[2]\"]) for r in rows] == [0.6, 1.0, 1.4
 j = json.load(open(sys.argv[1] + \"/results.json\"))
 assert j[\"conventions\"][\"polygon_rays\"] == 64
 assert j[\"resolved\"][\"analysis\"][\"polygon_rays\"] == 64
-assert j[\"conventions\"][\"certified_tension_polygons\"] is False
+assert j[\"conventions\"][\"certified_tension_polygons\"] is False  # not asked
 print(\"flycrane sweep ok\")
 ' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/height ${_fly}/flycrane_height.yaml)
 set_tests_properties(cli.flycrane.sweep PROPERTIES PASS_REGULAR_EXPRESSION "flycrane sweep ok")
-# What a sweep says it proves: with --certify, not that the polygons are certified (every
-# quadrotor holds two cables; docs/model.md §11), and without it the same of the polygons.
+# What a sweep says it proves (docs/model.md §11 "Polygons"): the polygons certified with
+# --certify (every certified_<i> 1, the same values as without), not without.
 add_test(NAME cli.flycrane.sweep_certify_says
-         COMMAND vacts sweep ${_fly}/flycrane_height.yaml --certify --out ${_fly_out}/height_c
-                 --no-progress)
+  COMMAND sh -c "rm -rf \"$2\" && \"$1\" sweep \"$3\" --certify --out \"$2\" --no-progress &&
+/usr/bin/python3 -c '
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + \"/results.csv\")))
+assert len(rows) == 3
+assert all(r[\"certified_%d\" % i] == \"1\" for r in rows for i in range(6)), rows
+j = json.load(open(sys.argv[1] + \"/results.json\"))
+assert j[\"conventions\"][\"certified_tension_polygons\"] is True
+assert j[\"rows\"][\"uncertified\"] == 0
+print(\"flycrane certified sweep ok\")
+' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/height_c ${_fly}/flycrane_height.yaml)
 set_tests_properties(cli.flycrane.sweep_certify_says PROPERTIES PASS_REGULAR_EXPRESSION
-  "results.csv\ntension polygons not certified \\(3 quadrotors with two cables: a ray search, docs/model.md §11; --certify proves tension intervals only\\)\n$")
+  "results.csv\ntension polygons certified\nflycrane certified sweep ok")
 add_test(NAME cli.flycrane.sweep_says
          COMMAND vacts sweep ${_fly}/flycrane_height.yaml --out ${_fly_out}/height_u --no-progress)
 set_tests_properties(cli.flycrane.sweep_says PROPERTIES PASS_REGULAR_EXPRESSION
-  "results.csv\ntension polygons not certified \\(3 quadrotors with two cables: a ray search, docs/model.md §11\\)\n$")
+  "results.csv\ntension polygons not certified \\(sampled; --certify proves them, docs/model.md §11\\)\n$")
 # Refused before any work, exit 2 with file:line (the messages: tests/data/bad/expected.tsv).
 foreach(_bad open_pair polygon_rays_small)
   add_test(NAME cli.flycrane.analyze_refuses.${_bad}
@@ -82,10 +91,10 @@ assert s.startswith(\"error\") and \"cables 0 and 1 of quadrotor 0 do not meet\"
 print(\"open row ok\")
 ' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/open_row ${CMAKE_CURRENT_BINARY_DIR}/flycrane_open_row.yaml)
 set_tests_properties(cli.flycrane.sweep_open_row PROPERTIES PASS_REGULAR_EXPRESSION "open row ok")
-# A system with both kinds: the intervals certified, the polygon said not to be (the error row
-# makes the exit status 1; the regular expression alone decides).
+# A system with both kinds: the intervals and the polygon certified (the error row makes the
+# exit status 1; the regular expression alone decides).
 add_test(NAME cli.flycrane.sweep_mixed_says
          COMMAND vacts sweep ${CMAKE_CURRENT_BINARY_DIR}/flycrane_open_row.yaml --certify
                  --out ${_fly_out}/open_row_c --threads 1 --no-progress)
 set_tests_properties(cli.flycrane.sweep_mixed_says PROPERTIES PASS_REGULAR_EXPRESSION
-  "results.csv\ntension intervals certified; tension polygons not certified \\(1 quadrotor with two cables: a ray search, docs/model.md §11\\)\n$")
+  "results.csv\ntension intervals and polygons certified\n$")

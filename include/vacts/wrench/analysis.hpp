@@ -54,8 +54,10 @@ struct CableResult {
   double tension_max = 0.0;   ///< upper end t_max (N)
   Limit limit = Limit::none;  ///< what bounds t_max
   int pieces = 0;             ///< number of disjoint feasible pieces found (s_j = 1); 0 = empty
-  /// s_j = 1: the interval, its piece count and limit are certified (docs/model.md §11); false
-  /// where certification could not close (reported, never silent), or was switched off.
+  /// s_j = 1: the interval, its piece count and limit are certified (docs/model.md §11); s_j = 2:
+  /// every ray of the quadrotor's polygon is (§11 "Polygons": its ends are the rays' first exits,
+  /// the limit is not part of it). False where certification could not close (reported, never
+  /// silent), or was switched off.
   bool certified = false;
 };
 

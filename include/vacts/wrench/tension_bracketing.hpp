@@ -18,12 +18,14 @@ inline void copy_point(const double* all, int i, int count, double* out) {
 }
 
 /// Safeguarded Illinois iteration on a bracket [a feasible (fa >= 0), b infeasible (fb < 0)] of a
-/// scalar function h; returns the feasible end once |b - a| <= tol. Regula falsi alone can keep one
+/// scalar function h; returns the feasible end once |b - a| <= tol (and the infeasible one in
+/// *b_end when given). Regula falsi alone can keep one
 /// end fixed for ever, so (i) the Illinois rule halves the stale end's value, (ii) every step keeps
 /// at least tol/2 from both ends (so the far end moves once the root is found), and (iii) a
 /// bisection is forced when three steps did not halve the bracket.
 template <class H>
-double refine_boundary(H&& h, double a, double fa, double b, double fb, double tol, int& evals) {
+double refine_boundary(H&& h, double a, double fa, double b, double fb, double tol, int& evals,
+                       double* b_end = nullptr) {
   int side = 0, since = 0;
   double width_ref = std::abs(b - a);
   for (int iter = 0; iter < 200 && std::abs(b - a) > tol; ++iter) {
@@ -58,6 +60,7 @@ double refine_boundary(H&& h, double a, double fa, double b, double fb, double t
       ++since;
     }
   }
+  if (b_end != nullptr) *b_end = b;
   return a;
 }
 

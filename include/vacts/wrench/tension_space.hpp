@@ -35,7 +35,9 @@ double thrust_tension_bound(const QuadStaticsModel& q);
 /// is the innermost loop of a sweep. Results equal `feasibility` to rounding (tests hold them to
 /// 1e-13 in normalised slack); `argmin` gets the same constraint index.
 class FeasibilityLanes;
+class TwoCableFeasibility;
 namespace detail {
+struct CertifySteps;  // the steps of slacks_of (src/wrench/certify_kernel.cpp)
 /// The constants of the slack kernel (tension_kernel.cpp), one set (V = double) or one per point
 /// (V = double[FeasibilityLanes::kPoints]).
 template <class V>
@@ -90,6 +92,8 @@ class SingleCableFeasibility {
   template <class V>
   [[gnu::always_inline]] inline void constants(detail::KernelConstants<V>& c, int i) const;
   friend class FeasibilityLanes;
+  friend class TwoCableFeasibility;  // a leg's constants, one per cable
+  friend struct detail::CertifySteps;
   ExitKind exit_;
   Vec3 v_;    // cable direction in F_0 (unit)
   double W_;  // m_j g0 (N)
@@ -223,13 +227,20 @@ struct PolygonScratch {
 struct TensionPolygon {
   bool empty = true;
   int evaluations = 0;
+  /// docs/model.md §11 "Polygons" (Options::certify): every ray's end proven its first exit
+  /// within the end accuracy, the segment from the interior point to it feasible (certify_ray);
+  /// false where one could not be, or certification is off.
+  bool certified = false;
+  bool corrected = false;  ///< some ray's end was an exit the march stepped over, and corrected
+  int enclosures = 0;      ///< interval evaluations of the certification (cost measure)
 };
 
 /// T_j for a quadrotor with two cables (q.s == 2): counter-clockwise convex polygon `poly` (N) of
 /// boundary points of the feasible (t_a, t_b) set, Options::polygon_rays rays from an interior
 /// point (the best of a 9 x 9 grid, improved by a compass search), each boundary located to
 /// Options::tension_tolerance along its ray: bracketed around the previous ray's distance when
-/// that brackets it, else by a 16-point march (docs/wrench.md).
+/// that brackets it, else by a 16-point march (docs/wrench.md). With Options::certify, each ray's
+/// end is then certified, or corrected, by interval enclosures along the ray (certify_ray).
 TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options,
                                std::vector<Vec2>& poly, PolygonScratch& scratch);
 

@@ -1,0 +1,116 @@
+#pragma once
+// Certified rays of a tension polygon (docs/model.md §11 "Polygons"): the tension polygon of a
+// quadrotor that holds two cables (tension_polygon) is the convex hull of the ends of rays cast
+// from an interior point, each end the ray's first boundary as a sampled march and a refinement
+// found it. Interval enclosures of every leg constraint's slack along the ray prove that the
+// segment from the interior point to the end is feasible and that the first exit lies within the
+// end accuracy of it, or find the exit the march missed.
+
+#include "vacts/wrench/analysis.hpp"
+#include "vacts/wrench/statics.hpp"
+#include "vacts/wrench/tension_certify.hpp"
+#include "vacts/wrench/tension_space.hpp"
+
+namespace vacts::wrench {
+
+/// The slacks of a quadrotor with two cables (q.s == 2), in the order of constraint_slacks (8
+/// propeller bounds, then the two winch torques of a VACTS), as the certification encloses them:
+/// the same real functions of the tensions (t_a, t_b) as quad_statics + constraint_slacks, with
+/// the constants (doubles) the double evaluation uses. src/wrench/certify_kernel.cpp
+/// instantiates `slacks_of` for doubles and for intervals with derivatives.
+class TwoCableFeasibility {
+ public:
+  /// From a model with q.s == 2 (build_statics_model). SI units; frames as in QuadStaticsModel.
+  explicit TwoCableFeasibility(const QuadStaticsModel& q);
+  /// Number of constraints: 8 propeller bounds, plus the two winch torques for a VACTS.
+  [[nodiscard]] int count() const { return leg_[0].count() == 8 ? 8 : 10; }
+  /// Every slack at tensions t[0], t[1] (N, of the quadrotor's first and second cable) into
+  /// out[0..count()); false where the evaluation cannot be enclosed (a zero-length thrust or b2,
+  /// or a tangent exit whose direction degenerates, somewhere in t): every slack unknown there.
+  /// T: double, or the interval types of src/wrench/certify_interval.hpp.
+  template <class T>
+  bool slacks_of(const T* t, T* out) const;
+
+ private:
+  // The constants of each cable as a quadrotor with that cable alone would have them (the
+  // quadrotor's own constants, m_j and x_G with both winches, are the same in both).
+  SingleCableFeasibility leg_[2];
+};
+
+/// What the enclosures prove about one ray of a tension polygon.
+struct RayCertificate {
+  /// The segment from the interior point to the ray's end is feasible and the ray's first exit
+  /// lies within the end accuracy of the end (or the end is on the box of tensions, feasible up
+  /// to it); with `corrected`, of the corrected end.
+  bool certified = false;
+  /// The enclosures proved an exit before the end (the march stepped over an infeasible part):
+  /// `end` is then that exit, refined inside its boundary segment to the tolerance.
+  bool corrected = false;
+  double end = 0.0;    ///< the ray's end (N along the ray): the given one, or the corrected one
+  int enclosures = 0;  ///< interval evaluations (cost measure)
+};
+
+/// Certifies the end `s_end` (N along the unit direction `dir` from the interior point `p0`, in
+/// the (t_a, t_b) plane) of one ray of tension_polygon. `s_out` > s_end: the infeasible end of
+/// the refinement's last bracket (within `tol` of s_end); or s_out = s_end when the ray ends on
+/// the box of tensions (`at_box`: the cable ratings, the lower bounds or the total-thrust bound,
+/// beyond which nothing is feasible in closed form), where the whole segment must be feasible.
+/// `h` is the double feasibility along the ray (the function the march evaluated, h(s) >= 0
+/// feasible), used only to refine a corrected end. Sets the rounding mode upward while it
+/// encloses and restores it (also on an exception).
+template <class H>
+RayCertificate certify_ray(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
+                           double s_end, double s_out, bool at_box, double tol, H&& h);
+
+/// The interval part of certify_ray, without the refinement of a corrected end: the segments of
+/// [0, s_out] along the ray, left to right, up to the first one that is not feasible. Returns
+/// 1 when [0, s_out] is feasible, 2 when a segment [*exit_a, *exit_b] holding the first exit was
+/// proven (feasible before it, one boundary or infeasible in it), 0 when a segment stayed
+/// undecided below the end accuracy (`min_width`, N) or could not be enclosed.
+int classify_ray(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double s_end,
+                 double s_out, double min_width, double* exit_a, double* exit_b, int& enclosures);
+
+/// Every slack of `hc` over the points p0 + s dir, s in [a, b] (N along the unit direction dir
+/// in the (t_a, t_b) plane), with its derivative in s (per N), by the interval arithmetic of the
+/// certification (the rounding mode set upward and restored): out[0..hc.count()). False where the
+/// evaluation cannot be enclosed. For tests and diagnostics.
+bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
+                        double b, SlackEnclosure* out);
+
+}  // namespace vacts::wrench
+
+#include "vacts/wrench/tension_bracketing.hpp"
+
+namespace vacts::wrench {
+
+template <class H>
+RayCertificate certify_ray(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
+                           double s_end, double s_out, bool at_box, double tol, H&& h) {
+  RayCertificate out;
+  out.end = s_end;
+  const double acc = 4.0 * tol;  // the end accuracy of tension intervals (certified_end_accuracy)
+  double ea = 0.0, eb = 0.0;
+  const int r =
+      classify_ray(hc, p0, dir, s_end, at_box ? s_end : s_out, acc, &ea, &eb, out.enclosures);
+  if (r == 1) {  // feasible up to s_out: right only when that is the box
+    out.certified = at_box;
+    return out;
+  }
+  if (r != 2) return out;
+  if (ea >= s_end - acc) {  // the first exit within the end accuracy of the end (classify_ray
+                            // cuts the ray there)
+    out.certified = true;
+    return out;
+  }
+  // An exit before the end: refined inside its segment, from a feasible to an infeasible
+  // double evaluation (the guarantee of refine_boundary), else left uncertified.
+  const double ha = h(ea), hb = h(eb);
+  if (!(ha >= 0.0 && hb < 0.0)) return out;
+  int evals = 0;
+  out.end = detail::refine_boundary(h, ea, ha, eb, hb, tol, evals);
+  out.corrected = true;
+  out.certified = true;
+  return out;
+}
+
+}  // namespace vacts::wrench

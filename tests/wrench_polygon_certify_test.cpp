@@ -1,0 +1,265 @@
+// Certified rays of tension polygons (docs/model.md §11 "Polygons"): the two-cable slack kernel
+// against the statics it encloses, its enclosures against sampled values and slopes, and the
+// rays' certificates against dense scans (seeded; each test prints its seed).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cfenv>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "support/coupled_systems.hpp"
+#include "vacts/model/system.hpp"
+#include "vacts/wrench/polygon_certify.hpp"
+#include "vacts/wrench/statics.hpp"
+#include "vacts/wrench/tension_space.hpp"
+
+namespace {
+
+using namespace vacts;
+using namespace vacts::wrench;
+using model::System;
+
+QuadStaticsModel model_of(const System& s, int j) {
+  const std::vector<int> idx = model::cable_indices_on(s, j);
+  QuadStaticsModel q;
+  EXPECT_EQ(idx.size(), 2u);
+  EXPECT_TRUE(build_statics_model(s, j, idx.data(), 2, q));
+  return q;
+}
+
+/// The slacks of quad_statics + constraint_slacks at tensions t (the double path the tables use).
+int statics_slacks(const QuadStaticsModel& q, const double* t, double* out) {
+  QuadStaticsState st;
+  quad_statics(q, t, st);
+  return constraint_slacks(q, st, out);
+}
+
+/// FlyCrane variants: the three exit kinds, random yaw offsets, COM and f_min (seeded).
+std::vector<System> systems(std::mt19937_64& rng) {
+  std::vector<System> out;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 12; ++k) {
+    System s = k % 4 == 3 ? vacts::testing::point_mass_four() : vacts::testing::flycrane(3);
+    for (auto& q : s.quadrotors) {
+      q.yaw += 0.3 * u(rng);
+      q.body.com = model::Vec3(0.01 * u(rng), 0.01 * u(rng), -0.02 + 0.01 * u(rng));
+      q.body.thrust_min = k % 2 == 0 ? 0.0 : 0.3 + 0.2 * u(rng);
+      if (k % 3 == 1) q.winch.exit = model::ExitModel::fixed;
+    }
+    if (k % 3 == 2) s.has_winch = false;  // ACTS: the attachments
+    out.push_back(s);
+  }
+  return out;
+}
+
+// The kernel is the real function of quad_statics + constraint_slacks: on doubles the two agree to
+// rounding (1e-12 in normalised slack: the body axes come from identities exact in the reals,
+// computed in another order, on slacks of order 1 and tensions up to ~40 N).
+TEST(PolygonCertify, KernelIsTheStaticsOfTwoCables) {
+  const unsigned seed = 20261224;
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int points = 0;
+  for (const System& s : systems(rng)) {
+    for (int j = 0; j < s.n(); ++j) {
+      const QuadStaticsModel q = model_of(s, j);
+      const TwoCableFeasibility hc(q);
+      ASSERT_EQ(hc.count(), constraint_count(q));
+      for (int p = 0; p < 50; ++p) {
+        const double t[2] = {30.0 * u(rng), 30.0 * u(rng)};
+        double a[10], b[10];
+        statics_slacks(q, t, a);
+        QuadStaticsState st;
+        quad_statics(q, t, st);
+        if (!st.attitude_ok) continue;
+        ASSERT_TRUE(hc.slacks_of(t, b));
+        for (int k = 0; k < hc.count(); ++k)
+          EXPECT_NEAR(b[k], a[k], 1e-12) << "system quadrotor " << j << " slack " << k;
+        ++points;
+      }
+    }
+  }
+  EXPECT_GT(points, 1500);
+}
+
+// The enclosures over a segment of a ray hold the kernel's values at 201 points of it and the
+// chord slopes between them (up to the doubles' own rounding, 1e-12), and the rounding mode is
+// restored (a value-sensitive sum after it: 1 + 2^-53 rounds to 1 only to nearest).
+TEST(PolygonCertify, RayEnclosuresHoldValuesAndSlopes) {
+  const unsigned seed = 20261225;
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int segments = 0;
+  for (const System& s : systems(rng)) {
+    for (int j = 0; j < s.n(); ++j) {
+      const QuadStaticsModel q = model_of(s, j);
+      const TwoCableFeasibility hc(q);
+      for (int r = 0; r < 8; ++r) {
+        const Vec2 p0(10.0 * u(rng), 10.0 * u(rng));
+        const double ang = 2.0 * std::numbers::pi * u(rng);
+        const Vec2 dir(std::cos(ang), std::sin(ang));
+        const double a = 5.0 * u(rng), b = a + (r % 2 == 0 ? 3.0 : 1e-3) * u(rng);
+        SlackEnclosure e[10];
+        if (!enclose_ray_slacks(hc, p0, dir, a, b, e)) continue;
+        EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+        volatile double one = 1.0, tiny = 0x1p-53;
+        EXPECT_EQ(one + tiny, 1.0);
+        double prev[10] = {};
+        double s_prev = 0.0;
+        for (int i = 0; i <= 200; ++i) {
+          const double sv = a + (b - a) * i / 200.0;
+          const Vec2 t = p0 + sv * dir;
+          double g[10];
+          if (!hc.slacks_of(t.data(), g)) continue;
+          for (int k = 0; k < hc.count(); ++k) {
+            EXPECT_GE(g[k], e[k].lower - 1e-12) << k;
+            EXPECT_LE(g[k], e[k].upper + 1e-12) << k;
+            if (i > 0 && sv - s_prev > 1e-3 * (b - a)) {
+              const double slope = (g[k] - prev[k]) / (sv - s_prev);
+              const double slack = 1e-12 / (sv - s_prev);  // the values' rounding over the step
+              EXPECT_GE(slope, e[k].dlower - slack) << k;
+              EXPECT_LE(slope, e[k].dupper + slack) << k;
+            }
+            prev[k] = g[k];
+          }
+          s_prev = sv;
+        }
+        ++segments;
+      }
+    }
+  }
+  EXPECT_GT(segments, 200);
+}
+
+/// h(s) along a ray: the minimum slack of the statics (the physics; the box is the caller's).
+struct RayH {
+  const QuadStaticsModel* q;
+  Vec2 p0, dir;
+  double operator()(double s) const {
+    const Vec2 t = p0 + s * dir;
+    return feasibility(*q, t.data());
+  }
+};
+
+// Rays from an interior point of FlyCrane polygons: the first exit found by a dense scan (10^4
+// points, then bisection to 1e-12 N) is certified as the end; an end past the exit (the march
+// stepped over it) is corrected to within the tolerance of the exit; an end short of it, with an
+// infeasible point claimed within tol, is not certified.
+TEST(PolygonCertify, RaysAgainstADenseScan) {
+  const unsigned seed = 20261226;
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double tol = 1e-9;
+  int exact = 0, corrected = 0, refused = 0;
+  for (const System& s : systems(rng)) {
+    for (int j = 0; j < s.n(); ++j) {
+      const QuadStaticsModel q = model_of(s, j);
+      const TwoCableFeasibility hc(q);
+      // An interior point: the best of a grid (as tension_polygon's).
+      Vec2 p0(0, 0);
+      double best = -1.0;
+      for (int a = 1; a < 12; ++a) {
+        for (int b = 1; b < 12; ++b) {
+          const Vec2 t(1.5 * a, 1.5 * b);
+          const double h = feasibility(q, t.data());
+          if (h > best) {
+            best = h;
+            p0 = t;
+          }
+        }
+      }
+      if (!(best > 0.05)) continue;
+      for (int r = 0; r < 12; ++r) {
+        const double ang = 2.0 * std::numbers::pi * u(rng);
+        const RayH h{&q, p0, Vec2(std::cos(ang), std::sin(ang))};
+        // The box of positive tensions along the ray, capped at 40 N.
+        double smax = 40.0;
+        for (int a = 0; a < 2; ++a)
+          if (h.dir[a] < -1e-12) smax = std::min(smax, -p0[a] / h.dir[a]);
+        const int n = 10000;
+        double s_in = -1.0, s_x = -1.0;
+        for (int i = 1; i <= n; ++i) {
+          const double sv = smax * i / n;
+          if (h(sv) < 0.0) {
+            s_in = smax * (i - 1) / n;
+            s_x = sv;
+            break;
+          }
+        }
+        if (s_in < 0.0) continue;  // no exit inside the box
+        while (s_x - s_in > 1e-12) {
+          const double m = 0.5 * (s_in + s_x);
+          (h(m) >= 0.0 ? s_in : s_x) = m;
+        }
+        // (a) the exit itself.
+        const RayCertificate c = certify_ray(hc, p0, h.dir, s_in, s_in + 2 * tol, false, tol, h);
+        EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+        if (c.certified) {
+          EXPECT_FALSE(c.corrected);
+          EXPECT_EQ(c.end, s_in);
+          ++exact;
+        } else {
+          ++refused;  // a tangency or a degenerate attitude within the end accuracy: counted
+        }
+        // (b) an end past the exit (as if the march had stepped over an infeasible part to a
+        // feasible one beyond): corrected to the exit, within the tolerance.
+        const double past = std::min(s_in + 0.5 * (smax - s_in), s_in + 3.0);
+        const RayCertificate d = certify_ray(hc, p0, h.dir, past, past + 2 * tol, false, tol, h);
+        EXPECT_TRUE(d.corrected) << "ray " << r;
+        if (d.certified) {
+          EXPECT_NEAR(d.end, s_in, 2 * tol);
+          EXPECT_GE(h(d.end), 0.0);
+          ++corrected;
+        }
+        // (c) an end short of the exit, claimed infeasible 2 tol beyond: not certified.
+        const double short_end = 0.5 * s_in;
+        const RayCertificate e =
+            certify_ray(hc, p0, h.dir, short_end, short_end + 2 * tol, false, tol, h);
+        EXPECT_FALSE(e.certified) << "ray " << r << " short end " << short_end;
+      }
+    }
+  }
+  std::printf("%d exits certified, %d ends past the exit corrected, %d not certified\n", exact,
+              corrected, refused);
+  EXPECT_GT(exact, 100);
+  EXPECT_GT(corrected, 100);
+  EXPECT_LE(refused, exact / 20);
+}
+
+// tension_polygon with certification: the same polygon, bit for bit, every ray certified on the
+// FlyCrane and the four-quadrotor point mass.
+TEST(PolygonCertify, PolygonsOfTheStudiesAreCertifiedAndUnchanged) {
+  for (const System& s : {vacts::testing::flycrane(3), vacts::testing::point_mass_four()}) {
+    for (int j = 0; j < s.n(); ++j) {
+      const QuadStaticsModel q = model_of(s, j);
+      for (const int rays : {16, 64}) {
+        Options plain, cert;
+        plain.polygon_rays = cert.polygon_rays = rays;
+        cert.certify = true;
+        std::vector<Vec2> p1, p2;
+        PolygonScratch sc;
+        const TensionPolygon a = tension_polygon(q, plain, p1, sc);
+        const TensionPolygon b = tension_polygon(q, cert, p2, sc);
+        EXPECT_FALSE(a.certified);
+        EXPECT_TRUE(b.certified) << "quadrotor " << j << ", " << rays << " rays";
+        EXPECT_FALSE(b.corrected);
+        EXPECT_GT(b.enclosures, rays);
+        ASSERT_EQ(p1.size(), p2.size());
+        for (size_t v = 0; v < p1.size(); ++v) {
+          EXPECT_EQ(p1[v].x(), p2[v].x());
+          EXPECT_EQ(p1[v].y(), p2[v].y());
+        }
+        EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+      }
+    }
+  }
+}
+
+}  // namespace
