@@ -176,6 +176,8 @@ TEST(PolygonCertify, RaysAgainstADenseScan) {
         }
       }
       if (!(best > 0.05)) continue;
+      const RayOrigin origin = ray_origin(hc, p0);
+      ASSERT_TRUE(origin.ok && origin.feasible);
       for (int r = 0; r < 12; ++r) {
         const double ang = 2.0 * std::numbers::pi * u(rng);
         const RayH h{&q, p0, Vec2(std::cos(ang), std::sin(ang))};
@@ -199,7 +201,8 @@ TEST(PolygonCertify, RaysAgainstADenseScan) {
           (h(m) >= 0.0 ? s_in : s_x) = m;
         }
         // (a) the exit itself.
-        const RayCertificate c = certify_ray(hc, p0, h.dir, s_in, s_in + 2 * tol, false, tol, h);
+        const RayCertificate c =
+            certify_ray(hc, origin, h.dir, s_in, s_in + 2 * tol, false, tol, h);
         EXPECT_EQ(std::fegetround(), FE_TONEAREST);
         if (c.certified) {
           EXPECT_FALSE(c.corrected);
@@ -211,7 +214,8 @@ TEST(PolygonCertify, RaysAgainstADenseScan) {
         // (b) an end past the exit (as if the march had stepped over an infeasible part to a
         // feasible one beyond): corrected to the exit, within the tolerance.
         const double past = std::min(s_in + 0.5 * (smax - s_in), s_in + 3.0);
-        const RayCertificate d = certify_ray(hc, p0, h.dir, past, past + 2 * tol, false, tol, h);
+        const RayCertificate d =
+            certify_ray(hc, origin, h.dir, past, past + 2 * tol, false, tol, h);
         EXPECT_TRUE(d.corrected) << "ray " << r;
         if (d.certified) {
           EXPECT_NEAR(d.end, s_in, 2 * tol);
@@ -221,7 +225,7 @@ TEST(PolygonCertify, RaysAgainstADenseScan) {
         // (c) an end short of the exit, claimed infeasible 2 tol beyond: not certified.
         const double short_end = 0.5 * s_in;
         const RayCertificate e =
-            certify_ray(hc, p0, h.dir, short_end, short_end + 2 * tol, false, tol, h);
+            certify_ray(hc, origin, h.dir, short_end, short_end + 2 * tol, false, tol, h);
         EXPECT_FALSE(e.certified) << "ray " << r << " short end " << short_end;
       }
     }
@@ -260,6 +264,75 @@ TEST(PolygonCertify, PolygonsOfTheStudiesAreCertifiedAndUnchanged) {
       }
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Emptiness (docs/model.md §11 "Polygons"): raising f_min shrinks T to nothing. Where the 9 x 9
+// grid of tension_polygon sees no feasible point, certification either proves the box empty (a
+// dense 300 x 300 scan of it then finds no feasible point either) or finds a feasible sub-box
+// the grid missed (the polygon is then non-empty, corrected, its rays certified); where the grid
+// sees one, the polygon is the same with and without certification.
+TEST(PolygonCertify, EmptyPolygonsProvenOrCorrected) {
+  int proven = 0, corrected = 0, open = 0, nonempty = 0, most = 0;
+  for (int step = 0; step < 160; ++step) {
+    System s = vacts::testing::flycrane(3);
+    s.quadrotors[0].body.thrust_min = 0.05 * step;  // f_max = 8 N
+    const QuadStaticsModel q = model_of(s, 0);
+    Options plain, cert;
+    plain.polygon_rays = cert.polygon_rays = 16;
+    cert.certify = true;
+    std::vector<Vec2> p1, p2;
+    PolygonScratch sc;
+    const TensionPolygon a = tension_polygon(q, plain, p1, sc);
+    const TensionPolygon b = tension_polygon(q, cert, p2, sc);
+    if (!a.empty) {
+      ++nonempty;
+      EXPECT_FALSE(b.empty);
+      EXPECT_EQ(p1.size(), p2.size()) << "f_min " << 0.05 * step;
+      continue;
+    }
+    if (!b.empty) {  // the grid missed T: found, corrected, certified
+      EXPECT_TRUE(b.corrected);
+      EXPECT_TRUE(b.certified) << "f_min " << 0.05 * step;
+      ++corrected;
+      most = std::max(most, b.enclosures);
+      continue;
+    }
+    if (!b.certified) {
+      int found = 0;
+      for (int i = 0; i <= 1000; ++i)
+        for (int k = 0; k <= 1000; ++k) {
+          const double t[2] = {40.0 * i / 1000, 40.0 * k / 1000};
+          found += feasibility(q, t) >= 0.0 ? 1 : 0;
+        }
+      std::printf("f_min %.2f: not proven (%d enclosures), %d feasible of 10^6\n", 0.05 * step,
+                  b.enclosures, found);
+      ++open;
+      continue;
+    }
+    ++proven;
+    most = std::max(most, b.enclosures);
+    // The box of tension_polygon contains T (the ratings, the total thrust): a dense scan of
+    // [0, 40]^2 finds no feasible point.
+    for (int i = 0; i <= 300; ++i) {
+      for (int k = 0; k <= 300; ++k) {
+        const double t[2] = {40.0 * i / 300, 40.0 * k / 300};
+        ASSERT_LT(feasibility(q, t), 0.0)
+            << "f_min " << 0.05 * step << " at " << t[0] << ", " << t[1];
+      }
+    }
+  }
+  std::printf(
+      "%d polygons non-empty, %d empty proven, %d corrected, %d undecided (%d enclosures at "
+      "most)\n",
+      nonempty, proven, corrected, open, most);
+  EXPECT_GT(nonempty, 10);
+  EXPECT_GT(proven, 10);
+  EXPECT_LE(open, 2);
+  EXPECT_GT(corrected, 0);  // the grid does miss small T: these rows are the reason
 }
 
 }  // namespace

@@ -351,6 +351,9 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
     } else {
       const TensionPolygon P = tension_polygon(q, w.options, qr.polygon, w.ps);
       if (P.empty) {
+        for (int k = 0; k < 2; ++k)  // emptiness, proven or not (docs/model.md §11 "Polygons")
+          a.cables[static_cast<size_t>(w.on_quad[ju][static_cast<size_t>(k)])].certified =
+              P.certified;
         empty = true;
         continue;
       }

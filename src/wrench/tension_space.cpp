@@ -45,6 +45,12 @@ void convex_hull_2d(std::vector<Vec2>& pts, std::vector<Vec2>& hull) {
   hull.resize(k - 1);
 }
 
+namespace {
+// The budget of enclosures of an emptiness proof (docs/model.md §11 "Polygons"): 7x the most
+// the tests need (2,215, a T shrinking to nothing as f_min rises).
+constexpr int kEmptyBoxes = 16384;
+}  // namespace
+
 TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options,
                                std::vector<Vec2>& poly, PolygonScratch& scratch) {
   TensionPolygon out;
@@ -58,7 +64,10 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
   const double reach = (F + W) / (cab >= 0 ? 1.0 : std::sqrt(std::max(1.0 - cab * cab, 1e-12)));
   const Vec2 lo(ca.tension_min, cb.tension_min);
   const Vec2 hi(std::min(ca.tension_cap, reach), std::min(cb.tension_cap, reach));
-  if (!(hi.x() >= lo.x() && hi.y() >= lo.y())) return out;
+  if (!(hi.x() >= lo.x() && hi.y() >= lo.y())) {
+    out.certified = options.certify;  // empty in closed form
+    return out;
+  }
   const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
   // h2 adds the tension bounds (scaled by F, like the propeller slacks scaled by f_max) to the
   // statics constraints, so that its maximum on the grid is an interior point.
@@ -87,7 +96,24 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       }
     }
   }
-  if (!(best >= 0.0)) return out;
+  if (!(best >= 0.0)) {
+    // No feasible point on the grid. Certifying (docs/model.md §11 "Polygons"): empty, proven
+    // over the box (widened by 1e-12 of itself for the rounding of `reach`); or a feasible
+    // sub-box the grid missed, whose centre is then the interior point (the row corrected).
+    if (!options.certify) return out;
+    const TwoCableFeasibility h(q);
+    const Vec2 wide = hi + 1e-12 * (hi - lo).cwiseAbs() + Vec2::Constant(1e-12);
+    Vec2 found;
+    const int e = certify_empty(h, lo, wide, kEmptyBoxes, 4.0 * tol, out.enclosures, &found);
+    out.certified = e == 1;
+    if (e != 2) return out;
+    found = found.cwiseMin(hi);
+    best = h2(found);
+    ++out.evaluations;
+    if (!(best >= 0.0)) return out;
+    p0 = found;
+    out.corrected = true;
+  }
   {
     Vec2 step = (hi - lo) / (2.0 * (G - 1));
     const Vec2 stop = (hi - lo) / 128.0;
@@ -109,8 +135,12 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
   }
   // Certification (docs/model.md §11 "Polygons"): the slacks' enclosures along each ray.
   std::optional<TwoCableFeasibility> hc;
-  if (options.certify) hc.emplace(q);
-  out.certified = options.certify;
+  RayOrigin origin;
+  if (options.certify) {
+    hc.emplace(q);
+    origin = ray_origin(*hc, p0);
+  }
+  out.certified = options.certify;  // until a ray is not
   const int K = std::max(8, options.polygon_rays);
   scratch.points.clear();
   scratch.points.reserve(static_cast<size_t>(K));
@@ -168,7 +198,7 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       // ~1e-15, not provably below 0): the proof looks 2 tol past the end, within the end
       // accuracy (4 tol), and not past the box.
       const double s_check = std::min(std::max(s_out, s_hit + 2.0 * tol), smax);
-      const RayCertificate c = certify_ray(*hc, p0, dir, s_hit, s_check, at_box, tol, hs);
+      const RayCertificate c = certify_ray(*hc, origin, dir, s_hit, s_check, at_box, tol, hs);
       out.enclosures += c.enclosures;
       out.certified = out.certified && c.certified;
       out.corrected = out.corrected || c.corrected;

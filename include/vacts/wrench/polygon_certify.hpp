@@ -6,6 +6,8 @@
 // segment from the interior point to the end is feasible and that the first exit lies within the
 // end accuracy of it, or find the exit the march missed.
 
+#include <array>
+
 #include "vacts/wrench/analysis.hpp"
 #include "vacts/wrench/statics.hpp"
 #include "vacts/wrench/tension_certify.hpp"
@@ -37,6 +39,16 @@ class TwoCableFeasibility {
   SingleCableFeasibility leg_[2];
 };
 
+/// The enclosures of the slacks at the rays' common interior point p0 (N, in the (t_a, t_b)
+/// plane), computed once for all the rays of a polygon: `ok` where they could be, `feasible`
+/// where every one is >= 0.
+struct RayOrigin {
+  Vec2 p0 = Vec2::Zero();
+  bool ok = false, feasible = false;
+  std::array<double, 10> lower{}, upper{};
+};
+RayOrigin ray_origin(const TwoCableFeasibility& hc, const Vec2& p0);
+
 /// What the enclosures prove about one ray of a tension polygon.
 struct RayCertificate {
   /// The segment from the interior point to the ray's end is feasible and the ray's first exit
@@ -50,16 +62,16 @@ struct RayCertificate {
   int enclosures = 0;  ///< interval evaluations (cost measure)
 };
 
-/// Certifies the end `s_end` (N along the unit direction `dir` from the interior point `p0`, in
-/// the (t_a, t_b) plane) of one ray of tension_polygon. `s_out` > s_end: the infeasible end of
-/// the refinement's last bracket (within `tol` of s_end); or s_out = s_end when the ray ends on
-/// the box of tensions (`at_box`: the cable ratings, the lower bounds or the total-thrust bound,
-/// beyond which nothing is feasible in closed form), where the whole segment must be feasible.
-/// `h` is the double feasibility along the ray (the function the march evaluated, h(s) >= 0
-/// feasible), used only to refine a corrected end. Sets the rounding mode upward while it
+/// Certifies the end `s_end` (N along the unit direction `dir` from the interior point `p0`
+/// (ray_origin), in the (t_a, t_b) plane) of one ray of tension_polygon. `s_out` > s_end: the
+/// infeasible end of the refinement's last bracket (within `tol` of s_end); or s_out = s_end when
+/// the ray ends on the box of tensions (`at_box`: the cable ratings, the lower bounds or the
+/// total-thrust bound, beyond which nothing is feasible in closed form), where the whole segment
+/// must be feasible. `h` is the double feasibility along the ray (the function the march evaluated,
+/// h(s) >= 0 feasible), used only to refine a corrected end. Sets the rounding mode upward while it
 /// encloses and restores it (also on an exception).
 template <class H>
-RayCertificate certify_ray(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
+RayCertificate certify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir,
                            double s_end, double s_out, bool at_box, double tol, H&& h);
 
 /// The interval part of certify_ray, without the refinement of a corrected end: the segments of
@@ -67,8 +79,17 @@ RayCertificate certify_ray(const TwoCableFeasibility& hc, const Vec2& p0, const 
 /// 1 when [0, s_out] is feasible, 2 when a segment [*exit_a, *exit_b] holding the first exit was
 /// proven (feasible before it, one boundary or infeasible in it), 0 when a segment stayed
 /// undecided below the end accuracy (`min_width`, N) or could not be enclosed.
-int classify_ray(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double s_end,
+int classify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir, double s_end,
                  double s_out, double min_width, double* exit_a, double* exit_b, int& enclosures);
+
+/// Whether any tension of the box [lo, hi] (N, in the (t_a, t_b) plane) is feasible, by interval
+/// enclosures over sub-boxes, the box halved across its longer side where undecided, at most
+/// `max_boxes` enclosures (added to `enclosures`), docs/model.md §11 "Polygons": 1 none (each
+/// sub-box infeasible: some slack below 0 over all of it), 2 a feasible point (a sub-box every
+/// slack >= 0 over, or the centre of an undecided one feasible in doubles: into *feasible), 0
+/// undecided (a sub-box narrower than `min_width`, N, still undecided, or the budget spent).
+int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi, int max_boxes,
+                  double min_width, int& enclosures, Vec2* feasible);
 
 /// Every slack of `hc` over the points p0 + s dir, s in [a, b] (N along the unit direction dir
 /// in the (t_a, t_b) plane), with its derivative in s (per N), by the interval arithmetic of the
@@ -84,7 +105,7 @@ bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec
 namespace vacts::wrench {
 
 template <class H>
-RayCertificate certify_ray(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
+RayCertificate certify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir,
                            double s_end, double s_out, bool at_box, double tol, H&& h) {
   RayCertificate out;
   out.end = s_end;
