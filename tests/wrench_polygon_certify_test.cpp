@@ -13,6 +13,8 @@
 
 #include "support/coupled_systems.hpp"
 #include "vacts/model/system.hpp"
+#include "vacts/study/study.hpp"
+#include "vacts/wrench/analysis.hpp"
 #include "vacts/wrench/polygon_certify.hpp"
 #include "vacts/wrench/statics.hpp"
 #include "vacts/wrench/tension_space.hpp"
@@ -333,6 +335,40 @@ TEST(PolygonCertify, EmptyPolygonsProvenOrCorrected) {
   EXPECT_GT(proven, 10);
   EXPECT_LE(open, 2);
   EXPECT_GT(corrected, 0);  // the grid does miss small T: these rows are the reason
+}
+
+// The FlyCrane study with every quadrotor's f_min raised to 4.5 N (f_max 6 N): each T is a thin
+// region that the 9 x 9 grid misses, so the uncertified analysis calls the system infeasible;
+// certified, each polygon is found (the row corrected to ok) and certified, and a dense scan of
+// each quadrotor's box (400 x 400) finds feasible points, independently (docs/model.md §11
+// "Polygons").
+TEST(PolygonCertify, TheFlyCraneStudysThinTensionSpacesAreFound) {
+  study::Study st = study::load(std::string(VACTS_SOURCE_DIR) + "/studies/flycrane/flycrane.yaml");
+  for (auto& q : st.system.quadrotors)
+    q.body.thrust_min = 4.5;
+  Options plain;
+  plain.polygon_rays = st.analysis.polygon_rays;
+  Options cert = plain;
+  cert.certify = true;
+  Workspace wp(st.system, plain), wc(st.system, cert);
+  const Analysis& a = analyze(st.system, wp);
+  std::printf("uncertified: %s\n", a.status == Status::infeasible ? "infeasible" : "ok");
+  const Analysis& b = analyze(st.system, wc);
+  ASSERT_EQ(b.status, Status::ok);
+  for (const CableResult& c : b.cables)
+    EXPECT_TRUE(c.certified);
+  for (int j = 0; j < st.system.n(); ++j) {
+    const QuadStaticsModel q = model_of(st.system, j);
+    int feasible = 0;
+    for (int i = 0; i <= 400 && feasible == 0; ++i) {
+      for (int k = 0; k <= 400; ++k) {
+        const double t[2] = {40.0 * i / 400, 40.0 * k / 400};
+        feasible += feasibility(q, t) >= 0.0 ? 1 : 0;
+      }
+    }
+    EXPECT_GT(feasible, 0) << "quadrotor " << j;
+    EXPECT_GE(b.quadrotors[static_cast<size_t>(j)].polygon.size(), 3u);
+  }
 }
 
 }  // namespace
