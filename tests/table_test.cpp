@@ -279,7 +279,7 @@ TEST(Rows, OkInfeasibleAndErrorRows) {
 
 TEST(Rows, CertifiedColumnsFollowEachLimit) {
   // docs/model.md §9, §11: with a certified sweep, certified_<i> after limit_<i>: 1, 0, or empty
-  // (-1: a cable that shares its quadrotor); error rows leave it empty like every result field.
+  // (-1: none to report); error rows leave it empty like every result field.
   Columns c{{"a"}, 3, 2};
   c.certified = true;
   EXPECT_EQ(csv_header(c),

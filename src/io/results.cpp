@@ -143,7 +143,7 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
       *p++ = ',';
       *p++ = ',';
     }
-    if (columns.certified) {  // docs/model.md §11: 1, 0, or empty (not a tension interval)
+    if (columns.certified) {  // docs/model.md §11: 1, 0, or empty (an error row)
       *p++ = ',';
       if (certified != nullptr && certified[i] >= 0) *p++ = certified[i] != 0 ? '1' : '0';
     }
