@@ -102,11 +102,14 @@ TEST(PolygonCertify, RayEnclosuresHoldValuesAndSlopes) {
     for (int j = 0; j < s.n(); ++j) {
       const QuadStaticsModel q = model_of(s, j);
       const TwoCableFeasibility hc(q);
-      for (int r = 0; r < 8; ++r) {
-        const Vec2 p0(10.0 * u(rng), 10.0 * u(rng));
+      // Short and long segments (to 20 N: the thrust's direction turns far, its components and
+      // |f| not monotone over many of them, which the geometric tightening must respect).
+      for (int r = 0; r < 12; ++r) {
+        const Vec2 p0(30.0 * u(rng), 30.0 * u(rng));
         const double ang = 2.0 * std::numbers::pi * u(rng);
         const Vec2 dir(std::cos(ang), std::sin(ang));
-        const double a = 5.0 * u(rng), b = a + (r % 2 == 0 ? 3.0 : 1e-3) * u(rng);
+        const double width = r % 3 == 0 ? 1e-3 : (r % 3 == 1 ? 3.0 : 20.0);
+        const double a = 5.0 * u(rng) - 2.5, b = a + width * u(rng);
         SlackEnclosure e[10];
         if (!enclose_ray_slacks(hc, p0, dir, a, b, e)) continue;
         EXPECT_EQ(std::fegetround(), FE_TONEAREST);
@@ -136,7 +139,78 @@ TEST(PolygonCertify, RayEnclosuresHoldValuesAndSlopes) {
       }
     }
   }
-  EXPECT_GT(segments, 200);
+  EXPECT_GT(segments, 300);
+}
+
+// The thrust's enclosures along rays (tightened from its geometry) hold f / |f|, |f| and their
+// chord slopes at 2001 points of random segments, short and long, with tensions of either sign
+// (the enclosures hold for any t): segments over which a component of b3, or |f|, is not
+// monotone are counted, and must occur (removing a monotonicity test fails this).
+TEST(PolygonCertify, RayThrustEnclosuresHoldTheThrust) {
+  const unsigned seed = 20261227;
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int segments = 0, turning = 0, dipping = 0;
+  for (const System& s : systems(rng)) {
+    for (int j = 0; j < s.n(); ++j) {
+      const QuadStaticsModel q = model_of(s, j);
+      const TwoCableFeasibility hc(q);
+      const double W = q.mass * q.g0;
+      for (int r = 0; r < 30; ++r) {
+        const Vec2 p0(60.0 * u(rng) - 30.0, 60.0 * u(rng) - 30.0);
+        const double ang = 2.0 * std::numbers::pi * u(rng);
+        const Vec2 dir(std::cos(ang), std::sin(ang));
+        const double width = r % 3 == 0 ? 0.1 : (r % 3 == 1 ? 5.0 : 40.0);
+        const double a = 10.0 * u(rng) - 5.0, b = a + width * u(rng);
+        const ThrustEnclosure e = enclose_ray_thrust(hc, p0, dir, a, b);
+        if (!e.ok) continue;
+        ++segments;
+        model::Vec3 prev_b3 = model::Vec3::Zero();
+        double prev_n = 0.0, prev_s = 0.0;
+        bool first = true;
+        int sign[4] = {0, 0, 0, 0}, changes[4] = {0, 0, 0, 0};
+        for (int i = 0; i <= 2000; ++i) {
+          const double sv = a + (b - a) * i / 2000.0;
+          const Vec2 t = p0 + sv * dir;
+          const model::Vec3 f =
+              t.x() * q.cable[0].v + t.y() * q.cable[1].v + W * model::Vec3::UnitZ();
+          const double n = f.norm();
+          const model::Vec3 b3 = f / n;
+          for (int k = 0; k < 3; ++k) {
+            EXPECT_GE(b3[k], e.b3_lower[k] - 1e-12) << k;
+            EXPECT_LE(b3[k], e.b3_upper[k] + 1e-12) << k;
+          }
+          EXPECT_GE(n, e.norm_lower - 1e-12 * n);
+          EXPECT_LE(n, e.norm_upper + 1e-12 * n);
+          if (!first && sv - prev_s > 0.0) {
+            const double h = sv - prev_s, slack = 1e-11 / h;
+            for (int k = 0; k < 4; ++k) {
+              const double slope = k < 3 ? (b3[k] - prev_b3[k]) / h : (n - prev_n) / h;
+              const double lo = k < 3 ? e.db3_lower[k] : e.dnorm_lower;
+              const double hi = k < 3 ? e.db3_upper[k] : e.dnorm_upper;
+              EXPECT_GE(slope, lo - slack) << k;
+              EXPECT_LE(slope, hi + slack) << k;
+              const int sg = slope > 1e-9 ? 1 : (slope < -1e-9 ? -1 : 0);
+              if (sg != 0 && sign[k] != 0 && sg != sign[k]) ++changes[k];
+              if (sg != 0) sign[k] = sg;
+            }
+          }
+          prev_b3 = b3;
+          prev_n = n;
+          prev_s = sv;
+          first = false;
+        }
+        turning += (changes[0] + changes[1] + changes[2]) > 0 ? 1 : 0;
+        dipping += changes[3] > 0 ? 1 : 0;
+      }
+    }
+  }
+  std::printf("%d segments: %d with a component of b3 not monotone, %d with |f| not\n", segments,
+              turning, dipping);
+  EXPECT_GT(segments, 1000);
+  EXPECT_GT(turning, 50);
+  EXPECT_GT(dipping, 20);
 }
 
 /// h(s) along a ray: the minimum slack of the statics (the physics; the box is the caller's).

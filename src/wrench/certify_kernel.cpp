@@ -297,16 +297,27 @@ bool TwoCableFeasibility::slacks_of(const T* t, T* out) const {
   // x_G x R^T e3 + sum_k t_k (x_I,k x R^T v_k); the propeller forces M^-1 [|f|; m_b]; the winch
   // torques. A select the double evaluation makes per point is made here only where it holds
   // over the whole interval; where it does not, the enclosure is refused (returns false).
-  using St = detail::CertifySteps;
-  const SingleCableFeasibility& a = leg_[0];
-  const Vec3 &va = leg_[0].v_, &vb0 = leg_[1].v_;
-  const T fx = t[0] * va.x() + t[1] * vb0.x();
-  const T fy = t[0] * va.y() + t[1] * vb0.y();
-  const T fzc = (t[0] * va.z() + t[1] * vb0.z()) + a.W_;
+  T b3[3], fz;
+  if (!thrust_of(t, b3, fz)) return false;
+  return slacks_from_thrust(t, b3, fz, out);
+}
+
+template <class T>
+bool TwoCableFeasibility::thrust_of(const T* t, T* b3, T& fz) const {
+  const Vec3 &va = leg_[0].v_, &vb = leg_[1].v_;
+  const T fx = t[0] * va.x() + t[1] * vb.x();
+  const T fy = t[0] * va.y() + t[1] * vb.y();
+  const T fzc = (t[0] * va.z() + t[1] * vb.z()) + leg_[0].W_;
   const T n2 = sq(fx) + sq(fy) + sq(fzc);
   if (above(n2, 1e-24) != 1) return false;
-  T b3[3], fz;
   direction_of(fx, fy, fzc, n2, b3, fz);
+  return true;
+}
+
+template <class T>
+bool TwoCableFeasibility::slacks_from_thrust(const T* t, const T* b3, const T& fz, T* out) const {
+  using St = detail::CertifySteps;
+  const SingleCableFeasibility& a = leg_[0];
   St::Body<T> o;
   if (!St::body(a, b3, o)) return false;
   T m[3], tau[2];
@@ -330,6 +341,53 @@ bool TwoCableFeasibility::slacks_of(const T* t, T* out) const {
 }
 
 template bool TwoCableFeasibility::slacks_of<double>(const double*, double*) const;
+// Plain intervals over boxes of tensions (polygon_certify.cpp's emptiness proof).
+template bool TwoCableFeasibility::slacks_of<I>(const I*, I*) const;
+
+namespace {
+/// The thrust's direction b3 and length |f| over the segment s in [a, b] of a ray p0 + s dir of
+/// the (t_a, t_b) plane, tightened from its geometry (docs/model.md §11 "Polygons"): f(s) = W e3
+/// + t_a(s) v_a + t_b(s) v_b moves along a line, f(a) + (s - a) V with V = dir_a v_a + dir_b
+/// v_b, so b3 turns monotonically in one plane by an angle below pi (|f| > 0 on the segment).
+/// A component b3_e is then a sinusoid of that angle whose derivative's zeros are pi apart: where
+/// the derivative, (V - (b3 . V) b3)_e / |f|, has one sign at both ends (enclosed there as
+/// points), the component is monotone and its range is the hull of its end values. |f|^2 is
+/// convex in s: its top is an end's, and its bottom too where f . V (increasing in s) has one
+/// sign. The derivatives are b3' = (V - (b3 . V) b3) / |f| and |f|' = b3 . V over those ranges.
+/// Each range is intersected with the step-by-step enclosure `b3`, `fz` (both hold).
+void tighten_thrust(const TwoCableFeasibility& hc, const Vec3& va, const Vec3& vb, const Vec2& p0,
+                    const Vec2& dir, double a, double b, D* b3, D& fz) {
+  const I V[3] = {I(dir.x()) * va.x() + I(dir.y()) * vb.x(),
+                  I(dir.x()) * va.y() + I(dir.y()) * vb.y(),
+                  I(dir.x()) * va.z() + I(dir.y()) * vb.z()};
+  I e[2][3], n[2], along[2][3], fv[2];
+  for (int k = 0; k < 2; ++k) {
+    const double sk = k == 0 ? a : b;
+    const I t[2] = {I(sk) * dir.x() + p0.x(), I(sk) * dir.y() + p0.y()};
+    if (!hc.thrust_of(t, e[k], n[k])) return;
+    const I dot = e[k][0] * V[0] + e[k][1] * V[1] + e[k][2] * V[2];
+    for (int r = 0; r < 3; ++r)
+      along[k][r] = V[r] - dot * e[k][r];  // |f| b3' at the end
+    fv[k] = mul_pos(dot, n[k]);            // f . V = |f| (b3 . V)
+  }
+  const auto tighten = [](I& x, const I& range) {
+    const I y = intersect(x, range);
+    if (!empty(y)) x = y;
+  };
+  for (int r = 0; r < 3; ++r) {
+    const bool rising = along[0][r].lower() >= 0.0 && along[1][r].lower() >= 0.0;
+    const bool falling = along[0][r].upper() <= 0.0 && along[1][r].upper() <= 0.0;
+    if (rising || falling) tighten(b3[r].v, hull(e[0][r], e[1][r]));
+  }
+  const bool monotone = fv[0].lower() >= 0.0 || fv[1].upper() <= 0.0;
+  tighten(fz.v, monotone ? hull(n[0], n[1]) : I(-HUGE_VAL, std::max(n[0].upper(), n[1].upper())));
+  const I dot = b3[0].v * V[0] + b3[1].v * V[1] + b3[2].v * V[2];
+  const I inv = reciprocal(fz.v);
+  for (int r = 0; r < 3; ++r)
+    tighten(b3[r].d, mul_pos(V[r] - dot * b3[r].v, inv));
+  tighten(fz.d, dot);
+}
+}  // namespace
 
 ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   ThrustEnclosure out;
@@ -342,6 +400,32 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   if (r < 1) return out;
   out.ok = true;
   out.geometric = r == 2;
+  for (int k = 0; k < 3; ++k) {
+    out.b3_lower[k] = b3[k].v.lower();
+    out.b3_upper[k] = b3[k].v.upper();
+    out.db3_lower[k] = b3[k].d.lower();
+    out.db3_upper[k] = b3[k].d.upper();
+  }
+  out.norm_lower = fz.v.lower();
+  out.norm_upper = fz.v.upper();
+  out.dnorm_lower = fz.d.lower();
+  out.dnorm_upper = fz.d.upper();
+  return out;
+}
+
+ThrustEnclosure enclose_ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
+                                   double a, double b) {
+  ThrustEnclosure out;
+  if (!(std::isfinite(a) && std::isfinite(b) && a <= b && model::all_finite(p0) &&
+        model::all_finite(dir)))
+    return out;
+  const RoundingGuard guard;
+  const I s(a, b);
+  const D t[2] = {D(s * dir.x() + p0.x(), I(dir.x())), D(s * dir.y() + p0.y(), I(dir.y()))};
+  D b3[3], fz;
+  if (!hc.thrust_of(t, b3, fz)) return out;
+  tighten_thrust(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dir, a, b, b3, fz);
+  out.ok = true;
   for (int k = 0; k < 3; ++k) {
     out.b3_lower[k] = b3[k].v.lower();
     out.b3_upper[k] = b3[k].v.upper();
@@ -389,7 +473,10 @@ bool ray_segment_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const 
                            double b, D* g) {
   const I s(a, b);
   const D t[2] = {D(s * dir.x() + p0.x(), I(dir.x())), D(s * dir.y() + p0.y(), I(dir.y()))};
-  return hc.slacks_of(t, g);
+  D b3[3], fz;
+  if (!hc.thrust_of(t, b3, fz)) return false;
+  tighten_thrust(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dir, a, b, b3, fz);
+  return hc.slacks_from_thrust(t, b3, fz, g);
 }
 
 // The halves of a refused batch, out of line (noinline: `flatten` would otherwise copy every

@@ -32,6 +32,15 @@ class TwoCableFeasibility {
   /// T: double, or the interval types of src/wrench/certify_interval.hpp.
   template <class T>
   bool slacks_of(const T* t, T* out) const;
+  /// slacks_of in its two steps: the thrust's direction b3 (F_0) and length |f| (N) at tensions
+  /// t (false: |f|^2 not above 1e-24 for every t), and the slacks given them (which a caller
+  /// may have tightened: certify_kernel.cpp's rays, docs/model.md §11 "Polygons").
+  template <class T>
+  bool thrust_of(const T* t, T* b3, T& fz) const;
+  template <class T>
+  bool slacks_from_thrust(const T* t, const T* b3, const T& fz, T* out) const;
+  /// Cable k's unit direction in F_0 (payload -> quadrotor).
+  [[nodiscard]] const Vec3& cable_direction(int k) const { return leg_[k].v_; }
 
  private:
   // The constants of each cable as a quadrotor with that cable alone would have them (the
@@ -90,6 +99,12 @@ int classify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2&
 /// undecided (a sub-box narrower than `min_width`, N, still undecided, or the budget spent).
 int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi, int max_boxes,
                   double min_width, int& enclosures, Vec2* feasible);
+
+/// The thrust's direction b3 (F_0) and length |f| (N) over the points p0 + s dir, s in [a, b],
+/// with their derivatives in s, as the ray's segment enclosures take them (tightened from the
+/// thrust's geometry, certify_kernel.cpp; `geometric` unused). For tests.
+ThrustEnclosure enclose_ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
+                                   double a, double b);
 
 /// Every slack of `hc` over the points p0 + s dir, s in [a, b] (N along the unit direction dir
 /// in the (t_a, t_b) plane), with its derivative in s (per N), by the interval arithmetic of the
