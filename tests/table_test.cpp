@@ -332,7 +332,7 @@ TEST(Checkpoint, JsonRoundTrip) {
   c.shard = {1, 3, 10, 20};
   c.rows_done = 5;
   c.bytes = 1234;
-  c.counts = {3, 1, 1};
+  c.counts = {3, 1, 1, 2, 1};   // uncertified and corrected rows travel too (docs/model.md §11)
   c.best.offer(12, 0.1 + 0.2);  // not a short decimal: must survive exactly
   c.elapsed_s = 1.5;
   const Checkpoint d = checkpoint_from_json(nlohmann::json::parse(to_json(c).dump()));
@@ -343,6 +343,11 @@ TEST(Checkpoint, JsonRoundTrip) {
   EXPECT_EQ(d.best.index, 12u);
   EXPECT_EQ(d.best.capacity_margin, 0.1 + 0.2);
   EXPECT_EQ(d.bytes, 1234u);
+  // A checkpoint from before the corrected count resumes with 0.
+  nlohmann::json older = nlohmann::json::parse(to_json(c).dump());
+  older["counts"].erase("corrected");
+  EXPECT_EQ(checkpoint_from_json(older).counts.corrected, 0u);
+  EXPECT_EQ(checkpoint_from_json(older).counts.uncertified, 2u);
   nlohmann::json broken = to_json(c);
   broken.erase("bytes");
   EXPECT_THROW(checkpoint_from_json(broken), std::runtime_error);

@@ -295,6 +295,10 @@ int run_sweep_command(const Args& a) {
                     << " rows (certified_<i> = 0: a tangency or a degenerate attitude"
                     << (polygons > 0 ? ", or a polygon's ray undecided)" : ")");
         }
+        if (r.counts.corrected > 0) {
+          std::cout << "; " << r.counts.corrected << (r.counts.corrected == 1 ? " row" : " rows")
+                    << " corrected (what the uncertified search missed, rows.corrected)";
+        }
         std::cout << '\n';
       } else if (analysed > 0) {
         std::cout << what << " not certified (" << (polygons == 0 ? "a sampled scan" : "sampled")

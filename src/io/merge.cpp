@@ -348,8 +348,9 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
             u64_at(p.meta, P("/rows/ok"), j), u64_at(p.meta, P("/rows/infeasible"), j),
             u64_at(p.meta, P("/rows/error"), j),
             // absent in the results.json of tables from before certification
-            p.meta.contains(P("/rows/uncertified")) ? u64_at(p.meta, P("/rows/uncertified"), j)
-                                                    : 0});
+            p.meta.contains(P("/rows/uncertified")) ? u64_at(p.meta, P("/rows/uncertified"), j) : 0,
+            // absent in the results.json of uncertified tables, and of certified ones before
+            p.meta.contains(P("/rows/corrected")) ? u64_at(p.meta, P("/rows/corrected"), j) : 0});
         const nlohmann::json& b = p.meta.value("best", nlohmann::json());
         if (b.is_object()) {
           const BestRow before = report.best;
@@ -384,6 +385,7 @@ MergeReport merge_tables(const std::vector<fs::path>& dirs, const fs::path& out)
                   {"infeasible", report.counts.infeasible},
                   {"error", report.counts.error},
                   {"uncertified", report.counts.uncertified}};
+  if (ref.meta.contains(P("/rows/corrected"))) meta["rows"]["corrected"] = report.counts.corrected;
   meta["best"] = best_meta;
   meta["wall_time_s"] = wall;  // the sum of the shards' wall times (their total compute time)
   meta["resumed"] = false;

@@ -199,7 +199,8 @@ nlohmann::json to_json(const Checkpoint& c) {
                        {{"ok", c.counts.ok},
                         {"infeasible", c.counts.infeasible},
                         {"error", c.counts.error},
-                        {"uncertified", c.counts.uncertified}}},
+                        {"uncertified", c.counts.uncertified},
+                        {"corrected", c.counts.corrected}}},
                       {"best", best},
                       {"elapsed_s", c.elapsed_s}};
   if (c.selects) j["rows_written"] = c.rows_written;
@@ -240,7 +241,8 @@ Checkpoint checkpoint_from_json(const nlohmann::json& j) {
   c.bytes = get_u64(j, "bytes");
   const nlohmann::json& k = field(j, "counts");
   c.counts = {get_u64(k, "ok"), get_u64(k, "infeasible"), get_u64(k, "error"),
-              k.contains("uncertified") ? get_u64(k, "uncertified") : 0};  // absent before §11
+              k.contains("uncertified") ? get_u64(k, "uncertified") : 0,  // absent before §11
+              k.contains("corrected") ? get_u64(k, "corrected") : 0};
   const nlohmann::json& b = field(j, "best");
   if (!b.is_null()) {
     c.best.found = true;

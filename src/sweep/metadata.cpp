@@ -124,32 +124,36 @@ nlohmann::json results_json(const Study& study, const SweepReport& r) {
       p = q + 1;
     }
   }
-  return {{"vacts_results", 1},
-          {"program", {{"name", "vacts"}, {"version", VACTS_VERSION}}},
-          {"study",
-           {{"file", study.file},
-            {"name", study.name},
-            {"sha256", study.sha256},
-            {"rows", r.study_rows}}},
-          {"resolved", study.resolved},
-          {"conventions", conventions(study, analysis)},
-          {"columns", columns},
-          {"shard",
-           {{"index", r.shard.index},
-            {"count", r.shard.count},
-            {"row_begin", r.shard.row_begin},
-            {"row_end", r.shard.row_end}}},
-          {"rows",
-           {{"total", r.counts.total()},
-            {"ok", r.counts.ok},
-            {"infeasible", r.counts.infeasible},
-            {"error", r.counts.error},
-            {"uncertified", r.counts.uncertified}}},
-          {"best", best},
-          {"wall_time_s", r.wall_time_s},
-          {"threads", r.threads},
-          {"ranks", r.ranks},
-          {"resumed", r.resumed_from > 0}};
+  nlohmann::json out = {{"vacts_results", 1},
+                        {"program", {{"name", "vacts"}, {"version", VACTS_VERSION}}},
+                        {"study",
+                         {{"file", study.file},
+                          {"name", study.name},
+                          {"sha256", study.sha256},
+                          {"rows", r.study_rows}}},
+                        {"resolved", study.resolved},
+                        {"conventions", conventions(study, analysis)},
+                        {"columns", columns},
+                        {"shard",
+                         {{"index", r.shard.index},
+                          {"count", r.shard.count},
+                          {"row_begin", r.shard.row_begin},
+                          {"row_end", r.shard.row_end}}},
+                        {"rows",
+                         {{"total", r.counts.total()},
+                          {"ok", r.counts.ok},
+                          {"infeasible", r.counts.infeasible},
+                          {"error", r.counts.error},
+                          {"uncertified", r.counts.uncertified}}},
+                        {"best", best},
+                        {"wall_time_s", r.wall_time_s},
+                        {"threads", r.threads},
+                        {"ranks", r.ranks},
+                        {"resumed", r.resumed_from > 0}};
+  // Certified sweeps only (docs/model.md §11): the rows certification corrected. Absent
+  // otherwise, so that the metadata of every other sweep stays as it was.
+  if (analysis.certify) out["rows"]["corrected"] = r.counts.corrected;
+  return out;
 }
 
 }  // namespace vacts::sweep

@@ -320,6 +320,14 @@ struct RowEngine::Impl {
     return true;
   }
 
+  /// Whether certification corrected a tension space of the slot's row (docs/model.md §11).
+  [[nodiscard]] static bool corrected(const Slot& s) {
+    if (s.analysis == nullptr) return false;
+    for (const wrench::CableResult& c : s.analysis->cables)
+      if (c.corrected) return true;
+    return false;
+  }
+
   /// The certified_<i> columns of the slot's row: 1 or 0 for a cable whose tension interval or
   /// polygon is or is not certified, -1 (an empty field) past the analysis' cables; the same
   /// cables as certified() counts.
@@ -354,6 +362,7 @@ struct RowEngine::Impl {
                     io::BestRow& best) {
     counts.add(st);
     if (st != RowStatus::error && !certified(s)) ++counts.uncertified;
+    if (st != RowStatus::error && corrected(s)) ++counts.corrected;
     if (st == RowStatus::ok) best.offer(index, s.analysis->capacity_margin);
   }
 };

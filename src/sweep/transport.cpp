@@ -19,7 +19,8 @@ namespace vacts::sweep::detail {
 // were sent (MPI's non-overtaking rule), which keeps each rank's chunks in order. The ranks are
 // assumed to share the byte order and the double format (a homogeneous cluster).
 struct ChunkHeader {
-  std::uint64_t begin, end, ok, infeasible, error, uncertified, found, best_index, text_bytes;
+  std::uint64_t begin, end, ok, infeasible, error, uncertified, corrected, found, best_index,
+      text_bytes;
   double best_margin;
 };
 constexpr int kHeaderTag = 1;
@@ -33,6 +34,7 @@ void send_chunk(const Chunk& c) {
                       c.counts.infeasible,
                       c.counts.error,
                       c.counts.uncertified,
+                      c.counts.corrected,
                       c.best.found ? 1u : 0u,
                       c.best.index,
                       c.text.size(),
@@ -58,7 +60,7 @@ void receive_chunk(int src, std::uint64_t begin, std::uint64_t end, Chunk& into)
   }
   into.begin = h.begin;
   into.end = h.end;
-  into.counts = {h.ok, h.infeasible, h.error, h.uncertified};
+  into.counts = {h.ok, h.infeasible, h.error, h.uncertified, h.corrected};
   into.best = {};
   if (h.found != 0) into.best.offer(h.best_index, h.best_margin);
   into.text.clear();

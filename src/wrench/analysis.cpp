@@ -336,6 +336,7 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
       CableResult& cr = a.cables[static_cast<size_t>(i)];
       cr.pieces = T.pieces;
       cr.certified = T.certified;
+      cr.corrected = T.corrected;
       if (T.pieces == 0) {
         empty = true;
         continue;
@@ -351,9 +352,11 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
     } else {
       const TensionPolygon P = tension_polygon(q, w.options, qr.polygon, w.ps);
       if (P.empty) {
-        for (int k = 0; k < 2; ++k)  // emptiness, proven or not (docs/model.md §11 "Polygons")
-          a.cables[static_cast<size_t>(w.on_quad[ju][static_cast<size_t>(k)])].certified =
-              P.certified;
+        for (int k = 0; k < 2; ++k) {  // emptiness, proven or not (docs/model.md §11 "Polygons")
+          CableResult& cr = a.cables[static_cast<size_t>(w.on_quad[ju][static_cast<size_t>(k)])];
+          cr.certified = P.certified;
+          cr.corrected = P.corrected;
+        }
         empty = true;
         continue;
       }
@@ -375,6 +378,7 @@ const Analysis& analyze_end(const model::System& sys, Workspace::Impl& w, bool t
         cr.tension_max = qr.polygon[vmax][k];
         cr.pieces = 1;
         cr.certified = P.certified;  // the polygon's rays (docs/model.md §11 "Polygons")
+        cr.corrected = P.corrected;
         const double cap = q.cable[static_cast<size_t>(k)].tension_cap;
         if (cr.tension_max >= cap - 10 * w.options.tension_tolerance) {
           cr.limit = Limit::cap;

@@ -98,3 +98,41 @@ add_test(NAME cli.flycrane.sweep_mixed_says
                  --out ${_fly_out}/open_row_c --threads 1 --no-progress)
 set_tests_properties(cli.flycrane.sweep_mixed_says PROPERTIES PASS_REGULAR_EXPRESSION
   "results.csv\ntension intervals and polygons certified\n$")
+# Rows that certification corrects (docs/model.md §11 "Polygons"): the FlyCrane with f_min raised,
+# whose thin tension spaces the polygon's grid calls empty. The certified table differs from the
+# uncertified one in exactly rows.corrected rows, each `infeasible` there and `ok` here with its
+# polygon certified; the shards' counts add up to it in `merge`.
+file(READ ${_fly}/flycrane.yaml _fly_text)
+string(REPLACE "name: flycrane" "name: fmin" _fly_text "${_fly_text}")
+string(REPLACE "analysis: {polygon_rays: 64}"
+       "analysis: {polygon_rays: 8}\nsweep:\n  - {path: quadrotor.thrust_min, values: {from: 3.0, to: 5.9, count: 30}}"
+       _fly_text "${_fly_text}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/flycrane_fmin.yaml "${_fly_text}")
+add_test(NAME cli.flycrane.sweep_corrected
+  COMMAND sh -c "rm -rf \"$2\" && mkdir -p \"$2\" &&
+\"$1\" sweep \"$3\" --out \"$2/u\" --no-progress > /dev/null &&
+\"$1\" sweep \"$3\" --certify --out \"$2/c\" --no-progress &&
+\"$1\" sweep \"$3\" --certify --shard 0/2 --out \"$2/s0\" --no-progress > /dev/null &&
+\"$1\" sweep \"$3\" --certify --shard 1/2 --out \"$2/s1\" --no-progress > /dev/null &&
+\"$1\" merge \"$2/s0\" \"$2/s1\" --out \"$2/m\" > /dev/null &&
+/usr/bin/python3 -c '
+import csv, json, sys
+d = sys.argv[1]
+u = list(csv.DictReader(open(d + \"/u/results.csv\")))
+c = list(csv.DictReader(open(d + \"/c/results.csv\")))
+j = json.load(open(d + \"/c/results.json\"))
+assert len(u) == len(c) == 30
+differ = [k for k, (a, b) in enumerate(zip(u, c)) if any(a[f] != b[f] for f in a)]
+assert differ and len(differ) == j[\"rows\"][\"corrected\"], (differ, j[\"rows\"])
+for k in differ:
+    assert u[k][\"status\"] == \"infeasible\" and c[k][\"status\"] == \"ok\", (u[k], c[k])
+    assert all(c[k][\"certified_%d\" % i] == \"1\" for i in range(6)), c[k]
+assert j[\"rows\"][\"uncertified\"] == 0
+m = json.load(open(d + \"/m/results.json\"))
+assert m[\"rows\"][\"corrected\"] == j[\"rows\"][\"corrected\"], m[\"rows\"]
+assert open(d + \"/m/results.csv\").read() == open(d + \"/c/results.csv\").read()
+assert \"corrected\" not in json.load(open(d + \"/u/results.json\"))[\"rows\"]
+print(\"corrected rows ok\", len(differ))
+' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/fmin ${CMAKE_CURRENT_BINARY_DIR}/flycrane_fmin.yaml)
+set_tests_properties(cli.flycrane.sweep_corrected PROPERTIES PASS_REGULAR_EXPRESSION
+  "tension polygons certified; [0-9]+ rows corrected \\(what the uncertified search missed, rows.corrected\\)\ncorrected rows ok [0-9]+")

@@ -72,6 +72,10 @@ struct StatusCounts {
   /// Rows (ok or infeasible) with at least one tension interval that certification could not
   /// close (docs/model.md §11); not a status of its own, so not part of total().
   std::uint64_t uncertified = 0;
+  /// Rows (ok or infeasible) where certification corrected what the uncertified search found
+  /// (a missed piece or exit, a polygon wrongly empty: CableResult::corrected); likewise not a
+  /// status.
+  std::uint64_t corrected = 0;
   void add(RowStatus s) {
     if (s == RowStatus::ok) {
       ++ok;
@@ -86,6 +90,7 @@ struct StatusCounts {
     infeasible += o.infeasible;
     error += o.error;
     uncertified += o.uncertified;
+    corrected += o.corrected;
   }
   [[nodiscard]] std::uint64_t total() const { return ok + infeasible + error; }
   bool operator==(const StatusCounts&) const = default;

@@ -59,6 +59,10 @@ struct CableResult {
   /// the limit is not part of it). False where certification could not close (reported, never
   /// silent), or was switched off.
   bool certified = false;
+  /// Certification found what the scan or the ray search missed and replaced it (a piece, an
+  /// exit, a polygon the grid called empty): the values are the certified ones, not the
+  /// uncertified analysis' (docs/model.md §11).
+  bool corrected = false;
 };
 
 struct QuadrotorResult {
