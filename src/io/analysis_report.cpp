@@ -143,6 +143,9 @@ nlohmann::json analysis_json(const study::Study& st, const wrench::Analysis& a, 
     // the end accuracy, or a polygon's ray undecided), null in an error.
     const Certification cert = certification_of(sys, a, i);
     cj["certified"] = to_json(cert);
+    // Only where it happened (every other report stays as it was): certification replaced what
+    // the uncertified search found (§11).
+    if (c.corrected && a.status != wrench::Status::error) cj["corrected"] = true;
     if (cert == Certification::unproven) ++uncertified;
     cables.push_back(cj);
   }
@@ -287,6 +290,14 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
     out << "  (certified, for a cable that shares its quadrotor: interval enclosures prove that"
         << " each ray of its tension polygon ends at its first exit, within the end accuracy,"
         << " feasible from the interior point on; not the limit; docs/model.md §11)\n";
+  }
+  int corrected = 0;
+  for (const wrench::CableResult& c : a.cables)
+    corrected += c.corrected ? 1 : 0;
+  if (corrected > 0 && a.status != wrench::Status::error) {
+    out << "  (corrected: for " << corrected << " cable" << (corrected == 1 ? "" : "s")
+        << " certification found what the sampled search missed, a piece, an exit or a whole"
+        << " tension polygon, and these are its values; docs/model.md §11)\n";
   }
   out << "\nW_a:       dimension " << d << ", " << a.wrench_set.facets.size() << " facets, "
       << a.wrench_set.vertices.size() << " vertices\n";

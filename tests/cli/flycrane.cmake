@@ -136,3 +136,18 @@ print(\"corrected rows ok\", len(differ))
 ' \"$2\"" sh $<TARGET_FILE:vacts> ${_fly_out}/fmin ${CMAKE_CURRENT_BINARY_DIR}/flycrane_fmin.yaml)
 set_tests_properties(cli.flycrane.sweep_corrected PROPERTIES PASS_REGULAR_EXPRESSION
   "tension polygons certified; [0-9]+ rows corrected \\(what the uncertified search missed, rows.corrected\\)\ncorrected rows ok [0-9]+")
+# `analyze` (always certified) of that FlyCrane at f_min 4.5 N: ok, every cable certified and
+# marked corrected (the uncertified search calls it infeasible), said below the cables table.
+string(REPLACE "thrust_max: 6.0}" "thrust_max: 6.0, thrust_min: 4.5}" _fly45 "${_fly_text}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/flycrane_fmin45.yaml "${_fly45}")
+add_test(NAME cli.flycrane.analyze_corrected
+  COMMAND sh -c "\"$1\" analyze \"$2\" | grep -q \"^  (corrected: for 6 cables\" &&
+\"$1\" analyze \"$2\" --json | /usr/bin/python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert d[\"status\"] == \"ok\", d[\"status\"]
+assert all(c[\"certified\"] is True and c[\"corrected\"] is True for c in d[\"cables\"]), d[\"cables\"]
+print(\"analyze corrected ok\")
+'" sh $<TARGET_FILE:vacts> ${CMAKE_CURRENT_BINARY_DIR}/flycrane_fmin45.yaml)
+set_tests_properties(cli.flycrane.analyze_corrected PROPERTIES PASS_REGULAR_EXPRESSION
+                     "analyze corrected ok")
