@@ -389,6 +389,22 @@ void tighten_thrust(const TwoCableFeasibility& hc, const Vec3& va, const Vec3& v
 }
 }  // namespace
 
+namespace {
+/// A thrust's enclosures (direction b3 and length, each with its derivative) into `out`.
+void fill(const D* b3, const D& fz, ThrustEnclosure& out) {
+  for (int k = 0; k < 3; ++k) {
+    out.b3_lower[k] = b3[k].v.lower();
+    out.b3_upper[k] = b3[k].v.upper();
+    out.db3_lower[k] = b3[k].d.lower();
+    out.db3_upper[k] = b3[k].d.upper();
+  }
+  out.norm_lower = fz.v.lower();
+  out.norm_upper = fz.v.upper();
+  out.dnorm_lower = fz.d.lower();
+  out.dnorm_upper = fz.d.upper();
+}
+}  // namespace
+
 ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   ThrustEnclosure out;
   if (!(std::isfinite(a) && std::isfinite(b) && a <= b && std::isfinite(W) && W > 0.0 &&
@@ -400,16 +416,7 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   if (r < 1) return out;
   out.ok = true;
   out.geometric = r == 2;
-  for (int k = 0; k < 3; ++k) {
-    out.b3_lower[k] = b3[k].v.lower();
-    out.b3_upper[k] = b3[k].v.upper();
-    out.db3_lower[k] = b3[k].d.lower();
-    out.db3_upper[k] = b3[k].d.upper();
-  }
-  out.norm_lower = fz.v.lower();
-  out.norm_upper = fz.v.upper();
-  out.dnorm_lower = fz.d.lower();
-  out.dnorm_upper = fz.d.upper();
+  fill(b3, fz, out);
   return out;
 }
 
@@ -426,16 +433,7 @@ ThrustEnclosure enclose_ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0
   if (!hc.thrust_of(t, b3, fz)) return out;
   tighten_thrust(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dir, a, b, b3, fz);
   out.ok = true;
-  for (int k = 0; k < 3; ++k) {
-    out.b3_lower[k] = b3[k].v.lower();
-    out.b3_upper[k] = b3[k].v.upper();
-    out.db3_lower[k] = b3[k].d.lower();
-    out.db3_upper[k] = b3[k].d.upper();
-  }
-  out.norm_lower = fz.v.lower();
-  out.norm_upper = fz.v.upper();
-  out.dnorm_lower = fz.d.lower();
-  out.dnorm_upper = fz.d.upper();
+  fill(b3, fz, out);
   return out;
 }
 
