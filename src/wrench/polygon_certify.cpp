@@ -201,9 +201,10 @@ int classify_ray(const TwoCableFeasibility& hc, const RayOrigin& origin, const V
   RayPoint a;  // s = 0: the origin's enclosures (the tensions p0 exactly)
   a.s = 0.0;
   a.ok = origin.ok;
-  for (int k = 0; k < hc.count(); ++k)
-    a.g[k] =
-        I(origin.lower[static_cast<std::size_t>(k)], origin.upper[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < hc.count(); ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    a.g[k] = I(origin.lower[ku], origin.upper[ku]);
+  }
   while (top > 0) {
     RayPoint& b = stack[top - 1];
     const Verdict v = classify_segment(hc, p0, dir, a, b);
