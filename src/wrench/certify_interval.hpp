@@ -327,6 +327,25 @@ inline I two_sided(const I& ga, const I& gb, const I& d, double w) {
   return I::raw(nlo == nlo ? nlo : HUGE_VAL, hi == hi ? hi : HUGE_VAL);
 }
 
+/// The range of a slack over a segment of width `w` (an interval [0, b - a]) from its natural
+/// enclosure `v`, the enclosure `d` of its derivative over the segment and its enclosures `ga`,
+/// `gb` at the ends (docs/model.md §11): the hull of the ends where d excludes 0 (monotone), else
+/// v intersected with the mean-value forms from both ends and the two-sided bound (v alone if an
+/// intersection is empty, which cannot happen in exact arithmetic). Every range it can give lies
+/// inside v.
+inline I slack_range(const I& v, const I& d, const I& ga, const I& gb, const I& w) {
+  if (d.lower() > 0.0 || d.upper() < 0.0) return hull(ga, gb);
+  I range = v;
+  bool nonempty = true;
+  range = intersect(range, ga + d * w);
+  nonempty = nonempty && !empty(range);
+  range = intersect(range, gb - d * w);
+  nonempty = nonempty && !empty(range);
+  range = intersect(range, two_sided(ga, gb, d, w.upper()));
+  nonempty = nonempty && !empty(range);
+  return nonempty ? range : v;
+}
+
 /// Saves the caller's rounding mode, sets it upward, restores it on destruction (also when an
 /// exception leaves the scope).
 class RoundingGuard {

@@ -27,16 +27,17 @@ struct RayPoint {
   I g[kSlacks];
 };
 
-enum class Verdict { feasible, exit, undecided, refused };
+enum class Verdict { feasible, exit, undecided };
 
 /// What the enclosures over [a, b] (with those at its ends) prove: every slack >= 0 (feasible);
 /// the feasible part of the segment a prefix of it, possibly empty, and not all of it (exit: an
-/// infeasible point in it, and every slack that is not proven >= 0 falling); or nothing.
+/// infeasible point in it, and every slack that is not proven >= 0 falling); or nothing (also
+/// where it cannot be enclosed: a degenerate attitude somewhere in it, bisected as undecided).
 Verdict classify_segment(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
                          const RayPoint& pa, const RayPoint& pb) {
-  if (!(pa.ok && pb.ok)) return Verdict::refused;
+  if (!(pa.ok && pb.ok)) return Verdict::undecided;
   D g[kSlacks];
-  if (!ray_segment_enclosure(hc, p0, dir, pa.s, pb.s, g)) return Verdict::refused;
+  if (!ray_segment_enclosure(hc, p0, dir, pa.s, pb.s, g)) return Verdict::undecided;
   const I w(0.0, pb.s - pa.s);  // x - a and b - x over the segment (upward: encloses b - a)
   bool all_positive = true, all_falling = true, crosses = false;
   for (int k = 0; k < hc.count(); ++k) {
@@ -44,19 +45,7 @@ Verdict classify_segment(const TwoCableFeasibility& hc, const Vec2& p0, const Ve
     if (g[k].v.lower() >= 0.0) continue;
     if (g[k].v.upper() < 0.0) return Verdict::exit;  // infeasible over all of it
     const I& d = g[k].d;
-    const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
-    I range;
-    if (monotone) {
-      range = hull(pa.g[k], pb.g[k]);
-    } else {
-      range = g[k].v;
-      I r = intersect(range, pa.g[k] + d * w);
-      r = empty(r) ? range : r;
-      I r2 = intersect(r, pb.g[k] - d * w);
-      r2 = empty(r2) ? r : r2;
-      I r3 = intersect(r2, two_sided(pa.g[k], pb.g[k], d, w.upper()));
-      range = empty(r3) ? r2 : r3;
-    }
+    const I range = slack_range(g[k].v, d, pa.g[k], pb.g[k], w);  // as the intervals' (§11)
     if (range.upper() < 0.0) return Verdict::exit;
     if (range.lower() >= 0.0) continue;
     all_positive = false;
@@ -110,6 +99,7 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
     const I t[2] = {I(b.x0, b.x1), I(b.y0, b.y1)};
     I g[kSlacks];
     double h_max = HUGE_VAL;
+    const double c[2] = {0.5 * b.x0 + 0.5 * b.x1, 0.5 * b.y0 + 0.5 * b.y1};  // its centre
     if (hc.slacks_of(t, g)) {  // else a degenerate attitude somewhere in it: halved
       bool infeasible = false, all_feasible = true;
       for (int k = 0; k < hc.count(); ++k) {
@@ -119,12 +109,11 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
       }
       if (infeasible) continue;
       if (all_feasible) {
-        *feasible = Vec2(0.5 * b.x0 + 0.5 * b.x1, 0.5 * b.y0 + 0.5 * b.y1);
+        *feasible = Vec2(c[0], c[1]);
         return 2;
       }
       // Undecided: its centre, in doubles, may already be feasible (a small T is found long
       // before a whole sub-box of it is proven); the caller checks it in its own rounding.
-      const double c[2] = {0.5 * b.x0 + 0.5 * b.x1, 0.5 * b.y0 + 0.5 * b.y1};
       double gc[kSlacks];
       if (hc.slacks_of(c, gc)) {
         bool ok = true;
@@ -143,7 +132,7 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
       continue;
     }
     const bool across_x = b.x1 - b.x0 >= b.y1 - b.y0;
-    const double m = across_x ? 0.5 * b.x0 + 0.5 * b.x1 : 0.5 * b.y0 + 0.5 * b.y1;
+    const double m = across_x ? c[0] : c[1];
     heap.push_back(across_x ? Box{b.x0, m, b.y0, b.y1, h_max} : Box{b.x0, b.x1, b.y0, m, h_max});
     std::push_heap(heap.begin(), heap.end());
     heap.push_back(across_x ? Box{m, b.x1, b.y0, b.y1, h_max} : Box{b.x0, b.x1, m, b.y1, h_max});

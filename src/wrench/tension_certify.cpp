@@ -102,21 +102,7 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
         }
         const I& d = g[k].d;
         const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
-        I range;
-        if (monotone) {
-          range = hull(p.ga[k], p.gb[k]);  // a monotone slack's range
-        } else {
-          // Natural enclosure intersected with the mean-value forms from both ends.
-          range = g[k].v;
-          bool nonempty = true;
-          range = intersect(range, p.ga[k] + d * w);
-          nonempty = nonempty && !empty(range);
-          range = intersect(range, p.gb[k] - d * w);
-          nonempty = nonempty && !empty(range);
-          range = intersect(range, two_sided(p.ga[k], p.gb[k], d, w.upper()));
-          nonempty = nonempty && !empty(range);
-          if (!nonempty) range = g[k].v;  // cannot happen in exact arithmetic
-        }
+        const I range = slack_range(g[k].v, d, p.ga[k], p.gb[k], w);
         if (range.upper() < 0.0) {
           negative = k;
           break;
