@@ -252,7 +252,7 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
       << "demand at the tension upper bound)\n";
   out << "\ncable  quadrotor  tension_min (N)  tension_max (N)  limit         pieces  certified\n";
   // Counts of proven and unproven cables, of intervals [0] and of polygons [1].
-  int uncertified[2] = {0, 0}, certified[2] = {0, 0};
+  int uncertified[2] = {0, 0}, certified[2] = {0, 0}, corrected = 0;
   for (int i = 0; i < sys.m(); ++i) {
     const wrench::CableResult& c = a.cables[static_cast<size_t>(i)];
     const Certification cert = certification_of(sys, a, i);
@@ -262,6 +262,7 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
             : 0;
     if (cert == Certification::unproven) ++uncertified[kind];
     if (cert == Certification::proven) ++certified[kind];
+    corrected += c.corrected ? 1 : 0;
     char line[256];
     std::snprintf(line, sizeof line, "%-6d %-10d %-16s %-16s %-13s %-7d %s\n", i,
                   sys.cables[static_cast<size_t>(i)].quadrotor,
@@ -291,9 +292,6 @@ void print_report(std::ostream& out, const study::Study& st, const wrench::Analy
         << " each ray of its tension polygon ends at its first exit, within the end accuracy,"
         << " feasible from the interior point on; not the limit; docs/model.md §11)\n";
   }
-  int corrected = 0;
-  for (const wrench::CableResult& c : a.cables)
-    corrected += c.corrected ? 1 : 0;
   if (corrected > 0 && a.status != wrench::Status::error) {
     out << "  (corrected: for " << corrected << " cable" << (corrected == 1 ? "" : "s")
         << " certification found what the sampled search missed, a piece, an exit or a whole"

@@ -79,6 +79,8 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
     if (std::isfinite(cb.tension_cap)) v = std::min(v, (cb.tension_cap - t.y()) / F);
     return v;
   };
+  // The certification's slack kernel (docs/model.md §11 "Polygons"), built once when needed.
+  std::optional<TwoCableFeasibility> hc;
   // Interior point: the best of a 9 x 9 grid of the box, then a compass search around it (step
   // halved when no neighbour improves) to the most interior point within 1/128 of the box.
   constexpr int G = 9;
@@ -101,10 +103,10 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
     // over the box (widened by 1e-12 of itself for the rounding of `reach`); or a feasible
     // sub-box the grid missed, whose centre is then the interior point (the row corrected).
     if (!options.certify) return out;
-    const TwoCableFeasibility h(q);
+    hc.emplace(q);
     const Vec2 wide = hi + 1e-12 * (hi - lo).cwiseAbs() + Vec2::Constant(1e-12);
     Vec2 found;
-    const int e = certify_empty(h, lo, wide, kEmptyBoxes, 4.0 * tol, out.enclosures, &found);
+    const int e = certify_empty(*hc, lo, wide, kEmptyBoxes, 4.0 * tol, out.enclosures, &found);
     out.certified = e == 1;
     if (e != 2) return out;
     found = found.cwiseMin(hi);
@@ -134,10 +136,9 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
     }
   }
   // Certification (docs/model.md §11 "Polygons"): the slacks' enclosures along each ray.
-  std::optional<TwoCableFeasibility> hc;
   RayOrigin origin;
   if (options.certify) {
-    hc.emplace(q);
+    if (!hc) hc.emplace(q);
     origin = ray_origin(*hc, p0);
   }
   out.certified = options.certify;  // until a ray is not
