@@ -58,34 +58,46 @@ std::vector<System> systems(std::mt19937_64& rng) {
   return out;
 }
 
-// The kernel is the real function of quad_statics + constraint_slacks: on doubles the two agree to
-// rounding (1e-12 in normalised slack: the body axes come from identities exact in the reals,
-// computed in another order, on slacks of order 1 and tensions up to ~40 N).
-TEST(PolygonCertify, KernelIsTheStaticsOfTwoCables) {
-  const unsigned seed = 20261224;
+/// A seeded generator, its seed printed (every random test here).
+std::mt19937_64 seeded(unsigned seed) {
   std::printf("seed %u\n", seed);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  int points = 0;
+  return std::mt19937_64(seed);
+}
+
+/// f(q, hc, j) for every quadrotor j of the random systems drawn from `rng`: its model and kernel.
+template <class F>
+void each_quadrotor(std::mt19937_64& rng, F&& f) {
   for (const System& s : systems(rng)) {
     for (int j = 0; j < s.n(); ++j) {
       const QuadStaticsModel q = model_of(s, j);
       const TwoCableFeasibility hc(q);
-      ASSERT_EQ(hc.count(), constraint_count(q));
-      for (int p = 0; p < 50; ++p) {
-        const double t[2] = {30.0 * u(rng), 30.0 * u(rng)};
-        double a[10], b[10];
-        statics_slacks(q, t, a);
-        QuadStaticsState st;
-        quad_statics(q, t, st);
-        if (!st.attitude_ok) continue;
-        ASSERT_TRUE(hc.slacks_of(t, b));
-        for (int k = 0; k < hc.count(); ++k)
-          EXPECT_NEAR(b[k], a[k], 1e-12) << "system quadrotor " << j << " slack " << k;
-        ++points;
-      }
+      f(q, hc, j);
     }
   }
+}
+
+// The kernel is the real function of quad_statics + constraint_slacks: on doubles the two agree to
+// rounding (1e-12 in normalised slack: the body axes come from identities exact in the reals,
+// computed in another order, on slacks of order 1 and tensions up to ~40 N).
+TEST(PolygonCertify, KernelIsTheStaticsOfTwoCables) {
+  std::mt19937_64 rng = seeded(20261224);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int points = 0;
+  each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int j) {
+    ASSERT_EQ(hc.count(), constraint_count(q));
+    for (int p = 0; p < 50; ++p) {
+      const double t[2] = {30.0 * u(rng), 30.0 * u(rng)};
+      double a[10], b[10];
+      statics_slacks(q, t, a);
+      QuadStaticsState st;
+      quad_statics(q, t, st);
+      if (!st.attitude_ok) continue;
+      ASSERT_TRUE(hc.slacks_of(t, b));
+      for (int k = 0; k < hc.count(); ++k)
+        EXPECT_NEAR(b[k], a[k], 1e-12) << "system quadrotor " << j << " slack " << k;
+      ++points;
+    }
+  });
   EXPECT_GT(points, 1500);
 }
 
@@ -93,52 +105,46 @@ TEST(PolygonCertify, KernelIsTheStaticsOfTwoCables) {
 // chord slopes between them (up to the doubles' own rounding, 1e-12), and the rounding mode is
 // restored (a value-sensitive sum after it: 1 + 2^-53 rounds to 1 only to nearest).
 TEST(PolygonCertify, RayEnclosuresHoldValuesAndSlopes) {
-  const unsigned seed = 20261225;
-  std::printf("seed %u\n", seed);
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng = seeded(20261225);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int segments = 0;
-  for (const System& s : systems(rng)) {
-    for (int j = 0; j < s.n(); ++j) {
-      const QuadStaticsModel q = model_of(s, j);
-      const TwoCableFeasibility hc(q);
-      // Short and long segments (to 20 N: the thrust's direction turns far, its components and
-      // |f| not monotone over many of them, which the geometric tightening must respect).
-      for (int r = 0; r < 12; ++r) {
-        const Vec2 p0(30.0 * u(rng), 30.0 * u(rng));
-        const double ang = 2.0 * std::numbers::pi * u(rng);
-        const Vec2 dir(std::cos(ang), std::sin(ang));
-        const double width = r % 3 == 0 ? 1e-3 : (r % 3 == 1 ? 3.0 : 20.0);
-        const double a = 5.0 * u(rng) - 2.5, b = a + width * u(rng);
-        SlackEnclosure e[10];
-        if (!enclose_ray_slacks(hc, p0, dir, a, b, e)) continue;
-        EXPECT_EQ(std::fegetround(), FE_TONEAREST);
-        volatile double one = 1.0, tiny = 0x1p-53;
-        EXPECT_EQ(one + tiny, 1.0);
-        double prev[10] = {};
-        double s_prev = 0.0;
-        for (int i = 0; i <= 200; ++i) {
-          const double sv = a + (b - a) * i / 200.0;
-          const Vec2 t = p0 + sv * dir;
-          double g[10];
-          if (!hc.slacks_of(t.data(), g)) continue;
-          for (int k = 0; k < hc.count(); ++k) {
-            EXPECT_GE(g[k], e[k].lower - 1e-12) << k;
-            EXPECT_LE(g[k], e[k].upper + 1e-12) << k;
-            if (i > 0 && sv - s_prev > 1e-3 * (b - a)) {
-              const double slope = (g[k] - prev[k]) / (sv - s_prev);
-              const double slack = 1e-12 / (sv - s_prev);  // the values' rounding over the step
-              EXPECT_GE(slope, e[k].dlower - slack) << k;
-              EXPECT_LE(slope, e[k].dupper + slack) << k;
-            }
-            prev[k] = g[k];
+  each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int j) {
+    // Short and long segments (to 20 N: the thrust's direction turns far, its components and
+    // |f| not monotone over many of them, which the geometric tightening must respect).
+    for (int r = 0; r < 12; ++r) {
+      const Vec2 p0(30.0 * u(rng), 30.0 * u(rng));
+      const double ang = 2.0 * std::numbers::pi * u(rng);
+      const Vec2 dir(std::cos(ang), std::sin(ang));
+      const double width = r % 3 == 0 ? 1e-3 : (r % 3 == 1 ? 3.0 : 20.0);
+      const double a = 5.0 * u(rng) - 2.5, b = a + width * u(rng);
+      SlackEnclosure e[10];
+      if (!enclose_ray_slacks(hc, p0, dir, a, b, e)) continue;
+      EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+      volatile double one = 1.0, tiny = 0x1p-53;
+      EXPECT_EQ(one + tiny, 1.0);
+      double prev[10] = {};
+      double s_prev = 0.0;
+      for (int i = 0; i <= 200; ++i) {
+        const double sv = a + (b - a) * i / 200.0;
+        const Vec2 t = p0 + sv * dir;
+        double g[10];
+        if (!hc.slacks_of(t.data(), g)) continue;
+        for (int k = 0; k < hc.count(); ++k) {
+          EXPECT_GE(g[k], e[k].lower - 1e-12) << k;
+          EXPECT_LE(g[k], e[k].upper + 1e-12) << k;
+          if (i > 0 && sv - s_prev > 1e-3 * (b - a)) {
+            const double slope = (g[k] - prev[k]) / (sv - s_prev);
+            const double slack = 1e-12 / (sv - s_prev);  // the values' rounding over the step
+            EXPECT_GE(slope, e[k].dlower - slack) << k;
+            EXPECT_LE(slope, e[k].dupper + slack) << k;
           }
-          s_prev = sv;
+          prev[k] = g[k];
         }
-        ++segments;
+        s_prev = sv;
       }
+      ++segments;
     }
-  }
+  });
   EXPECT_GT(segments, 300);
 }
 
@@ -147,65 +153,59 @@ TEST(PolygonCertify, RayEnclosuresHoldValuesAndSlopes) {
 // (the enclosures hold for any t): segments over which a component of b3, or |f|, is not
 // monotone are counted, and must occur (removing a monotonicity test fails this).
 TEST(PolygonCertify, RayThrustEnclosuresHoldTheThrust) {
-  const unsigned seed = 20261227;
-  std::printf("seed %u\n", seed);
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng = seeded(20261227);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int segments = 0, turning = 0, dipping = 0;
-  for (const System& s : systems(rng)) {
-    for (int j = 0; j < s.n(); ++j) {
-      const QuadStaticsModel q = model_of(s, j);
-      const TwoCableFeasibility hc(q);
-      const double W = q.mass * q.g0;
-      for (int r = 0; r < 30; ++r) {
-        const Vec2 p0(60.0 * u(rng) - 30.0, 60.0 * u(rng) - 30.0);
-        const double ang = 2.0 * std::numbers::pi * u(rng);
-        const Vec2 dir(std::cos(ang), std::sin(ang));
-        const double width = r % 3 == 0 ? 0.1 : (r % 3 == 1 ? 5.0 : 40.0);
-        const double a = 10.0 * u(rng) - 5.0, b = a + width * u(rng);
-        const ThrustEnclosure e = enclose_ray_thrust(hc, p0, dir, a, b);
-        if (!e.ok) continue;
-        ++segments;
-        model::Vec3 prev_b3 = model::Vec3::Zero();
-        double prev_n = 0.0, prev_s = 0.0;
-        bool first = true;
-        int sign[4] = {0, 0, 0, 0}, changes[4] = {0, 0, 0, 0};
-        for (int i = 0; i <= 2000; ++i) {
-          const double sv = a + (b - a) * i / 2000.0;
-          const Vec2 t = p0 + sv * dir;
-          const model::Vec3 f =
-              t.x() * q.cable[0].v + t.y() * q.cable[1].v + W * model::Vec3::UnitZ();
-          const double n = f.norm();
-          const model::Vec3 b3 = f / n;
-          for (int k = 0; k < 3; ++k) {
-            EXPECT_GE(b3[k], e.b3_lower[k] - 1e-12) << k;
-            EXPECT_LE(b3[k], e.b3_upper[k] + 1e-12) << k;
-          }
-          EXPECT_GE(n, e.norm_lower - 1e-12 * n);
-          EXPECT_LE(n, e.norm_upper + 1e-12 * n);
-          if (!first && sv - prev_s > 0.0) {
-            const double h = sv - prev_s, slack = 1e-11 / h;
-            for (int k = 0; k < 4; ++k) {
-              const double slope = k < 3 ? (b3[k] - prev_b3[k]) / h : (n - prev_n) / h;
-              const double lo = k < 3 ? e.db3_lower[k] : e.dnorm_lower;
-              const double hi = k < 3 ? e.db3_upper[k] : e.dnorm_upper;
-              EXPECT_GE(slope, lo - slack) << k;
-              EXPECT_LE(slope, hi + slack) << k;
-              const int sg = slope > 1e-9 ? 1 : (slope < -1e-9 ? -1 : 0);
-              if (sg != 0 && sign[k] != 0 && sg != sign[k]) ++changes[k];
-              if (sg != 0) sign[k] = sg;
-            }
-          }
-          prev_b3 = b3;
-          prev_n = n;
-          prev_s = sv;
-          first = false;
+  each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int j) {
+    const double W = q.mass * q.g0;
+    for (int r = 0; r < 30; ++r) {
+      const Vec2 p0(60.0 * u(rng) - 30.0, 60.0 * u(rng) - 30.0);
+      const double ang = 2.0 * std::numbers::pi * u(rng);
+      const Vec2 dir(std::cos(ang), std::sin(ang));
+      const double width = r % 3 == 0 ? 0.1 : (r % 3 == 1 ? 5.0 : 40.0);
+      const double a = 10.0 * u(rng) - 5.0, b = a + width * u(rng);
+      const ThrustEnclosure e = enclose_ray_thrust(hc, p0, dir, a, b);
+      if (!e.ok) continue;
+      ++segments;
+      model::Vec3 prev_b3 = model::Vec3::Zero();
+      double prev_n = 0.0, prev_s = 0.0;
+      bool first = true;
+      int sign[4] = {0, 0, 0, 0}, changes[4] = {0, 0, 0, 0};
+      for (int i = 0; i <= 2000; ++i) {
+        const double sv = a + (b - a) * i / 2000.0;
+        const Vec2 t = p0 + sv * dir;
+        const model::Vec3 f =
+            t.x() * q.cable[0].v + t.y() * q.cable[1].v + W * model::Vec3::UnitZ();
+        const double n = f.norm();
+        const model::Vec3 b3 = f / n;
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_GE(b3[k], e.b3_lower[k] - 1e-12) << k;
+          EXPECT_LE(b3[k], e.b3_upper[k] + 1e-12) << k;
         }
-        turning += (changes[0] + changes[1] + changes[2]) > 0 ? 1 : 0;
-        dipping += changes[3] > 0 ? 1 : 0;
+        EXPECT_GE(n, e.norm_lower - 1e-12 * n);
+        EXPECT_LE(n, e.norm_upper + 1e-12 * n);
+        if (!first && sv - prev_s > 0.0) {
+          const double h = sv - prev_s, slack = 1e-11 / h;
+          for (int k = 0; k < 4; ++k) {
+            const double slope = k < 3 ? (b3[k] - prev_b3[k]) / h : (n - prev_n) / h;
+            const double lo = k < 3 ? e.db3_lower[k] : e.dnorm_lower;
+            const double hi = k < 3 ? e.db3_upper[k] : e.dnorm_upper;
+            EXPECT_GE(slope, lo - slack) << k;
+            EXPECT_LE(slope, hi + slack) << k;
+            const int sg = slope > 1e-9 ? 1 : (slope < -1e-9 ? -1 : 0);
+            if (sg != 0 && sign[k] != 0 && sg != sign[k]) ++changes[k];
+            if (sg != 0) sign[k] = sg;
+          }
+        }
+        prev_b3 = b3;
+        prev_n = n;
+        prev_s = sv;
+        first = false;
       }
+      turning += (changes[0] + changes[1] + changes[2]) > 0 ? 1 : 0;
+      dipping += changes[3] > 0 ? 1 : 0;
     }
-  }
+  });
   std::printf("%d segments: %d with a component of b3 not monotone, %d with |f| not\n", segments,
               turning, dipping);
   EXPECT_GT(segments, 1000);
@@ -228,84 +228,76 @@ struct RayH {
 // stepped over it) is corrected to within the tolerance of the exit; an end short of it, with an
 // infeasible point claimed within tol, is not certified.
 TEST(PolygonCertify, RaysAgainstADenseScan) {
-  const unsigned seed = 20261226;
-  std::printf("seed %u\n", seed);
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng = seeded(20261226);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double tol = 1e-9;
   int exact = 0, corrected = 0, refused = 0;
-  for (const System& s : systems(rng)) {
-    for (int j = 0; j < s.n(); ++j) {
-      const QuadStaticsModel q = model_of(s, j);
-      const TwoCableFeasibility hc(q);
-      // An interior point: the best of a grid (as tension_polygon's).
-      Vec2 p0(0, 0);
-      double best = -1.0;
-      for (int a = 1; a < 12; ++a) {
-        for (int b = 1; b < 12; ++b) {
-          const Vec2 t(1.5 * a, 1.5 * b);
-          const double h = feasibility(q, t.data());
-          if (h > best) {
-            best = h;
-            p0 = t;
-          }
+  each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int j) {
+    // An interior point: the best of a grid (as tension_polygon's).
+    Vec2 p0(0, 0);
+    double best = -1.0;
+    for (int a = 1; a < 12; ++a) {
+      for (int b = 1; b < 12; ++b) {
+        const Vec2 t(1.5 * a, 1.5 * b);
+        const double h = feasibility(q, t.data());
+        if (h > best) {
+          best = h;
+          p0 = t;
         }
-      }
-      if (!(best > 0.05)) continue;
-      const RayOrigin origin = ray_origin(hc, p0);
-      ASSERT_TRUE(origin.ok && origin.feasible);
-      for (int r = 0; r < 12; ++r) {
-        const double ang = 2.0 * std::numbers::pi * u(rng);
-        const RayH h{&q, p0, Vec2(std::cos(ang), std::sin(ang))};
-        // The box of positive tensions along the ray, capped at 40 N.
-        double smax = 40.0;
-        for (int a = 0; a < 2; ++a)
-          if (h.dir[a] < -1e-12) smax = std::min(smax, -p0[a] / h.dir[a]);
-        const int n = 10000;
-        double s_in = -1.0, s_x = -1.0;
-        for (int i = 1; i <= n; ++i) {
-          const double sv = smax * i / n;
-          if (h(sv) < 0.0) {
-            s_in = smax * (i - 1) / n;
-            s_x = sv;
-            break;
-          }
-        }
-        if (s_in < 0.0) continue;  // no exit inside the box
-        while (s_x - s_in > 1e-12) {
-          const double m = 0.5 * (s_in + s_x);
-          (h(m) >= 0.0 ? s_in : s_x) = m;
-        }
-        // (a) the exit itself.
-        const RayCertificate c =
-            certify_ray(hc, origin, h.dir, s_in, s_in + 2 * tol, false, tol, h);
-        EXPECT_EQ(std::fegetround(), FE_TONEAREST);
-        if (c.certified) {
-          EXPECT_FALSE(c.corrected);
-          EXPECT_EQ(c.end, s_in);
-          ++exact;
-        } else {
-          ++refused;  // a tangency or a degenerate attitude within the end accuracy: counted
-        }
-        // (b) an end past the exit (as if the march had stepped over an infeasible part to a
-        // feasible one beyond): corrected to the exit, within the tolerance.
-        const double past = std::min(s_in + 0.5 * (smax - s_in), s_in + 3.0);
-        const RayCertificate d =
-            certify_ray(hc, origin, h.dir, past, past + 2 * tol, false, tol, h);
-        EXPECT_TRUE(d.corrected) << "ray " << r;
-        if (d.certified) {
-          EXPECT_NEAR(d.end, s_in, 2 * tol);
-          EXPECT_GE(h(d.end), 0.0);
-          ++corrected;
-        }
-        // (c) an end short of the exit, claimed infeasible 2 tol beyond: not certified.
-        const double short_end = 0.5 * s_in;
-        const RayCertificate e =
-            certify_ray(hc, origin, h.dir, short_end, short_end + 2 * tol, false, tol, h);
-        EXPECT_FALSE(e.certified) << "ray " << r << " short end " << short_end;
       }
     }
-  }
+    if (!(best > 0.05)) return;
+    const RayOrigin origin = ray_origin(hc, p0);
+    ASSERT_TRUE(origin.ok && origin.feasible);
+    for (int r = 0; r < 12; ++r) {
+      const double ang = 2.0 * std::numbers::pi * u(rng);
+      const RayH h{&q, p0, Vec2(std::cos(ang), std::sin(ang))};
+      // The box of positive tensions along the ray, capped at 40 N.
+      double smax = 40.0;
+      for (int a = 0; a < 2; ++a)
+        if (h.dir[a] < -1e-12) smax = std::min(smax, -p0[a] / h.dir[a]);
+      const int n = 10000;
+      double s_in = -1.0, s_x = -1.0;
+      for (int i = 1; i <= n; ++i) {
+        const double sv = smax * i / n;
+        if (h(sv) < 0.0) {
+          s_in = smax * (i - 1) / n;
+          s_x = sv;
+          break;
+        }
+      }
+      if (s_in < 0.0) continue;  // no exit inside the box
+      while (s_x - s_in > 1e-12) {
+        const double m = 0.5 * (s_in + s_x);
+        (h(m) >= 0.0 ? s_in : s_x) = m;
+      }
+      // (a) the exit itself.
+      const RayCertificate c = certify_ray(hc, origin, h.dir, s_in, s_in + 2 * tol, false, tol, h);
+      EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+      if (c.certified) {
+        EXPECT_FALSE(c.corrected);
+        EXPECT_EQ(c.end, s_in);
+        ++exact;
+      } else {
+        ++refused;  // a tangency or a degenerate attitude within the end accuracy: counted
+      }
+      // (b) an end past the exit (as if the march had stepped over an infeasible part to a
+      // feasible one beyond): corrected to the exit, within the tolerance.
+      const double past = std::min(s_in + 0.5 * (smax - s_in), s_in + 3.0);
+      const RayCertificate d = certify_ray(hc, origin, h.dir, past, past + 2 * tol, false, tol, h);
+      EXPECT_TRUE(d.corrected) << "ray " << r;
+      if (d.certified) {
+        EXPECT_NEAR(d.end, s_in, 2 * tol);
+        EXPECT_GE(h(d.end), 0.0);
+        ++corrected;
+      }
+      // (c) an end short of the exit, claimed infeasible 2 tol beyond: not certified.
+      const double short_end = 0.5 * s_in;
+      const RayCertificate e =
+          certify_ray(hc, origin, h.dir, short_end, short_end + 2 * tol, false, tol, h);
+      EXPECT_FALSE(e.certified) << "ray " << r << " short end " << short_end;
+    }
+  });
   std::printf("%d exits certified, %d ends past the exit corrected, %d not certified\n", exact,
               corrected, refused);
   EXPECT_GT(exact, 100);
