@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cfenv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -56,6 +59,11 @@ std::vector<System> systems(std::mt19937_64& rng) {
     out.push_back(s);
   }
   return out;
+}
+
+/// The bits of a double (bitwise comparisons: -0 and 0 differ, a NaN equals itself).
+std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
 }
 
 /// A seeded generator, its seed printed (every random test here).
@@ -305,6 +313,201 @@ TEST(PolygonCertify, RaysAgainstADenseScan) {
   EXPECT_LE(refused, exact / 20);
 }
 
+// The rays' batches (docs/model.md §11 "Polygons"): each lane of a batch of 4 or 8 rays, points
+// and segments, is bitwise the enclosure of its ray alone (memcmp), on random systems, rays and
+// segments, including batches that a lane's segment through a degenerate attitude splits (the
+// other lanes then evaluated one by one); and classify_rays gives every ray the same verdict, exit
+// segment and enclosure count whatever the batch width.
+TEST(PolygonCertify, RayBatchesAreBitwiseOneByOne) {
+  std::mt19937_64 rng = seeded(20261227);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int batches = 0, lanes_used = 1, rays_classified = 0, split = 0;
+  each_quadrotor(rng, [&](const QuadStaticsModel& qm, const TwoCableFeasibility& hc, int) {
+    // The tensions t* where the thrust is horizontal along the heading d, so that b2 = b3 x d / |b3
+    // x d| is undefined: f_z = 0 and f x d = 0 (f = W e3 + t_a v_a + t_b v_b; negative tensions,
+    // which the enclosures take as any other). A segment through t* cannot be enclosed, and
+    // splits the batch that holds it.
+    const Vec3 &va = qm.cable[0].v, &vb = qm.cable[1].v;
+    const double W = qm.mass * qm.g0, cy = qm.cos_yaw, sy = qm.sin_yaw;
+    const double m11 = va.z(), m12 = vb.z(), m21 = va.y() * cy - va.x() * sy,
+                 m22 = vb.y() * cy - vb.x() * sy, det = m11 * m22 - m12 * m21;
+    const Vec2 t_star(-W * m22 / det, W * m21 / det);
+    for (int r = 0; r < 7; ++r) {
+      const Vec2 p0(20.0 * u(rng), 20.0 * u(rng));
+      Vec2 dir[8];
+      double a[8], b[8];
+      for (int i = 0; i < 8; ++i) {
+        const double ang = 2.0 * std::numbers::pi * u(rng);
+        dir[i] = Vec2(std::cos(ang), std::sin(ang));
+        a[i] = 10.0 * u(rng);
+        b[i] = a[i] + (r % 2 == 0 ? 1e-3 : 8.0) * u(rng);
+      }
+      if (r == 6) {  // lane 2 through t*
+        const double d = (t_star - p0).norm();
+        dir[2] = (t_star - p0) / d;
+        a[2] = d - 0.01;
+        b[2] = d + 0.01;
+      }
+      const int n = r == 0 || r == 6 ? 8 : 2 + r;  // full and partial batches
+      for (const bool derivative : {false, true}) {
+        bool ok1[8], okw[8];
+        SlackEnclosure e1[80], ew[80];
+        for (int i = 0; i < n; ++i) {
+          enclose_ray_slacks_batch(hc, p0, dir + i, a + i, b + i, 1, 1, derivative, ok1 + i,
+                                   e1 + static_cast<std::ptrdiff_t>(10) * i);
+        }
+        if (r == 6 && derivative) {
+          EXPECT_FALSE(ok1[2]) << "the segment through t* = " << t_star.transpose();
+          split += ok1[2] ? 0 : 1;
+        }
+        for (const int lanes : {4, 8}) {
+          const int used =
+              enclose_ray_slacks_batch(hc, p0, dir, a, b, n, lanes, derivative, okw, ew);
+          lanes_used = std::max(lanes_used, used);
+          for (int i = 0; i < n; ++i) {
+            ASSERT_EQ(okw[i], ok1[i]) << "lane " << i;
+            const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(10) * i;
+            if (ok1[i]) {
+              EXPECT_EQ(std::memcmp(ew + at, e1 + at, sizeof(SlackEnclosure) * hc.count()), 0)
+                  << "lane " << i << " of " << used;
+            }
+          }
+          ++batches;
+        }
+      }
+      // Whole rays: classify_rays with 1, 4 and 8 lanes.
+      const RayOrigin origin = ray_origin(hc, p0);
+      RayQuery q[8];
+      for (int i = 0; i < 8; ++i)
+        q[i] = RayQuery{dir[i], b[i], b[i] + 2e-9};
+      RayClass c1[8], cw[8];
+      classify_rays(hc, origin, q, 8, 4e-9, c1, 1);
+      for (const int lanes : {4, 8}) {
+        classify_rays(hc, origin, q, 8, 4e-9, cw, lanes);
+        for (int i = 0; i < 8; ++i) {
+          EXPECT_EQ(cw[i].verdict, c1[i].verdict) << i;
+          EXPECT_EQ(cw[i].enclosures, c1[i].enclosures) << i;
+          EXPECT_EQ(bits(cw[i].exit_a), bits(c1[i].exit_a)) << i;
+          EXPECT_EQ(bits(cw[i].exit_b), bits(c1[i].exit_b)) << i;
+        }
+      }
+      rays_classified += 8;
+    }
+  });
+  std::printf(
+      "%d batches compared (%d split by a segment through t*), widest %d lanes; %d rays "
+      "classified\n",
+      batches, split, lanes_used, rays_classified);
+  EXPECT_GT(batches, 500);
+  EXPECT_GT(split, 20);
+}
+
+// certify_rays (the rays' enclosures in batches, the rays after a corrected one marched again)
+// against certifying one ray after the other, each march from the ray before's certified end: a
+// march that places every third ray's end past its exit (the march stepped over it, so the
+// certification corrects it), and the next ray's past its exit as well when it starts from an
+// uncorrected end. The same ends (bitwise), evaluations, enclosures and flags; the rays after a
+// corrected one are marched again.
+TEST(PolygonCertify, CertifyRaysIsRayAfterRay) {
+  std::mt19937_64 rng = seeded(20261228);
+  const double tol = 1e-9;
+  const int K = 16;
+  int polygons = 0, corrected_rays = 0, remarched = 0;
+  each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int) {
+    Vec2 p0(0, 0);
+    double best = -1.0;
+    for (int a = 1; a < 12; ++a) {
+      for (int b = 1; b < 12; ++b) {
+        const Vec2 t(1.5 * a, 1.5 * b);
+        const double h = feasibility(q, t.data());
+        if (h > best) {
+          best = h;
+          p0 = t;
+        }
+      }
+    }
+    if (!(best > 0.05)) return;
+    const RayOrigin origin = ray_origin(hc, p0);
+    // Each ray's first exit by a scan of 2000 points and bisection (smax where none is found).
+    double exit[K], smax[K];
+    for (int r = 0; r < K; ++r) {
+      const RayH h{
+          &q, p0,
+          Vec2(std::cos(2 * std::numbers::pi * r / K), std::sin(2 * std::numbers::pi * r / K))};
+      smax[r] = 40.0;
+      for (int a = 0; a < 2; ++a)
+        if (h.dir[a] < -1e-12) smax[r] = std::min(smax[r], -p0[a] / h.dir[a]);
+      double s_in = smax[r], s_x = smax[r];
+      for (int i = 1; i <= 2000; ++i) {
+        if (h(smax[r] * i / 2000) < 0.0) {
+          s_in = smax[r] * (i - 1) / 2000;
+          s_x = smax[r] * i / 2000;
+          break;
+        }
+      }
+      while (s_x - s_in > tol) {
+        const double m = 0.5 * (s_in + s_x);
+        (h(m) >= 0.0 ? s_in : s_x) = m;
+      }
+      exit[r] = s_in;
+    }
+    int marches = 0;
+    const auto march = [&](int r, double r_prev) {
+      ++marches;
+      RayMarch m;
+      m.dir = Vec2(std::cos(2 * std::numbers::pi * r / K), std::sin(2 * std::numbers::pi * r / K));
+      m.smax = smax[r];
+      const bool wrong_start = r > 0 && r_prev > exit[r - 1] + 0.5;  // from an uncorrected end
+      const bool past = exit[r] < smax[r] - 1.0 && (r % 3 == 1 || wrong_start);
+      m.s_hit = past ? exit[r] + 0.5 : exit[r];
+      m.s_out = m.s_hit < smax[r] ? m.s_hit + tol : m.s_hit;
+      m.evaluations = 10 + r + (wrong_start ? 100 : 0);
+      return m;
+    };
+    const auto along = [&](const Vec2& dir) { return RayH{&q, p0, dir}; };
+    // One ray after the other.
+    std::vector<double> ends;
+    RaysCertificate want;
+    double r_prev = -1.0;
+    for (int r = 0; r < K; ++r) {
+      const RayMarch m = march(r, r_prev);
+      const bool at_box = !(m.s_out > m.s_hit) || m.s_out >= m.smax - tol;
+      const double s_check = std::min(std::max(m.s_out, m.s_hit + 2.0 * tol), m.smax);
+      const RayCertificate c =
+          certify_ray(hc, origin, m.dir, m.s_hit, s_check, at_box, tol, along(m.dir));
+      want.evaluations += m.evaluations;
+      want.enclosures += c.enclosures;
+      want.certified = want.certified && c.certified;
+      want.corrected = want.corrected || c.corrected;
+      corrected_rays += c.corrected ? 1 : 0;
+      ends.push_back(c.end);
+      r_prev = c.end;
+    }
+    marches = 0;
+    std::vector<RayMarch> rays;
+    std::vector<RayQuery> queries;
+    std::vector<RayClass> classes;
+    const RaysCertificate got =
+        certify_rays(hc, origin, K, tol, march, along, rays, queries, classes);
+    EXPECT_EQ(got.evaluations, want.evaluations);
+    EXPECT_EQ(got.enclosures, want.enclosures);
+    EXPECT_EQ(got.certified, want.certified);
+    EXPECT_EQ(got.corrected, want.corrected);
+    ASSERT_EQ(rays.size(), static_cast<size_t>(K));
+    for (int r = 0; r < K; ++r) {
+      EXPECT_EQ(bits(rays[static_cast<size_t>(r)].s_hit), bits(ends[static_cast<size_t>(r)]))
+          << "ray " << r;
+    }
+    remarched += marches - K;
+    ++polygons;
+  });
+  std::printf("%d polygons, %d rays corrected, %d rays marched again\n", polygons, corrected_rays,
+              remarched);
+  EXPECT_GT(polygons, 10);
+  EXPECT_GT(corrected_rays, 50);
+  EXPECT_GT(remarched, 50);
+}
+
 // tension_polygon with certification: the same polygon, bit for bit, every ray certified on the
 // FlyCrane and the four-quadrotor point mass.
 TEST(PolygonCertify, PolygonsOfTheStudiesAreCertifiedAndUnchanged) {
@@ -371,11 +574,12 @@ TEST(PolygonCertify, EmptyPolygonsProvenOrCorrected) {
     }
     if (!b.certified) {
       int found = 0;
-      for (int i = 0; i <= 1000; ++i)
+      for (int i = 0; i <= 1000; ++i) {
         for (int k = 0; k <= 1000; ++k) {
           const double t[2] = {40.0 * i / 1000, 40.0 * k / 1000};
           found += feasibility(q, t) >= 0.0 ? 1 : 0;
         }
+      }
       std::printf("f_min %.2f: not proven (%d enclosures), %d feasible of 10^6\n", 0.05 * step,
                   b.enclosures, found);
       ++open;

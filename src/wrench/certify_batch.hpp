@@ -23,9 +23,24 @@ bool ray_point_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Ve
 bool ray_segment_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
                            double b, D* g);
 
-/// Whether the processor runs 4 lanes (AVX2), and the widest batch it runs: 8 (AVX-512 F, DQ and
-/// VL), 4 (AVX2) or 2 (SSE2).
+/// The slacks per lane of the rays' batches (TwoCableFeasibility::count() at most).
+constexpr int kRaySlacks = 10;
+
+/// n points p0 + s[i] dir[i] of the rays of one polygon, plain intervals, or n segments s in
+/// [a[i], b[i]] with derivatives in s: ok[i], out[i * kRaySlacks + k], each bitwise
+/// ray_point_enclosure / ray_segment_enclosure of that ray, evaluated `lanes` at a time (8 with
+/// AVX-512, 4 with AVX2, 1: one by one; ray_batch_lanes()).
+void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
+                      const double* s, int n, int lanes, bool* ok, I* out);
+void ray_segments_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
+                        const double* a, const double* b, int n, int lanes, bool* ok, D* out);
+/// The widest batch of rays the processor runs: 8 (AVX-512 F, DQ and VL), 4 (AVX2), else 1.
+int ray_batch_lanes();
+
+/// Whether the processor runs 4 lanes (AVX2) or 8 (AVX-512 F, DQ and VL), and the widest batch it
+/// runs: 8, 4 or 2 (SSE2).
 bool has_avx2();
+bool has_avx512();
 int batch_lanes();
 
 /// 2 or 4 segments [a[l], b[l]] at once (4: AVX2 only, has_avx2()).

@@ -29,15 +29,14 @@ struct RayPoint {
 
 enum class Verdict { feasible, exit, undecided };
 
-/// What the enclosures over [a, b] (with those at its ends) prove: every slack >= 0 (feasible);
+/// What the enclosures g over [a, b] (with those at its ends) prove: every slack >= 0 (feasible);
 /// the feasible part of the segment a prefix of it, possibly empty, and not all of it (exit: an
 /// infeasible point in it, and every slack that is not proven >= 0 falling); or nothing (also
-/// where it cannot be enclosed: a degenerate attitude somewhere in it, bisected as undecided).
-Verdict classify_segment(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
-                         const RayPoint& pa, const RayPoint& pb) {
-  if (!(pa.ok && pb.ok)) return Verdict::undecided;
-  D g[kSlacks];
-  if (!ray_segment_enclosure(hc, p0, dir, pa.s, pb.s, g)) return Verdict::undecided;
+/// where it could not be enclosed, `enclosed` false: a degenerate attitude somewhere in it,
+/// bisected as undecided).
+Verdict judge_segment(const TwoCableFeasibility& hc, bool enclosed, const D* g, const RayPoint& pa,
+                      const RayPoint& pb) {
+  if (!enclosed) return Verdict::undecided;
   const I w(0.0, pb.s - pa.s);  // x - a and b - x over the segment (upward: encloses b - a)
   bool all_positive = true, all_falling = true, crosses = false;
   for (int k = 0; k < hc.count(); ++k) {
@@ -59,7 +58,189 @@ Verdict classify_segment(const TwoCableFeasibility& hc, const Vec2& p0, const Ve
   return Verdict::undecided;
 }
 
+/// `lanes` as the batches run them: 8, 4 or 1, at most the processor's widest (0: that).
+int usable_lanes(int lanes) {
+  const int widest = ray_batch_lanes();
+  lanes = lanes <= 0 ? widest : std::min(lanes, widest);
+  return lanes >= 8 ? 8 : (lanes >= 4 ? 4 : 1);
+}
+
+/// One ray's classification in progress: the left end `a` of the next segment, and the pending
+/// right ends, nearest on top; `verdict` -1 while it runs, then classify_ray's return value.
+struct RayState {
+  RayPoint a;
+  int top = 0;
+  int verdict = -1;
+  RayPoint stack[kDepth];
+};
+
+/// The point enclosures asked for by the rays (ray index, s), `lanes` at a time, each pushed on
+/// its ray's stack in the order asked (a ray asks for at most two at once).
+class PointRequests {
+ public:
+  PointRequests(const TwoCableFeasibility& hc, const RayOrigin& o, const RayQuery* rays,
+                RayState* st, RayClass* out, int lanes)
+      : hc_(hc), o_(o), rays_(rays), st_(st), out_(out), lanes_(lanes) {}
+  void ask(int ray, double s) {
+    if (n_ == 8) run();
+    id_[n_] = ray;
+    s_[n_] = s;
+    dir_[n_] = rays_[ray].dir;
+    ++n_;
+  }
+  void run() {
+    if (n_ == 0) return;
+    bool ok[8];
+    I g[8 * kRaySlacks];
+    ray_points_batch(hc_, o_.p0, dir_, s_, n_, lanes_, ok, g);
+    for (int i = 0; i < n_; ++i) {
+      RayState& r = st_[id_[i]];
+      RayPoint& p = r.stack[r.top++];
+      p.s = s_[i];
+      p.ok = ok[i];
+      const std::ptrdiff_t from = static_cast<std::ptrdiff_t>(i) * kRaySlacks;
+      std::copy(g + from, g + from + hc_.count(), p.g);
+      ++out_[id_[i]].enclosures;
+    }
+    n_ = 0;
+  }
+
+ private:
+  const TwoCableFeasibility& hc_;
+  const RayOrigin& o_;
+  const RayQuery* rays_;
+  RayState* st_;
+  RayClass* out_;
+  int lanes_;
+  int n_ = 0;
+  int id_[8];
+  double s_[8];
+  Vec2 dir_[8];
+};
+
 }  // namespace
+
+void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, const RayQuery* rays,
+                   int n, double min_width, RayClass* out, int lanes) {
+  lanes = usable_lanes(lanes);
+  thread_local std::vector<RayState> states;
+  if (static_cast<int>(states.size()) < n) states.resize(static_cast<std::size_t>(n));
+  RayState* st = states.data();
+  const bool usable = model::all_finite(origin.p0) && hc.count() <= kSlacks;
+  const RoundingGuard guard;
+  PointRequests points(hc, origin, rays, st, out, lanes);
+  // The cuts: s_out, and an end accuracy before the end (the segment that holds the boundary,
+  // certify_ray's test of the end: the same double); the rest is bisected where it is undecided
+  // (fewer enclosures than fixed cuts at 0.5, 0.9 and 0.99 of the end as well: 557 against 740
+  // for a FlyCrane polygon of 64 rays).
+  for (int i = 0; i < n; ++i) {
+    const RayQuery& q = rays[i];
+    out[i] = RayClass{};
+    RayState& r = st[i];
+    r.top = 0;
+    r.verdict = -1;
+    if (!(usable && std::isfinite(q.s_end) && std::isfinite(q.s_out) && q.s_end >= 0.0 &&
+          q.s_out >= q.s_end && model::all_finite(q.dir))) {
+      r.verdict = 0;
+      continue;
+    }
+    // A ray of length 0 (the interior point on the box's edge in its direction): p0 alone, whose
+    // enclosures the polygon's rays share.
+    if (q.s_out == 0.0) {
+      r.verdict = origin.ok && origin.feasible ? 1 : 0;
+      continue;
+    }
+    r.a.s = 0.0;  // s = 0: the origin's enclosures (the tensions p0 exactly)
+    r.a.ok = origin.ok;
+    for (int k = 0; k < hc.count(); ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      r.a.g[k] = I(origin.lower[ku], origin.upper[ku]);
+    }
+    const double cuts[] = {q.s_out, q.s_end - min_width};
+    double last = HUGE_VAL;
+    for (const double c : cuts) {
+      if (c > 0.0 && c < last) {
+        points.ask(i, c);
+        last = c;
+      }
+    }
+  }
+  points.run();
+  // Then every running ray's next segment, [a, its top], in one round of batches, until each
+  // has its verdict: the same segments, in the same order per ray, as one ray alone.
+  int id[8];
+  double sa[8], sb[8];
+  Vec2 dir[8];
+  bool ok[8];
+  D g[8 * kRaySlacks];
+  for (bool running = true; running;) {
+    running = false;
+    for (int i0 = 0; i0 < n;) {
+      int m = 0;  // up to 8 segments of the running rays from i0 on
+      for (; i0 < n && m < 8; ++i0) {
+        RayState& r = st[i0];
+        if (r.verdict != -1) continue;
+        if (r.top == 0) {
+          r.verdict = 1;
+          continue;
+        }
+        id[m] = i0;
+        sa[m] = r.a.s;
+        sb[m] = r.stack[r.top - 1].s;
+        dir[m] = rays[i0].dir;
+        ++m;
+      }
+      if (m == 0) break;
+      running = true;
+      // Only segments whose ends were enclosed are (classify_segment's test, then the kernel).
+      int e = 0, which[8];
+      double ea[8], eb[8];
+      Vec2 ed[8];
+      for (int j = 0; j < m; ++j) {
+        const RayState& r = st[id[j]];
+        which[j] = -1;
+        if (r.a.ok && r.stack[r.top - 1].ok) {
+          which[j] = e;
+          ea[e] = sa[j];
+          eb[e] = sb[j];
+          ed[e] = dir[j];
+          ++e;
+        }
+      }
+      ray_segments_batch(hc, origin.p0, ed, ea, eb, e, lanes, ok, g);
+      for (int j = 0; j < m; ++j) {
+        RayState& r = st[id[j]];
+        RayClass& c = out[id[j]];
+        RayPoint& b = r.stack[r.top - 1];
+        const int w = which[j];
+        const Verdict v = judge_segment(
+            hc, w >= 0 && ok[w], w >= 0 ? g + static_cast<std::ptrdiff_t>(w) * kRaySlacks : nullptr,
+            r.a, b);
+        ++c.enclosures;
+        if (v == Verdict::feasible) {
+          r.a = b;
+          --r.top;
+          continue;
+        }
+        if (v == Verdict::exit) {
+          c.exit_a = r.a.s;
+          c.exit_b = b.s;
+          r.verdict = 2;
+          continue;
+        }
+        const double mid = 0.5 * r.a.s + 0.5 * b.s;
+        if (!(b.s - r.a.s > min_width && mid > r.a.s && mid < b.s) || r.top == kDepth) {
+          r.verdict = 0;
+          continue;
+        }
+        points.ask(id[j], mid);
+      }
+      points.run();  // before the next segments of these rays (a stack's top may be pending)
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    out[i].verdict = st[i].verdict;
+}
 
 bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
                         double b, SlackEnclosure* out) {
@@ -70,6 +251,30 @@ bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec
   for (int k = 0; k < hc.count(); ++k)
     out[k] = {g[k].v.lower(), g[k].v.upper(), g[k].d.lower(), g[k].d.upper()};
   return true;
+}
+
+int enclose_ray_slacks_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
+                             const double* a, const double* b, int n, int lanes, bool derivative,
+                             bool* ok, SlackEnclosure* out) {
+  if (n < 1 || n > 8 || hc.count() > kSlacks) return 0;
+  lanes = usable_lanes(lanes);
+  const RoundingGuard guard;
+  I gp[8 * kRaySlacks];
+  D gd[8 * kRaySlacks];
+  if (derivative) {
+    ray_segments_batch(hc, p0, dir, a, b, n, lanes, ok, gd);
+  } else {
+    ray_points_batch(hc, p0, dir, a, n, lanes, ok, gp);
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < hc.count() && ok[i]; ++k) {
+      const int x = i * kRaySlacks + k;
+      out[x] = derivative ? SlackEnclosure{gd[x].v.lower(), gd[x].v.upper(), gd[x].d.lower(),
+                                           gd[x].d.upper()}
+                          : SlackEnclosure{gp[x].lower(), gp[x].upper(), 0.0, 0.0};
+    }
+  }
+  return lanes;
 }
 
 int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi, int max_boxes,
@@ -160,59 +365,15 @@ RayOrigin ray_origin(const TwoCableFeasibility& hc, const Vec2& p0) {
 int classify_ray(const TwoCableFeasibility& hc, const RayOrigin& origin, const Vec2& dir,
                  double s_end, double s_out, double min_width, double* exit_a, double* exit_b,
                  int& enclosures) {
-  if (!(std::isfinite(s_end) && std::isfinite(s_out) && s_end >= 0.0 && s_out >= s_end &&
-        model::all_finite(origin.p0) && model::all_finite(dir) && hc.count() <= kSlacks))
-    return 0;
-  // A ray of length 0 (the interior point on the box's edge in its direction): p0 alone, whose
-  // enclosures the polygon's rays share.
-  if (s_out == 0.0) return origin.ok && origin.feasible ? 1 : 0;
-  const Vec2& p0 = origin.p0;
-  const RoundingGuard guard;
-  const auto point = [&](double s, RayPoint& p) {
-    p.s = s;
-    p.ok = ray_point_enclosure(hc, p0, dir, s, p.g);
-    ++enclosures;
-  };
-  // Pending right ends, nearest on top. One first cut, an end accuracy before the end: the
-  // segment that holds the boundary (certify_ray's test of the end: the same double); the rest
-  // is bisected where it is undecided (fewer enclosures than fixed cuts at 0.5, 0.9 and 0.99 of
-  // the end as well: 557 against 740 for a FlyCrane polygon of 64 rays).
-  RayPoint stack[kDepth];
-  int top = 0;
-  const double cuts[] = {s_out, s_end - min_width};
-  double last = HUGE_VAL;
-  for (const double c : cuts) {
-    if (c > 0.0 && c < last) {
-      point(c, stack[top++]);
-      last = c;
-    }
+  const RayQuery q{dir, s_end, s_out};
+  RayClass c;
+  classify_rays(hc, origin, &q, 1, min_width, &c, 1);
+  enclosures += c.enclosures;
+  if (c.verdict == 2) {
+    *exit_a = c.exit_a;
+    *exit_b = c.exit_b;
   }
-  RayPoint a;  // s = 0: the origin's enclosures (the tensions p0 exactly)
-  a.s = 0.0;
-  a.ok = origin.ok;
-  for (int k = 0; k < hc.count(); ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    a.g[k] = I(origin.lower[ku], origin.upper[ku]);
-  }
-  while (top > 0) {
-    RayPoint& b = stack[top - 1];
-    const Verdict v = classify_segment(hc, p0, dir, a, b);
-    ++enclosures;
-    if (v == Verdict::feasible) {
-      a = b;
-      --top;
-      continue;
-    }
-    if (v == Verdict::exit) {
-      *exit_a = a.s;
-      *exit_b = b.s;
-      return 2;
-    }
-    const double m = 0.5 * a.s + 0.5 * b.s;
-    if (!(b.s - a.s > min_width && m > a.s && m < b.s) || top == kDepth) return 0;
-    point(m, stack[top++]);
-  }
-  return 1;
+  return c.verdict;
 }
 
 }  // namespace vacts::wrench

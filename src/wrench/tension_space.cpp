@@ -146,10 +146,12 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
   scratch.points.clear();
   scratch.points.reserve(static_cast<size_t>(K));
   constexpr int marching = 16;
-  double r_prev = -1.0;  // boundary distance of the previous ray (m); < 0: none yet
-  for (int r = 0; r < K; ++r) {
+  // Ray r's march from p0 given the boundary distance r_prev of the previous ray (< 0: none yet).
+  const auto march = [&](int r, double r_prev) {
     const double ang = 2.0 * M_PI * r / K;
-    const Vec2 dir(std::cos(ang), std::sin(ang));
+    RayMarch m;
+    m.dir = Vec2(std::cos(ang), std::sin(ang));
+    const Vec2 dir = m.dir;
     double smax = model::kInf;
     for (int a = 0; a < 2; ++a) {
       if (dir[a] > 1e-15) smax = std::min(smax, (hi[a] - p0[a]) / dir[a]);
@@ -166,10 +168,10 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       const double s1 = std::min(0.5 * r_prev, smax), s2 = std::min(0.9 * r_prev, smax);
       const double s3 = std::min(1.1 * r_prev, smax);
       const double h1 = hs(s1), hv2 = hs(s2), h3 = hs(s3);
-      out.evaluations += 3;
+      m.evaluations += 3;
       if (h1 >= 0.0 && hv2 >= 0.0) {
         if (h3 < 0.0) {
-          s_hit = refine_boundary(hs, s2, hv2, s3, h3, tol, out.evaluations, &s_out);
+          s_hit = refine_boundary(hs, s2, hv2, s3, h3, tol, m.evaluations, &s_out);
           done = true;
         } else if (s3 >= smax) {
           s_hit = smax;
@@ -182,31 +184,47 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       for (int i = 1; i <= marching; ++i) {
         const double s = (i == marching) ? smax : smax * i / marching;
         const double v = hs(s);
-        ++out.evaluations;
+        ++m.evaluations;
         if (v < 0.0) {
-          s_hit = refine_boundary(hs, s_prev, h_prev, s, v, tol, out.evaluations, &s_out);
+          s_hit = refine_boundary(hs, s_prev, h_prev, s, v, tol, m.evaluations, &s_out);
           break;
         }
         s_prev = s;
         h_prev = v;
       }
     }
-    if (hc) {
-      // At the box's edge (s_hit = smax, no infeasible point found, or the infeasible point
-      // within tol of the edge, where the box's own slack may round below 0): feasible up to it.
-      const bool at_box = !(s_out > s_hit) || s_out >= smax - tol;
-      // The refinement's infeasible end can lie on the crossing to the rounding (its slack
-      // ~1e-15, not provably below 0): the proof looks 2 tol past the end, within the end
-      // accuracy (4 tol), and not past the box.
-      const double s_check = std::min(std::max(s_out, s_hit + 2.0 * tol), smax);
-      const RayCertificate c = certify_ray(*hc, origin, dir, s_hit, s_check, at_box, tol, hs);
-      out.enclosures += c.enclosures;
-      out.certified = out.certified && c.certified;
-      out.corrected = out.corrected || c.corrected;
-      s_hit = c.end;
+    m.smax = smax;
+    m.s_hit = s_hit;
+    m.s_out = s_out;
+    return m;
+  };
+  if (!hc) {
+    double r_prev = -1.0;
+    for (int r = 0; r < K; ++r) {
+      const RayMarch m = march(r, r_prev);
+      out.evaluations += m.evaluations;
+      r_prev = m.s_hit;
+      scratch.points.push_back(p0 + m.s_hit * m.dir);
     }
-    r_prev = s_hit;
-    scratch.points.push_back(p0 + s_hit * dir);
+  } else {
+    // Certified (docs/model.md §11 "Polygons"): each ray's end proven, or corrected, the rays'
+    // enclosures in batches (certify_rays: the same as one ray after the other).
+    const auto along = [&](const Vec2& dir) {
+      return [&h2, &p0, dir](double s) { return h2(p0 + s * dir); };
+    };
+    // Per thread, reused (as certify_empty's heap): PolygonScratch is declared before the
+    // certification's types.
+    thread_local std::vector<RayMarch> rays;
+    thread_local std::vector<RayQuery> queries;
+    thread_local std::vector<RayClass> classes;
+    const RaysCertificate c =
+        certify_rays(*hc, origin, K, tol, march, along, rays, queries, classes);
+    out.evaluations += c.evaluations;
+    out.enclosures += c.enclosures;
+    out.certified = out.certified && c.certified;
+    out.corrected = out.corrected || c.corrected;
+    for (const RayMarch& m : rays)
+      scratch.points.push_back(p0 + m.s_hit * m.dir);
   }
   convex_hull_2d(scratch.points, poly);
   out.empty = poly.empty();

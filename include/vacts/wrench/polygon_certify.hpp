@@ -7,6 +7,7 @@
 // end accuracy of it, or find the exit the march missed.
 
 #include <array>
+#include <vector>
 
 #include "vacts/wrench/analysis.hpp"
 #include "vacts/wrench/statics.hpp"
@@ -91,6 +92,63 @@ RayCertificate certify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, c
 int classify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir, double s_end,
                  double s_out, double min_width, double* exit_a, double* exit_b, int& enclosures);
 
+/// One ray of a polygon for classify_rays: its unit direction in the (t_a, t_b) plane, its end
+/// and the end of its proof (N along it; classify_ray's s_end and s_out).
+struct RayQuery {
+  Vec2 dir = Vec2::Zero();
+  double s_end = 0.0, s_out = 0.0;
+};
+/// classify_ray's outcome for one ray: `verdict` its return value, [exit_a, exit_b] the exit's
+/// segment (verdict 2), `enclosures` the interval evaluations it took.
+struct RayClass {
+  int verdict = 0;
+  double exit_a = 0.0, exit_b = 0.0;
+  int enclosures = 0;
+};
+/// classify_ray on the n rays of one polygon at once, from the interior point p0: each ray's
+/// segments and verdict are those of classify_ray alone, but the enclosures of every ray's next
+/// point or segment are evaluated together, `lanes` at a time (0: the widest the processor runs,
+/// 8 with AVX-512, 4 with AVX2; 1: one by one), each lane bitwise its one-by-one enclosure.
+void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& p0, const RayQuery* rays, int n,
+                   double min_width, RayClass* out, int lanes = 0);
+
+/// The rest of certify_ray given its classification `c` (classify_ray on [0, s_out], or on [0,
+/// s_end] when `at_box`): the certificate, with a corrected end refined by `h`.
+template <class H>
+RayCertificate finish_ray(const RayClass& c, double s_end, bool at_box, double tol, H&& h);
+
+/// One ray of tension_polygon as its march found it: its unit direction (the (t_a, t_b) plane),
+/// the box of tensions' end smax along it, the feasible end s_hit and the infeasible end s_out
+/// of the refinement's last bracket (s_out = s_hit = smax where none was found), N along the
+/// ray, and the double evaluations it took.
+struct RayMarch {
+  Vec2 dir = Vec2::Zero();
+  double smax = 0.0, s_hit = 0.0, s_out = 0.0;
+  int evaluations = 0;
+};
+
+/// What certify_rays proves of a polygon's rays (docs/model.md §11 "Polygons").
+struct RaysCertificate {
+  bool certified = true;   ///< every ray certified (RayCertificate::certified)
+  bool corrected = false;  ///< some ray's end corrected
+  int evaluations = 0;     ///< the marches' double evaluations, as one ray after the other
+  int enclosures = 0;      ///< the interval evaluations, as one ray after the other
+};
+
+/// Marches the K rays of a polygon from the interior point `origin` and certifies each one:
+/// `march(r, r_prev)` is ray r's RayMarch, given the end r_prev (N) of the ray before it (< 0 for
+/// the first), and `along(dir)` the double feasibility along the ray of direction dir (a
+/// function of s, N). The result, and each ray's end in `rays[r].s_hit` (rays resized to K), are
+/// those of marching and certifying one ray after the other, each march from the certified
+/// (possibly corrected) end of the ray before (certify_ray, with its end's tests: at the box
+/// within tol of smax, the proof 2 tol past the end); but the enclosures of all rays are
+/// evaluated together (classify_rays), and the rays after a corrected one, whose marches started
+/// from the end before its correction, are marched and certified again from the corrected end.
+template <class March, class Along>
+RaysCertificate certify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, int K,
+                             double tol, March&& march, Along&& along, std::vector<RayMarch>& rays,
+                             std::vector<RayQuery>& queries, std::vector<RayClass>& classes);
+
 /// Whether any tension of the box [lo, hi] (N, in the (t_a, t_b) plane) is feasible, by interval
 /// enclosures over sub-boxes, the box halved across its longer side where undecided, at most
 /// `max_boxes` enclosures (added to `enclosures`), docs/model.md §11 "Polygons": 1 none (each
@@ -106,6 +164,15 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
 ThrustEnclosure enclose_ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
                                    double a, double b);
 
+/// enclose_ray_slacks on n <= 8 rays of directions dir[i] (segments [a[i], b[i]], with
+/// derivatives) or, without `derivative`, at the points s = a[i] (plain intervals, dlower =
+/// dupper = 0), evaluated `lanes` at a time (1, 4 or 8, at most ray_batch_lanes' width; each lane
+/// bitwise the one-by-one enclosure): ok[i], out[i * 10 + k]. Returns the lanes used. For tests
+/// and benchmarks.
+int enclose_ray_slacks_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
+                             const double* a, const double* b, int n, int lanes, bool derivative,
+                             bool* ok, SlackEnclosure* out);
+
 /// Every slack of `hc` over the points p0 + s dir, s in [a, b] (N along the unit direction dir
 /// in the (t_a, t_b) plane), with its derivative in s (per N), by the interval arithmetic of the
 /// certification (the rounding mode set upward and restored): out[0..hc.count()). False where the
@@ -120,19 +187,17 @@ bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec
 namespace vacts::wrench {
 
 template <class H>
-RayCertificate certify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir,
-                           double s_end, double s_out, bool at_box, double tol, H&& h) {
+RayCertificate finish_ray(const RayClass& c, double s_end, bool at_box, double tol, H&& h) {
   RayCertificate out;
   out.end = s_end;
+  out.enclosures = c.enclosures;
   const double acc = 4.0 * tol;  // the end accuracy of tension intervals (certified_end_accuracy)
-  double ea = 0.0, eb = 0.0;
-  const int r =
-      classify_ray(hc, p0, dir, s_end, at_box ? s_end : s_out, acc, &ea, &eb, out.enclosures);
-  if (r == 1) {  // feasible up to s_out: right only when that is the box
+  if (c.verdict == 1) {          // feasible up to s_out: right only when that is the box
     out.certified = at_box;
     return out;
   }
-  if (r != 2) return out;
+  if (c.verdict != 2) return out;
+  const double ea = c.exit_a, eb = c.exit_b;
   if (ea >= s_end - acc) {  // the first exit within the end accuracy of the end (classify_ray
                             // cuts the ray there)
     out.certified = true;
@@ -146,6 +211,64 @@ RayCertificate certify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, c
   out.end = detail::refine_boundary(h, ea, ha, eb, hb, tol, evals);
   out.corrected = true;
   out.certified = true;
+  return out;
+}
+
+template <class H>
+RayCertificate certify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir,
+                           double s_end, double s_out, bool at_box, double tol, H&& h) {
+  const RayQuery q{dir, s_end, at_box ? s_end : s_out};
+  RayClass c;
+  classify_rays(hc, p0, &q, 1, 4.0 * tol, &c, 1);
+  return finish_ray(c, s_end, at_box, tol, h);
+}
+
+template <class March, class Along>
+RaysCertificate certify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, int K,
+                             double tol, March&& march, Along&& along, std::vector<RayMarch>& rays,
+                             std::vector<RayQuery>& queries, std::vector<RayClass>& classes) {
+  RaysCertificate out;
+  rays.resize(static_cast<std::size_t>(K));
+  queries.resize(static_cast<std::size_t>(K));
+  classes.resize(static_cast<std::size_t>(K));
+  const auto at_box = [tol](const RayMarch& m) {
+    // At the box's edge (no infeasible point found, or the infeasible point within tol of the
+    // edge, where the box's own slack may round below 0): feasible up to it.
+    return !(m.s_out > m.s_hit) || m.s_out >= m.smax - tol;
+  };
+  double r_prev = -1.0;
+  for (int r0 = 0; r0 < K;) {
+    for (int r = r0; r < K; ++r) {
+      const auto ru = static_cast<std::size_t>(r);
+      rays[ru] = march(r, r_prev);
+      const RayMarch& m = rays[ru];
+      r_prev = m.s_hit;
+      // The refinement's infeasible end can lie on the crossing to the rounding (its slack
+      // ~1e-15, not provably below 0): the proof looks 2 tol past the end, within the end
+      // accuracy (4 tol), and not past the box.
+      const double s_check = std::min(std::max(m.s_out, m.s_hit + 2.0 * tol), m.smax);
+      queries[ru] = RayQuery{m.dir, m.s_hit, at_box(m) ? m.s_hit : s_check};
+    }
+    const auto r0u = static_cast<std::size_t>(r0);
+    classify_rays(hc, origin, queries.data() + r0u, K - r0, 4.0 * tol, classes.data() + r0u);
+    int next = K;
+    for (int r = r0; r < K; ++r) {
+      const auto ru = static_cast<std::size_t>(r);
+      RayMarch& m = rays[ru];
+      const RayCertificate c = finish_ray(classes[ru], m.s_hit, at_box(m), tol, along(m.dir));
+      out.evaluations += m.evaluations;
+      out.enclosures += c.enclosures;
+      out.certified = out.certified && c.certified;
+      out.corrected = out.corrected || c.corrected;
+      r_prev = c.end;
+      if (c.end != m.s_hit) {  // the next rays were marched from the uncorrected end
+        m.s_hit = c.end;
+        next = r + 1;
+        break;
+      }
+    }
+    r0 = next;
+  }
   return out;
 }
 

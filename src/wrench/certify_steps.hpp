@@ -1,0 +1,253 @@
+#pragma once
+// The steps of the certification's slack kernels (docs/model.md §11), internal to src/wrench: the
+// thrust's direction and length over an interval of tension (step by step, or from its geometry
+// over a segment), and the steps that do not depend on how many cables a quadrotor holds
+// (CertifySteps), written once for the one-cable kernel (certify_kernel.cpp) and the two-cable
+// one (certify_two_cable.cpp). Only for files compiled with -frounding-math -ffp-contract=off,
+// run under the upward rounding mode (certify::RoundingGuard).
+#include <algorithm>
+#include <cmath>
+
+#include "certify_interval.hpp"
+#include "vacts/wrench/tension_certify.hpp"
+
+namespace vacts::wrench::detail {
+
+using namespace certify;  // the interval types (certify_interval.hpp)
+
+/// |f| = sqrt(n2) and b3 = f / |f| from the components (fx, fy, fzc) of f and n2 = |f|^2, as
+/// the kernel computes them.
+template <class T>
+[[gnu::always_inline]] inline void direction_of(const T& fx, const T& fy, const T& fzc, const T& n2,
+                                                T* b3, T& fz) {
+  using std::sqrt;
+  fz = sqrt(n2);
+  const T inv_fz = 1.0 / fz;
+  b3[0] = mul_pos(fx, inv_fz);
+  b3[1] = mul_pos(fy, inv_fz);
+  b3[2] = mul_pos(fzc, inv_fz);
+}
+
+/// The thrust f = t v + W e3 (W = m_j g0, v the cable's unit direction), its direction b3 = f / |f|
+/// and its length |f| at the tensions t, step by step as the kernel computes them: 1 done, 0
+/// refused (|f| not above 1e-24 N^2 for every t).
+template <class T>
+[[gnu::always_inline]] inline int thrust_by_steps(const T& t, double vx, double vy, double vz,
+                                                  double W, T* b3, T& fz) {
+  const T fx = t * vx, fy = t * vy, fzc = t * vz + W;
+  const T n2 = sq(fx) + sq(fy) + sq(fzc);
+  if (above(n2, 1e-24) != 1) return 0;
+  direction_of(fx, fy, fzc, n2, b3, fz);
+  return 1;
+}
+
+/// The thrust at points, and over segments without derivatives: step by step.
+template <class T>
+[[gnu::always_inline]] inline int thrust_of(const T& t, double vx, double vy, double vz, double W,
+                                            T* b3, T& fz) {
+  return thrust_by_steps(t, vx, vy, vz, W, b3, fz);
+}
+
+/// The same over segments with derivatives, enclosed from the geometry of f rather than step by
+/// step (docs/model.md §11 "The thrust's direction"): as t runs over [a, b], f moves along a line
+/// in the plane of e3 and v, so b3 turns monotonically, in that plane, from b3(a) to b3(b) by an
+/// angle phi from e3 that grows with t (tan phi = t |v_h| / (W + t v_z), whose derivative is
+/// |v_h| W / (W + t v_z)^2 >= 0). While the thrust stays above the horizontal (W + t v_z > 1e-12 N
+/// at a and b, hence on [a, b]), |phi| < 90 deg, so each component of b3, sin(phi) times a
+/// component of v_h / |v_h| or cos(phi), is monotone in t (cos(phi) on either side of t = 0,
+/// where phi = 0: across it, its upper bound is 1): its range is the hull of its values at a and
+/// b,
+/// enclosed as points. |f|^2 = s t^2 + 2 W v_z t + W^2 (s = |v|^2) is convex in t: its largest
+/// value at a or b, its smallest there too where the derivative 2 (s t + W v_z) has one sign on
+/// [a, b], else W^2 (s - v_z^2) / s (its minimum over every t). The derivatives are b3' = (v -
+/// (b3 . v) b3) / |f| and |f|' = b3 . v over those ranges. The step-by-step enclosures lose
+/// nearly every dependency over wide segments (docs/sweep.md "Figures", Session 13: on the case
+/// study's first cable the binding slack's derivative over [0, 3.73] N is [-0.0912, -0.0877], its
+/// step-by-step enclosure [-0.43, +0.28], with these [-0.138, -0.025]). Below the horizontal at
+/// an end (in every lane), the step-by-step enclosure (1); lanes that differ: refused (-1), the
+/// caller evaluates them apart; from the geometry: 2. At a point (a = b) the value parts are
+/// bitwise those of thrust_of on the point.
+template <Interval J>
+[[gnu::always_inline]] inline int thrust_of(const DT<J>& t, double vx, double vy, double vz,
+                                            double W, DT<J>* b3, DT<J>& fz) {
+  using O = Ops<J>;
+  using S = typename O::S;
+  const S a = -t.v.nlo, b = t.v.hi;
+  const J ta = J::raw(-a, a), tb = J::raw(-b, b);
+  const J fza = ta * vz + W, fzb = tb * vz + W;
+  // Above the horizontal by more than 1e-12 N: |f|^2 >= f_z^2 > 1e-24, so that the ends need no
+  // test of their own (thrust_of on a point would pass it).
+  const int up_a = above(fza, 1e-12), up_b = above(fzb, 1e-12);
+  if (up_a == -1 || up_b == -1) return -1;
+  if (up_a != 1 || up_b != 1)  // below the horizontal at an end
+    return thrust_by_steps(t, vx, vy, vz, W, b3, fz);
+  // The ends, as thrust_of on points computes them (the same operations, hence the same bits).
+  J ea[3], eb[3], na, nb;
+  const auto ends = [&](const J& tt, const J& fzc, J* e, J& n) {
+    const J fx = tt * vx, fy = tt * vy;
+    direction_of(fx, fy, fzc, sq(fx) + sq(fy) + sq(fzc), e, n);
+  };
+  ends(ta, fza, ea, na);
+  ends(tb, fzb, eb, nb);
+  J bv[3] = {hull(ea[0], eb[0]), hull(ea[1], eb[1]), hull(ea[2], eb[2])};
+  // Across t = 0 (never a tension, but the enclosure holds for any t) phi passes 0, where
+  // b3_z = cos(phi) = 1 is its largest value: the upper bound 1 there (|b3| = 1 everywhere).
+  const S zero = O::zero();
+  bv[2].hi = ((a < zero) & (b > zero)) ? O::max(bv[2].hi, zero + 1.0) : bv[2].hi;
+  // |f| above: the larger end's. Below: the smaller end's where |f| is monotone on [a, b] (the
+  // sign of f . v = |f| (b3 . v), which grows with t, the same at both ends; or a point), else
+  // |f|'s smallest value over every t, W sqrt((vx^2 + vy^2) / s); and, but at a point, never
+  // below f_z's smaller end (|f| >= f_z, linear in t): the larger of two lower bounds is one.
+  const J dot_a = ea[0] * vx + ea[1] * vy + ea[2] * vz;
+  const J dot_b = eb[0] * vx + eb[1] * vy + eb[2] * vz;
+  const auto mono = (-dot_a.nlo >= zero) | (dot_b.hi <= zero) | (a == b);
+  const I vv = sq(I(vx)) + sq(I(vy)), m2 = (sq(I(W)) * vv) * reciprocal(vv + sq(I(vz)));
+  const double low = std::sqrt(std::max(m2.lower(), 0.0)) * (1.0 - 0x1p-51);
+  // -min(lower ends), and the global minimum where |f| is not monotone.
+  const S n_any = O::max(O::max(na.nlo, nb.nlo), mono ? zero - HUGE_VAL : zero - low);
+  const S n_fz = O::max(fza.nlo, fzb.nlo);  // -min(f_z at the ends) < 0
+  // -max(lower bounds); at a point the end's alone, as thrust_of on it (at t = 0, f_z = |f|
+  // exactly, and the two lower bounds differ in their rounding).
+  const S n_norm = (a == b) ? n_any : -O::max(-n_any, -n_fz);
+  const J norm = J::raw(n_norm, O::max(na.hi, nb.hi));
+  const J dot = bv[0] * vx + bv[1] * vy + bv[2] * vz;  // |f|' = b3 . v
+  const J inv = reciprocal(norm);
+  const double vr[3] = {vx, vy, vz};
+  for (int r = 0; r < 3; ++r)
+    b3[r] = DT<J>(bv[r], mul_pos(vr[r] - dot * bv[r], inv));
+  fz = DT<J>(norm, dot);
+  return 2;
+}
+
+/// d . v = cos(yaw) vx + sin(yaw) vy (the constants' real value): as a double on doubles, else
+/// an enclosure (upward rounding: the caller's mode).
+struct DotDv {
+  double cy, sy, vx, vy;
+};
+/// c - x for the constant c = d . v: on doubles rounded as the kernel rounds; on intervals
+/// c's enclosure minus x (lower: c.lower() - x.upper(), upper: c.upper() - x.lower()).
+inline double minus(const DotDv& c, double x) {
+  return (c.cy * c.vx + c.sy * c.vy) - x;
+}
+template <Interval J>
+[[gnu::always_inline]] inline J minus(const DotDv& c, const J& x) {
+  const I e = I(c.cy) * c.vx + I(c.sy) * c.vy;
+  return J::raw(x.hi + e.nlo, x.nlo + e.hi);
+}
+template <Interval J>
+[[gnu::always_inline]] inline DT<J> minus(const DotDv& c, const DT<J>& x) {
+  return {minus(c, x.v), -x.d};
+}
+/// The steps of the slack kernels that do not depend on how many cables a quadrotor holds, on
+/// the constants of one leg (SingleCableFeasibility): written once, inlined into each kernel.
+struct CertifySteps {
+  using C = SingleCableFeasibility;
+  /// The body frame of b3: c = b3 x d (d = (cos yaw, sin yaw, 0)), 1 / |c|, b3 . d and R^T e3 =
+  /// (b1_z, b2_z, b3_z).
+  template <class T>
+  struct Body {
+    T cx, cy, cz, inv_nc, bd, e[3];
+  };
+  /// False where |c|^2 is not above 1e-24 over all of T (no attitude, or not proven).
+  template <class T>
+  [[gnu::always_inline]] static bool body(const C& c, const T* b3, Body<T>& o) {
+    using std::sqrt;
+    const double cyaw = c.cy_, syaw = c.sy_;
+    o.cx = -(b3[2] * syaw);
+    o.cy = b3[2] * cyaw;
+    o.cz = b3[0] * syaw - b3[1] * cyaw;
+    const T c2 = sq(o.cx) + sq(o.cy) + sq(o.cz);
+    if (above(c2, 1e-24) != 1) return false;
+    o.inv_nc = 1.0 / sqrt(c2);
+    o.bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
+    // b1 = b2 x b3 = (d - (b3 . d) b3) / |c| (|b3| = 1 in the reals), so b1_z = -(b3 . d) b3_z
+    // / |c|; b2_z = c_z / |c|.
+    o.e[0] = -mul_pos(o.bd * b3[2], o.inv_nc);
+    o.e[1] = mul_pos(o.cz, o.inv_nc);
+    o.e[2] = b3[2];
+    return true;
+  }
+  /// The leg's cable direction in the body frame, R^T v: b2 . v = (c . v) / |c| and b1 . v = (d
+  /// . v - (b3 . d) (b3 . v)) / |c| (two products and two by 1/|c| >= 0 where b2 x b3 took six,
+  /// with less dependency between the factors; d . v as an enclosure of its real value).
+  template <class T>
+  [[gnu::always_inline]] static void in_body(const C& c, const Body<T>& o, const T* b3, T* vb) {
+    const double vx = c.v_.x(), vy = c.v_.y(), vz = c.v_.z();
+    const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
+    vb[0] = mul_pos(minus(DotDv{c.cy_, c.sy_, vx, vy}, o.bd * vb2), o.inv_nc);
+    vb[1] = mul_pos(o.cx * vx + o.cy * vy + o.cz * vz, o.inv_nc);
+    vb[2] = vb2;
+  }
+  /// The weight's moment about the body origin, m_j g0 x_G x R^T e3 (N m).
+  template <class T>
+  [[gnu::always_inline]] static void weight_moment(const C& c, const Body<T>& o, T* m) {
+    const double gx = c.WxG_.x(), gy = c.WxG_.y(), gz = c.WxG_.z();
+    m[0] = gy * o.e[2] - gz * o.e[1];
+    m[1] = gz * o.e[0] - gx * o.e[2];
+    m[2] = gx * o.e[1] - gy * o.e[0];
+  }
+  /// The leg's coincident point x_I (F_j, m) and winch torque tau (N m) at tension t, its cable
+  /// in the body frame vb (tangent exit as §3, fixed exit t r_d, attachment 0); false where the
+  /// tangent exit's direction degenerates for some t and not others.
+  template <class T>
+  [[gnu::always_inline]] static bool exit_point(const C& c, const T& t, const T* vb, T* xI,
+                                                T& tau) {
+    using std::sqrt;
+    if (c.exit_ == ExitKind::tangent) {
+      const Mat3& Rw = c.Rw_;
+      const T dy = -(Rw(0, 1) * vb[0] + Rw(1, 1) * vb[1] + Rw(2, 1) * vb[2]);
+      const T dz = -(Rw(0, 2) * vb[0] + Rw(1, 2) * vb[1] + Rw(2, 2) * vb[2]);
+      const T dp2 = sq(dy) + sq(dz);
+      const int exits = above(dp2, 1e-18);
+      if (exits < 0) return false;
+      T wy(0.0), wz(0.0);
+      tau = T(0.0);
+      if (exits == 1) {
+        const T dp = sqrt(dp2);
+        const T k = c.side_rd_ / dp;
+        wy = -(k * dz);
+        wz = k * dy;
+        tau = mul_pos(t * c.rd_, dp);
+      }
+      for (int r = 0; r < 3; ++r)
+        xI[r] = c.xw_[r] + (T(Rw(r, 0)) * c.a_ + Rw(r, 1) * wy + Rw(r, 2) * wz);
+    } else {
+      tau = t * (c.exit_ == ExitKind::fixed ? c.rd_ : 0.0);
+      for (int r = 0; r < 3; ++r)
+        xI[r] = T(c.point_[r]);
+    }
+    return true;
+  }
+  /// The 8 propeller slacks from |f| (N) and the body moment m (N m): the forces M^-1 [|f|; m].
+  template <class T>
+  [[gnu::always_inline]] static void propeller_slacks(const C& c, const T& fz, const T* m, T* out) {
+    const T yaw = m[2] * c.inv4k_, roll = m[0] * c.inv2r_, pitch = m[1] * c.inv2r_;
+    const T q = 0.25 * fz;
+    const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
+    const double inv_f = c.inv_f_, f_min = c.f_min_, f_max = c.f_max_;
+    for (int k = 0; k < 4; ++k) {
+      out[k] = (fp[k] - f_min) * inv_f;
+      out[4 + k] = (f_max - fp[k]) * inv_f;
+    }
+  }
+  /// The winch slack of torque tau (N m).
+  template <class T>
+  [[gnu::always_inline]] static T winch_slack(const C& c, const T& tau) {
+    return (c.tau_max_ - tau) * c.inv_tau_;
+  }
+};
+/// A thrust's enclosures (direction b3 and length, each with its derivative) into `out`.
+inline void fill(const D* b3, const D& fz, ThrustEnclosure& out) {
+  for (int k = 0; k < 3; ++k) {
+    out.b3_lower[k] = b3[k].v.lower();
+    out.b3_upper[k] = b3[k].v.upper();
+    out.db3_lower[k] = b3[k].d.lower();
+    out.db3_upper[k] = b3[k].d.upper();
+  }
+  out.norm_lower = fz.v.lower();
+  out.norm_upper = fz.v.upper();
+  out.dnorm_lower = fz.d.lower();
+  out.dnorm_upper = fz.d.upper();
+}
+
+}  // namespace vacts::wrench::detail
