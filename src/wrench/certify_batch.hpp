@@ -1,6 +1,7 @@
 #pragma once
 // The batches of interval enclosures of certified tension intervals (docs/model.md §11), internal
-// to src/wrench: defined in certify_kernel.cpp, used by tension_certify.cpp's classification.
+// to src/wrench: defined in certify_kernel.cpp (one cable) and certify_two_cable.cpp (the rays of
+// a polygon), used by tension_certify.cpp's and polygon_certify.cpp's classifications.
 // Every function runs under the upward rounding mode (certify::RoundingGuard, set by the caller).
 // ok[l]: lane l could be enclosed (SingleCableFeasibility::slacks_of); out[l * 9 + k]: slack k of
 // lane l; each lane bitwise the one-by-one enclosure, whatever the batch width.

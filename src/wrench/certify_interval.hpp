@@ -1,6 +1,7 @@
 #pragma once
 // The interval arithmetic of certified tension intervals (docs/model.md §11), internal to
-// src/wrench/certify_kernel.cpp and tension_certify.cpp (compiled with -frounding-math
+// the certification's files of src/wrench (certify_kernel.cpp, certify_two_cable.cpp,
+// tension_certify.cpp, polygon_certify.cpp: each compiled with -frounding-math
 // -ffp-contract=off, the rounding mode upward while these types are used: RoundingGuard).
 //
 // I: one interval of doubles; IV<W>: W (2, 4 or 8) independent intervals whose every operation is

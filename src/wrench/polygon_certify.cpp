@@ -1,5 +1,7 @@
 // Certified rays of a tension polygon (docs/model.md §11 "Polygons"): the classification of the
-// segments of one ray, left to right, by the interval enclosures of certify_kernel.cpp. Compiled
+// segments of each ray, left to right, by the interval enclosures of certify_two_cable.cpp (all
+// rays of a polygon together, their enclosures in batches), and the proof that a polygon is
+// empty. Compiled
 // with -frounding-math -ffp-contract=off, as tension_certify.cpp: the enclosures' bounds are
 // combined under the upward rounding mode.
 #include "vacts/wrench/polygon_certify.hpp"

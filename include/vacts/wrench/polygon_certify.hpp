@@ -19,7 +19,7 @@ namespace vacts::wrench {
 /// The slacks of a quadrotor with two cables (q.s == 2), in the order of constraint_slacks (8
 /// propeller bounds, then the two winch torques of a VACTS), as the certification encloses them:
 /// the same real functions of the tensions (t_a, t_b) as quad_statics + constraint_slacks, with
-/// the constants (doubles) the double evaluation uses. src/wrench/certify_kernel.cpp
+/// the constants (doubles) the double evaluation uses. src/wrench/certify_two_cable.cpp
 /// instantiates `slacks_of` for doubles and for intervals with derivatives.
 class TwoCableFeasibility {
  public:
@@ -35,7 +35,7 @@ class TwoCableFeasibility {
   bool slacks_of(const T* t, T* out) const;
   /// slacks_of in its two steps: the thrust's direction b3 (F_0) and length |f| (N) at tensions
   /// t (false: |f|^2 not above 1e-24 for every t), and the slacks given them (which a caller
-  /// may have tightened: certify_kernel.cpp's rays, docs/model.md §11 "Polygons").
+  /// may have tightened: certify_two_cable.cpp's rays, docs/model.md §11 "Polygons").
   template <class T>
   bool thrust_of(const T* t, T* b3, T& fz) const;
   template <class T>
@@ -160,7 +160,7 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
 
 /// The thrust's direction b3 (F_0) and length |f| (N) over the points p0 + s dir, s in [a, b],
 /// with their derivatives in s, as the ray's segment enclosures take them (tightened from the
-/// thrust's geometry, certify_kernel.cpp; `geometric` unused). For tests.
+/// thrust's geometry, certify_two_cable.cpp; `geometric` unused). For tests.
 ThrustEnclosure enclose_ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
                                    double a, double b);
 

@@ -37,7 +37,7 @@ double thrust_tension_bound(const QuadStaticsModel& q);
 class FeasibilityLanes;
 class TwoCableFeasibility;
 namespace detail {
-struct CertifySteps;  // the steps of slacks_of (src/wrench/certify_kernel.cpp)
+struct CertifySteps;  // the steps of slacks_of (src/wrench/certify_steps.hpp)
 /// The constants of the slack kernel (tension_kernel.cpp), one set (V = double) or one per point
 /// (V = double[FeasibilityLanes::kPoints]).
 template <class V>
