@@ -172,9 +172,14 @@ set_target_properties(vacts_text PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -falign-functions=64: the kernel's functions start on a cache line, so that their loops keep
 # their alignment when unrelated code before them in the link changes size (two builds that
 # differed by 48 bytes there ran the sweep 2-5 % apart; measured builds compare like with like).
-# statics.cpp (the statics the analyses call around the kernel) is aligned alone: new code before it
-# once moved BM_AnalyzeCaseStudy from 1.49 to 1.56 us.
-set_source_files_properties(src/wrench/statics.cpp PROPERTIES COMPILE_OPTIONS "-falign-functions=64")
+# The other files of an analysis' path are aligned too (new code before them in the link moved
+# BM_AnalyzeCaseStudy from 1.49 to 1.56 us through statics.cpp, then to 1.60 us through
+# zonotope.cpp's margin, whose code no change had touched).
+set_source_files_properties(
+  src/wrench/statics.cpp src/wrench/zonotope.cpp src/wrench/analysis.cpp
+  src/wrench/capacity_margin.cpp src/wrench/hull.cpp src/wrench/minkowski.cpp
+  src/wrench/minkowski_margin.cpp
+  PROPERTIES COMPILE_OPTIONS "-falign-functions=64")
 set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kernel.cpp
                             src/wrench/tension_bracketing.cpp src/wrench/tension_interval.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off;-falign-functions=64")

@@ -349,6 +349,8 @@ TEST(Statics, EachEqualsOneByOne) {
     const int n = 1 + round % 8;
     std::vector<QuadStaticsModel> models;
     std::vector<double> t;
+    models.reserve(static_cast<std::size_t>(n));
+    t.reserve(static_cast<std::size_t>(n));
     for (int j = 0; j < n; ++j) {
       const int kind = (round + j) % 3;  // 0 tangent, 1 fixed, 2 ACTS
       System s = case_study(kind != 2, 180.0 * U(rng));
@@ -367,6 +369,7 @@ TEST(Statics, EachEqualsOneByOne) {
       t.push_back(tj);
     }
     std::vector<const QuadStaticsModel*> qp;
+    qp.reserve(models.size());
     for (const QuadStaticsModel& q : models)
       qp.push_back(&q);
     std::vector<QuadStaticsState> each(static_cast<std::size_t>(n));
@@ -1006,6 +1009,57 @@ System shared_quadrotor() {
 }
 }  // namespace
 
+TEST(Statics, FeasibilityEachEqualsOneByOne) {
+  // feasibility_each (the points of a tension polygon's grid, bracket and march, docs/wrench.md)
+  // against feasibility one point at a time, bit for bit: seeded random one-cable models of every
+  // exit kind and the two-cable quadrotor of shared_quadrotor(), 1 to 4 points, tensions from 0
+  // to beyond the thrust bound, and a point of zero thrust among regular ones (its attitude
+  // undefined: every slack -1).
+  const unsigned seed = vacts::testing::test_seed(20261229u);
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const auto bits = [](double x) {
+    std::uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  const QuadStaticsModel two = model_of(shared_quadrotor(), 0);
+  ASSERT_EQ(two.s, 2);
+  int compared = 0, degenerate = 0;
+  for (int round = 0; round < 400; ++round) {
+    const int n = 1 + round % kFeasibilityEach;
+    QuadStaticsModel q = two;
+    double t[2 * kFeasibilityEach];
+    if (round % 2 == 0) {
+      const int kind = (round / 2) % 3;  // 0 tangent, 1 fixed, 2 ACTS
+      System s = case_study(kind != 2, 180.0 * U(rng));
+      vacts::testing::randomize_quadrotor0(s, rng, kind, false);
+      q = model_of(s, 0);
+      for (int i = 0; i < n; ++i)
+        t[i] = 1.2 * thrust_tension_bound(q) * U(rng);
+      if (round % 10 == 0) {  // zero thrust at the last point: t v = -W e3
+        q.cable[0].v = -model::Vec3::UnitZ();
+        t[n - 1] = q.mass * q.g0;
+      }
+    } else {
+      for (int i = 0; i < 2 * n; ++i)
+        t[i] = 40.0 * U(rng);
+    }
+    double h[kFeasibilityEach];
+    feasibility_each(q, t, n, h);
+    for (int i = 0; i < n; ++i) {
+      const double ref = feasibility(q, t + static_cast<std::ptrdiff_t>(i) * q.s);
+      ASSERT_EQ(bits(h[i]), bits(ref)) << "round " << round << " point " << i;
+      degenerate += ref == -1.0 ? 1 : 0;
+      ++compared;
+    }
+  }
+  std::printf("%d points compared, %d of them without an attitude\n", compared, degenerate);
+  EXPECT_GT(compared, 900);
+  EXPECT_GT(degenerate, 10);
+}
+
 TEST(TensionPolygon, MatchesBruteForceGrid) {
   System s = shared_quadrotor();
   const QuadStaticsModel q = model_of(s, 0);
@@ -1231,9 +1285,10 @@ TEST(Analysis, AReusedWorkspaceGivesAFreshOnesResults) {
     for (auto& c : s.cables)
       c.inclination = (0.2 * (k % 200)) * kDeg * 2.0;
     if (k % 200 == 0) {
+      const int block = k / 200;
       for (auto& q : s.quadrotors)
-        q.winch.drum_radius = 0.005 + 0.01 * (k / 200);
-      s.cables[1].mount.rot_z = 0.3 * (k / 200);
+        q.winch.drum_radius = 0.005 + 0.01 * block;
+      s.cables[1].mount.rot_z = 0.3 * block;
     }
     const Analysis& a = analyze(s, ws);
     Workspace fresh_ws(s);

@@ -51,6 +51,27 @@ namespace {
 constexpr int kEmptyBoxes = 16384;
 }  // namespace
 
+void feasibility_each(const QuadStaticsModel& q, const double* t, int n, double* h) {
+  QuadStaticsState st[kFeasibilityEach];
+  n = std::min(n, kFeasibilityEach);
+  const std::ptrdiff_t s = q.s;
+  for (int i = 0; i < n; ++i)
+    statics_thrust_t(q, t + i * s, st[i]);
+  for (int i = 0; i < n; ++i)
+    statics_attitude_t(q, st[i]);
+  for (int i = 0; i < n; ++i) {
+    if (st[i].attitude_ok) statics_moments_t(q, t + i * s, st[i]);
+  }
+  for (int i = 0; i < n; ++i) {
+    double slack[10] = {};
+    const int m = constraint_slacks(q, st[i], slack);
+    int best = 0;
+    for (int k = 1; k < m; ++k)
+      if (slack[k] < slack[best]) best = k;
+    h[i] = slack[best];
+  }
+}
+
 TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options,
                                std::vector<Vec2>& poly, PolygonScratch& scratch) {
   TensionPolygon out;
@@ -71,30 +92,49 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
   const double tol = options.tension_tolerance > 0 ? options.tension_tolerance : 1e-9;
   // h2 adds the tension bounds (scaled by F, like the propeller slacks scaled by f_max) to the
   // statics constraints, so that its maximum on the grid is an interior point.
-  auto h2 = [&](const Vec2& t) {
-    double v = feasibility(q, t.data());
+  const auto bounds = [&](const Vec2& t, double v) {
     v = std::min(v, (t.x() - lo.x()) / F);
     v = std::min(v, (t.y() - lo.y()) / F);
     if (std::isfinite(ca.tension_cap)) v = std::min(v, (ca.tension_cap - t.x()) / F);
     if (std::isfinite(cb.tension_cap)) v = std::min(v, (cb.tension_cap - t.y()) / F);
     return v;
   };
+  auto h2 = [&](const Vec2& t) { return bounds(t, feasibility(q, t.data())); };
+  // h2 at n <= kFeasibilityEach independent points at once (feasibility_each: the same values).
+  const auto h2_each = [&](const Vec2* t, int n, double* v) {
+    double tt[2 * kFeasibilityEach];
+    double* p = tt;
+    for (int i = 0; i < n; ++i) {
+      *p++ = t[i].x();
+      *p++ = t[i].y();
+    }
+    feasibility_each(q, tt, n, v);
+    for (int i = 0; i < n; ++i)
+      v[i] = bounds(t[i], v[i]);
+  };
   // The certification's slack kernel (docs/model.md §11 "Polygons"), built once when needed.
   std::optional<TwoCableFeasibility> hc;
   // Interior point: the best of a 9 x 9 grid of the box, then a compass search around it (step
   // halved when no neighbour improves) to the most interior point within 1/128 of the box.
   constexpr int G = 9;
+  static_assert(G % 3 == 0, "the grid's columns are evaluated three points at a time");
   Vec2 p0 = lo;
   double best = -model::kInf;
   for (int i = 0; i < G; ++i) {
-    for (int k = 0; k < G; ++k) {
-      const Vec2 t(lo.x() + (hi.x() - lo.x()) * i / (G - 1),
-                   lo.y() + (hi.y() - lo.y()) * k / (G - 1));
-      const double v = h2(t);
-      ++out.evaluations;
-      if (v > best) {
-        best = v;
-        p0 = t;
+    for (int k0 = 0; k0 < G; k0 += 3) {  // three points of the column at once (G = 9)
+      Vec2 t[3];
+      double v[3];
+      for (int k = 0; k < 3; ++k) {
+        t[k] = Vec2(lo.x() + (hi.x() - lo.x()) * i / (G - 1),
+                    lo.y() + (hi.y() - lo.y()) * (k0 + k) / (G - 1));
+      }
+      h2_each(t, 3, v);
+      for (int k = 0; k < 3; ++k) {
+        ++out.evaluations;
+        if (v[k] > best) {
+          best = v[k];
+          p0 = t[k];
+        }
       }
     }
   }
@@ -167,7 +207,10 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       // steps instead of a 16-point march); otherwise the march below decides.
       const double s1 = std::min(0.5 * r_prev, smax), s2 = std::min(0.9 * r_prev, smax);
       const double s3 = std::min(1.1 * r_prev, smax);
-      const double h1 = hs(s1), hv2 = hs(s2), h3 = hs(s3);
+      const Vec2 t3[3] = {p0 + s1 * dir, p0 + s2 * dir, p0 + s3 * dir};
+      double v3[3];
+      h2_each(t3, 3, v3);
+      const double h1 = v3[0], hv2 = v3[1], h3 = v3[2];
       m.evaluations += 3;
       if (h1 >= 0.0 && hv2 >= 0.0) {
         if (h3 < 0.0) {
@@ -180,17 +223,29 @@ TensionPolygon tension_polygon(const QuadStaticsModel& q, const Options& options
       }
     }
     if (!done) {
+      // Four points of the march at once (those past its first infeasible point are not used).
+      constexpr int chunk = kFeasibilityEach;
+      static_assert(marching % chunk == 0, "the march is evaluated in whole chunks");
       double s_prev = 0.0, h_prev = best;
-      for (int i = 1; i <= marching; ++i) {
-        const double s = (i == marching) ? smax : smax * i / marching;
-        const double v = hs(s);
-        ++m.evaluations;
-        if (v < 0.0) {
-          s_hit = refine_boundary(hs, s_prev, h_prev, s, v, tol, m.evaluations, &s_out);
-          break;
+      for (int i0 = 1; i0 <= marching && !done; i0 += chunk) {
+        double sv[chunk], v[chunk];
+        Vec2 tv[chunk];
+        for (int k = 0; k < chunk; ++k) {
+          const int i = i0 + k;
+          sv[k] = (i == marching) ? smax : smax * i / marching;
+          tv[k] = p0 + sv[k] * dir;
         }
-        s_prev = s;
-        h_prev = v;
+        h2_each(tv, chunk, v);
+        for (int k = 0; k < chunk; ++k) {
+          ++m.evaluations;
+          if (v[k] < 0.0) {
+            s_hit = refine_boundary(hs, s_prev, h_prev, sv[k], v[k], tol, m.evaluations, &s_out);
+            done = true;
+            break;
+          }
+          s_prev = sv[k];
+          h_prev = v[k];
+        }
       }
     }
     m.smax = smax;

@@ -23,6 +23,13 @@ namespace vacts::wrench {
 /// equilibrium is feasible. `argmin` (optional) receives the index of the minimum constraint.
 double feasibility(const QuadStaticsModel& q, const double* t, int* argmin = nullptr);
 
+/// feasibility at n <= kFeasibilityEach points: h[i] at tensions t[i * q.s .. (i + 1) * q.s)
+/// (N), bitwise feasibility of each point, by quad_statics' three steps each done for every point
+/// before the next (as quad_statics_each), so that the points' chains of square roots and
+/// divisions overlap instead of each waiting on itself.
+inline constexpr int kFeasibilityEach = 4;
+void feasibility_each(const QuadStaticsModel& q, const double* t, int n, double* h);
+
 /// Upper bound (N) of any feasible tension of a single cable from the total-thrust limit
 /// |f| <= F = 4 f_max: t <= -m g0 v_z + sqrt(F^2 - m^2 g0^2 (1 - v_z^2)). Returns -inf when even
 /// t = 0... no tension reaches |f| <= F (discriminant < 0).
