@@ -411,7 +411,7 @@ TEST(PolygonCertify, RayBatchesAreBitwiseOneByOne) {
 TEST(PolygonCertify, CertifyRaysIsRayAfterRay) {
   std::mt19937_64 rng = seeded(20261228);
   const double tol = 1e-9;
-  const int K = 16;
+  const int K = 24;  // more than classify_rays groups together (16)
   int polygons = 0, corrected_rays = 0, remarched = 0;
   each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int) {
     Vec2 p0(0, 0);

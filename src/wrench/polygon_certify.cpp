@@ -19,8 +19,9 @@ using namespace certify;  // the interval types (src/wrench/certify_interval.hpp
 
 namespace {
 
-constexpr int kSlacks = 10;  // TwoCableFeasibility::count() at most
-constexpr int kDepth = 96;   // pending points: one per bisection level and cut
+constexpr int kSlacks = 10;    // TwoCableFeasibility::count() at most
+constexpr int kDepth = 96;     // pending points: one per bisection level and cut
+constexpr int kRayGroup = 16;  // rays classified together (classify_rays)
 
 /// A point of the ray (N along it) with the enclosures of the slacks there.
 struct RayPoint {
@@ -120,14 +121,9 @@ class PointRequests {
   Vec2 dir_[8];
 };
 
-}  // namespace
-
-void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, const RayQuery* rays,
-                   int n, double min_width, RayClass* out, int lanes) {
-  lanes = usable_lanes(lanes);
-  thread_local std::vector<RayState> states;
-  if (static_cast<int>(states.size()) < n) states.resize(static_cast<std::size_t>(n));
-  RayState* st = states.data();
+/// classify_rays on n <= kRayGroup rays, with their states in `st`.
+void classify_group(const TwoCableFeasibility& hc, const RayOrigin& origin, const RayQuery* rays,
+                    int n, double min_width, RayClass* out, int lanes, RayState* st) {
   const bool usable = model::all_finite(origin.p0) && hc.count() <= kSlacks;
   const RoundingGuard guard;
   PointRequests points(hc, origin, rays, st, out, lanes);
@@ -242,6 +238,20 @@ void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, const
   }
   for (int i = 0; i < n; ++i)
     out[i].verdict = st[i].verdict;
+}
+
+}  // namespace
+
+void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, const RayQuery* rays,
+                   int n, double min_width, RayClass* out, int lanes) {
+  lanes = usable_lanes(lanes);
+  // Groups of kRayGroup rays: each ray's state holds a stack of kDepth points (17 KB), so the
+  // states of a whole polygon (K = 64: 1.1 MB per thread) would cost more memory than batches
+  // of up to 32 cut points and 16 segments gain over the bisections of 16 rays at a time.
+  thread_local std::vector<RayState> states(kRayGroup);
+  for (int i = 0; i < n; i += kRayGroup)
+    classify_group(hc, origin, rays + i, std::min(kRayGroup, n - i), min_width, out + i, lanes,
+                   states.data());
 }
 
 bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
