@@ -33,6 +33,11 @@ constexpr int kRaySlacks = 10;
 /// AVX-512, 4 with AVX2, 1: one by one; ray_batch_lanes()).
 void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
                       const double* s, int n, int lanes, bool* ok, I* out);
+/// The slacks at n pairs of tensions (t_a, t_b) = (ta[i], tb[i]) (N, plain intervals: the points
+/// of rays, or boxes of the emptiness proof), `lanes` at a time: ok[i], out[i * kRaySlacks + k],
+/// each bitwise hc.slacks_of on its own pair.
+void tensions_batch(const TwoCableFeasibility& hc, const I* ta, const I* tb, int n, int lanes,
+                    bool* ok, I* out);
 void ray_segments_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
                         const double* a, const double* b, int n, int lanes, bool* ok, D* out);
 /// The widest batch of rays the processor runs: 8 (AVX-512 F, DQ and VL), 4 (AVX2), else 1.

@@ -205,19 +205,19 @@ bool ray_segment_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const 
 // on lanes); the rest of the kernel runs on the lanes with the quadrotor's constants. Each lane
 // is bitwise its one-by-one enclosure (tests compare them with memcmp).
 
-/// W points p0 + s[l] dir[l]: ok[l], out[l * 10 + k].
+/// The slacks at W pairs of tensions (t_a, t_b) = (ta[l], tb[l]), plain intervals (the points of
+/// rays, or boxes of tensions): ok[l], out[l * 10 + k], each lane bitwise hc.slacks_of on its own
+/// pair.
 template <int W>
-[[gnu::always_inline]] inline void ray_point_lanes(const TwoCableFeasibility& hc, const Vec2& p0,
-                                                   const Vec2* dir, const double* s, bool* ok,
-                                                   I* out) {
+[[gnu::always_inline]] inline void tension_lanes(const TwoCableFeasibility& hc, const I* ta,
+                                                 const I* tb, bool* ok, I* out) {
   constexpr int K = kRaySlacks;
   typename IV<W>::V nlo[2], hi[2];
   for (int l = 0; l < W; ++l) {
-    const I t0 = I(s[l]) * dir[l].x() + p0.x(), t1 = I(s[l]) * dir[l].y() + p0.y();
-    nlo[0][l] = t0.nlo;
-    hi[0][l] = t0.hi;
-    nlo[1][l] = t1.nlo;
-    hi[1][l] = t1.hi;
+    nlo[0][l] = ta[l].nlo;
+    hi[0][l] = ta[l].hi;
+    nlo[1][l] = tb[l].nlo;
+    hi[1][l] = tb[l].hi;
   }
   const IV<W> t[2] = {IV<W>::raw(nlo[0], hi[0]), IV<W>::raw(nlo[1], hi[1])};
   IV<W> g[K];
@@ -229,8 +229,10 @@ template <int W>
     }
     return;
   }
-  for (int l = 0; l < W; ++l)  // the kernel's selects disagree between lanes: one by one
-    ok[l] = ray_point_enclosure(hc, p0, dir[l], s[l], out + static_cast<std::ptrdiff_t>(l) * K);
+  for (int l = 0; l < W; ++l) {  // the kernel's selects disagree between lanes: one by one
+    const I t1[2] = {ta[l], tb[l]};
+    ok[l] = hc.slacks_of(t1, out + static_cast<std::ptrdiff_t>(l) * K);
+  }
 }
 
 /// W segments s in [a[l], b[l]] of the rays p0 + s dir[l], with derivatives in s.
@@ -280,10 +282,9 @@ template <int W>
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
-[[gnu::target("avx2"), gnu::flatten]] void ray_points4(const TwoCableFeasibility& hc,
-                                                       const Vec2& p0, const Vec2* dir,
-                                                       const double* s, bool* ok, I* out) {
-  ray_point_lanes<4>(hc, p0, dir, s, ok, out);
+[[gnu::target("avx2"), gnu::flatten]] void tensions4(const TwoCableFeasibility& hc, const I* ta,
+                                                     const I* tb, bool* ok, I* out) {
+  tension_lanes<4>(hc, ta, tb, ok, out);
 }
 [[gnu::target("avx2"), gnu::flatten]] void ray_segments4(const TwoCableFeasibility& hc,
                                                          const Vec2& p0, const Vec2* dir,
@@ -291,10 +292,9 @@ template <int W>
                                                          D* out) {
   ray_segment_lanes<4>(hc, p0, dir, a, b, ok, out);
 }
-[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void ray_points8(
-    const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir, const double* s, bool* ok,
-    I* out) {
-  ray_point_lanes<8>(hc, p0, dir, s, ok, out);
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void tensions8(
+    const TwoCableFeasibility& hc, const I* ta, const I* tb, bool* ok, I* out) {
+  tension_lanes<8>(hc, ta, tb, ok, out);
 }
 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten]] void ray_segments8(
     const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir, const double* a,
@@ -303,13 +303,12 @@ template <int W>
 }
 #endif
 
-void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
-                      const double* s, int n, int lanes, bool* ok, I* out) {
+void tensions_batch(const TwoCableFeasibility& hc, const I* ta, const I* tb, int n, int lanes,
+                    bool* ok, I* out) {
   constexpr int K = kRaySlacks;
-  // Lanes past n repeat the last ray (their results are dropped; a repeated lane agrees with
-  // its ray at every select, so it never splits a batch).
-  Vec2 dv[8];
-  double sv[8];
+  // Lanes past n repeat the last pair (their results are dropped; a repeated lane agrees with
+  // its pair at every select, so it never splits a batch).
+  I av[8], bv[8];
   bool okv[8];
   I g[8 * K];
   for (int i = 0; i < n; i += lanes) {
@@ -317,10 +316,10 @@ void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2*
 #if defined(__GNUC__) && defined(__x86_64__)
     if (lanes > 1) {
       for (int l = 0; l < lanes; ++l) {
-        dv[l] = dir[i + std::min(l, m - 1)];
-        sv[l] = s[i + std::min(l, m - 1)];
+        av[l] = ta[i + std::min(l, m - 1)];
+        bv[l] = tb[i + std::min(l, m - 1)];
       }
-      lanes == 8 ? ray_points8(hc, p0, dv, sv, okv, g) : ray_points4(hc, p0, dv, sv, okv, g);
+      lanes == 8 ? tensions8(hc, av, bv, okv, g) : tensions4(hc, av, bv, okv, g);
       for (int l = 0; l < m; ++l) {
         ok[i + l] = okv[l];
         const std::ptrdiff_t from = static_cast<std::ptrdiff_t>(l) * K;
@@ -330,9 +329,23 @@ void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2*
     }
 #endif
     for (int l = 0; l < m; ++l) {
-      ok[i + l] = ray_point_enclosure(hc, p0, dir[i + l], s[i + l],
-                                      out + static_cast<std::ptrdiff_t>(i + l) * K);
+      const I t[2] = {ta[i + l], tb[i + l]};
+      ok[i + l] = hc.slacks_of(t, out + static_cast<std::ptrdiff_t>(i + l) * K);
     }
+  }
+}
+
+void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
+                      const double* s, int n, int lanes, bool* ok, I* out) {
+  // The tensions as ray_point_enclosure encloses them.
+  I ta[8], tb[8];
+  for (int i = 0; i < n; i += 8) {
+    const int m = std::min(8, n - i);
+    for (int l = 0; l < m; ++l) {
+      ta[l] = I(s[i + l]) * dir[i + l].x() + p0.x();
+      tb[l] = I(s[i + l]) * dir[i + l].y() + p0.y();
+    }
+    tensions_batch(hc, ta, tb, m, lanes, ok + i, out + static_cast<std::ptrdiff_t>(i) * kRaySlacks);
   }
 }
 

@@ -249,9 +249,10 @@ void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, const
   // states of a whole polygon (K = 64: 1.1 MB per thread) would cost more memory than batches
   // of up to 32 cut points and 16 segments gain over the bisections of 16 rays at a time.
   thread_local std::vector<RayState> states(kRayGroup);
-  for (int i = 0; i < n; i += kRayGroup)
+  for (int i = 0; i < n; i += kRayGroup) {
     classify_group(hc, origin, rays + i, std::min(kRayGroup, n - i), min_width, out + i, lanes,
                    states.data());
+  }
 }
 
 bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
@@ -295,29 +296,71 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
         hc.count() <= kSlacks))
     return 0;
   const RoundingGuard guard;
+  const int lanes = usable_lanes(0);
   struct Box {
     double x0, x1, y0, y1;
     double h_max;  // an upper bound of h = min_k g_k over the box (its parent's)
+    int eval;      // its enclosures in `results`, or -1: not yet evaluated
     bool operator<(const Box& o) const { return h_max < o.h_max; }
+  };
+  struct Result {
+    bool ok;
+    I g[kSlacks];
   };
   // Best first, by the parent's upper bound of h: where T is not empty the search reaches its
   // inside (a feasible centre) before it refines T's boundary, where boxes narrower than the end
   // accuracy can stay undecided; where T is empty every box must be proven infeasible anyway.
+  // The boxes are taken in that order, one after the other; but a box not yet enclosed when it
+  // is taken is enclosed together with up to `lanes` - 1 others of the heap (the first found
+  // among its top entries, the largest bounds), whose results wait there until they are taken:
+  // the same boxes, in the same order, with the same enclosures as one at a time (an enclosure
+  // does not depend on when it is computed); those never taken (the search ended first) are
+  // not counted.
   thread_local std::vector<Box> heap;
+  thread_local std::vector<Result> results;
   heap.clear();
-  heap.push_back({lo.x(), hi.x(), lo.y(), hi.y(), HUGE_VAL});
+  results.clear();
+  heap.push_back({lo.x(), hi.x(), lo.y(), hi.y(), HUGE_VAL, -1});
   bool unknown = false;
   for (int used = 0; !heap.empty(); ++used) {
     if (used == max_boxes) return 0;
     std::pop_heap(heap.begin(), heap.end());
-    const Box b = heap.back();
+    Box b = heap.back();
     heap.pop_back();
+    if (b.eval < 0) {
+      constexpr std::size_t kScan = 64;  // how far into the heap's array others are looked for
+      I ta[8], tb[8];
+      std::size_t where[8];
+      int m = 1;
+      ta[0] = I(b.x0, b.x1);
+      tb[0] = I(b.y0, b.y1);
+      for (std::size_t i = 0; i < heap.size() && i < kScan && m < lanes; ++i) {
+        if (heap[i].eval >= 0) continue;
+        ta[m] = I(heap[i].x0, heap[i].x1);
+        tb[m] = I(heap[i].y0, heap[i].y1);
+        where[m++] = i;
+      }
+      bool ok[8];
+      I g[8 * kRaySlacks];
+      tensions_batch(hc, ta, tb, m, lanes, ok, g);
+      for (int j = 0; j < m; ++j) {
+        Result r;
+        r.ok = ok[j];
+        if (ok[j]) {
+          const std::ptrdiff_t from = static_cast<std::ptrdiff_t>(j) * kRaySlacks;
+          std::copy(g + from, g + from + hc.count(), r.g);
+        }
+        results.push_back(r);
+        const int idx = static_cast<int>(results.size()) - 1;
+        (j == 0 ? b.eval : heap[where[j]].eval) = idx;
+      }
+    }
     ++enclosures;
-    const I t[2] = {I(b.x0, b.x1), I(b.y0, b.y1)};
-    I g[kSlacks];
+    const Result& res = results[static_cast<std::size_t>(b.eval)];
+    const I* g = res.g;
     double h_max = HUGE_VAL;
     const double c[2] = {0.5 * b.x0 + 0.5 * b.x1, 0.5 * b.y0 + 0.5 * b.y1};  // its centre
-    if (hc.slacks_of(t, g)) {  // else a degenerate attitude somewhere in it: halved
+    if (res.ok) {  // else a degenerate attitude somewhere in it: halved
       bool infeasible = false, all_feasible = true;
       for (int k = 0; k < hc.count(); ++k) {
         infeasible = infeasible || g[k].upper() < 0.0;
@@ -350,9 +393,11 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
     }
     const bool across_x = b.x1 - b.x0 >= b.y1 - b.y0;
     const double m = across_x ? c[0] : c[1];
-    heap.push_back(across_x ? Box{b.x0, m, b.y0, b.y1, h_max} : Box{b.x0, b.x1, b.y0, m, h_max});
+    heap.push_back(across_x ? Box{b.x0, m, b.y0, b.y1, h_max, -1}
+                            : Box{b.x0, b.x1, b.y0, m, h_max, -1});
     std::push_heap(heap.begin(), heap.end());
-    heap.push_back(across_x ? Box{m, b.x1, b.y0, b.y1, h_max} : Box{b.x0, b.x1, m, b.y1, h_max});
+    heap.push_back(across_x ? Box{m, b.x1, b.y0, b.y1, h_max, -1}
+                            : Box{b.x0, b.x1, m, b.y1, h_max, -1});
     std::push_heap(heap.begin(), heap.end());
   }
   return unknown ? 0 : 1;
