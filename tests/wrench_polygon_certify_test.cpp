@@ -402,6 +402,61 @@ TEST(PolygonCertify, RayBatchesAreBitwiseOneByOne) {
   EXPECT_GT(split, 20);
 }
 
+// The emptiness proof's batches of boxes: each lane bitwise the box's enclosure alone, on random
+// boxes from 1e-6 N to 30 N wide, and boxes holding t* (the thrust horizontal along the heading:
+// not enclosable) among others, whose lanes are then evaluated one by one.
+TEST(PolygonCertify, BoxBatchesAreBitwiseOneByOne) {
+  std::mt19937_64 rng = seeded(20261230);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0, refused = 0, lanes_used = 1;
+  each_quadrotor(rng, [&](const QuadStaticsModel& qm, const TwoCableFeasibility& hc, int) {
+    const Vec3 &va = qm.cable[0].v, &vb = qm.cable[1].v;
+    const double W = qm.mass * qm.g0, cy = qm.cos_yaw, sy = qm.sin_yaw;
+    const double m11 = va.z(), m12 = vb.z(), m21 = va.y() * cy - va.x() * sy,
+                 m22 = vb.y() * cy - vb.x() * sy, det = m11 * m22 - m12 * m21;
+    const Vec2 t_star(-W * m22 / det, W * m21 / det);
+    for (int r = 0; r < 6; ++r) {
+      Vec2 lo[8], hi[8];
+      for (int i = 0; i < 8; ++i) {
+        const double w = std::pow(10.0, -6.0 + 7.5 * u(rng));
+        lo[i] = Vec2(40.0 * u(rng), 40.0 * u(rng));
+        hi[i] = lo[i] + Vec2(w * u(rng), w * u(rng));
+      }
+      if (r == 5) {  // box 3 around t*
+        lo[3] = t_star - Vec2(0.01, 0.01);
+        hi[3] = t_star + Vec2(0.01, 0.01);
+      }
+      const int n = r == 0 || r == 5 ? 8 : 2 + r;
+      bool ok1[8], okw[8];
+      SlackEnclosure e1[80], ew[80];
+      for (int i = 0; i < n; ++i) {
+        enclose_box_slacks_batch(hc, lo + i, hi + i, 1, 1, ok1 + i,
+                                 e1 + static_cast<std::ptrdiff_t>(10) * i);
+      }
+      if (r == 5) {
+        EXPECT_FALSE(ok1[3]) << "the box around t* = " << t_star.transpose();
+        refused += ok1[3] ? 0 : 1;
+      }
+      for (const int lanes : {4, 8}) {
+        lanes_used = std::max(lanes_used, enclose_box_slacks_batch(hc, lo, hi, n, lanes, okw, ew));
+        for (int i = 0; i < n; ++i) {
+          ASSERT_EQ(okw[i], ok1[i]) << "box " << i;
+          const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(10) * i;
+          if (ok1[i]) {
+            EXPECT_EQ(std::memcmp(ew + at, e1 + at, sizeof(SlackEnclosure) * hc.count()), 0)
+                << "box " << i;
+          }
+          ++compared;
+        }
+      }
+    }
+  });
+  std::printf("%d boxes compared, %d batches with a box around t*, widest %d lanes\n", compared,
+              refused, lanes_used);
+  EXPECT_GT(compared, 1500);
+  EXPECT_GT(refused, 20);
+}
+
 // certify_rays (the rays' enclosures in batches, the rays after a corrected one marched again)
 // against certifying one ray after the other, each march from the ray before's certified end: a
 // march that places every third ray's end past its exit (the march stepped over it, so the

@@ -290,6 +290,26 @@ int enclose_ray_slacks_batch(const TwoCableFeasibility& hc, const Vec2& p0, cons
   return lanes;
 }
 
+int enclose_box_slacks_batch(const TwoCableFeasibility& hc, const Vec2* lo, const Vec2* hi, int n,
+                             int lanes, bool* ok, SlackEnclosure* out) {
+  if (n < 1 || n > 8 || hc.count() > kSlacks) return 0;
+  lanes = usable_lanes(lanes);
+  const RoundingGuard guard;
+  I ta[8], tb[8], g[8 * kRaySlacks];
+  for (int i = 0; i < n; ++i) {
+    ta[i] = I(lo[i].x(), hi[i].x());
+    tb[i] = I(lo[i].y(), hi[i].y());
+  }
+  tensions_batch(hc, ta, tb, n, lanes, ok, g);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < hc.count() && ok[i]; ++k) {
+      const int x = i * kRaySlacks + k;
+      out[x] = SlackEnclosure{g[x].lower(), g[x].upper(), 0.0, 0.0};
+    }
+  }
+  return lanes;
+}
+
 int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi, int max_boxes,
                   double min_width, int& enclosures, Vec2* feasible) {
   if (!(model::all_finite(lo) && model::all_finite(hi) && lo.x() <= hi.x() && lo.y() <= hi.y() &&

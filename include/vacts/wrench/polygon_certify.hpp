@@ -173,6 +173,13 @@ int enclose_ray_slacks_batch(const TwoCableFeasibility& hc, const Vec2& p0, cons
                              const double* a, const double* b, int n, int lanes, bool derivative,
                              bool* ok, SlackEnclosure* out);
 
+/// Every slack of `hc` over n <= 8 boxes of tensions [lo[i], hi[i]] (N, in the (t_a, t_b) plane;
+/// plain intervals, as the emptiness proof encloses them), `lanes` at a time (1, 4 or 8, at most
+/// the processor's; each lane bitwise the one-by-one enclosure): ok[i], out[i * 10 + k] (dlower
+/// = dupper = 0). Returns the lanes used. For tests.
+int enclose_box_slacks_batch(const TwoCableFeasibility& hc, const Vec2* lo, const Vec2* hi, int n,
+                             int lanes, bool* ok, SlackEnclosure* out);
+
 /// Every slack of `hc` over the points p0 + s dir, s in [a, b] (N along the unit direction dir
 /// in the (t_a, t_b) plane), with its derivative in s (per N), by the interval arithmetic of the
 /// certification (the rounding mode set upward and restored): out[0..hc.count()). False where the
