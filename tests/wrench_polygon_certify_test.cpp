@@ -72,6 +72,34 @@ std::mt19937_64 seeded(unsigned seed) {
   return std::mt19937_64(seed);
 }
 
+/// The tensions t* where q's thrust is horizontal along its heading d, so that b2 = b3 x d /
+/// |b3 x d| is undefined: f_z = 0 and f x d = 0 (f = W e3 + t_a v_a + t_b v_b; negative
+/// tensions, which the enclosures take as any other).
+Vec2 horizontal_thrust(const QuadStaticsModel& q) {
+  const Vec3 &va = q.cable[0].v, &vb = q.cable[1].v;
+  const double W = q.mass * q.g0, cy = q.cos_yaw, sy = q.sin_yaw;
+  const double m11 = va.z(), m12 = vb.z(), m21 = va.y() * cy - va.x() * sy,
+               m22 = vb.y() * cy - vb.x() * sy, det = m11 * m22 - m12 * m21;
+  return Vec2(-W * m22 / det, W * m21 / det);
+}
+
+/// An interior point of q's tension polygon, the best of an 11 x 11 grid of [1.5, 16.5]^2 N (as
+/// tension_polygon's): false where even that point's slack is below 0.05 (no ray test from it).
+bool interior_point(const QuadStaticsModel& q, Vec2& p0) {
+  double best = -1.0;
+  for (int a = 1; a < 12; ++a) {
+    for (int b = 1; b < 12; ++b) {
+      const Vec2 t(1.5 * a, 1.5 * b);
+      const double h = feasibility(q, t.data());
+      if (h > best) {
+        best = h;
+        p0 = t;
+      }
+    }
+  }
+  return best > 0.05;
+}
+
 /// f(q, hc, j) for every quadrotor j of the random systems drawn from `rng`: its model and kernel.
 template <class F>
 void each_quadrotor(std::mt19937_64& rng, F&& f) {
@@ -241,20 +269,8 @@ TEST(PolygonCertify, RaysAgainstADenseScan) {
   const double tol = 1e-9;
   int exact = 0, corrected = 0, refused = 0;
   each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int j) {
-    // An interior point: the best of a grid (as tension_polygon's).
-    Vec2 p0(0, 0);
-    double best = -1.0;
-    for (int a = 1; a < 12; ++a) {
-      for (int b = 1; b < 12; ++b) {
-        const Vec2 t(1.5 * a, 1.5 * b);
-        const double h = feasibility(q, t.data());
-        if (h > best) {
-          best = h;
-          p0 = t;
-        }
-      }
-    }
-    if (!(best > 0.05)) return;
+    Vec2 p0;
+    if (!interior_point(q, p0)) return;
     const RayOrigin origin = ray_origin(hc, p0);
     ASSERT_TRUE(origin.ok && origin.feasible);
     for (int r = 0; r < 12; ++r) {
@@ -323,15 +339,9 @@ TEST(PolygonCertify, RayBatchesAreBitwiseOneByOne) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int batches = 0, lanes_used = 1, rays_classified = 0, split = 0;
   each_quadrotor(rng, [&](const QuadStaticsModel& qm, const TwoCableFeasibility& hc, int) {
-    // The tensions t* where the thrust is horizontal along the heading d, so that b2 = b3 x d / |b3
-    // x d| is undefined: f_z = 0 and f x d = 0 (f = W e3 + t_a v_a + t_b v_b; negative tensions,
-    // which the enclosures take as any other). A segment through t* cannot be enclosed, and
-    // splits the batch that holds it.
-    const Vec3 &va = qm.cable[0].v, &vb = qm.cable[1].v;
-    const double W = qm.mass * qm.g0, cy = qm.cos_yaw, sy = qm.sin_yaw;
-    const double m11 = va.z(), m12 = vb.z(), m21 = va.y() * cy - va.x() * sy,
-                 m22 = vb.y() * cy - vb.x() * sy, det = m11 * m22 - m12 * m21;
-    const Vec2 t_star(-W * m22 / det, W * m21 / det);
+    // A segment through t* (horizontal_thrust) cannot be enclosed, and splits the batch that
+    // holds it.
+    const Vec2 t_star = horizontal_thrust(qm);
     for (int r = 0; r < 7; ++r) {
       const Vec2 p0(20.0 * u(rng), 20.0 * u(rng));
       Vec2 dir[8];
@@ -410,11 +420,7 @@ TEST(PolygonCertify, BoxBatchesAreBitwiseOneByOne) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int compared = 0, refused = 0, lanes_used = 1;
   each_quadrotor(rng, [&](const QuadStaticsModel& qm, const TwoCableFeasibility& hc, int) {
-    const Vec3 &va = qm.cable[0].v, &vb = qm.cable[1].v;
-    const double W = qm.mass * qm.g0, cy = qm.cos_yaw, sy = qm.sin_yaw;
-    const double m11 = va.z(), m12 = vb.z(), m21 = va.y() * cy - va.x() * sy,
-                 m22 = vb.y() * cy - vb.x() * sy, det = m11 * m22 - m12 * m21;
-    const Vec2 t_star(-W * m22 / det, W * m21 / det);
+    const Vec2 t_star = horizontal_thrust(qm);
     for (int r = 0; r < 6; ++r) {
       Vec2 lo[8], hi[8];
       for (int i = 0; i < 8; ++i) {
@@ -469,19 +475,8 @@ TEST(PolygonCertify, CertifyRaysIsRayAfterRay) {
   const int K = 24;  // more than classify_rays groups together (16)
   int polygons = 0, corrected_rays = 0, remarched = 0;
   each_quadrotor(rng, [&](const QuadStaticsModel& q, const TwoCableFeasibility& hc, int) {
-    Vec2 p0(0, 0);
-    double best = -1.0;
-    for (int a = 1; a < 12; ++a) {
-      for (int b = 1; b < 12; ++b) {
-        const Vec2 t(1.5 * a, 1.5 * b);
-        const double h = feasibility(q, t.data());
-        if (h > best) {
-          best = h;
-          p0 = t;
-        }
-      }
-    }
-    if (!(best > 0.05)) return;
+    Vec2 p0;
+    if (!interior_point(q, p0)) return;
     const RayOrigin origin = ray_origin(hc, p0);
     // Each ray's first exit by a scan of 2000 points and bisection (smax where none is found).
     double exit[K], smax[K];

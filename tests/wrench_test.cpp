@@ -36,6 +36,21 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+/// The bits of a double (bitwise comparisons).
+std::uint64_t bits(double x) {
+  std::uint64_t u;
+  std::memcpy(&u, &x, sizeof u);
+  return u;
+}
+
+/// A generator seeded with test_seed(default_seed) (VACTS_SEED overrides it), the seed
+/// printed.
+std::mt19937 seeded_rng(unsigned default_seed) {
+  const unsigned seed = vacts::testing::test_seed(default_seed);
+  std::printf("seed %u\n", seed);
+  return std::mt19937(seed);
+}
+
 /// The paper's case study (docs/model.md §7): tests/support/case_study.hpp.
 System case_study(bool winch = true, double incl_deg = 50.0) {
   return vacts::testing::case_study_system(winch, incl_deg);
@@ -335,15 +350,8 @@ TEST(Statics, EachEqualsOneByOne) {
   // against quad_statics one quadrotor at a time, bit for bit, on seeded random models of every
   // exit kind, with tensions from 0 to beyond the thrust bound and degenerate attitudes (zero
   // thrust, thrust horizontal along the heading).
-  const unsigned seed = vacts::testing::test_seed(20261225u);
-  std::printf("seed %u\n", seed);
-  std::mt19937 rng(seed);
+  std::mt19937 rng = seeded_rng(20261225u);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const auto bits = [](double x) {
-    std::uint64_t u;
-    std::memcpy(&u, &x, sizeof u);
-    return u;
-  };
   int degenerate = 0;
   for (int round = 0; round < 300; ++round) {
     const int n = 1 + round % 8;
@@ -1015,15 +1023,8 @@ TEST(Statics, FeasibilityEachEqualsOneByOne) {
   // exit kind and the two-cable quadrotor of shared_quadrotor(), 1 to 4 points, tensions from 0
   // to beyond the thrust bound, and a point of zero thrust among regular ones (its attitude
   // undefined: every slack -1).
-  const unsigned seed = vacts::testing::test_seed(20261229u);
-  std::printf("seed %u\n", seed);
-  std::mt19937 rng(seed);
+  std::mt19937 rng = seeded_rng(20261229u);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const auto bits = [](double x) {
-    std::uint64_t u;
-    std::memcpy(&u, &x, sizeof u);
-    return u;
-  };
   const QuadStaticsModel two = model_of(shared_quadrotor(), 0);
   ASSERT_EQ(two.s, 2);
   int compared = 0, degenerate = 0;
@@ -1307,11 +1308,6 @@ TEST(Analysis, AReusedWorkspaceGivesAFreshOnesResults) {
 
 /// Two analyses bit for bit equal (what analyze_pair must give against analyze alone).
 void expect_same_analysis(const Analysis& a, const Analysis& b, const std::string& what) {
-  const auto bits = [](double x) {
-    std::uint64_t u;
-    std::memcpy(&u, &x, sizeof u);
-    return u;
-  };
   ASSERT_EQ(a.status, b.status) << what;
   EXPECT_EQ(a.error, b.error) << what;
   EXPECT_EQ(a.reason, b.reason) << what;

@@ -156,6 +156,24 @@ template <Interval J>
 }
 }  // namespace
 
+namespace certify {
+namespace {
+/// The tensions t_k = p0_k + s dir_k over s in [a, b] with their derivatives dir_k, and the
+/// thrust's direction b3 and length |f| over them, tightened from its geometry (tighten_thrust);
+/// false where the thrust cannot be enclosed.
+bool ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a, double b,
+                D* t, D* b3, D& fz) {
+  const I s(a, b);
+  t[0] = D(s * dir.x() + p0.x(), I(dir.x()));
+  t[1] = D(s * dir.y() + p0.y(), I(dir.y()));
+  if (!hc.thrust_of(t, b3, fz)) return false;
+  tighten_thrust<I>(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dir.x(), dir.y(), a, b,
+                    b3, fz);
+  return true;
+}
+}  // namespace
+}  // namespace certify
+
 ThrustEnclosure enclose_ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir,
                                    double a, double b) {
   ThrustEnclosure out;
@@ -163,12 +181,8 @@ ThrustEnclosure enclose_ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0
         model::all_finite(dir)))
     return out;
   const RoundingGuard guard;
-  const I s(a, b);
-  const D t[2] = {D(s * dir.x() + p0.x(), I(dir.x())), D(s * dir.y() + p0.y(), I(dir.y()))};
-  D b3[3], fz;
-  if (!hc.thrust_of(t, b3, fz)) return out;
-  tighten_thrust<I>(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dir.x(), dir.y(), a, b,
-                    b3, fz);
+  D t[2], b3[3], fz;
+  if (!certify::ray_thrust(hc, p0, dir, a, b, t, b3, fz)) return out;
   out.ok = true;
   fill(b3, fz, out);
   return out;
@@ -187,13 +201,8 @@ bool ray_point_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Ve
 /// The slacks over the points p0 + s dir, s in [a, b], with their derivatives in s (per N).
 bool ray_segment_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
                            double b, D* g) {
-  const I s(a, b);
-  const D t[2] = {D(s * dir.x() + p0.x(), I(dir.x())), D(s * dir.y() + p0.y(), I(dir.y()))};
-  D b3[3], fz;
-  if (!hc.thrust_of(t, b3, fz)) return false;
-  tighten_thrust<I>(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dir.x(), dir.y(), a, b,
-                    b3, fz);
-  return hc.slacks_from_thrust(t, b3, fz, g);
+  D t[2], b3[3], fz;
+  return ray_thrust(hc, p0, dir, a, b, t, b3, fz) && hc.slacks_from_thrust(t, b3, fz, g);
 }
 
 // ---- batches of rays (two cables, docs/model.md §11 "Polygons") --------------------------------
@@ -303,23 +312,25 @@ template <int W>
 }
 #endif
 
-void tensions_batch(const TwoCableFeasibility& hc, const I* ta, const I* tb, int n, int lanes,
-                    bool* ok, I* out) {
+namespace {
+/// n items `lanes` at a time (8 or 4; 1: one by one): pack(l, j) puts item j in lane l of a
+/// batch (the lanes past the last item repeat it: their results are dropped, and a repeated lane
+/// agrees with its item at every select, so it never splits a batch), run(ok, g) evaluates the
+/// batch into 8 x kRaySlacks results, whose lanes are copied to ok[j], out[j * kRaySlacks + k];
+/// one(j, out) evaluates item j alone.
+template <class E, class Pack, class Run, class One>
+void in_batches(const TwoCableFeasibility& hc, int n, int lanes, bool* ok, E* out, Pack&& pack,
+                Run&& run, One&& one) {
   constexpr int K = kRaySlacks;
-  // Lanes past n repeat the last pair (their results are dropped; a repeated lane agrees with
-  // its pair at every select, so it never splits a batch).
-  I av[8], bv[8];
   bool okv[8];
-  I g[8 * K];
+  E g[8 * K];
   for (int i = 0; i < n; i += lanes) {
     const int m = std::min(lanes, n - i);
 #if defined(__GNUC__) && defined(__x86_64__)
     if (lanes > 1) {
-      for (int l = 0; l < lanes; ++l) {
-        av[l] = ta[i + std::min(l, m - 1)];
-        bv[l] = tb[i + std::min(l, m - 1)];
-      }
-      lanes == 8 ? tensions8(hc, av, bv, okv, g) : tensions4(hc, av, bv, okv, g);
+      for (int l = 0; l < lanes; ++l)
+        pack(l, i + std::min(l, m - 1));
+      run(okv, g);
       for (int l = 0; l < m; ++l) {
         ok[i + l] = okv[l];
         const std::ptrdiff_t from = static_cast<std::ptrdiff_t>(l) * K;
@@ -328,11 +339,30 @@ void tensions_batch(const TwoCableFeasibility& hc, const I* ta, const I* tb, int
       continue;
     }
 #endif
-    for (int l = 0; l < m; ++l) {
-      const I t[2] = {ta[i + l], tb[i + l]};
-      ok[i + l] = hc.slacks_of(t, out + static_cast<std::ptrdiff_t>(i + l) * K);
-    }
+    for (int l = 0; l < m; ++l)
+      ok[i + l] = one(i + l, out + static_cast<std::ptrdiff_t>(i + l) * K);
   }
+}
+}  // namespace
+
+void tensions_batch(const TwoCableFeasibility& hc, const I* ta, const I* tb, int n, int lanes,
+                    bool* ok, I* out) {
+  I av[8], bv[8];
+  in_batches(
+      hc, n, lanes, ok, out,
+      [&](int l, int j) {
+        av[l] = ta[j];
+        bv[l] = tb[j];
+      },
+      [&]([[maybe_unused]] bool* okv, [[maybe_unused]] I* g) {
+#if defined(__GNUC__) && defined(__x86_64__)
+        lanes == 8 ? tensions8(hc, av, bv, okv, g) : tensions4(hc, av, bv, okv, g);
+#endif
+      },
+      [&](int j, I* o) {
+        const I t[2] = {ta[j], tb[j]};
+        return hc.slacks_of(t, o);
+      });
 }
 
 void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
@@ -351,36 +381,22 @@ void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2*
 
 void ray_segments_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
                         const double* a, const double* b, int n, int lanes, bool* ok, D* out) {
-  constexpr int K = kRaySlacks;
   Vec2 dv[8];
   double av[8], bv[8];
-  bool okv[8];
-  D g[8 * K];
-  for (int i = 0; i < n; i += lanes) {
-    const int m = std::min(lanes, n - i);
-#if defined(__GNUC__) && defined(__x86_64__)
-    if (lanes > 1) {
-      for (int l = 0; l < lanes; ++l) {
-        const int j = i + std::min(l, m - 1);
+  in_batches(
+      hc, n, lanes, ok, out,
+      [&](int l, int j) {
         dv[l] = dir[j];
         av[l] = a[j];
         bv[l] = b[j];
-      }
-      lanes == 8 ? ray_segments8(hc, p0, dv, av, bv, okv, g)
-                 : ray_segments4(hc, p0, dv, av, bv, okv, g);
-      for (int l = 0; l < m; ++l) {
-        ok[i + l] = okv[l];
-        const std::ptrdiff_t from = static_cast<std::ptrdiff_t>(l) * K;
-        std::copy(g + from, g + from + hc.count(), out + static_cast<std::ptrdiff_t>(i + l) * K);
-      }
-      continue;
-    }
+      },
+      [&]([[maybe_unused]] bool* okv, [[maybe_unused]] D* g) {
+#if defined(__GNUC__) && defined(__x86_64__)
+        lanes == 8 ? ray_segments8(hc, p0, dv, av, bv, okv, g)
+                   : ray_segments4(hc, p0, dv, av, bv, okv, g);
 #endif
-    for (int l = 0; l < m; ++l) {
-      ok[i + l] = ray_segment_enclosure(hc, p0, dir[i + l], a[i + l], b[i + l],
-                                        out + static_cast<std::ptrdiff_t>(i + l) * K);
-    }
-  }
+      },
+      [&](int j, D* o) { return ray_segment_enclosure(hc, p0, dir[j], a[j], b[j], o); });
 }
 
 int ray_batch_lanes() {
