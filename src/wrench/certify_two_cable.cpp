@@ -158,14 +158,25 @@ template <Interval J>
 
 namespace certify {
 namespace {
-/// The tensions t_k = p0_k + s dir_k over s in [a, b] with their derivatives dir_k, and the
-/// thrust's direction b3 and length |f| over them, tightened from its geometry (tighten_thrust);
-/// false where the thrust cannot be enclosed.
-bool ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a, double b,
-                D* t, D* b3, D& fz) {
+/// The tensions t_k = p0_k + s dir_k (N) at the point s of the ray p0 + s dir, enclosed: one
+/// ray alone and the lanes of a batch take them from here, so that both enclose the same real
+/// numbers in the same bits.
+void ray_tensions(const Vec2& p0, const Vec2& dir, double s, I* t) {
+  t[0] = I(s) * dir.x() + p0.x();
+  t[1] = I(s) * dir.y() + p0.y();
+}
+/// The same over s in [a, b], with their derivatives dir_k in s.
+void ray_tensions(const Vec2& p0, const Vec2& dir, double a, double b, D* t) {
   const I s(a, b);
   t[0] = D(s * dir.x() + p0.x(), I(dir.x()));
   t[1] = D(s * dir.y() + p0.y(), I(dir.y()));
+}
+/// The tensions over s in [a, b] (ray_tensions), and the thrust's direction b3 and length |f|
+/// over them, tightened from its geometry (tighten_thrust); false where the thrust cannot be
+/// enclosed.
+bool ray_thrust(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a, double b,
+                D* t, D* b3, D& fz) {
+  ray_tensions(p0, dir, a, b, t);
   if (!hc.thrust_of(t, b3, fz)) return false;
   tighten_thrust<I>(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dir.x(), dir.y(), a, b,
                     b3, fz);
@@ -194,7 +205,8 @@ namespace certify {
 /// plane), enclosed: the tensions are the enclosures of the real p0_k + s dir_k.
 bool ray_point_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double s,
                          I* g) {
-  const I t[2] = {I(s) * dir.x() + p0.x(), I(s) * dir.y() + p0.y()};
+  I t[2];
+  ray_tensions(p0, dir, s, t);
   return hc.slacks_of(t, g);
 }
 
@@ -209,7 +221,7 @@ bool ray_segment_enclosure(const TwoCableFeasibility& hc, const Vec2& p0, const 
 //
 // The rays of one polygon share the quadrotor's constants and differ in their direction, which
 // enters only the tensions t_k = p0_k + s dir_k and their derivatives dir_k: each lane's tensions
-// are enclosed as ray_point_enclosure / ray_segment_enclosure enclose them (scalar, then packed),
+// are enclosed by ray_tensions, as one ray alone encloses them (scalar, then packed),
 // and the thrust's geometric tightening takes its direction V and ends per lane (tighten_thrust
 // on lanes); the rest of the kernel runs on the lanes with the quadrotor's constants. Each lane
 // is bitwise its one-by-one enclosure (tests compare them with memcmp).
@@ -251,27 +263,23 @@ template <int W>
                                                      const double* b, bool* ok, D* out) {
   constexpr int K = kRaySlacks;
   using V = typename IV<W>::V;
-  V nlo[2], hi[2], dnlo[2], dhi[2];
+  V nlo[2], hi[2], dnlo[2], dhi[2], dx, dy, av, bv;
   for (int l = 0; l < W; ++l) {
-    const I s(a[l], b[l]);
-    const I t[2] = {s * dir[l].x() + p0.x(), s * dir[l].y() + p0.y()};
+    D tl[2];
+    ray_tensions(p0, dir[l], a[l], b[l], tl);
     for (int k = 0; k < 2; ++k) {
-      const I d(dir[l][k]);
-      nlo[k][l] = t[k].nlo;
-      hi[k][l] = t[k].hi;
-      dnlo[k][l] = d.nlo;
-      dhi[k][l] = d.hi;
+      nlo[k][l] = tl[k].v.nlo;
+      hi[k][l] = tl[k].v.hi;
+      dnlo[k][l] = tl[k].d.nlo;
+      dhi[k][l] = tl[k].d.hi;
     }
-  }
-  const DV<W> t[2] = {DV<W>(IV<W>::raw(nlo[0], hi[0]), IV<W>::raw(dnlo[0], dhi[0])),
-                      DV<W>(IV<W>::raw(nlo[1], hi[1]), IV<W>::raw(dnlo[1], dhi[1]))};
-  V dx, dy, av, bv;
-  for (int l = 0; l < W; ++l) {
     dx[l] = dir[l].x();
     dy[l] = dir[l].y();
     av[l] = a[l];
     bv[l] = b[l];
   }
+  const DV<W> t[2] = {DV<W>(IV<W>::raw(nlo[0], hi[0]), IV<W>::raw(dnlo[0], dhi[0])),
+                      DV<W>(IV<W>::raw(nlo[1], hi[1]), IV<W>::raw(dnlo[1], dhi[1]))};
   DV<W> b3[3], fz, g[K];
   if (hc.thrust_of(t, b3, fz) &&
       tighten_thrust<IV<W>>(hc, hc.cable_direction(0), hc.cable_direction(1), p0, dx, dy, av, bv,
@@ -372,8 +380,10 @@ void ray_points_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2*
   for (int i = 0; i < n; i += 8) {
     const int m = std::min(8, n - i);
     for (int l = 0; l < m; ++l) {
-      ta[l] = I(s[i + l]) * dir[i + l].x() + p0.x();
-      tb[l] = I(s[i + l]) * dir[i + l].y() + p0.y();
+      I t[2];
+      ray_tensions(p0, dir[i + l], s[i + l], t);
+      ta[l] = t[0];
+      tb[l] = t[1];
     }
     tensions_batch(hc, ta, tb, m, lanes, ok + i, out + static_cast<std::ptrdiff_t>(i) * kRaySlacks);
   }

@@ -19,7 +19,6 @@ using namespace certify;  // the interval types (src/wrench/certify_interval.hpp
 
 namespace {
 
-constexpr int kSlacks = 10;    // TwoCableFeasibility::count() at most
 constexpr int kDepth = 96;     // pending points: one per bisection level and cut
 constexpr int kRayGroup = 16;  // rays classified together (classify_rays)
 
@@ -27,7 +26,7 @@ constexpr int kRayGroup = 16;  // rays classified together (classify_rays)
 struct RayPoint {
   double s;
   bool ok;
-  I g[kSlacks];
+  I g[kRaySlacks];
 };
 
 enum class Verdict { feasible, exit, undecided };
@@ -69,7 +68,7 @@ int usable_lanes(int lanes) {
 }
 
 /// One ray's classification in progress: the left end `a` of the next segment, and the pending
-/// right ends, nearest on top; `verdict` -1 while it runs, then classify_ray's return value.
+/// right ends, nearest on top; `verdict` -1 while it runs, then RayClass::verdict.
 struct RayState {
   RayPoint a;
   int top = 0;
@@ -124,7 +123,7 @@ class PointRequests {
 /// classify_rays on n <= kRayGroup rays, with their states in `st`.
 void classify_group(const TwoCableFeasibility& hc, const RayOrigin& origin, const RayQuery* rays,
                     int n, double min_width, RayClass* out, int lanes, RayState* st) {
-  const bool usable = model::all_finite(origin.p0) && hc.count() <= kSlacks;
+  const bool usable = model::all_finite(origin.p0) && hc.count() <= kRaySlacks;
   const RoundingGuard guard;
   PointRequests points(hc, origin, rays, st, out, lanes);
   // The cuts: s_out, and an end accuracy before the end (the segment that holds the boundary,
@@ -166,15 +165,17 @@ void classify_group(const TwoCableFeasibility& hc, const RayOrigin& origin, cons
   points.run();
   // Then every running ray's next segment, [a, its top], in one round of batches, until each
   // has its verdict: the same segments, in the same order per ray, as one ray alone.
-  int id[8];
-  double sa[8], sb[8];
-  Vec2 dir[8];
+  int id[8], which[8];
+  double ea[8], eb[8];
+  Vec2 ed[8];
   bool ok[8];
   D g[8 * kRaySlacks];
   for (bool running = true; running;) {
     running = false;
     for (int i0 = 0; i0 < n;) {
-      int m = 0;  // up to 8 segments of the running rays from i0 on
+      // Up to 8 segments of the running rays from i0 on; only those whose ends were enclosed are
+      // enclosed themselves (which[j]: their place in the batch, -1 for the others: undecided).
+      int m = 0, e = 0;
       for (; i0 < n && m < 8; ++i0) {
         RayState& r = st[i0];
         if (r.verdict != -1) continue;
@@ -182,29 +183,19 @@ void classify_group(const TwoCableFeasibility& hc, const RayOrigin& origin, cons
           r.verdict = 1;
           continue;
         }
-        id[m] = i0;
-        sa[m] = r.a.s;
-        sb[m] = r.stack[r.top - 1].s;
-        dir[m] = rays[i0].dir;
-        ++m;
+        const RayPoint& b = r.stack[r.top - 1];
+        which[m] = -1;
+        if (r.a.ok && b.ok) {
+          which[m] = e;
+          ea[e] = r.a.s;
+          eb[e] = b.s;
+          ed[e] = rays[i0].dir;
+          ++e;
+        }
+        id[m++] = i0;
       }
       if (m == 0) break;
       running = true;
-      // Only segments whose ends were enclosed are (classify_segment's test, then the kernel).
-      int e = 0, which[8];
-      double ea[8], eb[8];
-      Vec2 ed[8];
-      for (int j = 0; j < m; ++j) {
-        const RayState& r = st[id[j]];
-        which[j] = -1;
-        if (r.a.ok && r.stack[r.top - 1].ok) {
-          which[j] = e;
-          ea[e] = sa[j];
-          eb[e] = sb[j];
-          ed[e] = dir[j];
-          ++e;
-        }
-      }
       ray_segments_batch(hc, origin.p0, ed, ea, eb, e, lanes, ok, g);
       for (int j = 0; j < m; ++j) {
         RayState& r = st[id[j]];
@@ -257,9 +248,9 @@ void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& origin, const
 
 bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2& dir, double a,
                         double b, SlackEnclosure* out) {
-  if (!(a <= b) || hc.count() > kSlacks) return false;
+  if (!(a <= b) || hc.count() > kRaySlacks) return false;
   const RoundingGuard guard;
-  D g[kSlacks];
+  D g[kRaySlacks];
   if (!ray_segment_enclosure(hc, p0, dir, a, b, g)) return false;
   for (int k = 0; k < hc.count(); ++k)
     out[k] = {g[k].v.lower(), g[k].v.upper(), g[k].d.lower(), g[k].d.upper()};
@@ -269,7 +260,7 @@ bool enclose_ray_slacks(const TwoCableFeasibility& hc, const Vec2& p0, const Vec
 int enclose_ray_slacks_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec2* dir,
                              const double* a, const double* b, int n, int lanes, bool derivative,
                              bool* ok, SlackEnclosure* out) {
-  if (n < 1 || n > 8 || hc.count() > kSlacks) return 0;
+  if (n < 1 || n > 8 || hc.count() > kRaySlacks) return 0;
   lanes = usable_lanes(lanes);
   const RoundingGuard guard;
   I gp[8 * kRaySlacks];
@@ -292,7 +283,7 @@ int enclose_ray_slacks_batch(const TwoCableFeasibility& hc, const Vec2& p0, cons
 
 int enclose_box_slacks_batch(const TwoCableFeasibility& hc, const Vec2* lo, const Vec2* hi, int n,
                              int lanes, bool* ok, SlackEnclosure* out) {
-  if (n < 1 || n > 8 || hc.count() > kSlacks) return 0;
+  if (n < 1 || n > 8 || hc.count() > kRaySlacks) return 0;
   lanes = usable_lanes(lanes);
   const RoundingGuard guard;
   I ta[8], tb[8], g[8 * kRaySlacks];
@@ -313,7 +304,7 @@ int enclose_box_slacks_batch(const TwoCableFeasibility& hc, const Vec2* lo, cons
 int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi, int max_boxes,
                   double min_width, int& enclosures, Vec2* feasible) {
   if (!(model::all_finite(lo) && model::all_finite(hi) && lo.x() <= hi.x() && lo.y() <= hi.y() &&
-        hc.count() <= kSlacks))
+        hc.count() <= kRaySlacks))
     return 0;
   const RoundingGuard guard;
   const int lanes = usable_lanes(0);
@@ -325,7 +316,7 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
   };
   struct Result {
     bool ok;
-    I g[kSlacks];
+    I g[kRaySlacks];
   };
   // Best first, by the parent's upper bound of h: where T is not empty the search reaches its
   // inside (a feasible centre) before it refines T's boundary, where boxes narrower than the end
@@ -394,7 +385,7 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
       }
       // Undecided: its centre, in doubles, may already be feasible (a small T is found long
       // before a whole sub-box of it is proven); the caller checks it in its own rounding.
-      double gc[kSlacks];
+      double gc[kRaySlacks];
       if (hc.slacks_of(c, gc)) {
         bool ok = true;
         for (int k = 0; k < hc.count(); ++k)
@@ -426,9 +417,9 @@ int certify_empty(const TwoCableFeasibility& hc, const Vec2& lo, const Vec2& hi,
 RayOrigin ray_origin(const TwoCableFeasibility& hc, const Vec2& p0) {
   RayOrigin o;
   o.p0 = p0;
-  if (!model::all_finite(p0) || hc.count() > kSlacks) return o;
+  if (!model::all_finite(p0) || hc.count() > kRaySlacks) return o;
   const RoundingGuard guard;
-  I g[kSlacks];
+  I g[kRaySlacks];
   o.ok = ray_point_enclosure(hc, p0, Vec2(0.0, 0.0), 0.0, g);
   o.feasible = o.ok;
   for (int k = 0; k < hc.count() && o.ok; ++k) {
@@ -437,20 +428,6 @@ RayOrigin ray_origin(const TwoCableFeasibility& hc, const Vec2& p0) {
     o.feasible = o.feasible && g[k].lower() >= 0.0;
   }
   return o;
-}
-
-int classify_ray(const TwoCableFeasibility& hc, const RayOrigin& origin, const Vec2& dir,
-                 double s_end, double s_out, double min_width, double* exit_a, double* exit_b,
-                 int& enclosures) {
-  const RayQuery q{dir, s_end, s_out};
-  RayClass c;
-  classify_rays(hc, origin, &q, 1, min_width, &c, 1);
-  enclosures += c.enclosures;
-  if (c.verdict == 2) {
-    *exit_a = c.exit_a;
-    *exit_b = c.exit_b;
-  }
-  return c.verdict;
 }
 
 }  // namespace vacts::wrench

@@ -84,35 +84,32 @@ template <class H>
 RayCertificate certify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir,
                            double s_end, double s_out, bool at_box, double tol, H&& h);
 
-/// The interval part of certify_ray, without the refinement of a corrected end: the segments of
-/// [0, s_out] along the ray, left to right, up to the first one that is not feasible. Returns
-/// 1 when [0, s_out] is feasible, 2 when a segment [*exit_a, *exit_b] holding the first exit was
-/// proven (feasible before it, one boundary or infeasible in it), 0 when a segment stayed
-/// undecided below the end accuracy (`min_width`, N) or could not be enclosed.
-int classify_ray(const TwoCableFeasibility& hc, const RayOrigin& p0, const Vec2& dir, double s_end,
-                 double s_out, double min_width, double* exit_a, double* exit_b, int& enclosures);
-
 /// One ray of a polygon for classify_rays: its unit direction in the (t_a, t_b) plane, its end
-/// and the end of its proof (N along it; classify_ray's s_end and s_out).
+/// s_end and the end s_out >= s_end of its proof (N along it).
 struct RayQuery {
   Vec2 dir = Vec2::Zero();
   double s_end = 0.0, s_out = 0.0;
 };
-/// classify_ray's outcome for one ray: `verdict` its return value, [exit_a, exit_b] the exit's
-/// segment (verdict 2), `enclosures` the interval evaluations it took.
+/// What classify_rays proves of one ray: `verdict` 1 when [0, s_out] is feasible, 2 when a
+/// segment [exit_a, exit_b] holding the first exit was proven (feasible before it, one boundary
+/// or infeasible in it), 0 when a segment stayed undecided below the end accuracy or could not
+/// be enclosed; `enclosures` the interval evaluations it took.
 struct RayClass {
   int verdict = 0;
   double exit_a = 0.0, exit_b = 0.0;
   int enclosures = 0;
 };
-/// classify_ray on the n rays of one polygon at once, from the interior point p0: each ray's
-/// segments and verdict are those of classify_ray alone, but the enclosures of every ray's next
-/// point or segment are evaluated together, `lanes` at a time (0: the widest the processor runs,
-/// 8 with AVX-512, 4 with AVX2; 1: one by one), each lane bitwise its one-by-one enclosure.
+/// The interval part of certify_ray, without the refinement of a corrected end, on the n rays of
+/// one polygon from the interior point p0: each ray's segments of [0, s_out], left to right, up
+/// to the first one that is not feasible, cut an end accuracy (`min_width`, N) before s_end and
+/// bisected where undecided. Each ray's segments and verdict are those it would have alone, but
+/// the enclosures of every ray's next point or segment are evaluated together, `lanes` at a time
+/// (0: the widest the processor runs, 8 with AVX-512, 4 with AVX2; 1: one by one), each lane
+/// bitwise its one-by-one enclosure.
 void classify_rays(const TwoCableFeasibility& hc, const RayOrigin& p0, const RayQuery* rays, int n,
                    double min_width, RayClass* out, int lanes = 0);
 
-/// The rest of certify_ray given its classification `c` (classify_ray on [0, s_out], or on [0,
+/// The rest of certify_ray given its classification `c` (classify_rays on [0, s_out], or on [0,
 /// s_end] when `at_box`): the certificate, with a corrected end refined by `h`.
 template <class H>
 RayCertificate finish_ray(const RayClass& c, double s_end, bool at_box, double tol, H&& h);
@@ -205,7 +202,7 @@ RayCertificate finish_ray(const RayClass& c, double s_end, bool at_box, double t
   }
   if (c.verdict != 2) return out;
   const double ea = c.exit_a, eb = c.exit_b;
-  if (ea >= s_end - acc) {  // the first exit within the end accuracy of the end (classify_ray
+  if (ea >= s_end - acc) {  // the first exit within the end accuracy of the end (classify_rays
                             // cuts the ray there)
     out.certified = true;
     return out;
