@@ -8,8 +8,12 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <limits>
 #include <random>
 #include <unsupported/Eigen/AutoDiff>
+#include <utility>
+#include <vector>
 
 #include "support/case_study.hpp"
 #include "support/finite_difference.hpp"
@@ -484,6 +488,41 @@ TEST(Statics, MemoGivesTheModelOfAFreshBuild) {
   QuadStaticsModel fresh;
   ASSERT_TRUE(build_statics_model(s, 0, both.data(), 1, fresh));
   expect_same_model(q, fresh, "after a failed build");
+}
+
+TEST(Statics, MemoRejectsWhatAFreshBuildRejects) {
+  // A memo hit skips the checks of the quadrotor's part of the flattened parameters (it passed
+  // them when the memo was made), so every input a fresh build refuses must still be refused
+  // right after a successful build with the memo, including the fields that part does not hold:
+  // the winch's side (only its sign is in the shape) and its exit point with a tangent exit
+  // (zeroed when flattened), and the payload's attitude.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  using Edit = std::function<void(System&)>;
+  const std::vector<std::pair<const char*, Edit>> edits = {
+      {"inclination NaN", [&](System& s) { s.cables[0].inclination = nan; }},
+      {"azimuth inf", [](System& s) { s.cables[0].azimuth = model::kInf; }},
+      {"tension_min < 0", [](System& s) { s.cables[0].tension_min = -1.0; }},
+      {"tension_max NaN", [&](System& s) { s.cables[0].tension_max = nan; }},
+      {"winch side 2", [](System& s) { s.quadrotors[0].winch.side = 2; }},
+      {"winch side 0", [](System& s) { s.quadrotors[0].winch.side = 0; }},
+      {"tangent exit, point NaN", [&](System& s) { s.quadrotors[0].winch.point.x() = nan; }},
+      {"payload attitude NaN", [&](System& s) { s.payload.orientation(1, 2) = nan; }},
+      {"arm length 0", [](System& s) { s.quadrotors[0].body.arm_length = 0.0; }},
+      {"mount rotation NaN", [&](System& s) { s.cables[0].mount.rot_y = nan; }},
+      {"torque_max 0", [](System& s) { s.quadrotors[0].winch.torque_max = 0.0; }},
+      {"gravity NaN", [&](System& s) { s.gravity = nan; }},
+  };
+  const int cable = 0;
+  for (const auto& [what, edit] : edits) {
+    System s = case_study(true, 50.0);
+    ASSERT_EQ(s.quadrotors[0].winch.exit, model::ExitModel::tangent);
+    QuadStaticsModel q, fresh;
+    StaticsModelMemo memo;
+    ASSERT_TRUE(build_statics_model(s, 0, &cable, 1, q, memo)) << what;
+    edit(s);
+    EXPECT_FALSE(build_statics_model(s, 0, &cable, 1, fresh)) << what;
+    EXPECT_FALSE(build_statics_model(s, 0, &cable, 1, q, memo)) << what;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

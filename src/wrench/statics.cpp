@@ -67,12 +67,17 @@ void extract_statics_params(const model::System& sys, int j, int i, StaticsParam
 }
 
 namespace {
-/// build_statics_model, with a memo or without (null).
-bool build(const model::System& sys, int j, const int* cable_idx, int s, QuadStaticsModel& q,
-           StaticsModelMemo* memo) {
-  // Input checks (NaN-safe), then the one templated builder on the flattened parameters.
-  if (j < 0 || j >= sys.n() || s < 1 || s > 2) return false;
-  const model::QuadrotorSlot& slot = sys.quadrotors[static_cast<size_t>(j)];
+/// The checks of the quadrotor's own parameters (NaN-safe) that its part of the flattened
+/// parameters p[k][kCableParamEnd..) and the shape do not hold: what a memo hit must still check.
+bool quadrotor_rest_valid(const model::System& sys, const model::QuadrotorSlot& slot) {
+  if (!sys.has_winch) return true;
+  const model::WinchParams& w = slot.winch;
+  return (w.side == 1 || w.side == -1) && model::all_finite(w.point);
+}
+
+/// The checks of the quadrotor's parameters and of its cables' mounts (NaN-safe).
+bool quadrotor_valid(const model::System& sys, const model::QuadrotorSlot& slot,
+                     const int* cable_idx, int s) {
   const model::QuadrotorParams& b = slot.body;
   if (!(std::isfinite(sys.gravity) && sys.gravity > 0)) return false;
   if (!(std::isfinite(b.arm_length) && b.arm_length > 0)) return false;
@@ -83,31 +88,44 @@ bool build(const model::System& sys, int j, const int* cable_idx, int s, QuadSta
   if (!(std::isfinite(b.mass) && b.mass > 0) || !model::all_finite(b.com) ||
       !std::isfinite(slot.yaw))
     return false;
-  if (!model::all_finite(sys.payload.orientation)) return false;
   if (sys.has_winch) {
     const model::WinchParams& w = slot.winch;
     if (!(std::isfinite(w.mass) && w.mass >= 0)) return false;
     if (!(std::isfinite(w.drum_radius) && w.drum_radius >= 0)) return false;
     if (!(std::isfinite(w.torque_max) && w.torque_max > 0)) return false;
-    if (!std::isfinite(w.axial_offset) || !model::all_finite(w.com) || !model::all_finite(w.point))
-      return false;
-    if (!(w.side == 1 || w.side == -1)) return false;
+    if (!std::isfinite(w.axial_offset) || !model::all_finite(w.com)) return false;
+    for (int k = 0; k < s; ++k)
+      if (!finite_rot(sys.cables[static_cast<size_t>(cable_idx[k])].mount)) return false;
   } else if (!model::all_finite(slot.attach)) {
     return false;
   }
+  return quadrotor_rest_valid(sys, slot);
+}
+
+/// build_statics_model, with a memo or without (null).
+bool build(const model::System& sys, int j, const int* cable_idx, int s, QuadStaticsModel& q,
+           StaticsModelMemo* memo) {
+  // Input checks (NaN-safe), then the one templated builder on the flattened parameters. The
+  // cables' own parameters are checked and every parameter flattened first: on a memo hit (a
+  // sweep's next row, which changed only cable parameters) the quadrotor's part is bitwise the
+  // one that passed quadrotor_valid when the memo was made, so only what that part does not hold
+  // is checked again (the quadrotor's checks were ~1/3 of a case-study row's model building).
+  if (j < 0 || j >= sys.n() || s < 1 || s > 2) return false;
+  const model::QuadrotorSlot& slot = sys.quadrotors[static_cast<size_t>(j)];
+  if (!model::all_finite(sys.payload.orientation)) return false;
   std::array<StaticsParams<double>, 2> p;
   StaticsShape shape;
   for (int k = 0; k < s; ++k) {
     const int i = cable_idx[k];
     if (i < 0 || i >= sys.m()) return false;
     const model::Cable& c = sys.cables[static_cast<size_t>(i)];
-    if (sys.has_winch && !finite_rot(c.mount)) return false;
     if (!(std::isfinite(c.azimuth) && std::isfinite(c.inclination))) return false;
     if (!(std::isfinite(c.tension_min) && c.tension_min >= 0)) return false;
     if (std::isnan(c.tension_max)) return false;
     extract_statics_params(sys, j, i, p[static_cast<size_t>(k)], shape);
   }
   if (memo == nullptr) {
+    if (!quadrotor_valid(sys, slot, cable_idx, s)) return false;
     statics_model_t(p.data(), s, shape, sys.payload.orientation, q);
     return true;
   }
@@ -126,12 +144,14 @@ bool build(const model::System& sys, int j, const int* cable_idx, int s, QuadSta
     same = diff == 0;
   }
   if (same) {
+    if (!quadrotor_rest_valid(sys, slot)) return false;
     for (int k = 0; k < s; ++k) {
       const auto ku = static_cast<size_t>(k);
       cable_statics_t(p[ku], sys.payload.orientation, q.cable[ku]);
     }
     return true;
   }
+  if (!quadrotor_valid(sys, slot, cable_idx, s)) return false;
   statics_model_t(p.data(), s, shape, sys.payload.orientation, q);
   for (int k = 0; k < s; ++k)
     memo->p[static_cast<size_t>(k)] = p[static_cast<size_t>(k)];
