@@ -22,6 +22,30 @@ if(VACTS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Link-time optimisation of the program (GCC, Release, no sanitizers): the library's objects carry
+# GCC's intermediate code beside their machine code (fat), and `vacts` alone is linked with -flto,
+# so that calls across files of a sweep row's path inline (the refinement's steps, the row's
+# models, the formatting: ~2-3 % of the million's CPU per row, docs/sweep.md "Figures").
+# Tests, benchmarks and the Python module link the machine code as before (an LTO link of each
+# would add minutes to a build). No value changes: the kernel's files keep -ffp-contract=off and
+# -frounding-math per function, and nothing is compiled with -ffast-math.
+option(VACTS_LTO "Link the vacts program with link-time optimisation (GCC Release builds)" ON)
+set(VACTS_LTO_COMPILE)
+if(VACTS_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT VACTS_SANITIZE AND
+   CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT vacts_ipo_ok OUTPUT vacts_ipo_why LANGUAGES CXX)
+  if(vacts_ipo_ok AND CMAKE_CXX_COMPILER_AR AND CMAKE_CXX_COMPILER_RANLIB)
+    set(VACTS_LTO_COMPILE -flto=auto -ffat-lto-objects)
+    # Archives of LTO objects need the compiler's wrappers (they load its plugin for the index).
+    set(CMAKE_AR "${CMAKE_CXX_COMPILER_AR}")
+    set(CMAKE_RANLIB "${CMAKE_CXX_COMPILER_RANLIB}")
+    message(STATUS "vacts: the program is linked with link-time optimisation")
+  else()
+    message(STATUS "vacts: no link-time optimisation (${vacts_ipo_why})")
+  endif()
+endif()
+
 # Dependencies: all from Debian 12 (scripts/setup.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -85,7 +109,8 @@ function(vacts_area name)
   target_compile_definitions(${lib} PUBLIC VACTS_VERSION="${PROJECT_VERSION}")
   # -fno-math-errno: nothing in vacts reads errno after a math call, and without it GCC may not
   # vectorise sqrt (the batched statics kernel of the tension scan, src/wrench/tension_kernel.cpp).
-  target_compile_options(${lib} PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+  target_compile_options(${lib} PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno
+                                        ${VACTS_LTO_COMPILE})
   foreach(scope PUBLIC PRIVATE)
     foreach(dep IN LISTS A_${scope})
       if(dep MATCHES "^[a-z]+$" AND NOT TARGET ${dep})
@@ -144,7 +169,7 @@ vacts_check_areas()
 # tension intervals, zonotopes).
 add_library(vacts_hull STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/wrench/hull.cpp)
 target_include_directories(vacts_hull PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(vacts_hull PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(vacts_hull PRIVATE -Wall -Wextra -Wpedantic ${VACTS_LTO_COMPILE})
 target_link_libraries(vacts_hull PRIVATE Eigen3::Eigen CGAL::CGAL)
 set_target_properties(vacts_hull PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -156,7 +181,7 @@ add_library(vacts_text STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/io/text.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/src/io/sha256.cpp)
 target_include_directories(vacts_text PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(vacts_text PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(vacts_text PRIVATE -Wall -Wextra -Wpedantic ${VACTS_LTO_COMPILE})
 target_link_libraries(vacts_text PRIVATE OpenSSL::Crypto)
 set_target_properties(vacts_text PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -212,7 +237,10 @@ add_library(vacts::core ALIAS vacts_all)
 # The program: the CLI only parses and wires.
 file(GLOB VACTS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(vacts ${VACTS_CLI_SOURCES})
-target_compile_options(vacts PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(vacts PRIVATE -Wall -Wextra -Wpedantic ${VACTS_LTO_COMPILE})
+if(VACTS_LTO_COMPILE)
+  target_link_options(vacts PRIVATE -flto=auto)
+endif()
 target_link_libraries(vacts PRIVATE vacts::vacts CLI11::CLI11 ${VACTS_MPI_TARGET})
 if(VACTS_MPI)
   target_compile_definitions(vacts PRIVATE VACTS_HAVE_MPI=1)

@@ -59,8 +59,10 @@ nlohmann::json to_json(Certification c) {
 
 std::string fmt_vec(const double* v, int n, const char* f = "%.6g") {
   std::string s = "[";
-  for (int i = 0; i < n; ++i)
-    s += (i ? ", " : "") + fmt_num(v[i], f);
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) s += ", ";
+    s += fmt_num(v[i], f);  // appended (GCC 12 warns wrongly on "..." + string, inlined with LTO)
+  }
   return s + "]";
 }
 
