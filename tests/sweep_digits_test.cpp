@@ -191,7 +191,7 @@ std::string row(double margin, double tmax, int digits) {
   const signed char cert = 1;
   io::TextBuffer out;
   io::append_row(out, c, 7, &axis, io::RowStatus::ok, {}, &a, 217304.55979920327, nullptr, nullptr,
-                 &cert, digits);
+                 nullptr, &cert, digits);
   return std::string(out.view());
 }
 

@@ -15,6 +15,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "support/finite_difference.hpp"
 #include "vacts/io/files.hpp"
@@ -161,6 +162,43 @@ TEST(Text, RepeatedDoubleWritesWhatPutDoubleWrites) {
   }
 }
 
+TEST(Text, AxisTextWritesWhatPutDoubleWrites) {
+  // AxisText keeps each value's text by its index in the axis; a text is reused only for the
+  // bits it was made from, so an index that comes back with another value (0.0 and -0.0, a
+  // neighbour, NaN) is written anew, and an axis longer than kMaxValues keeps only the last.
+  const unsigned seed = vacts::testing::test_seed(20261224u);
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> pick(0, 9);
+  const double special[] = {0.0,
+                            -0.0,
+                            std::nan(""),
+                            std::numeric_limits<double>::infinity(),
+                            1e-300,
+                            0.1,
+                            std::nextafter(0.1, 1.0)};
+  for (const std::uint64_t count :
+       {std::uint64_t{7}, std::uint64_t{5001}, AxisText::kMaxValues, AxisText::kMaxValues + 1}) {
+    AxisText text(count);
+    std::vector<double> values(count);
+    for (std::uint64_t k = 0; k < count; ++k)
+      values[k] = 0.016 * static_cast<double>(k);  // an axis {from: 0, to: 80, count: 5001}
+    int rewritten = 0;
+    for (int row = 0; row < 30000; ++row) {
+      const std::uint64_t k = static_cast<std::uint64_t>(row) % count;
+      double v = values[k];
+      if (pick(rng) == 0) {  // the same index with other bits
+        v = special[static_cast<std::size_t>(row) % std::size(special)];
+        ++rewritten;
+      }
+      char buf[kMaxDoubleChars];
+      ASSERT_EQ(std::string(buf, text.put(buf, v, k)), fmt(v))
+          << "count " << count << ", row " << row << ", value " << v;
+    }
+    EXPECT_GT(rewritten, 1000);
+  }
+}
+
 TEST(Text, SpecialValues) {
   EXPECT_EQ(fmt(-std::numeric_limits<double>::infinity()), "-inf");
   EXPECT_EQ(fmt(std::numeric_limits<double>::infinity()), "inf");
@@ -300,7 +338,7 @@ TEST(Rows, CertifiedColumnsFollowEachLimit) {
   const double axes[1] = {3};
   const signed char flags[3] = {1, 0, -1};
   TextBuffer b;
-  append_row(b, c, 4, axes, RowStatus::ok, {}, &an, 0.5, nullptr, nullptr, flags);
+  append_row(b, c, 4, axes, RowStatus::ok, {}, &an, 0.5, nullptr, nullptr, nullptr, flags);
   EXPECT_EQ(b.view(),
             "4,3,ok,1.25,0,3.5,propeller,1,0.5,1.5,winch_torque,0,0.25,2,propeller,,17,16,0.5\n");
   b.clear();

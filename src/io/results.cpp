@@ -95,8 +95,9 @@ char* put_error_status(char* p, std::string_view message) {
 
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
-                const wrench::Analysis* analysis, double manipulability, RepeatedDouble* axis_text,
-                const double* yaw_deg, const signed char* certified, int digits) {
+                const wrench::Analysis* analysis, double manipulability, AxisText* axis_text,
+                const std::uint64_t* axis_index, const double* yaw_deg,
+                const signed char* certified, int digits) {
   const std::size_t nf = field_count(columns);
   // Every field is at most kMaxDoubleChars (limit words are shorter), plus separators.
   const std::size_t bound = nf * (kMaxDoubleChars + 1) + 2 * message.size() + 16;
@@ -104,7 +105,8 @@ void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
   p = put_uint(p, index);
   for (std::size_t k = 0; k < columns.axes.size(); ++k) {
     *p++ = ',';
-    p = axis_text != nullptr ? axis_text[k].put(p, axis_values[k]) : put_double(p, axis_values[k]);
+    p = axis_text != nullptr ? axis_text[k].put(p, axis_values[k], axis_index[k])
+                             : put_double(p, axis_values[k]);
   }
   *p++ = ',';
   const std::size_t rest =

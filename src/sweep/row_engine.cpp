@@ -53,7 +53,9 @@ struct RowEngine::Impl {
   io::Columns columns;
   Slot a;  // the row (and the first of a pair)
   std::vector<double> values;
-  std::vector<io::RepeatedDouble> axis_text;  // the axes' last text, one per axis
+  std::vector<io::AxisText> axis_text;   // the texts of each axis column's values (append_row)
+  std::vector<std::size_t> column_axis;  // the axis of each axis column
+  std::vector<std::uint64_t> digits_, axis_index;  // the row's value index per axis, per column
   bool variable_lengths;
   bool validate_rows;     // rows_need_validation: only when two axes meet in a cross-field rule
   model::System yaw_sys;  // analysis: {yaw: optimal}: the row with its best yaws
@@ -87,7 +89,14 @@ struct RowEngine::Impl {
         continuation(o.continuation),
         rows_total(s.row_count()) {
     values.reserve(columns.axes.size());
-    axis_text.resize(columns.axes.size());
+    for (std::size_t a = 0; a < s.sweep.axes.size(); ++a) {
+      for (int i = 0; i < s.sweep.axes[a].target.width; ++i) {
+        axis_text.emplace_back(s.sweep.axes[a].count());
+        column_axis.push_back(a);
+      }
+    }
+    digits_.resize(s.sweep.axes.size());
+    axis_index.resize(column_axis.size());
     yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
     cert.resize(static_cast<std::size_t>(columns.cables));
     if (!s.sweep.axes.empty()) run = std::max<std::uint64_t>(1, s.sweep.axes.back().count());
@@ -340,13 +349,32 @@ struct RowEngine::Impl {
     return cert.data();
   }
 
+  /// The index of row `index`'s value in each axis column's axis (axis_index): the digits
+  /// apply_row recorded, or the row index in mixed radix (the last axis fastest).
+  void column_indices(std::uint64_t index, const study::AppliedRow& applied) {
+    const auto& axes = study.sweep.axes;
+    if (applied.valid && applied.index == index && applied.digits.size() == axes.size()) {
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        digits_[a] = applied.digits[a];
+    } else {
+      for (std::size_t a = axes.size(); a-- > 0;) {
+        const std::uint64_t c = axes[a].count();
+        digits_[a] = index % c;
+        index /= c;
+      }
+    }
+    for (std::size_t k = 0; k < column_axis.size(); ++k)
+      axis_index[k] = digits_[column_axis[k]];
+  }
+
   /// Appends the CSV line of row `index`, computed in slot `s` with status `st`.
   void append(std::uint64_t index, const Slot& s, RowStatus st, io::TextBuffer& out) {
     study.row_values(index, s.applied, values);
+    column_indices(index, s.applied);
     io::append_row(out, columns, index, values.data(), st,
                    st == RowStatus::error ? std::string_view(s.message) : std::string_view(),
                    st == RowStatus::error ? nullptr : s.analysis, s.manipulability,
-                   axis_text.data(), columns.yaw > 0 ? yaw_deg.data() : nullptr,
+                   axis_text.data(), axis_index.data(), columns.yaw > 0 ? yaw_deg.data() : nullptr,
                    columns.certified && st != RowStatus::error ? certified_columns(s) : nullptr,
                    digits);
   }

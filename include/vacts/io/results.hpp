@@ -48,7 +48,8 @@ std::string_view limit_word(wrench::Limit l);
 /// For RowStatus::error only index, axes and `error: <message>` are written (every result field
 /// empty); otherwise the numbers of `analysis` (NaN -> empty) and `manipulability`. Line breaks in
 /// `message` become spaces so that one row is always one line (merge and resume count lines).
-/// `axis_text` (optional): one RepeatedDouble per axis, kept by the caller from row to row.
+/// `axis_text` (optional): one AxisText per axis column, kept by the caller from row to row, and
+/// `axis_index` the index of the row's value in each column's axis (required with axis_text).
 /// `yaw_deg` (columns.yaw values, degrees; optional): the best yaws of `analysis: {yaw: optimal}`.
 /// `certified` (columns.cables values; read when columns.certified): per cable 1 (its tension
 /// interval certified), 0 (not: a tangency or a degenerate attitude, docs/model.md §11) or -1
@@ -61,8 +62,9 @@ std::string_view limit_word(wrench::Limit l);
 void append_row(TextBuffer& out, const Columns& columns, std::uint64_t index,
                 const double* axis_values, RowStatus status, std::string_view message,
                 const wrench::Analysis* analysis, double manipulability,
-                RepeatedDouble* axis_text = nullptr, const double* yaw_deg = nullptr,
-                const signed char* certified = nullptr, int digits = 0);
+                AxisText* axis_text = nullptr, const std::uint64_t* axis_index = nullptr,
+                const double* yaw_deg = nullptr, const signed char* certified = nullptr,
+                int digits = 0);
 
 /// Rows per status.
 struct StatusCounts {

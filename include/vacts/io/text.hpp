@@ -70,6 +70,48 @@ class RepeatedDouble {
   char text_[kMaxDoubleChars] = {};
 };
 
+/// put_double for the values of one sweep axis, their texts kept by their index in the axis (up
+/// to kMaxValues values): the fastest axis comes back to its first value every `count` rows, and
+/// a thread then writes each of its values' text once instead of once per row (the inclinations
+/// of the case-study sweeps: one Dragonbox conversion of ~9 per row). An axis with more values
+/// keeps the last value's text (RepeatedDouble). The index only says where a text is kept: a
+/// kept text is written only for the bits it was made from. Same bytes as put_double.
+class AxisText {
+ public:
+  static constexpr std::uint64_t kMaxValues = 8192;
+  AxisText() = default;
+  /// `count`: the axis' number of values (the indices put is given are below it).
+  explicit AxisText(std::uint64_t count) {
+    if (count <= kMaxValues) table_ = std::make_unique<Entry[]>(count), size_ = count;
+  }
+  /// Writes `v`, value `index` of the axis, at `p` (kMaxDoubleChars bytes of room) as put_double
+  /// does; returns the end.
+  char* put(char* p, double v, std::uint64_t index) {
+    if (index >= size_) return last_.put(p, v);
+    Entry& e = table_[index];
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    if (!e.valid || e.bits != bits) {
+      e.len = static_cast<std::uint8_t>(put_double(e.text, v) - e.text);
+      e.bits = bits;
+      e.valid = true;
+    }
+    std::memcpy(p, e.text, kMaxDoubleChars);  // the whole buffer, as RepeatedDouble
+    return p + e.len;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t bits = 0;
+    std::uint8_t len = 0;
+    bool valid = false;
+    char text[kMaxDoubleChars] = {};
+  };
+  RepeatedDouble last_;
+  std::unique_ptr<Entry[]> table_;
+  std::uint64_t size_ = 0;
+};
+
 /// Writes the decimal digits of `v` at `p` (kMaxUintChars bytes of room); returns the end.
 char* put_uint(char* p, std::uint64_t v);
 
