@@ -133,15 +133,33 @@ double refine_active(const SingleCableFeasibility& hc, const Sample& a0, const S
 namespace {
 /// The inverse Lagrange interpolant through the N points (g_i, t_i) at g = 0:
 /// sum_i t_i prod_{j != i} (0 - g_j) / (g_i - g_j), in the order of i and of j. N is a constant,
-/// so that the loops unroll and the N (N - 1) independent divisions are scheduled together
-/// instead of behind each loop's branches (4 % of a case-study row with the loops of 3 or 4).
+/// so that the loops unroll, and the N (N - 1) quotients are computed two to an SSE2 division
+/// (each lane correctly rounded as a scalar division is: the same quotients) before the products
+/// and the sum take them in the scalar order: 12 sequential-throughput divisions were 4 % of a
+/// case-study row.
 template <int N>
 double lagrange_root(const double* ts, const double* g) {
+  using V2 = double __attribute__((vector_size(16)));
+  constexpr int M = N * (N - 1);  // 6 or 12: even
+  int pi[M], pj[M];               // the pairs (i, j != i), in the order of i, then of j
+  int m = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j)
+      if (j != i) pi[m] = i, pj[m] = j, ++m;
+  double q[M];
+  for (int r = 0; r < M; r += 2) {
+    const V2 gi = {g[pi[r]], g[pi[r + 1]]}, gj = {g[pj[r]], g[pj[r + 1]]};
+    const V2 zero = {0.0, 0.0};
+    const V2 qq = (zero - gj) / (gi - gj);
+    q[r] = qq[0];
+    q[r + 1] = qq[1];
+  }
   double t = 0.0;
+  m = 0;
   for (int i = 0; i < N; ++i) {
     double w = 1.0;
-    for (int j = 0; j < N; ++j)
-      if (j != i) w *= (0.0 - g[j]) / (g[i] - g[j]);
+    for (int j = 0; j < N - 1; ++j)
+      w *= q[m++];
     t += w * ts[i];
   }
   return t;
