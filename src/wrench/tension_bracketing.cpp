@@ -143,9 +143,14 @@ double lagrange_root(const double* ts, const double* g) {
   constexpr int M = N * (N - 1);  // 6 or 12: even
   int pi[M], pj[M];               // the pairs (i, j != i), in the order of i, then of j
   int m = 0;
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j)
-      if (j != i) pi[m] = i, pj[m] = j, ++m;
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < N; ++j) {
+      if (j == i) continue;
+      pi[m] = i;
+      pj[m] = j;
+      ++m;
+    }
+  }
   double q[M];
   for (int r = 0; r < M; r += 2) {
     const V2 gi = {g[pi[r]], g[pi[r + 1]]}, gj = {g[pj[r]], g[pj[r + 1]]};
