@@ -89,9 +89,16 @@ struct RowEngine::Impl {
         continuation(o.continuation),
         rows_total(s.row_count()) {
     values.reserve(columns.axes.size());
+    // A table of texts for the fastest axis only (at most io::AxisText::kMaxValues entries of 48
+    // bytes per column and thread): the others keep one value for count-of-the-faster-axes rows,
+    // which the last value's text serves as well.
     for (std::size_t a = 0; a < s.sweep.axes.size(); ++a) {
       for (int i = 0; i < s.sweep.axes[a].target.width; ++i) {
-        axis_text.emplace_back(s.sweep.axes[a].count());
+        if (a + 1 == s.sweep.axes.size()) {
+          axis_text.emplace_back(s.sweep.axes[a].count());
+        } else {
+          axis_text.emplace_back();
+        }
         column_axis.push_back(a);
       }
     }

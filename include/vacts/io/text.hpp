@@ -79,10 +79,14 @@ class RepeatedDouble {
 class AxisText {
  public:
   static constexpr std::uint64_t kMaxValues = 8192;
+  /// No table: the last value's text only.
   AxisText() = default;
   /// `count`: the axis' number of values (the indices put is given are below it).
   explicit AxisText(std::uint64_t count) {
-    if (count <= kMaxValues) table_ = std::make_unique<Entry[]>(count), size_ = count;
+    if (count <= kMaxValues) {
+      table_ = std::make_unique<Entry[]>(count);
+      size_ = count;
+    }
   }
   /// Writes `v`, value `index` of the axis, at `p` (kMaxDoubleChars bytes of room) as put_double
   /// does; returns the end.
