@@ -241,27 +241,32 @@ void put_axis_values(const std::vector<Axis>& axes, Digit&& digit, std::vector<d
 }
 }  // namespace
 
-void Study::row_values(std::uint64_t index, const AppliedRow& applied,
-                       std::vector<double>& out) const {
+void Study::row_values(std::uint64_t index, const AppliedRow& applied, std::vector<double>& out,
+                       std::vector<std::uint64_t>* digits) const {
+  if (digits != nullptr) digits->resize(sweep.axes.size());
+  const auto keep = [digits](std::size_t a, std::uint64_t k) {
+    if (digits != nullptr) (*digits)[a] = k;
+    return k;
+  };
   if (!(applied.valid && applied.index == index && applied.digits.size() == sweep.axes.size())) {
-    row_values(index, out);
+    put_axis_values(
+        sweep.axes,
+        [this, &index, &keep](std::size_t a) {
+          const std::uint64_t c = sweep.axes[a].count();
+          const std::uint64_t k = index % c;
+          index /= c;
+          return keep(a, k);
+        },
+        out);
     return;
   }
   put_axis_values(
-      sweep.axes, [&applied](std::size_t a) { return applied.digits[a]; }, out);
+      sweep.axes, [&applied, &keep](std::size_t a) { return keep(a, applied.digits[a]); }, out);
 }
 
 void Study::row_values(std::uint64_t index, std::vector<double>& out) const {
-  // Mixed radix with the last axis fastest: the digits come last to first.
-  put_axis_values(
-      sweep.axes,
-      [this, &index](std::size_t a) {
-        const std::uint64_t c = sweep.axes[a].count();
-        const std::uint64_t k = index % c;
-        index /= c;
-        return k;
-      },
-      out);
+  // Mixed radix with the last axis fastest (put_axis_values asks for the digits last to first).
+  row_values(index, AppliedRow{}, out);
 }
 
 std::vector<std::string> Study::axis_columns() const {

@@ -102,7 +102,6 @@ struct RowEngine::Impl {
         column_axis.push_back(a);
       }
     }
-    digits_.resize(s.sweep.axes.size());
     axis_index.resize(column_axis.size());
     yaw_deg.resize(static_cast<std::size_t>(columns.yaw));
     cert.resize(static_cast<std::size_t>(columns.cables));
@@ -356,28 +355,11 @@ struct RowEngine::Impl {
     return cert.data();
   }
 
-  /// The index of row `index`'s value in each axis column's axis (axis_index): the digits
-  /// apply_row recorded, or the row index in mixed radix (the last axis fastest).
-  void column_indices(std::uint64_t index, const study::AppliedRow& applied) {
-    const auto& axes = study.sweep.axes;
-    if (applied.valid && applied.index == index && applied.digits.size() == axes.size()) {
-      for (std::size_t a = 0; a < axes.size(); ++a)
-        digits_[a] = applied.digits[a];
-    } else {
-      for (std::size_t a = axes.size(); a-- > 0;) {
-        const std::uint64_t c = axes[a].count();
-        digits_[a] = index % c;
-        index /= c;
-      }
-    }
-    for (std::size_t k = 0; k < column_axis.size(); ++k)
-      axis_index[k] = digits_[column_axis[k]];
-  }
-
   /// Appends the CSV line of row `index`, computed in slot `s` with status `st`.
   void append(std::uint64_t index, const Slot& s, RowStatus st, io::TextBuffer& out) {
-    study.row_values(index, s.applied, values);
-    column_indices(index, s.applied);
+    study.row_values(index, s.applied, values, &digits_);
+    for (std::size_t k = 0; k < column_axis.size(); ++k)
+      axis_index[k] = digits_[column_axis[k]];
     io::append_row(out, columns, index, values.data(), st,
                    st == RowStatus::error ? std::string_view(s.message) : std::string_view(),
                    st == RowStatus::error ? nullptr : s.analysis, s.manipulability,

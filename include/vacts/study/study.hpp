@@ -197,8 +197,10 @@ struct Study {
   /// clear.
   void row_values(std::uint64_t index, std::vector<double>& out) const;
   /// The same, taking the digits from `applied` where it records row `index` (apply_row with it
-  /// wrote that row last), so that no division is needed.
-  void row_values(std::uint64_t index, const AppliedRow& applied, std::vector<double>& out) const;
+  /// wrote that row last), so that no division is needed. `digits` (optional): also the index of
+  /// the row's value in each axis (sweep.axes order).
+  void row_values(std::uint64_t index, const AppliedRow& applied, std::vector<double>& out,
+                  std::vector<std::uint64_t>* digits = nullptr) const;
   /// All CSV column names of the axes, in order.
   [[nodiscard]] std::vector<std::string> axis_columns() const;
 };
