@@ -214,7 +214,7 @@ set_source_files_properties(src/wrench/tension_space.cpp src/wrench/tension_kern
 # widths round twice).
 # Aligned as the kernel's files above, for the same reason.
 set_source_files_properties(src/wrench/tension_certify.cpp src/wrench/certify_kernel.cpp
-                            src/wrench/certify_two_cable.cpp
+                            src/wrench/certify_two_cable.cpp src/wrench/certify_tight.cpp
                             src/wrench/polygon_certify.cpp PROPERTIES COMPILE_OPTIONS
                             "-frounding-math;-ffp-contract=off;-falign-functions=64")
 # {fmt} in the one file that formats numbers, header-only (its Dragonbox inlines there).

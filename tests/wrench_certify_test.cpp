@@ -118,16 +118,18 @@ System random_system_either_side(std::mt19937_64& rng, int trial) {
     int arg = 0;
     hc.slacks(t, g, arg);
     for (int k = 0; k < hc.count(); ++k) {
-      if (!(e[k].lower <= e[k].upper && g[k] >= e[k].lower - 1e-12 && g[k] <= e[k].upper + 1e-12))
+      if (!(e[k].lower <= e[k].upper && g[k] >= e[k].lower - 1e-12 && g[k] <= e[k].upper + 1e-12)) {
         return ::testing::AssertionFailure()
                << what << ": slack " << k << " at t " << t << " is " << g[k] << ", enclosed ["
                << e[k].lower << ", " << e[k].upper << "]";
+      }
       if (i > 0 && t - t_prev > 1e-4) {
         const double slope = (g[k] - prev[k]) / (t - t_prev);
-        if (!(slope >= e[k].dlower - 1e-6 && slope <= e[k].dupper + 1e-6))
+        if (!(slope >= e[k].dlower - 1e-6 && slope <= e[k].dupper + 1e-6)) {
           return ::testing::AssertionFailure()
                  << what << ": slope of slack " << k << " at t " << t << " is " << slope
                  << ", enclosed [" << e[k].dlower << ", " << e[k].dupper << "]";
+        }
       }
       prev[k] = g[k];
     }
@@ -375,6 +377,73 @@ TEST(CertifiedTension, BatchedEnclosuresAreTheOneByOneEnclosures) {
     }
   }
   EXPECT_GT(compared, 3000);
+  EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+}
+
+TEST(CertifiedTension, CableBatchesAreTheOneByOneEnclosures) {
+  // docs/model.md §11 "Tight certificate": a row's cables share batches, each lane with its own
+  // cable's constants (signs, exit geometry, weight), points and segments together (the points
+  // that fill no whole batch in the segments' last one). Every lane must be bitwise the
+  // enclosure of its cable alone. Random batches of 1 to 16 items of different random cables
+  // (the same exit kind, or in every fourth batch mixed: then one by one), random segments of
+  // widths 1e-9 N to the whole range, and points.
+  std::mt19937_64 rng(53);
+  std::printf("seed 53\n");
+  int compared = 0, shared = 0, moved = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    std::uniform_int_distribution<int> count(1, 16);
+    const int n = count(rng);
+    std::uniform_int_distribution<int> points(0, n);
+    const int n_points = points(rng);
+    std::vector<SingleCableFeasibility> cables;
+    std::vector<double> lo_v, hi_v;
+    std::vector<ExitKind> exits;
+    while (static_cast<int>(cables.size()) < n) {
+      QuadStaticsModel q;
+      double lo, hi;
+      if (!random_cable(rng, q, lo, hi)) continue;
+      if (trial % 4 != 3 && !exits.empty() && q.exit != exits[0]) continue;
+      cables.emplace_back(q);
+      exits.push_back(q.exit);
+      lo_v.push_back(lo);
+      hi_v.push_back(hi);
+    }
+    const SingleCableFeasibility* hc[16];
+    double a[16], b[16];
+    bool same = true;
+    for (int l = 0; l < n; ++l) {
+      hc[l] = &cables[static_cast<size_t>(l)];
+      random_segment(rng, lo_v[static_cast<size_t>(l)], hi_v[static_cast<size_t>(l)], a[l], b[l]);
+      same = same && exits[static_cast<size_t>(l)] == exits[0];
+    }
+    shared += same && n > 1 ? 1 : 0;
+    // Points that go into the segments' last batch with 8 lanes (the widest; 4 and 2 likewise).
+    const int rem = n_points % 8, segs = n - n_points;
+    moved += same && rem > 0 && segs % 8 != 0 && rem <= 8 - segs % 8 ? 1 : 0;
+    bool ok[16];
+    SlackEnclosure e[16 * 9];
+    enclose_cables_batch(hc, a, b, n, n_points, ok, e);
+    for (int l = 0; l < n; ++l) {
+      bool ok1;
+      SlackEnclosure e1[9];
+      enclose_slacks_batch(*hc[l], a + l, b + l, 1, 1, l >= n_points, &ok1, e1);
+      ASSERT_EQ(ok1, ok[l]) << "trial " << trial << " lane " << l;
+      for (int k = 0; ok1 && k < hc[l]->count(); ++k) {
+        EXPECT_TRUE(same_bits(e1[k], e[l * 9 + k]))
+            << "trial " << trial << " item " << l << " (points: " << n_points << ") slack " << k
+            << ": [" << e1[k].lower << ", " << e1[k].upper << "] vs [" << e[l * 9 + k].lower << ", "
+            << e[l * 9 + k].upper << "]";
+        ++compared;
+      }
+    }
+  }
+  std::printf(
+      "%d slacks compared, %d batches of several cables of one exit kind, %d with points "
+      "in a batch of segments\n",
+      compared, shared, moved);
+  EXPECT_GT(compared, 4000);
+  EXPECT_GT(shared, 60);
+  EXPECT_GT(moved, 10);
   EXPECT_EQ(std::fegetround(), FE_TONEAREST);
 }
 

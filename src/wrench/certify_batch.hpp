@@ -61,4 +61,37 @@ void points_batch(int lanes, const SingleCableFeasibility& hc, const double* t, 
 void segments_batch(int lanes, const SingleCableFeasibility& hc, const double* a, const double* b,
                     bool* ok, D* out);
 
+/// Points (plain intervals) and segments (with derivatives) of several one-cable quadrotors
+/// (the cables of a row: certify_tension_intervals' tight certificates), evaluated in batches of
+/// batch_lanes() with each lane's own cable's constants (LaneCables, certify_steps.hpp): okp[i],
+/// gp[i * 9 + k] (point i) and oks[i], gs[i * 9 + k] (segment i), each bitwise point_enclosure /
+/// segment_enclosure of its cable alone. Cables of different exit kinds: one by one. A batch's
+/// points and segments of the same cables share one load of the constants.
+struct CableBatch {
+  // Multiples of the widest batch (8), the segments with room for the points evaluate() moves.
+  static constexpr int kPoints = 32, kSegments = 32;
+  const SingleCableFeasibility* ph[kPoints];
+  const SingleCableFeasibility* sh[kSegments];
+  double pt[kPoints], sa[kSegments], sb[kSegments];
+  bool okp[kPoints], oks[kSegments];
+  I gp[kPoints * 9];
+  D gs[kSegments * 9];
+  int np = 0, ns = 0;
+  /// Adds point t (N) of cable hc, or segment [a, b]: its index (room: the caller's, at most
+  /// kPoints and kSegments).
+  int point(const SingleCableFeasibility* hc, double t) {
+    ph[np] = hc;
+    pt[np] = t;
+    return np++;
+  }
+  int segment(const SingleCableFeasibility* hc, double a, double b) {
+    sh[ns] = hc;
+    sa[ns] = a;
+    sb[ns] = b;
+    return ns++;
+  }
+  /// Every point and segment added (under the upward rounding mode).
+  void evaluate();
+};
+
 }  // namespace vacts::wrench::certify

@@ -145,6 +145,9 @@ struct IV {
   IV() = default;
   [[gnu::always_inline]] IV(double c)  // NOLINT(google-explicit-constructor): a point
       : nlo(L::splat(-c)), hi(L::splat(c)) {}
+  /// Lane l the point c[l] (a constant of lane l's cable: LaneCables).
+  [[gnu::always_inline]] IV(V c)  // NOLINT(google-explicit-constructor): points
+      : nlo(-c), hi(c) {}
   [[gnu::always_inline]] static IV raw(V nlo, V hi) {
     IV r;
     r.nlo = nlo;
@@ -221,6 +224,37 @@ template <Interval J>
   const auto nlo = O::max(O::max(a.nlo * lb, a.nlo * b.hi), O::max(nha * lb, nha * b.hi));
   return J::raw(nlo, hi);
 }
+// With a constant per lane (certify::LaneCables: each lane a different cable's constants): lane
+// by lane the operation of I with that lane's double, the same IEEE operations (a product's
+// case on the constant's sign made per lane by selects, not by a branch), hence the same bits.
+template <int W>
+[[gnu::always_inline]] inline IV<W> operator+(const IV<W>& a, typename IV<W>::V c) {
+  return IV<W>::raw(a.nlo - c, a.hi + c);
+}
+template <int W>
+[[gnu::always_inline]] inline IV<W> operator+(typename IV<W>::V c, const IV<W>& a) {
+  return a + c;
+}
+template <int W>
+[[gnu::always_inline]] inline IV<W> operator-(const IV<W>& a, typename IV<W>::V c) {
+  return IV<W>::raw(a.nlo + c, a.hi - c);
+}
+template <int W>
+[[gnu::always_inline]] inline IV<W> operator-(typename IV<W>::V c, const IV<W>& a) {
+  return IV<W>::raw(a.hi - c, c + a.nlo);
+}
+template <int W>
+[[gnu::always_inline]] inline IV<W> operator*(const IV<W>& a, typename IV<W>::V c) {
+  // c >= 0: (nlo c, hi c); else (hi (-c), nlo (-c)), as I's product with a double.
+  const auto pos = c >= 0.0;
+  const typename IV<W>::V m = pos ? c : -c;
+  return IV<W>::raw((pos ? a.nlo : a.hi) * m, (pos ? a.hi : a.nlo) * m);
+}
+template <int W>
+[[gnu::always_inline]] inline IV<W> operator*(typename IV<W>::V c, const IV<W>& a) {
+  return a * c;
+}
+
 /// 1 / b for b > 0 (every divisor of the kernel is a norm whose enclosure the kernel checked to be
 /// above its threshold, or a positive constant).
 template <Interval J>
@@ -229,6 +263,10 @@ template <Interval J>
 }
 template <Interval J>
 [[gnu::always_inline]] inline J operator/(double c, const J& b) {
+  return reciprocal(b) * c;
+}
+template <int W>
+[[gnu::always_inline]] inline IV<W> operator/(typename IV<W>::V c, const IV<W>& b) {
   return reciprocal(b) * c;
 }
 /// sqrt of a non-negative interval: the upper bound is sqrt rounded upward; for the lower bound,
@@ -360,6 +398,17 @@ class RoundingGuard {
   int saved_;
 };
 
+/// The type of a constant per lane for J (none for I).
+template <class J>
+struct LaneConst {
+  struct None {};
+  using type = None;
+};
+template <int W>
+struct LaneConst<IV<W>> {
+  using type = typename IV<W>::V;
+};
+
 /// A value and its derivative with respect to the tension, both as enclosures (forward-mode
 /// automatic differentiation over intervals): v encloses g(X), d encloses g'(X).
 template <Interval J>
@@ -367,6 +416,8 @@ struct DT {
   J v, d;
   DT() = default;  // uninitialised, as I: the stack of pending segments holds 9 per level
   DT(double c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor): constants of the kernel
+  /// Lane constants (LaneCables): lane l the point c[l], derivative 0.
+  DT(const typename LaneConst<J>::type& c) : v(c), d(0.0) {}  // NOLINT(google-explicit-constructor)
   DT(J v_, J d_) : v(v_), d(d_) {}
 };
 template <Interval J>
@@ -422,6 +473,36 @@ template <Interval J>
 [[gnu::always_inline]] inline DT<J> operator/(double c, const DT<J>& a) {
   const J r = reciprocal(a.v);
   const J q = r * c;
+  return {q, -mul_pos(q * a.d, r)};
+}
+template <int W>
+[[gnu::always_inline]] inline DT<IV<W>> operator*(const DT<IV<W>>& a, typename IV<W>::V c) {
+  return {a.v * c, a.d * c};
+}
+template <int W>
+[[gnu::always_inline]] inline DT<IV<W>> operator*(typename IV<W>::V c, const DT<IV<W>>& a) {
+  return {a.v * c, a.d * c};
+}
+template <int W>
+[[gnu::always_inline]] inline DT<IV<W>> operator+(const DT<IV<W>>& a, typename IV<W>::V c) {
+  return {a.v + c, a.d};
+}
+template <int W>
+[[gnu::always_inline]] inline DT<IV<W>> operator+(typename IV<W>::V c, const DT<IV<W>>& a) {
+  return {c + a.v, a.d};
+}
+template <int W>
+[[gnu::always_inline]] inline DT<IV<W>> operator-(const DT<IV<W>>& a, typename IV<W>::V c) {
+  return {a.v - c, a.d};
+}
+template <int W>
+[[gnu::always_inline]] inline DT<IV<W>> operator-(typename IV<W>::V c, const DT<IV<W>>& a) {
+  return {c - a.v, -a.d};
+}
+template <int W>
+[[gnu::always_inline]] inline DT<IV<W>> operator/(typename IV<W>::V c, const DT<IV<W>>& a) {
+  const IV<W> r = reciprocal(a.v);
+  const IV<W> q = r * c;
   return {q, -mul_pos(q * a.d, r)};
 }
 template <Interval J>

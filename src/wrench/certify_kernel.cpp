@@ -24,29 +24,7 @@ using detail::thrust_of;
 
 template <class T>
 bool SingleCableFeasibility::slacks_of(const T& t, T* out) const {
-  // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit as
-  // §3) in the same order, on T (the thrust's direction over a segment with derivatives from its
-  // geometry: thrust_of). A select the kernel makes per point is made here only where it holds
-  // over the whole interval; where it does not, the enclosure is refused (returns false).
-  using St = detail::CertifySteps;
-  T b3[3], fz;
-  if (thrust_of(t, v_.x(), v_.y(), v_.z(), W_, b3, fz) < 1) return false;
-  St::Body<T> o;
-  if (!St::body(*this, b3, o)) return false;
-  T vb[3], mb[3], xI[3], tau;
-  St::in_body(*this, o, b3, vb);
-  St::weight_moment(*this, o, mb);
-  if (!St::exit_point(*this, t, vb, xI, tau)) return false;
-  // t * (...): with t >= 0 (always, on ranges from tension_min >= 0) a product with a
-  // non-negative factor, and for the derivative (t x)' = x + t x' (T is seeded with t' = 1).
-  const bool t_nonneg = nonneg(t);
-  const auto times = [&](const T& x) { return t_nonneg ? times_t(t, x) : t * x; };
-  const T m[3] = {mb[0] + times(xI[1] * vb[2] - xI[2] * vb[1]),
-                  mb[1] + times(xI[2] * vb[0] - xI[0] * vb[2]),
-                  mb[2] + times(xI[0] * vb[1] - xI[1] * vb[0])};
-  St::propeller_slacks(*this, fz, m, out);
-  if (count() == 9) out[8] = St::winch_slack(*this, tau);
-  return true;
+  return detail::CertifySteps::one_cable(*this, t, out);
 }
 
 template bool SingleCableFeasibility::slacks_of<double>(const double&, double*) const;
@@ -233,6 +211,153 @@ void segments4(const SingleCableFeasibility& hc, const double* a, const double* 
 }
 #endif
 
+/// W points t[l] or segments [a[l], b[l]] of the cables hc[l] at once, each lane its own cable's
+/// constants (c, loaded from hc): lane by lane the one-by-one enclosure. A batch the kernel
+/// refuses (its selects disagree between lanes) is evaluated lane by lane.
+template <int W>
+[[gnu::always_inline]] inline void cable_point_enclosures(const detail::LaneCables<W>& c,
+                                                          const SingleCableFeasibility* const* hc,
+                                                          const double* t, bool* ok, I* out) {
+  const int nc = c.count();
+  typename IV<W>::V tv;
+  for (int l = 0; l < W; ++l)
+    tv[l] = t[l];
+  IV<W> g[9];
+  if (detail::CertifySteps::one_cable(c, IV<W>::of(tv, tv), g)) {
+    for (int l = 0; l < W; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = g[k].lane(l);
+    }
+    return;
+  }
+  for (int l = 0; l < W; ++l)
+    ok[l] = point_enclosure(*hc[l], t[l], out + static_cast<std::ptrdiff_t>(l) * 9);
+}
+template <int W>
+[[gnu::always_inline]] inline void cable_segment_enclosures(const detail::LaneCables<W>& c,
+                                                            const SingleCableFeasibility* const* hc,
+                                                            const double* a, const double* b,
+                                                            bool* ok, D* out) {
+  const int nc = c.count();
+  typename IV<W>::V av, bv;
+  for (int l = 0; l < W; ++l) {
+    av[l] = a[l];
+    bv[l] = b[l];
+  }
+  DV<W> g[9];
+  if (detail::CertifySteps::one_cable(c, DV<W>(IV<W>::of(av, bv), IV<W>(1.0)), g)) {
+    for (int l = 0; l < W; ++l) {
+      ok[l] = true;
+      for (int k = 0; k < nc; ++k)
+        out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
+    }
+    return;
+  }
+  for (int l = 0; l < W; ++l)
+    ok[l] = segment_enclosure(*hc[l], a[l], b[l], out + static_cast<std::ptrdiff_t>(l) * 9);
+}
+
+/// One batch of W lanes of CableBatch: its points (if any) and its segments (if any), the lanes'
+/// constants loaded once where both have the same cables.
+template <int W>
+[[gnu::always_inline]] inline void cable_batch(CableBatch& e, int i) {
+  const bool points = i < e.np, segments = i < e.ns;
+  const bool same = points && segments && std::equal(e.ph + i, e.ph + i + W, e.sh + i);
+  detail::LaneCables<W> c;
+  if (points) {
+    detail::CertifySteps::load<W>(e.ph + i, c, same);
+    cable_point_enclosures<W>(c, e.ph + i, e.pt + i, e.okp + i,
+                              e.gp + static_cast<std::ptrdiff_t>(i) * 9);
+  }
+  if (segments) {
+    if (!same) detail::CertifySteps::load<W>(e.sh + i, c, true);
+    cable_segment_enclosures<W>(c, e.sh + i, e.sa + i, e.sb + i, e.oks + i,
+                                e.gs + static_cast<std::ptrdiff_t>(i) * 9);
+  }
+}
+[[gnu::noinline]] void cable_batch2(CableBatch& e, int i) {
+  cable_batch<2>(e, i);
+}
+#if defined(__GNUC__) && defined(__x86_64__)
+[[gnu::target("avx2"), gnu::flatten, gnu::noinline]] void cable_batch4(CableBatch& e, int i) {
+  cable_batch<4>(e, i);
+}
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten, gnu::noinline]] void cable_batch8(
+    CableBatch& e, int i) {
+  cable_batch<8>(e, i);
+}
+#else
+void cable_batch4(CableBatch& e, int i) {
+  cable_batch2(e, i);
+  cable_batch2(e, i + 2);
+}
+void cable_batch8(CableBatch& e, int i) {
+  cable_batch4(e, i);
+  cable_batch4(e, i + 4);
+}
+#endif
+
+void CableBatch::evaluate() {
+  if (np == 0 && ns == 0) return;
+  const int width = batch_lanes();
+  // One exit kind for every lane (a select of the kernel), else one by one.
+  bool together = true;
+  const SingleCableFeasibility* first = np > 0 ? ph[0] : sh[0];
+  const auto same_kind = [first](const SingleCableFeasibility* h) {
+    return h->count() == first->count() &&
+           detail::CertifySteps::exit_of(*h) == detail::CertifySteps::exit_of(*first);
+  };
+  for (int l = 0; l < np; ++l)
+    together = together && same_kind(ph[l]);
+  for (int l = 0; l < ns; ++l)
+    together = together && same_kind(sh[l]);
+  if (!together) {
+    for (int l = 0; l < np; ++l)
+      okp[l] = point_enclosure(*ph[l], pt[l], gp + static_cast<std::ptrdiff_t>(l) * 9);
+    for (int l = 0; l < ns; ++l)
+      oks[l] = segment_enclosure(*sh[l], sa[l], sb[l], gs + static_cast<std::ptrdiff_t>(l) * 9);
+    return;
+  }
+  // The points past the last whole batch of points go into the segments' last batch where it has
+  // room for them, as segments [t, t], whose value part is bitwise the point's plain enclosure
+  // (no derivative enters a value): one batch fewer (a row of the case study: 9 points and 6
+  // segments in two batches of 8).
+  const int rem = np % width, spare = ns % width == 0 ? 0 : width - ns % width;
+  const int moved = rem > 0 && rem <= spare ? rem : 0;
+  const int n_points = np - moved, n_segments = ns + moved;
+  for (int i = 0; i < moved; ++i) {
+    sh[ns + i] = ph[n_points + i];
+    sa[ns + i] = sb[ns + i] = pt[n_points + i];
+  }
+  // Pad to whole batches, the last item repeated.
+  const auto pad = [width](const SingleCableFeasibility** h, double* x, double* y, int n) {
+    const int padded = (n + width - 1) / width * width;
+    for (int l = n; l < padded && n > 0; ++l) {
+      h[l] = h[n - 1];
+      x[l] = x[n - 1];
+      if (y != nullptr) y[l] = y[n - 1];
+    }
+  };
+  pad(ph, pt, nullptr, n_points);
+  pad(sh, sa, sb, n_segments);
+  const int np_all = np, ns_all = ns;
+  np = n_points;
+  ns = n_segments;
+  for (int i = 0; i < std::max(np, ns); i += width) {
+    width == 8 ? cable_batch8(*this, i)
+               : (width == 4 ? cable_batch4(*this, i) : cable_batch2(*this, i));
+  }
+  np = np_all;
+  ns = ns_all;
+  for (int i = 0; i < moved; ++i) {
+    const int p = n_points + i, q = ns + i;
+    okp[p] = oks[q];
+    for (int k = 0; k < ph[p]->count(); ++k)
+      gp[p * 9 + k] = gs[q * 9 + k].v;
+  }
+}
+
 /// The widest batch the processor runs: 8 (AVX-512), 4 (AVX2) or 2 lanes (SSE2).
 int batch_lanes() {
   return has_avx512() ? 8 : (has_avx2() ? 4 : 2);
@@ -294,6 +419,31 @@ void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, con
       out[i] = derivative ? SlackEnclosure{gd[i].v.lower(), gd[i].v.upper(), gd[i].d.lower(),
                                            gd[i].d.upper()}
                           : SlackEnclosure{gp[i].lower(), gp[i].upper(), 0.0, 0.0};
+    }
+  }
+}
+
+void enclose_cables_batch(const SingleCableFeasibility* const* hc, const double* a, const double* b,
+                          int n, int n_points, bool* ok, SlackEnclosure* out) {
+  const RoundingGuard guard;
+  CableBatch e;
+  for (int l = 0; l < n; ++l) {
+    if (l < n_points) {
+      e.point(hc[l], a[l]);
+    } else {
+      e.segment(hc[l], a[l], b[l]);
+    }
+  }
+  e.evaluate();
+  for (int l = 0; l < n; ++l) {
+    const bool point = l < n_points;
+    const int i0 = point ? l : l - n_points;
+    ok[l] = point ? e.okp[i0] : e.oks[i0];
+    for (int k = 0; k < hc[l]->count() && ok[l]; ++k) {
+      const int i = i0 * 9 + k;
+      out[l * 9 + k] = point ? SlackEnclosure{e.gp[i].lower(), e.gp[i].upper(), 0.0, 0.0}
+                             : SlackEnclosure{e.gs[i].v.lower(), e.gs[i].v.upper(),
+                                              e.gs[i].d.lower(), e.gs[i].d.upper()};
     }
   }
 }

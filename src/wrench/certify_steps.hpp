@@ -28,12 +28,25 @@ template <class T>
   b3[2] = mul_pos(fzc, inv_fz);
 }
 
+/// |f|'s smallest value over every t, W sqrt((vx^2 + vy^2) / s) (s = |v|^2), from below, for
+/// thrust_of over segments: computed from the constants where the caller passes ComputeLow (one
+/// cable), or given per lane (LaneCables, computed there by low_norm on each lane's doubles).
+struct ComputeLow {};
+[[gnu::always_inline]] inline double low_norm(ComputeLow, double vx, double vy, double vz,
+                                              double W) {
+  const I vv = sq(I(vx)) + sq(I(vy)), m2 = (sq(I(W)) * vv) * reciprocal(vv + sq(I(vz)));
+  return std::sqrt(std::max(m2.lower(), 0.0)) * (1.0 - 0x1p-51);
+}
+template <class V, class C>
+[[gnu::always_inline]] inline V low_norm(const V& given, C, C, C, C) {
+  return given;
+}
+
 /// The thrust f = t v + W e3 (W = m_j g0, v the cable's unit direction), its direction b3 = f / |f|
 /// and its length |f| at the tensions t, step by step as the kernel computes them: 1 done, 0
 /// refused (|f| not above 1e-24 N^2 for every t).
-template <class T>
-[[gnu::always_inline]] inline int thrust_by_steps(const T& t, double vx, double vy, double vz,
-                                                  double W, T* b3, T& fz) {
+template <class T, class C>
+[[gnu::always_inline]] inline int thrust_by_steps(const T& t, C vx, C vy, C vz, C W, T* b3, T& fz) {
   const T fx = t * vx, fy = t * vy, fzc = t * vz + W;
   const T n2 = sq(fx) + sq(fy) + sq(fzc);
   if (above(n2, 1e-24) != 1) return 0;
@@ -42,9 +55,9 @@ template <class T>
 }
 
 /// The thrust at points, and over segments without derivatives: step by step.
-template <class T>
-[[gnu::always_inline]] inline int thrust_of(const T& t, double vx, double vy, double vz, double W,
-                                            T* b3, T& fz) {
+template <class T, class C, class L = ComputeLow>
+[[gnu::always_inline]] inline int thrust_of(const T& t, C vx, C vy, C vz, C W, T* b3, T& fz,
+                                            const L& = {}) {
   return thrust_by_steps(t, vx, vy, vz, W, b3, fz);
 }
 
@@ -67,9 +80,9 @@ template <class T>
 /// an end (in every lane), the step-by-step enclosure (1); lanes that differ: refused (-1), the
 /// caller evaluates them apart; from the geometry: 2. At a point (a = b) the value parts are
 /// bitwise those of thrust_of on the point.
-template <Interval J>
-[[gnu::always_inline]] inline int thrust_of(const DT<J>& t, double vx, double vy, double vz,
-                                            double W, DT<J>* b3, DT<J>& fz) {
+template <Interval J, class C, class L = ComputeLow>
+[[gnu::always_inline]] inline int thrust_of(const DT<J>& t, C vx, C vy, C vz, C W, DT<J>* b3,
+                                            DT<J>& fz, const L& low_given = {}) {
   using O = Ops<J>;
   using S = typename O::S;
   const S a = -t.v.nlo, b = t.v.hi;
@@ -101,8 +114,7 @@ template <Interval J>
   const J dot_a = ea[0] * vx + ea[1] * vy + ea[2] * vz;
   const J dot_b = eb[0] * vx + eb[1] * vy + eb[2] * vz;
   const auto mono = (-dot_a.nlo >= zero) | (dot_b.hi <= zero) | (a == b);
-  const I vv = sq(I(vx)) + sq(I(vy)), m2 = (sq(I(W)) * vv) * reciprocal(vv + sq(I(vz)));
-  const double low = std::sqrt(std::max(m2.lower(), 0.0)) * (1.0 - 0x1p-51);
+  const auto low = low_norm(low_given, vx, vy, vz, W);
   // -min(lower ends), and the global minimum where |f| is not monotone.
   const S n_any = O::max(O::max(na.nlo, nb.nlo), mono ? zero - HUGE_VAL : zero - low);
   const S n_fz = O::max(fza.nlo, fzb.nlo);  // -min(f_z at the ends) < 0
@@ -112,7 +124,7 @@ template <Interval J>
   const J norm = J::raw(n_norm, O::max(na.hi, nb.hi));
   const J dot = bv[0] * vx + bv[1] * vy + bv[2] * vz;  // |f|' = b3 . v
   const J inv = reciprocal(norm);
-  const double vr[3] = {vx, vy, vz};
+  const C vr[3] = {vx, vy, vz};
   for (int r = 0; r < 3; ++r)
     b3[r] = DT<J>(bv[r], mul_pos(vr[r] - dot * bv[r], inv));
   fz = DT<J>(norm, dot);
@@ -121,27 +133,62 @@ template <Interval J>
 
 /// d . v = cos(yaw) vx + sin(yaw) vy (the constants' real value): as a double on doubles, else
 /// an enclosure (upward rounding: the caller's mode).
+/// (C: double, or one value per lane, LaneCables.)
+template <class C>
 struct DotDv {
-  double cy, sy, vx, vy;
+  C cy, sy, vx, vy;
 };
 /// c - x for the constant c = d . v: on doubles rounded as the kernel rounds; on intervals
-/// c's enclosure minus x (lower: c.lower() - x.upper(), upper: c.upper() - x.lower()).
-inline double minus(const DotDv& c, double x) {
+/// c's enclosure minus x (lower: c.lower() - x.upper(), upper: c.upper() - x.lower()), lane by
+/// lane the same operations where c is per lane.
+inline double minus(const DotDv<double>& c, double x) {
   return (c.cy * c.vx + c.sy * c.vy) - x;
 }
 template <Interval J>
-[[gnu::always_inline]] inline J minus(const DotDv& c, const J& x) {
+[[gnu::always_inline]] inline J minus(const DotDv<double>& c, const J& x) {
   const I e = I(c.cy) * c.vx + I(c.sy) * c.vy;
   return J::raw(x.hi + e.nlo, x.nlo + e.hi);
 }
-template <Interval J>
-[[gnu::always_inline]] inline DT<J> minus(const DotDv& c, const DT<J>& x) {
+template <int W>
+[[gnu::always_inline]] inline IV<W> minus(const DotDv<typename IV<W>::V>& c, const IV<W>& x) {
+  const IV<W> e = IV<W>(c.cy) * c.vx + IV<W>(c.sy) * c.vy;
+  return IV<W>::raw(x.hi + e.nlo, x.nlo + e.hi);
+}
+template <Interval J, class C>
+[[gnu::always_inline]] inline DT<J> minus(const DotDv<C>& c, const DT<J>& x) {
   return {minus(c, x.v), -x.d};
 }
+/// The constants of W one-cable quadrotors (SingleCableFeasibility), lane l those of cable l,
+/// under the same names, so that the steps below run on them unchanged (docs/model.md §11
+/// "Batches"): the cables of a row certified in shared batches. Every lane's exit kind must be
+/// the same (`exit_`, a select of the kernel); `low_` is |f|'s smallest value over every t
+/// (low_norm on the lane's doubles).
+template <int W>
+struct LaneCables {
+  using V = typename Lanes<W>::V;
+  struct V3 {
+    V c[3];
+    [[nodiscard]] V x() const { return c[0]; }
+    [[nodiscard]] V y() const { return c[1]; }
+    [[nodiscard]] V z() const { return c[2]; }
+    V operator[](int i) const { return c[i]; }
+  };
+  struct M3 {
+    V m[9];
+    V operator()(int r, int k) const { return m[3 * r + k]; }
+  };
+  ExitKind exit_ = ExitKind::tangent;
+  int count_ = 9;
+  V3 v_, WxG_, xw_, point_;
+  M3 Rw_;
+  V W_, cy_, sy_, inv2r_, inv4k_, f_min_, f_max_, inv_f_, rd_, tau_max_, inv_tau_, a_, side_rd_;
+  V low_;
+  [[nodiscard]] int count() const { return count_; }
+};
+
 /// The steps of the slack kernels that do not depend on how many cables a quadrotor holds, on
 /// the constants of one leg (SingleCableFeasibility): written once, inlined into each kernel.
 struct CertifySteps {
-  using C = SingleCableFeasibility;
   /// The body frame of b3: c = b3 x d (d = (cos yaw, sin yaw, 0)), 1 / |c|, b3 . d and R^T e3 =
   /// (b1_z, b2_z, b3_z).
   template <class T>
@@ -149,10 +196,10 @@ struct CertifySteps {
     T cx, cy, cz, inv_nc, bd, e[3];
   };
   /// False where |c|^2 is not above 1e-24 over all of T (no attitude, or not proven).
-  template <class T>
+  template <class C, class T>
   [[gnu::always_inline]] static bool body(const C& c, const T* b3, Body<T>& o) {
     using std::sqrt;
-    const double cyaw = c.cy_, syaw = c.sy_;
+    const auto cyaw = c.cy_, syaw = c.sy_;
     o.cx = -(b3[2] * syaw);
     o.cy = b3[2] * cyaw;
     o.cz = b3[0] * syaw - b3[1] * cyaw;
@@ -170,18 +217,19 @@ struct CertifySteps {
   /// The leg's cable direction in the body frame, R^T v: b2 . v = (c . v) / |c| and b1 . v = (d
   /// . v - (b3 . d) (b3 . v)) / |c| (two products and two by 1/|c| >= 0 where b2 x b3 took six,
   /// with less dependency between the factors; d . v as an enclosure of its real value).
-  template <class T>
+  template <class C, class T>
   [[gnu::always_inline]] static void in_body(const C& c, const Body<T>& o, const T* b3, T* vb) {
-    const double vx = c.v_.x(), vy = c.v_.y(), vz = c.v_.z();
+    const auto vx = c.v_.x(), vy = c.v_.y(), vz = c.v_.z();
     const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
-    vb[0] = mul_pos(minus(DotDv{c.cy_, c.sy_, vx, vy}, o.bd * vb2), o.inv_nc);
+    using K = std::remove_const_t<decltype(vx)>;
+    vb[0] = mul_pos(minus(DotDv<K>{c.cy_, c.sy_, vx, vy}, o.bd * vb2), o.inv_nc);
     vb[1] = mul_pos(o.cx * vx + o.cy * vy + o.cz * vz, o.inv_nc);
     vb[2] = vb2;
   }
   /// The weight's moment about the body origin, m_j g0 x_G x R^T e3 (N m).
-  template <class T>
+  template <class C, class T>
   [[gnu::always_inline]] static void weight_moment(const C& c, const Body<T>& o, T* m) {
-    const double gx = c.WxG_.x(), gy = c.WxG_.y(), gz = c.WxG_.z();
+    const auto gx = c.WxG_.x(), gy = c.WxG_.y(), gz = c.WxG_.z();
     m[0] = gy * o.e[2] - gz * o.e[1];
     m[1] = gz * o.e[0] - gx * o.e[2];
     m[2] = gx * o.e[1] - gy * o.e[0];
@@ -189,12 +237,12 @@ struct CertifySteps {
   /// The leg's coincident point x_I (F_j, m) and winch torque tau (N m) at tension t, its cable
   /// in the body frame vb (tangent exit as §3, fixed exit t r_d, attachment 0); false where the
   /// tangent exit's direction degenerates for some t and not others.
-  template <class T>
+  template <class C, class T>
   [[gnu::always_inline]] static bool exit_point(const C& c, const T& t, const T* vb, T* xI,
                                                 T& tau) {
     using std::sqrt;
     if (c.exit_ == ExitKind::tangent) {
-      const Mat3& Rw = c.Rw_;
+      const auto& Rw = c.Rw_;
       const T dy = -(Rw(0, 1) * vb[0] + Rw(1, 1) * vb[1] + Rw(2, 1) * vb[2]);
       const T dz = -(Rw(0, 2) * vb[0] + Rw(1, 2) * vb[1] + Rw(2, 2) * vb[2]);
       const T dp2 = sq(dy) + sq(dz);
@@ -212,28 +260,116 @@ struct CertifySteps {
       for (int r = 0; r < 3; ++r)
         xI[r] = c.xw_[r] + (T(Rw(r, 0)) * c.a_ + Rw(r, 1) * wy + Rw(r, 2) * wz);
     } else {
-      tau = t * (c.exit_ == ExitKind::fixed ? c.rd_ : 0.0);
+      if (c.exit_ == ExitKind::fixed) {
+        tau = t * c.rd_;
+      } else {
+        tau = t * 0.0;
+      }
       for (int r = 0; r < 3; ++r)
         xI[r] = T(c.point_[r]);
     }
     return true;
   }
   /// The 8 propeller slacks from |f| (N) and the body moment m (N m): the forces M^-1 [|f|; m].
-  template <class T>
+  template <class C, class T>
   [[gnu::always_inline]] static void propeller_slacks(const C& c, const T& fz, const T* m, T* out) {
     const T yaw = m[2] * c.inv4k_, roll = m[0] * c.inv2r_, pitch = m[1] * c.inv2r_;
     const T q = 0.25 * fz;
     const T fp[4] = {q - yaw - pitch, q + yaw + roll, q - yaw + pitch, q + yaw - roll};
-    const double inv_f = c.inv_f_, f_min = c.f_min_, f_max = c.f_max_;
+    const auto inv_f = c.inv_f_, f_min = c.f_min_, f_max = c.f_max_;
     for (int k = 0; k < 4; ++k) {
       out[k] = (fp[k] - f_min) * inv_f;
       out[4 + k] = (f_max - fp[k]) * inv_f;
     }
   }
   /// The winch slack of torque tau (N m).
-  template <class T>
+  template <class C, class T>
   [[gnu::always_inline]] static T winch_slack(const C& c, const T& tau) {
     return (c.tau_max_ - tau) * c.inv_tau_;
+  }
+  /// The slacks of a quadrotor with one cable at the tensions t: SingleCableFeasibility::slacks_of
+  /// (c a SingleCableFeasibility), or on LaneCables each lane its own cable's (the same steps).
+  template <class C, class T>
+  [[gnu::always_inline]] static bool one_cable(const C& c, const T& t, T* out) {
+    // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit
+    // as §3) in the same order, on T (the thrust's direction over a segment with derivatives
+    // from its geometry: thrust_of). A select the kernel makes per point is made here only where
+    // it holds over the whole interval; where it does not, the enclosure is refused (false).
+    T b3[3], fz;
+    int r;
+    if constexpr (requires { c.low_; }) {
+      r = thrust_of(t, c.v_.x(), c.v_.y(), c.v_.z(), c.W_, b3, fz, c.low_);
+    } else {
+      r = thrust_of(t, c.v_.x(), c.v_.y(), c.v_.z(), c.W_, b3, fz);
+    }
+    if (r < 1) return false;
+    Body<T> o;
+    if (!body(c, b3, o)) return false;
+    T vb[3], mb[3], xI[3], tau;
+    in_body(c, o, b3, vb);
+    weight_moment(c, o, mb);
+    if (!exit_point(c, t, vb, xI, tau)) return false;
+    // t * (...): with t >= 0 (always, on ranges from tension_min >= 0) a product with a
+    // non-negative factor, and for the derivative (t x)' = x + t x' (T is seeded with t' = 1).
+    const bool t_nonneg = nonneg(t);
+    const auto times = [&](const T& x) { return t_nonneg ? times_t(t, x) : t * x; };
+    const T m[3] = {mb[0] + times(xI[1] * vb[2] - xI[2] * vb[1]),
+                    mb[1] + times(xI[2] * vb[0] - xI[0] * vb[2]),
+                    mb[2] + times(xI[0] * vb[1] - xI[1] * vb[0])};
+    propeller_slacks(c, fz, m, out);
+    if (c.count() == 9) out[8] = winch_slack(c, tau);
+    return true;
+  }
+  /// The exit kind of a cable (a select of the kernel, shared by the lanes of a batch).
+  static ExitKind exit_of(const SingleCableFeasibility& c) { return c.exit_; }
+  /// Lanes 0..W) of `out` from the cables hc[0..W) (equal exit kinds: the caller checks);
+  /// `low_` only `with_low` (segments use it, points do not). Each
+  /// vector is built from the lanes' doubles and stored whole (stored lane by lane, its first
+  /// load would wait for the 8 stores to retire: a store-forwarding stall per constant).
+  template <int W>
+  [[gnu::always_inline]] static void load(const SingleCableFeasibility* const* hc,
+                                          LaneCables<W>& out, bool with_low) {
+    using V = typename LaneCables<W>::V;
+    const auto lanes = [hc](auto get) {
+      V v;
+      for (int l = 0; l < W; ++l)
+        v[l] = get(*hc[l]);
+      return v;
+    };
+    using F = SingleCableFeasibility;
+    out.exit_ = hc[0]->exit_;
+    out.count_ = hc[0]->count();
+    for (int r = 0; r < 3; ++r) {
+      out.v_.c[r] = lanes([r](const F& c) { return c.v_[r]; });
+      out.WxG_.c[r] = lanes([r](const F& c) { return c.WxG_[r]; });
+      out.xw_.c[r] = lanes([r](const F& c) { return c.xw_[r]; });
+      out.point_.c[r] = lanes([r](const F& c) { return c.point_[r]; });
+      for (int k = 0; k < 3; ++k)
+        out.Rw_.m[3 * r + k] = lanes([r, k](const F& c) { return c.Rw_(r, k); });
+    }
+    out.W_ = lanes([](const F& c) { return c.W_; });
+    out.cy_ = lanes([](const F& c) { return c.cy_; });
+    out.sy_ = lanes([](const F& c) { return c.sy_; });
+    out.inv2r_ = lanes([](const F& c) { return c.inv2r_; });
+    out.inv4k_ = lanes([](const F& c) { return c.inv4k_; });
+    out.f_min_ = lanes([](const F& c) { return c.f_min_; });
+    out.f_max_ = lanes([](const F& c) { return c.f_max_; });
+    out.inv_f_ = lanes([](const F& c) { return c.inv_f_; });
+    out.rd_ = lanes([](const F& c) { return c.rd_; });
+    out.tau_max_ = lanes([](const F& c) { return c.tau_max_; });
+    out.inv_tau_ = lanes([](const F& c) { return c.inv_tau_; });
+    out.a_ = lanes([](const F& c) { return c.a_; });
+    out.side_rd_ = lanes([](const F& c) { return c.side_rd_; });
+    if (with_low) {  // once per cable (the lanes of one cable are adjacent)
+      V low;
+      for (int l = 0; l < W; ++l) {
+        const F& c = *hc[l];
+        low[l] = l > 0 && hc[l] == hc[l - 1]
+                     ? low[l - 1]
+                     : low_norm(ComputeLow{}, c.v_.x(), c.v_.y(), c.v_.z(), c.W_);
+      }
+      out.low_ = low;
+    }
   }
 };
 /// A thrust's enclosures (direction b3 and length, each with its derivative) into `out`.

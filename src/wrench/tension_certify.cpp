@@ -10,12 +10,98 @@
 #include <cmath>
 
 #include "certify_batch.hpp"
+#include "certify_classify.hpp"
 #include "certify_interval.hpp"
 #include "vacts/wrench/tension_bracketing.hpp"
 
 namespace vacts::wrench {
 
 using namespace certify;  // the interval types (src/wrench/certify_interval.hpp)
+
+namespace certify {
+
+/// The decision of `classify` on one segment [a, b] (N) of the range (whose top is `hi`) from
+/// the enclosures g of its nc slacks over it (value and derivative) and ga, gb at its ends:
+/// true, with seg.kind (and for a boundary seg.constraint and seg.rising) set, where they decide
+/// it; false where it must be bisected.
+bool decide(int nc, const D* g, const I* ga, const I* gb, double a, double b, double hi,
+            double min_width, bool top_of_range, CertifiedSegment& seg) {
+  using K = CertifiedSegment::Kind;
+  const I w(0.0, b - a);  // x - a and b - x over the segment (upward: encloses b - a)
+  int negative = -1, unsure = 0, crossing = -1, falling = 0, rising = 0;
+  bool winch = false, propeller = false;
+  int end_falling = -1, end_unsure = 0;  // at the top of the range: see below
+  bool all_positive = true;
+  for (int k = 0; k < nc; ++k) {
+    // Where the natural enclosure decides the sign, every range below decides it the same
+    // way (each is inside it: the end enclosures are those of sub-intervals, interval
+    // arithmetic with outward rounding is inclusion-monotone, and an empty intersection
+    // falls back to it), so it is taken at once.
+    if (g[k].v.lower() >= 0.0) continue;
+    if (g[k].v.upper() < 0.0) {
+      negative = k;
+      break;
+    }
+    const I& d = g[k].d;
+    const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
+    const I range = slack_range(g[k].v, d, ga[k], gb[k], w);
+    if (range.upper() < 0.0) {
+      negative = k;
+      break;
+    }
+    if (range.lower() >= 0.0) continue;
+    all_positive = false;
+    ++unsure;
+    const bool falls = ga[k].lower() >= 0.0 && gb[k].upper() < 0.0;
+    const bool rises = ga[k].upper() < 0.0 && gb[k].lower() >= 0.0;
+    if (monotone && d.upper() < 0.0 && ga[k].lower() >= 0.0) {
+      end_falling = k;
+      ++end_unsure;
+    }
+    if (monotone && (falls || rises || top_of_range)) {
+      if (falls || rises) crossing = k;
+      falling += falls ? 1 : 0;
+      rising += rises ? 1 : 0;
+      (is_winch_constraint(k) ? winch : propeller) = true;
+    }
+  }
+  if (negative >= 0) {
+    seg.kind = K::infeasible;
+    return true;
+  }
+  if (all_positive) {
+    seg.kind = K::feasible;
+    return true;
+  }
+  // Every unsure slack monotone and crossing zero the same way (several at once: a symmetric
+  // configuration whose propellers reach a bound together): the feasible part of the segment
+  // is one half of it, so the segment holds exactly one boundary. Its limit must be one kind.
+  if (crossing >= 0 && (falling == unsure || rising == unsure) && !(winch && propeller)) {
+    seg.kind = K::boundary;
+    seg.constraint = crossing;
+    seg.rising = ga[crossing].upper() < 0.0;
+    return true;
+  }
+  // The last segment of the range, below the end accuracy, every undecided slack falling
+  // from >= 0 to ~0 at the top (attach = COM: all four propellers reach f_max exactly at the
+  // thrust bound t_thrust, beyond which nothing is feasible): the piece ends in it, to the end
+  // accuracy. Only at the top: elsewhere a feasible segment could follow.
+  if (top_of_range && b == hi && b - a <= min_width && end_unsure == unsure &&
+      !(winch && propeller)) {
+    seg.kind = K::boundary;
+    seg.constraint = end_falling;
+    seg.rising = false;
+    return true;
+  }
+  return false;
+}
+
+/// The limit a boundary of slack `constraint` gives its piece.
+Limit limit_of(int constraint) {
+  return is_winch_constraint(constraint) ? Limit::winch_torque : Limit::propeller;
+}
+
+}  // namespace certify
 
 namespace {
 
@@ -84,77 +170,9 @@ int classify(const SingleCableFeasibility& hc, const Segment& first, double hi, 
       ok = p.ok_a && p.ok_b && segment_enclosure(hc, p.a, p.b, own);
     }
     ++enclosures;
-    if (ok) {
-      const I w(0.0, p.b - p.a);  // x - a and b - x over the segment (upward: encloses b - a)
-      int negative = -1, unsure = 0, crossing = -1, falling = 0, rising = 0;
-      bool winch = false, propeller = false;
-      int end_falling = -1, end_unsure = 0;  // at the top of the range: see below
-      bool all_positive = true;
-      for (int k = 0; k < nc; ++k) {
-        // Where the natural enclosure decides the sign, every range below decides it the same
-        // way (each is inside it: the end enclosures are those of sub-intervals, interval
-        // arithmetic with outward rounding is inclusion-monotone, and an empty intersection
-        // falls back to it), so it is taken at once.
-        if (g[k].v.lower() >= 0.0) continue;
-        if (g[k].v.upper() < 0.0) {
-          negative = k;
-          break;
-        }
-        const I& d = g[k].d;
-        const bool monotone = d.lower() > 0.0 || d.upper() < 0.0;
-        const I range = slack_range(g[k].v, d, p.ga[k], p.gb[k], w);
-        if (range.upper() < 0.0) {
-          negative = k;
-          break;
-        }
-        if (range.lower() >= 0.0) continue;
-        all_positive = false;
-        ++unsure;
-        const bool falls = p.ga[k].lower() >= 0.0 && p.gb[k].upper() < 0.0;
-        const bool rises = p.ga[k].upper() < 0.0 && p.gb[k].lower() >= 0.0;
-        if (monotone && d.upper() < 0.0 && p.ga[k].lower() >= 0.0) {
-          end_falling = k;
-          ++end_unsure;
-        }
-        if (monotone && (falls || rises || top_of_range)) {
-          if (falls || rises) crossing = k;
-          falling += falls ? 1 : 0;
-          rising += rises ? 1 : 0;
-          (is_winch_constraint(k) ? winch : propeller) = true;
-        }
-      }
-      if (negative >= 0) {
-        seg.kind = K::infeasible;
-        full = !emit(segs, seg) || full;
-        goto next;
-      }
-      if (all_positive) {
-        seg.kind = K::feasible;
-        full = !emit(segs, seg) || full;
-        goto next;
-      }
-      // Every unsure slack monotone and crossing zero the same way (several at once: a symmetric
-      // configuration whose propellers reach a bound together): the feasible part of the segment
-      // is one half of it, so the segment holds exactly one boundary. Its limit must be one kind.
-      if (crossing >= 0 && (falling == unsure || rising == unsure) && !(winch && propeller)) {
-        seg.kind = K::boundary;
-        seg.constraint = crossing;
-        seg.rising = p.ga[crossing].upper() < 0.0;
-        full = !emit(segs, seg) || full;
-        goto next;
-      }
-      // The last segment of the range, below the end accuracy, every undecided slack falling
-      // from >= 0 to ~0 at the top (attach = COM: all four propellers reach f_max exactly at the
-      // thrust bound t_thrust, beyond which nothing is feasible): the piece ends in it, to the end
-      // accuracy. Only at the top: elsewhere a feasible segment could follow.
-      if (top_of_range && p.b == hi && p.b - p.a <= min_width && end_unsure == unsure &&
-          !(winch && propeller)) {
-        seg.kind = K::boundary;
-        seg.constraint = end_falling;
-        seg.rising = false;
-        full = !emit(segs, seg) || full;
-        goto next;
-      }
+    if (ok && decide(nc, g, p.ga, p.gb, p.a, p.b, hi, min_width, top_of_range, seg)) {
+      full = !emit(segs, seg) || full;
+      goto next;
     }
     {  // undecided: bisect (a block, so that `goto next` above skips no initialisation)
       const double m = 0.5 * p.a + 0.5 * p.b;
@@ -268,10 +286,6 @@ int classify_cut(const SingleCableFeasibility& hc, double lo, double hi, const d
                            gs + static_cast<std::ptrdiff_t>(l) * 9, p.ok_a && p.ok_b && oks[l]);
   }
   return enclosures;
-}
-
-Limit limit_of(int constraint) {
-  return is_winch_constraint(constraint) ? Limit::winch_torque : Limit::propeller;
 }
 
 struct Piece {
@@ -482,8 +496,21 @@ void certify_tension_intervals(const CertifyJob* jobs, int n, double tol, double
     const int m = std::min(kMaxJobs, n - k0);
     {
       const RoundingGuard guard;  // upward for every cable's enclosures; the caller's mode after
+      // The tight certificates first, a group's enclosures in shared batches; the cuts where
+      // one does not close.
+      bool done[kMaxJobs];
+      for (int k = 0; k < m; ++k) {
+        jobs[k0 + k].found->certified = false;
+        jobs[k0 + k].found->corrected = false;
+      }
+      for (int g = 0; g < m; g += kTightJobs)
+        certify_tight(jobs + k0 + g, std::min(kTightJobs, m - g), tol, min_width, done + g);
       for (int k = 0; k < m; ++k) {
         const CertifyJob& j = jobs[k0 + k];
+        if (done[k]) {
+          segmented[k] = false;
+          continue;
+        }
         segmented[k] = certify_segments(*j.hc, j.lo, j.hi, j.capped, min_width, *j.found,
                                         scratch[k0 + k], j.guide);
       }

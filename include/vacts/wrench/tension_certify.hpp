@@ -79,6 +79,16 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b);
 void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, const double* b, int n,
                           int lanes, bool derivative, bool* ok, SlackEnclosure* out);
 
+/// The enclosures of a row's cables in shared batches (docs/model.md §11 "Tight certificate"),
+/// for tests and benchmarks: n <= 16 items of the one-cable quadrotors hc[l], the first
+/// `n_points` the plain intervals of the points a[l], the others the segments [a[l], b[l]] (N)
+/// with derivatives, evaluated together with each lane's own cable's constants (8 lanes with
+/// AVX-512, 4 with AVX2, else 2; points that fill no whole batch in the segments' last batch
+/// where it has room). ok[l], out[l * 9 + k] as enclose_slacks_batch (dlower = dupper = 0 for a
+/// point); the bounds must be lane l's one by one.
+void enclose_cables_batch(const SingleCableFeasibility* const* hc, const double* a,
+                          const double* b, int n, int n_points, bool* ok, SlackEnclosure* out);
+
 /// Certifies, or corrects, the scan's `found` = tension_interval's result over [lo, hi] (N, the
 /// scan's range) of the quadrotor `hc` describes: bisects [lo, hi] until every segment is
 /// feasible, infeasible or one boundary (or narrower than `min_width`, N: unknown), then compares
