@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "support/case_study.hpp"
 #include "support/coupled_systems.hpp"
@@ -132,6 +133,43 @@ void BM_CertifyEnclosureBatch(benchmark::State& state) {
 BENCHMARK(BM_CertifyEnclosureBatch)
     ->ArgsProduct({{1, 2, 4, 8}, {0, 1}})
     ->ArgNames({"lanes", "derivative"});
+
+/// The shared batches of a case-study row's tight certificates (docs/model.md §11 "Tight
+/// certificate"): its 3 cables' 9 points and 6 segments, each lane with its own cable's
+/// constants (with AVX-512 one batch of 8 points and one of 6 segments and a point), the
+/// rounding mode set and restored once.
+void BM_CertifyCableBatch(benchmark::State& state) {
+  const model::System s = case_study();
+  std::vector<SingleCableFeasibility> cables;
+  for (int j = 0; j < 3; ++j) {
+    QuadStaticsModel q;
+    build_statics_model(s, j, &j, 1, q);
+    cables.emplace_back(q);
+  }
+  const double B[3] = {3.859, 3.230, 4.186}, top = 8.011, delta = top / 64.0, e = 2e-9;
+  const SingleCableFeasibility* hc[15];
+  double a[15], b[15];
+  for (int j = 0; j < 3; ++j) {
+    const double p[3] = {B[j] - delta, B[j] - e, B[j] + e};
+    for (int i = 0; i < 3; ++i) {
+      hc[3 * j + i] = &cables[static_cast<size_t>(j)];
+      a[3 * j + i] = b[3 * j + i] = p[i];
+    }
+    hc[9 + 2 * j] = hc[10 + 2 * j] = &cables[static_cast<size_t>(j)];
+    a[9 + 2 * j] = 0.0;
+    b[9 + 2 * j] = p[0];
+    a[10 + 2 * j] = p[0];
+    b[10 + 2 * j] = top;
+  }
+  bool ok[15];
+  SlackEnclosure out[15 * 9];
+  for (auto _ : state) {
+    enclose_cables_batch(hc, a, b, 15, 9, ok, out);
+    benchmark::DoNotOptimize(out[0].lower);
+  }
+  state.SetItemsProcessed(15 * state.iterations());
+}
+BENCHMARK(BM_CertifyCableBatch);
 
 void BM_Statics(benchmark::State& state) {
   const model::System s = case_study();

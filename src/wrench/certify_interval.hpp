@@ -386,16 +386,30 @@ inline I slack_range(const I& v, const I& d, const I& ga, const I& gb, const I& 
 }
 
 /// Saves the caller's rounding mode, sets it upward, restores it on destruction (also when an
-/// exception leaves the scope).
+/// exception leaves the scope). On x86-64 the mode of the SSE/AVX unit alone (MXCSR's rounding
+/// field): every operation of these types, and every double operation of x86-64 code, runs
+/// there (the x87 unit serves long double only, which the certification never uses), and
+/// fesetround, which sets the x87 control word as well, costs twice as much. Elsewhere
+/// fesetround.
 class RoundingGuard {
  public:
+#if defined(__x86_64__)
+  static constexpr unsigned kRounding = 0x6000u, kUpward = 0x4000u;  // MXCSR bits 13-14
+  RoundingGuard() : saved_(_mm_getcsr()) { _mm_setcsr((saved_ & ~kRounding) | kUpward); }
+  ~RoundingGuard() { _mm_setcsr(saved_); }
+#else
   RoundingGuard() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
   ~RoundingGuard() { std::fesetround(saved_); }
+#endif
   RoundingGuard(const RoundingGuard&) = delete;
   RoundingGuard& operator=(const RoundingGuard&) = delete;
 
  private:
+#if defined(__x86_64__)
+  unsigned saved_;
+#else
   int saved_;
+#endif
 };
 
 /// The type of a constant per lane for J (none for I).
