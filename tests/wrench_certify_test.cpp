@@ -586,6 +586,72 @@ TEST(CertifiedTension, RoundingModeIsRestored) {
   EXPECT_EQ(one + tiny, 1.0);
 }
 
+TEST(CertifiedTension, TightCertificateAgreesWithTheCuts) {
+  // docs/model.md §11 "Tight certificate": where it closes it only confirms the scan's result,
+  // so the certified row must be the one the cuts alone give (certified, corrected, the piece,
+  // its ends bitwise, the limit). Random systems (f_min up to 3 N: pieces that start above
+  // tension_min, a rising end) and the case study from 0 to 85 degrees; the tight certificate
+  // must close on most rows, with both kinds of end.
+  const unsigned seed = 20261225;
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  int compared = 0, tight = 0, rising = 0, fell_back = 0;
+  const auto check = [&](const QuadStaticsModel& q, const std::string& what) {
+    const double lo = q.cable[0].tension_min, hi = range_hi(q);
+    if (!(hi > lo)) return;
+    const bool capped = q.cable[0].tension_cap < thrust_tension_bound(q);
+    const SingleCableFeasibility hc(q);
+    const TensionInterval scan = tension_interval(q, Options{});
+    ScanBoundaries guide;
+    guide.n = 0;
+    if (scan.pieces == 1 && scan.lo > lo) guide.t[guide.n++] = scan.lo;
+    if (scan.pieces == 1 && scan.hi < hi) guide.t[guide.n++] = scan.hi;
+    CertifyScratch scratch;
+    TensionInterval with = scan, without = scan;
+    certify_tension_interval(hc, lo, hi, capped, 1e-9, 4e-9, with, scratch, &guide, true);
+    certify_tension_interval(hc, lo, hi, capped, 1e-9, 4e-9, without, scratch, &guide, false);
+    ASSERT_EQ(with.certified, without.certified) << what;
+    ASSERT_EQ(with.corrected, without.corrected) << what;
+    ASSERT_EQ(with.pieces, without.pieces) << what;
+    ASSERT_EQ(with.limit, without.limit) << what;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(with.lo), std::bit_cast<std::uint64_t>(without.lo))
+        << what;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(with.hi), std::bit_cast<std::uint64_t>(without.hi))
+        << what;
+    ++compared;
+    // Closed by the tight certificate: at most 9 enclosures (6 points, 3 segments) and the range's
+    // 2 ends, against the cuts' 15 at least.
+    if (with.certified && with.enclosures <= 11) {
+      ++tight;
+      rising += scan.lo > lo ? 1 : 0;
+    } else {
+      ++fell_back;
+    }
+  };
+  for (int trial = 0; trial < 60; ++trial) {
+    const System s = random_system(rng);
+    for (int j = 0; j < 3; ++j) {
+      check(model_of(s, j), "trial " + std::to_string(trial) + " quadrotor " + std::to_string(j));
+    }
+  }
+  for (double incl = 0.0; incl <= 85.0; incl += 5.0) {
+    const System s = vacts::testing::case_study_system(true, incl);
+    for (int j = 0; j < 3; ++j) {
+      check(model_of(s, j),
+            "case study " + std::to_string(incl) + " quadrotor " + std::to_string(j));
+    }
+  }
+  std::printf(
+      "%d intervals compared: %d closed by the tight certificate (%d with a rising end), "
+      "%d by the cuts\n",
+      compared, tight, rising, fell_back);
+  EXPECT_GT(compared, 150);
+  EXPECT_GT(tight, compared / 3);
+  EXPECT_GT(rising, 5);
+  EXPECT_GT(fell_back, 0);
+  EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+}
+
 TEST(CertifiedTension, RandomSystemsAgainstADenseScan) {
   // Seeded random systems: every certified interval against a 10^5-point scan of h. No sample of
   // the scan is feasible outside the reported piece's piece structure: the count of feasible runs

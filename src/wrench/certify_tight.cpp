@@ -182,7 +182,7 @@ void certify_tight(const CertifyJob* jobs, int m, double tol, double min_width, 
   for (int k = 0; k < m; ++k) {
     const CertifyJob& j = jobs[k];
     done[k] = false;
-    planned[k] = plan_tight(j.lo, j.hi, tol, j.guide, *j.found, t[k]);
+    planned[k] = j.tight && plan_tight(j.lo, j.hi, tol, j.guide, *j.found, t[k]);
     if (!planned[k]) continue;
     for (int i = 0; i < 6; ++i) {
       const bool used = i < 3 ? t[k].rising : t[k].falling;

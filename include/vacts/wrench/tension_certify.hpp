@@ -86,8 +86,8 @@ void enclose_slacks_batch(const SingleCableFeasibility& hc, const double* a, con
 /// AVX-512, 4 with AVX2, else 2; points that fill no whole batch in the segments' last batch
 /// where it has room). ok[l], out[l * 9 + k] as enclose_slacks_batch (dlower = dupper = 0 for a
 /// point); the bounds must be lane l's one by one.
-void enclose_cables_batch(const SingleCableFeasibility* const* hc, const double* a,
-                          const double* b, int n, int n_points, bool* ok, SlackEnclosure* out);
+void enclose_cables_batch(const SingleCableFeasibility* const* hc, const double* a, const double* b,
+                          int n, int n_points, bool* ok, SlackEnclosure* out);
 
 /// Certifies, or corrects, the scan's `found` = tension_interval's result over [lo, hi] (N, the
 /// scan's range) of the quadrotor `hc` describes: bisects [lo, hi] until every segment is
@@ -104,9 +104,13 @@ void enclose_cables_batch(const SingleCableFeasibility* const* hc, const double*
 /// than 6 such cuts inside the range (or no guide) the widest pieces are halved up to 6 cuts. A
 /// boundary the scan missed, or a wrong one, only costs the bisection of the segments around it:
 /// the guide chooses where to cut, never what is proven.
+///
+/// `tight`: try the tight certificate first (docs/model.md §11 "Tight certificate"); false only
+/// for tests, which hold the results equal either way.
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
-                              CertifyScratch& scratch, const ScanBoundaries* guide = nullptr);
+                              CertifyScratch& scratch, const ScanBoundaries* guide = nullptr,
+                              bool tight = true);
 
 /// One cable of certify_tension_intervals: certify_tension_interval's arguments.
 struct CertifyJob {
@@ -115,6 +119,7 @@ struct CertifyJob {
   bool capped = false;
   const ScanBoundaries* guide = nullptr;
   TensionInterval* found = nullptr;
+  bool tight = true;  ///< try the tight certificate first (false: the cuts alone, for tests)
 };
 
 /// certify_tension_interval of n cables (a row's quadrotors: tension_intervals), scratch[k] for
