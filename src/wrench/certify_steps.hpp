@@ -330,36 +330,38 @@ struct CertifySteps {
   [[gnu::always_inline]] static void load(const SingleCableFeasibility* const* hc,
                                           LaneCables<W>& out, bool with_low) {
     using V = typename LaneCables<W>::V;
-    const auto lanes = [hc](auto get) {
+    // Into `to` through a local vector (a lambda that returned one would pass a vector by value,
+    // which GCC's link-time optimisation warns changes the ABI where the caller lacks AVX).
+    const auto lanes = [hc](V& to, auto get) {
       V v;
       for (int l = 0; l < W; ++l)
         v[l] = get(*hc[l]);
-      return v;
+      to = v;
     };
     using F = SingleCableFeasibility;
     out.exit_ = hc[0]->exit_;
     out.count_ = hc[0]->count();
     for (int r = 0; r < 3; ++r) {
-      out.v_.c[r] = lanes([r](const F& c) { return c.v_[r]; });
-      out.WxG_.c[r] = lanes([r](const F& c) { return c.WxG_[r]; });
-      out.xw_.c[r] = lanes([r](const F& c) { return c.xw_[r]; });
-      out.point_.c[r] = lanes([r](const F& c) { return c.point_[r]; });
+      lanes(out.v_.c[r], [r](const F& c) { return c.v_[r]; });
+      lanes(out.WxG_.c[r], [r](const F& c) { return c.WxG_[r]; });
+      lanes(out.xw_.c[r], [r](const F& c) { return c.xw_[r]; });
+      lanes(out.point_.c[r], [r](const F& c) { return c.point_[r]; });
       for (int k = 0; k < 3; ++k)
-        out.Rw_.m[3 * r + k] = lanes([r, k](const F& c) { return c.Rw_(r, k); });
+        lanes(out.Rw_.m[3 * r + k], [r, k](const F& c) { return c.Rw_(r, k); });
     }
-    out.W_ = lanes([](const F& c) { return c.W_; });
-    out.cy_ = lanes([](const F& c) { return c.cy_; });
-    out.sy_ = lanes([](const F& c) { return c.sy_; });
-    out.inv2r_ = lanes([](const F& c) { return c.inv2r_; });
-    out.inv4k_ = lanes([](const F& c) { return c.inv4k_; });
-    out.f_min_ = lanes([](const F& c) { return c.f_min_; });
-    out.f_max_ = lanes([](const F& c) { return c.f_max_; });
-    out.inv_f_ = lanes([](const F& c) { return c.inv_f_; });
-    out.rd_ = lanes([](const F& c) { return c.rd_; });
-    out.tau_max_ = lanes([](const F& c) { return c.tau_max_; });
-    out.inv_tau_ = lanes([](const F& c) { return c.inv_tau_; });
-    out.a_ = lanes([](const F& c) { return c.a_; });
-    out.side_rd_ = lanes([](const F& c) { return c.side_rd_; });
+    lanes(out.W_, [](const F& c) { return c.W_; });
+    lanes(out.cy_, [](const F& c) { return c.cy_; });
+    lanes(out.sy_, [](const F& c) { return c.sy_; });
+    lanes(out.inv2r_, [](const F& c) { return c.inv2r_; });
+    lanes(out.inv4k_, [](const F& c) { return c.inv4k_; });
+    lanes(out.f_min_, [](const F& c) { return c.f_min_; });
+    lanes(out.f_max_, [](const F& c) { return c.f_max_; });
+    lanes(out.inv_f_, [](const F& c) { return c.inv_f_; });
+    lanes(out.rd_, [](const F& c) { return c.rd_; });
+    lanes(out.tau_max_, [](const F& c) { return c.tau_max_; });
+    lanes(out.inv_tau_, [](const F& c) { return c.inv_tau_; });
+    lanes(out.a_, [](const F& c) { return c.a_; });
+    lanes(out.side_rd_, [](const F& c) { return c.side_rd_; });
     if (with_low) {  // once per cable (the lanes of one cable are adjacent)
       V low;
       for (int l = 0; l < W; ++l) {
