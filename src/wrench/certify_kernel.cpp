@@ -258,11 +258,12 @@ template <int W>
     ok[l] = segment_enclosure(*hc[l], a[l], b[l], out + static_cast<std::ptrdiff_t>(l) * 9);
 }
 
-/// One batch of W lanes of CableBatch: its points (if any) and its segments (if any), the lanes'
-/// constants loaded once where both have the same cables.
+/// One batch of W lanes of CableBatch from lane i: its points (if i < np, the points it evaluates
+/// as points) and its segments (if i < ns, with the points moved into them), the lanes' constants
+/// loaded once where both have the same cables.
 template <int W>
-[[gnu::always_inline]] inline void cable_batch(CableBatch& e, int i) {
-  const bool points = i < e.np, segments = i < e.ns;
+[[gnu::always_inline]] inline void cable_batch(CableBatch& e, int i, int np, int ns) {
+  const bool points = i < np, segments = i < ns;
   const bool same = points && segments && std::equal(e.ph + i, e.ph + i + W, e.sh + i);
   detail::LaneCables<W> c;
   if (points) {
@@ -276,25 +277,26 @@ template <int W>
                                 e.gs + static_cast<std::ptrdiff_t>(i) * 9);
   }
 }
-[[gnu::noinline]] void cable_batch2(CableBatch& e, int i) {
-  cable_batch<2>(e, i);
+[[gnu::noinline]] void cable_batch2(CableBatch& e, int i, int np, int ns) {
+  cable_batch<2>(e, i, np, ns);
 }
 #if defined(__GNUC__) && defined(__x86_64__)
-[[gnu::target("avx2"), gnu::flatten, gnu::noinline]] void cable_batch4(CableBatch& e, int i) {
-  cable_batch<4>(e, i);
+[[gnu::target("avx2"), gnu::flatten, gnu::noinline]] void cable_batch4(CableBatch& e, int i, int np,
+                                                                       int ns) {
+  cable_batch<4>(e, i, np, ns);
 }
 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::flatten, gnu::noinline]] void cable_batch8(
-    CableBatch& e, int i) {
-  cable_batch<8>(e, i);
+    CableBatch& e, int i, int np, int ns) {
+  cable_batch<8>(e, i, np, ns);
 }
 #else
-void cable_batch4(CableBatch& e, int i) {
-  cable_batch2(e, i);
-  cable_batch2(e, i + 2);
+void cable_batch4(CableBatch& e, int i, int np, int ns) {
+  cable_batch2(e, i, np, ns);
+  cable_batch2(e, i + 2, np, ns);
 }
-void cable_batch8(CableBatch& e, int i) {
-  cable_batch4(e, i);
-  cable_batch4(e, i + 4);
+void cable_batch8(CableBatch& e, int i, int np, int ns) {
+  cable_batch4(e, i, np, ns);
+  cable_batch4(e, i + 4, np, ns);
 }
 #endif
 
@@ -341,15 +343,11 @@ void CableBatch::evaluate() {
   };
   pad(ph, pt, nullptr, n_points);
   pad(sh, sa, sb, n_segments);
-  const int np_all = np, ns_all = ns;
-  np = n_points;
-  ns = n_segments;
-  for (int i = 0; i < std::max(np, ns); i += width) {
-    width == 8 ? cable_batch8(*this, i)
-               : (width == 4 ? cable_batch4(*this, i) : cable_batch2(*this, i));
+  for (int i = 0; i < std::max(n_points, n_segments); i += width) {
+    width == 8 ? cable_batch8(*this, i, n_points, n_segments)
+               : (width == 4 ? cable_batch4(*this, i, n_points, n_segments)
+                             : cable_batch2(*this, i, n_points, n_segments));
   }
-  np = np_all;
-  ns = ns_all;
   for (int i = 0; i < moved; ++i) {
     const int p = n_points + i, q = ns + i;
     okp[p] = oks[q];
