@@ -26,9 +26,10 @@ endif()
 # GCC's intermediate code beside their machine code (fat), and `vacts` alone is linked with -flto,
 # so that calls across files of a sweep row's path inline (the refinement's steps, the row's
 # models, the formatting: ~2-3 % of the million's CPU per row, docs/sweep.md "Figures").
-# Tests, benchmarks and the Python module link the machine code as before (an LTO link of each
-# would add minutes to a build). No value changes: the kernel's files keep -ffp-contract=off and
-# -frounding-math per function, and nothing is compiled with -ffast-math.
+# Tests, benchmarks, the Python module and the installed package's users link the machine code,
+# with -fno-lto (below the umbrella; an LTO link of each would add minutes to a build). No value
+# changes: the kernel's files keep -ffp-contract=off and -frounding-math per function, and nothing
+# is compiled with -ffast-math.
 option(VACTS_LTO "Link the vacts program with link-time optimisation (GCC Release builds)" ON)
 set(VACTS_LTO_COMPILE)
 if(VACTS_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT VACTS_SANITIZE AND
@@ -233,6 +234,23 @@ foreach(area IN LISTS VACTS_AREAS)
 endforeach()
 add_library(vacts::vacts ALIAS vacts_all)
 add_library(vacts::core ALIAS vacts_all)
+if(VACTS_LTO_COMPILE)
+  # Every program but `vacts` that links a library of vacts (the tests, the benchmarks, the Python
+  # module and the installed package's users, of any area) links its machine code. Without
+  # -fno-lto GCC 12 takes -flto from the fat objects' own options and optimises each such link
+  # whole again: 60-90 s per test program on the CI's 2 cores instead of 0.5 s, most of a clean
+  # build's time.
+  foreach(lib IN ITEMS vacts_hull vacts_text)
+    list(APPEND VACTS_LTO_LIBS ${lib})
+  endforeach()
+  foreach(area IN LISTS VACTS_AREAS)
+    list(APPEND VACTS_LTO_LIBS vacts_${area})
+  endforeach()
+  foreach(lib IN LISTS VACTS_LTO_LIBS)
+    target_link_options(${lib} INTERFACE
+                        $<$<NOT:$<STREQUAL:$<TARGET_PROPERTY:NAME>,vacts>>:-fno-lto>)
+  endforeach()
+endif()
 
 # The program: the CLI only parses and wires.
 file(GLOB VACTS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
