@@ -589,13 +589,23 @@ TEST(CertifiedTension, RoundingModeIsRestored) {
 TEST(CertifiedTension, TightCertificateAgreesWithTheCuts) {
   // docs/model.md §11 "Tight certificate": where it closes it only confirms the scan's result,
   // so the certified row must be the one the cuts alone give (certified, corrected, the piece,
-  // its ends bitwise, the limit). Random systems (f_min up to 3 N: pieces that start above
-  // tension_min, a rising end) and the case study from 0 to 85 degrees; the tight certificate
-  // must close on most rows, with both kinds of end.
+  // its ends bitwise, the limit), with its first round alone and with its second too. Random
+  // systems (f_min up to 3 N: pieces that start above tension_min, a rising end) and the case
+  // study from 0 to 85 degrees (and at 55 and 56, where the first round's outer segments do not
+  // prove the end and the second round's split ones do); the tight certificate must close on
+  // most rows, with both kinds of end and in both rounds.
   const unsigned seed = 20261225;
   std::printf("seed %u\n", seed);
   std::mt19937_64 rng(seed);
-  int compared = 0, tight = 0, rising = 0, fell_back = 0;
+  int compared = 0, tight = 0, rising = 0, second = 0, fell_back = 0;
+  const auto same = [](const TensionInterval& a, const TensionInterval& b, const std::string& w) {
+    ASSERT_EQ(a.certified, b.certified) << w;
+    ASSERT_EQ(a.corrected, b.corrected) << w;
+    ASSERT_EQ(a.pieces, b.pieces) << w;
+    ASSERT_EQ(a.limit, b.limit) << w;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.lo), std::bit_cast<std::uint64_t>(b.lo)) << w;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.hi), std::bit_cast<std::uint64_t>(b.hi)) << w;
+  };
   const auto check = [&](const QuadStaticsModel& q, const std::string& what) {
     const double lo = q.cable[0].tension_min, hi = range_hi(q);
     if (!(hi > lo)) return;
@@ -607,23 +617,22 @@ TEST(CertifiedTension, TightCertificateAgreesWithTheCuts) {
     if (scan.pieces == 1 && scan.lo > lo) guide.t[guide.n++] = scan.lo;
     if (scan.pieces == 1 && scan.hi < hi) guide.t[guide.n++] = scan.hi;
     CertifyScratch scratch;
-    TensionInterval with = scan, without = scan;
-    certify_tension_interval(hc, lo, hi, capped, 1e-9, 4e-9, with, scratch, &guide, true);
-    certify_tension_interval(hc, lo, hi, capped, 1e-9, 4e-9, without, scratch, &guide, false);
-    ASSERT_EQ(with.certified, without.certified) << what;
-    ASSERT_EQ(with.corrected, without.corrected) << what;
-    ASSERT_EQ(with.pieces, without.pieces) << what;
-    ASSERT_EQ(with.limit, without.limit) << what;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(with.lo), std::bit_cast<std::uint64_t>(without.lo))
-        << what;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(with.hi), std::bit_cast<std::uint64_t>(without.hi))
-        << what;
+    TensionInterval both = scan, first = scan, cuts = scan;
+    certify_tension_interval(hc, lo, hi, capped, 1e-9, 4e-9, both, scratch, &guide, 2);
+    certify_tension_interval(hc, lo, hi, capped, 1e-9, 4e-9, first, scratch, &guide, 1);
+    certify_tension_interval(hc, lo, hi, capped, 1e-9, 4e-9, cuts, scratch, &guide, 0);
+    same(both, cuts, what + " (both rounds)");
+    same(first, cuts, what + " (the first round)");
     ++compared;
-    // Closed by the tight certificate: at most 9 enclosures (6 points, 3 segments) and the range's
-    // 2 ends, against the cuts' 15 at least.
-    if (with.certified && with.enclosures <= 11) {
+    // Closed by the first round: at most 9 enclosures (6 points, 3 segments) and the range's 2
+    // ends, against the cuts' 15 at least. By the second: fewer than the first round and the cuts
+    // (where the second round runs and does not close, the cuts follow it: more).
+    if (first.certified && first.enclosures <= 11) {
       ++tight;
       rising += scan.lo > lo ? 1 : 0;
+      EXPECT_EQ(both.enclosures, first.enclosures) << what;
+    } else if (both.certified && both.enclosures < first.enclosures) {
+      ++second;
     } else {
       ++fell_back;
     }
@@ -634,7 +643,10 @@ TEST(CertifiedTension, TightCertificateAgreesWithTheCuts) {
       check(model_of(s, j), "trial " + std::to_string(trial) + " quadrotor " + std::to_string(j));
     }
   }
-  for (double incl = 0.0; incl <= 85.0; incl += 5.0) {
+  std::vector<double> inclinations = {55.0, 56.0};
+  for (double incl = 0.0; incl <= 85.0; incl += 5.0)
+    inclinations.push_back(incl);
+  for (const double incl : inclinations) {
     const System s = vacts::testing::case_study_system(true, incl);
     for (int j = 0; j < 3; ++j) {
       check(model_of(s, j),
@@ -642,12 +654,13 @@ TEST(CertifiedTension, TightCertificateAgreesWithTheCuts) {
     }
   }
   std::printf(
-      "%d intervals compared: %d closed by the tight certificate (%d with a rising end), "
-      "%d by the cuts\n",
-      compared, tight, rising, fell_back);
+      "%d intervals compared: %d closed by the tight certificate's first round (%d with a rising "
+      "end), %d by its second, %d by the cuts\n",
+      compared, tight, rising, second, fell_back);
   EXPECT_GT(compared, 150);
   EXPECT_GT(tight, compared / 3);
   EXPECT_GT(rising, 5);
+  EXPECT_GE(second, 4);  // the case study at 55 and 56 degrees: 2 cables each at least
   EXPECT_GT(fell_back, 0);
   EXPECT_EQ(std::fegetround(), FE_TONEAREST);
 }

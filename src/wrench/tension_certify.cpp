@@ -483,8 +483,8 @@ void certify_pieces(const SingleCableFeasibility& hc, double lo, double hi, bool
 
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
-                              CertifyScratch& scratch, const ScanBoundaries* guide, bool tight) {
-  const CertifyJob job{&hc, lo, hi, capped, guide, &found, tight};
+                              CertifyScratch& scratch, const ScanBoundaries* guide, int tight_rounds) {
+  const CertifyJob job{&hc, lo, hi, capped, guide, &found, tight_rounds};
   certify_tension_intervals(&job, 1, tol, min_width, &scratch);
 }
 

@@ -105,12 +105,14 @@ void enclose_cables_batch(const SingleCableFeasibility* const* hc, const double*
 /// boundary the scan missed, or a wrong one, only costs the bisection of the segments around it:
 /// the guide chooses where to cut, never what is proven.
 ///
-/// `tight`: try the tight certificate first (docs/model.md §11 "Tight certificate"); false only
-/// for tests, which hold the results equal either way.
+/// `tight_rounds`: the rounds of the tight certificate tried before the cuts (docs/model.md §11
+/// "Tight certificate"): 2 (the default: the first, then the split outer segments where the
+/// first does not prove an end), 1 (the first alone), 0 (the cuts alone); other values than 2
+/// only for tests, which hold the results equal either way.
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
                               CertifyScratch& scratch, const ScanBoundaries* guide = nullptr,
-                              bool tight = true);
+                              int tight_rounds = 2);
 
 /// One cable of certify_tension_intervals: certify_tension_interval's arguments.
 struct CertifyJob {
@@ -119,7 +121,7 @@ struct CertifyJob {
   bool capped = false;
   const ScanBoundaries* guide = nullptr;
   TensionInterval* found = nullptr;
-  bool tight = true;  ///< try the tight certificate first (false: the cuts alone, for tests)
+  int tight_rounds = 2;  ///< the tight certificate's rounds (certify_tension_interval)
 };
 
 /// certify_tension_interval of n cables (a row's quadrotors: tension_intervals), scratch[k] for
