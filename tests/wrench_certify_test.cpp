@@ -2,6 +2,7 @@
 // the rounding mode, random systems against a dense scan, constructed narrow pieces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cfenv>
 #include <cmath>
@@ -194,6 +195,70 @@ TEST(CertifiedTension, EnclosuresContainTheSlacksAndTheirSlopes) {
   }
   EXPECT_GT(enclosed, 200);
   // The rounding mode is the caller's again after them.
+  EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+}
+
+TEST(CertifiedTension, ExitDirectionEnclosuresContainTheUnitVector) {
+  // The tangent exit's direction u = (y, z) / |(y, z)| as the slack enclosures take it
+  // (enclose_exit_direction, docs/model.md §11 "Enclosures"): for components linear in t over
+  // random segments, at 401 points u computed here in double (1e-13 for its rounding) and its
+  // chord slopes (1e-6 1/N) lie in the enclosures, in each of the five forms (counted): the
+  // ratio through y > 0, y < 0, z > 0, z < 0, and the quotient where neither component is the
+  // larger throughout. And the reason for the ratio: a constant direction whose components
+  // scale together (y = 0, z from -0.84 to -0.70) is enclosed exactly (u_z = -1, u_y = 0, both
+  // derivatives 0, to the last bits), where the quotient by |(y, z)| gives u_z in [-1.2, -0.83].
+  const unsigned seed = 20261219;
+  std::printf("seed %u\n", seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int forms[5] = {0, 0, 0, 0, 0}, points = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    // Components from -1 to 1 with slopes up to 0.3 per N, sometimes one of them constant or
+    // tiny; segments from a point to 6 N.
+    const double scale = trial % 5 == 0 ? 1e-3 : 1.0;
+    const double y0 = u(rng) * scale, z0 = u(rng), y1 = trial % 7 == 0 ? 0.0 : 0.3 * u(rng);
+    const double z1 = trial % 11 == 0 ? 0.0 : 0.3 * u(rng);
+    const double a = 3.0 * (u(rng) + 1.0);
+    const double w = trial % 13 == 0 ? 0.0 : std::pow(10.0, 3.0 * u(rng) - 1.0);
+    const double b = std::min(a + w, 6.0);
+    const UnitEnclosure e = enclose_exit_direction(y0, y1, z0, z1, a, b);
+    if (!e.ok) continue;
+    ASSERT_GE(e.form, 0);
+    ASSERT_LE(e.form, 4);
+    ++forms[e.form];
+    double prev[2] = {0.0, 0.0};
+    for (int i = 0; i <= 400; ++i) {
+      const double t = a + (b - a) * i / 400.0;
+      const double y = y0 + y1 * t, z = z0 + z1 * t, n = std::hypot(y, z);
+      const double v[2] = {y / n, z / n};
+      for (int c = 0; c < 2; ++c) {
+        ASSERT_GE(v[c], e.lower[c] - 1e-13) << "trial " << trial << " component " << c;
+        ASSERT_LE(v[c], e.upper[c] + 1e-13) << "trial " << trial << " component " << c;
+        if (i > 0 && b > a) {
+          const double slope = (v[c] - prev[c]) / ((b - a) / 400.0);
+          ASSERT_GE(slope, e.dlower[c] - 1e-6) << "trial " << trial << " component " << c;
+          ASSERT_LE(slope, e.dupper[c] + 1e-6) << "trial " << trial << " component " << c;
+        }
+        prev[c] = v[c];
+      }
+      ++points;
+    }
+  }
+  std::printf("%d points; forms: quotient %d, y+ %d, y- %d, z+ %d, z- %d\n", points, forms[0],
+              forms[1], forms[2], forms[3], forms[4]);
+  for (const int f : forms)
+    EXPECT_GT(f, 100);
+  // z = -0.84 + 0.037 t over [0, 3.785] N (-0.84 to -0.70), y = 0.
+  const UnitEnclosure c = enclose_exit_direction(0.0, 0.0, -0.84, 0.037, 0.0, 3.785);
+  ASSERT_TRUE(c.ok);
+  EXPECT_EQ(c.form, 4);
+  // Exact but for the last bits of 1 / sqrt(1 + r^2) (sqrt's lower bound is one ulp low).
+  EXPECT_NEAR(c.lower[1], -1.0, 1e-15);
+  EXPECT_NEAR(c.upper[1], -1.0, 1e-15);
+  EXPECT_NEAR(c.lower[0], 0.0, 1e-15);
+  EXPECT_NEAR(c.upper[0], 0.0, 1e-15);
+  EXPECT_NEAR(c.dlower[1], 0.0, 1e-15);
+  EXPECT_NEAR(c.dupper[1], 0.0, 1e-15);
   EXPECT_EQ(std::fegetround(), FE_TONEAREST);
 }
 

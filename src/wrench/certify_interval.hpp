@@ -395,11 +395,19 @@ class RoundingGuard {
  public:
 #if defined(__x86_64__)
   static constexpr unsigned kRounding = 0x6000u, kUpward = 0x4000u;  // MXCSR bits 13-14
-  RoundingGuard() : saved_(_mm_getcsr()) { _mm_setcsr((saved_ & ~kRounding) | kUpward); }
-  ~RoundingGuard() { _mm_setcsr(saved_); }
+  RoundingGuard() : saved_(_mm_getcsr()) {
+    _mm_setcsr((saved_ & ~kRounding) | kUpward);
+  }
+  ~RoundingGuard() {
+    _mm_setcsr(saved_);
+  }
 #else
-  RoundingGuard() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
-  ~RoundingGuard() { std::fesetround(saved_); }
+  RoundingGuard() : saved_(std::fegetround()) {
+    std::fesetround(FE_UPWARD);
+  }
+  ~RoundingGuard() {
+    std::fesetround(saved_);
+  }
 #endif
   RoundingGuard(const RoundingGuard&) = delete;
   RoundingGuard& operator=(const RoundingGuard&) = delete;
@@ -570,6 +578,54 @@ template <int W>
 template <Interval J>
 [[gnu::always_inline]] inline int above(const DT<J>& x, double threshold) {
   return above(x.v, threshold);
+}
+
+/// The component of the plane vector (y, z) of doubles that is the larger in magnitude, and its
+/// sign: 3 (z > 0) or 4 (z < 0) where |z| >= |y|, else 1 (y > 0) or 2 (y < 0); 0 for the zero
+/// vector (CertifySteps::unit's double instance; its intervals choose lane by lane).
+inline int dominant(double y, double z) {
+  if (std::abs(z) >= std::abs(y) && z != 0.0) return z > 0.0 ? 3 : 4;
+  if (y != 0.0) return y > 0.0 ? 1 : 2;
+  return 0;
+}
+
+/// |x|'s least value over x (0 where x holds 0) and its largest, lane by lane.
+template <Interval J>
+[[gnu::always_inline]] inline typename Ops<J>::S least_magnitude(const J& x) {
+  using O = Ops<J>;
+  return O::max(O::max(-x.nlo, -x.hi), O::zero());
+}
+template <Interval J>
+[[gnu::always_inline]] inline typename Ops<J>::S magnitude(const J& x) {
+  return Ops<J>::max(x.nlo, x.hi);
+}
+/// The form CertifySteps::unit takes for the interval components y, z (the same test as its
+/// lane masks, for one interval): 3 or 4 where |z| >= |y| for every value and z > 0 or z < 0, 1 or
+/// 2 likewise for y (where not z), 0 neither (enclose_exit_direction reports it).
+[[gnu::always_inline]] inline int dominant(const I& y, const I& z) {
+  if (least_magnitude(z) > 0.0 && least_magnitude(z) >= magnitude(y)) return z.hi < 0.0 ? 4 : 3;
+  if (least_magnitude(y) > 0.0 && least_magnitude(y) >= magnitude(z)) return y.hi < 0.0 ? 2 : 1;
+  return 0;
+}
+
+/// The enclosure of a value: itself, or a DT's value part.
+template <Interval J>
+[[gnu::always_inline]] inline const J& value_of(const J& x) {
+  return x;
+}
+template <Interval J>
+[[gnu::always_inline]] inline const J& value_of(const DT<J>& x) {
+  return x.v;
+}
+/// x where m, else y, lane by lane (m a comparison of the lanes' doubles; for I a bool): both
+/// bounds, and for a DT its value and derivative.
+template <Interval J, class M>
+[[gnu::always_inline]] inline J pick(const M& m, const J& x, const J& y) {
+  return J::raw(m ? x.nlo : y.nlo, m ? x.hi : y.hi);
+}
+template <Interval J, class M>
+[[gnu::always_inline]] inline DT<J> pick(const M& m, const DT<J>& x, const DT<J>& y) {
+  return {pick(m, x.v, y.v), pick(m, x.d, y.d)};
 }
 
 }  // namespace vacts::wrench::certify

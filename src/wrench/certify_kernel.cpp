@@ -44,6 +44,30 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   return out;
 }
 
+UnitEnclosure enclose_exit_direction(double y0, double y1, double z0, double z1, double a,
+                                     double b) {
+  UnitEnclosure out;
+  if (!(std::isfinite(y0) && std::isfinite(y1) && std::isfinite(z0) && std::isfinite(z1) &&
+        std::isfinite(a) && std::isfinite(b) && a <= b))
+    return out;
+  const RoundingGuard guard;
+  const D t(I(a, b), I(1.0));
+  const D y = t * y1 + y0, z = t * z1 + z0;
+  const D n2 = sq(y) + sq(z);
+  if (above(n2, 1e-18) != 1) return out;
+  D u[2];
+  detail::CertifySteps::unit(y, z, sqrt(n2), u[0], u[1]);
+  out.ok = true;
+  out.form = dominant(y.v, z.v);
+  for (int i = 0; i < 2; ++i) {
+    out.lower[i] = u[i].v.lower();
+    out.upper[i] = u[i].v.upper();
+    out.dlower[i] = u[i].d.lower();
+    out.dupper[i] = u[i].d.upper();
+  }
+  return out;
+}
+
 bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackEnclosure* out) {
   const RoundingGuard guard;
   D g[9];

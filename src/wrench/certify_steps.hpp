@@ -234,6 +234,57 @@ struct CertifySteps {
     m[1] = gz * o.e[0] - gx * o.e[2];
     m[2] = gx * o.e[1] - gy * o.e[0];
   }
+  /// The unit vector (y, z) / n of the plane vector (y, z), n = |(y, z)| > 0 (the tangent exit's
+  /// direction in the drum's plane, §3): where one component, say z, is the larger in magnitude
+  /// over all of T and keeps its sign s, through the ratio r = y / z, as (s r, s) / sqrt(1 + r^2)
+  /// (the same real vector: n = |z| sqrt(1 + r^2)); else as (y, z) / n. Why: y / n and z / n
+  /// take y, z and n as independent intervals, and over a segment the ratio of two nearly equal
+  /// ones is far from 1 (on the case study at 57 degrees over [0, 3.79] N, z / n in [0.83, 1.2]
+  /// where it is 1, the exit point off by 25 % of the drum's radius, and the propeller slacks'
+  /// derivative enclosures 100 times wider than their range); through r the unit vector is tight
+  /// where r is. The choice is made lane by lane (the cables of a batch differ): every lane
+  /// computes both forms, the same operations as one interval alone, and keeps its own.
+  template <class T>
+  [[gnu::always_inline]] static void unit(const T& y, const T& z, const T& n, T& uy, T& uz) {
+    using std::sqrt;
+    if constexpr (std::is_same_v<T, double>) {  // the kernel's double instance
+      const int major = dominant(y, z);
+      if (major == 0) {
+        uy = y / n;
+        uz = z / n;
+        return;
+      }
+      const bool z_major = major >= 3, negative = major == 2 || major == 4;
+      const double a = (z_major ? z : y) * (negative ? -1.0 : 1.0);
+      const double b = (z_major ? y : z) * (negative ? -1.0 : 1.0);
+      const double r = b / a, g = 1.0 / sqrt(r * r + 1.0);
+      const double major_u = negative ? -g : g, minor_u = negative ? -(r * g) : r * g;
+      uy = z_major ? minor_u : major_u;
+      uz = z_major ? major_u : minor_u;
+    } else {
+      const auto& yv = value_of(y);
+      const auto& zv = value_of(z);
+      using O = Ops<std::remove_cvref_t<decltype(yv)>>;
+      const auto zero = O::zero();
+      const auto zl = least_magnitude(zv), yl = least_magnitude(yv);
+      const auto z_major = (zl > zero) & (zl >= magnitude(yv));
+      const auto y_major = (z_major == 0) & (yl > zero) & (yl >= magnitude(zv));
+      const auto ratio = z_major | y_major;
+      // The larger component a and the smaller b, both times the sign of a: a > 0.
+      const auto negative = (z_major & (zv.hi < zero)) | (y_major & (yv.hi < zero));
+      T a = pick(z_major, z, y), b = pick(z_major, y, z);
+      a = pick(negative, -a, a);
+      b = pick(negative, -b, b);
+      a = pick(ratio, a, T(1.0));  // a lane that takes (y, z) / n: any positive divisor
+      const T r = b / a;
+      const T g = 1.0 / sqrt(sq(r) + 1.0);  // 1 / sqrt(1 + r^2), in (0, 1]
+      const T rg = mul_pos(r, g);
+      const T major_u = pick(negative, -g, g), minor_u = pick(negative, -rg, rg);
+      const T k = 1.0 / n;
+      uy = pick(z_major, minor_u, pick(y_major, major_u, y * k));
+      uz = pick(z_major, major_u, pick(y_major, minor_u, z * k));
+    }
+  }
   /// The leg's coincident point x_I (F_j, m) and winch torque tau (N m) at tension t, its cable
   /// in the body frame vb (tangent exit as §3, fixed exit t r_d, attachment 0); false where the
   /// tangent exit's direction degenerates for some t and not others.
@@ -252,9 +303,10 @@ struct CertifySteps {
       tau = T(0.0);
       if (exits == 1) {
         const T dp = sqrt(dp2);
-        const T k = c.side_rd_ / dp;
-        wy = -(k * dz);
-        wz = k * dy;
+        T uy, uz;  // (dy, dz) / |(dy, dz)|
+        unit(dy, dz, dp, uy, uz);
+        wy = -(c.side_rd_ * uz);
+        wz = c.side_rd_ * uy;
         tau = mul_pos(t * c.rd_, dp);
       }
       for (int r = 0; r < 3; ++r)

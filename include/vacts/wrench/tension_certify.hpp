@@ -70,6 +70,21 @@ struct ThrustEnclosure {
 };
 ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b);
 
+/// Enclosures of the unit vector u = (y, z) / |(y, z)| (the tangent exit's direction in the
+/// drum's plane, docs/model.md §11 "Enclosures") over the tensions t in [a, b] (N), of a plane
+/// vector whose components are linear in t (y = y0 + y1 t, z = z0 + z1 t), as the slack
+/// enclosures take it: lower[i], upper[i] (u_y, u_z), dlower[i], dupper[i] (their derivatives in
+/// t, 1/N). `form`: 0 the quotient by |(y, z)|, 1 to 4 the ratio form through the larger
+/// component y > 0, y < 0, z > 0, z < 0. ok false where |(y, z)|^2 is not above 1e-18 over all
+/// of [a, b] (the kernel's condition for an exit direction). For tests.
+struct UnitEnclosure {
+  bool ok = false;
+  int form = 0;
+  double lower[2], upper[2], dlower[2], dupper[2];
+};
+UnitEnclosure enclose_exit_direction(double y0, double y1, double z0, double z1, double a,
+                                     double b);
+
 /// The enclosures the certification evaluates in batches, for tests and benchmarks: n <= 8
 /// segments [a[l], b[l]] (N) evaluated together in `lanes` = 1, 2, 4 or 8 lanes (8: AVX-512, 4:
 /// AVX2, where the processor has them, else as batches of 4 or 2), with derivatives
