@@ -69,7 +69,7 @@ void segments_batch(int lanes, const SingleCableFeasibility& hc, const double* a
 /// points and segments of the same cables share one load of the constants.
 struct CableBatch {
   // Multiples of the widest batch (8), the segments with room for the points evaluate() moves.
-  static constexpr int kPoints = 40, kSegments = 40;
+  static constexpr int kPoints = 64, kSegments = 64;
   const SingleCableFeasibility* ph[kPoints];
   const SingleCableFeasibility* sh[kSegments];
   double pt[kPoints], sa[kSegments], sb[kSegments];

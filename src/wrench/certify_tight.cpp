@@ -47,6 +47,14 @@ struct Tight {
   int is[3];    // where those over the inner segment, [lo, q_A] and [q_B, hi] are
   Side side[2];
   bool inner = false;  // the inner segment proven feasible
+  // The second round's thirds of the inner segment where the first did not prove it: cuts at
+  // L + (R - L) / 3 and L + 2 (R - L) / 3, the points there (ic[0], ic[1]) and at the range's
+  // ends where L or R is one (ic[2]: lo, ic[3]: hi; -1: q_A or q_B, from the first round), the
+  // three pieces (is3).
+  bool split_inner = false;
+  double m[2];
+  int ic[4];
+  int is3[3];
 };
 
 /// Plans the tight certificate of `found` over [lo, hi] (delta = (hi - lo) / 64, as the cuts'):
@@ -149,7 +157,7 @@ bool outer_infeasible(int nc, const D* g, const I* at, bool rising) {
 struct TightBatch : CableBatch {
   static constexpr int kJobs = kTightJobs;
   static_assert(6 * kJobs <= kPoints && 3 * kJobs <= kSegments, "a group's first round fits");
-  static_assert(8 * kJobs <= kPoints && 8 * kJobs <= kSegments, "a group's second round fits");
+  static_assert(12 * kJobs <= kPoints && 11 * kJobs <= kSegments, "a group's second round fits");
   [[nodiscard]] const I* p(int i) const {
     return okp[i] ? gp + static_cast<std::ptrdiff_t>(i) * 9 : nullptr;
   }
@@ -206,10 +214,9 @@ bool side_proven(int nc, double hi, double min_width, bool capped, const Tight& 
 }
 
 /// The first round's decision on job `t`'s sides and inner segment (t.side[k].proven, t.inner).
-/// The range's ends lo, hi are enclosed here where the inner segment needs them and both sides
-/// are proven (where a side is not, the second round is tried only on an inner segment proven
-/// without them: above ~57 degrees, where the case study's inner segments need them, they do not
-/// prove it either, and the cuts follow at once, as before the second round).
+/// The range's ends lo, hi are enclosed here, one by one, where the inner segment needs them and
+/// both sides are proven (the job may then close in the first round); where a side is not, the
+/// second round follows anyway, and the inner segment's thirds take the ends in its batches.
 void decide_first(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                   double min_width, Tight& t, const TightBatch& e, TensionInterval& found) {
   const int nc = hc.count();
@@ -258,12 +265,28 @@ bool tight_done(const Tight& t, bool capped, const TensionInterval& found) {
   return limit == found.limit;
 }
 
-/// Queues the second round of the unproven sides of `t` (plan_split) in `e`; false where a side
-/// cannot be split (the job then goes to the cuts).
+/// Queues the second round of `t` in `e`: the unproven sides' split outer segments (plan_split)
+/// and, where the first round did not prove the inner segment, its thirds; false where a side
+/// cannot be split or the inner segment is too narrow to be (the job then goes to the cuts).
 bool queue_second(const CertifyJob& j, Tight& t, TightBatch& e) {
   for (int k = 0; k < 2; ++k) {
     if (!(k == 0 ? t.rising : t.falling) || t.side[k].proven) continue;
     if (!plan_split(j.lo, j.hi, t, k)) return false;
+  }
+  t.split_inner = !t.inner;
+  if (t.split_inner) {
+    const double w = t.R - t.L;
+    t.m[0] = t.L + w / 3.0;
+    t.m[1] = t.L + 2.0 * (w / 3.0);
+    if (!(t.L < t.m[0] && t.m[0] < t.m[1] && t.m[1] < t.R)) return false;
+    t.ic[0] = e.point(j.hc, t.m[0]);
+    t.ic[1] = e.point(j.hc, t.m[1]);
+    t.ic[2] = t.rising ? -1 : e.point(j.hc, j.lo);
+    t.ic[3] = t.falling ? -1 : e.point(j.hc, j.hi);
+    t.is3[0] = e.segment(j.hc, t.L, t.m[0]);
+    t.is3[1] = e.segment(j.hc, t.m[0], t.m[1]);
+    t.is3[2] = e.segment(j.hc, t.m[1], t.R);
+    j.found->enclosures += 5 + (t.rising ? 0 : 1) + (t.falling ? 0 : 1);
   }
   for (int k = 0; k < 2; ++k) {
     Side& s = t.side[k];
@@ -281,12 +304,27 @@ bool queue_second(const CertifyJob& j, Tight& t, TightBatch& e) {
   return true;
 }
 
-/// The second round's decision on the sides of `t` it split (t.side[k].proven).
+/// The second round's decision on the sides of `t` it split (t.side[k].proven) and on the thirds
+/// of its inner segment (t.inner: each third feasible, from its enclosures and its ends').
 void decide_second(const SingleCableFeasibility& hc, double hi, bool capped, double min_width,
                    const TightBatch& first, const TightBatch& e, Tight& t) {
   const int nc = hc.count();
   const I* gp[6];
   if (!first_points(t, first, gp)) return;
+  if (t.split_inner) {
+    // The ends of the thirds: L (q_A, or lo), the two cuts, R (q_B, or hi).
+    const I* ends[4] = {t.rising ? gp[0] : e.p(t.ic[2]), e.p(t.ic[0]), e.p(t.ic[1]),
+                        t.falling ? gp[3] : e.p(t.ic[3])};
+    const double at[4] = {t.L, t.m[0], t.m[1], t.R};
+    bool all = true;
+    for (int i = 0; i < 3 && all; ++i) {
+      const D* g = e.s(t.is3[i]);
+      bool need_a = false, need_b = false;  // both ends given
+      all = g != nullptr && ends[i] != nullptr && ends[i + 1] != nullptr &&
+            feasible_over(nc, g, ends[i], ends[i + 1], at[i], at[i + 1], need_a, need_b);
+    }
+    t.inner = all;
+  }
   for (int k = 0; k < 2; ++k) {
     Side& s = t.side[k];
     if (!(k == 0 ? t.rising : t.falling) || s.proven) continue;
@@ -306,8 +344,8 @@ void decide_second(const SingleCableFeasibility& hc, double hi, bool capped, dou
 /// rounding mode), their enclosures in shared batches: done[k] where job k's is proven
 /// (found.certified set). Enclosures are counted in found.enclosures either way. The first round
 /// evaluates every planned job's points and segments; the second splits the outer segments of
-/// the ends the first did not prove, where its inner segment was (docs/model.md §11 "Tight
-/// certificate").
+/// the ends the first did not prove, and the inner segment in thirds where it did not prove
+/// that (docs/model.md §11 "Tight certificate").
 void certify_tight(const CertifyJob* jobs, int m, double tol, double min_width, bool* done) {
   Tight t[TightBatch::kJobs];
   bool planned[TightBatch::kJobs];
@@ -340,9 +378,9 @@ void certify_tight(const CertifyJob* jobs, int m, double tol, double min_width, 
       done[k] = true;
       continue;
     }
-    // The second round where the inner segment holds and only an end's outer segment failed.
-    // Its points and segments fit: at most 2 x 4 of each per job, within kPoints, kSegments.
-    second[k] = j.tight_rounds > 1 && t[k].inner && queue_second(j, t[k], e2);
+    // The second round where a part of the first did not hold. Its points and segments fit: at
+    // most 2 x 4 + 4 points and 2 x 4 + 3 segments per job, within kPoints and kSegments.
+    second[k] = j.tight_rounds > 1 && queue_second(j, t[k], e2);
     n_second += second[k] ? 1 : 0;
   }
   if (n_second > 0) {
