@@ -203,10 +203,11 @@ TEST(CertifiedTension, ExitDirectionEnclosuresContainTheUnitVector) {
   // (enclose_exit_direction, docs/model.md §11 "Enclosures"): for components linear in t over
   // random segments, at 401 points u computed here in double (1e-13 for its rounding) and its
   // chord slopes (1e-6 1/N) lie in the enclosures, in each of the five forms (counted): the
-  // ratio through y > 0, y < 0, z > 0, z < 0, and the quotient where neither component is the
-  // larger throughout. And the reason for the ratio: a constant direction whose components
-  // scale together (y = 0, z from -0.84 to -0.70) is enclosed exactly (u_z = -1, u_y = 0, both
-  // derivatives 0, to the last bits), where the quotient by |(y, z)| gives u_z in [-1.2, -0.83].
+  // larger component y > 0, y < 0, z > 0, z < 0 from the smaller (sqrt(1 - u^2)), and the
+  // quotients where neither is the larger throughout. And the reason for the root: a constant
+  // direction whose components scale together (y = 0, z from -0.84 to -0.70) is enclosed exactly
+  // (u_z = -1, u_y = 0, both derivatives 0, to the last bits), where the quotient by |(y, z)|
+  // gives u_z in [-1.2, -0.83].
   const unsigned seed = 20261219;
   std::printf("seed %u\n", seed);
   std::mt19937_64 rng(seed);

@@ -9,6 +9,7 @@
 // same bounds), written with GCC's vector extensions so that one instruction serves 2, 4 or 8
 // lanes; DT: a value and its derivative (forward mode) over either.
 #include <algorithm>
+#include <bit>
 #include <cfenv>
 #include <cmath>
 #include <type_traits>
@@ -65,12 +66,22 @@ struct Lanes<2> {
   [[gnu::always_inline]] static V sqrt(V a) {
     return _mm_sqrt_pd(a);
   }
+  /// a where m (a lane's bits all set), else b: and, andnot, or (SSE2 has no blend).
+  template <class M>
+  [[gnu::always_inline]] static V select(M m, V a, V b) {
+    const V mv = std::bit_cast<V>(m);
+    return _mm_or_pd(_mm_and_pd(mv, a), _mm_andnot_pd(mv, b));
+  }
 #else
   [[gnu::always_inline]] static V max(V a, V b) {
     return a < b ? b : a;
   }
   [[gnu::always_inline]] static V sqrt(V a) {
     return V{std::sqrt(a[0]), std::sqrt(a[1])};
+  }
+  template <class M>
+  [[gnu::always_inline]] static V select(M m, V a, V b) {
+    return m ? a : b;
   }
 #endif
 };
@@ -87,12 +98,21 @@ struct Lanes<4> {
   [[gnu::always_inline]] static V sqrt(V a) {
     return __builtin_ia32_sqrtpd256(a);
   }
+  /// a where m (a lane's bits all set), else b: vblendvpd on the mask's sign bits.
+  template <class M>
+  [[gnu::always_inline]] static V select(M m, V a, V b) {
+    return __builtin_ia32_blendvpd256(b, a, std::bit_cast<V>(m));
+  }
 #else
   [[gnu::always_inline]] static V max(V a, V b) {
     return a < b ? b : a;
   }
   [[gnu::always_inline]] static V sqrt(V a) {
     return V{std::sqrt(a[0]), std::sqrt(a[1]), std::sqrt(a[2]), std::sqrt(a[3])};
+  }
+  template <class M>
+  [[gnu::always_inline]] static V select(M m, V a, V b) {
+    return m ? a : b;
   }
 #endif
 };
@@ -114,12 +134,23 @@ struct Lanes<8> {
   [[gnu::always_inline]] static V sqrt(V a) {
     return __builtin_ia32_sqrtpd512(a, 4);
   }
+  template <class M>
+  [[gnu::always_inline]] static V select(M m, V a, V b) {
+    return m ? a : b;
+  }
 #else
   [[gnu::always_inline]] static V max(V a, V b) {
     return __builtin_ia32_maxpd512_mask(b, a, a, static_cast<unsigned char>(-1), 4);
   }
   [[gnu::always_inline]] static V sqrt(V a) {
     return __builtin_ia32_sqrtpd512_mask(a, a, static_cast<unsigned char>(-1), 4);
+  }
+  /// a where m (a lane's bits all set), else b: the mask's sign bits into a mask register
+  /// (vpmovq2m, AVX-512 DQ), then vblendmpd.
+  template <class M>
+  [[gnu::always_inline]] static V select(M m, V a, V b) {
+    using Q = long long __attribute__((vector_size(64)));
+    return __builtin_ia32_blendmpd_512_mask(b, a, __builtin_ia32_cvtq2mask512(std::bit_cast<Q>(m)));
   }
 #endif
 #else
@@ -131,6 +162,10 @@ struct Lanes<8> {
     for (int l = 0; l < 8; ++l)
       r[l] = std::sqrt(a[l]);
     return r;
+  }
+  template <class M>
+  [[gnu::always_inline]] static V select(M m, V a, V b) {
+    return m ? a : b;
   }
 #endif
 };
@@ -179,6 +214,22 @@ struct Ops<IV<W>> {
 template <class J>
 concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV<2>> || std::is_same_v<J, IV<4>> ||
     std::is_same_v<J, IV<8>>;
+
+/// a where m, else b, lane by lane: m a comparison of the lanes (each lane all bits set or
+/// clear), or combinations of comparisons by & and |; on doubles m a bool. For lanes the blend
+/// instruction of the width (Lanes<W>::select), not `m ? a : b`: GCC 12 evaluates a vector ?:
+/// whose condition is not one comparison lane by lane, with a conditional move per lane (the
+/// AVX-512 kernel of certify_kernel.cpp 70 % larger and 60 % slower with the selects of
+/// CertifySteps::unit), and turns the same blend written with & and | back into that. The same
+/// values either way.
+template <class M, class V>
+[[gnu::always_inline]] inline V sel(const M& m, const V& a, const V& b) {
+  if constexpr (std::is_arithmetic_v<V>) {
+    return m ? a : b;
+  } else {
+    return Lanes<sizeof(V) / sizeof(double)>::select(m, a, b);
+  }
+}
 
 template <Interval J>
 [[gnu::always_inline]] inline J operator+(const J& a, const J& b) {
@@ -580,15 +631,6 @@ template <Interval J>
   return above(x.v, threshold);
 }
 
-/// The component of the plane vector (y, z) of doubles that is the larger in magnitude, and its
-/// sign: 3 (z > 0) or 4 (z < 0) where |z| >= |y|, else 1 (y > 0) or 2 (y < 0); 0 for the zero
-/// vector (CertifySteps::unit's double instance; its intervals choose lane by lane).
-inline int dominant(double y, double z) {
-  if (std::abs(z) >= std::abs(y) && z != 0.0) return z > 0.0 ? 3 : 4;
-  if (y != 0.0) return y > 0.0 ? 1 : 2;
-  return 0;
-}
-
 /// |x|'s least value over x (0 where x holds 0) and its largest, lane by lane.
 template <Interval J>
 [[gnu::always_inline]] inline typename Ops<J>::S least_magnitude(const J& x) {
@@ -599,12 +641,13 @@ template <Interval J>
 [[gnu::always_inline]] inline typename Ops<J>::S magnitude(const J& x) {
   return Ops<J>::max(x.nlo, x.hi);
 }
-/// The form CertifySteps::unit takes for the interval components y, z (the same test as its
-/// lane masks, for one interval): 3 or 4 where |z| >= |y| for every value and z > 0 or z < 0, 1 or
-/// 2 likewise for y (where not z), 0 neither (enclose_exit_direction reports it).
+/// The larger component CertifySteps::unit finds for the interval components y, z (the test of
+/// its lane masks, for one interval): 3 or 4 where |z| >= |y| for every value and z > 0 or z < 0,
+/// 1 or 2 where |y| > |z| for every value and y > 0 or y < 0, 0 neither
+/// (enclose_exit_direction reports it).
 [[gnu::always_inline]] inline int dominant(const I& y, const I& z) {
-  if (least_magnitude(z) > 0.0 && least_magnitude(z) >= magnitude(y)) return z.hi < 0.0 ? 4 : 3;
-  if (least_magnitude(y) > 0.0 && least_magnitude(y) >= magnitude(z)) return y.hi < 0.0 ? 2 : 1;
+  if (least_magnitude(z) >= std::max(magnitude(y), 0x1p-1074)) return z.hi < 0.0 ? 4 : 3;
+  if (least_magnitude(y) > magnitude(z)) return y.hi < 0.0 ? 2 : 1;
   return 0;
 }
 
@@ -621,7 +664,7 @@ template <Interval J>
 /// bounds, and for a DT its value and derivative.
 template <Interval J, class M>
 [[gnu::always_inline]] inline J pick(const M& m, const J& x, const J& y) {
-  return J::raw(m ? x.nlo : y.nlo, m ? x.hi : y.hi);
+  return J::raw(sel(m, x.nlo, y.nlo), sel(m, x.hi, y.hi));
 }
 template <Interval J, class M>
 [[gnu::always_inline]] inline DT<J> pick(const M& m, const DT<J>& x, const DT<J>& y) {

@@ -106,7 +106,7 @@ template <Interval J, class C, class L = ComputeLow>
   // Across t = 0 (never a tension, but the enclosure holds for any t) phi passes 0, where
   // b3_z = cos(phi) = 1 is its largest value: the upper bound 1 there (|b3| = 1 everywhere).
   const S zero = O::zero();
-  bv[2].hi = ((a < zero) & (b > zero)) ? O::max(bv[2].hi, zero + 1.0) : bv[2].hi;
+  bv[2].hi = sel((a < zero) & (b > zero), O::max(bv[2].hi, zero + 1.0), bv[2].hi);
   // |f| above: the larger end's. Below: the smaller end's where |f| is monotone on [a, b] (the
   // sign of f . v = |f| (b3 . v), which grows with t, the same at both ends; or a point), else
   // |f|'s smallest value over every t, W sqrt((vx^2 + vy^2) / s); and, but at a point, never
@@ -116,11 +116,11 @@ template <Interval J, class C, class L = ComputeLow>
   const auto mono = (-dot_a.nlo >= zero) | (dot_b.hi <= zero) | (a == b);
   const auto low = low_norm(low_given, vx, vy, vz, W);
   // -min(lower ends), and the global minimum where |f| is not monotone.
-  const S n_any = O::max(O::max(na.nlo, nb.nlo), mono ? zero - HUGE_VAL : zero - low);
+  const S n_any = O::max(O::max(na.nlo, nb.nlo), sel(mono, zero - HUGE_VAL, zero - low));
   const S n_fz = O::max(fza.nlo, fzb.nlo);  // -min(f_z at the ends) < 0
   // -max(lower bounds); at a point the end's alone, as thrust_of on it (at t = 0, f_z = |f|
   // exactly, and the two lower bounds differ in their rounding).
-  const S n_norm = (a == b) ? n_any : -O::max(-n_any, -n_fz);
+  const S n_norm = sel(a == b, n_any, -O::max(-n_any, -n_fz));
   const J norm = J::raw(n_norm, O::max(na.hi, nb.hi));
   const J dot = bv[0] * vx + bv[1] * vy + bv[2] * vz;  // |f|' = b3 . v
   const J inv = reciprocal(norm);
@@ -235,54 +235,44 @@ struct CertifySteps {
     m[2] = gx * o.e[1] - gy * o.e[0];
   }
   /// The unit vector (y, z) / n of the plane vector (y, z), n = |(y, z)| > 0 (the tangent exit's
-  /// direction in the drum's plane, §3): where one component, say z, is the larger in magnitude
-  /// over all of T and keeps its sign s, through the ratio r = y / z, as (s r, s) / sqrt(1 + r^2)
-  /// (the same real vector: n = |z| sqrt(1 + r^2)); else as (y, z) / n. Why: y / n and z / n
-  /// take y, z and n as independent intervals, and over a segment the ratio of two nearly equal
-  /// ones is far from 1 (on the case study at 57 degrees over [0, 3.79] N, z / n in [0.83, 1.2]
-  /// where it is 1, the exit point off by 25 % of the drum's radius, and the propeller slacks'
-  /// derivative enclosures 100 times wider than their range); through r the unit vector is tight
-  /// where r is. The choice is made lane by lane (the cables of a batch differ): every lane
-  /// computes both forms, the same operations as one interval alone, and keeps its own.
+  /// direction in the drum's plane, §3): (y, z) / n, and where one component, say z, is the
+  /// larger in magnitude over all of T and keeps its sign s, that one from the other as s sqrt(1 -
+  /// u_y^2) (|u| = 1: the same real vector). Why: y / n and z / n take y, z and n as independent
+  /// intervals, and over a segment the ratio of two nearly equal ones is far from 1 (on the case
+  /// study at 57 degrees over [0, 3.79] N, z / n in [-1.2, -0.83] where it is -1: the exit point
+  /// off by a quarter of the drum's radius, the yaw moment's derivative enclosure 7 times its
+  /// range, the propeller slacks' 100 times theirs); the root of 1 - u_y^2 is tight where u_y is
+  /// small. Chosen lane by lane (the cables of a batch differ), each lane the operations of one
+  /// interval alone; a lane whose 1 - u_y^2 is not above 1/4 keeps its quotient (a root whose
+  /// derivative could not be bounded).
   template <class T>
   [[gnu::always_inline]] static void unit(const T& y, const T& z, const T& n, T& uy, T& uz) {
     using std::sqrt;
-    if constexpr (std::is_same_v<T, double>) {  // the kernel's double instance
-      const int major = dominant(y, z);
-      if (major == 0) {
-        uy = y / n;
-        uz = z / n;
-        return;
-      }
-      const bool z_major = major >= 3, negative = major == 2 || major == 4;
-      const double a = (z_major ? z : y) * (negative ? -1.0 : 1.0);
-      const double b = (z_major ? y : z) * (negative ? -1.0 : 1.0);
-      const double r = b / a, g = 1.0 / sqrt(r * r + 1.0);
-      const double major_u = negative ? -g : g, minor_u = negative ? -(r * g) : r * g;
-      uy = z_major ? minor_u : major_u;
-      uz = z_major ? major_u : minor_u;
-    } else {
+    const T k = 1.0 / n;
+    uy = y * k;
+    uz = z * k;
+    if constexpr (!std::is_same_v<T, double>) {  // the kernel's double instance: the quotient
       const auto& yv = value_of(y);
       const auto& zv = value_of(z);
       using O = Ops<std::remove_cvref_t<decltype(yv)>>;
-      const auto zero = O::zero();
-      const auto zl = least_magnitude(zv), yl = least_magnitude(yv);
-      const auto z_major = (zl > zero) & (zl >= magnitude(yv));
-      const auto y_major = (z_major == 0) & (yl > zero) & (yl >= magnitude(zv));
-      const auto ratio = z_major | y_major;
-      // The larger component a and the smaller b, both times the sign of a: a > 0.
-      const auto negative = (z_major & (zv.hi < zero)) | (y_major & (yv.hi < zero));
-      T a = pick(z_major, z, y), b = pick(z_major, y, z);
-      a = pick(negative, -a, a);
-      b = pick(negative, -b, b);
-      a = pick(ratio, a, T(1.0));  // a lane that takes (y, z) / n: any positive divisor
-      const T r = b / a;
-      const T g = 1.0 / sqrt(sq(r) + 1.0);  // 1 / sqrt(1 + r^2), in (0, 1]
-      const T rg = mul_pos(r, g);
-      const T major_u = pick(negative, -g, g), minor_u = pick(negative, -rg, rg);
-      const T k = 1.0 / n;
-      uy = pick(z_major, minor_u, pick(y_major, major_u, y * k));
-      uz = pick(z_major, major_u, pick(y_major, minor_u, z * k));
+      // z the larger: |z|'s least value positive and >= |y|'s largest (z keeps its sign); y the
+      // larger: |y|'s least value > |z|'s largest (so never both). Each mask one comparison, made
+      // where it is used: GCC 12 moves combined vector masks through general registers lane by
+      // lane in the kernel (the AVX-512 batch 20 % slower for this function's four selects).
+      const auto zl = least_magnitude(zv);
+      const auto yl = least_magnitude(yv);
+      const auto ym = magnitude(yv);
+      const auto zm = magnitude(zv);
+      const auto z_floor = O::max(ym, O::zero() + 0x1p-1074);  // |z| >= it: z the larger
+      // 1 - (the smaller component)^2, and its root where it is above 1/4 (else 1: such a lane
+      // keeps its quotients).
+      const T c = 1.0 - sq(pick(zl >= z_floor, uy, uz));
+      const T root = sqrt(pick(-value_of(c).nlo > 0.25, c, T(1.0)));
+      const auto usable = -value_of(c).nlo > 0.25;
+      const T from_z = pick(value_of(uz).hi < O::zero(), -root, root);
+      const T from_y = pick(value_of(uy).hi < O::zero(), -root, root);
+      uz = pick(zl >= z_floor, pick(usable, from_z, uz), uz);
+      uy = pick(yl > zm, pick(usable, from_y, uy), uy);
     }
   }
   /// The leg's coincident point x_I (F_j, m) and winch torque tau (N m) at tension t, its cable

@@ -136,7 +136,7 @@ template <Interval J>
     const S nlo = (range.nlo < x.nlo) ? range.nlo : x.nlo;
     const S hi = (range.hi < x.hi) ? range.hi : x.hi;
     const auto keep = take & ((-nlo > hi) == 0);
-    x = J::raw(keep ? nlo : x.nlo, keep ? hi : x.hi);
+    x = J::raw(sel(keep, nlo, x.nlo), sel(keep, hi, x.hi));
   };
   const auto always = zero == zero;
   for (int r = 0; r < 3; ++r) {
@@ -146,7 +146,7 @@ template <Interval J>
   }
   const auto monotone = (-fv[0].nlo >= zero) | (fv[1].hi <= zero);
   const J h = hull(n[0], n[1]);  // or, where |f| is not monotone, (-inf, the larger top]
-  tighten(fz.v, J::raw(monotone ? h.nlo : zero + HUGE_VAL, h.hi), always);
+  tighten(fz.v, J::raw(sel(monotone, h.nlo, zero + HUGE_VAL), h.hi), always);
   const J dot = b3[0].v * V[0] + b3[1].v * V[1] + b3[2].v * V[2];
   const J inv = reciprocal(fz.v);
   for (int r = 0; r < 3; ++r)

@@ -74,9 +74,11 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b);
 /// drum's plane, docs/model.md §11 "Enclosures") over the tensions t in [a, b] (N), of a plane
 /// vector whose components are linear in t (y = y0 + y1 t, z = z0 + z1 t), as the slack
 /// enclosures take it: lower[i], upper[i] (u_y, u_z), dlower[i], dupper[i] (their derivatives in
-/// t, 1/N). `form`: 0 the quotient by |(y, z)|, 1 to 4 the ratio form through the larger
-/// component y > 0, y < 0, z > 0, z < 0. ok false where |(y, z)|^2 is not above 1e-18 over all
-/// of [a, b] (the kernel's condition for an exit direction). For tests.
+/// t, 1/N). `form`: 0 both quotients by |(y, z)|, 1 to 4 the larger component y > 0, y < 0,
+/// z > 0, z < 0 from the smaller (sqrt(1 - u^2)) where it is the larger over all of [a, b] (the
+/// test the kernel makes; its root's own condition is not reported). ok false where |(y, z)|^2
+/// is not above 1e-18 over all of [a, b] (the kernel's condition for an exit direction). For
+/// tests.
 struct UnitEnclosure {
   bool ok = false;
   int form = 0;
