@@ -56,7 +56,7 @@ UnitEnclosure enclose_exit_direction(double y0, double y1, double z0, double z1,
   const D n2 = sq(y) + sq(z);
   if (above(n2, 1e-18) != 1) return out;
   D u[2];
-  detail::CertifySteps::unit(y, z, sqrt(n2), u[0], u[1]);
+  detail::CertifySteps::unit(t, y, z, sqrt(n2), u[0], u[1]);
   out.ok = true;
   out.form = dominant(y.v, z.v);
   for (int i = 0; i < 2; ++i) {

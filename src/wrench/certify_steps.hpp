@@ -242,16 +242,20 @@ struct CertifySteps {
   /// study at 57 degrees over [0, 3.79] N, z / n in [-1.2, -0.83] where it is -1: the exit point
   /// off by a quarter of the drum's radius, the yaw moment's derivative enclosure 7 times its
   /// range, the propeller slacks' 100 times theirs); the root of 1 - u_y^2 is tight where u_y is
-  /// small. Chosen lane by lane (the cables of a batch differ), each lane the operations of one
-  /// interval alone; a lane whose 1 - u_y^2 is not above 1/4 keeps its quotient (a root whose
-  /// derivative could not be bounded).
+  /// small. Over segments (with derivatives) of positive width, chosen lane by lane (the cables
+  /// of a batch differ), each lane the operations of one interval alone; a lane whose 1 - u_y^2
+  /// is not above 1/4 keeps its quotient (a root whose derivative could not be bounded).
   template <class T>
-  [[gnu::always_inline]] static void unit(const T& y, const T& z, const T& n, T& uy, T& uz) {
+  [[gnu::always_inline]] static void unit(const T& t, const T& y, const T& z, const T& n, T& uy,
+                                          T& uz) {
     using std::sqrt;
     const T k = 1.0 / n;
     uy = y * k;
     uz = z * k;
-    if constexpr (!std::is_same_v<T, double>) {  // the kernel's double instance: the quotient
+    // Over segments only: at a point the quotients are as tight (and the doubles of the kernel
+    // and the points' enclosures need no more); a segment [t, t] keeps them too, so that its
+    // value part stays bitwise the point's plain enclosure.
+    if constexpr (requires { t.d; }) {
       const auto& yv = value_of(y);
       const auto& zv = value_of(z);
       using O = Ops<std::remove_cvref_t<decltype(yv)>>;
@@ -264,11 +268,11 @@ struct CertifySteps {
       const auto ym = magnitude(yv);
       const auto zm = magnitude(zv);
       const auto z_floor = O::max(ym, O::zero() + 0x1p-1074);  // |z| >= it: z the larger
-      // 1 - (the smaller component)^2, and its root where it is above 1/4 (else 1: such a lane
-      // keeps its quotients).
-      const T c = 1.0 - sq(pick(zl >= z_floor, uy, uz));
-      const T root = sqrt(pick(-value_of(c).nlo > 0.25, c, T(1.0)));
-      const auto usable = -value_of(c).nlo > 0.25;
+      // 1 - (the smaller component)^2 (0 at a point), and its root where it is above 1/4 (else
+      // 1: such a lane keeps its quotients).
+      const T c = pick(-t.v.nlo < t.v.hi, 1.0 - sq(pick(zl >= z_floor, uy, uz)), T(0.0));
+      const T root = sqrt(pick(-c.v.nlo > 0.25, c, T(1.0)));
+      const auto usable = -c.v.nlo > 0.25;
       const T from_z = pick(value_of(uz).hi < O::zero(), -root, root);
       const T from_y = pick(value_of(uy).hi < O::zero(), -root, root);
       uz = pick(zl >= z_floor, pick(usable, from_z, uz), uz);
@@ -294,7 +298,7 @@ struct CertifySteps {
       if (exits == 1) {
         const T dp = sqrt(dp2);
         T uy, uz;  // (dy, dz) / |(dy, dz)|
-        unit(dy, dz, dp, uy, uz);
+        unit(t, dy, dz, dp, uy, uz);
         wy = -(c.side_rd_ * uz);
         wz = c.side_rd_ * uy;
         tau = mul_pos(t * c.rd_, dp);
