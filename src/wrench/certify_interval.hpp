@@ -9,7 +9,6 @@
 // same bounds), written with GCC's vector extensions so that one instruction serves 2, 4 or 8
 // lanes; DT: a value and its derivative (forward mode) over either.
 #include <algorithm>
-#include <bit>
 #include <cfenv>
 #include <cmath>
 #include <type_traits>
@@ -69,7 +68,7 @@ struct Lanes<2> {
   /// a where m (a lane's bits all set), else b: and, andnot, or (SSE2 has no blend).
   template <class M>
   [[gnu::always_inline]] static V select(M m, V a, V b) {
-    const V mv = std::bit_cast<V>(m);
+    const V mv = __builtin_bit_cast(V, m);
     return _mm_or_pd(_mm_and_pd(mv, a), _mm_andnot_pd(mv, b));
   }
 #else
@@ -101,7 +100,7 @@ struct Lanes<4> {
   /// a where m (a lane's bits all set), else b: vblendvpd on the mask's sign bits.
   template <class M>
   [[gnu::always_inline]] static V select(M m, V a, V b) {
-    return __builtin_ia32_blendvpd256(b, a, std::bit_cast<V>(m));
+    return __builtin_ia32_blendvpd256(b, a, __builtin_bit_cast(V, m));
   }
 #else
   [[gnu::always_inline]] static V max(V a, V b) {
@@ -150,7 +149,8 @@ struct Lanes<8> {
   template <class M>
   [[gnu::always_inline]] static V select(M m, V a, V b) {
     using Q = long long __attribute__((vector_size(64)));
-    return __builtin_ia32_blendmpd_512_mask(b, a, __builtin_ia32_cvtq2mask512(std::bit_cast<Q>(m)));
+    return __builtin_ia32_blendmpd_512_mask(b, a,
+                                            __builtin_ia32_cvtq2mask512(__builtin_bit_cast(Q, m)));
   }
 #endif
 #else
@@ -221,7 +221,9 @@ concept Interval = std::is_same_v<J, I> || std::is_same_v<J, IV<2>> || std::is_s
 /// whose condition is not one comparison lane by lane, with a conditional move per lane (the
 /// AVX-512 kernel of certify_kernel.cpp 70 % larger and 60 % slower with the selects of
 /// CertifySteps::unit), and turns the same blend written with & and | back into that. The same
-/// values either way.
+/// values either way. (Lanes<W>::select reinterprets the mask's bits by __builtin_bit_cast, not
+/// std::bit_cast: a function that returns a vector, which the link-time optimisation of `vacts`
+/// compiled out of line and warned about under -Wpsabi.)
 template <class M, class V>
 [[gnu::always_inline]] inline V sel(const M& m, const V& a, const V& b) {
   if constexpr (std::is_arithmetic_v<V>) {
