@@ -238,15 +238,10 @@ if(VACTS_LTO_COMPILE)
   # Every program but `vacts` that links a library of vacts (the tests, the benchmarks, the Python
   # module and the installed package's users, of any area) links its machine code. Without
   # -fno-lto GCC 12 takes -flto from the fat objects' own options and optimises each such link
-  # whole again: 60-90 s per test program on the CI's 2 cores instead of 0.5 s, most of a clean
+  # whole again: 14-96 s per test program on the CI's 2 cores instead of 0.5-1 s, most of a clean
   # build's time.
-  foreach(lib IN ITEMS vacts_hull vacts_text)
-    list(APPEND VACTS_LTO_LIBS ${lib})
-  endforeach()
-  foreach(area IN LISTS VACTS_AREAS)
-    list(APPEND VACTS_LTO_LIBS vacts_${area})
-  endforeach()
-  foreach(lib IN LISTS VACTS_LTO_LIBS)
+  list(TRANSFORM VACTS_AREAS PREPEND vacts_ OUTPUT_VARIABLE VACTS_LTO_LIBS)
+  foreach(lib IN LISTS VACTS_LTO_LIBS ITEMS vacts_hull vacts_text)
     target_link_options(${lib} INTERFACE
                         $<$<NOT:$<STREQUAL:$<TARGET_PROPERTY:NAME>,vacts>>:-fno-lto>)
   endforeach()

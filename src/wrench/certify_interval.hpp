@@ -653,15 +653,6 @@ template <Interval J>
   return 0;
 }
 
-/// The enclosure of a value: itself, or a DT's value part.
-template <Interval J>
-[[gnu::always_inline]] inline const J& value_of(const J& x) {
-  return x;
-}
-template <Interval J>
-[[gnu::always_inline]] inline const J& value_of(const DT<J>& x) {
-  return x.v;
-}
 /// x where m, else y, lane by lane (m a comparison of the lanes' doubles; for I a bool): both
 /// bounds, and for a DT its value and derivative.
 template <Interval J, class M>

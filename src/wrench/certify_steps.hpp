@@ -256,8 +256,8 @@ struct CertifySteps {
     // and the points' enclosures need no more); a segment [t, t] keeps them too, so that its
     // value part stays bitwise the point's plain enclosure.
     if constexpr (requires { t.d; }) {
-      const auto& yv = value_of(y);
-      const auto& zv = value_of(z);
+      const auto& yv = y.v;
+      const auto& zv = z.v;
       using O = Ops<std::remove_cvref_t<decltype(yv)>>;
       // z the larger: |z|'s least value positive and >= |y|'s largest (z keeps its sign); y the
       // larger: |y|'s least value > |z|'s largest (so never both). Each mask one comparison, made
@@ -271,10 +271,10 @@ struct CertifySteps {
       // 1 - (the smaller component)^2 (0 at a point), and its root where it is above 1/4 (else
       // 1: such a lane keeps its quotients).
       const T c = pick(-t.v.nlo < t.v.hi, 1.0 - sq(pick(zl >= z_floor, uy, uz)), T(0.0));
-      const T root = sqrt(pick(-c.v.nlo > 0.25, c, T(1.0)));
       const auto usable = -c.v.nlo > 0.25;
-      const T from_z = pick(value_of(uz).hi < O::zero(), -root, root);
-      const T from_y = pick(value_of(uy).hi < O::zero(), -root, root);
+      const T root = sqrt(pick(usable, c, T(1.0)));
+      const T from_z = pick(uz.v.hi < O::zero(), -root, root);
+      const T from_y = pick(uy.v.hi < O::zero(), -root, root);
       uz = pick(zl >= z_floor, pick(usable, from_z, uz), uz);
       uy = pick(yl > zm, pick(usable, from_y, uy), uy);
     }

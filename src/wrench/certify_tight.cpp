@@ -55,6 +55,8 @@ struct Tight {
   double m[2];
   int ic[4];
   int is3[3];
+  /// Whether the piece has end k (0: a rising start, 1: a falling end) that is a boundary.
+  [[nodiscard]] bool has(int k) const { return k == 0 ? rising : falling; }
 };
 
 /// Plans the tight certificate of `found` over [lo, hi] (delta = (hi - lo) / 64, as the cuts'):
@@ -227,7 +229,7 @@ void decide_first(const SingleCableFeasibility& hc, double lo, double hi, bool c
   const D* inner = e.s(t.is[0]);
   if (inner == nullptr) return;
   for (int k = 0; k < 2; ++k) {
-    if (!(k == 0 ? t.rising : t.falling)) continue;
+    if (!t.has(k)) continue;
     Side& s = t.side[k];
     s.n = 0;
     s.proven =
@@ -270,7 +272,7 @@ bool tight_done(const Tight& t, bool capped, const TensionInterval& found) {
 /// cannot be split or the inner segment is too narrow to be (the job then goes to the cuts).
 bool queue_second(const CertifyJob& j, Tight& t, TightBatch& e) {
   for (int k = 0; k < 2; ++k) {
-    if (!(k == 0 ? t.rising : t.falling) || t.side[k].proven) continue;
+    if (!t.has(k) || t.side[k].proven) continue;
     if (!plan_split(j.lo, j.hi, t, k)) return false;
   }
   t.split_inner = !t.inner;
@@ -290,7 +292,7 @@ bool queue_second(const CertifyJob& j, Tight& t, TightBatch& e) {
   }
   for (int k = 0; k < 2; ++k) {
     Side& s = t.side[k];
-    if (!(k == 0 ? t.rising : t.falling) || s.proven) continue;
+    if (!t.has(k) || s.proven) continue;
     for (int i = 0; i <= s.n; ++i)
       s.ip[i] = e.point(j.hc, s.c[i]);
     // The near segment from q (p[0] or p[3]) to c[0], then the far pieces, each left to right.
@@ -327,7 +329,7 @@ void decide_second(const SingleCableFeasibility& hc, double hi, bool capped, dou
   }
   for (int k = 0; k < 2; ++k) {
     Side& s = t.side[k];
-    if (!(k == 0 ? t.rising : t.falling) || s.proven) continue;
+    if (!t.has(k) || s.proven) continue;
     const D* far[3];
     const I* gc[4];
     for (int i = 0; i <= s.n; ++i)

@@ -123,8 +123,9 @@ void enclose_cables_batch(const SingleCableFeasibility* const* hc, const double*
 /// the guide chooses where to cut, never what is proven.
 ///
 /// `tight_rounds`: the rounds of the tight certificate tried before the cuts (docs/model.md §11
-/// "Tight certificate"): 2 (the default: the first, then the split outer segments where the
-/// first does not prove an end), 1 (the first alone), 0 (the cuts alone); other values than 2
+/// "Tight certificate"): 2 (the default: the first, then a second that splits the outer segment
+/// of an end or the inner segment the first did not prove), 1 (the first alone), 0 (the cuts
+/// alone); other values than 2
 /// only for tests, which hold the results equal either way.
 void certify_tension_interval(const SingleCableFeasibility& hc, double lo, double hi, bool capped,
                               double tol, double min_width, TensionInterval& found,
