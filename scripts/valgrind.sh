@@ -59,6 +59,9 @@ run() {
   fi
 }
 run "analyze $case_study" "$exe" analyze "$case_study" --json
+# A FlyCrane (two cables per quadrotor): the tension polygons and their certification.
+flycrane=studies/flycrane/flycrane.yaml
+[ -f "$flycrane" ] && run "analyze $flycrane" "$exe" analyze "$flycrane" --json
 run "sweep of 20 rows" "$exe" sweep "$tmp/small.yaml" --out "$tmp/out" --threads 2
 if [ -f "$tmp/out/results.csv" ]; then
   rows=$(( $(wc -l <"$tmp/out/results.csv") - 1 ))
