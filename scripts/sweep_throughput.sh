@@ -14,7 +14,9 @@
 # --callgrind: instead, instructions per row (valgrind --tool=callgrind, whole program, 1 thread)
 # on the study with its last axis cut to 101 values (20,200 rows for the default study). Valgrind
 # does not emulate AVX-512, so the statics kernel runs its AVX2 variant there (the same values;
-# natively, on a machine with AVX-512, it runs half as many vector instructions).
+# natively, on a machine with AVX-512, it runs half as many vector instructions), and the
+# certification (--args --certify) its SSE2 batches (docs/reliability.md: Valgrind cannot run
+# GCC's AVX2 batches; before session 20 it ran them, so older figures are not comparable).
 # Usage: scripts/sweep_throughput.sh [--study FILE] [--threads "1 2"] [--repeat N]
 #                                    [--args "sweep options"] [--callgrind] [VACTS ...]
 #   (VACTS defaults to build/vacts; e.g. scripts/sweep_throughput.sh ../old/build/vacts build/vacts)

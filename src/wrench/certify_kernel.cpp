@@ -15,6 +15,9 @@
 #include "certify_steps.hpp"
 #include "vacts/model/system.hpp"
 #include "vacts/wrench/tension_certify.hpp"
+#if __has_include(<valgrind/valgrind.h>)
+#include <valgrind/valgrind.h>
+#endif
 
 namespace vacts::wrench {
 
@@ -78,6 +81,14 @@ bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackE
 }
 
 namespace certify {
+
+bool running_on_valgrind() {
+#ifdef RUNNING_ON_VALGRIND
+  return RUNNING_ON_VALGRIND != 0;
+#else
+  return false;
+#endif
+}
 
 /// The slacks at one tension, enclosed (no derivative: plain intervals).
 bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
@@ -192,8 +203,12 @@ void segments2(const SingleCableFeasibility& hc, const double* a, const double* 
                                                      D* out) {
   segment_enclosures<4>(hc, a, b, ok, out);
 }
+// Under Valgrind (which reports no AVX-512) the SSE2 batches: Valgrind 3.19 does not decode the
+// VEX form of vmovq xmm, xmm (66 0F D6) that GCC 12 emits in places of the AVX2 batches (which
+// ones depends on register allocation: docs/reliability.md); the bounds are the same bit for bit
+// at every width.
 bool has_avx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = __builtin_cpu_supports("avx2") && !running_on_valgrind();
   return avx2;
 }
 // Eight lanes where the processor has AVX-512 (F, DQ, VL, as the statics kernel's variant): one

@@ -333,6 +333,26 @@ struct CertifySteps {
   [[gnu::always_inline]] static T winch_slack(const C& c, const T& tau) {
     return (c.tau_max_ - tau) * c.inv_tau_;
   }
+  /// The body moment (N m) of the weight and the cable, m = WxG x e + t (x_I x vb) (the kernel's,
+  /// WxG = m_j g0 x_G, e = R^T e3), written from the force balance: the thrust f = t v + W e3 is
+  /// |f| b3 (W = m_j g0), so t vb = R^T (t v) = |f| e_z - W e in the reals, and m = e x (W x_I -
+  /// WxG) + |f| (x_I,y, -x_I,x, 0). The same real function of t (tests/wrench_certify_test.cpp
+  /// holds this kernel on doubles to the scan's within 1e-13), without the product of t by vb,
+  /// which intervals take as independent factors though vb turns as t grows. On the case study
+  /// at 70 degrees over [3.79, 10.17] N: the binding propeller slack's derivative enclosure
+  /// [-0.146, -0.030] (true [-0.085, -0.081]) where t (x_I x vb) gave [-0.155, +0.004], the
+  /// yaw moment's 4.5 times its range (docs/sweep.md "Figures", Session 20), and a quarter
+  /// fewer operations (no weight moment, no products by t).
+  template <class C, class T, class B>
+  [[gnu::always_inline]] static void balanced_moment(const C& c, const T& fz, const B& o,
+                                                     const T* xI, T* m) {
+    const auto W = c.W_;
+    const T q[3] = {xI[0] * W - c.WxG_.x(), xI[1] * W - c.WxG_.y(), xI[2] * W - c.WxG_.z()};
+    const T* e = o.e;
+    m[0] = e[1] * q[2] - e[2] * q[1] + fz * xI[1];
+    m[1] = e[2] * q[0] - e[0] * q[2] - fz * xI[0];
+    m[2] = e[0] * q[1] - e[1] * q[0];
+  }
   /// The slacks of a quadrotor with one cable at the tensions t: SingleCableFeasibility::slacks_of
   /// (c a SingleCableFeasibility), or on LaneCables each lane its own cable's (the same steps).
   template <class C, class T>
@@ -351,17 +371,10 @@ struct CertifySteps {
     if (r < 1) return false;
     Body<T> o;
     if (!body(c, b3, o)) return false;
-    T vb[3], mb[3], xI[3], tau;
+    T vb[3], xI[3], tau, m[3];
     in_body(c, o, b3, vb);
-    weight_moment(c, o, mb);
     if (!exit_point(c, t, vb, xI, tau)) return false;
-    // t * (...): with t >= 0 (always, on ranges from tension_min >= 0) a product with a
-    // non-negative factor, and for the derivative (t x)' = x + t x' (T is seeded with t' = 1).
-    const bool t_nonneg = nonneg(t);
-    const auto times = [&](const T& x) { return t_nonneg ? times_t(t, x) : t * x; };
-    const T m[3] = {mb[0] + times(xI[1] * vb[2] - xI[2] * vb[1]),
-                    mb[1] + times(xI[2] * vb[0] - xI[0] * vb[2]),
-                    mb[2] + times(xI[0] * vb[1] - xI[1] * vb[0])};
+    balanced_moment(c, fz, o, xI, m);
     propeller_slacks(c, fz, m, out);
     if (c.count() == 9) out[8] = winch_slack(c, tau);
     return true;

@@ -12,9 +12,6 @@
 #include "certify_steps.hpp"
 #include "vacts/model/system.hpp"
 #include "vacts/wrench/polygon_certify.hpp"
-#if __has_include(<valgrind/valgrind.h>)
-#include <valgrind/valgrind.h>
-#endif
 
 namespace vacts::wrench {
 
@@ -412,24 +409,8 @@ void ray_segments_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec
       [&](int j, D* o) { return ray_segment_enclosure(hc, p0, dir[j], a[j], b[j], o); });
 }
 
-namespace {
-/// Whether the program runs under Valgrind (its client request; false where its header is
-/// missing at build time).
-bool running_on_valgrind() {
-#ifdef RUNNING_ON_VALGRIND
-  return RUNNING_ON_VALGRIND != 0;
-#else
-  return false;
-#endif
-}
-}  // namespace
-
 int ray_batch_lanes() {
-  // Under Valgrind (which reports no AVX-512) one by one: Valgrind 3.19 does not decode the VEX
-  // form of vmovq xmm, xmm (66 0F D6) that GCC 12 emits in ray_segments4 (docs/reliability.md),
-  // and the bounds are the same bit for bit at every width.
-  static const bool valgrind = running_on_valgrind();
-  return has_avx512() ? 8 : (has_avx2() && !valgrind ? 4 : 1);
+  return has_avx512() ? 8 : (has_avx2() ? 4 : 1);
 }
 
 }  // namespace certify
