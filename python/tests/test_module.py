@@ -302,7 +302,7 @@ def test_simulate_equals_cli(tmp_path):
 
 
 def long_sweep():
-    """A sweep of 10^6 rows (over ten seconds on one thread)."""
+    """A sweep of 10^6 rows (about 2.5 s on one thread, 1.2 s on two, in session 20)."""
     d = as_dict(PAPER / "drum_radius.yaml")
     d["sweep"] = [{"path": "cables[*].inclination", "values": {"from": 0, "to": 80, "count": 1000}},
                   {"path": "winch.drum_radius", "values": {"from": 0.005, "to": 0.04,
@@ -358,11 +358,12 @@ def test_an_interrupted_sweep_resumes_to_the_programs_table(tmp_path):
 
 
 def test_the_gil_is_released_during_a_sweep():
-    # A sweep of 50000 rows on one thread (about a second) in a second Python thread: with the
-    # GIL released this thread keeps waking every 10 ms; held, it would wake once per batch of
-    # rows (16384 rows, a quarter of a second or more), a handful of times in all.
+    # A sweep of 200000 rows on one thread (0.7-1.5 s; 50000 rows took 0.33-0.45 s in session 20,
+    # too close to the 0.3 s below, and under load too few wake-ups) in a second Python thread:
+    # with the GIL released this thread keeps waking every 10 ms; held, it would wake once per
+    # batch of rows (16384 rows), about a dozen times in all.
     d = long_sweep()
-    d["sweep"][0]["values"]["count"] = 50
+    d["sweep"][0]["values"]["count"] = 200
     result = {}
     worker = threading.Thread(target=lambda: result.update(df=vacts.sweep(d, threads=1)))
     t0 = time.monotonic()
@@ -372,7 +373,7 @@ def test_the_gil_is_released_during_a_sweep():
         time.sleep(0.01)
         wakeups += 1
     elapsed = time.monotonic() - t0
-    assert len(result["df"]) == 50000
+    assert len(result["df"]) == 200000
     assert elapsed > 0.3, "the sweep was too short to tell"
     assert wakeups >= max(20, elapsed / 0.01 / 10), (wakeups, elapsed)
     print(f"{wakeups} wake-ups in {elapsed:.2f} s")
