@@ -356,28 +356,6 @@ template <Interval J>
 [[gnu::always_inline]] inline J operator/(const J& a, const J& b) {
   return mul_pos(a, reciprocal(b));
 }
-/// Whether every value of x (every lane) is >= 0.
-[[gnu::always_inline]] inline bool nonneg(const I& x) {
-  return x.lower() >= 0.0;
-}
-template <int W>
-[[gnu::always_inline]] inline bool nonneg(const IV<W>& x) {
-  bool all = true;
-  for (int l = 0; l < W; ++l)
-    all = all && x.lane(l).lower() >= 0.0;
-  return all;
-}
-[[gnu::always_inline]] inline bool nonneg(double x) {
-  return x >= 0.0;
-}
-/// t * x where t is the tension, the variable of the enclosures, and nonneg(t): mul_pos.
-template <Interval J>
-[[gnu::always_inline]] inline J times_t(const J& t, const J& x) {
-  return mul_pos(x, t);
-}
-[[gnu::always_inline]] inline double times_t(double t, double x) {
-  return t * x;
-}
 [[gnu::always_inline]] inline double sq(double x) {
   return x * x;
 }
@@ -593,16 +571,6 @@ template <Interval J>
 template <Interval J>
 [[gnu::always_inline]] inline DT<J> mul_pos(const DT<J>& a, const DT<J>& p) {
   return {mul_pos(a.v, p.v), mul_pos(a.d, p.v) + a.v * p.d};
-}
-/// (t x)' = x + t x' for the tension t itself (t' = [1, 1] exactly: 1 * x is x, bound for bound)
-/// with t >= 0.
-template <Interval J>
-[[gnu::always_inline]] inline DT<J> times_t(const DT<J>& t, const DT<J>& x) {
-  return {mul_pos(x.v, t.v), x.v + mul_pos(x.d, t.v)};
-}
-template <Interval J>
-[[gnu::always_inline]] inline bool nonneg(const DT<J>& x) {
-  return nonneg(x.v);
 }
 using D = DT<I>;
 template <int W>
