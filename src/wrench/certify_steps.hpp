@@ -341,8 +341,9 @@ struct CertifySteps {
   /// which intervals take as independent factors though vb turns as t grows. On the case study
   /// at 70 degrees over [3.79, 10.17] N: the binding propeller slack's derivative enclosure
   /// [-0.146, -0.030] (true [-0.085, -0.081]) where t (x_I x vb) gave [-0.155, +0.004], the
-  /// yaw moment's 4.5 times its range (docs/sweep.md "Figures", Session 20), and a quarter
-  /// fewer operations (no weight moment, no products by t).
+  /// yaw moment's 4.5 times its range (docs/sweep.md "Figures", Session 20); and fewer
+  /// operations: 3 products by constants and 8 of enclosures, where the weight moment and t (x_I x
+  /// vb) took 6 and 9.
   template <class C, class T, class B>
   [[gnu::always_inline]] static void balanced_moment(const C& c, const T& fz, const B& o,
                                                      const T* xI, T* m) {
