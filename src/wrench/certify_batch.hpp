@@ -43,9 +43,6 @@ void ray_segments_batch(const TwoCableFeasibility& hc, const Vec2& p0, const Vec
 /// The widest batch of rays the processor runs: 8 (AVX-512 F, DQ and VL), 4 (AVX2), else 1.
 int ray_batch_lanes();
 
-/// Whether the program runs under Valgrind (its client request RUNNING_ON_VALGRIND, from the
-/// valgrind package's header at build time; false without it).
-bool running_on_valgrind();
 /// Whether the processor runs 4 lanes (AVX2; not under Valgrind) or 8 (AVX-512 F, DQ and VL), and
 /// the widest batch it runs: 8, 4 or 2 (SSE2).
 bool has_avx2();

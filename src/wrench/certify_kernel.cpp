@@ -82,14 +82,6 @@ bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackE
 
 namespace certify {
 
-bool running_on_valgrind() {
-#ifdef RUNNING_ON_VALGRIND
-  return RUNNING_ON_VALGRIND != 0;
-#else
-  return false;
-#endif
-}
-
 /// The slacks at one tension, enclosed (no derivative: plain intervals).
 bool point_enclosure(const SingleCableFeasibility& hc, double t, I* g) {
   return hc.slacks_of(I(t), g);
@@ -203,6 +195,17 @@ void segments2(const SingleCableFeasibility& hc, const double* a, const double* 
                                                      D* out) {
   segment_enclosures<4>(hc, a, b, ok, out);
 }
+namespace {
+/// Whether the program runs under Valgrind (its client request RUNNING_ON_VALGRIND, from the
+/// valgrind package's header at build time; false without it).
+bool running_on_valgrind() {
+#ifdef RUNNING_ON_VALGRIND
+  return RUNNING_ON_VALGRIND != 0;
+#else
+  return false;
+#endif
+}
+}  // namespace
 // Under Valgrind (which reports no AVX-512) the SSE2 batches: Valgrind 3.19 does not decode the
 // VEX form of vmovq xmm, xmm (66 0F D6) that GCC 12 emits in places of the AVX2 batches (which
 // ones depends on register allocation: docs/reliability.md); the bounds are the same bit for bit

@@ -360,8 +360,9 @@ struct CertifySteps {
   [[gnu::always_inline]] static bool one_cable(const C& c, const T& t, T* out) {
     // The steps of `kernel` (docs/model.md §4, attitude as attitude_from_thrust_t, tangent exit
     // as §3) in the same order, on T (the thrust's direction over a segment with derivatives
-    // from its geometry: thrust_of). A select the kernel makes per point is made here only where
-    // it holds over the whole interval; where it does not, the enclosure is refused (false).
+    // from its geometry: thrust_of; the body moment in its force-balance form, balanced_moment). A
+    // select the kernel makes per point is made here only where it holds over the whole interval;
+    // where it does not, the enclosure is refused (false).
     T b3[3], fz;
     int r;
     if constexpr (requires { c.low_; }) {
