@@ -271,10 +271,13 @@ TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
   // horizontal (v_z < 0), across t = 0 (where b3_z peaks), and random ones of widths 1e-9 to
   // 40 N; the geometric case (above the horizontal at both ends) and the step-by-step one are
   // each met (counted).
+  // b3 . v too, and, where the segment is geometric and a >= 0, the closed forms' tightness:
+  // |f|' = b3 . v is non-decreasing, so its enclosure is the hull of b3 . v at a and b; b3_z' =
+  // -W |v_h|^2 t / |f|^3 has its upper bound at an end (to 1e-12, the ends' rounding).
   std::mt19937_64 rng(31);
   std::printf("seed 31\n");
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int geometric = 0, stepwise = 0, around_min = 0;
+  int geometric = 0, stepwise = 0, around_min = 0, tight = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const double th = std::acos(2.0 * u(rng) - 1.0), ph = 2.0 * std::numbers::pi * u(rng);
     const Vec3 v(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
@@ -304,7 +307,22 @@ TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
     if (!e.ok) continue;
     (e.geometric ? geometric : stepwise) += 1;
     around_min += e.geometric && a < t_min && t_min < b ? 1 : 0;
-    double prev_b3[3] = {}, prev_n = 0.0, t_prev = a;
+    const auto at = [&](double t, double& along, double& u3) {
+      const Vec3 f = t * v + W * Vec3::UnitZ();
+      along = f.dot(v) / f.norm();
+      u3 = t / (f.norm() * f.squaredNorm());
+    };
+    if (e.geometric && a >= 0.0) {
+      double along_a, along_b, u_a, u_b;
+      at(a, along_a, u_a);
+      at(b, along_b, u_b);
+      const double kh = W * (v.x() * v.x() + v.y() * v.y());
+      EXPECT_NEAR(e.dnorm_lower, along_a, 1e-12) << "trial " << trial;
+      EXPECT_NEAR(e.dnorm_upper, along_b, 1e-12) << "trial " << trial;
+      EXPECT_LE(e.db3_upper[2], -kh * std::min(u_a, u_b) + 1e-12) << "trial " << trial;
+      ++tight;
+    }
+    double prev_b3[3] = {}, prev_n = 0.0, prev_along = 0.0, t_prev = a;
     for (int i = 0; i <= 2000; ++i) {
       const double t = i == 2000 ? b : a + (b - a) * i / 2000.0;
       const Vec3 f = t * v + W * Vec3::UnitZ();
@@ -316,6 +334,9 @@ TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
       }
       ASSERT_GE(n, e.norm_lower - 1e-13 * n) << "trial " << trial << " t " << t;
       ASSERT_LE(n, e.norm_upper + 1e-13 * n) << "trial " << trial << " t " << t;
+      const double along = b3.dot(v);
+      ASSERT_GE(along, e.along_lower - 1e-13) << "trial " << trial << " t " << t;
+      ASSERT_LE(along, e.along_upper + 1e-13) << "trial " << trial << " t " << t;
       if (i > 0 && t - t_prev > 1e-4) {
         for (int k = 0; k < 3; ++k) {
           const double slope = (b3[k] - prev_b3[k]) / (t - t_prev);
@@ -325,16 +346,21 @@ TEST(CertifiedTension, ThrustEnclosuresContainTheThrust) {
         const double slope = (n - prev_n) / (t - t_prev);
         ASSERT_GE(slope, e.dnorm_lower - 1e-6) << "trial " << trial;
         ASSERT_LE(slope, e.dnorm_upper + 1e-6) << "trial " << trial;
+        const double along_slope = (along - prev_along) / (t - t_prev);
+        ASSERT_GE(along_slope, e.dalong_lower - 1e-6) << "trial " << trial;
+        ASSERT_LE(along_slope, e.dalong_upper + 1e-6) << "trial " << trial;
       }
       for (int k = 0; k < 3; ++k)
         prev_b3[k] = b3[k];
       prev_n = n;
+      prev_along = along;
       t_prev = t;
     }
   }
-  std::printf("segments: %d geometric (%d around |f|'s minimum), %d step by step\n", geometric,
-              around_min, stepwise);
+  std::printf("segments: %d geometric (%d around |f|'s minimum, %d from t >= 0), %d step by step\n",
+              geometric, around_min, tight, stepwise);
   EXPECT_GT(geometric, 150);
+  EXPECT_GT(tight, 100);
   EXPECT_GT(around_min, 30);
   EXPECT_GT(stepwise, 50);
 }

@@ -38,12 +38,19 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
         model::all_finite(v)))
     return out;
   const RoundingGuard guard;
-  D b3[3], fz;
-  const int r = thrust_of(D(I(a, b), I(1.0)), v.x(), v.y(), v.z(), W, b3, fz);
+  D b3[3], fz, along;
+  const int r =
+      thrust_of(D(I(a, b), I(1.0)), v.x(), v.y(), v.z(), W, b3, fz, detail::ComputeLow{}, &along);
   if (r < 1) return out;
   out.ok = true;
   out.geometric = r == 2;
+  // Step by step, b3 . v as CertifySteps::in_body computes it then.
+  if (r != 2) along = b3[0] * v.x() + b3[1] * v.y() + b3[2] * v.z();
   fill(b3, fz, out);
+  out.along_lower = along.v.lower();
+  out.along_upper = along.v.upper();
+  out.dalong_lower = along.d.lower();
+  out.dalong_upper = along.d.upper();
   return out;
 }
 

@@ -82,7 +82,8 @@ template <class T, class C, class L = ComputeLow>
 /// bitwise those of thrust_of on the point.
 template <Interval J, class C, class L = ComputeLow>
 [[gnu::always_inline]] inline int thrust_of(const DT<J>& t, C vx, C vy, C vz, C W, DT<J>* b3,
-                                            DT<J>& fz, const L& low_given = {}) {
+                                            DT<J>& fz, const L& low_given = {},
+                                            DT<J>* along = nullptr) {
   using O = Ops<J>;
   using S = typename O::S;
   const S a = -t.v.nlo, b = t.v.hi;
@@ -122,12 +123,47 @@ template <Interval J, class C, class L = ComputeLow>
   // exactly, and the two lower bounds differ in their rounding).
   const S n_norm = sel(a == b, n_any, -O::max(-n_any, -n_fz));
   const J norm = J::raw(n_norm, O::max(na.hi, nb.hi));
-  const J dot = bv[0] * vx + bv[1] * vy + bv[2] * vz;  // |f|' = b3 . v
+  // |f|' = b3 . v = (s t + W v_z) / |f| is non-decreasing in t (its derivative is (s |f|^2 - (f .
+  // v)^2) / |f|^3 >= 0, Cauchy-Schwarz): its range is the hull of its ends, where the product of
+  // the hulled b3 with v took the components as independent.
+  const J dot = hull(dot_a, dot_b);
   const J inv = reciprocal(norm);
   const C vr[3] = {vx, vy, vz};
   for (int r = 0; r < 3; ++r)
     b3[r] = DT<J>(bv[r], mul_pos(vr[r] - dot * bv[r], inv));
   fz = DT<J>(norm, dot);
+  // b3_z' in closed form: d/dt (f_z / |f|) = -W (v_x^2 + v_y^2) u with u = t / |f|^3, for any v
+  // (not only a unit one). For t >= 0, u is increasing while h(t) = W^2 - W v_z t - 2 s t^2 > 0
+  // and decreasing after (u' = h / |f|^5; h concave with h(0) = W^2 > 0: one root t* > 0), so
+  // its least value over [a, b] (a >= 0) is at an end, and where h keeps one sign on [a, b] its
+  // largest too. Intersected with the step-by-step form above, whose b3_z and b3 . v are
+  // independent factors (on the case study at 70 degrees over [3.79, 10.17] N: [-0.0338,
+  // -0.0063] where the range is [-0.0191, -0.0158]). Lanes with a < 0 keep that form.
+  {
+    const J ua = mul_pos(ta, mul_pos(sq(reciprocal(na)), reciprocal(na)));
+    const J ub = mul_pos(tb, mul_pos(sq(reciprocal(nb)), reciprocal(nb)));
+    const J s = sq(J(vx)) + sq(J(vy)) + sq(J(vz));
+    const J kh = (sq(J(vx)) + sq(J(vy))) * W;
+    const J wj = J(W);
+    const J w2 = sq(wj), wvz = wj * vz, s2 = s * 2.0;
+    const J ha = w2 - wvz * ta - s2 * sq(ta);
+    const J hb = w2 - wvz * tb - s2 * sq(tb);
+    const auto nonneg = a >= zero;
+    const auto mono = (-hb.nlo > zero) | (ha.hi < zero);
+    const S inf = zero + HUGE_VAL;
+    // -(least value of b3_z') <= K_max u_max; largest <= -K_min u_min (K = W |v_h|^2 >= 0).
+    const S umin = -O::max(ua.nlo, ub.nlo), umax = O::max(ua.hi, ub.hi);
+    const S nlo = sel(nonneg & mono, kh.hi * umax, inf);
+    const S hi = sel(nonneg, kh.nlo * umin, inf);
+    J& d = b3[2].d;
+    d = J::raw(-O::max(-d.nlo, -nlo), -O::max(-d.hi, -hi));
+    // b3 . v (the cable along the thrust, R^T v's z component) over [a, b]: its range `dot`,
+    // and its derivative W^2 (v_x^2 + v_y^2) / |f|^3 >= 0 (|f|'s derivative above).
+    if (along != nullptr) {
+      const J inv3 = mul_pos(sq(inv), inv);
+      *along = DT<J>(dot, mul_pos(kh * W, inv3));
+    }
+  }
   return 2;
 }
 
@@ -203,10 +239,15 @@ struct CertifySteps {
     o.cx = -(b3[2] * syaw);
     o.cy = b3[2] * cyaw;
     o.cz = b3[0] * syaw - b3[1] * cyaw;
-    const T c2 = sq(o.cx) + sq(o.cy) + sq(o.cz);
+    o.bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
+    // |c|^2 = |d|^2 - (b3 . d)^2 (Lagrange's identity, |b3| = 1 in the reals; |d|^2 of the
+    // doubles cos yaw, sin yaw): one interval where the sum of the three squares took the
+    // components as independent (on the case study's third cable at 51 degrees, drum radius
+    // 0.05 m, RotZ 135 deg, over [3.61, 8.11] N: 1 / |c|'s derivative enclosure [-0.0039,
+    // 0.0127] where its range is [0.0022, 0.0025]).
+    const T c2 = (sq(T(cyaw)) + sq(T(syaw))) - sq(o.bd);
     if (above(c2, 1e-24) != 1) return false;
     o.inv_nc = 1.0 / sqrt(c2);
-    o.bd = b3[0] * cyaw + b3[1] * syaw;  // b3 . d
     // b1 = b2 x b3 = (d - (b3 . d) b3) / |c| (|b3| = 1 in the reals), so b1_z = -(b3 . d) b3_z
     // / |c|; b2_z = c_z / |c|.
     o.e[0] = -mul_pos(o.bd * b3[2], o.inv_nc);
@@ -217,10 +258,12 @@ struct CertifySteps {
   /// The leg's cable direction in the body frame, R^T v: b2 . v = (c . v) / |c| and b1 . v = (d
   /// . v - (b3 . d) (b3 . v)) / |c| (two products and two by 1/|c| >= 0 where b2 x b3 took six,
   /// with less dependency between the factors; d . v as an enclosure of its real value).
+  /// `along` (optional): b3 . v as thrust_of enclosed it from the thrust's geometry.
   template <class C, class T>
-  [[gnu::always_inline]] static void in_body(const C& c, const Body<T>& o, const T* b3, T* vb) {
+  [[gnu::always_inline]] static void in_body(const C& c, const Body<T>& o, const T* b3, T* vb,
+                                             const T* along = nullptr) {
     const auto vx = c.v_.x(), vy = c.v_.y(), vz = c.v_.z();
-    const T vb2 = b3[0] * vx + b3[1] * vy + b3[2] * vz;
+    const T vb2 = along != nullptr ? *along : b3[0] * vx + b3[1] * vy + b3[2] * vz;
     using K = std::remove_const_t<decltype(vx)>;
     vb[0] = mul_pos(minus(DotDv<K>{c.cy_, c.sy_, vx, vy}, o.bd * vb2), o.inv_nc);
     vb[1] = mul_pos(o.cx * vx + o.cy * vy + o.cz * vz, o.inv_nc);
@@ -363,10 +406,14 @@ struct CertifySteps {
     // from its geometry: thrust_of; the body moment in its force-balance form, balanced_moment). A
     // select the kernel makes per point is made here only where it holds over the whole interval;
     // where it does not, the enclosure is refused (false).
-    T b3[3], fz;
+    T b3[3], fz, along;
     int r;
-    if constexpr (requires { c.low_; }) {
-      r = thrust_of(t, c.v_.x(), c.v_.y(), c.v_.z(), c.W_, b3, fz, c.low_);
+    if constexpr (requires { t.d; }) {
+      if constexpr (requires { c.low_; }) {
+        r = thrust_of(t, c.v_.x(), c.v_.y(), c.v_.z(), c.W_, b3, fz, c.low_, &along);
+      } else {
+        r = thrust_of(t, c.v_.x(), c.v_.y(), c.v_.z(), c.W_, b3, fz, ComputeLow{}, &along);
+      }
     } else {
       r = thrust_of(t, c.v_.x(), c.v_.y(), c.v_.z(), c.W_, b3, fz);
     }
@@ -374,7 +421,7 @@ struct CertifySteps {
     Body<T> o;
     if (!body(c, b3, o)) return false;
     T vb[3], xI[3], tau, m[3];
-    in_body(c, o, b3, vb);
+    in_body(c, o, b3, vb, r == 2 ? &along : nullptr);
     if (!exit_point(c, t, vb, xI, tau)) return false;
     balanced_moment(c, fz, o, xI, m);
     propeller_slacks(c, fz, m, out);

@@ -60,13 +60,15 @@ bool enclose_slacks(const SingleCableFeasibility& hc, double a, double b, SlackE
 
 /// Enclosures of the thrust f = t v + W e3 over the tensions t in [a, b] (N), as the segment
 /// enclosures take them (docs/model.md §11 "The thrust's direction"): its direction b3 = f / |f|
-/// (world frame) and length |f| (N), each with its derivative in t (1/N, and 1). `v`: the cable's
-/// unit direction (payload -> quadrotor, world frame); `W` = m_j g0 (N). geometric: from the
-/// thrust's geometry (above the horizontal at a and b), else step by step. For tests.
+/// (world frame) and length |f| (N), each with its derivative in t (1/N, and 1), and b3 . v (the
+/// cable's direction along the thrust, the z component of R^T v) with its derivative (1/N). `v`:
+/// the cable's unit direction (payload -> quadrotor, world frame); `W` = m_j g0 (N). geometric:
+/// from the thrust's geometry (above the horizontal at a and b), else step by step. For tests.
 struct ThrustEnclosure {
   bool ok = false, geometric = false;
   double b3_lower[3], b3_upper[3], db3_lower[3], db3_upper[3];
   double norm_lower, norm_upper, dnorm_lower, dnorm_upper;
+  double along_lower, along_upper, dalong_lower, dalong_upper;
 };
 ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b);
 
