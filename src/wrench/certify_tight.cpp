@@ -22,10 +22,13 @@ namespace {
 /// ..., c[n] (B + delta, B + 8 delta, B + 24 delta inside the range, then its end; A - ... for a
 /// start), with the points at c[0..n].
 struct Side {
-  int n = 0;         // far pieces (0: the first round's one outer segment)
-  double c[4] = {};  // the cut points, c[n] the range's end
-  int ip[4] = {};    // where the points at c[i] are (round 2)
-  int is[4] = {};    // where the near segment (is[0]) and the far pieces (is[1 + i]) are
+  // The arrays are set before they are read (plan_split, queue_second) and left uninitialised
+  // here: certify_tight declares kTightJobs jobs of two sides each per row, and zero-filling their
+  // arrays took a third of its time (perf annotate: a `rep stos` per array).
+  int n = 0;    // far pieces (0: the first round's one outer segment)
+  double c[4];  // the cut points, c[n] the range's end
+  int ip[4];    // where the points at c[i] are (round 2)
+  int is[4];    // where the near segment (is[0]) and the far pieces (is[1 + i]) are
   bool proven = false;
   int constraint = -1;  // the crossing slack of the end's narrow segment
 };

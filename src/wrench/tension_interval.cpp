@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <optional>
+#include <new>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -526,6 +526,15 @@ void certify_scanned(const QuadStaticsModel& q, const SingleCableFeasibility& hc
 }  // namespace
 
 namespace {
+/// Room for one quadrotor's kernel, constructed in place by emplace (std::optional without the
+/// zero-filled storage; SingleCableFeasibility has no destructor to run).
+union KernelSlot {
+  KernelSlot() {}  // NOLINT(modernize-use-equals-default): = default would not compile (v)
+  void emplace(const QuadStaticsModel& q) { new (&v) SingleCableFeasibility(q); }
+  SingleCableFeasibility v;
+};
+static_assert(std::is_trivially_destructible_v<SingleCableFeasibility>);
+
 /// tension_intervals on quadrotors q(j) -> out(j), j in [0, n) (accessors: contiguous arrays or
 /// pointers).
 /// With continuation, q(j) is quadrotor j % per_row of row j / per_row (rows of per_row
@@ -552,22 +561,24 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
   thread_local FeasibilityLanes lanes;
   for (int j0 = 0; j0 < n; j0 += C) {
     const int m = std::min(C, n - j0);
-    std::optional<SingleCableFeasibility> hc[C];
+    // The quadrotors' kernels, constructed in place: std::optional<...>[C] here was zero-filled
+    // whole by GCC 12 (2.3 kB, a `rep stos` per group: per row of a sweep).
+    KernelSlot hc[C];
     const SingleCableFeasibility* hp[C];
     OneBatch* sb[C];
     int together = 0;  // the quadrotors with a feasible sample, first in hp and sb
     bool scanned[C];
     TensionContinuation::Track* track[C] = {};
     for (int j = 0; j < m; ++j) {
-      hc[j].emplace(q(j0 + j));
+      hc[j].emplace(q(j0 + j));  // trivially destructible: nothing to destroy
       int steps = 1;
       if (cont != nullptr) {
         track[j] = &cont->tracks[static_cast<std::size_t>((j0 + j) % per_row)];
         steps = 1 + (j0 + j) / per_row;
       }
-      scanned[j] = scan_one_batch(q(j0 + j), *hc[j], N, batches[j], track[j], steps);
+      scanned[j] = scan_one_batch(q(j0 + j), hc[j].v, N, batches[j], track[j], steps);
       if (scanned[j]) {
-        hp[together] = &*hc[j];
+        hp[together] = &hc[j].v;
         sb[together++] = &batches[j];
       }
     }
@@ -615,15 +626,15 @@ void intervals_of(const Q& q, int n, const Options& options, const Out& out,
             g.t[g.n++] = batches[j].bd[b].result;
         }
       } else {
-        out(j0 + j) = scan_tension_interval(q(j0 + j), *hc[j], options,
+        out(j0 + j) = scan_tension_interval(q(j0 + j), hc[j].v, options,
                                             guide != nullptr ? &guide[j] : nullptr);
       }
     }
     if (guide != nullptr) {
-      std::optional<SingleCableFeasibility> const* h = hc;
+      const KernelSlot* h = hc;
       certify_group(
           m, [&](int j) -> const QuadStaticsModel& { return q(j0 + j); },
-          [h](int j) -> const SingleCableFeasibility& { return *h[j]; }, options, guide,
+          [h](int j) -> const SingleCableFeasibility& { return h[j].v; }, options, guide,
           [&](int j) -> TensionInterval& { return out(j0 + j); });
     }
   }
