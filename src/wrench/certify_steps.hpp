@@ -406,7 +406,8 @@ struct CertifySteps {
     // from its geometry: thrust_of; the body moment in its force-balance form, balanced_moment). A
     // select the kernel makes per point is made here only where it holds over the whole interval;
     // where it does not, the enclosure is refused (false).
-    T b3[3], fz, along;
+    T b3[3], fz;
+    T along(0.0);  // set by thrust_of where r == 2, the only case that reads it
     int r;
     if constexpr (requires { t.d; }) {
       if constexpr (requires { c.low_; }) {
