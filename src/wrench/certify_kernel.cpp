@@ -44,8 +44,6 @@ ThrustEnclosure enclose_thrust(const Vec3& v, double W, double a, double b) {
   if (r < 1) return out;
   out.ok = true;
   out.geometric = r == 2;
-  // Step by step, b3 . v as CertifySteps::in_body computes it then.
-  if (r != 2) along = b3[0] * v.x() + b3[1] * v.y() + b3[2] * v.z();
   fill(b3, fz, out);
   out.along_lower = along.v.lower();
   out.along_upper = along.v.upper();

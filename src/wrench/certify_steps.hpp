@@ -79,7 +79,9 @@ template <class T, class C, class L = ComputeLow>
 /// step-by-step enclosure [-0.43, +0.28], with these [-0.138, -0.025]). Below the horizontal at
 /// an end (in every lane), the step-by-step enclosure (1); lanes that differ: refused (-1), the
 /// caller evaluates them apart; from the geometry: 2. At a point (a = b) the value parts are
-/// bitwise those of thrust_of on the point.
+/// bitwise those of thrust_of on the point. `along` (optional): b3 . v over T with its
+/// derivative (the body frame's vb_z, CertifySteps::in_body), from the geometry (2) or, step by
+/// step (1), as the product of b3 with v.
 template <Interval J, class C, class L = ComputeLow>
 [[gnu::always_inline]] inline int thrust_of(const DT<J>& t, C vx, C vy, C vz, C W, DT<J>* b3,
                                             DT<J>& fz, const L& low_given = {},
@@ -93,8 +95,11 @@ template <Interval J, class C, class L = ComputeLow>
   // test of their own (thrust_of on a point would pass it).
   const int up_a = above(fza, 1e-12), up_b = above(fzb, 1e-12);
   if (up_a == -1 || up_b == -1) return -1;
-  if (up_a != 1 || up_b != 1)  // below the horizontal at an end
-    return thrust_by_steps(t, vx, vy, vz, W, b3, fz);
+  if (up_a != 1 || up_b != 1) {  // below the horizontal at an end
+    const int r = thrust_by_steps(t, vx, vy, vz, W, b3, fz);
+    if (r == 1 && along != nullptr) *along = b3[0] * vx + b3[1] * vy + b3[2] * vz;
+    return r;
+  }
   // The ends, as thrust_of on points computes them (the same operations, hence the same bits).
   J ea[3], eb[3], na, nb;
   const auto ends = [&](const J& tt, const J& fzc, J* e, J& n) {
@@ -140,10 +145,10 @@ template <Interval J, class C, class L = ComputeLow>
   // independent factors (on the case study at 70 degrees over [3.79, 10.17] N: [-0.0338,
   // -0.0063] where the range is [-0.0191, -0.0158]). Lanes with a < 0 keep that form.
   {
-    const J ua = mul_pos(ta, mul_pos(sq(reciprocal(na)), reciprocal(na)));
-    const J ub = mul_pos(tb, mul_pos(sq(reciprocal(nb)), reciprocal(nb)));
-    const J s = sq(J(vx)) + sq(J(vy)) + sq(J(vz));
-    const J kh = (sq(J(vx)) + sq(J(vy))) * W;
+    const J ia = reciprocal(na), ib = reciprocal(nb);
+    const J ua = mul_pos(ta, mul_pos(sq(ia), ia)), ub = mul_pos(tb, mul_pos(sq(ib), ib));
+    const J vh2 = sq(J(vx)) + sq(J(vy));  // |v_h|^2
+    const J s = vh2 + sq(J(vz)), kh = vh2 * W;
     const J wj = J(W);
     const J w2 = sq(wj), wvz = wj * vz, s2 = s * 2.0;
     const J ha = w2 - wvz * ta - s2 * sq(ta);
@@ -258,7 +263,7 @@ struct CertifySteps {
   /// The leg's cable direction in the body frame, R^T v: b2 . v = (c . v) / |c| and b1 . v = (d
   /// . v - (b3 . d) (b3 . v)) / |c| (two products and two by 1/|c| >= 0 where b2 x b3 took six,
   /// with less dependency between the factors; d . v as an enclosure of its real value).
-  /// `along` (optional): b3 . v as thrust_of enclosed it from the thrust's geometry.
+  /// `along` (optional): b3 . v over a segment as thrust_of enclosed it.
   template <class C, class T>
   [[gnu::always_inline]] static void in_body(const C& c, const Body<T>& o, const T* b3, T* vb,
                                              const T* along = nullptr) {
@@ -406,8 +411,7 @@ struct CertifySteps {
     // from its geometry: thrust_of; the body moment in its force-balance form, balanced_moment). A
     // select the kernel makes per point is made here only where it holds over the whole interval;
     // where it does not, the enclosure is refused (false).
-    T b3[3], fz;
-    T along(0.0);  // set by thrust_of where r == 2, the only case that reads it
+    T b3[3], fz, along;  // along: b3 . v, set by thrust_of over segments
     int r;
     if constexpr (requires { t.d; }) {
       if constexpr (requires { c.low_; }) {
@@ -422,7 +426,11 @@ struct CertifySteps {
     Body<T> o;
     if (!body(c, b3, o)) return false;
     T vb[3], xI[3], tau, m[3];
-    in_body(c, o, b3, vb, r == 2 ? &along : nullptr);
+    if constexpr (requires { t.d; }) {
+      in_body(c, o, b3, vb, &along);
+    } else {
+      in_body(c, o, b3, vb);
+    }
     if (!exit_point(c, t, vb, xI, tau)) return false;
     balanced_moment(c, fz, o, xI, m);
     propeller_slacks(c, fz, m, out);
