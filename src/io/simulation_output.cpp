@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "vacts/io/files.hpp"
+#include "vacts/io/results.hpp"  // json_number: the results.json number convention
 #include "vacts/study/detail.hpp"
 
 namespace vacts::io {
@@ -19,16 +20,10 @@ void put(std::string& s, double v) {
   s.append(b, r.ptr);
 }
 
-nlohmann::json num(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
-  return v;
-}
-
 nlohmann::json arr(const Eigen::VectorXd& v) {
   nlohmann::json a = nlohmann::json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i)
-    a.push_back(num(v[i]));
+    a.push_back(json_number(v[i]));  // null for NaN, "inf" / "-inf"
   return a;
 }
 
@@ -142,12 +137,12 @@ std::string summary_json(const SimulationInfo& info, const sim::Options& opt,
   j["propeller_saturation_time"] = S.propeller_saturation_time;
   j["tension_min"] = arr(S.tension_min);
   j["tension_max"] = arr(S.tension_max);
-  j["minimal_tension"] = num(S.tension_min.size() ? S.tension_min.minCoeff() : NAN);
+  j["minimal_tension"] = json_number(S.tension_min.size() ? S.tension_min.minCoeff() : NAN);
   j["simulated_time"] = S.simulated_time;
   j["steps"] = S.steps;
   j["wall_time"] = S.wall_time;
   j["simulated_seconds_per_wall_second"] =
-      num(S.wall_time > 0 ? S.simulated_time / S.wall_time : NAN);
+      json_number(S.wall_time > 0 ? S.simulated_time / S.wall_time : NAN);
   j["units"] = "SI: m, s, N, rad/s; errors are actual - desired";
   return j.dump(2) + "\n";
 }

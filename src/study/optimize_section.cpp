@@ -93,7 +93,7 @@ PathRef position_path(const Study& st, const std::string& path, const Reader& at
 /// Upper limit of the operating set's size (product of its axes).
 constexpr std::size_t kMaxOperatingPoints = 1000;
 
-optimize::OptimizeSpec read_section(const Reader& r, const Study& st) {
+optimize::OptimizeSpec read_optimize_section(const Reader& r, const Study& st) {
   optimize::OptimizeSpec problem;
   DesignSpec& spec = problem.design;
   spec.name = st.name;
@@ -322,7 +322,7 @@ void read_optimize(const YAML::Node& section, Study& st) {
   st.where.optimize = r.where();
   st.where.optimize_method = r.where("method");
   if (r.is_null()) return;  // absent: optimize_spec() refuses it when asked
-  st.optimize = read_section(r, st);
+  st.optimize = read_optimize_section(r, st);
 }
 
 const optimize::OptimizeSpec& optimize_spec(const Study& st) {

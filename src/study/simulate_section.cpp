@@ -25,7 +25,7 @@ void check_rate(const Reader& r, std::string_view key, double rate, double step)
   }
 }
 
-sim::SimulateSpec read_section(const Reader& r, const Study& st) {
+sim::SimulateSpec read_simulate_section(const Reader& r, const Study& st) {
   sim::SimulateSpec o;
   r.expect_map();
   {
@@ -140,14 +140,14 @@ void read_simulate(const YAML::Node& section, Study& st) {
   const Reader r(section, "simulate", st.file);
   st.where.simulate = r.where();
   if (r.is_null()) return;  // absent: simulate_spec() refuses it when asked
-  st.simulate = read_section(r, st);
+  st.simulate = read_simulate_section(r, st);
 }
 
 sim::SimulateSpec simulate_spec(const Study& st) {
   if (st.simulate) return *st.simulate;
   // No section reads as an empty one, which has neither a duration nor a waypoint: the same error,
   // at the same place, as before the section was typed.
-  return read_section(Reader(YAML::Node(), "simulate", st.file, st.where.simulate), st);
+  return read_simulate_section(Reader(YAML::Node(), "simulate", st.file, st.where.simulate), st);
 }
 
 }  // namespace vacts::study
