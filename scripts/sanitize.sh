@@ -1,6 +1,13 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer (-DVACTS_SANITIZE=ON,
 # -O1, line tables only (-g1: symbolised reports, quicker to build), assertions on) into build-asan and runs it with CTest (docs/reliability.md).
+# The library's areas are compiled as unity builds (CMAKE_UNITY_BUILD: each area's files in
+# batches of 8, so that the headers they share, Eigen's and CGAL's templates above all, are
+# parsed and instantiated once per batch): about a fifth less CPU for the library and the program
+# (docs/reliability.md "CI time"). Files with options of their own (the kernels' -ffp-contract=off,
+# the certification's -frounding-math) are compiled alone, as CMake does for any file with
+# COMPILE_OPTIONS; the Release build in build/ compiles every file alone, which is what catches a
+# file that does not include what it uses.
 # Any sanitizer report fails the test that triggered it (halt_on_error), hence this script.
 #
 # Tests excluded under ASan: those labelled `slow` (set by their owners for tests that take
@@ -18,7 +25,8 @@ start=$(date +%s)
 generator=()
 if command -v ninja >/dev/null 2>&1 && [ ! -f "$build/Makefile" ]; then generator=(-G Ninja); fi
 cmake -S . -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DVACTS_SANITIZE=ON -DVACTS_BENCHMARKS=OFF -DVACTS_TESTS=ON -DVACTS_PYTHON=OFF >/dev/null
+  -DVACTS_SANITIZE=ON -DVACTS_BENCHMARKS=OFF -DVACTS_TESTS=ON -DVACTS_PYTHON=OFF \
+  -DCMAKE_UNITY_BUILD=ON >/dev/null
 cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 echo "sanitize: build took $(( built - start )) s"
