@@ -478,24 +478,29 @@ TEST(CertifiedTension, CableBatchesAreTheOneByOneEnclosures) {
   // that fill no whole batch in the segments' last one). Every lane must be bitwise the
   // enclosure of its cable alone. Random batches of 1 to 16 items of different random cables
   // (the same exit kind, or in every fourth batch mixed: then one by one), random segments of
-  // widths 1e-9 N to the whole range, and points.
+  // widths 1e-9 N to the whole range, and points. On odd trials the quadrotors are below their
+  // payload (random_system_either_side): there |f| has its minimum at t* = -W v_z / |v|^2 > 0,
+  // and a segment across t* takes its lower bound from the lanes' low_norm (LaneCables::load,
+  // computed for all lanes at once) where one cable alone computes its own.
   std::mt19937_64 rng(53);
   std::printf("seed 53\n");
-  int compared = 0, shared = 0, moved = 0;
+  int compared = 0, shared = 0, moved = 0, across = 0;
   for (int trial = 0; trial < 120; ++trial) {
     std::uniform_int_distribution<int> count(1, 16);
     const int n = count(rng);
     std::uniform_int_distribution<int> points(0, n);
     const int n_points = points(rng);
     std::vector<SingleCableFeasibility> cables;
+    std::vector<QuadStaticsModel> models;
     std::vector<double> lo_v, hi_v;
     std::vector<ExitKind> exits;
     while (static_cast<int>(cables.size()) < n) {
-      QuadStaticsModel q;
-      double lo, hi;
-      if (!random_cable(rng, q, lo, hi)) continue;
+      const QuadStaticsModel q = model_of(random_system_either_side(rng, trial), 1);
+      const double lo = q.cable[0].tension_min, hi = range_hi(q);
+      if (!(hi > lo)) continue;
       if (trial % 4 != 3 && !exits.empty() && q.exit != exits[0]) continue;
       cables.emplace_back(q);
+      models.push_back(q);
       exits.push_back(q.exit);
       lo_v.push_back(lo);
       hi_v.push_back(hi);
@@ -507,6 +512,12 @@ TEST(CertifiedTension, CableBatchesAreTheOneByOneEnclosures) {
       hc[l] = &cables[static_cast<size_t>(l)];
       random_segment(rng, lo_v[static_cast<size_t>(l)], hi_v[static_cast<size_t>(l)], a[l], b[l]);
       same = same && exits[static_cast<size_t>(l)] == exits[0];
+    }
+    for (int l = n_points; l < n; ++l) {
+      const QuadStaticsModel& q = models[static_cast<size_t>(l)];
+      const Vec3& v = q.cable[0].v;
+      const double t_min = -q.mass * q.g0 * v.z() / v.squaredNorm();
+      across += same && a[l] < t_min && t_min < b[l] ? 1 : 0;
     }
     shared += same && n > 1 ? 1 : 0;
     // Points that go into the segments' last batch with 8 lanes (the widest; 4 and 2 likewise).
@@ -531,11 +542,12 @@ TEST(CertifiedTension, CableBatchesAreTheOneByOneEnclosures) {
   }
   std::printf(
       "%d slacks compared, %d batches of several cables of one exit kind, %d with points "
-      "in a batch of segments\n",
-      compared, shared, moved);
+      "in a batch of segments, %d shared segments across the minimum of |f|\n",
+      compared, shared, moved, across);
   EXPECT_GT(compared, 4000);
   EXPECT_GT(shared, 60);
   EXPECT_GT(moved, 10);
+  EXPECT_GT(across, 10);
   EXPECT_EQ(std::fegetround(), FE_TONEAREST);
 }
 

@@ -9,6 +9,7 @@
 #include <cfenv>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "certify_batch.hpp"
 #include "certify_interval.hpp"
@@ -120,6 +121,52 @@ inline void segment_halves(const SingleCableFeasibility& hc, const double* a, co
   }
 }
 
+/// Lanes 0..W) of W intervals x (plain, or with derivatives) into out[l * 9], l = 0..W) (a
+/// lane's 9 slacks are adjacent): for 8 lanes by shuffles, a 16- or 32-byte store per lane, where
+/// a loop over the lanes read each bound back from the vectors spilled to the stack (perf: the
+/// batches' largest cost after the kernel's own operations). Moves only: the same bits.
+template <int W>
+[[gnu::always_inline]] inline void store_lanes(const IV<W>& x, I* out) {
+  if constexpr (W == 8) {
+    using V2 = double __attribute__((vector_size(16)));
+    const auto p = __builtin_shufflevector(x.nlo, x.hi, 0, 8, 1, 9, 2, 10, 3, 11);
+    const auto q = __builtin_shufflevector(x.nlo, x.hi, 4, 12, 5, 13, 6, 14, 7, 15);
+    const V2 r[8] = {__builtin_shufflevector(p, p, 0, 1), __builtin_shufflevector(p, p, 2, 3),
+                     __builtin_shufflevector(p, p, 4, 5), __builtin_shufflevector(p, p, 6, 7),
+                     __builtin_shufflevector(q, q, 0, 1), __builtin_shufflevector(q, q, 2, 3),
+                     __builtin_shufflevector(q, q, 4, 5), __builtin_shufflevector(q, q, 6, 7)};
+    for (int l = 0; l < 8; ++l)
+      std::memcpy(out + static_cast<std::ptrdiff_t>(l) * 9, &r[l], sizeof(I));
+  } else {
+    for (int l = 0; l < W; ++l)
+      out[static_cast<std::ptrdiff_t>(l) * 9] = x.lane(l);
+  }
+}
+template <int W>
+[[gnu::always_inline]] inline void store_lanes(const DV<W>& x, D* out) {
+  static_assert(sizeof(D) == 4 * sizeof(double), "a D is its value's bounds, then its slope's");
+  if constexpr (W == 8) {
+    using V4 = double __attribute__((vector_size(32)));
+    const auto vp = __builtin_shufflevector(x.v.nlo, x.v.hi, 0, 8, 1, 9, 2, 10, 3, 11);
+    const auto vq = __builtin_shufflevector(x.v.nlo, x.v.hi, 4, 12, 5, 13, 6, 14, 7, 15);
+    const auto dp = __builtin_shufflevector(x.d.nlo, x.d.hi, 0, 8, 1, 9, 2, 10, 3, 11);
+    const auto dq = __builtin_shufflevector(x.d.nlo, x.d.hi, 4, 12, 5, 13, 6, 14, 7, 15);
+    const V4 r[8] = {__builtin_shufflevector(vp, dp, 0, 1, 8, 9),
+                     __builtin_shufflevector(vp, dp, 2, 3, 10, 11),
+                     __builtin_shufflevector(vp, dp, 4, 5, 12, 13),
+                     __builtin_shufflevector(vp, dp, 6, 7, 14, 15),
+                     __builtin_shufflevector(vq, dq, 0, 1, 8, 9),
+                     __builtin_shufflevector(vq, dq, 2, 3, 10, 11),
+                     __builtin_shufflevector(vq, dq, 4, 5, 12, 13),
+                     __builtin_shufflevector(vq, dq, 6, 7, 14, 15)};
+    for (int l = 0; l < 8; ++l)
+      std::memcpy(out + static_cast<std::ptrdiff_t>(l) * 9, &r[l], sizeof(D));
+  } else {
+    for (int l = 0; l < W; ++l)
+      out[static_cast<std::ptrdiff_t>(l) * 9] = D(x.v.lane(l), x.d.lane(l));
+  }
+}
+
 /// The slacks of W tensions (points) or W segments [a[l], b[l]] at once, lane by lane the same
 /// bounds as one evaluation each (certify_interval.hpp); when the batch is refused (the kernel's
 /// selects disagree between lanes), its two halves are evaluated as batches of W / 2, down to one
@@ -134,11 +181,10 @@ template <int W>
     tv[l] = t[l];
   IV<W> g[9];
   if (hc.slacks_of(IV<W>::of(tv, tv), g)) {
-    for (int l = 0; l < W; ++l) {
+    for (int l = 0; l < W; ++l)
       ok[l] = true;
-      for (int k = 0; k < nc; ++k)
-        out[l * 9 + k] = g[k].lane(l);
-    }
+    for (int k = 0; k < nc; ++k)
+      store_lanes(g[k], out + k);
     return;
   }
   if constexpr (W > 2) {  // the halves, which may agree (each lane the same bounds either way)
@@ -161,11 +207,10 @@ template <int W>
   }
   DV<W> g[9];
   if (hc.slacks_of(DV<W>(IV<W>::of(av, bv), IV<W>(1.0)), g)) {
-    for (int l = 0; l < W; ++l) {
+    for (int l = 0; l < W; ++l)
       ok[l] = true;
-      for (int k = 0; k < nc; ++k)
-        out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
-    }
+    for (int k = 0; k < nc; ++k)
+      store_lanes(g[k], out + k);
     return;
   }
   if constexpr (W > 2) {
@@ -271,11 +316,10 @@ template <int W>
     tv[l] = t[l];
   IV<W> g[9];
   if (detail::CertifySteps::one_cable(c, IV<W>::of(tv, tv), g)) {
-    for (int l = 0; l < W; ++l) {
+    for (int l = 0; l < W; ++l)
       ok[l] = true;
-      for (int k = 0; k < nc; ++k)
-        out[l * 9 + k] = g[k].lane(l);
-    }
+    for (int k = 0; k < nc; ++k)
+      store_lanes(g[k], out + k);
     return;
   }
   for (int l = 0; l < W; ++l)
@@ -294,11 +338,10 @@ template <int W>
   }
   DV<W> g[9];
   if (detail::CertifySteps::one_cable(c, DV<W>(IV<W>::of(av, bv), IV<W>(1.0)), g)) {
-    for (int l = 0; l < W; ++l) {
+    for (int l = 0; l < W; ++l)
       ok[l] = true;
-      for (int k = 0; k < nc; ++k)
-        out[l * 9 + k] = D(g[k].v.lane(l), g[k].d.lane(l));
-    }
+    for (int k = 0; k < nc; ++k)
+      store_lanes(g[k], out + k);
     return;
   }
   for (int l = 0; l < W; ++l)

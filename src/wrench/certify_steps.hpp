@@ -30,7 +30,7 @@ template <class T>
 
 /// |f|'s smallest value over every t, W sqrt((vx^2 + vy^2) / s) (s = |v|^2), from below, for
 /// thrust_of over segments: computed from the constants where the caller passes ComputeLow (one
-/// cable), or given per lane (LaneCables, computed there by low_norm on each lane's doubles).
+/// cable), or given per lane (LaneCables, computed there by low_norm on the lanes' constants).
 struct ComputeLow {};
 [[gnu::always_inline]] inline double low_norm(ComputeLow, double vx, double vy, double vz,
                                               double W) {
@@ -40,6 +40,16 @@ struct ComputeLow {};
 template <class V, class C>
 [[gnu::always_inline]] inline V low_norm(const V& given, C, C, C, C) {
   return given;
+}
+/// low_norm of every lane's constants at once (LaneCables::load): lane by lane the operations of
+/// the one-cable form above on I (the same IEEE operations, hence the same bits), one vector
+/// chain with one square root where the lanes' cables took one scalar chain each.
+template <class V>
+[[gnu::always_inline]] inline V low_norm(V vx, V vy, V vz, V W) {
+  using J = IV<sizeof(V) / sizeof(double)>;
+  using O = Ops<J>;
+  const J vv = sq(J(vx)) + sq(J(vy)), m2 = (sq(J(W)) * vv) * reciprocal(vv + sq(J(vz)));
+  return O::sqrt(O::max(-m2.nlo, O::zero())) * (1.0 - 0x1p-51);
 }
 
 /// The thrust f = t v + W e3 (W = m_j g0, v the cable's unit direction), its direction b3 = f / |f|
@@ -203,7 +213,7 @@ template <Interval J, class C>
 /// under the same names, so that the steps below run on them unchanged (docs/model.md §11
 /// "Batches"): the cables of a row certified in shared batches. Every lane's exit kind must be
 /// the same (`exit_`, a select of the kernel); `low_` is |f|'s smallest value over every t
-/// (low_norm on the lane's doubles).
+/// (low_norm on the lanes' constants, each lane the bits of its cable alone).
 template <int W>
 struct LaneCables {
   using V = typename Lanes<W>::V;
@@ -479,16 +489,7 @@ struct CertifySteps {
     lanes(out.inv_tau_, [](const F& c) { return c.inv_tau_; });
     lanes(out.a_, [](const F& c) { return c.a_; });
     lanes(out.side_rd_, [](const F& c) { return c.side_rd_; });
-    if (with_low) {  // once per cable (the lanes of one cable are adjacent)
-      V low;
-      for (int l = 0; l < W; ++l) {
-        const F& c = *hc[l];
-        low[l] = l > 0 && hc[l] == hc[l - 1]
-                     ? low[l - 1]
-                     : low_norm(ComputeLow{}, c.v_.x(), c.v_.y(), c.v_.z(), c.W_);
-      }
-      out.low_ = low;
-    }
+    if (with_low) out.low_ = low_norm(out.v_.x(), out.v_.y(), out.v_.z(), out.W_);
   }
 };
 /// A thrust's enclosures (direction b3 and length, each with its derivative) into `out`.
