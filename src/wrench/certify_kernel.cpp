@@ -123,8 +123,9 @@ inline void segment_halves(const SingleCableFeasibility& hc, const double* a, co
 
 /// Lanes 0..W) of W intervals x (plain, or with derivatives) into out[l * 9], l = 0..W) (a
 /// lane's 9 slacks are adjacent): for 8 lanes by shuffles, a 16- or 32-byte store per lane, where
-/// a loop over the lanes read each bound back from the vectors spilled to the stack (perf: the
-/// batches' largest cost after the kernel's own operations). Moves only: the same bits.
+/// a loop over the lanes read each bound back from the vectors spilled to the stack (perf: with
+/// the gathers of the lanes' constants, most of the batches' scalar work). Moves only: the same
+/// bits.
 template <int W>
 [[gnu::always_inline]] inline void store_lanes(const IV<W>& x, I* out) {
   if constexpr (W == 8) {
