@@ -32,24 +32,28 @@ template <class T>
 /// thrust_of over segments: computed from the constants where the caller passes ComputeLow (one
 /// cable), or given per lane (LaneCables, computed there by low_norm on the lanes' constants).
 struct ComputeLow {};
+/// The formula, on the interval type J: I for one cable's doubles, IV<W> for the lanes of
+/// LaneCables::load (each lane the same IEEE operations as I on its cable's doubles, hence the
+/// same bits; one vector chain with one square root where the lanes' cables took one scalar chain
+/// each).
+template <class J, class S>
+[[gnu::always_inline]] inline S low_norm_on(S vx, S vy, S vz, S W) {
+  using O = Ops<J>;
+  const J vv = sq(J(vx)) + sq(J(vy)), m2 = (sq(J(W)) * vv) * reciprocal(vv + sq(J(vz)));
+  return O::sqrt(O::max(-m2.nlo, O::zero())) * (1.0 - 0x1p-51);
+}
 [[gnu::always_inline]] inline double low_norm(ComputeLow, double vx, double vy, double vz,
                                               double W) {
-  const I vv = sq(I(vx)) + sq(I(vy)), m2 = (sq(I(W)) * vv) * reciprocal(vv + sq(I(vz)));
-  return std::sqrt(std::max(m2.lower(), 0.0)) * (1.0 - 0x1p-51);
+  return low_norm_on<I>(vx, vy, vz, W);
 }
 template <class V, class C>
 [[gnu::always_inline]] inline V low_norm(const V& given, C, C, C, C) {
   return given;
 }
-/// low_norm of every lane's constants at once (LaneCables::load): lane by lane the operations of
-/// the one-cable form above on I (the same IEEE operations, hence the same bits), one vector
-/// chain with one square root where the lanes' cables took one scalar chain each.
+/// low_norm of every lane's constants at once (LaneCables::load).
 template <class V>
 [[gnu::always_inline]] inline V low_norm(V vx, V vy, V vz, V W) {
-  using J = IV<sizeof(V) / sizeof(double)>;
-  using O = Ops<J>;
-  const J vv = sq(J(vx)) + sq(J(vy)), m2 = (sq(J(W)) * vv) * reciprocal(vv + sq(J(vz)));
-  return O::sqrt(O::max(-m2.nlo, O::zero())) * (1.0 - 0x1p-51);
+  return low_norm_on<IV<sizeof(V) / sizeof(double)>>(vx, vy, vz, W);
 }
 
 /// The thrust f = t v + W e3 (W = m_j g0, v the cable's unit direction), its direction b3 = f / |f|
