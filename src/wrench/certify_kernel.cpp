@@ -121,6 +121,12 @@ inline void segment_halves(const SingleCableFeasibility& hc, const double* a, co
   }
 }
 
+/// The bounds of 8 intervals x as (-lower, upper) pairs, lanes 0-3 in `lo`, lanes 4-7 in `hi`
+/// (store_lanes).
+[[gnu::always_inline]] inline void bound_pairs(const IV<8>& x, IV<8>::V& lo, IV<8>::V& hi) {
+  lo = __builtin_shufflevector(x.nlo, x.hi, 0, 8, 1, 9, 2, 10, 3, 11);
+  hi = __builtin_shufflevector(x.nlo, x.hi, 4, 12, 5, 13, 6, 14, 7, 15);
+}
 /// Lanes 0..W) of W intervals x (plain, or with derivatives) into out[l * 9], l = 0..W) (a
 /// lane's 9 slacks are adjacent): for 8 lanes by shuffles, a 16- or 32-byte store per lane, where
 /// a loop over the lanes read each bound back from the vectors spilled to the stack (perf: with
@@ -130,8 +136,8 @@ template <int W>
 [[gnu::always_inline]] inline void store_lanes(const IV<W>& x, I* out) {
   if constexpr (W == 8) {
     using V2 = double __attribute__((vector_size(16)));
-    const auto p = __builtin_shufflevector(x.nlo, x.hi, 0, 8, 1, 9, 2, 10, 3, 11);
-    const auto q = __builtin_shufflevector(x.nlo, x.hi, 4, 12, 5, 13, 6, 14, 7, 15);
+    IV<8>::V p, q;
+    bound_pairs(x, p, q);
     const V2 r[8] = {__builtin_shufflevector(p, p, 0, 1), __builtin_shufflevector(p, p, 2, 3),
                      __builtin_shufflevector(p, p, 4, 5), __builtin_shufflevector(p, p, 6, 7),
                      __builtin_shufflevector(q, q, 0, 1), __builtin_shufflevector(q, q, 2, 3),
@@ -148,10 +154,9 @@ template <int W>
   static_assert(sizeof(D) == 4 * sizeof(double), "a D is its value's bounds, then its slope's");
   if constexpr (W == 8) {
     using V4 = double __attribute__((vector_size(32)));
-    const auto vp = __builtin_shufflevector(x.v.nlo, x.v.hi, 0, 8, 1, 9, 2, 10, 3, 11);
-    const auto vq = __builtin_shufflevector(x.v.nlo, x.v.hi, 4, 12, 5, 13, 6, 14, 7, 15);
-    const auto dp = __builtin_shufflevector(x.d.nlo, x.d.hi, 0, 8, 1, 9, 2, 10, 3, 11);
-    const auto dq = __builtin_shufflevector(x.d.nlo, x.d.hi, 4, 12, 5, 13, 6, 14, 7, 15);
+    IV<8>::V vp, vq, dp, dq;
+    bound_pairs(x.v, vp, vq);
+    bound_pairs(x.d, dp, dq);
     const V4 r[8] = {__builtin_shufflevector(vp, dp, 0, 1, 8, 9),
                      __builtin_shufflevector(vp, dp, 2, 3, 10, 11),
                      __builtin_shufflevector(vp, dp, 4, 5, 12, 13),
