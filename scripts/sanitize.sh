@@ -2,9 +2,10 @@
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer (-DVACTS_SANITIZE=ON,
 # -O1, line tables only (-g1: symbolised reports, quicker to build), assertions on) into build-asan and runs it with CTest (docs/reliability.md).
 # The library's areas are compiled as unity builds (CMAKE_UNITY_BUILD: each area's files in
-# batches of 8, so that the headers they share, Eigen's and CGAL's templates above all, are
-# parsed and instantiated once per batch): about a fifth less CPU for the library and the program
-# (docs/reliability.md "CI time"). Files with options of their own (the kernels' -ffp-contract=off,
+# batches of 8, so that the headers they share, Eigen's templates, nlohmann::json, yaml-cpp and
+# CLI11, are parsed and instantiated once per batch; CGAL's one file, src/wrench/hull.cpp, is a
+# target of its own): about a quarter less CPU for the library and the program, a sixth of the
+# whole build (docs/reliability.md "CI time"). Files with options of their own (the kernels' -ffp-contract=off,
 # the certification's -frounding-math) are compiled alone, as CMake does for any file with
 # COMPILE_OPTIONS; the Release build in build/ compiles every file alone, which is what catches a
 # file that does not include what it uses.
